@@ -1,0 +1,11 @@
+# libfamvr_core: the physics of MODEL.md. No file or console I/O here.
+add_library(famvr_core
+  fit_curve.cpp
+  actuator.cpp
+  pressure_inversion.cpp
+  recruitment.cpp
+  controller_model.cpp
+)
+target_include_directories(famvr_core PUBLIC ${PROJECT_SOURCE_DIR})
+# ceres/jet.h (automatic differentiation of the templated force model) and Eigen.
+target_link_libraries(famvr_core PUBLIC Ceres::ceres Eigen3::Eigen)

@@ -1,0 +1,168 @@
+#pragma once
+// McKibben fluidic artificial muscle (FAM): geometry, volume and force model.
+// MODEL.md sections 2 and 4, equations E7, E8, E11-E15, E22, E26.
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/fit_curve.h"
+
+namespace famvr {
+
+/// Resting geometry of one FAM (Table 1 of the study).
+struct ActuatorGeometry {
+  double l0_m = 0.16;                                  ///< resting length l0
+  double r0_m = 0.00635;                               ///< resting radius r0
+  double alpha0_rad = 28.7 * std::numbers::pi / 180.0;  ///< resting braid angle alpha0
+
+  /// a = 3 / tan^2(alpha0)   (E12)
+  double a() const { const double t = std::tan(alpha0_rad); return 3.0 / (t * t); }
+  /// b = 1 / sin^2(alpha0)   (E12)
+  double b() const { const double s = std::sin(alpha0_rad); return 1.0 / (s * s); }
+  /// pi r0^2 [m^2]
+  double area_m2() const { return std::numbers::pi * r0_m * r0_m; }
+  /// eps_ideal = 1 - 1 / (sqrt(3) cos(alpha0)), where E11 vanishes.
+  double ideal_free_strain() const { return 1.0 - 1.0 / (std::sqrt(3.0) * std::cos(alpha0_rad)); }
+
+  /// V(eps) = pi r0^2 l0 ((1 - eps) / sin^2(alpha0) - (1 - eps)^3 / tan^2(alpha0))   (E7)
+  template <typename T>
+  T Volume(const T& strain) const {
+    const T s = 1.0 - strain;
+    return area_m2() * l0_m * (s * b() - s * s * s * (a() / 3.0));
+  }
+  /// dV/deps = pi r0^2 l0 (a (1 - eps)^2 - b)   (E8); P dV/deps = F_ideal l0.
+  template <typename T>
+  T VolumeStrainDerivative(const T& strain) const {
+    const T s = 1.0 - strain;
+    return area_m2() * l0_m * (a() * s * s - b());
+  }
+};
+
+/// F_ideal(P, eps) = P pi r0^2 (a (1 - eps)^2 - b)   (E11, virtual work)
+template <typename T>
+T IdealForce(const ActuatorGeometry& g, const T& pressure_pa, const T& strain) {
+  const T s = 1.0 - strain;
+  return pressure_pa * g.area_m2() * (g.a() * s * s - g.b());
+}
+
+/// F_mod = kappa_F P pi r0^2 (a (1 - kappa_eps eps)^2 - b)   (E15), the bare
+/// equation without the buckling and extension rules.
+template <typename T>
+T CorrectedForce(const ActuatorGeometry& g, const T& pressure_pa, const T& strain, const T& kappa_F,
+                 const T& kappa_eps) {
+  const T s = 1.0 - kappa_eps * strain;
+  return kappa_F * pressure_pa * g.area_m2() * (g.a() * s * s - g.b());
+}
+
+/// E15 written in the fit values: kappa_F = F_fit / (P pi r0^2 (a - b)) (E13) and
+/// kappa_eps = eps_ideal / eps_fit (E14). P > 0.
+template <typename T>
+T ForceFromFitValues(const ActuatorGeometry& g, const T& pressure_pa, const T& strain, const T& blocked_force_n,
+                     const T& free_strain) {
+  const T kappa_F = blocked_force_n / (pressure_pa * g.area_m2() * (g.a() - g.b()));
+  const T kappa_eps = g.ideal_free_strain() / free_strain;
+  return CorrectedForce(g, pressure_pa, strain, kappa_F, kappa_eps);
+}
+
+/// What E15 needs of the pressure, evaluated once per pressure so the strain
+/// dependence (the integrator's inner loop) costs a few multiplications.
+template <typename T>
+struct PressureTerms {
+  T pressure_pa = T(0.0);
+  /// kappa_F(P) P pi r0^2 = F_fit(P) / (a - b)   [N]
+  T force_scale_n = T(0.0);
+  /// kappa_eps(P) = eps_ideal / eps_fit(P)
+  T kappa_eps = T(1.0);
+  /// eps_fit(P)
+  T free_strain = T(0.0);
+};
+
+/// The semi-empirical actuator of MODEL.md section 2: E15 with the tensile-only
+/// (buckling) rule E26 and the extension rule (kappa_eps = 1 for eps < 0).
+/// The uncorrected model E11 is the special case F_fit = P pi r0^2 (a - b),
+/// eps_fit = eps_ideal (kappa_F = kappa_eps = 1, P_th = 0).
+class Actuator {
+ public:
+  Actuator() : Actuator(ActuatorGeometry{}, FitCurve(), FitCurve()) {}
+  Actuator(const ActuatorGeometry& geometry, const FitCurve& blocked_force, const FitCurve& free_strain)
+      : geometry_(geometry),
+        blocked_force_(blocked_force),
+        free_strain_(free_strain),
+        a_(geometry.a()),
+        b_(geometry.b()),
+        ideal_free_strain_(geometry.ideal_free_strain()) {}
+  /// The ideal model E11 (kappa_F = kappa_eps = 1).
+  static Actuator Uncorrected(const ActuatorGeometry& geometry);
+
+  const ActuatorGeometry& geometry() const { return geometry_; }
+  const FitCurve& blocked_force_fit() const { return blocked_force_; }
+  const FitCurve& free_strain_fit() const { return free_strain_; }
+
+  /// F_fit(P) [N]
+  template <typename T>
+  T BlockedForce(const T& pressure_pa) const { return blocked_force_(pressure_pa); }
+  /// eps_fit(P)
+  template <typename T>
+  T FreeStrain(const T& pressure_pa) const { return free_strain_(pressure_pa); }
+  /// kappa_F(P) = F_fit(P) / (P pi r0^2 (a - b))   (E13); limit F_fit'(0) / (pi r0^2 (a - b)) at P = 0.
+  template <typename T>
+  T KappaF(const T& pressure_pa) const {
+    const double scale = geometry_.area_m2() * (a_ - b_);
+    if (pressure_pa <= 0.0) return T(blocked_force_.SlopeAtZero() / scale);
+    return BlockedForce(pressure_pa) / (pressure_pa * scale);
+  }
+  /// kappa_eps(P) = eps_ideal / eps_fit(P)   (E14)
+  template <typename T>
+  T KappaEps(const T& pressure_pa) const { return ideal_free_strain_ / FreeStrain(pressure_pa); }
+
+  /// The pressure-only factors of E15 at P (hoisted out of the integrator).
+  template <typename T>
+  PressureTerms<T> AtPressure(const T& pressure_pa) const {
+    PressureTerms<T> terms;
+    terms.pressure_pa = pressure_pa;
+    terms.free_strain = FreeStrain(pressure_pa);
+    if (pressure_pa > 0.0) {
+      terms.force_scale_n = BlockedForce(pressure_pa) / (a_ - b_);
+      terms.kappa_eps = ideal_free_strain_ / terms.free_strain;
+    }
+    return terms;
+  }
+
+  /// F(P, eps) = F_mod(P, eps) if P > 0 and eps < eps_fit(P), else 0   (E15, E26);
+  /// kappa_eps = 1 for eps < 0 (extension rule).
+  template <typename T>
+  T Force(const PressureTerms<T>& terms, const T& strain) const {
+    if (!(terms.pressure_pa > 0.0) || !(strain < terms.free_strain)) return T(0.0);
+    const T s = strain < 0.0 ? T(1.0 - strain) : T(1.0 - terms.kappa_eps * strain);
+    return terms.force_scale_n * (a_ * s * s - b_);
+  }
+  template <typename T>
+  T Force(const T& pressure_pa, const T& strain) const { return Force(AtPressure(pressure_pa), strain); }
+
+  /// F and dF/dP at (P, eps), by forward-mode automatic differentiation of Force.
+  double ForceWithPressureDerivative(double pressure_pa, double strain, double* dforce_dpressure) const;
+
+  /// True when the FAM produces no force: P <= 0 or eps >= eps_fit(P)   (E26).
+  bool Buckled(double pressure_pa, double strain) const {
+    return !(pressure_pa > 0.0) || !(strain < FreeStrain(pressure_pa));
+  }
+
+  /// P_th(eps): the smallest P in [0, p_max] with eps_fit(P) > eps (0 for eps <= 0);
+  /// +infinity when even eps_fit(p_max) <= eps. Assumes eps_fit increasing.
+  double ThresholdPressure(double strain, double p_max_pa) const;
+
+  /// Force of one fully pressurized unit, F_max = F(P_sys, eps)   (E22).
+  double MaxForce(double p_sys_pa, double strain) const { return Force(p_sys_pa, strain); }
+
+ private:
+  ActuatorGeometry geometry_;
+  FitCurve blocked_force_;
+  FitCurve free_strain_;
+  // Constants of E12 and eps_ideal, cached: the force is the integrator's inner loop.
+  double a_ = 0.0;
+  double b_ = 0.0;
+  double ideal_free_strain_ = 0.0;
+};
+
+}  // namespace famvr

@@ -1,0 +1,85 @@
+#pragma once
+// Recruitment of motor units in a bundle: SEMU, batch and orderly schemes
+// (MODEL.md section 6, E20, E22-E25) and the bundle force they produce (E27, E28).
+// This is the one implementation used by the simulator and the studies.
+
+#include <optional>
+#include <string_view>
+
+#include "core/actuator.h"
+
+namespace famvr {
+
+enum class RecruitmentScheme {
+  kSemu,     ///< single equivalent motor unit of N times the area (E20)
+  kBatch,    ///< n active MUs at one controlled pressure (E24)
+  kOrderly,  ///< n-1 MUs at P_sys, the n-th at a controlled pressure (E25)
+};
+
+std::string_view SchemeName(RecruitmentScheme scheme);  ///< "semu", "batch", "orderly"
+std::optional<RecruitmentScheme> ParseScheme(std::string_view name);
+
+/// Largest number of MUs per bundle the engine supports.
+constexpr int kMaxUnitsPerBundle = 16;
+
+/// What one bundle is commanded to do during one sample.
+struct BundleCommand {
+  int active_units = 0;               ///< recruitment state n (0: every MU vented)
+  int controlled_units = 0;           ///< MUs at the controlled pressure (batch n, orderly 1, SEMU N)
+  int supply_units = 0;               ///< MUs at P_sys (orderly n-1)
+  double controlled_pressure_pa = 0;  ///< P_act
+  double supply_pressure_pa = 0;      ///< P_sys
+  bool reachable = true;              ///< false when the desired force needs more than P_sys
+
+  /// Pressure of MU i (0-based): orderly fills MUs 1 .. n-1 at P_sys, then the
+  /// controlled one; batch and SEMU put the first `controlled_units` at P_act.
+  double UnitPressure(int i) const {
+    if (i < supply_units) return supply_pressure_pa;
+    if (i < supply_units + controlled_units) return controlled_pressure_pa;
+    return 0.0;
+  }
+  /// MUs connected to the supply (commanded pressure > 0), for E6.
+  int ConnectedUnits() const { return supply_units + (controlled_pressure_pa > 0.0 ? controlled_units : 0); }
+};
+
+/// Bundle configuration shared by every sample.
+struct BundleSpec {
+  RecruitmentScheme scheme = RecruitmentScheme::kBatch;
+  int units = 3;                 ///< N
+  double supply_pressure_pa = 600e3;  ///< P_sys
+};
+
+/// n = min(N, max(1, ceil(F_des / F_max))), n = N if F_max <= 0   (E23)
+int RecruitmentState(double desired_force_n, double max_unit_force_n, int units);
+
+/// Turns a desired bundle force into MU pressures with the controller's model
+/// (E20, E22-E25). desired_force_n <= 0 (or NaN) vents every MU. The pressure
+/// solve is warm-started from `previous` when it had the same state n.
+BundleCommand CommandBundle(const Actuator& controller_model, const BundleSpec& spec, double desired_force_n,
+                            double strain, const BundleCommand* previous = nullptr);
+
+/// The per-sample part of the bundle force on the true actuator (E27, E28),
+/// hoisted out of the integrator: pressures are held over the sample.
+struct BundleForceTerms {
+  PressureTerms<double> controlled;
+  PressureTerms<double> supply;
+  double controlled_units = 0.0;
+  double supply_units = 0.0;
+};
+
+BundleForceTerms MakeBundleForceTerms(const Actuator& actuator, const BundleCommand& command);
+
+/// F_bundle = n_c F(P_act, eps) + n_s F(P_sys, eps)   (E27 batch/SEMU, E28 orderly)
+inline double BundleForce(const Actuator& actuator, const BundleForceTerms& terms, double strain) {
+  double force = 0.0;
+  if (terms.controlled_units > 0.0) force += terms.controlled_units * actuator.Force(terms.controlled, strain);
+  if (terms.supply_units > 0.0) force += terms.supply_units * actuator.Force(terms.supply, strain);
+  return force;
+}
+
+/// Convenience: force of a commanded bundle on `actuator` at a strain.
+inline double BundleForce(const Actuator& actuator, const BundleCommand& command, double strain) {
+  return BundleForce(actuator, MakeBundleForceTerms(actuator, command), strain);
+}
+
+}  // namespace famvr

@@ -1,0 +1,50 @@
+#include "studies/cli/cli_common.h"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#ifndef FAMVR_DATA_DIR
+#define FAMVR_DATA_DIR "data"
+#endif
+
+namespace famvr::cli {
+
+std::string DataPath(const std::string& file_name) { return std::string(FAMVR_DATA_DIR) + "/" + file_name; }
+
+namespace {
+CLI::Validator NumberCheck(std::string description, std::function<bool(double)> ok) {
+  return CLI::Validator(
+      [ok, description](std::string& text) -> std::string {
+        double x = 0.0;
+        std::size_t used = 0;
+        try {
+          x = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return "expected a number, got \"" + text + "\"";
+        }
+        if (used != text.size()) return "expected a number, got \"" + text + "\"";
+        if (!std::isfinite(x)) return "expected a finite number, got \"" + text + "\"";
+        if (!ok(x)) return "must be " + description + ", got " + text;
+        return std::string();
+      },
+      description);
+}
+std::string Text(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+}  // namespace
+
+CLI::Validator Finite() { return NumberCheck("finite", [](double) { return true; }); }
+CLI::Validator AtLeast(double lo) { return NumberCheck(">= " + Text(lo), [lo](double x) { return x >= lo; }); }
+CLI::Validator GreaterThan(double lo) { return NumberCheck("> " + Text(lo), [lo](double x) { return x > lo; }); }
+CLI::Validator Between(double lo, double hi) {
+  return NumberCheck("between " + Text(lo) + " and " + Text(hi) + " (exclusive)",
+                     [lo, hi](double x) { return x > lo && x < hi; });
+}
+
+void PrintJson(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
+
+}  // namespace famvr::cli

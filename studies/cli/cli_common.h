@@ -1,0 +1,25 @@
+#pragma once
+// Shared pieces of the `famvr` command line: default data files, flag
+// validators that reject NaN, and the error convention (famvr: error: ..., exit 2).
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace famvr::cli {
+
+/// data/ of the source tree (compiled in), so defaults work from any folder.
+std::string DataPath(const std::string& file_name);
+inline std::string DefaultActuatorFile() { return DataPath("latex_fam.json"); }
+inline std::string DefaultArmFile() { return DataPath("arm.json"); }
+
+/// Validators that also reject NaN and infinities (CLI11's Range lets NaN through).
+CLI::Validator Finite();
+CLI::Validator AtLeast(double lo);        ///< finite and >= lo
+CLI::Validator GreaterThan(double lo);    ///< finite and > lo
+CLI::Validator Between(double lo, double hi);  ///< finite, lo < x < hi
+
+/// Prints a JSON value to stdout, indented.
+void PrintJson(const nlohmann::json& j);
+
+}  // namespace famvr::cli

@@ -1,0 +1,101 @@
+// famvr actuator: evaluate the force model of MODEL.md section 2 at one point,
+// or invert it for the pressure that gives a force (section 6).
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "core/pressure_inversion.h"
+#include "core/recruitment.h"
+#include "studies/cli/cli_common.h"
+#include "studies/cli/commands.h"
+#include "studies/io/actuator_file.h"
+
+namespace famvr::cli {
+
+namespace {
+
+struct ActuatorOptions {
+  std::string actuator_file = DefaultActuatorFile();
+  std::optional<double> pressure_kPa;
+  std::optional<double> strain;
+  std::optional<double> invert_force_N;
+  int units = 3;
+  double psys_kPa = 600.0;
+};
+
+nlohmann::json NumberOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+void RunActuator(const ActuatorOptions& o) {
+  const ActuatorData data = LoadActuatorFile(o.actuator_file);
+  const Actuator& actuator = data.actuator;
+  const double p_sys = o.psys_kPa * 1e3;
+  ValidateSupplyPressure(data, p_sys, "--psys-kPa");
+  if (!o.strain) throw InputError("--strain is required");
+  const double strain = *o.strain;
+
+  if (o.invert_force_N) {
+    if (o.pressure_kPa) throw InputError("--pressure-kPa and --invert-force-N exclude each other");
+    const PressureSolution solution = SolvePressureForForce(actuator, *o.invert_force_N, strain, o.units, p_sys);
+    PrintJson({{"force_N", *o.invert_force_N},
+               {"strain", strain},
+               {"units", o.units},
+               {"psys_Pa", p_sys},
+               {"pressure_Pa", solution.pressure_pa},
+               {"reachable", solution.reachable},
+               {"achieved_force_N", o.units * actuator.Force(solution.pressure_pa, strain)},
+               {"iterations", solution.iterations}});
+    return;
+  }
+  if (!o.pressure_kPa) throw InputError("give --pressure-kPa (evaluate) or --invert-force-N (invert)");
+  const double p = *o.pressure_kPa * 1e3;
+  if (p > data.pressure_max_pa) {
+    std::cerr << "famvr: warning: --pressure-kPa " << *o.pressure_kPa << " is beyond the fits' valid range (up to "
+              << data.pressure_max_pa / 1e3 << " kPa)\n";
+  }
+  const ActuatorGeometry& g = actuator.geometry();
+  const bool buckled = actuator.Buckled(p, strain);
+  PrintJson({{"actuator", data.name},
+             {"pressure_Pa", p},
+             {"strain", strain},
+             {"force_ideal_N", IdealForce(g, p, strain)},
+             {"force_N", actuator.Force(p, strain)},
+             {"kappa_F", NumberOrNull(actuator.KappaF(p))},
+             {"kappa_eps", NumberOrNull(actuator.KappaEps(p))},
+             {"free_strain", actuator.FreeStrain(p)},
+             {"buckled", buckled},
+             {"threshold_pressure_Pa", NumberOrNull(actuator.ThresholdPressure(strain, data.pressure_max_pa))},
+             {"volume_m3", g.Volume(strain)},
+             {"dV_dstrain_m3", g.VolumeStrainDerivative(strain)},
+             {"psys_Pa", p_sys},
+             {"max_force_N", actuator.MaxForce(p_sys, strain)},
+             {"units", o.units},
+             {"bundle_force_N", o.units * actuator.Force(p, strain)}});
+}
+
+}  // namespace
+
+void RegisterActuatorCommand(CLI::App& app) {
+  auto options = std::make_shared<ActuatorOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "actuator",
+      "Evaluate the FAM force model (MODEL.md E11-E15, E26) at a pressure and strain, or invert it\n"
+      "for the pressure that gives a force. Prints one JSON object.");
+  cmd->add_option("--actuator", options->actuator_file, "actuator file (JSON)")->capture_default_str();
+  cmd->add_option("--pressure-kPa", options->pressure_kPa, "applied pressure [kPa]")->check(AtLeast(0.0));
+  cmd->add_option("--strain", options->strain, "strain eps = (l0 - l) / l0, > 0 is contraction")
+      ->check(Between(-1.0, 1.0));
+  cmd->add_option("--invert-force-N", options->invert_force_N,
+                  "find the smallest pressure giving this bundle force [N] (units MUs at one pressure)")
+      ->check(Finite());
+  cmd->add_option("--units", options->units, "number of MUs acting together")
+      ->check(CLI::Range(1, kMaxUnitsPerBundle))
+      ->capture_default_str();
+  cmd->add_option("--psys-kPa", options->psys_kPa, "supply pressure P_sys [kPa]")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
+  cmd->callback([options] { RunActuator(*options); });
+}
+
+}  // namespace famvr::cli

@@ -1,0 +1,10 @@
+#pragma once
+// Each `famvr` subcommand lives in its own cmd_<name>.cpp and registers itself here.
+
+#include <CLI/CLI.hpp>
+
+namespace famvr::cli {
+
+void RegisterActuatorCommand(CLI::App& app);
+
+}  // namespace famvr::cli

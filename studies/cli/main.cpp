@@ -1,0 +1,38 @@
+// famvr: parametric studies and sensitivity analysis of variable-recruitment
+// fluidic artificial muscle bundles (physics: MODEL.md).
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "studies/cli/commands.h"
+#include "studies/io/input_error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "famvr: parametric studies and sensitivity analysis of variable-recruitment\n"
+      "fluidic artificial muscle (FAM) bundles. Run 'famvr COMMAND --help' for a command's flags."};
+  app.name("famvr");
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("famvr ") + FAMVR_VERSION);
+
+  famvr::cli::RegisterActuatorCommand(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << "famvr: error: " << e.what() << "\n(run 'famvr --help' for usage)\n";
+    return 2;
+  } catch (const famvr::InputError& e) {
+    std::cerr << "famvr: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "famvr: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "famvr: error: internal: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

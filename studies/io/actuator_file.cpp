@@ -1,0 +1,122 @@
+#include "studies/io/actuator_file.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace famvr {
+
+namespace {
+std::string Kpa(double p_pa) {
+  std::ostringstream s;
+  s << p_pa / 1e3 << " kPa";
+  return s.str();
+}
+}  // namespace
+
+FitCurve ParseFitCurve(const FieldReader& fit) {
+  fit.RejectUnknownKeys({"model", "coefficients"});
+  const std::string model = fit.String("model");
+  const std::vector<double> c = fit.NumberArray("coefficients");
+  if (model == "polynomial") {
+    if (c.empty() || c.size() > static_cast<size_t>(FitCurve::kMaxCoefficients)) {
+      fit.Fail("coefficients", "a polynomial needs 1 to " + std::to_string(FitCurve::kMaxCoefficients) +
+                                   " coefficients, got " + std::to_string(c.size()));
+    }
+    return FitCurve::Polynomial(c);
+  }
+  if (model == "log") {
+    if (c.size() != 2) fit.Fail("coefficients", "the log model needs [c1, c2], got " + std::to_string(c.size()) + " values");
+    if (!(c[1] > 0.0)) fit.Fail("coefficients", "the log model needs c2 > 0, got " + JsonValueText(c[1]));
+    return FitCurve::Logarithmic(c[0], c[1]);
+  }
+  fit.Fail("model", "unknown fit model \"" + model + "\" (known: polynomial, log)");
+}
+
+nlohmann::json FitCurveToJson(const FitCurve& fit) {
+  nlohmann::json j;
+  j["model"] = std::string(FitModelName(fit.model()));
+  j["coefficients"] = std::vector<double>(fit.coefficients().begin(), fit.coefficients().end());
+  return j;
+}
+
+void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bound, const FieldReader& where,
+                           std::string_view key, std::string_view symbol) {
+  constexpr int kGrid = 4096;
+  double previous = fit(0.0);
+  for (int i = 1; i <= kGrid; ++i) {
+    const double p = p_max_pa * i / kGrid;
+    const double y = fit(p);
+    std::ostringstream message;
+    if (!std::isfinite(y)) {
+      message << symbol << "(" << Kpa(p) << ") is not finite";
+    } else if (!(y > 0.0)) {
+      message << "must be positive on (0, " << Kpa(p_max_pa) << "], but " << symbol << "(" << Kpa(p) << ") = " << y;
+    } else if (!(y > previous)) {
+      message << "must be strictly increasing on (0, " << Kpa(p_max_pa) << "], but " << symbol << "(" << Kpa(p)
+              << ") = " << y << " <= " << previous << " at " << Kpa(p_max_pa * (i - 1) / kGrid);
+    } else if (!(y < upper_bound)) {
+      message << "must stay below " << upper_bound << " on (0, " << Kpa(p_max_pa) << "], but " << symbol << "("
+              << Kpa(p) << ") = " << y;
+    }
+    if (!message.str().empty()) where.Fail(key, message.str());
+    previous = y;
+  }
+}
+
+ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file) {
+  const FieldReader top(j, file);
+  top.RejectUnknownKeys(
+      {"name", "source", "l0_m", "r0_m", "alpha0_deg", "pressure_range_Pa", "blocked_force", "free_strain"});
+  ActuatorData data;
+  data.name = top.String("name");
+  data.source = top.String("source");
+
+  ActuatorGeometry g;
+  g.l0_m = top.PositiveNumber("l0_m");
+  g.r0_m = top.PositiveNumber("r0_m");
+  g.alpha0_rad = top.NumberInRange("alpha0_deg", 0.0, kMagicAngleDeg) * std::numbers::pi / 180.0;
+
+  const std::vector<double> range = top.NumberArray("pressure_range_Pa");
+  if (range.size() != 2) top.Fail("pressure_range_Pa", "expected [lo, hi], got " + JsonValueText(top.Get("pressure_range_Pa")));
+  if (!(range[0] >= 0.0 && range[1] > range[0])) {
+    top.Fail("pressure_range_Pa", "expected 0 <= lo < hi, got " + JsonValueText(top.Get("pressure_range_Pa")));
+  }
+  data.pressure_min_pa = range[0];
+  data.pressure_max_pa = range[1];
+
+  const FitCurve blocked_force = ParseFitCurve(top.Object("blocked_force"));
+  const FitCurve free_strain = ParseFitCurve(top.Object("free_strain"));
+  ValidateFitIncreasing(blocked_force, data.pressure_max_pa, std::numeric_limits<double>::infinity(), top,
+                        "blocked_force", "F_fit");
+  ValidateFitIncreasing(free_strain, data.pressure_max_pa, 1.0, top, "free_strain", "eps_fit");
+  data.actuator = Actuator(g, blocked_force, free_strain);
+  return data;
+}
+
+ActuatorData LoadActuatorFile(const std::string& path) { return ParseActuatorJson(ReadJsonFile(path), path); }
+
+nlohmann::json ActuatorToJson(const ActuatorData& data) {
+  const ActuatorGeometry& g = data.actuator.geometry();
+  nlohmann::json j;
+  j["name"] = data.name;
+  j["source"] = data.source;
+  j["l0_m"] = g.l0_m;
+  j["r0_m"] = g.r0_m;
+  j["alpha0_deg"] = g.alpha0_rad * 180.0 / std::numbers::pi;
+  j["pressure_range_Pa"] = {data.pressure_min_pa, data.pressure_max_pa};
+  j["blocked_force"] = FitCurveToJson(data.actuator.blocked_force_fit());
+  j["free_strain"] = FitCurveToJson(data.actuator.free_strain_fit());
+  return j;
+}
+
+void ValidateSupplyPressure(const ActuatorData& actuator, double p_sys_pa, const std::string& where) {
+  if (!(p_sys_pa > 0.0 && p_sys_pa <= actuator.pressure_max_pa)) {
+    std::ostringstream message;
+    message << where << ": supply pressure " << Kpa(p_sys_pa) << " is outside the actuator's valid range (0, "
+            << Kpa(actuator.pressure_max_pa) << "] of " << actuator.name;
+    throw InputError(message.str());
+  }
+}
+
+}  // namespace famvr

@@ -1,0 +1,42 @@
+#pragma once
+// Actuator files (data/latex_fam.json): geometry of Table 1 and the fits of
+// MODEL.md section 3, validated on load.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/actuator.h"
+#include "studies/io/json_fields.h"
+
+namespace famvr {
+
+struct ActuatorData {
+  std::string name;
+  std::string source;
+  Actuator actuator;
+  double pressure_min_pa = 0.0;  ///< valid range of the fits
+  double pressure_max_pa = 0.0;
+};
+
+/// Magic braid angle atan(sqrt(2)) = 54.7356 deg, where a = b and the FAM produces no force.
+inline constexpr double kMagicAngleDeg = 54.735610317245346;
+
+/// Reads a fit object {"model": "polynomial"|"log", "coefficients": [...]}
+/// (polynomial coefficients ascending in Pa; log: [c1, c2] of c1 ln(1 + P / c2)).
+FitCurve ParseFitCurve(const FieldReader& fit);
+nlohmann::json FitCurveToJson(const FitCurve& fit);
+
+/// Validates every field; throws InputError naming `file`, the field and the value.
+ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file);
+ActuatorData LoadActuatorFile(const std::string& path);
+nlohmann::json ActuatorToJson(const ActuatorData& data);
+
+/// Throws unless `fit` is positive and strictly increasing on (0, p_max_pa]
+/// (checked on a fine grid), and below `upper_bound` there.
+void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bound, const FieldReader& where,
+                           std::string_view key, std::string_view symbol);
+
+/// Throws unless 0 < P_sys <= the actuator's maximum valid pressure.
+void ValidateSupplyPressure(const ActuatorData& actuator, double p_sys_pa, const std::string& where);
+
+}  // namespace famvr

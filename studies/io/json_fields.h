@@ -1,0 +1,54 @@
+#pragma once
+// Validated reading of JSON objects: every error names the file, the field
+// (as a dotted path) and the offending value.
+
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "studies/io/input_error.h"
+
+namespace famvr {
+
+/// Parses a JSON file; errors name the file (and nlohmann's line/column).
+nlohmann::json ReadJsonFile(const std::string& path);
+
+/// Reads the fields of one JSON object, e.g. FieldReader(j, "data/arm.json").
+class FieldReader {
+ public:
+  /// `file` names the source in messages; `prefix` is the object's dotted path ("" at the top).
+  FieldReader(const nlohmann::json& object, std::string file, std::string prefix = "");
+
+  bool Has(std::string_view key) const;
+  const nlohmann::json& Get(std::string_view key) const;  ///< throws if missing
+  double Number(std::string_view key) const;               ///< finite number
+  double PositiveNumber(std::string_view key) const;       ///< > 0
+  double NonNegativeNumber(std::string_view key) const;    ///< >= 0
+  double NumberInRange(std::string_view key, double lo, double hi) const;  ///< lo < x < hi
+  int Integer(std::string_view key, int lo, int hi) const;                 ///< lo <= x <= hi
+  bool Boolean(std::string_view key) const;
+  std::string String(std::string_view key) const;
+  std::vector<double> NumberArray(std::string_view key) const;  ///< finite numbers
+  FieldReader Object(std::string_view key) const;
+
+  /// Throws for any key not in `allowed`.
+  void RejectUnknownKeys(std::initializer_list<std::string_view> allowed) const;
+
+  /// "file: field "prefix.key": message".
+  [[noreturn]] void Fail(std::string_view key, const std::string& message) const;
+  std::string FieldPath(std::string_view key) const;
+  const std::string& file() const { return file_; }
+  const nlohmann::json& json() const { return object_; }
+
+ private:
+  const nlohmann::json& object_;
+  std::string file_;
+  std::string prefix_;
+};
+
+/// Compact text of a JSON value for messages (long values are cut).
+std::string JsonValueText(const nlohmann::json& value);
+
+}  // namespace famvr
