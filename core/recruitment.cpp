@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "core/pressure_inversion.h"
 
@@ -34,14 +36,25 @@ int RecruitmentState(double desired_force_n, double max_unit_force_n, int units)
 
 BundleCommand CommandBundle(const Actuator& model, const BundleSpec& spec, double desired_force_n, double strain,
                             const BundleCommand* previous) {
+  if (!(desired_force_n > 0.0)) {  // vent every MU
+    BundleCommand vented;
+    vented.supply_pressure_pa = spec.supply_pressure_pa;
+    return vented;
+  }
+  const double max_unit_force = model.MaxForce(spec.supply_pressure_pa, strain);  // E22
+  const int n = spec.scheme == RecruitmentScheme::kSemu ? spec.units
+                                                        : RecruitmentState(desired_force_n, max_unit_force, spec.units);
+  return CommandBundleInState(model, spec, desired_force_n, strain, n, previous);
+}
+
+BundleCommand CommandBundleInState(const Actuator& model, const BundleSpec& spec, double desired_force_n,
+                                   double strain, int active_units, const BundleCommand* previous) {
   BundleCommand command;
   command.supply_pressure_pa = spec.supply_pressure_pa;
   if (!(desired_force_n > 0.0)) return command;  // vent every MU
 
   const double p_sys = spec.supply_pressure_pa;
-  const double max_unit_force = model.MaxForce(p_sys, strain);  // E22
-  const int n = spec.scheme == RecruitmentScheme::kSemu ? spec.units
-                                                        : RecruitmentState(desired_force_n, max_unit_force, spec.units);
+  const int n = spec.scheme == RecruitmentScheme::kSemu ? spec.units : std::clamp(active_units, 1, spec.units);
   const double guess =
       previous != nullptr && previous->active_units == n ? previous->controlled_pressure_pa : -1.0;
   command.active_units = n;
@@ -53,15 +66,54 @@ BundleCommand CommandBundle(const Actuator& model, const BundleSpec& spec, doubl
       command.controlled_units = n;
       solution = SolvePressureForForce(model, desired_force_n, strain, n, p_sys, guess);
       break;
-    case RecruitmentScheme::kOrderly:  // E25: F_c(P) = F_des - (n-1) F_max
+    case RecruitmentScheme::kOrderly: {  // E25: F_c(P) = F_des - (n-1) F_max
+      const double max_unit_force = model.MaxForce(p_sys, strain);  // E22
       command.controlled_units = 1;
       command.supply_units = n - 1;
       solution = SolvePressureForForce(model, desired_force_n - (n - 1) * max_unit_force, strain, 1.0, p_sys, guess);
       break;
+    }
   }
   command.controlled_pressure_pa = solution.pressure_pa;
   command.reachable = solution.reachable;
   return command;
+}
+
+TransitionCommands CommandsAtTransition(const Actuator& model, const BundleSpec& spec, double strain,
+                                        int from_state) {
+  if (spec.scheme == RecruitmentScheme::kSemu) throw std::invalid_argument("SEMU has no recruitment transitions");
+  if (from_state < 1 || from_state >= spec.units) {
+    throw std::invalid_argument("transition from state " + std::to_string(from_state) + " of a bundle of " +
+                                std::to_string(spec.units) + " MUs");
+  }
+  const double p_sys = spec.supply_pressure_pa;
+  const double max_unit_force = model.MaxForce(p_sys, strain);  // E22
+  if (!(max_unit_force > 0.0)) throw std::invalid_argument("F_max <= 0: no recruitment transition");
+  const int k = from_state;
+  TransitionCommands t;
+  t.from_state = k;
+  t.to_state = k + 1;
+  t.control_signal_n = k * max_unit_force;
+
+  // Before: state k at F_des = k F_max, the controlled pressure reaches P_sys.
+  t.before.active_units = k;
+  t.before.supply_pressure_pa = p_sys;
+  t.before.controlled_pressure_pa = p_sys;
+  t.before.controlled_units = spec.scheme == RecruitmentScheme::kBatch ? k : 1;
+  t.before.supply_units = spec.scheme == RecruitmentScheme::kBatch ? 0 : k - 1;
+
+  if (spec.scheme == RecruitmentScheme::kBatch) {
+    // After: (k+1) F_c(P) = k F_max, P > P_th (the force is positive), a continuous inverse.
+    t.after = CommandBundleInState(model, spec, t.control_signal_n, strain, k + 1);
+  } else {
+    // After: F_c(P) = F_des - k F_max -> 0+, so P -> P_th(eps) of the controller model.
+    t.after.active_units = k + 1;
+    t.after.supply_pressure_pa = p_sys;
+    t.after.supply_units = k;
+    t.after.controlled_units = 1;
+    t.after.controlled_pressure_pa = model.ThresholdPressure(strain, p_sys);
+  }
+  return t;
 }
 
 BundleForceTerms MakeBundleForceTerms(const Actuator& actuator, const BundleCommand& command) {

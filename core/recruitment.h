@@ -58,6 +58,34 @@ int RecruitmentState(double desired_force_n, double max_unit_force_n, int units)
 BundleCommand CommandBundle(const Actuator& controller_model, const BundleSpec& spec, double desired_force_n,
                             double strain, const BundleCommand* previous = nullptr);
 
+/// CommandBundle with the recruitment state n (1..N) given instead of taken from E23
+/// (batch E24, orderly E25; SEMU ignores n and uses N). CommandBundle is this with
+/// n = RecruitmentState(...). Used for the one-sided limits at a transition.
+BundleCommand CommandBundleInState(const Actuator& controller_model, const BundleSpec& spec, double desired_force_n,
+                                   double strain, int active_units, const BundleCommand* previous = nullptr);
+
+/// The commands on both sides of the recruitment transition k -> k+1 of batch or
+/// orderly recruitment, at the control signal F_des = k F_max (E22, E23), as exact
+/// one-sided limits of CommandBundle (MODEL.md section 9):
+/// - before (F_des -> k F_max from below, state k): batch k MUs at P_sys; orderly k-1 at
+///   P_sys and the k-th at P_sys (E24, E25 with F_c(P) = F_max).
+/// - after (F_des -> k F_max from above, state k+1): batch k+1 MUs at the P with
+///   (k+1) F_c(P) = k F_max; orderly k MUs at P_sys and the new one at the limit of
+///   F_c(P) = 0+, the controller model's threshold pressure P_th(eps).
+struct TransitionCommands {
+  int from_state = 0;
+  int to_state = 0;
+  double control_signal_n = 0.0;  ///< k F_max [N]
+  BundleCommand before;
+  BundleCommand after;
+};
+
+/// Limits at k -> k+1 (1 <= k < N) for batch or orderly; requires F_max = F_c(P_sys, eps) > 0
+/// (otherwise E23 gives n = N for every signal and there is no transition). Throws
+/// std::invalid_argument for SEMU, k out of range or F_max <= 0.
+TransitionCommands CommandsAtTransition(const Actuator& controller_model, const BundleSpec& spec, double strain,
+                                        int from_state);
+
 /// The per-sample part of the bundle force on the true actuator (E27, E28),
 /// hoisted out of the integrator: pressures are held over the sample.
 struct BundleForceTerms {

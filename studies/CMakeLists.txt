@@ -8,6 +8,13 @@ add_library(famvr_io
 target_link_libraries(famvr_io PUBLIC famvr_core nlohmann_json::nlohmann_json)
 
 # libfamvr_studies: sensitivity, transition maps, sweeps, tuning (added by their issues).
+add_library(famvr_studies
+  sensitivity.cpp
+  transition_map.cpp
+  control_map.cpp
+  force_strain.cpp
+)
+target_link_libraries(famvr_studies PUBLIC famvr_core)
 
 # The command-line program.
 add_library(famvr_cli_common cli/cli_common.cpp)
@@ -17,7 +24,13 @@ target_compile_definitions(famvr_cli_common PRIVATE FAMVR_DATA_DIR="${PROJECT_SO
 add_executable(famvr
   cli/main.cpp
   cli/cmd_actuator.cpp
+  cli/study_output.cpp
+  cli/transition_output.cpp
+  cli/cmd_sensitivity.cpp
+  cli/cmd_control_map.cpp
+  cli/cmd_transition_map.cpp
+  cli/cmd_force_strain.cpp
 )
-target_link_libraries(famvr PRIVATE famvr_cli_common)
+target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

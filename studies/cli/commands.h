@@ -6,5 +6,9 @@
 namespace famvr::cli {
 
 void RegisterActuatorCommand(CLI::App& app);
+void RegisterSensitivityCommand(CLI::App& app);
+void RegisterControlMapCommand(CLI::App& app);
+void RegisterTransitionMapCommand(CLI::App& app);
+void RegisterForceStrainCommand(CLI::App& app);
 
 }  // namespace famvr::cli

@@ -17,6 +17,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("famvr ") + FAMVR_VERSION);
 
   famvr::cli::RegisterActuatorCommand(app);
+  famvr::cli::RegisterSensitivityCommand(app);
+  famvr::cli::RegisterControlMapCommand(app);
+  famvr::cli::RegisterTransitionMapCommand(app);
+  famvr::cli::RegisterForceStrainCommand(app);
 
   try {
     app.parse(argc, argv);

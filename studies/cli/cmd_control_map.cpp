@@ -1,0 +1,100 @@
+// famvr control-map: input/output maps of Figures 6 and 7 (MODEL.md section 9): the
+// plant's output force versus the control signal F_tot for batch and orderly bundles and
+// the eight controller-model scenarios, with the exact transition points.
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "studies/cli/cli_common.h"
+#include "studies/cli/commands.h"
+#include "studies/cli/study_output.h"
+#include "studies/cli/transition_output.h"
+#include "studies/control_map.h"
+#include "studies/io/actuator_file.h"
+
+namespace famvr::cli {
+
+namespace {
+
+struct ControlMapCliOptions {
+  std::string actuator_file = DefaultActuatorFile();
+  double strain = 0.15;
+  double psys_kPa = 600.0;
+  int units = 3;
+  double c_SF = 1.0;
+  int points = 2001;
+  double range_factor = 1.05;
+  std::string out_dir;
+};
+
+void RunControlMap(const ControlMapCliOptions& o) {
+  const ActuatorData data = LoadActuatorFile(o.actuator_file);
+  const double p_sys = o.psys_kPa * 1e3;
+  ValidateSupplyPressure(data, p_sys, "--psys-kPa");
+  ControlMapOptions options;
+  options.strain = o.strain;
+  options.units = o.units;
+  options.supply_pressure_pa = p_sys;
+  options.c_SF = o.c_SF;
+  options.points = o.points;
+  options.range_factor = o.range_factor;
+  const std::vector<ControlMapCurve> curves = ComputeControlMap(data.actuator, options);
+
+  std::ostringstream csv;
+  csv << "strain,psys_Pa,units,c_SF,actuator_file,scheme,scenario,F_tot_N,output_force_N,n\n";
+  const std::string prefix = CsvNumber(o.strain) + "," + CsvNumber(p_sys) + "," + std::to_string(o.units) + "," +
+                             CsvNumber(o.c_SF) + "," + CsvText(o.actuator_file) + ",";
+  nlohmann::json json_curves = nlohmann::json::array();
+  for (const ControlMapCurve& c : curves) {
+    const std::string key = std::string(SchemeName(c.scheme)) + "," + std::string(ScenarioKey(c.scenario)) + ",";
+    for (size_t i = 0; i < c.control_signal_n.size(); ++i) {
+      csv << prefix << key << CsvNumber(c.control_signal_n[i]) << "," << CsvNumber(c.output_force_n[i]) << ","
+          << c.state[i] << "\n";
+    }
+    nlohmann::json j = TransitionAnalysisJson(c.transitions);
+    j["scheme"] = std::string(SchemeName(c.scheme));
+    j["scenario"] = std::string(ScenarioKey(c.scenario));
+    j["controller_full_bundle_force_N"] = c.controller_full_bundle_force_n;
+    j["F_tot_max_N"] = c.control_signal_n.back();
+    json_curves.push_back(j);
+  }
+  const nlohmann::json out = {{"inputs",
+                               {{"strain", o.strain},
+                                {"psys_Pa", p_sys},
+                                {"units", o.units},
+                                {"c_SF", o.c_SF},
+                                {"points", o.points},
+                                {"range_factor", o.range_factor},
+                                {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
+                              {"curves", json_curves}};
+  const std::string csv_path = WriteOutput(o.out_dir, "control_map.csv", csv.str());
+  const std::string json_path = WriteJsonOutput(o.out_dir, "control_map.json", out);
+  PrintJson({{"csv", csv_path}, {"json", json_path}, {"curves", curves.size()}, {"points_per_curve", o.points}});
+}
+
+}  // namespace
+
+void RegisterControlMapCommand(CLI::App& app) {
+  auto o = std::make_shared<ControlMapCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "control-map",
+      "Figures 6-7: the plant's output force versus the control signal F_tot (0 to 1.05 x the controller\n"
+      "model's full-bundle force) for batch and orderly bundles and the eight controller-model scenarios\n"
+      "(MODEL.md sections 7, 9). Writes DIR/control_map.csv and DIR/control_map.json (transition points).");
+  cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON), the true plant")->capture_default_str();
+  cmd->add_option("--strain", o->strain, "strain eps of the bundle")->check(Between(-1.0, 1.0))->capture_default_str();
+  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0))->capture_default_str();
+  cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(1, kMaxUnitsPerBundle))->capture_default_str();
+  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF on the controller's free-strain fit")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
+  cmd->add_option("--points", o->points, "samples of F_tot per curve")->check(CLI::Range(2, 1000000))->capture_default_str();
+  cmd->add_option("--range-factor", o->range_factor, "F_tot up to this times the controller's full-bundle force")
+      ->check(Between(0.0, 100.0))
+      ->capture_default_str();
+  cmd->add_option("--out", o->out_dir, "output folder")->required();
+  cmd->callback([o] { RunControlMap(*o); });
+}
+
+}  // namespace famvr::cli

@@ -1,0 +1,136 @@
+// famvr force-strain: the force-strain space of Figures 8 and 9 (MODEL.md section 9):
+// per strain, the output-force interval of each recruitment state and the gaps,
+// overlaps and dwells between consecutive states.
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "core/controller_model.h"
+#include "studies/cli/cli_common.h"
+#include "studies/cli/commands.h"
+#include "studies/cli/study_output.h"
+#include "studies/force_strain.h"
+#include "studies/io/actuator_file.h"
+
+namespace famvr::cli {
+
+namespace {
+
+struct ForceStrainCliOptions {
+  std::string actuator_file = DefaultActuatorFile();
+  double psys_kPa = 600.0;
+  int units = 3;
+  double c_SF = 1.0;
+  int strain_points = 61;
+  std::string out_dir;
+};
+
+void RunForceStrain(const ForceStrainCliOptions& o) {
+  const ActuatorData data = LoadActuatorFile(o.actuator_file);
+  const double p_sys = o.psys_kPa * 1e3;
+  ValidateSupplyPressure(data, p_sys, "--psys-kPa");
+  if (o.units < 2) throw InputError("--units " + std::to_string(o.units) + ": a bundle needs 2 or more MUs to recruit");
+  ForceStrainOptions options;
+  options.units = o.units;
+  options.supply_pressure_pa = p_sys;
+  options.c_SF = o.c_SF;
+  options.strain_points = o.strain_points;
+  const std::vector<ForceStrainCurve> curves = ComputeForceStrainSpace(data.actuator, options);
+
+  const std::string prefix = CsvNumber(p_sys) + "," + std::to_string(o.units) + "," + CsvNumber(o.c_SF) + "," +
+                             CsvText(o.actuator_file) + ",";
+  std::ostringstream states_csv;
+  states_csv << "psys_Pa,units,c_SF,actuator_file,scheme,scenario,strain,state,produced,lowest_force_N,"
+                "highest_force_N\n";
+  std::ostringstream boundaries_csv;
+  boundaries_csv << "psys_Pa,units,c_SF,actuator_file,scheme,scenario,strain,from,to,gap_N,overlap_N,dwell_width_N\n";
+  nlohmann::json json_curves = nlohmann::json::array();
+  for (const ForceStrainCurve& c : curves) {
+    const std::string key = std::string(SchemeName(c.scheme)) + "," + std::string(ScenarioKey(c.scenario)) + ",";
+    nlohmann::json points = nlohmann::json::array();
+    for (const ForceStrainPoint& p : c.points) {
+      nlohmann::json states = nlohmann::json::array();
+      for (const StateForceInterval& s : p.states) {
+        states_csv << prefix << key << CsvNumber(p.strain) << "," << s.state << "," << (s.produced ? 1 : 0) << ",";
+        if (s.produced) {
+          states_csv << CsvNumber(s.lowest_force_n) << "," << CsvNumber(s.highest_force_n) << "\n";
+          states.push_back({{"state", s.state},
+                            {"produced", true},
+                            {"lowest_force_N", s.lowest_force_n},
+                            {"highest_force_N", s.highest_force_n}});
+        } else {
+          states_csv << ",\n";
+          states.push_back({{"state", s.state}, {"produced", false}});
+        }
+      }
+      nlohmann::json boundaries = nlohmann::json::array();
+      for (const StateBoundary& b : p.boundaries) {
+        boundaries_csv << prefix << key << CsvNumber(p.strain) << "," << b.from_state << "," << b.to_state << ","
+                       << CsvNumber(b.gap_n) << "," << CsvNumber(b.overlap_n) << "," << CsvNumber(b.dwell_width_n)
+                       << "\n";
+        boundaries.push_back({{"from", b.from_state},
+                              {"to", b.to_state},
+                              {"gap_N", b.gap_n},
+                              {"overlap_N", b.overlap_n},
+                              {"dwell_width_N", b.dwell_width_n}});
+      }
+      points.push_back({{"strain", p.strain}, {"states", states}, {"boundaries", boundaries}});
+    }
+    json_curves.push_back({{"scheme", std::string(SchemeName(c.scheme))},
+                           {"scenario", std::string(ScenarioKey(c.scenario))},
+                           {"max_gap_N", c.max_gap_n},
+                           {"max_overlap_N", c.max_overlap_n},
+                           {"max_dwell_width_N", c.max_dwell_width_n},
+                           {"points", points}});
+  }
+  nlohmann::json scenarios = nlohmann::json::array();
+  for (ModelScenario s : options.scenarios) scenarios.push_back(std::string(ScenarioKey(s)));
+  const nlohmann::json out = {{"inputs",
+                               {{"psys_Pa", p_sys},
+                                {"units", o.units},
+                                {"c_SF", o.c_SF},
+                                {"strain_points", o.strain_points},
+                                {"strain_max", data.actuator.FreeStrain(p_sys)},
+                                {"scenarios", scenarios},
+                                {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
+                              {"curves", json_curves}};
+  nlohmann::json printed = {{"states_csv", WriteOutput(o.out_dir, "force_strain_states.csv", states_csv.str())},
+                            {"boundaries_csv",
+                             WriteOutput(o.out_dir, "force_strain_boundaries.csv", boundaries_csv.str())},
+                            {"json", WriteJsonOutput(o.out_dir, "force_strain.json", out)}};
+  nlohmann::json summary = nlohmann::json::array();
+  for (const nlohmann::json& c : json_curves) {
+    summary.push_back({{"scheme", c["scheme"]},
+                       {"scenario", c["scenario"]},
+                       {"max_gap_N", c["max_gap_N"]},
+                       {"max_overlap_N", c["max_overlap_N"]},
+                       {"max_dwell_width_N", c["max_dwell_width_N"]}});
+  }
+  printed["curves"] = summary;
+  PrintJson(printed);
+}
+
+}  // namespace
+
+void RegisterForceStrainCommand(CLI::App& app) {
+  auto o = std::make_shared<ForceStrainCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "force-strain",
+      "Figures 8-9: on a strain grid from 0 to eps_fit(P_sys), the output-force interval of each recruitment\n"
+      "state and the gaps, overlaps and dwells between consecutive states, for batch and orderly bundles and\n"
+      "the corrected, uncorrected, over_both and under_both controller models (MODEL.md section 9).");
+  cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON), the true plant")->capture_default_str();
+  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0))->capture_default_str();
+  cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(2, kMaxUnitsPerBundle))->capture_default_str();
+  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF on the controller's free-strain fit")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
+  cmd->add_option("--strain-points", o->strain_points, "strains from 0 to eps_fit(P_sys), both included")
+      ->check(CLI::Range(2, 100000))
+      ->capture_default_str();
+  cmd->add_option("--out", o->out_dir, "output folder")->required();
+  cmd->callback([o] { RunForceStrain(*o); });
+}
+
+}  // namespace famvr::cli

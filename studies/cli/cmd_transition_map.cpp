@@ -1,0 +1,147 @@
+// famvr transition-map: Table 2 of the study, the classification of every recruitment
+// transition (none / jump up / jump down / dwell) for {batch, orderly} x the eight
+// controller-model scenarios (MODEL.md sections 7 and 9), from exact one-sided limits.
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "core/controller_model.h"
+#include "studies/cli/cli_common.h"
+#include "studies/cli/commands.h"
+#include "studies/cli/study_output.h"
+#include "studies/cli/transition_output.h"
+#include "studies/io/actuator_file.h"
+#include "studies/transition_map.h"
+
+namespace famvr::cli {
+
+namespace {
+
+struct TransitionMapCliOptions {
+  std::string actuator_file = DefaultActuatorFile();
+  double strain = 0.15;
+  double psys_kPa = 600.0;
+  int units = 3;
+  double c_SF = 1.0;
+  std::string out_dir;
+  bool model_error_grid = false;
+  int grid_points = 41;
+  double scale_min = 0.8;
+  double scale_max = 1.2;
+};
+
+void RunTransitionMap(const TransitionMapCliOptions& o) {
+  const ActuatorData data = LoadActuatorFile(o.actuator_file);
+  const double p_sys = o.psys_kPa * 1e3;
+  ValidateSupplyPressure(data, p_sys, "--psys-kPa");
+  if (o.units < 2) throw InputError("--units " + std::to_string(o.units) + ": a bundle needs 2 or more MUs to recruit");
+  if (!(o.scale_max > o.scale_min)) throw InputError("--scale-max must exceed --scale-min");
+  TransitionMapOptions options;
+  options.strain = o.strain;
+  options.units = o.units;
+  options.supply_pressure_pa = p_sys;
+  options.c_SF = o.c_SF;
+  const std::vector<TransitionMapRow> rows = ComputeTransitionMap(data.actuator, options);
+
+  const nlohmann::json actuator = ActuatorInputJson(o.actuator_file, data);
+  nlohmann::json json_rows = nlohmann::json::array();
+  nlohmann::json printed_rows = nlohmann::json::array();
+  std::ostringstream csv;
+  csv << "strain,psys_Pa,units,c_SF,actuator_file,scheme,scenario,discontinuity_type,direction,effect,onset_force_N";
+  for (int k = 1; k < o.units; ++k) {
+    const std::string t = "_" + std::to_string(k) + "_to_" + std::to_string(k + 1);
+    csv << ",control_signal" << t << "_N,force_before" << t << "_N,force_after" << t << "_N,jump" << t
+        << "_N,dwell_width" << t << "_N";
+  }
+  csv << "\n";
+  for (const TransitionMapRow& row : rows) {
+    const TransitionAnalysis& a = row.analysis;
+    nlohmann::json j = TransitionAnalysisJson(a);
+    j["scheme"] = std::string(SchemeName(row.scheme));
+    j["scenario"] = std::string(ScenarioKey(row.scenario));
+    json_rows.push_back(j);
+    printed_rows.push_back({{"scheme", j["scheme"]},
+                            {"scenario", j["scenario"]},
+                            {"discontinuity_type", j["discontinuity_type"]},
+                            {"direction", j["direction"]},
+                            {"effect", j["effect"]}});
+    csv << CsvNumber(o.strain) << "," << CsvNumber(p_sys) << "," << o.units << "," << CsvNumber(o.c_SF) << ","
+        << CsvText(o.actuator_file) << "," << SchemeName(row.scheme) << "," << ScenarioKey(row.scenario) << "," << DiscontinuityTypeName(a.type) << ","
+        << JumpDirectionName(a.direction) << "," << CsvText(a.effect) << "," << CsvNumber(a.onset_force_n);
+    for (int k = 1; k < o.units; ++k) {
+      if (static_cast<size_t>(k) <= a.transitions.size()) {
+        const Transition& t = a.transitions[k - 1];
+        csv << "," << CsvNumber(t.control_signal_n) << "," << CsvNumber(t.force_before_n) << ","
+            << CsvNumber(t.force_after_n) << "," << CsvNumber(t.jump_n) << "," << CsvNumber(t.dwell_width_n);
+      } else {
+        csv << ",,,,,";  // no transition: the controller model sees no force at P_sys
+      }
+    }
+    csv << "\n";
+  }
+  nlohmann::json out = {{"strain", o.strain},         {"psys_Pa", p_sys},
+                        {"units", o.units},           {"c_SF", o.c_SF},
+                        {"relative_jump_tolerance", options.relative_tolerance},
+                        {"actuator", actuator},       {"rows", json_rows}};
+  nlohmann::json printed = {{"json", WriteJsonOutput(o.out_dir, "transition_map.json", out)},
+                            {"csv", WriteOutput(o.out_dir, "transition_map.csv", csv.str())}};
+
+  if (o.model_error_grid) {
+    std::cerr << "famvr: model-error grid " << o.grid_points << " x " << o.grid_points << " x 2 schemes\n";
+    const std::vector<ModelErrorPoint> grid =
+        ComputeModelErrorGrid(data.actuator, options, o.scale_min, o.scale_max, o.grid_points);
+    std::ostringstream g;
+    g << "strain,psys_Pa,units,c_SF,actuator_file,scheme,s_eps,s_F,discontinuity_type,direction,effect,"
+         "max_jump_up_N,max_jump_down_N,max_dwell_width_N\n";
+    int chatter_points = 0;
+    for (const ModelErrorPoint& p : grid) {
+      double up = 0.0, down = 0.0, dwell = 0.0;
+      for (const Transition& t : p.analysis.transitions) {
+        if (t.direction == JumpDirection::kIncrease) up = std::max(up, t.jump_n);
+        if (t.direction == JumpDirection::kDecrease) down = std::max(down, -t.jump_n);
+        dwell = std::max(dwell, t.dwell_width_n);
+      }
+      if (up > 0.0) ++chatter_points;
+      g << CsvNumber(o.strain) << "," << CsvNumber(p_sys) << "," << o.units << "," << CsvNumber(o.c_SF) << ","
+        << CsvText(o.actuator_file) << "," << SchemeName(p.scheme) << "," << CsvNumber(p.s_eps) << ","
+        << CsvNumber(p.s_F) << "," << DiscontinuityTypeName(p.analysis.type) << ","
+        << JumpDirectionName(p.analysis.direction) << "," << CsvText(p.analysis.effect) << "," << CsvNumber(up) << ","
+        << CsvNumber(down) << "," << CsvNumber(dwell) << "\n";
+    }
+    printed["model_error_csv"] = WriteOutput(o.out_dir, "transition_map_model_error.csv", g.str());
+    printed["model_error_points"] = grid.size();
+    printed["model_error_points_with_jump_up"] = chatter_points;
+  }
+  printed["rows"] = printed_rows;
+  PrintJson(printed);
+}
+
+}  // namespace
+
+void RegisterTransitionMapCommand(CLI::App& app) {
+  auto o = std::make_shared<TransitionMapCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "transition-map",
+      "Table 2: classify each recruitment transition (none, jump up/down, dwell; MODEL.md section 9) of batch\n"
+      "and orderly bundles for the eight controller-model scenarios, from exact one-sided limits of the output\n"
+      "force. Writes DIR/transition_map.json and DIR/transition_map.csv.");
+  cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON), the true plant")->capture_default_str();
+  cmd->add_option("--strain", o->strain, "strain eps of the bundle")->check(Between(-1.0, 1.0))->capture_default_str();
+  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0))->capture_default_str();
+  cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(2, kMaxUnitsPerBundle))->capture_default_str();
+  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF on the controller's free-strain fit")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
+  cmd->add_option("--out", o->out_dir, "output folder")->required();
+  cmd->add_flag("--model-error-grid", o->model_error_grid,
+                "also classify over s_eps x s_F (DIR/transition_map_model_error.csv)");
+  cmd->add_option("--grid-points", o->grid_points, "model-error grid: points per axis")
+      ->check(CLI::Range(2, 1001))
+      ->capture_default_str();
+  cmd->add_option("--scale-min", o->scale_min, "model-error grid: lowest s_eps and s_F")->check(GreaterThan(0.0))->capture_default_str();
+  cmd->add_option("--scale-max", o->scale_max, "model-error grid: highest s_eps and s_F")->check(GreaterThan(0.0))->capture_default_str();
+  cmd->callback([o] { RunTransitionMap(*o); });
+}
+
+}  // namespace famvr::cli

@@ -1,0 +1,100 @@
+#pragma once
+// Recruitment transitions of batch and orderly bundles under modeling error
+// (MODEL.md section 9): the input/output map at a fixed strain, the exact one-sided
+// limits of the output force at each transition, and their classification
+// (none / jump up / jump down / dwell), which the transition map (Table 2) collects
+// over {batch, orderly} x the eight controller-model scenarios of section 7.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/actuator.h"
+#include "core/controller_model.h"
+#include "core/recruitment.h"
+
+namespace famvr {
+
+enum class DiscontinuityType { kNone, kJump, kDwell, kMixed };
+enum class JumpDirection { kNone, kIncrease, kDecrease, kMixed };
+
+std::string_view DiscontinuityTypeName(DiscontinuityType type);  ///< "none", "jump", "dwell", "mixed"
+std::string_view JumpDirectionName(JumpDirection direction);     ///< "none", "increase", "decrease", "mixed"
+
+/// Physical effect on the plant (MODEL.md section 9): none -> "Smooth transition"; jump
+/// decrease -> "Jerk downward, efficiency reduction"; jump increase -> "Jerk upwards,
+/// potential for chatter"; dwell -> "Dwell at constant position".
+std::string_view TransitionEffect(DiscontinuityType type, JumpDirection direction);
+
+/// The output force of the bundle on the true actuator for a control signal F_tot:
+/// the controller model's command (E22-E25) applied to the plant (E27, E28).
+double OutputForce(const Actuator& truth, const Actuator& model, const BundleSpec& spec, double control_signal_n,
+                   double strain);
+
+/// One recruitment transition k -> k+1 with the exact one-sided limits of the output force.
+struct Transition {
+  int from_state = 0;
+  int to_state = 0;
+  double control_signal_n = 0.0;  ///< k F_max of the controller model
+  double force_before_n = 0.0;    ///< lim F_out as F_tot -> k F_max from below
+  double force_after_n = 0.0;     ///< lim F_out as F_tot -> k F_max from above
+  double jump_n = 0.0;            ///< force_after - force_before
+  /// Width [N of control signal] of the interval right after the transition on which the
+  /// output stays constant (the new MU(s) commanded below the plant's threshold P_th); 0 if none.
+  double dwell_width_n = 0.0;
+  double pressure_after_pa = 0.0;  ///< controlled pressure right after the transition
+  DiscontinuityType type = DiscontinuityType::kNone;  ///< jump, dwell, mixed (both) or none
+  JumpDirection direction = JumpDirection::kNone;
+};
+
+struct TransitionAnalysis {
+  RecruitmentScheme scheme = RecruitmentScheme::kBatch;
+  double strain = 0.0;
+  double controller_unit_force_n = 0.0;  ///< F_max = F_c(P_sys, eps)  (E22)
+  double true_unit_force_n = 0.0;        ///< F(P_sys, eps) of the plant
+  double full_bundle_force_n = 0.0;      ///< N F(P_sys, eps) of the plant, the jump scale
+  double onset_force_n = 0.0;            ///< lim F_out as F_tot -> 0+ (state 1, lowest output)
+  std::vector<Transition> transitions;   ///< k = 1 .. N-1 (none when F_max <= 0)
+  DiscontinuityType type = DiscontinuityType::kNone;  ///< combined over the transitions
+  JumpDirection direction = JumpDirection::kNone;
+  std::string effect;
+};
+
+/// Classifies the transitions of batch or orderly recruitment at one strain. A jump is
+/// |jump| > relative_tolerance * full-bundle force; the limits come from CommandsAtTransition.
+/// Row classification: the distinct non-"none" transition types (one -> it, several -> mixed);
+/// direction likewise over the jumps.
+TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& model, const BundleSpec& spec,
+                                      double strain, double relative_tolerance = 1e-6);
+
+/// Inputs of the transition map (Table 2).
+struct TransitionMapOptions {
+  double strain = 0.15;
+  int units = 3;
+  double supply_pressure_pa = 600e3;
+  double c_SF = 1.0;
+  double relative_tolerance = 1e-6;
+};
+
+struct TransitionMapRow {
+  RecruitmentScheme scheme = RecruitmentScheme::kBatch;
+  ModelScenario scenario = ModelScenario::kCorrected;
+  TransitionAnalysis analysis;
+};
+
+/// {batch, orderly} x kAllScenarios: 16 rows, batch first.
+std::vector<TransitionMapRow> ComputeTransitionMap(const Actuator& truth, const TransitionMapOptions& options);
+
+/// Classification over a grid of fit errors s_eps x s_F (controller model built from the
+/// corrected model with these scales and c_SF).
+struct ModelErrorPoint {
+  RecruitmentScheme scheme = RecruitmentScheme::kBatch;
+  double s_eps = 1.0;
+  double s_F = 1.0;
+  TransitionAnalysis analysis;
+};
+
+std::vector<ModelErrorPoint> ComputeModelErrorGrid(const Actuator& truth, const TransitionMapOptions& options,
+                                                   double scale_min, double scale_max, int points_per_axis);
+
+}  // namespace famvr
