@@ -14,8 +14,8 @@ namespace famvr {
 double DerivativeEstimates::MaxRelativeDisagreement() const {
   const double scale = std::max({std::abs(analytic), std::abs(autodiff), std::abs(finite_difference)});
   if (scale == 0.0) return 0.0;
-  const double spread = std::max({std::abs(analytic - autodiff), std::abs(analytic - finite_difference),
-                                  std::abs(autodiff - finite_difference)});
+  const double spread = std::max(
+      {std::abs(analytic - autodiff), std::abs(analytic - finite_difference), std::abs(autodiff - finite_difference)});
   return spread / scale;
 }
 
@@ -116,12 +116,11 @@ BundlePressureSensitivity BundleSensitivity(const Actuator& actuator, Recruitmen
 
 }  // namespace
 
-SensitivitySummary ComputeSensitivities(const Actuator& actuator, double p, double eps,
-                                        const SensitivityOptions& o) {
+SensitivitySummary ComputeSensitivities(const Actuator& actuator, double p, double eps, const SensitivityOptions& o) {
   if (!InSensitivityDomain(actuator, p, eps, o.supply_pressure_pa)) {
-    throw std::invalid_argument("sensitivities need 0 < P <= P_sys and 0 <= eps < eps_fit(P) (unbuckled); got P = " +
-                                std::to_string(p) + " Pa, eps = " + std::to_string(eps) +
-                                ", eps_fit(P) = " + std::to_string(actuator.FreeStrain(p)));
+    throw std::invalid_argument(
+        "sensitivities need 0 < P <= P_sys and 0 <= eps < eps_fit(P) (unbuckled); got P = " + std::to_string(p) +
+        " Pa, eps = " + std::to_string(eps) + ", eps_fit(P) = " + std::to_string(actuator.FreeStrain(p)));
   }
   if (o.units < 1) throw std::invalid_argument("units must be >= 1");
   const ActuatorGeometry& g = actuator.geometry();
@@ -164,8 +163,8 @@ SensitivitySummary ComputeSensitivities(const Actuator& actuator, double p, doub
       CentralDifference([&](double x) { return CorrectedForce(g, p, eps, x, kE); }, kF, h);
   s.dF_dkappa_eps.finite_difference =
       CentralDifference([&](double x) { return CorrectedForce(g, p, eps, kF, x); }, kE, h);
-  s.dF_dF_fit.finite_difference =
-      CentralDifference([&](double x) { return ForceFromFitValues(g, p, eps, x, s.free_strain); }, s.blocked_force_n, h);
+  s.dF_dF_fit.finite_difference = CentralDifference(
+      [&](double x) { return ForceFromFitValues(g, p, eps, x, s.free_strain); }, s.blocked_force_n, h);
   s.dF_deps_fit.finite_difference = CentralDifference(
       [&](double x) { return ForceFromFitValues(g, p, eps, s.blocked_force_n, x); }, s.free_strain, h);
   s.dF_dP.finite_difference = CentralDifference([&](double x) { return actuator.Force(x, eps); }, p, h);
@@ -193,9 +192,9 @@ SensitivityGridResult ComputeSensitivityGrid(const Actuator& actuator, const Sen
   SensitivityGridResult result;
   double strain_max = 0.0;
   auto pressure_at = [&](int i) {
-    return o.pressure_points == 1 ? o.pressure_min_pa
-                                  : o.pressure_min_pa + (o.pressure_max_pa - o.pressure_min_pa) * i /
-                                                            (o.pressure_points - 1);
+    return o.pressure_points == 1
+               ? o.pressure_min_pa
+               : o.pressure_min_pa + (o.pressure_max_pa - o.pressure_min_pa) * i / (o.pressure_points - 1);
   };
   for (int i = 0; i < o.pressure_points; ++i) strain_max = std::max(strain_max, actuator.FreeStrain(pressure_at(i)));
   for (int i = 0; i < o.pressure_points; ++i) {

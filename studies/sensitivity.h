@@ -55,9 +55,9 @@ struct BundlePressureSensitivity {
 struct SensitivitySummary {
   double pressure_pa = 0.0;
   double strain = 0.0;
-  double force_n = 0.0;      ///< F(P, eps)
+  double force_n = 0.0;          ///< F(P, eps)
   double blocked_force_n = 0.0;  ///< F_fit(P)
-  double free_strain = 0.0;  ///< eps_fit(P)
+  double free_strain = 0.0;      ///< eps_fit(P)
   double kappa_F = 0.0;
   double kappa_eps = 0.0;
   DerivativeEstimates dF_dkappa_F;    ///< [N]      E33

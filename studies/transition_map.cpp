@@ -133,8 +133,7 @@ TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& mod
              : jump        ? DiscontinuityType::kJump
              : dwell       ? DiscontinuityType::kDwell
                            : DiscontinuityType::kNone;
-    if (t.type != DiscontinuityType::kNone &&
-        std::find(types.begin(), types.end(), t.type) == types.end()) {
+    if (t.type != DiscontinuityType::kNone && std::find(types.begin(), types.end(), t.type) == types.end()) {
       types.push_back(t.type);
     }
     if (jump && std::find(directions.begin(), directions.end(), t.direction) == directions.end()) {
@@ -144,7 +143,7 @@ TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& mod
     a.transitions.push_back(t);
   }
   a.type = types.empty() ? DiscontinuityType::kNone : types.size() == 1 ? types[0] : DiscontinuityType::kMixed;
-  a.direction = directions.empty()        ? JumpDirection::kNone
+  a.direction = directions.empty()       ? JumpDirection::kNone
                 : directions.size() == 1 ? directions[0]
                                          : JumpDirection::kMixed;
   a.effect = JoinEffects(effects);

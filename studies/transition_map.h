@@ -42,7 +42,7 @@ struct Transition {
   /// Width [N of control signal] of the interval right after the transition on which the
   /// output stays constant (the new MU(s) commanded below the plant's threshold P_th); 0 if none.
   double dwell_width_n = 0.0;
-  double pressure_after_pa = 0.0;  ///< controlled pressure right after the transition
+  double pressure_after_pa = 0.0;                     ///< controlled pressure right after the transition
   DiscontinuityType type = DiscontinuityType::kNone;  ///< jump, dwell, mixed (both) or none
   JumpDirection direction = JumpDirection::kNone;
 };
@@ -50,11 +50,11 @@ struct Transition {
 struct TransitionAnalysis {
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
   double strain = 0.0;
-  double controller_unit_force_n = 0.0;  ///< F_max = F_c(P_sys, eps)  (E22)
-  double true_unit_force_n = 0.0;        ///< F(P_sys, eps) of the plant
-  double full_bundle_force_n = 0.0;      ///< N F(P_sys, eps) of the plant, the jump scale
-  double onset_force_n = 0.0;            ///< lim F_out as F_tot -> 0+ (state 1, lowest output)
-  std::vector<Transition> transitions;   ///< k = 1 .. N-1 (none when F_max <= 0)
+  double controller_unit_force_n = 0.0;               ///< F_max = F_c(P_sys, eps)  (E22)
+  double true_unit_force_n = 0.0;                     ///< F(P_sys, eps) of the plant
+  double full_bundle_force_n = 0.0;                   ///< N F(P_sys, eps) of the plant, the jump scale
+  double onset_force_n = 0.0;                         ///< lim F_out as F_tot -> 0+ (state 1, lowest output)
+  std::vector<Transition> transitions;                ///< k = 1 .. N-1 (none when F_max <= 0)
   DiscontinuityType type = DiscontinuityType::kNone;  ///< combined over the transitions
   JumpDirection direction = JumpDirection::kNone;
   std::string effect;

@@ -77,8 +77,8 @@ TEST(CliTransitionMap, WritesSixteenRowsWithInputs) {
       ASSERT_TRUE(row.contains(key)) << key;
     }
     ASSERT_EQ(row["transitions"].size(), 2u);
-    for (const char* key : {"from", "to", "control_signal_N", "force_before_N", "force_after_N", "jump_N",
-                            "dwell_width_N"}) {
+    for (const char* key :
+         {"from", "to", "control_signal_N", "force_before_N", "force_after_N", "jump_N", "dwell_width_N"}) {
       EXPECT_TRUE(row["transitions"][0].contains(key)) << key;
     }
   }
@@ -114,7 +114,8 @@ TEST(CliForceStrain, WritesStatesAndBoundaries) {
   EXPECT_EQ(j["curves"].size(), 8u);
   EXPECT_EQ(j["inputs"]["scenarios"].size(), 4u);
   EXPECT_NE(ReadWholeFile(dir + "/force_strain_states.csv").find("lowest_force_N"), std::string::npos);
-  EXPECT_NE(ReadWholeFile(dir + "/force_strain_boundaries.csv").find("gap_N,overlap_N,dwell_width_N"), std::string::npos);
+  EXPECT_NE(ReadWholeFile(dir + "/force_strain_boundaries.csv").find("gap_N,overlap_N,dwell_width_N"),
+            std::string::npos);
 }
 
 TEST(CliStudies, MissingOutOrBadFlagsExitTwo) {

@@ -26,7 +26,8 @@ Actuator LogStrainActuator() {  // a second fit family: eps_fit = c1 ln(1 + P / 
 
 TEST(Sensitivity, ThreeMethodsAgreeOverTheUnbuckledGrid) {
   for (const Actuator& actuator :
-       {LatexActuator(), LogStrainActuator(), BuildControllerModel(LatexActuator(), SpecForScenario(ModelScenario::kUncorrected))}) {
+       {LatexActuator(), LogStrainActuator(),
+        BuildControllerModel(LatexActuator(), SpecForScenario(ModelScenario::kUncorrected))}) {
     SensitivityGridOptions grid;
     grid.pressure_min_pa = 25e3;
     grid.pressure_max_pa = kSupplyPressurePa;
@@ -73,7 +74,7 @@ TEST(Sensitivity, FitDerivativesPredictScaledFits) {
     return Actuator(truth.geometry(), truth.blocked_force_fit().Scaled(sF), truth.free_strain_fit().Scaled(sEps))
         .Force(p, eps);
   };
-  const double dF_by_F = (scaled(1 + h, 1) - scaled(1 - h, 1)) / (2 * h);     // = F_fit dF/dF_fit
+  const double dF_by_F = (scaled(1 + h, 1) - scaled(1 - h, 1)) / (2 * h);    // = F_fit dF/dF_fit
   const double dF_by_eps = (scaled(1, 1 + h) - scaled(1, 1 - h)) / (2 * h);  // = eps_fit dF/deps_fit
   EXPECT_NEAR(dF_by_F, s.blocked_force_n * s.dF_dF_fit.analytic, 1e-6 * std::abs(dF_by_F));
   EXPECT_NEAR(dF_by_eps, s.free_strain * s.dF_deps_fit.analytic, 1e-6 * std::abs(dF_by_eps));
@@ -90,9 +91,9 @@ TEST(Sensitivity, BundlePressureSensitivitiesE29ToE32) {
     const SensitivitySummary s = ComputeSensitivities(actuator, 250e3, 0.1, o);
     const double dFdP = s.dF_dP.analytic;
     const double dFdPsys = ComputeSensitivities(actuator, kSupplyPressurePa, 0.1, o).dF_dP.analytic;
-    EXPECT_NEAR(s.batch.dF_dP_act.analytic, n * dFdP, 1e-15);  // E29
-    EXPECT_EQ(s.batch.dF_dP_sys.finite_difference, 0.0);         // E30
-    EXPECT_NEAR(s.orderly.dF_dP_act.autodiff, dFdP, 1e-12 * dFdP);  // E31
+    EXPECT_NEAR(s.batch.dF_dP_act.analytic, n * dFdP, 1e-15);                               // E29
+    EXPECT_EQ(s.batch.dF_dP_sys.finite_difference, 0.0);                                    // E30
+    EXPECT_NEAR(s.orderly.dF_dP_act.autodiff, dFdP, 1e-12 * dFdP);                          // E31
     EXPECT_NEAR(s.orderly.dF_dP_sys.finite_difference, (n - 1) * dFdPsys, 1e-6 * dFdPsys);  // E32
     EXPECT_LT(s.max_relative_disagreement, 1e-6);
   }

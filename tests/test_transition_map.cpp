@@ -101,7 +101,8 @@ TEST(Transitions, HandBuiltOrderlyDwellAndJumpUp) {
   };
 
   const double gamma_high = 1.2 * gamma;
-  const TransitionAnalysis dwell = AnalyzeTransitions(plant, MakeActuator({0.0, alpha, 0.0}, {0.0, gamma_high}), spec, eps);
+  const TransitionAnalysis dwell =
+      AnalyzeTransitions(plant, MakeActuator({0.0, alpha, 0.0}, {0.0, gamma_high}), spec, eps);
   const double width = alpha * (eps / gamma) * shape(gamma / gamma_high);
   EXPECT_EQ(dwell.type, DiscontinuityType::kDwell);
   EXPECT_EQ(dwell.direction, JumpDirection::kNone);
@@ -180,7 +181,8 @@ TEST(TransitionMap, SixteenRowsClassifiedByThresholdOrdering) {
     const double p_th_plant = truth.ThresholdPressure(eps, kSupplyPressurePa);
     if (row.scheme == RecruitmentScheme::kOrderly) {
       // Orderly: the new MU starts at the model's threshold; the order of the thresholds decides.
-      const DiscontinuityType expected = std::abs(p_th_model - p_th_plant) < 1e-6 * p_th_plant ? DiscontinuityType::kNone
+      const DiscontinuityType expected = std::abs(p_th_model - p_th_plant) < 1e-6 * p_th_plant
+                                             ? DiscontinuityType::kNone
                                          : p_th_model < p_th_plant ? DiscontinuityType::kDwell
                                                                    : DiscontinuityType::kJump;
       EXPECT_EQ(row.analysis.type, expected) << ScenarioKey(row.scenario);

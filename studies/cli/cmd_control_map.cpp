@@ -84,12 +84,18 @@ void RegisterControlMapCommand(CLI::App& app) {
       "(MODEL.md sections 7, 9). Writes DIR/control_map.csv and DIR/control_map.json (transition points).");
   cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON), the true plant")->capture_default_str();
   cmd->add_option("--strain", o->strain, "strain eps of the bundle")->check(Between(-1.0, 1.0))->capture_default_str();
-  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0))->capture_default_str();
-  cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(1, kMaxUnitsPerBundle))->capture_default_str();
+  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
+  cmd->add_option("--units", o->units, "MUs per bundle N")
+      ->check(CLI::Range(1, kMaxUnitsPerBundle))
+      ->capture_default_str();
   cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF on the controller's free-strain fit")
       ->check(GreaterThan(0.0))
       ->capture_default_str();
-  cmd->add_option("--points", o->points, "samples of F_tot per curve")->check(CLI::Range(2, 1000000))->capture_default_str();
+  cmd->add_option("--points", o->points, "samples of F_tot per curve")
+      ->check(CLI::Range(2, 1000000))
+      ->capture_default_str();
   cmd->add_option("--range-factor", o->range_factor, "F_tot up to this times the controller's full-bundle force")
       ->check(Between(0.0, 100.0))
       ->capture_default_str();

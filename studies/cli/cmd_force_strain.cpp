@@ -38,8 +38,8 @@ void RunForceStrain(const ForceStrainCliOptions& o) {
   options.strain_points = o.strain_points;
   const std::vector<ForceStrainCurve> curves = ComputeForceStrainSpace(data.actuator, options);
 
-  const std::string prefix = CsvNumber(p_sys) + "," + std::to_string(o.units) + "," + CsvNumber(o.c_SF) + "," +
-                             CsvText(o.actuator_file) + ",";
+  const std::string prefix =
+      CsvNumber(p_sys) + "," + std::to_string(o.units) + "," + CsvNumber(o.c_SF) + "," + CsvText(o.actuator_file) + ",";
   std::ostringstream states_csv;
   states_csv << "psys_Pa,units,c_SF,actuator_file,scheme,scenario,strain,state,produced,lowest_force_N,"
                 "highest_force_N\n";
@@ -95,10 +95,10 @@ void RunForceStrain(const ForceStrainCliOptions& o) {
                                 {"scenarios", scenarios},
                                 {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
                               {"curves", json_curves}};
-  nlohmann::json printed = {{"states_csv", WriteOutput(o.out_dir, "force_strain_states.csv", states_csv.str())},
-                            {"boundaries_csv",
-                             WriteOutput(o.out_dir, "force_strain_boundaries.csv", boundaries_csv.str())},
-                            {"json", WriteJsonOutput(o.out_dir, "force_strain.json", out)}};
+  nlohmann::json printed = {
+      {"states_csv", WriteOutput(o.out_dir, "force_strain_states.csv", states_csv.str())},
+      {"boundaries_csv", WriteOutput(o.out_dir, "force_strain_boundaries.csv", boundaries_csv.str())},
+      {"json", WriteJsonOutput(o.out_dir, "force_strain.json", out)}};
   nlohmann::json summary = nlohmann::json::array();
   for (const nlohmann::json& c : json_curves) {
     summary.push_back({{"scheme", c["scheme"]},
@@ -121,8 +121,12 @@ void RegisterForceStrainCommand(CLI::App& app) {
       "state and the gaps, overlaps and dwells between consecutive states, for batch and orderly bundles and\n"
       "the corrected, uncorrected, over_both and under_both controller models (MODEL.md section 9).");
   cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON), the true plant")->capture_default_str();
-  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0))->capture_default_str();
-  cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(2, kMaxUnitsPerBundle))->capture_default_str();
+  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
+  cmd->add_option("--units", o->units, "MUs per bundle N")
+      ->check(CLI::Range(2, kMaxUnitsPerBundle))
+      ->capture_default_str();
   cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF on the controller's free-strain fit")
       ->check(GreaterThan(0.0))
       ->capture_default_str();

@@ -38,9 +38,15 @@ nlohmann::json Estimates(const DerivativeEstimates& d) {
 }
 
 nlohmann::json FieldUnits() {
-  return {{"dF_dkappa_F", "N"},       {"dF_dkappa_eps", "N"},   {"dF_dF_fit", "N/N"}, {"dF_deps_fit", "N"},
-          {"dF_dP", "N/Pa"},          {"bundle.dF_dP_act", "N/Pa"}, {"bundle.dF_dP_sys", "N/Pa"},
-          {"ratio_eps_to_F_10pct", "-"}, {"max_relative_disagreement", "-"}};
+  return {{"dF_dkappa_F", "N"},
+          {"dF_dkappa_eps", "N"},
+          {"dF_dF_fit", "N/N"},
+          {"dF_deps_fit", "N"},
+          {"dF_dP", "N/Pa"},
+          {"bundle.dF_dP_act", "N/Pa"},
+          {"bundle.dF_dP_sys", "N/Pa"},
+          {"ratio_eps_to_F_10pct", "-"},
+          {"max_relative_disagreement", "-"}};
 }
 
 nlohmann::json SummaryJson(const SensitivitySummary& s) {
@@ -58,8 +64,7 @@ nlohmann::json SummaryJson(const SensitivitySummary& s) {
           {"dF_dP", Estimates(s.dF_dP)},
           {"bundle",
            {{"batch", {{"dF_dP_act", Estimates(s.batch.dF_dP_act)}, {"dF_dP_sys", Estimates(s.batch.dF_dP_sys)}}},
-            {"orderly",
-             {{"dF_dP_act", Estimates(s.orderly.dF_dP_act)}, {"dF_dP_sys", Estimates(s.orderly.dF_dP_sys)}}},
+            {"orderly", {{"dF_dP_act", Estimates(s.orderly.dF_dP_act)}, {"dF_dP_sys", Estimates(s.orderly.dF_dP_sys)}}},
             {"units", s.units},
             {"psys_Pa", s.supply_pressure_pa}}},
           {"ratio_eps_to_F_10pct", s.ratio_eps_to_F_10pct},
@@ -105,7 +110,8 @@ void RunSensitivity(const SensitivityCliOptions& o) {
   }
 
   if (o.out_dir.empty()) throw InputError("--grid needs --out DIR");
-  if (o.pressure_kPa || o.strain) throw InputError("--grid spans its own pressures and strains; drop --pressure-kPa/--strain");
+  if (o.pressure_kPa || o.strain)
+    throw InputError("--grid spans its own pressures and strains; drop --pressure-kPa/--strain");
   SensitivityGridOptions grid;
   grid.point = point;
   grid.pressure_min_pa = o.p_min_kPa * 1e3;
@@ -138,9 +144,9 @@ void RunSensitivity(const SensitivityCliOptions& o) {
     csv << CsvNumber(p_sys) << "," << o.units << "," << CsvNumber(o.fd_step) << "," << CsvNumber(s.pressure_pa) << ","
         << CsvNumber(s.strain) << "," << CsvNumber(s.force_n) << "," << CsvNumber(s.kappa_F) << ","
         << CsvNumber(s.kappa_eps);
-    for (const DerivativeEstimates* d : {&s.dF_dkappa_F, &s.dF_dkappa_eps, &s.dF_dF_fit, &s.dF_deps_fit, &s.dF_dP,
-                                         &s.batch.dF_dP_act, &s.batch.dF_dP_sys, &s.orderly.dF_dP_act,
-                                         &s.orderly.dF_dP_sys}) {
+    for (const DerivativeEstimates* d :
+         {&s.dF_dkappa_F, &s.dF_dkappa_eps, &s.dF_dF_fit, &s.dF_deps_fit, &s.dF_dP, &s.batch.dF_dP_act,
+          &s.batch.dF_dP_sys, &s.orderly.dF_dP_act, &s.orderly.dF_dP_sys}) {
       AppendEstimates(csv, *d);
     }
     csv << "," << CsvNumber(s.ratio_eps_to_F_10pct) << "," << CsvNumber(s.max_relative_disagreement) << "\n";
@@ -152,9 +158,9 @@ void RunSensitivity(const SensitivityCliOptions& o) {
                                   {"worst_pressure_Pa", result.worst_pressure_pa},
                                   {"worst_strain", result.worst_strain}};
   const std::string csv_path = WriteOutput(o.out_dir, "sensitivity_grid.csv", csv.str());
-  const std::string json_path = WriteJsonOutput(
-      o.out_dir, "sensitivity_grid.json",
-      {{"inputs", inputs}, {"summary", summary}, {"field_units", FieldUnits()}, {"points", points}});
+  const std::string json_path =
+      WriteJsonOutput(o.out_dir, "sensitivity_grid.json",
+                      {{"inputs", inputs}, {"summary", summary}, {"field_units", FieldUnits()}, {"points", points}});
   nlohmann::json printed = summary;
   printed["csv"] = csv_path;
   printed["json"] = json_path;
@@ -176,15 +182,21 @@ void RegisterSensitivityCommand(CLI::App& app) {
   cmd->add_option("--units", o->units, "active MUs n of the bundle (E29-E32)")
       ->check(CLI::Range(1, kMaxUnitsPerBundle))
       ->capture_default_str();
-  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0))->capture_default_str();
+  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
   cmd->add_option("--fd-step", o->fd_step, "central-difference step, relative to the parameter")
       ->check(Between(0.0, 0.01))
       ->capture_default_str();
   cmd->add_flag("--grid", o->grid, "evaluate over a (pressure, strain) grid, unbuckled points only");
   cmd->add_option("--out", o->out_dir, "output folder for --grid (sensitivity_grid.csv, sensitivity_grid.json)");
-  cmd->add_option("--p-min-kPa", o->p_min_kPa, "grid: lowest pressure [kPa]")->check(GreaterThan(0.0))->capture_default_str();
+  cmd->add_option("--p-min-kPa", o->p_min_kPa, "grid: lowest pressure [kPa]")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
   cmd->add_option("--p-max-kPa", o->p_max_kPa, "grid: highest pressure [kPa] (default P_sys)")->check(GreaterThan(0.0));
-  cmd->add_option("--pressure-points", o->pressure_points, "grid: pressures")->check(CLI::Range(1, 10000))->capture_default_str();
+  cmd->add_option("--pressure-points", o->pressure_points, "grid: pressures")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
   cmd->add_option("--strain-points", o->strain_points, "grid: strains from 0 to max eps_fit")
       ->check(CLI::Range(2, 10000))
       ->capture_default_str();

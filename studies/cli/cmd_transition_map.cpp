@@ -67,8 +67,9 @@ void RunTransitionMap(const TransitionMapCliOptions& o) {
                             {"direction", j["direction"]},
                             {"effect", j["effect"]}});
     csv << CsvNumber(o.strain) << "," << CsvNumber(p_sys) << "," << o.units << "," << CsvNumber(o.c_SF) << ","
-        << CsvText(o.actuator_file) << "," << SchemeName(row.scheme) << "," << ScenarioKey(row.scenario) << "," << DiscontinuityTypeName(a.type) << ","
-        << JumpDirectionName(a.direction) << "," << CsvText(a.effect) << "," << CsvNumber(a.onset_force_n);
+        << CsvText(o.actuator_file) << "," << SchemeName(row.scheme) << "," << ScenarioKey(row.scenario) << ","
+        << DiscontinuityTypeName(a.type) << "," << JumpDirectionName(a.direction) << "," << CsvText(a.effect) << ","
+        << CsvNumber(a.onset_force_n);
     for (int k = 1; k < o.units; ++k) {
       if (static_cast<size_t>(k) <= a.transitions.size()) {
         const Transition& t = a.transitions[k - 1];
@@ -80,10 +81,13 @@ void RunTransitionMap(const TransitionMapCliOptions& o) {
     }
     csv << "\n";
   }
-  nlohmann::json out = {{"strain", o.strain},         {"psys_Pa", p_sys},
-                        {"units", o.units},           {"c_SF", o.c_SF},
+  nlohmann::json out = {{"strain", o.strain},
+                        {"psys_Pa", p_sys},
+                        {"units", o.units},
+                        {"c_SF", o.c_SF},
                         {"relative_jump_tolerance", options.relative_tolerance},
-                        {"actuator", actuator},       {"rows", json_rows}};
+                        {"actuator", actuator},
+                        {"rows", json_rows}};
   nlohmann::json printed = {{"json", WriteJsonOutput(o.out_dir, "transition_map.json", out)},
                             {"csv", WriteOutput(o.out_dir, "transition_map.csv", csv.str())}};
 
@@ -128,8 +132,12 @@ void RegisterTransitionMapCommand(CLI::App& app) {
       "force. Writes DIR/transition_map.json and DIR/transition_map.csv.");
   cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON), the true plant")->capture_default_str();
   cmd->add_option("--strain", o->strain, "strain eps of the bundle")->check(Between(-1.0, 1.0))->capture_default_str();
-  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0))->capture_default_str();
-  cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(2, kMaxUnitsPerBundle))->capture_default_str();
+  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
+  cmd->add_option("--units", o->units, "MUs per bundle N")
+      ->check(CLI::Range(2, kMaxUnitsPerBundle))
+      ->capture_default_str();
   cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF on the controller's free-strain fit")
       ->check(GreaterThan(0.0))
       ->capture_default_str();
@@ -139,8 +147,12 @@ void RegisterTransitionMapCommand(CLI::App& app) {
   cmd->add_option("--grid-points", o->grid_points, "model-error grid: points per axis")
       ->check(CLI::Range(2, 1001))
       ->capture_default_str();
-  cmd->add_option("--scale-min", o->scale_min, "model-error grid: lowest s_eps and s_F")->check(GreaterThan(0.0))->capture_default_str();
-  cmd->add_option("--scale-max", o->scale_max, "model-error grid: highest s_eps and s_F")->check(GreaterThan(0.0))->capture_default_str();
+  cmd->add_option("--scale-min", o->scale_min, "model-error grid: lowest s_eps and s_F")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
+  cmd->add_option("--scale-max", o->scale_max, "model-error grid: highest s_eps and s_F")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
   cmd->callback([o] { RunTransitionMap(*o); });
 }
 
