@@ -5,6 +5,7 @@ add_library(famvr_core
   pressure_inversion.cpp
   recruitment.cpp
   controller_model.cpp
+  simulator.cpp
 )
 target_include_directories(famvr_core PUBLIC ${PROJECT_SOURCE_DIR})
 # ceres/jet.h (automatic differentiation of the templated force model) and Eigen.

@@ -30,6 +30,75 @@ struct ArmParameters {
   double external_torque_N_m(double theta_rad) const { return -gravity_torque_amplitude_N_m() * std::cos(theta_rad); }
 };
 
+/// Angle and angular velocity of the arm; theta = 0 is horizontal.
+struct ArmState {
+  double theta_rad = 0.0;
+  double omega_rad_per_s = 0.0;
+};
+
+/// Strains of the two bundles at arm angle theta (E4 with eps = (l0 - l) / l0):
+/// eps_plus = r_pulley theta / l0, eps_minus = -r_pulley theta / l0.
+struct BundleStrains {
+  double plus = 0.0;
+  double minus = 0.0;
+};
+
+/// The arm dynamics E1-E4 with the constants I, c, r and the gravity amplitude
+/// computed once, so the integrator's right-hand side is a few multiplications.
+class ArmPlant {
+ public:
+  /// `fam_rest_length_m` is l0 of the FAMs (both bundles).
+  ArmPlant(const ArmParameters& arm, double fam_rest_length_m)
+      : r_(arm.r_pulley_m),
+        l0_(fam_rest_length_m),
+        inertia_(arm.inertia_kg_m2()),
+        damping_(arm.rotational_damping_N_m_s()),
+        gravity_(arm.gravity_torque_amplitude_N_m()) {}
+
+  double pulley_radius_m() const { return r_; }
+  double fam_rest_length_m() const { return l0_; }
+  double inertia_kg_m2() const { return inertia_; }
+  double rotational_damping_N_m_s() const { return damping_; }
+  double gravity_torque_amplitude_N_m() const { return gravity_; }
+
+  /// l_plus = l0 - r theta, l_minus = l0 + r theta   (E4), as strains.
+  BundleStrains Strains(double theta_rad) const {
+    const double eps = r_ * theta_rad / l0_;
+    return {eps, -eps};
+  }
+  /// d eps_plus / dt = r theta' / l0 (and d eps_minus / dt = -r theta' / l0).
+  double StrainRatePlus(double omega_rad_per_s) const { return r_ * omega_rad_per_s / l0_; }
+
+  /// tau_actuators = (F_plus - F_minus) r_pulley   (E2)
+  template <typename T>
+  T ActuatorTorque(const T& force_plus_n, const T& force_minus_n) const {
+    return (force_plus_n - force_minus_n) * r_;
+  }
+  /// tau_ext = -(m_arm g L / 2 + M_ext g L) cos(theta)   (E3)
+  template <typename T>
+  T ExternalTorque(const T& theta_rad) const {
+    using std::cos;
+    return -gravity_ * cos(theta_rad);
+  }
+  /// theta'' = (tau_actuators + tau_ext - c theta') / I   (E1)
+  template <typename T>
+  T AngularAcceleration(const T& theta_rad, const T& omega_rad_per_s, const T& actuator_torque_n_m) const {
+    return (actuator_torque_n_m + ExternalTorque(theta_rad) - damping_ * omega_rad_per_s) / inertia_;
+  }
+  /// Kinetic plus gravitational potential energy, I theta'^2 / 2 + A sin(theta)
+  /// with A the amplitude of E3 (tau_ext = -dU/dtheta) [J].
+  double MechanicalEnergyJ(const ArmState& state) const {
+    return 0.5 * inertia_ * state.omega_rad_per_s * state.omega_rad_per_s + gravity_ * std::sin(state.theta_rad);
+  }
+
+ private:
+  double r_;
+  double l0_;
+  double inertia_;
+  double damping_;
+  double gravity_;
+};
+
 /// PID gains of E17 (the study's values by default).
 struct PidGains {
   double KP_N_per_rad = 1090.0;

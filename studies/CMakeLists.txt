@@ -4,8 +4,11 @@ add_library(famvr_io
   io/actuator_file.cpp
   io/arm_file.cpp
   io/atomic_file.cpp
+  study_file.cpp
 )
 target_link_libraries(famvr_io PUBLIC famvr_core nlohmann_json::nlohmann_json)
+# Study files default to the project's data/ files (data/latex_fam.json, data/arm.json).
+set_source_files_properties(study_file.cpp PROPERTIES COMPILE_DEFINITIONS FAMVR_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # libfamvr_studies: sensitivity, transition maps, sweeps, tuning (added by their issues).
 
@@ -17,6 +20,7 @@ target_compile_definitions(famvr_cli_common PRIVATE FAMVR_DATA_DIR="${PROJECT_SO
 add_executable(famvr
   cli/main.cpp
   cli/cmd_actuator.cpp
+  cli/cmd_simulate.cpp
 )
 target_link_libraries(famvr PRIVATE famvr_cli_common)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")

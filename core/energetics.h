@@ -1,0 +1,35 @@
+#pragma once
+// Fluid energy drawn from the supply and mechanical work on the arm
+// (MODEL.md sections 4 and 5, E5-E10).
+
+#include <limits>
+
+#include "core/actuator.h"
+
+namespace famvr {
+
+/// Supply power of one bundle (the integrand of E6):
+///   P_sys * n_connected * max(dV/dt, 0),  dV/dt = dV/deps (E8) * deps/dt,
+/// counting only inflow into the MUs connected to the supply (commanded
+/// pressure > 0); vented MUs exchange fluid with the reservoir at no cost.
+/// An SEMU counts as N connected units (N times the volume of one MU).
+template <typename T>
+T SupplyPowerW(const ActuatorGeometry& geometry, double p_sys_pa, double connected_units, const T& strain,
+               const T& strain_rate_per_s) {
+  const T volume_rate = geometry.VolumeStrainDerivative(strain) * strain_rate_per_s;  // E7, E8
+  return volume_rate > 0.0 ? T(p_sys_pa * connected_units * volume_rate) : T(0.0);
+}
+
+/// Mechanical power delivered to the arm without the damping loss (E9, E10):
+///   (tau_actuators - c theta') theta'
+template <typename T>
+T MechanicalPowerW(const T& actuator_torque_n_m, double rotational_damping_n_m_s, const T& omega_rad_per_s) {
+  return (actuator_torque_n_m - rotational_damping_n_m_s * omega_rad_per_s) * omega_rad_per_s;
+}
+
+/// eta = W_out / E_in   (E5); NaN when no energy was drawn (E_in <= 0).
+inline double Efficiency(double work_out_j, double energy_in_j) {
+  return energy_in_j > 0.0 ? work_out_j / energy_in_j : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace famvr

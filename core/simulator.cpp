@@ -1,0 +1,172 @@
+#include "core/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/energetics.h"
+
+namespace famvr {
+
+namespace {
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+long SampleCount(const LiftTrajectory& trajectory, double Ts_s) {
+  // Samples k = 0 .. K-1 cover [0, K Ts]; K Ts >= total time (1e-9 slack for round-off).
+  return static_cast<long>(std::ceil(trajectory.total_time_s() / Ts_s - 1e-9));
+}
+}  // namespace
+
+ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
+    : config_(config),
+      model_(BuildControllerModel(config.truth, config.controller_model)),
+      plant_(config.arm, config.truth.geometry().l0_m),
+      spec_{config.scheme, config.arm.units_per_bundle, config.arm.P_sys_Pa},
+      pid_(config.gains, config.Ts_s),
+      p_sys_(config.arm.P_sys_Pa),
+      total_steps_(SampleCount(config.trajectory, config.Ts_s)) {
+  state_.theta_rad = config.trajectory.AngleRad(0.0);  // theta_start, at rest (MODEL.md section 10)
+  state_.omega_rad_per_s = 0.0;
+  initial_state_ = state_;
+  // Recruitment changes are rare except in chatter; reserve so a normal run
+  // never allocates while stepping.
+  switching_.transitions.reserve(256);
+}
+
+ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double t_s, const OdeState& y) const {
+  const BundleStrains strains = plant_.Strains(y.theta);
+  const double force_plus = BundleForce(config_.truth, terms_plus_, strains.plus);     // E27, E28
+  const double force_minus = BundleForce(config_.truth, terms_minus_, strains.minus);  // E27, E28
+  const double torque = plant_.ActuatorTorque(force_plus, force_minus);                // E2
+  const double strain_rate_plus = plant_.StrainRatePlus(y.omega);
+  const ActuatorGeometry& g = config_.truth.geometry();
+  OdeState dy;
+  dy.theta = y.omega;
+  dy.omega = plant_.AngularAcceleration(y.theta, y.omega, torque);  // E1, E3
+  dy.work_out = MechanicalPowerW(torque, plant_.rotational_damping_N_m_s(), y.omega);  // E9, E10
+  dy.energy_in = SupplyPowerW(g, p_sys_, connected_plus_, strains.plus, strain_rate_plus) +
+                 SupplyPowerW(g, p_sys_, connected_minus_, strains.minus, -strain_rate_plus);  // E6
+  dy.iae = std::abs(config_.trajectory.AngleRad(t_s) - y.theta);
+  return dy;
+}
+
+void ClosedLoopSimulation::Step(TraceSink* trace) {
+  const double Ts = config_.Ts_s;
+  const double t_k = static_cast<double>(k_) * Ts;
+  const double theta_des = config_.trajectory.AngleRad(t_k);
+  const double error = theta_des - state_.theta_rad;
+  max_abs_error_ = std::max(max_abs_error_, std::abs(error));
+
+  // Controller (E17-E19, E21) and recruitment with the controller's model (E20, E22-E25).
+  const double total_force = pid_.Update(error) + GravityCompensationForce(config_.arm, state_.theta_rad);
+  const BundleDemand demand = SplitBundleForce(total_force, plant_.Strains(state_.theta_rad));
+  // Warm start from the previous sample's command (CommandBundle copies what it needs first).
+  command_plus_ = CommandBundle(model_, spec_, demand.force_plus_n, demand.strains.plus, &command_plus_);
+  command_minus_ = CommandBundle(model_, spec_, demand.force_minus_n, demand.strains.minus, &command_minus_);
+  solves_ += (demand.force_plus_n > 0.0) + (demand.force_minus_n > 0.0);
+  unreachable_ += !command_plus_.reachable || !command_minus_.reachable;
+
+  // Sample-and-hold: the pressure-only factors of the true actuator's force are
+  // computed once per sample, outside the RK4 stages.
+  terms_plus_ = MakeBundleForceTerms(config_.truth, command_plus_);
+  terms_minus_ = MakeBundleForceTerms(config_.truth, command_minus_);
+  connected_plus_ = command_plus_.ConnectedUnits();
+  connected_minus_ = command_minus_.ConnectedUnits();
+  switching_.Observe(t_k, command_plus_.active_units, command_minus_.active_units);
+
+  if (trace != nullptr) {
+    TraceSample sample;
+    sample.k = k_;
+    sample.t_s = t_k;
+    sample.theta_des_rad = theta_des;
+    sample.theta_rad = state_.theta_rad;
+    sample.omega_rad_per_s = state_.omega_rad_per_s;
+    sample.F_tot_n = total_force;
+    sample.units = spec_.units;
+    sample.n_plus = command_plus_.active_units;
+    sample.n_minus = command_minus_.active_units;
+    for (int i = 0; i < spec_.units; ++i) {
+      sample.P_plus_pa[i] = command_plus_.UnitPressure(i);
+      sample.P_minus_pa[i] = command_minus_.UnitPressure(i);
+    }
+    trace->Record(sample);
+  }
+
+  // Classical RK4 over [t_k, t_k + Ts] in `substeps` steps.
+  OdeState y{state_.theta_rad, state_.omega_rad_per_s, work_out_, energy_in_, iae_};
+  const double h = Ts / config_.substeps;
+  for (int s = 0; s < config_.substeps; ++s) {
+    const double t = t_k + s * h;
+    const auto axpy = [&y](const OdeState& d, double a) {
+      return OdeState{y.theta + a * d.theta, y.omega + a * d.omega, y.work_out + a * d.work_out,
+                      y.energy_in + a * d.energy_in, y.iae + a * d.iae};
+    };
+    const OdeState k1 = Derivative(t, y);
+    const OdeState k2 = Derivative(t + 0.5 * h, axpy(k1, 0.5 * h));
+    const OdeState k3 = Derivative(t + 0.5 * h, axpy(k2, 0.5 * h));
+    const OdeState k4 = Derivative(t + h, axpy(k3, h));
+    const double w = h / 6.0;
+    y.theta += w * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta);
+    y.omega += w * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega);
+    y.work_out += w * (k1.work_out + 2.0 * k2.work_out + 2.0 * k3.work_out + k4.work_out);
+    y.energy_in += w * (k1.energy_in + 2.0 * k2.energy_in + 2.0 * k3.energy_in + k4.energy_in);
+    y.iae += w * (k1.iae + 2.0 * k2.iae + 2.0 * k3.iae + k4.iae);
+  }
+  state_ = {y.theta, y.omega};
+  work_out_ = y.work_out;
+  energy_in_ = y.energy_in;
+  iae_ = y.iae;
+  ++k_;
+}
+
+SimulationResult ClosedLoopSimulation::Result() const {
+  SimulationResult r;
+  r.W_out_J = work_out_;
+  r.E_in_J = energy_in_;
+  r.efficiency = Efficiency(work_out_, energy_in_);
+  r.IAE_rad_s = iae_;
+  r.max_abs_error_deg = max_abs_error_ * kRadToDeg;
+  r.switches_plus = switching_.plus.switches();
+  r.switches_minus = switching_.minus.switches();
+  r.reversals_plus = switching_.plus.reversals();
+  r.reversals_minus = switching_.minus.reversals();
+  r.max_units_plus = switching_.plus.max_state();
+  r.chatter = switching_.chatter();
+  r.steps = k_;
+  r.transitions = switching_.transitions;
+  r.simulated_time_s = static_cast<double>(k_) * config_.Ts_s;
+  r.initial_state = initial_state_;
+  r.final_state = state_;
+  r.mechanical_energy_change_J = plant_.MechanicalEnergyJ(state_) - plant_.MechanicalEnergyJ(initial_state_);
+  r.unreachable_samples = unreachable_;
+  r.pressure_solves = solves_;
+  return r;
+}
+
+SimulationResult Simulate(const SimulationConfig& config, TraceSink* trace) {
+  ClosedLoopSimulation simulation(config);
+  while (!simulation.done()) simulation.Step(trace);
+  return simulation.Result();
+}
+
+std::optional<StaticHoldShortfall> FindStaticHoldShortfall(const SimulationConfig& config) {
+  const ArmPlant plant(config.arm, config.truth.geometry().l0_m);
+  const LiftTrajectory& trajectory = config.trajectory;
+  constexpr int kGrid = 2000;
+  const int units = config.arm.units_per_bundle;
+  for (int i = 0; i <= kGrid; ++i) {
+    const double theta =
+        trajectory.theta_start_rad + (trajectory.theta_end_rad - trajectory.theta_start_rad) * i / kGrid;
+    const double required = GravityCompensationForce(config.arm, theta);  // E18
+    const BundleStrains strains = plant.Strains(theta);
+    const double strain = required >= 0.0 ? strains.plus : strains.minus;
+    const double available = units * config.truth.MaxForce(config.arm.P_sys_Pa, strain);
+    if (std::abs(required) > available) {
+      return StaticHoldShortfall{theta, required >= 0.0 ? BundleSide::kPlus : BundleSide::kMinus, std::abs(required),
+                                 available};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace famvr

@@ -1,0 +1,137 @@
+#pragma once
+// Closed-loop simulation of the arm (MODEL.md sections 5, 6, 7, 10): discrete
+// PID with gravity compensation, recruitment of both bundles with the
+// controller's model, the arm with the true actuator integrated by RK4 between
+// samples (sample-and-hold pressures), energetics, IAE and switching statistics.
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "core/actuator.h"
+#include "core/arm_plant.h"
+#include "core/controller_model.h"
+#include "core/pid_controller.h"
+#include "core/recruitment.h"
+#include "core/switching_stats.h"
+#include "core/trajectory.h"
+
+namespace famvr {
+
+struct SimulationConfig {
+  Actuator truth;                        ///< the plant's ("true") actuator
+  ControllerModelSpec controller_model;  ///< how the controller's model is built from `truth` (section 7)
+  ArmParameters arm;                     ///< plant, P_sys, N
+  PidGains gains;
+  RecruitmentScheme scheme = RecruitmentScheme::kBatch;
+  LiftTrajectory trajectory;
+  double Ts_s = 1e-3;  ///< controller sample time
+  int substeps = 1;    ///< RK4 steps per sample
+};
+
+/// What the simulator reports of one sample t_k (the state at t_k and the
+/// command held until t_k + Ts).
+struct TraceSample {
+  long k = 0;
+  double t_s = 0.0;
+  double theta_des_rad = 0.0;
+  double theta_rad = 0.0;
+  double omega_rad_per_s = 0.0;
+  double F_tot_n = 0.0;  ///< U_c + U_g (E19)
+  int units = 0;         ///< N
+  int n_plus = 0;
+  int n_minus = 0;
+  std::array<double, kMaxUnitsPerBundle> P_plus_pa{};   ///< MU pressures of the + bundle (first `units`)
+  std::array<double, kMaxUnitsPerBundle> P_minus_pa{};  ///< MU pressures of the - bundle
+};
+
+/// Receives every sample when tracing (called once per sample, never in the integrator).
+class TraceSink {
+ public:
+  virtual ~TraceSink() = default;
+  virtual void Record(const TraceSample& sample) = 0;
+};
+
+struct SimulationResult {
+  double efficiency = 0.0;         ///< eta = W_out / E_in (E5); NaN if E_in = 0
+  double W_out_J = 0.0;            ///< E9, E10 (without the damping loss)
+  double E_in_J = 0.0;             ///< E6
+  double IAE_rad_s = 0.0;          ///< integral |theta_des - theta| dt over the whole time
+  double max_abs_error_deg = 0.0;  ///< max over samples of |e_k|
+  int switches_plus = 0;
+  int switches_minus = 0;
+  int reversals_plus = 0;
+  int reversals_minus = 0;
+  int max_units_plus = 0;
+  bool chatter = false;
+  long steps = 0;  ///< control samples simulated
+  std::vector<Transition> transitions;
+
+  double simulated_time_s = 0.0;     ///< steps * Ts
+  ArmState initial_state;
+  ArmState final_state;
+  double mechanical_energy_change_J = 0.0;  ///< change of I theta'^2 / 2 + potential energy
+  long unreachable_samples = 0;             ///< samples where a bundle's desired force exceeded P_sys
+  long pressure_solves = 0;                 ///< CommandBundle calls with a positive desired force
+};
+
+/// One simulation, advanced sample by sample (Simulate runs it to the end).
+/// The constructor builds the controller model and everything that allocates;
+/// Step() does not allocate except when a recruitment state changes (the
+/// transitions list, reserved ahead).
+class ClosedLoopSimulation {
+ public:
+  explicit ClosedLoopSimulation(const SimulationConfig& config);
+
+  bool done() const { return k_ >= total_steps_; }
+  long total_steps() const { return total_steps_; }
+  /// Samples theta, runs the controller, holds the pressures and integrates
+  /// the arm to the next sample time.
+  void Step(TraceSink* trace = nullptr);
+  /// The result so far (complete once done()).
+  SimulationResult Result() const;
+  const ArmState& state() const { return state_; }
+
+ private:
+  // Integrated alongside the arm state: W_out, E_in and IAE quadratures.
+  struct OdeState {
+    double theta, omega, work_out, energy_in, iae;
+  };
+  OdeState Derivative(double t_s, const OdeState& y) const;
+
+  SimulationConfig config_;
+  Actuator model_;
+  ArmPlant plant_;
+  BundleSpec spec_;
+  PidController pid_;
+  double p_sys_;
+  long total_steps_;
+  long k_ = 0;
+  ArmState state_;
+  ArmState initial_state_;
+  double work_out_ = 0.0, energy_in_ = 0.0, iae_ = 0.0, max_abs_error_ = 0.0;
+  // Held over the current sample.
+  BundleCommand command_plus_, command_minus_;
+  BundleForceTerms terms_plus_, terms_minus_;
+  double connected_plus_ = 0.0, connected_minus_ = 0.0;
+  SwitchingStats switching_;
+  long unreachable_ = 0, solves_ = 0;
+};
+
+SimulationResult Simulate(const SimulationConfig& config, TraceSink* trace = nullptr);
+
+/// Where the trajectory needs more static force than the bundle gives at P_sys.
+struct StaticHoldShortfall {
+  double theta_rad = 0.0;            ///< first such angle along the trajectory
+  BundleSide bundle = BundleSide::kPlus;  ///< the bundle that must pull there
+  double required_force_n = 0.0;     ///< |U_g| (E18)
+  double available_force_n = 0.0;    ///< N F_true(P_sys, eps) of the pulling bundle
+};
+
+/// Checks the angles theta_start .. theta_end (a fine grid and both ends):
+/// holding theta still needs the gravity force U_g (E18) from the + bundle
+/// (U_g > 0) or the - bundle (U_g < 0), fully recruited at P_sys on the true
+/// actuator. Returns the first angle from theta_start where that falls short.
+std::optional<StaticHoldShortfall> FindStaticHoldShortfall(const SimulationConfig& config);
+
+}  // namespace famvr

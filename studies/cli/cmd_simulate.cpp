@@ -1,0 +1,223 @@
+// famvr simulate: closed-loop simulations of a study file (MODEL.md sections
+// 5-7, 10): one CSV time series per run and a summary.json.
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include "core/simulator.h"
+#include "studies/cli/cli_common.h"
+#include "studies/cli/commands.h"
+#include "studies/io/atomic_file.h"
+#include "studies/io/json_fields.h"
+#include "studies/io/number_format.h"
+#include "studies/study_file.h"
+
+namespace famvr::cli {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+struct SimulateOptions {
+  std::string study_file;
+  std::string out_dir;
+  int every = 1;
+  std::string run;
+  // Field overrides, applied to every run after the runs are expanded.
+  std::optional<std::string> scheme, scenario;
+  std::optional<double> c_SF, s_F, s_eps, KP, KI, KD, Ts_s;
+  std::optional<int> substeps, units;
+  std::optional<double> duration_s, theta_start_deg, theta_end_deg, range_deg, center_deg, hold_before_s,
+      hold_after_s, M_ext_kg, psys_kPa;
+};
+
+/// Writes every K-th sample as a CSV row (units in the column names).
+class CsvTrace : public TraceSink {
+ public:
+  CsvTrace(int every, int units) : every_(every) {
+    text_ = "t_s,theta_des_deg,theta_deg,F_tot_N,n_plus,n_minus";
+    for (int i = 1; i <= units; ++i) text_ += ",P_plus_" + std::to_string(i) + "_kPa";
+    for (int i = 1; i <= units; ++i) text_ += ",P_minus_" + std::to_string(i) + "_kPa";
+    text_ += '\n';
+  }
+  void Record(const TraceSample& s) override {
+    if (s.k % every_ != 0) return;
+    text_ += FormatNumber(s.t_s) + ',' + FormatNumber(s.theta_des_rad * kRadToDeg) + ',' +
+             FormatNumber(s.theta_rad * kRadToDeg) + ',' + FormatNumber(s.F_tot_n) + ',' + std::to_string(s.n_plus) +
+             ',' + std::to_string(s.n_minus);
+    for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_pa[i] / 1e3);
+    for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_pa[i] / 1e3);
+    text_ += '\n';
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  int every_;
+  std::string text_;
+};
+
+nlohmann::ordered_json NumberOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+
+void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
+  const auto set = [&spec](const char* path, const auto& value) {
+    if (value) SetByDottedPath(spec, path, *value);
+  };
+  set("scheme", o.scheme);
+  set("controller.scenario", o.scenario);
+  set("controller.c_SF", o.c_SF);
+  set("controller.s_F", o.s_F);
+  set("controller.s_eps", o.s_eps);
+  set("controller.KP", o.KP);
+  set("controller.KI", o.KI);
+  set("controller.KD", o.KD);
+  set("controller.Ts_s", o.Ts_s);
+  set("controller.substeps", o.substeps);
+  set("arm.units_per_bundle", o.units);
+  set("arm.M_ext_kg", o.M_ext_kg);
+  if (o.psys_kPa) SetByDottedPath(spec, "arm.P_sys_Pa", *o.psys_kPa * 1e3);
+  set("trajectory.duration_s", o.duration_s);
+  set("trajectory.hold_before_s", o.hold_before_s);
+  set("trajectory.hold_after_s", o.hold_after_s);
+  if (o.theta_start_deg || o.theta_end_deg) {
+    // Explicit ends replace a range given by the study.
+    if (spec.contains("trajectory") && spec["trajectory"].is_object()) {
+      spec["trajectory"].erase("range_deg");
+      spec["trajectory"].erase("center_deg");
+    }
+    set("trajectory.theta_start_deg", o.theta_start_deg);
+    set("trajectory.theta_end_deg", o.theta_end_deg);
+  }
+  if (o.range_deg || o.center_deg) {
+    if (spec.contains("trajectory") && spec["trajectory"].is_object()) {
+      spec["trajectory"].erase("theta_start_deg");
+      spec["trajectory"].erase("theta_end_deg");
+    }
+    set("trajectory.range_deg", o.range_deg);
+    set("trajectory.center_deg", o.center_deg);
+  }
+}
+
+nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfig& config, const SimulationResult& r,
+                          double wall_s, const std::string& csv_file) {
+  nlohmann::ordered_json transitions = nlohmann::ordered_json::array();
+  for (const Transition& t : r.transitions) {
+    transitions.push_back({{"bundle", std::string(BundleSideName(t.bundle))}, {"t_s", t.t_s}, {"from", t.from},
+                           {"to", t.to}});
+  }
+  const ControllerModelSpec& m = config.controller_model;
+  return {{"name", name},
+          {"scheme", std::string(SchemeName(config.scheme))},
+          {"controller", {{"uncorrected", m.uncorrected}, {"s_F", m.s_F}, {"s_eps", m.s_eps}, {"c_SF", m.c_SF}}},
+          {"efficiency", NumberOrNull(r.efficiency)},
+          {"W_out_J", r.W_out_J},
+          {"E_in_J", r.E_in_J},
+          {"mechanical_energy_change_J", r.mechanical_energy_change_J},
+          {"IAE_rad_s", r.IAE_rad_s},
+          {"max_abs_error_deg", r.max_abs_error_deg},
+          {"final_theta_deg", r.final_state.theta_rad * kRadToDeg},
+          {"switches", {{"plus", r.switches_plus}, {"minus", r.switches_minus}}},
+          {"reversals", {{"plus", r.reversals_plus}, {"minus", r.reversals_minus}}},
+          {"max_units_plus", r.max_units_plus},
+          {"chatter", r.chatter},
+          {"transitions", transitions},
+          {"unreachable_samples", r.unreachable_samples},
+          {"steps", r.steps},
+          {"Ts_s", config.Ts_s},
+          {"substeps", config.substeps},
+          {"wall_s", wall_s},
+          {"csv", csv_file}};
+}
+
+void RunSimulate(const SimulateOptions& o) {
+  const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(o.study_file), o.study_file);
+  std::vector<StudyRun> runs = ExpandRuns(study, o.study_file);
+  if (!o.run.empty()) {
+    std::string names;
+    for (const StudyRun& run : runs) names += (names.empty() ? "" : ", ") + run.name;
+    std::erase_if(runs, [&](const StudyRun& run) { return run.name != o.run; });
+    if (runs.empty()) throw InputError("--run: no run named \"" + o.run + "\" in " + o.study_file + " (runs: " + names + ")");
+  }
+  // Validate every run before simulating any, so a bad run fails fast.
+  std::vector<SimulationConfig> configs;
+  for (StudyRun& run : runs) {
+    ApplyOverrides(o, run.spec);
+    configs.push_back(ParseSimulationConfig(run.spec, o.study_file + " run " + run.name));
+  }
+  EnsureDirectory(o.out_dir);
+
+  nlohmann::ordered_json summary = {{"study", o.study_file}, {"every", o.every}, {"runs", nlohmann::ordered_json::array()}};
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const std::string& name = runs[i].name;
+    const SimulationConfig& config = configs[i];
+    if (const auto shortfall = FindStaticHoldShortfall(config)) {
+      std::cerr << "famvr: warning: run " << name << ": the " << BundleSideName(shortfall->bundle)
+                << " bundle cannot hold the arm statically at theta = " << shortfall->theta_rad * kRadToDeg
+                << " deg: it needs " << shortfall->required_force_n << " N, " << config.arm.units_per_bundle
+                << " units at P_sys = " << config.arm.P_sys_Pa / 1e3 << " kPa give " << shortfall->available_force_n
+                << " N\n";
+    }
+    std::cerr << "famvr: simulate: run " << (i + 1) << "/" << runs.size() << " " << name << " ("
+              << SchemeName(config.scheme) << ", " << config.trajectory.total_time_s() << " s)...\n";
+    CsvTrace trace(o.every, config.arm.units_per_bundle);
+    const auto start = std::chrono::steady_clock::now();
+    const SimulationResult result = Simulate(config, &trace);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::string csv_file = name + ".csv";
+    WriteFileAtomically(o.out_dir + "/" + csv_file, trace.text());
+    summary["runs"].push_back(RunSummary(name, config, result, wall_s, csv_file));
+    WriteFileAtomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");  // after every run
+    std::ostringstream line;
+    line << "famvr: simulate: " << name << ": " << SchemeName(config.scheme) << ", efficiency "
+         << result.efficiency << ", IAE " << result.IAE_rad_s << " rad s, max error " << result.max_abs_error_deg
+         << " deg, switches +" << result.switches_plus << "/-" << result.switches_minus << ", reversals +"
+         << result.reversals_plus << "/-" << result.reversals_minus << ", chatter "
+         << (result.chatter ? "yes" : "no") << ", " << result.steps << " steps in " << wall_s << " s\n";
+    std::cerr << line.str();
+  }
+}
+
+}  // namespace
+
+void RegisterSimulateCommand(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate",
+      "Closed-loop simulation of the arm (MODEL.md sections 5-7, 10) for every run of a study file:\n"
+      "writes DIR/NAME.csv (every K-th sample) and DIR/summary.json; field flags override every run.");
+  cmd->add_option("--study", o->study_file, "study file (JSON)")->required();
+  cmd->add_option("--out", o->out_dir, "output folder (created)")->required();
+  cmd->add_option("--every", o->every, "write every K-th sample to the CSV")
+      ->check(CLI::Range(1, 1000000000))
+      ->capture_default_str();
+  cmd->add_option("--run", o->run, "simulate only the run with this name");
+  cmd->add_option("--scheme", o->scheme, "recruitment scheme: batch, orderly or semu");
+  cmd->add_option("--scenario", o->scenario, "controller model scenario (MODEL.md section 7), e.g. corrected, under_eps");
+  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF")->check(GreaterThan(0.0));
+  cmd->add_option("--s-f", o->s_F, "controller scale s_F of F_fit")->check(GreaterThan(0.0));
+  cmd->add_option("--s-eps", o->s_eps, "controller scale s_eps of eps_fit")->check(GreaterThan(0.0));
+  cmd->add_option("--kp", o->KP, "K_P [N/rad]")->check(AtLeast(0.0));
+  cmd->add_option("--ki", o->KI, "K_I [N/(rad s)]")->check(AtLeast(0.0));
+  cmd->add_option("--kd", o->KD, "K_D [N s/rad]")->check(AtLeast(0.0));
+  cmd->add_option("--ts-s", o->Ts_s, "controller sample time Ts [s]")->check(GreaterThan(0.0));
+  cmd->add_option("--substeps", o->substeps, "RK4 steps per sample")->check(CLI::Range(1, 1000));
+  cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(1, kMaxUnitsPerBundle));
+  cmd->add_option("--m-ext-kg", o->M_ext_kg, "tip mass M_ext [kg]")->check(AtLeast(0.0));
+  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0));
+  cmd->add_option("--duration-s", o->duration_s, "lift duration [s]")->check(GreaterThan(0.0));
+  cmd->add_option("--theta-start-deg", o->theta_start_deg, "start angle [deg]")->check(Finite());
+  cmd->add_option("--theta-end-deg", o->theta_end_deg, "end angle [deg]")->check(Finite());
+  cmd->add_option("--range-deg", o->range_deg, "lift range [deg] (start = center - range/2)")->check(Finite());
+  cmd->add_option("--center-deg", o->center_deg, "lift center [deg]")->check(Finite());
+  cmd->add_option("--hold-before-s", o->hold_before_s, "hold before the lift [s]")->check(AtLeast(0.0));
+  cmd->add_option("--hold-after-s", o->hold_after_s, "hold after the lift [s]")->check(AtLeast(0.0));
+  cmd->callback([o] { RunSimulate(*o); });
+}
+
+}  // namespace famvr::cli

@@ -1,0 +1,55 @@
+#pragma once
+// Study files (JSON) for `famvr simulate` and the studies built on it: the
+// true actuator, the arm, the recruitment scheme, the controller and the
+// trajectory, with named runs deep-merged over a base (issue 4).
+//
+// Data flow: ReadJsonFile -> ResolveStudyReferences (the only file I/O) ->
+// ExpandRuns -> (a sweep may set fields by dotted path) -> ParseSimulationConfig.
+
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/simulator.h"
+
+namespace famvr {
+
+/// Objects merge key by key, recursively; any other value (arrays included)
+/// replaces the base value.
+nlohmann::json DeepMerge(nlohmann::json base, const nlohmann::json& overrides);
+
+/// Sets `value` at a dotted path ("trajectory.duration_s"), creating objects
+/// on the way. Throws InputError if a step of the path is not an object.
+void SetByDottedPath(nlohmann::json& j, std::string_view dotted_path, nlohmann::json value);
+
+/// Replaces "actuator" and "arm" (at the top and in every run) by inline
+/// objects: a string is a file path relative to the study file; an object
+/// {"file": path, ...} is that file's contents deep-merged with the other
+/// fields; an object without "file" is kept as given (inline data, or overrides
+/// of the base in a run). Resolved objects keep "file" (the resolved path) for
+/// provenance. A study without "actuator" / "arm" gets the project defaults
+/// data/latex_fam.json and data/arm.json. Throws InputError naming the study
+/// file and field for a missing or invalid file.
+nlohmann::json ResolveStudyReferences(const nlohmann::json& study, const std::string& study_path);
+
+struct StudyRun {
+  std::string name;
+  nlohmann::json spec;  ///< the base deep-merged with the run's overrides (no "runs")
+};
+
+/// The runs of a resolved study: base (everything but "runs") deep-merged with
+/// each run; a study without "runs" is one run named by its "name" or the file
+/// stem. Run names must be unique and usable as file names ([A-Za-z0-9_.-]).
+std::vector<StudyRun> ExpandRuns(const nlohmann::json& resolved_study, const std::string& study_path);
+
+/// Validates a resolved run and builds its configuration; every message names
+/// `where` (e.g. "studies/fig10.json run batch_csf") and the dotted field.
+/// Unknown keys are errors, except `extra_top_level_keys` (a sweep's "space").
+/// No file I/O, so a sweep can call it per grid point. Checks P_sys against
+/// the actuator's fit range (ValidateSupplyPressure).
+SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const std::string& where,
+                                       std::initializer_list<std::string_view> extra_top_level_keys = {});
+
+}  // namespace famvr
