@@ -8,15 +8,33 @@
 
 namespace famvr {
 
+/// dV/deps = pi r0^2 l0 (a (1 - eps)^2 - b)   (E8), with the constants of E12
+/// computed once (ActuatorGeometry::VolumeStrainDerivative evaluates tan and sin).
+class FamVolumeRate {
+ public:
+  explicit FamVolumeRate(const ActuatorGeometry& geometry)
+      : scale_m3_(geometry.area_m2() * geometry.l0_m), a_(geometry.a()), b_(geometry.b()) {}
+  template <typename T>
+  T VolumeStrainDerivative(const T& strain) const {
+    const T s = 1.0 - strain;
+    return scale_m3_ * (a_ * s * s - b_);
+  }
+
+ private:
+  double scale_m3_;
+  double a_;
+  double b_;
+};
+
 /// Supply power of one bundle (the integrand of E6):
 ///   P_sys * n_connected * max(dV/dt, 0),  dV/dt = dV/deps (E8) * deps/dt,
 /// counting only inflow into the MUs connected to the supply (commanded
 /// pressure > 0); vented MUs exchange fluid with the reservoir at no cost.
 /// An SEMU counts as N connected units (N times the volume of one MU).
 template <typename T>
-T SupplyPowerW(const ActuatorGeometry& geometry, double p_sys_pa, double connected_units, const T& strain,
+T SupplyPowerW(const FamVolumeRate& volume, double p_sys_pa, double connected_units, const T& strain,
                const T& strain_rate_per_s) {
-  const T volume_rate = geometry.VolumeStrainDerivative(strain) * strain_rate_per_s;  // E7, E8
+  const T volume_rate = volume.VolumeStrainDerivative(strain) * strain_rate_per_s;  // E7, E8
   return volume_rate > 0.0 ? T(p_sys_pa * connected_units * volume_rate) : T(0.0);
 }
 

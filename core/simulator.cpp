@@ -4,8 +4,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/energetics.h"
-
 namespace famvr {
 
 namespace {
@@ -21,6 +19,7 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
     : config_(config),
       model_(BuildControllerModel(config.truth, config.controller_model)),
       plant_(config.arm, config.truth.geometry().l0_m),
+      volume_(config.truth.geometry()),
       spec_{config.scheme, config.arm.units_per_bundle, config.arm.P_sys_Pa},
       pid_(config.gains, config.Ts_s),
       p_sys_(config.arm.P_sys_Pa),
@@ -39,13 +38,12 @@ ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double t_s, cons
   const double force_minus = BundleForce(config_.truth, terms_minus_, strains.minus);  // E27, E28
   const double torque = plant_.ActuatorTorque(force_plus, force_minus);                // E2
   const double strain_rate_plus = plant_.StrainRatePlus(y.omega);
-  const ActuatorGeometry& g = config_.truth.geometry();
   OdeState dy;
   dy.theta = y.omega;
   dy.omega = plant_.AngularAcceleration(y.theta, y.omega, torque);  // E1, E3
   dy.work_out = MechanicalPowerW(torque, plant_.rotational_damping_N_m_s(), y.omega);  // E9, E10
-  dy.energy_in = SupplyPowerW(g, p_sys_, connected_plus_, strains.plus, strain_rate_plus) +
-                 SupplyPowerW(g, p_sys_, connected_minus_, strains.minus, -strain_rate_plus);  // E6
+  dy.energy_in = SupplyPowerW(volume_, p_sys_, connected_plus_, strains.plus, strain_rate_plus) +
+                 SupplyPowerW(volume_, p_sys_, connected_minus_, strains.minus, -strain_rate_plus);  // E6
   dy.iae = std::abs(config_.trajectory.AngleRad(t_s) - y.theta);
   return dy;
 }

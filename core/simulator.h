@@ -11,6 +11,7 @@
 #include "core/actuator.h"
 #include "core/arm_plant.h"
 #include "core/controller_model.h"
+#include "core/energetics.h"
 #include "core/pid_controller.h"
 #include "core/recruitment.h"
 #include "core/switching_stats.h"
@@ -102,6 +103,7 @@ class ClosedLoopSimulation {
   SimulationConfig config_;
   Actuator model_;
   ArmPlant plant_;
+  FamVolumeRate volume_;
   BundleSpec spec_;
   PidController pid_;
   double p_sys_;

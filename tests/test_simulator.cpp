@@ -104,14 +104,20 @@ TEST(ArmPlant, Table3InertiaAndEnergyRate) {
 
 TEST(Energetics, SupplyPowerCountsInflowOfConnectedUnits) {
   const ActuatorGeometry g;
+  const FamVolumeRate volume(g);
   const double dVdeps = g.VolumeStrainDerivative(0.1);
   EXPECT_GT(dVdeps, 0.0);
-  EXPECT_NEAR(SupplyPowerW(g, 600e3, 2.0, 0.1, 0.5), 600e3 * 2.0 * dVdeps * 0.5, 1e-12);
-  EXPECT_EQ(SupplyPowerW(g, 600e3, 2.0, 0.1, -0.5), 0.0);  // outflow costs nothing
-  EXPECT_EQ(SupplyPowerW(g, 600e3, 0.0, 0.1, 0.5), 0.0);   // vented units cost nothing
+  // The cached E8 equals the geometry's, and the central difference of E7.
+  for (double eps : {-0.05, 0.0, 0.1, 0.3}) {
+    EXPECT_NEAR(volume.VolumeStrainDerivative(eps), g.VolumeStrainDerivative(eps), 1e-18);
+    EXPECT_NEAR(volume.VolumeStrainDerivative(eps), (g.Volume(eps + 1e-6) - g.Volume(eps - 1e-6)) / 2e-6, 1e-12);
+  }
+  EXPECT_NEAR(SupplyPowerW(volume, 600e3, 2.0, 0.1, 0.5), 600e3 * 2.0 * dVdeps * 0.5, 1e-12);
+  EXPECT_EQ(SupplyPowerW(volume, 600e3, 2.0, 0.1, -0.5), 0.0);  // outflow costs nothing
+  EXPECT_EQ(SupplyPowerW(volume, 600e3, 0.0, 0.1, 0.5), 0.0);   // vented units cost nothing
   // P dV = F_ideal l0 deps (E8 vs E11): the supply power of one unit at P_sys with
   // the ideal model equals the ideal force times the contraction rate.
-  EXPECT_NEAR(SupplyPowerW(g, 600e3, 1.0, 0.1, 0.5), IdealForce(g, 600e3, 0.1) * g.l0_m * 0.5, 1e-9);
+  EXPECT_NEAR(SupplyPowerW(volume, 600e3, 1.0, 0.1, 0.5), IdealForce(g, 600e3, 0.1) * g.l0_m * 0.5, 1e-9);
   EXPECT_TRUE(std::isnan(Efficiency(1.0, 0.0)));
   EXPECT_DOUBLE_EQ(Efficiency(1.0, 4.0), 0.25);
 }
