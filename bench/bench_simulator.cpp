@@ -35,10 +35,15 @@ void BM_Simulate(benchmark::State& state, famvr::RecruitmentScheme scheme, doubl
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 
-BENCHMARK_CAPTURE(BM_Simulate, batch_30deg_1s, famvr::RecruitmentScheme::kBatch, 30.0, 1.0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Simulate, orderly_30deg_1s, famvr::RecruitmentScheme::kOrderly, 30.0, 1.0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Simulate, semu_30deg_1s, famvr::RecruitmentScheme::kSemu, 30.0, 1.0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Simulate, batch_10deg_10s, famvr::RecruitmentScheme::kBatch, 10.0, 10.0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Simulate, orderly_40deg_0.1s, famvr::RecruitmentScheme::kOrderly, 40.0, 0.1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Simulate, batch_30deg_1s, famvr::RecruitmentScheme::kBatch, 30.0, 1.0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Simulate, orderly_30deg_1s, famvr::RecruitmentScheme::kOrderly, 30.0, 1.0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Simulate, semu_30deg_1s, famvr::RecruitmentScheme::kSemu, 30.0, 1.0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Simulate, batch_10deg_10s, famvr::RecruitmentScheme::kBatch, 10.0, 10.0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Simulate, orderly_40deg_0 .1s, famvr::RecruitmentScheme::kOrderly, 40.0, 0.1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -40,7 +40,7 @@ ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double t_s, cons
   const double strain_rate_plus = plant_.StrainRatePlus(y.omega);
   OdeState dy;
   dy.theta = y.omega;
-  dy.omega = plant_.AngularAcceleration(y.theta, y.omega, torque);  // E1, E3
+  dy.omega = plant_.AngularAcceleration(y.theta, y.omega, torque);                     // E1, E3
   dy.work_out = MechanicalPowerW(torque, plant_.rotational_damping_N_m_s(), y.omega);  // E9, E10
   dy.energy_in = SupplyPowerW(volume_, p_sys_, connected_plus_, strains.plus, strain_rate_plus) +
                  SupplyPowerW(volume_, p_sys_, connected_minus_, strains.minus, -strain_rate_plus);  // E6

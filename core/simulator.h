@@ -68,7 +68,7 @@ struct SimulationResult {
   long steps = 0;  ///< control samples simulated
   std::vector<Transition> transitions;
 
-  double simulated_time_s = 0.0;     ///< steps * Ts
+  double simulated_time_s = 0.0;  ///< steps * Ts
   ArmState initial_state;
   ArmState final_state;
   double mechanical_energy_change_J = 0.0;  ///< change of I theta'^2 / 2 + potential energy
@@ -124,10 +124,10 @@ SimulationResult Simulate(const SimulationConfig& config, TraceSink* trace = nul
 
 /// Where the trajectory needs more static force than the bundle gives at P_sys.
 struct StaticHoldShortfall {
-  double theta_rad = 0.0;            ///< first such angle along the trajectory
+  double theta_rad = 0.0;                 ///< first such angle along the trajectory
   BundleSide bundle = BundleSide::kPlus;  ///< the bundle that must pull there
-  double required_force_n = 0.0;     ///< |U_g| (E18)
-  double available_force_n = 0.0;    ///< N F_true(P_sys, eps) of the pulling bundle
+  double required_force_n = 0.0;          ///< |U_g| (E18)
+  double available_force_n = 0.0;         ///< N F_true(P_sys, eps) of the pulling bundle
 };
 
 /// Checks the angles theta_start .. theta_end (a fine grid and both ends):

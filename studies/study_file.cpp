@@ -30,8 +30,7 @@ std::string ResolvePath(const std::string& reference, const std::string& study_p
 std::string DefaultDataFile(const char* name) { return std::string(FAMVR_DATA_DIR) + "/" + name; }
 
 /// Resolves one "actuator" / "arm" value (see ResolveStudyReferences).
-nlohmann::json ResolveReference(const nlohmann::json& value, const std::string& study_path,
-                                const std::string& field) {
+nlohmann::json ResolveReference(const nlohmann::json& value, const std::string& study_path, const std::string& field) {
   std::string file;
   nlohmann::json overrides = nlohmann::json::object();
   if (value.is_string()) {
@@ -73,8 +72,8 @@ void ResolveIn(nlohmann::json& object, const std::string& study_path, const std:
 bool ValidRunName(const std::string& name) {
   if (name.empty() || name == "." || name == "..") return false;
   for (char c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '-' || c == '.';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
     if (!ok) return false;
   }
   return true;
@@ -156,19 +155,22 @@ std::vector<StudyRun> ExpandRuns(const nlohmann::json& resolved_study, const std
   std::vector<StudyRun> runs;
   if (!top.Has("runs")) {
     std::string name = top.Has("name") ? top.String("name") : std::filesystem::path(study_path).stem().string();
-    if (!ValidRunName(name)) top.Fail("name", "a run name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
+    if (!ValidRunName(name))
+      top.Fail("name", "a run name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
     base["name"] = name;
     runs.push_back({name, std::move(base)});
     return runs;
   }
   const nlohmann::json& list = top.Get("runs");
-  if (!list.is_array() || list.empty()) top.Fail("runs", "expected a non-empty array of run objects, got " + JsonValueText(list));
+  if (!list.is_array() || list.empty())
+    top.Fail("runs", "expected a non-empty array of run objects, got " + JsonValueText(list));
   std::set<std::string> names;
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string key = "runs[" + std::to_string(i) + "]";
     const FieldReader run(list[i], study_path, key);
     const std::string name = run.String("name");
-    if (!ValidRunName(name)) run.Fail("name", "a run name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
+    if (!ValidRunName(name))
+      run.Fail("name", "a run name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
     if (!names.insert(name).second) run.Fail("name", "duplicate run name \"" + name + "\"");
     nlohmann::json spec = DeepMerge(base, list[i]);
     runs.push_back({name, std::move(spec)});
@@ -234,8 +236,8 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
   }
 
   const FieldReader t = top.Object("trajectory");
-  t.RejectUnknownKeys({"theta_start_deg", "theta_end_deg", "range_deg", "center_deg", "duration_s", "hold_before_s",
-                       "hold_after_s"});
+  t.RejectUnknownKeys(
+      {"theta_start_deg", "theta_end_deg", "range_deg", "center_deg", "duration_s", "hold_before_s", "hold_after_s"});
   LiftTrajectory& traj = config.trajectory;
   const bool explicit_ends = t.Has("theta_start_deg") || t.Has("theta_end_deg");
   const bool ranged = t.Has("range_deg") || t.Has("center_deg");

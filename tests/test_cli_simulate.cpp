@@ -46,8 +46,8 @@ std::string WriteStudy(const std::string& name, const std::string& body) {
 const std::string kData = std::string(FAMVR_SOURCE_DIR) + "/data/";
 
 std::string StudyBody(const std::string& scheme, const std::string& controller, const std::string& trajectory) {
-  return R"({"actuator": ")" + kData + R"(latex_fam.json", "arm": ")" + kData + R"(arm.json", "scheme": )" +
-         scheme + R"(, "controller": )" + controller + R"(, "trajectory": )" + trajectory + "}";
+  return R"({"actuator": ")" + kData + R"(latex_fam.json", "arm": ")" + kData + R"(arm.json", "scheme": )" + scheme +
+         R"(, "controller": )" + controller + R"(, "trajectory": )" + trajectory + "}";
 }
 
 TEST(CliSimulate, WritesCsvAndSummaryConsistently) {
@@ -66,8 +66,8 @@ TEST(CliSimulate, WritesCsvAndSummaryConsistently) {
   EXPECT_EQ(run["scheme"], "batch");
   EXPECT_EQ(run["steps"], 5000);  // (0.5 + 4 + 0.5) s / 1 ms
   const auto rows = ReadCsv(out + "/batch_under_eps.csv");
-  const std::vector<std::string> header{"t_s",          "theta_des_deg", "theta_deg",    "F_tot_N",
-                                        "n_plus",       "n_minus",       "P_plus_1_kPa", "P_plus_2_kPa",
+  const std::vector<std::string> header{"t_s",          "theta_des_deg", "theta_deg",     "F_tot_N",
+                                        "n_plus",       "n_minus",       "P_plus_1_kPa",  "P_plus_2_kPa",
                                         "P_plus_3_kPa", "P_minus_1_kPa", "P_minus_2_kPa", "P_minus_3_kPa"};
   ASSERT_EQ(rows.at(0), header);
   ASSERT_EQ(rows.size(), 5001u);  // every sample
@@ -77,8 +77,8 @@ TEST(CliSimulate, WritesCsvAndSummaryConsistently) {
     for (int b = 0; b < 2; ++b) {
       const int before = std::stoi(rows[i - 1][4 + b]), after = std::stoi(rows[i][4 + b]);
       if (before != after) {
-        from_csv.push_back({{"bundle", b == 0 ? "plus" : "minus"}, {"t_s", std::stod(rows[i][0])}, {"from", before},
-                            {"to", after}});
+        from_csv.push_back(
+            {{"bundle", b == 0 ? "plus" : "minus"}, {"t_s", std::stod(rows[i][0])}, {"from", before}, {"to", after}});
       }
     }
   }
@@ -138,10 +138,12 @@ TEST(CliSimulate, WarnsWhenTheBundleCannotHoldTheArm) {
   const auto r = RunFamvr("simulate --study studies/fig10.json --out '" + out +
                           "' --run batch_corrected --theta-end-deg 46 --duration-s 1 --hold-after-s 0.1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("famvr: warning: run batch_corrected: the plus bundle cannot hold the arm statically at theta = 4"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("famvr: warning: run batch_corrected: the plus bundle cannot hold the arm statically at theta = 4"),
+      std::string::npos)
       << r.err;
-  const auto ok = RunFamvr("simulate --study studies/fig10.json --out '" + out + "' --run batch_corrected --duration-s 1");
+  const auto ok =
+      RunFamvr("simulate --study studies/fig10.json --out '" + out + "' --run batch_corrected --duration-s 1");
   EXPECT_EQ(ok.err.find("warning"), std::string::npos) << ok.err;
 }
 
@@ -153,8 +155,9 @@ TEST(CliSimulate, BadStudiesExitWithCode2) {
   const std::vector<Case> cases{
       {"scheme", StudyBody("\"lazy\"", "{}", traj), "unknown scheme \"lazy\""},
       {"key", StudyBody("\"batch\"", R"({"gain": 3})", traj), "controller.gain"},
-      {"top_key", StudyBody("\"batch\"", "{}", traj).substr(0, 1) + R"("colour": 1, )" +
-                      StudyBody("\"batch\"", "{}", traj).substr(1),
+      {"top_key",
+       StudyBody("\"batch\"", "{}", traj).substr(0, 1) + R"("colour": 1, )" +
+           StudyBody("\"batch\"", "{}", traj).substr(1),
        "\"colour\""},
       {"duration", StudyBody("\"batch\"", "{}", R"({"theta_start_deg": 0, "theta_end_deg": 10, "duration_s": -2})"),
        "trajectory.duration_s"},

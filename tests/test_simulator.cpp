@@ -223,8 +223,7 @@ TEST(Simulate, TracesEverySampleFromTheInitialState) {
   EXPECT_EQ(trace.samples[0].n_minus, 0);
   // The corrected controller holds the start angle: the true force equals U_g.
   const Actuator truth = testing::LatexActuator();
-  EXPECT_NEAR(truth.Force(trace.samples[0].P_plus_pa[0], 0.05 * 0.1 / 0.16), GravityCompensationForce(arm, 0.1),
-              1e-6);
+  EXPECT_NEAR(truth.Force(trace.samples[0].P_plus_pa[0], 0.05 * 0.1 / 0.16), GravityCompensationForce(arm, 0.1), 1e-6);
   EXPECT_NEAR(r.final_state.theta_rad, 0.3, 0.01);  // a fast lift, still settling
 }
 
@@ -370,7 +369,7 @@ TEST(Simulate, RecruitmentBeatsSemuOnAOneUnitLift) {
 TEST(Simulate, StaticHoldShortfallNamesTheFirstAngle) {
   SimulationConfig c = Fig10Config(RecruitmentScheme::kBatch, ModelScenario::kCorrected, 1.0);
   EXPECT_FALSE(FindStaticHoldShortfall(c).has_value());  // Figure 10 is holdable
-  c.trajectory.theta_end_rad = 46.0 * kDeg;  // near the 46.84 deg no-load rotation
+  c.trajectory.theta_end_rad = 46.0 * kDeg;              // near the 46.84 deg no-load rotation
   const auto shortfall = FindStaticHoldShortfall(c);
   ASSERT_TRUE(shortfall.has_value());
   EXPECT_EQ(shortfall->bundle, BundleSide::kPlus);

@@ -31,7 +31,10 @@ namespace {
 
 class CountingTrace : public TraceSink {
  public:
-  void Record(const TraceSample& s) override { sum += s.theta_rad + s.P_plus_pa[0]; ++count; }
+  void Record(const TraceSample& s) override {
+    sum += s.theta_rad + s.P_plus_pa[0];
+    ++count;
+  }
   double sum = 0.0;
   long count = 0;
 };
@@ -39,7 +42,10 @@ class CountingTrace : public TraceSink {
 TEST(SimulatorAllocation, StepNeverAllocates) {
   // The counter works: a vector allocates.
   const long before_check = g_allocations.load();
-  { std::vector<double> v(10); EXPECT_EQ(v.size(), 10u); }
+  {
+    std::vector<double> v(10);
+    EXPECT_EQ(v.size(), 10u);
+  }
   ASSERT_GT(g_allocations.load(), before_check);
 
   for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly, RecruitmentScheme::kSemu}) {

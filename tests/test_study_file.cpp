@@ -63,12 +63,12 @@ TEST(ResolveStudyReferences, InlinesFilesWithOverridesAndProvenance) {
   ASSERT_TRUE(resolved["actuator"].is_object());
   EXPECT_EQ(resolved["actuator"]["l0_m"], 0.16);
   EXPECT_EQ(resolved["actuator"]["file"], kSource + "/data/latex_fam.json");
-  EXPECT_EQ(resolved["arm"]["M_ext_kg"], 0.5);   // override
-  EXPECT_EQ(resolved["arm"]["m_arm_kg"], 0.5);   // from the file
+  EXPECT_EQ(resolved["arm"]["M_ext_kg"], 0.5);  // override
+  EXPECT_EQ(resolved["arm"]["m_arm_kg"], 0.5);  // from the file
   EXPECT_EQ(resolved["arm"]["P_sys_Pa"], 600000);
   // Relative to the study file's folder.
-  const json nested = ResolveStudyReferences(json::parse(R"({"actuator": "../data/latex_fam.json"})"),
-                                             kSource + "/studies/x.json");
+  const json nested =
+      ResolveStudyReferences(json::parse(R"({"actuator": "../data/latex_fam.json"})"), kSource + "/studies/x.json");
   EXPECT_EQ(nested["actuator"]["file"], kSource + "/data/latex_fam.json");
   // Missing: the project defaults.
   const json defaults = ResolveStudyReferences(json::object(), "/nowhere/x.json");

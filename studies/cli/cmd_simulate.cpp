@@ -32,8 +32,8 @@ struct SimulateOptions {
   std::optional<std::string> scheme, scenario;
   std::optional<double> c_SF, s_F, s_eps, KP, KI, KD, Ts_s;
   std::optional<int> substeps, units;
-  std::optional<double> duration_s, theta_start_deg, theta_end_deg, range_deg, center_deg, hold_before_s,
-      hold_after_s, M_ext_kg, psys_kPa;
+  std::optional<double> duration_s, theta_start_deg, theta_end_deg, range_deg, center_deg, hold_before_s, hold_after_s,
+      M_ext_kg, psys_kPa;
 };
 
 /// Writes every K-th sample as a CSV row (units in the column names).
@@ -105,11 +105,11 @@ void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
 }
 
 nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfig& config, const SimulationResult& r,
-                          double wall_s, const std::string& csv_file) {
+                                  double wall_s, const std::string& csv_file) {
   nlohmann::ordered_json transitions = nlohmann::ordered_json::array();
   for (const Transition& t : r.transitions) {
-    transitions.push_back({{"bundle", std::string(BundleSideName(t.bundle))}, {"t_s", t.t_s}, {"from", t.from},
-                           {"to", t.to}});
+    transitions.push_back(
+        {{"bundle", std::string(BundleSideName(t.bundle))}, {"t_s", t.t_s}, {"from", t.from}, {"to", t.to}});
   }
   const ControllerModelSpec& m = config.controller_model;
   return {{"name", name},
@@ -142,7 +142,8 @@ void RunSimulate(const SimulateOptions& o) {
     std::string names;
     for (const StudyRun& run : runs) names += (names.empty() ? "" : ", ") + run.name;
     std::erase_if(runs, [&](const StudyRun& run) { return run.name != o.run; });
-    if (runs.empty()) throw InputError("--run: no run named \"" + o.run + "\" in " + o.study_file + " (runs: " + names + ")");
+    if (runs.empty())
+      throw InputError("--run: no run named \"" + o.run + "\" in " + o.study_file + " (runs: " + names + ")");
   }
   // Validate every run before simulating any, so a bad run fails fast.
   std::vector<SimulationConfig> configs;
@@ -152,7 +153,8 @@ void RunSimulate(const SimulateOptions& o) {
   }
   EnsureDirectory(o.out_dir);
 
-  nlohmann::ordered_json summary = {{"study", o.study_file}, {"every", o.every}, {"runs", nlohmann::ordered_json::array()}};
+  nlohmann::ordered_json summary = {
+      {"study", o.study_file}, {"every", o.every}, {"runs", nlohmann::ordered_json::array()}};
   for (size_t i = 0; i < runs.size(); ++i) {
     const std::string& name = runs[i].name;
     const SimulationConfig& config = configs[i];
@@ -174,11 +176,11 @@ void RunSimulate(const SimulateOptions& o) {
     summary["runs"].push_back(RunSummary(name, config, result, wall_s, csv_file));
     WriteFileAtomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");  // after every run
     std::ostringstream line;
-    line << "famvr: simulate: " << name << ": " << SchemeName(config.scheme) << ", efficiency "
-         << result.efficiency << ", IAE " << result.IAE_rad_s << " rad s, max error " << result.max_abs_error_deg
-         << " deg, switches +" << result.switches_plus << "/-" << result.switches_minus << ", reversals +"
-         << result.reversals_plus << "/-" << result.reversals_minus << ", chatter "
-         << (result.chatter ? "yes" : "no") << ", " << result.steps << " steps in " << wall_s << " s\n";
+    line << "famvr: simulate: " << name << ": " << SchemeName(config.scheme) << ", efficiency " << result.efficiency
+         << ", IAE " << result.IAE_rad_s << " rad s, max error " << result.max_abs_error_deg << " deg, switches +"
+         << result.switches_plus << "/-" << result.switches_minus << ", reversals +" << result.reversals_plus << "/-"
+         << result.reversals_minus << ", chatter " << (result.chatter ? "yes" : "no") << ", " << result.steps
+         << " steps in " << wall_s << " s\n";
     std::cerr << line.str();
   }
 }
@@ -198,7 +200,8 @@ void RegisterSimulateCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--run", o->run, "simulate only the run with this name");
   cmd->add_option("--scheme", o->scheme, "recruitment scheme: batch, orderly or semu");
-  cmd->add_option("--scenario", o->scenario, "controller model scenario (MODEL.md section 7), e.g. corrected, under_eps");
+  cmd->add_option("--scenario", o->scenario,
+                  "controller model scenario (MODEL.md section 7), e.g. corrected, under_eps");
   cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF")->check(GreaterThan(0.0));
   cmd->add_option("--s-f", o->s_F, "controller scale s_F of F_fit")->check(GreaterThan(0.0));
   cmd->add_option("--s-eps", o->s_eps, "controller scale s_eps of eps_fit")->check(GreaterThan(0.0));
