@@ -10,5 +10,6 @@ void RegisterSensitivityCommand(CLI::App& app);
 void RegisterControlMapCommand(CLI::App& app);
 void RegisterTransitionMapCommand(CLI::App& app);
 void RegisterForceStrainCommand(CLI::App& app);
+void RegisterSimulateCommand(CLI::App& app);
 
 }  // namespace famvr::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterControlMapCommand(app);
   famvr::cli::RegisterTransitionMapCommand(app);
   famvr::cli::RegisterForceStrainCommand(app);
+  famvr::cli::RegisterSimulateCommand(app);
 
   try {
     app.parse(argc, argv);
