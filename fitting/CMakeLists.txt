@@ -1,0 +1,9 @@
+# libfamvr_fitting: F_fit / eps_fit from characterization data with Ceres (issue 3),
+# the characterization CSV reader, and synthetic characterization data.
+add_library(famvr_fitting
+  quantiles.cpp
+  characterization_csv.cpp
+  synthetic_characterization.cpp
+  actuator_fit.cpp
+)
+target_link_libraries(famvr_fitting PUBLIC famvr_core Ceres::ceres Eigen3::Eigen)

@@ -17,7 +17,9 @@ target_compile_definitions(famvr_cli_common PRIVATE FAMVR_DATA_DIR="${PROJECT_SO
 add_executable(famvr
   cli/main.cpp
   cli/cmd_actuator.cpp
+  cli/cmd_fit.cpp
+  cli/cmd_synthesize_characterization.cpp
 )
-target_link_libraries(famvr PRIVATE famvr_cli_common)
+target_link_libraries(famvr PRIVATE famvr_cli_common famvr_fitting)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

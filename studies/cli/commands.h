@@ -6,5 +6,7 @@
 namespace famvr::cli {
 
 void RegisterActuatorCommand(CLI::App& app);
+void RegisterFitCommand(CLI::App& app);
+void RegisterSynthesizeCharacterizationCommand(CLI::App& app);
 
 }  // namespace famvr::cli

@@ -14,10 +14,46 @@ std::string Kpa(double p_pa) {
 }
 }  // namespace
 
+namespace {
+/// The optional statistics `famvr fit` writes next to a fit (covariance, rmse, r2, n,
+/// pressure_range_Pa): validated when present, not used by the model.
+void ValidateFitStatistics(const FieldReader& fit, size_t coefficients) {
+  if (fit.Has("covariance")) {
+    const nlohmann::json& rows = fit.Get("covariance");
+    if (!rows.is_array() || rows.size() != coefficients) {
+      fit.Fail("covariance", "expected a " + std::to_string(coefficients) + " x " + std::to_string(coefficients) +
+                                 " array (one row per coefficient), got " + JsonValueText(rows));
+    }
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const nlohmann::json& row = rows[i];
+      if (!row.is_array() || row.size() != coefficients) {
+        fit.Fail("covariance", "row " + std::to_string(i) + " must have " + std::to_string(coefficients) +
+                                   " numbers, got " + JsonValueText(row));
+      }
+      for (const nlohmann::json& x : row) {
+        if (!x.is_number() || !std::isfinite(x.get<double>())) {
+          fit.Fail("covariance", "row " + std::to_string(i) + " holds a non-number " + JsonValueText(x));
+        }
+      }
+    }
+  }
+  if (fit.Has("rmse")) fit.NonNegativeNumber("rmse");
+  if (fit.Has("r2")) fit.Number("r2");
+  if (fit.Has("n")) fit.Integer("n", 1, 1 << 30);
+  if (fit.Has("pressure_range_Pa")) {
+    const std::vector<double> range = fit.NumberArray("pressure_range_Pa");
+    if (range.size() != 2 || !(range[0] >= 0.0 && range[1] >= range[0])) {
+      fit.Fail("pressure_range_Pa", "expected [lo, hi] with 0 <= lo <= hi, got " + JsonValueText(fit.Get("pressure_range_Pa")));
+    }
+  }
+}
+}  // namespace
+
 FitCurve ParseFitCurve(const FieldReader& fit) {
-  fit.RejectUnknownKeys({"model", "coefficients"});
+  fit.RejectUnknownKeys({"model", "coefficients", "covariance", "rmse", "r2", "n", "pressure_range_Pa"});
   const std::string model = fit.String("model");
   const std::vector<double> c = fit.NumberArray("coefficients");
+  ValidateFitStatistics(fit, c.size());
   if (model == "polynomial") {
     if (c.empty() || c.size() > static_cast<size_t>(FitCurve::kMaxCoefficients)) {
       fit.Fail("coefficients", "a polynomial needs 1 to " + std::to_string(FitCurve::kMaxCoefficients) +

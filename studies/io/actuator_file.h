@@ -22,7 +22,9 @@ struct ActuatorData {
 inline constexpr double kMagicAngleDeg = 54.735610317245346;
 
 /// Reads a fit object {"model": "polynomial"|"log", "coefficients": [...]}
-/// (polynomial coefficients ascending in Pa; log: [c1, c2] of c1 ln(1 + P / c2)).
+/// (polynomial coefficients ascending in Pa; log: [c1, c2] of c1 ln(1 + P / c2)), and
+/// optionally the statistics `famvr fit` writes (covariance, rmse, r2, n, pressure_range_Pa),
+/// validated but not used.
 FitCurve ParseFitCurve(const FieldReader& fit);
 nlohmann::json FitCurveToJson(const FitCurve& fit);
 

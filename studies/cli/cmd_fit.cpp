@@ -1,0 +1,227 @@
+// famvr fit: F_fit(P) and eps_fit(P) from characterization data (MODEL.md section 11,
+// use 1), with covariance and 95 % bands of the curves and of kappa_F (E13), kappa_eps (E14).
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "fitting/actuator_fit.h"
+#include "fitting/characterization_csv.h"
+#include "studies/cli/cli_common.h"
+#include "studies/cli/commands.h"
+#include "studies/io/actuator_file.h"
+#include "studies/io/atomic_file.h"
+#include "studies/io/number_format.h"
+
+namespace famvr::cli {
+
+namespace {
+
+constexpr int kCurveGridPoints = 51;
+
+struct FitCommandOptions {
+  std::string data_file;
+  std::string out_file;
+  std::optional<std::string> actuator_file;
+  int force_order = 2;
+  int strain_order = 3;
+  std::string strain_model = "polynomial";
+  std::string loss = "none";
+  std::optional<double> loss_scale;
+  bool with_constant = false;
+};
+
+/// FIT.json -> FIT.<suffix>; other names get the suffix appended.
+std::string SiblingPath(const std::string& out, const std::string& suffix) {
+  const std::string ext = ".json";
+  if (out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0) {
+    return out.substr(0, out.size() - ext.size()) + "." + suffix;
+  }
+  return out + "." + suffix;
+}
+
+nlohmann::json FitObject(const CurveFit& fit) {
+  nlohmann::json j = FitCurveToJson(fit.curve);
+  nlohmann::json covariance = nlohmann::json::array();
+  for (int i = 0; i < fit.covariance.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int k = 0; k < fit.covariance.cols(); ++k) row.push_back(fit.covariance(i, k));
+    covariance.push_back(row);
+  }
+  j["covariance"] = covariance;
+  j["rmse"] = fit.rmse;
+  j["r2"] = fit.r2;
+  j["n"] = fit.n;
+  j["pressure_range_Pa"] = {fit.pressure_min_pa, fit.pressure_max_pa};
+  return j;
+}
+
+std::string Kpa(double p) { return FormatNumber(p / 1e3) + " kPa"; }
+
+std::string CurvesCsv(const FitSummary& summary, const ActuatorGeometry& geometry) {
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (const auto* fit : {&summary.blocked_force, &summary.free_strain}) {
+    if (!fit->has_value()) continue;
+    lo = std::min(lo, (*fit)->pressure_min_pa);
+    hi = std::max(hi, (*fit)->pressure_max_pa);
+  }
+  std::string out = "pressure_kPa";
+  if (summary.blocked_force) {
+    out += ",blocked_force_N,blocked_force_lo_N,blocked_force_hi_N,kappa_F,kappa_F_lo,kappa_F_hi";
+  }
+  if (summary.free_strain) out += ",free_strain,free_strain_lo,free_strain_hi,kappa_eps,kappa_eps_lo,kappa_eps_hi";
+  out += "\n";
+  // kappa_F and kappa_eps are defined for P > 0: a grid from P = 0 starts one step in.
+  const bool from_zero = !(lo > 0.0);
+  for (int i = 0; i < kCurveGridPoints; ++i) {
+    const double p = from_zero ? hi * (i + 1) / kCurveGridPoints : lo + (hi - lo) * i / (kCurveGridPoints - 1);
+    out += FormatNumber(p / 1e3);
+    const auto add = [&out](const BandPoint& b) {
+      out += "," + FormatNumber(b.value) + "," + FormatNumber(b.lower()) + "," + FormatNumber(b.upper());
+    };
+    if (summary.blocked_force) {
+      add(summary.blocked_force->Band(p));
+      add(KappaFBand(geometry, *summary.blocked_force, p));
+    }
+    if (summary.free_strain) {
+      add(summary.free_strain->Band(p));
+      add(KappaEpsBand(geometry, *summary.free_strain, p));
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string ResidualsCsv(const FitSummary& summary) {
+  std::string out = "curve,line,pressure_kPa,measured,fitted,residual\n";
+  for (const auto* fit : {&summary.blocked_force, &summary.free_strain}) {
+    if (!fit->has_value()) continue;
+    const CurveFit& f = **fit;
+    for (size_t i = 0; i < f.data.size(); ++i) {
+      out += f.name + "," + std::to_string(f.data[i].line) + "," + FormatNumber(f.data[i].pressure_pa / 1e3) + "," +
+             FormatNumber(f.data[i].value) + "," + FormatNumber(f.curve(f.data[i].pressure_pa)) + "," +
+             FormatNumber(f.residuals[i]) + "\n";
+    }
+  }
+  return out;
+}
+
+void RunFit(const FitCommandOptions& o) {
+  FitOptions options;
+  options.force_order = o.force_order;
+  options.strain_order = o.strain_order;
+  options.strain_model = o.strain_model == "log" ? FitModel::kLogarithmic : FitModel::kPolynomial;
+  options.with_constant = o.with_constant;
+  options.loss = o.loss == "huber" ? FitLoss::kHuber : o.loss == "cauchy" ? FitLoss::kCauchy : FitLoss::kNone;
+  if (o.loss_scale) {
+    if (options.loss == FitLoss::kNone) throw InputError("--loss-scale needs --loss huber or --loss cauchy");
+    options.loss_scale = *o.loss_scale;
+  }
+
+  const CharacterizationData data = ReadCharacterizationCsv(o.data_file);
+  std::optional<ActuatorData> base;
+  if (o.actuator_file) base = LoadActuatorFile(*o.actuator_file);
+  const ActuatorGeometry geometry =
+      base ? base->actuator.geometry() : LoadActuatorFile(DefaultActuatorFile()).actuator.geometry();
+  FitSummary summary = FitCharacterization(data, options);
+
+  std::string description = "famvr fit of " + o.data_file;
+  if (summary.blocked_force) description += "; blocked force: polynomial order " + std::to_string(o.force_order);
+  if (summary.free_strain) {
+    description += "; free strain: " + (options.strain_model == FitModel::kLogarithmic
+                                            ? std::string("log")
+                                            : "polynomial order " + std::to_string(o.strain_order));
+  }
+  description += std::string("; ") + (o.with_constant ? "with constant" : "through the origin") + "; loss " + o.loss;
+
+  nlohmann::json out;
+  if (base) {
+    ActuatorData refit = *base;
+    refit.name = base->name + " (refit)";
+    refit.source = description + "; geometry and pressure range from " + *o.actuator_file;
+    refit.actuator = Actuator(base->actuator.geometry(),
+                              summary.blocked_force ? summary.blocked_force->curve : base->actuator.blocked_force_fit(),
+                              summary.free_strain ? summary.free_strain->curve : base->actuator.free_strain_fit());
+    out = ActuatorToJson(refit);
+    for (const auto* fit : {&summary.blocked_force, &summary.free_strain}) {
+      if (!fit->has_value()) continue;
+      const CurveFit& f = **fit;
+      if (base->pressure_max_pa > f.pressure_max_pa) {
+        summary.warnings.push_back(f.name + ": used up to " + Kpa(base->pressure_max_pa) + " (" + *o.actuator_file +
+                                   "), beyond the data range " + Kpa(f.pressure_min_pa) + " to " +
+                                   Kpa(f.pressure_max_pa));
+      }
+      if (f.with_constant && base->pressure_min_pa < f.pressure_min_pa) {
+        summary.warnings.push_back(f.name + ": used from " + Kpa(base->pressure_min_pa) +
+                                   ", below the data range starting at " + Kpa(f.pressure_min_pa));
+      }
+      out[f.name] = FitObject(f);
+    }
+    // The file must work with every other command: load it back before writing.
+    try {
+      ParseActuatorJson(out, o.out_file);
+    } catch (const InputError& e) {
+      throw InputError(std::string("the fit does not make a valid actuator over ") + *o.actuator_file +
+                       "'s pressure range: " + e.what());
+    }
+  } else {
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+    out["source"] = description;
+    for (const auto* fit : {&summary.blocked_force, &summary.free_strain}) {
+      if (!fit->has_value()) continue;
+      out[(*fit)->name] = FitObject(**fit);
+      lo = std::min(lo, (*fit)->pressure_min_pa);
+      hi = std::max(hi, (*fit)->pressure_max_pa);
+    }
+    out["pressure_range_Pa"] = {lo, hi};
+  }
+
+  const std::string curves_file = SiblingPath(o.out_file, "curves.csv");
+  const std::string residuals_file = SiblingPath(o.out_file, "residuals.csv");
+  const std::string curves = CurvesCsv(summary, geometry);
+  const std::string residuals = ResidualsCsv(summary);
+  WriteFileAtomically(o.out_file, out.dump(2) + "\n");
+  WriteFileAtomically(curves_file, curves);
+  WriteFileAtomically(residuals_file, residuals);
+  std::cerr << summary.BriefReport() << "famvr fit: wrote " << o.out_file << ", " << curves_file << ", "
+            << residuals_file << "\n";
+}
+
+}  // namespace
+
+void RegisterFitCommand(CLI::App& app) {
+  auto o = std::make_shared<FitCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "fit",
+      "Fit the blocked force F_fit(P) and free strain eps_fit(P) (MODEL.md section 3) to lab data with\n"
+      "Ceres; writes FIT.json (fits, covariance, RMSE, R^2), FIT.curves.csv (curves, kappa_F, kappa_eps\n"
+      "and their 95 % bands) and FIT.residuals.csv; a brief report goes to stderr.");
+  cmd->add_option("--data", o->data_file,
+                  "characterization CSV: pressure_kPa|pressure_Pa|pressure_bar, blocked_force_N and/or free_strain")
+      ->required();
+  cmd->add_option("--out", o->out_file, "output FIT.json (FIT.curves.csv, FIT.residuals.csv next to it)")->required();
+  cmd->add_option("--actuator", o->actuator_file,
+                  "BASE.json: write a complete actuator file with BASE's geometry and the new fits");
+  cmd->add_option("--force-order", o->force_order, "polynomial order of the blocked force")
+      ->check(CLI::Range(1, FitCurve::kMaxCoefficients - 1))
+      ->capture_default_str();
+  cmd->add_option("--strain-order", o->strain_order, "polynomial order of the free strain")
+      ->check(CLI::Range(1, FitCurve::kMaxCoefficients - 1))
+      ->capture_default_str();
+  cmd->add_option("--strain-model", o->strain_model, "free-strain model: polynomial, or log: c1 ln(1 + P / c2)")
+      ->check(CLI::IsMember({"polynomial", "log"}))
+      ->capture_default_str();
+  cmd->add_option("--loss", o->loss, "robust loss: none, huber, cauchy")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}))
+      ->capture_default_str();
+  cmd->add_option("--loss-scale", o->loss_scale,
+                  "robust loss scale in noise standard deviations (1.4826 MAD of the plain fit's residuals);\n"
+                  "default 1.345 (huber), 2.385 (cauchy)")
+      ->check(GreaterThan(0.0));
+  cmd->add_flag("--with-constant", o->with_constant, "polynomials get a constant term (default: through the origin)");
+  cmd->callback([o] { RunFit(*o); });
+}
+
+}  // namespace famvr::cli

@@ -1,0 +1,78 @@
+// famvr synthesize-characterization: synthetic lab data of an actuator with the
+// noise model of fitting/synthetic_characterization.h (regenerates data/latex_characterization.csv).
+
+#include <iostream>
+#include <memory>
+
+#include "fitting/synthetic_characterization.h"
+#include "studies/cli/cli_common.h"
+#include "studies/cli/commands.h"
+#include "studies/io/actuator_file.h"
+#include "studies/io/atomic_file.h"
+#include "studies/io/number_format.h"
+
+namespace famvr::cli {
+
+namespace {
+
+struct SynthesizeOptions {
+  std::string actuator_file = DefaultActuatorFile();
+  std::string out_file;
+  std::uint64_t seed = SyntheticOptions{}.seed;
+  int repeats = SyntheticOptions{}.repeats;
+  double force_sigma_n = SyntheticOptions{}.force_sigma_n;
+  double strain_sigma = SyntheticOptions{}.strain_sigma;
+};
+
+void RunSynthesize(const SynthesizeOptions& o) {
+  const ActuatorData truth = LoadActuatorFile(o.actuator_file);
+  SyntheticOptions options;
+  options.seed = o.seed;
+  options.repeats = o.repeats;
+  options.force_sigma_n = o.force_sigma_n;
+  options.strain_sigma = o.strain_sigma;
+  for (const double p : options.pressures_pa) {
+    if (p > truth.pressure_max_pa) {
+      throw InputError(o.actuator_file + ": the synthetic pressures reach 700 kPa, beyond the actuator's range (" +
+                       FormatNumber(truth.pressure_max_pa / 1e3) + " kPa)");
+    }
+  }
+  const CharacterizationData data = SynthesizeCharacterization(truth.actuator, options);
+  const std::string sigma_f = FormatNumber(o.force_sigma_n), sigma_eps = FormatNumber(o.strain_sigma);
+  const std::vector<std::string> comment = {
+      "SYNTHETIC characterization data (not measured): " + truth.name,
+      "generated from its fits F_fit(P), eps_fit(P) (MODEL.md section 3) at 50, 100, ..., 700 kPa, " +
+          std::to_string(o.repeats) + " repeats each",
+      "noise: F = F_fit(P) + " + sigma_f + " N * z, eps = eps_fit(P) + " + sigma_eps +
+          " * w, z, w ~ N(0, 1) independent (mt19937_64 + Box-Muller), rounded to 0.01 N and 1e-5",
+      "regenerate: famvr synthesize-characterization --seed " + std::to_string(o.seed) + " --repeats " +
+          std::to_string(o.repeats) + " --force-sigma-N " + sigma_f + " --strain-sigma " + sigma_eps +
+          " --out FILE",
+  };
+  WriteFileAtomically(o.out_file, CharacterizationCsvText(data, comment));
+  std::cerr << "famvr synthesize-characterization: wrote " << data.blocked_force.size() << " rows (seed " << o.seed
+            << ") to " << o.out_file << "\n";
+}
+
+}  // namespace
+
+void RegisterSynthesizeCharacterizationCommand(CLI::App& app) {
+  auto o = std::make_shared<SynthesizeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "synthesize-characterization",
+      "Write synthetic characterization data (blocked force and free strain at 50 ... 700 kPa with\n"
+      "Gaussian noise of known sigma, deterministic for a seed) for `famvr fit`.");
+  cmd->add_option("--actuator", o->actuator_file, "generating actuator file (JSON)")->capture_default_str();
+  cmd->add_option("--out", o->out_file, "output CSV")->required();
+  cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+  cmd->add_option("--repeats", o->repeats, "measurements per pressure")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--force-sigma-N", o->force_sigma_n, "standard deviation of the blocked-force noise [N]")
+      ->check(AtLeast(0.0))
+      ->capture_default_str();
+  cmd->add_option("--strain-sigma", o->strain_sigma, "standard deviation of the free-strain noise [-]")
+      ->check(AtLeast(0.0))
+      ->capture_default_str();
+  cmd->callback([o] { RunSynthesize(*o); });
+}
+
+}  // namespace famvr::cli
