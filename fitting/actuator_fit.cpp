@@ -283,7 +283,7 @@ CurveFit FitOneCurve(std::span<const Measurement> data, std::string name, FitMod
     for (int j = 0; j < n; ++j) deviations[j] = std::abs(residuals[j] - center);
     double sigma_hat = 1.4826 * Median(deviations);
     if (!(sigma_hat > 0.0)) sigma_hat = fit.sigma > 0.0 ? fit.sigma : 1.0;
-    const double scale = options.loss_scale > 0.0 ? options.loss_scale
+    const double scale = options.loss_scale > 0.0          ? options.loss_scale
                          : options.loss == FitLoss::kHuber ? 1.345
                                                            : 2.385;
     ceres::LossFunction* loss = options.loss == FitLoss::kHuber
@@ -348,8 +348,8 @@ std::string MonotonicityWarning(const CurveFit& fit, double p_max_pa) {
       message << fit.name << ": the fit is not positive on (0, " << p_max_pa / 1e3 << " kPa]: " << y << " at "
               << p / 1e3 << " kPa";
     } else if (!(y > previous)) {
-      message << fit.name << ": the fit is not increasing on [0, " << p_max_pa / 1e3 << " kPa]: it falls at "
-              << p / 1e3 << " kPa";
+      message << fit.name << ": the fit is not increasing on [0, " << p_max_pa / 1e3 << " kPa]: it falls at " << p / 1e3
+              << " kPa";
     }
     if (!message.str().empty()) return message.str();
     previous = y;
@@ -361,23 +361,24 @@ FitSummary FitCharacterization(const CharacterizationData& data, const FitOption
   FitSummary summary;
   summary.source = data.source;
   if (data.has_blocked_force_column) {
-    summary.blocked_force = FitOneCurve(data.blocked_force, "blocked_force", FitModel::kPolynomial,
-                                        options.force_order, options, data.source);
+    summary.blocked_force = FitOneCurve(data.blocked_force, "blocked_force", FitModel::kPolynomial, options.force_order,
+                                        options, data.source);
   }
   if (data.has_free_strain_column) {
     summary.free_strain =
         FitOneCurve(data.free_strain, "free_strain", options.strain_model, options.strain_order, options, data.source);
     if (options.strain_model == FitModel::kLogarithmic && options.with_constant) {
-      summary.warnings.push_back("free_strain: --with-constant applies to polynomials only; the log model passes "
-                                 "through the origin");
+      summary.warnings.push_back(
+          "free_strain: --with-constant applies to polynomials only; the log model passes "
+          "through the origin");
     }
   }
   for (const std::optional<CurveFit>* fit : {&summary.blocked_force, &summary.free_strain}) {
     if (!fit->has_value()) continue;
     const std::string warning = MonotonicityWarning(**fit, (*fit)->pressure_max_pa);
     if (!warning.empty()) summary.warnings.push_back(warning);
-    if (!(*fit)->converged) summary.warnings.push_back((*fit)->name + ": the solver did not converge: " +
-                                                       (*fit)->solver_report);
+    if (!(*fit)->converged)
+      summary.warnings.push_back((*fit)->name + ": the solver did not converge: " + (*fit)->solver_report);
   }
   return summary;
 }

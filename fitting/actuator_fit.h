@@ -53,8 +53,8 @@ struct BandPoint {
 /// The fit of one curve.
 class CurveFit {
  public:
-  std::string name;       ///< "blocked_force" or "free_strain"
-  FitCurve curve;         ///< coefficients for P in Pa (polynomial: ascending from P^0)
+  std::string name;  ///< "blocked_force" or "free_strain"
+  FitCurve curve;    ///< coefficients for P in Pa (polynomial: ascending from P^0)
   /// Covariance of curve.coefficients() (Pa units); rows/columns of a fixed c_0 = 0 are zero.
   Eigen::MatrixXd covariance;
   int n = 0;              ///< points

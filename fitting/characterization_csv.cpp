@@ -71,7 +71,8 @@ CharacterizationData ParseCharacterizationCsv(std::string_view text, const std::
   size_t start = 0;
   while (start < text.size()) {
     const size_t end = text.find('\n', start);
-    const std::string_view line = text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
+    const std::string_view line =
+        text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
     start = end == std::string_view::npos ? text.size() : end + 1;
     ++line_number;
     const std::string_view content = Trim(line);
@@ -98,8 +99,8 @@ CharacterizationData ParseCharacterizationCsv(std::string_view text, const std::
           data.has_free_strain_column = true;
           columns.push_back(Column::kFreeStrain);
         } else {
-          where.Fail("unknown column \"" + std::string(name) + "\" in the header (known: " + std::string(kKnownColumns) +
-                     ")");
+          where.Fail("unknown column \"" + std::string(name) +
+                     "\" in the header (known: " + std::string(kKnownColumns) + ")");
         }
       }
       if (pressure_columns == 0) {

@@ -36,9 +36,9 @@ class GaussianGenerator {
 struct SyntheticOptions {
   std::uint64_t seed = 20240611;
   std::vector<double> pressures_pa = DefaultPressures();  ///< 50, 100, ..., 700 kPa
-  int repeats = 3;                                       ///< measurements per pressure
-  double force_sigma_n = 2.0;                            ///< sigma_F [N]
-  double strain_sigma = 0.002;                           ///< sigma_eps [-]
+  int repeats = 3;                                        ///< measurements per pressure
+  double force_sigma_n = 2.0;                             ///< sigma_F [N]
+  double strain_sigma = 0.002;                            ///< sigma_eps [-]
   /// Add this to a fraction `outlier_fraction` of the force and strain values
   /// (every k-th row, k = round(1 / fraction)), in units of sigma; 0 = none.
   double outlier_fraction = 0.0;

@@ -71,9 +71,9 @@ TEST(GaussianGenerator, IsDeterministicAndStandardNormal) {
     sum4 += z * z * z * z;
     beyond += std::abs(z) > 1.959963984540054;
   }
-  EXPECT_NEAR(sum / kDraws, 0.0, 0.01);           // se 0.0022
-  EXPECT_NEAR(sum2 / kDraws, 1.0, 0.015);         // se 0.0032
-  EXPECT_NEAR(sum4 / kDraws, 3.0, 0.1);           // kurtosis of the normal
+  EXPECT_NEAR(sum / kDraws, 0.0, 0.01);    // se 0.0022
+  EXPECT_NEAR(sum2 / kDraws, 1.0, 0.015);  // se 0.0032
+  EXPECT_NEAR(sum4 / kDraws, 3.0, 0.1);    // kurtosis of the normal
   EXPECT_NEAR(double(beyond) / kDraws, 0.05, 0.003);
 }
 
@@ -211,9 +211,9 @@ TEST(Fitting, NinetyFivePercentBandsCoverTheGeneratingCurve) {
     }
   }
   const double total = kRepeats * kGrid;
-  std::cout << "[ measured ] 95 % band coverage over " << kRepeats << " repeats x " << kGrid
-            << " pressures: F_fit " << covered_force / total << ", eps_fit " << covered_strain / total
-            << ", kappa_F " << covered_kappa_f / total << ", kappa_eps " << covered_kappa_eps / total << "\n";
+  std::cout << "[ measured ] 95 % band coverage over " << kRepeats << " repeats x " << kGrid << " pressures: F_fit "
+            << covered_force / total << ", eps_fit " << covered_strain / total << ", kappa_F "
+            << covered_kappa_f / total << ", kappa_eps " << covered_kappa_eps / total << "\n";
   for (const int covered : {covered_force, covered_strain, covered_kappa_f, covered_kappa_eps}) {
     EXPECT_GE(covered / total, 0.90);
     EXPECT_LE(covered / total, 0.99);  // a band too wide to be a 95 % band fails too
@@ -337,8 +337,8 @@ TEST(CharacterizationCsv, EveryInputErrorNamesFileLineAndText) {
 }
 
 TEST(CharacterizationCsv, FewerPointsThanParametersIsAnError) {
-  const CharacterizationData data =
-      ParseCharacterizationCsv("pressure_kPa,free_strain,blocked_force_N\n100,0.1,60\n200,0.18,\n300,,200\n", "lab.csv");
+  const CharacterizationData data = ParseCharacterizationCsv(
+      "pressure_kPa,free_strain,blocked_force_N\n100,0.1,60\n200,0.18,\n300,,200\n", "lab.csv");
   try {
     FitCharacterization(data, FitOptions{});
     ADD_FAILURE() << "no error";
@@ -348,8 +348,8 @@ TEST(CharacterizationCsv, FewerPointsThanParametersIsAnError) {
     EXPECT_NE(message.find("2 parameters"), std::string::npos) << message;
   }
   // Enough rows but too few distinct pressures for a cubic.
-  const CharacterizationData repeated = ParseCharacterizationCsv(
-      "pressure_kPa,free_strain\n100,0.1\n100,0.11\n200,0.18\n200,0.19\n200,0.2\n", "lab.csv");
+  const CharacterizationData repeated =
+      ParseCharacterizationCsv("pressure_kPa,free_strain\n100,0.1\n100,0.11\n200,0.18\n200,0.19\n200,0.2\n", "lab.csv");
   try {
     FitCharacterization(repeated, FitOptions{});
     ADD_FAILURE() << "no error";

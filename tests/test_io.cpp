@@ -137,6 +137,31 @@ TEST(ActuatorFile, SupplyPressureMustBeInsideTheFitRange) {
   }
 }
 
+TEST(ActuatorFile, FitStatisticsFromFamvrFitAreAcceptedAndValidated) {
+  json j = ReadJsonFile(kActuatorFile);
+  j["blocked_force"]["covariance"] = {{0, 0, 0}, {0, 1e-12, -1e-17}, {0, -1e-17, 3e-23}};
+  j["blocked_force"]["rmse"] = 2.0;
+  j["blocked_force"]["r2"] = 0.9997;
+  j["blocked_force"]["n"] = 42;
+  j["blocked_force"]["pressure_range_Pa"] = {50000, 700000};
+  EXPECT_NEAR(ParseActuatorJson(j, "stats.json").actuator.BlockedForce(600e3), 371.0, 0.1);
+  const auto with_stats = [&j](const std::function<void(json&)>& edit) {
+    return [&j, edit](json& k) {
+      k = j;
+      edit(k);
+    };
+  };
+  ExpectActuatorError(with_stats([](json& k) { k["blocked_force"]["covariance"] = {{1, 0}, {0, 1}}; }),
+                      {"\"blocked_force.covariance\"", "3 x 3"});
+  ExpectActuatorError(with_stats([](json& k) { k["blocked_force"]["covariance"][1] = {0, "x", 0}; }),
+                      {"\"blocked_force.covariance\"", "non-number"});
+  ExpectActuatorError(with_stats([](json& k) { k["blocked_force"]["rmse"] = -1; }), {"\"blocked_force.rmse\"", "-1"});
+  ExpectActuatorError(with_stats([](json& k) { k["blocked_force"]["n"] = 0.5; }), {"\"blocked_force.n\"", "integer"});
+  ExpectActuatorError(with_stats([](json& k) { k["blocked_force"]["pressure_range_Pa"] = {5, 1}; }),
+                      {"\"blocked_force.pressure_range_Pa\"", "[lo, hi]"});
+  ExpectActuatorError(with_stats([](json& k) { k["blocked_force"]["sigma"] = 1; }), {"sigma"});
+}
+
 TEST(ArmFile, EveryFieldIsValidated) {
   ExpectArmError([](json& j) { j["r_pulley_m"] = -0.05; }, {"\"r_pulley_m\"", "-0.05"});
   ExpectArmError([](json& j) { j["m_pulley_kg"] = -1; }, {"\"m_pulley_kg\"", ">= 0"});

@@ -46,8 +46,7 @@ void RunSynthesize(const SynthesizeOptions& o) {
       "noise: F = F_fit(P) + " + sigma_f + " N * z, eps = eps_fit(P) + " + sigma_eps +
           " * w, z, w ~ N(0, 1) independent (mt19937_64 + Box-Muller), rounded to 0.01 N and 1e-5",
       "regenerate: famvr synthesize-characterization --seed " + std::to_string(o.seed) + " --repeats " +
-          std::to_string(o.repeats) + " --force-sigma-N " + sigma_f + " --strain-sigma " + sigma_eps +
-          " --out FILE",
+          std::to_string(o.repeats) + " --force-sigma-N " + sigma_f + " --strain-sigma " + sigma_eps + " --out FILE",
   };
   WriteFileAtomically(o.out_file, CharacterizationCsvText(data, comment));
   std::cerr << "famvr synthesize-characterization: wrote " << data.blocked_force.size() << " rows (seed " << o.seed
@@ -58,14 +57,16 @@ void RunSynthesize(const SynthesizeOptions& o) {
 
 void RegisterSynthesizeCharacterizationCommand(CLI::App& app) {
   auto o = std::make_shared<SynthesizeOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "synthesize-characterization",
-      "Write synthetic characterization data (blocked force and free strain at 50 ... 700 kPa with\n"
-      "Gaussian noise of known sigma, deterministic for a seed) for `famvr fit`.");
+  CLI::App* cmd =
+      app.add_subcommand("synthesize-characterization",
+                         "Write synthetic characterization data (blocked force and free strain at 50 ... 700 kPa with\n"
+                         "Gaussian noise of known sigma, deterministic for a seed) for `famvr fit`.");
   cmd->add_option("--actuator", o->actuator_file, "generating actuator file (JSON)")->capture_default_str();
   cmd->add_option("--out", o->out_file, "output CSV")->required();
   cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
-  cmd->add_option("--repeats", o->repeats, "measurements per pressure")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--repeats", o->repeats, "measurements per pressure")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   cmd->add_option("--force-sigma-N", o->force_sigma_n, "standard deviation of the blocked-force noise [N]")
       ->check(AtLeast(0.0))
       ->capture_default_str();
