@@ -12,9 +12,7 @@ std::string Kpa(double p_pa) {
   s << p_pa / 1e3 << " kPa";
   return s.str();
 }
-}  // namespace
 
-namespace {
 /// The optional statistics `famvr fit` writes next to a fit (covariance, rmse, r2, n,
 /// pressure_range_Pa): validated when present, not used by the model.
 void ValidateFitStatistics(const FieldReader& fit, size_t coefficients) {
@@ -63,8 +61,7 @@ FitCurve ParseFitCurve(const FieldReader& fit) {
     return FitCurve::Polynomial(c);
   }
   if (model == "log") {
-    if (c.size() != 2)
-      fit.Fail("coefficients", "the log model needs [c1, c2], got " + std::to_string(c.size()) + " values");
+    if (c.size() != 2) fit.Fail("coefficients", "the log model needs [c1, c2], got " + std::to_string(c.size()) + " values");
     if (!(c[1] > 0.0)) fit.Fail("coefficients", "the log model needs c2 > 0, got " + JsonValueText(c[1]));
     return FitCurve::Logarithmic(c[0], c[1]);
   }
@@ -116,8 +113,7 @@ ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file)
   g.alpha0_rad = top.NumberInRange("alpha0_deg", 0.0, kMagicAngleDeg) * std::numbers::pi / 180.0;
 
   const std::vector<double> range = top.NumberArray("pressure_range_Pa");
-  if (range.size() != 2)
-    top.Fail("pressure_range_Pa", "expected [lo, hi], got " + JsonValueText(top.Get("pressure_range_Pa")));
+  if (range.size() != 2) top.Fail("pressure_range_Pa", "expected [lo, hi], got " + JsonValueText(top.Get("pressure_range_Pa")));
   if (!(range[0] >= 0.0 && range[1] > range[0])) {
     top.Fail("pressure_range_Pa", "expected 0 <= lo < hi, got " + JsonValueText(top.Get("pressure_range_Pa")));
   }
