@@ -34,7 +34,9 @@ add_executable(famvr
   cli/cmd_transition_map.cpp
   cli/cmd_force_strain.cpp
   cli/cmd_simulate.cpp
+  cli/cmd_fit.cpp
+  cli/cmd_synthesize_characterization.cpp
 )
-target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies)
+target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -11,5 +11,7 @@ void RegisterControlMapCommand(CLI::App& app);
 void RegisterTransitionMapCommand(CLI::App& app);
 void RegisterForceStrainCommand(CLI::App& app);
 void RegisterSimulateCommand(CLI::App& app);
+void RegisterFitCommand(CLI::App& app);
+void RegisterSynthesizeCharacterizationCommand(CLI::App& app);
 
 }  // namespace famvr::cli

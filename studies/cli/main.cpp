@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterTransitionMapCommand(app);
   famvr::cli::RegisterForceStrainCommand(app);
   famvr::cli::RegisterSimulateCommand(app);
+  famvr::cli::RegisterFitCommand(app);
+  famvr::cli::RegisterSynthesizeCharacterizationCommand(app);
 
   try {
     app.parse(argc, argv);
