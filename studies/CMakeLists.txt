@@ -9,6 +9,16 @@ target_link_libraries(famvr_io PUBLIC famvr_core nlohmann_json::nlohmann_json)
 
 # libfamvr_studies: sensitivity, transition maps, sweeps, tuning (added by their issues).
 
+# libfamvr_sweep: parameter spaces, the parallel resumable sweep driver, result tables (issue 6).
+add_library(famvr_sweep
+  json_path.cpp
+  sweep_space.cpp
+  sweep_results.cpp
+  sweep_partial.cpp
+  sweep_driver.cpp
+)
+target_link_libraries(famvr_sweep PUBLIC famvr_io OpenMP::OpenMP_CXX)
+
 # The command-line program.
 add_library(famvr_cli_common cli/cli_common.cpp)
 target_link_libraries(famvr_cli_common PUBLIC famvr_io CLI11::CLI11)
@@ -17,7 +27,8 @@ target_compile_definitions(famvr_cli_common PRIVATE FAMVR_DATA_DIR="${PROJECT_SO
 add_executable(famvr
   cli/main.cpp
   cli/cmd_actuator.cpp
+  cli/cmd_merge.cpp
 )
-target_link_libraries(famvr PRIVATE famvr_cli_common)
+target_link_libraries(famvr PRIVATE famvr_cli_common famvr_sweep)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -6,5 +6,6 @@
 namespace famvr::cli {
 
 void RegisterActuatorCommand(CLI::App& app);
+void RegisterMergeCommand(CLI::App& app);
 
 }  // namespace famvr::cli

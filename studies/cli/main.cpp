@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("famvr ") + FAMVR_VERSION);
 
   famvr::cli::RegisterActuatorCommand(app);
+  famvr::cli::RegisterMergeCommand(app);
 
   try {
     app.parse(argc, argv);
