@@ -6,6 +6,10 @@
 namespace famvr::cli {
 
 void RegisterActuatorCommand(CLI::App& app);
+void RegisterSensitivityCommand(CLI::App& app);
+void RegisterControlMapCommand(CLI::App& app);
+void RegisterTransitionMapCommand(CLI::App& app);
+void RegisterForceStrainCommand(CLI::App& app);
 void RegisterMergeCommand(CLI::App& app);
 
 }  // namespace famvr::cli
