@@ -19,6 +19,16 @@ add_library(famvr_studies
 )
 target_link_libraries(famvr_studies PUBLIC famvr_core)
 
+# libfamvr_sweep: parameter spaces, the parallel resumable sweep driver, result tables (issue 6).
+add_library(famvr_sweep
+  json_path.cpp
+  sweep_space.cpp
+  sweep_results.cpp
+  sweep_partial.cpp
+  sweep_driver.cpp
+)
+target_link_libraries(famvr_sweep PUBLIC famvr_io OpenMP::OpenMP_CXX)
+
 # The command-line program.
 add_library(famvr_cli_common cli/cli_common.cpp)
 target_link_libraries(famvr_cli_common PUBLIC famvr_io CLI11::CLI11)
@@ -36,7 +46,8 @@ add_executable(famvr
   cli/cmd_simulate.cpp
   cli/cmd_fit.cpp
   cli/cmd_synthesize_characterization.cpp
+  cli/cmd_merge.cpp
 )
-target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting)
+target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting famvr_sweep)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -13,5 +13,6 @@ void RegisterForceStrainCommand(CLI::App& app);
 void RegisterSimulateCommand(CLI::App& app);
 void RegisterFitCommand(CLI::App& app);
 void RegisterSynthesizeCharacterizationCommand(CLI::App& app);
+void RegisterMergeCommand(CLI::App& app);
 
 }  // namespace famvr::cli
