@@ -26,6 +26,7 @@ add_library(famvr_sweep
   sweep_results.cpp
   sweep_partial.cpp
   sweep_driver.cpp
+  point_evaluation.cpp
 )
 target_link_libraries(famvr_sweep PUBLIC famvr_io OpenMP::OpenMP_CXX)
 
