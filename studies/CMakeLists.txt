@@ -21,3 +21,8 @@ add_executable(famvr
 target_link_libraries(famvr PRIVATE famvr_cli_common)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# libfamvr_tuning: NLopt minimization for famvr tune / tune-csf.
+add_library(famvr_tuning nlopt_minimizer.cpp)
+target_include_directories(famvr_tuning PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(famvr_tuning PUBLIC ${FAMVR_NLOPT_TARGET})
