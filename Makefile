@@ -6,16 +6,27 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-# Debian packages the build, the tests and the plots need.
+# Debian packages the build and the tests need, and the one the plots need (optional:
+# without it `make reproduce` still writes every JSON/CSV file and the report).
 DEBIAN_PACKAGES = build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev \
-  nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev python3-matplotlib
+  nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
+PLOT_PACKAGES = python3-matplotlib
 
-.PHONY: all deps build test reproduce bench figures format clean
+# reproduce: output folder, and Debian's python3 (python3-matplotlib is installed for it,
+# not for a pyenv / virtualenv python3 that may come first on PATH).
+OUT ?= reports/out
+PLOT_PYTHON ?= /usr/bin/python3
+# The three figures shown in README.md (refreshed by `make figures`).
+README_FIGURES = fig7_control_map_orderly.png fig8_force_strain_batch.png fig10_batch.png
+
+.PHONY: all deps build test reproduce plots bench figures format clean
 
 all: build
 
 deps:
 	@sh tools/install_deps.sh $(DEBIAN_PACKAGES)
+	@sh tools/install_deps.sh $(PLOT_PACKAGES) || \
+	  echo "famvr: python3-matplotlib is not installed: plots will be skipped (JSON/CSV and the report are still written)"
 
 $(BUILD_DIR)/CMakeCache.txt:
 	cmake -S . -B $(BUILD_DIR) $(CMAKE_FLAGS)
@@ -29,8 +40,27 @@ test: build
 bench: build
 	$(BUILD_DIR)/bench/famvr_bench
 
-reproduce: build
-	@echo "famvr: reproduce is added by the reproduce issue; the build is ready in $(BUILD_DIR)/"
+# Only the famvr program is needed (the tests and benchmarks are built by `make test` / `make bench`).
+reproduce: deps $(BUILD_DIR)/CMakeCache.txt
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target famvr
+	$(BUILD_DIR)/famvr reproduce --out $(OUT)
+	@$(MAKE) --no-print-directory plots OUT=$(OUT)
+
+# PNGs (if matplotlib is there) and REPORT.md from the files in $(OUT).
+plots:
+	@if $(PLOT_PYTHON) -c 'import matplotlib' >/dev/null 2>&1; then \
+	  $(PLOT_PYTHON) reports/plot.py $(OUT); \
+	else \
+	  echo "famvr: no matplotlib for $(PLOT_PYTHON): skipped the PNGs; every JSON/CSV file is in $(OUT)/."; \
+	  echo "famvr: for the plots: sudo apt-get install python3-matplotlib (or make deps), then make plots"; \
+	fi
+	@$(PLOT_PYTHON) reports/report.py $(OUT) >/dev/null
+	@echo "famvr: report: $(OUT)/REPORT.md (figures in $(OUT)/figures/, data files listed in $(OUT)/manifest.json)"
+
+# Refreshes the PNGs committed under reports/figures/ (shown in README.md) from a full run.
+figures: reproduce
+	@mkdir -p reports/figures
+	@for f in $(README_FIGURES); do cp $(OUT)/figures/$$f reports/figures/$$f && echo "famvr: reports/figures/$$f"; done
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cpp')

@@ -48,9 +48,13 @@ add_executable(famvr
   cli/cmd_fit.cpp
   cli/cmd_synthesize_characterization.cpp
   cli/cmd_merge.cpp
+  cli/cmd_reproduce.cpp
 )
 target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting famvr_sweep)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
+# famvr reproduce: the commit for its manifest and the study files it runs (studies/fig10.json, ...).
+set_source_files_properties(cli/cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS
+  "FAMVR_GIT_COMMIT=\"${FAMVR_GIT_COMMIT}\";FAMVR_STUDIES_DIR=\"${PROJECT_SOURCE_DIR}/studies\"")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # libfamvr_tuning: NLopt minimization for famvr tune / tune-csf.

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/cli/transition_output.h"
@@ -15,20 +16,7 @@
 
 namespace famvr::cli {
 
-namespace {
-
-struct ControlMapCliOptions {
-  std::string actuator_file = DefaultActuatorFile();
-  double strain = 0.15;
-  double psys_kPa = 600.0;
-  int units = 3;
-  double c_SF = 1.0;
-  int points = 2001;
-  double range_factor = 1.05;
-  std::string out_dir;
-};
-
-void RunControlMap(const ControlMapCliOptions& o) {
+nlohmann::json RunControlMap(const ControlMapCliOptions& o) {
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
@@ -70,10 +58,8 @@ void RunControlMap(const ControlMapCliOptions& o) {
                               {"curves", json_curves}};
   const std::string csv_path = WriteOutput(o.out_dir, "control_map.csv", csv.str());
   const std::string json_path = WriteJsonOutput(o.out_dir, "control_map.json", out);
-  PrintJson({{"csv", csv_path}, {"json", json_path}, {"curves", curves.size()}, {"points_per_curve", o.points}});
+  return {{"csv", csv_path}, {"json", json_path}, {"curves", curves.size()}, {"points_per_curve", o.points}};
 }
-
-}  // namespace
 
 void RegisterControlMapCommand(CLI::App& app) {
   auto o = std::make_shared<ControlMapCliOptions>();
@@ -100,7 +86,7 @@ void RegisterControlMapCommand(CLI::App& app) {
       ->check(Between(0.0, 100.0))
       ->capture_default_str();
   cmd->add_option("--out", o->out_dir, "output folder")->required();
-  cmd->callback([o] { RunControlMap(*o); });
+  cmd->callback([o] { PrintJson(RunControlMap(*o)); });
 }
 
 }  // namespace famvr::cli

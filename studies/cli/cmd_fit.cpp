@@ -10,6 +10,7 @@
 #include "fitting/actuator_fit.h"
 #include "fitting/characterization_csv.h"
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/atomic_file.h"
@@ -20,18 +21,6 @@ namespace famvr::cli {
 namespace {
 
 constexpr int kCurveGridPoints = 51;
-
-struct FitCommandOptions {
-  std::string data_file;
-  std::string out_file;
-  std::optional<std::string> actuator_file;
-  int force_order = 2;
-  int strain_order = 3;
-  std::string strain_model = "polynomial";
-  std::string loss = "none";
-  std::optional<double> loss_scale;
-  bool with_constant = false;
-};
 
 /// FIT.json -> FIT.<suffix>; other names get the suffix appended.
 std::string SiblingPath(const std::string& out, const std::string& suffix) {
@@ -108,7 +97,9 @@ std::string ResidualsCsv(const FitSummary& summary) {
   return out;
 }
 
-void RunFit(const FitCommandOptions& o) {
+}  // namespace
+
+nlohmann::json RunFit(const FitCommandOptions& o) {
   FitOptions options;
   options.force_order = o.force_order;
   options.strain_order = o.strain_order;
@@ -187,9 +178,12 @@ void RunFit(const FitCommandOptions& o) {
   WriteFileAtomically(residuals_file, residuals);
   std::cerr << summary.BriefReport() << "famvr fit: wrote " << o.out_file << ", " << curves_file << ", "
             << residuals_file << "\n";
+  nlohmann::json printed = {{"json", o.out_file}, {"curves_csv", curves_file}, {"residuals_csv", residuals_file}};
+  for (const auto* fit : {&summary.blocked_force, &summary.free_strain}) {
+    if (fit->has_value()) printed[(*fit)->name] = {{"rmse", (*fit)->rmse}, {"r2", (*fit)->r2}, {"n", (*fit)->n}};
+  }
+  return printed;
 }
-
-}  // namespace
 
 void RegisterFitCommand(CLI::App& app) {
   auto o = std::make_shared<FitCommandOptions>();

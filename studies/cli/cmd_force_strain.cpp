@@ -8,6 +8,7 @@
 
 #include "core/controller_model.h"
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/force_strain.h"
@@ -15,18 +16,7 @@
 
 namespace famvr::cli {
 
-namespace {
-
-struct ForceStrainCliOptions {
-  std::string actuator_file = DefaultActuatorFile();
-  double psys_kPa = 600.0;
-  int units = 3;
-  double c_SF = 1.0;
-  int strain_points = 61;
-  std::string out_dir;
-};
-
-void RunForceStrain(const ForceStrainCliOptions& o) {
+nlohmann::json RunForceStrain(const ForceStrainCliOptions& o) {
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
@@ -108,10 +98,8 @@ void RunForceStrain(const ForceStrainCliOptions& o) {
                        {"max_dwell_width_N", c["max_dwell_width_N"]}});
   }
   printed["curves"] = summary;
-  PrintJson(printed);
+  return printed;
 }
-
-}  // namespace
 
 void RegisterForceStrainCommand(CLI::App& app) {
   auto o = std::make_shared<ForceStrainCliOptions>();
@@ -134,7 +122,7 @@ void RegisterForceStrainCommand(CLI::App& app) {
       ->check(CLI::Range(2, 100000))
       ->capture_default_str();
   cmd->add_option("--out", o->out_dir, "output folder")->required();
-  cmd->callback([o] { RunForceStrain(*o); });
+  cmd->callback([o] { PrintJson(RunForceStrain(*o)); });
 }
 
 }  // namespace famvr::cli

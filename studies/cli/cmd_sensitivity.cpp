@@ -9,6 +9,7 @@
 
 #include "core/recruitment.h"
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/io/actuator_file.h"
@@ -17,21 +18,6 @@
 namespace famvr::cli {
 
 namespace {
-
-struct SensitivityCliOptions {
-  std::string actuator_file = DefaultActuatorFile();
-  std::optional<double> pressure_kPa;
-  std::optional<double> strain;
-  int units = 3;
-  double psys_kPa = 600.0;
-  double fd_step = 1e-5;
-  bool grid = false;
-  std::string out_dir;
-  double p_min_kPa = 50.0;
-  std::optional<double> p_max_kPa;
-  int pressure_points = 23;
-  int strain_points = 41;
-};
 
 nlohmann::json Estimates(const DerivativeEstimates& d) {
   return {{"analytic", d.analytic}, {"autodiff", d.autodiff}, {"finite_difference", d.finite_difference}};
@@ -78,7 +64,9 @@ void AppendEstimates(std::ostringstream& csv, const DerivativeEstimates& d) {
   csv << "," << CsvNumber(d.analytic) << "," << CsvNumber(d.autodiff) << "," << CsvNumber(d.finite_difference);
 }
 
-void RunSensitivity(const SensitivityCliOptions& o) {
+}  // namespace
+
+nlohmann::json RunSensitivity(const SensitivityCliOptions& o) {
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
@@ -105,8 +93,7 @@ void RunSensitivity(const SensitivityCliOptions& o) {
     nlohmann::json j = SummaryJson(ComputeSensitivities(data.actuator, p, *o.strain, point));
     j["field_units"] = FieldUnits();
     j["inputs"] = inputs;
-    PrintJson(j);
-    return;
+    return j;
   }
 
   if (o.out_dir.empty()) throw InputError("--grid needs --out DIR");
@@ -164,10 +151,8 @@ void RunSensitivity(const SensitivityCliOptions& o) {
   nlohmann::json printed = summary;
   printed["csv"] = csv_path;
   printed["json"] = json_path;
-  PrintJson(printed);
+  return printed;
 }
-
-}  // namespace
 
 void RegisterSensitivityCommand(CLI::App& app) {
   auto o = std::make_shared<SensitivityCliOptions>();
@@ -200,7 +185,7 @@ void RegisterSensitivityCommand(CLI::App& app) {
   cmd->add_option("--strain-points", o->strain_points, "grid: strains from 0 to max eps_fit")
       ->check(CLI::Range(2, 10000))
       ->capture_default_str();
-  cmd->callback([o] { RunSensitivity(*o); });
+  cmd->callback([o] { PrintJson(RunSensitivity(*o)); });
 }
 
 }  // namespace famvr::cli

@@ -11,6 +11,7 @@
 
 #include "core/simulator.h"
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
@@ -22,19 +23,6 @@ namespace famvr::cli {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-
-struct SimulateOptions {
-  std::string study_file;
-  std::string out_dir;
-  int every = 1;
-  std::string run;
-  // Field overrides, applied to every run after the runs are expanded.
-  std::optional<std::string> scheme, scenario;
-  std::optional<double> c_SF, s_F, s_eps, KP, KI, KD, Ts_s;
-  std::optional<int> substeps, units;
-  std::optional<double> duration_s, theta_start_deg, theta_end_deg, range_deg, center_deg, hold_before_s, hold_after_s,
-      M_ext_kg, psys_kPa;
-};
 
 /// Writes every K-th sample as a CSV row (units in the column names).
 class CsvTrace : public TraceSink {
@@ -135,7 +123,9 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
           {"csv", csv_file}};
 }
 
-void RunSimulate(const SimulateOptions& o) {
+}  // namespace
+
+nlohmann::json RunSimulate(const SimulateOptions& o) {
   const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(o.study_file), o.study_file);
   std::vector<StudyRun> runs = ExpandRuns(study, o.study_file);
   if (!o.run.empty()) {
@@ -183,9 +173,17 @@ void RunSimulate(const SimulateOptions& o) {
          << " steps in " << wall_s << " s\n";
     std::cerr << line.str();
   }
+  nlohmann::json printed = {{"summary", o.out_dir + "/summary.json"}, {"runs", nlohmann::json::array()}};
+  for (const auto& run : summary["runs"]) {
+    printed["runs"].push_back({{"name", run["name"]},
+                               {"csv", o.out_dir + "/" + run["csv"].get<std::string>()},
+                               {"scheme", run["scheme"]},
+                               {"efficiency", run["efficiency"]},
+                               {"IAE_rad_s", run["IAE_rad_s"]},
+                               {"chatter", run["chatter"]}});
+  }
+  return printed;
 }
-
-}  // namespace
 
 void RegisterSimulateCommand(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();

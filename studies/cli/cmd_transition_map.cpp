@@ -8,6 +8,7 @@
 
 #include "core/controller_model.h"
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/cli/transition_output.h"
@@ -16,22 +17,7 @@
 
 namespace famvr::cli {
 
-namespace {
-
-struct TransitionMapCliOptions {
-  std::string actuator_file = DefaultActuatorFile();
-  double strain = 0.15;
-  double psys_kPa = 600.0;
-  int units = 3;
-  double c_SF = 1.0;
-  std::string out_dir;
-  bool model_error_grid = false;
-  int grid_points = 41;
-  double scale_min = 0.8;
-  double scale_max = 1.2;
-};
-
-void RunTransitionMap(const TransitionMapCliOptions& o) {
+nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
@@ -118,10 +104,8 @@ void RunTransitionMap(const TransitionMapCliOptions& o) {
     printed["model_error_points_with_jump_up"] = chatter_points;
   }
   printed["rows"] = printed_rows;
-  PrintJson(printed);
+  return printed;
 }
-
-}  // namespace
 
 void RegisterTransitionMapCommand(CLI::App& app) {
   auto o = std::make_shared<TransitionMapCliOptions>();
@@ -153,7 +137,7 @@ void RegisterTransitionMapCommand(CLI::App& app) {
   cmd->add_option("--scale-max", o->scale_max, "model-error grid: highest s_eps and s_F")
       ->check(GreaterThan(0.0))
       ->capture_default_str();
-  cmd->callback([o] { RunTransitionMap(*o); });
+  cmd->callback([o] { PrintJson(RunTransitionMap(*o)); });
 }
 
 }  // namespace famvr::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterFitCommand(app);
   famvr::cli::RegisterSynthesizeCharacterizationCommand(app);
   famvr::cli::RegisterMergeCommand(app);
+  famvr::cli::RegisterReproduceCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,425 @@
+#!/usr/bin/python3
+"""PNG figures from the output of `famvr reproduce --out DIR` (default reports/out).
+
+Run with Debian's python3 (python3-matplotlib), e.g. `/usr/bin/python3 reports/plot.py reports/out`.
+Only reads the JSON / CSV files famvr wrote; computes nothing of the physics. Writes DIR/figures/*.png
+and DIR/figures/figures.json (file -> caption), which reports/report.py puts into REPORT.md.
+A part missing from DIR (e.g. fig11 before the sweep exists) is skipped with a note.
+"""
+
+import csv
+import json
+import math
+import os
+import sys
+import warnings
+
+# Inset axes are placed explicitly; tight_layout's notice about them is expected.
+warnings.filterwarnings("ignore", message=".*not compatible with tight_layout.*")
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LogNorm
+    from mpl_toolkits.axes_grid1.inset_locator import inset_axes, mark_inset
+except ImportError:  # pragma: no cover - message for the user
+    sys.stderr.write(
+        "plot.py: matplotlib is missing. Install Debian's package (sudo apt-get install python3-matplotlib,\n"
+        "or `make deps`) and run it with /usr/bin/python3 (not a pyenv/virtualenv python3).\n"
+    )
+    sys.exit(3)
+
+SCENARIOS = ["corrected", "uncorrected", "over_both", "over_eps", "over_F", "under_both", "under_eps", "under_F"]
+STATE_COLORS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))]
+    header, body = rows[0], rows[1:]
+    return [dict(zip(header, r)) for r in body]
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def num(x):
+    return float(x) if x not in ("", "nan", None) else math.nan
+
+
+class Figures:
+    def __init__(self, out_dir):
+        self.out_dir = out_dir
+        self.fig_dir = os.path.join(out_dir, "figures")
+        os.makedirs(self.fig_dir, exist_ok=True)
+        self.captions = {}
+
+    def path(self, *parts):
+        return os.path.join(self.out_dir, *parts)
+
+    def have(self, *parts):
+        return os.path.exists(self.path(*parts))
+
+    def save(self, fig, name, caption):
+        fig.savefig(os.path.join(self.fig_dir, name), dpi=110)
+        plt.close(fig)
+        self.captions[name] = caption
+        print(f"plot.py: wrote {os.path.join(self.fig_dir, name)}")
+
+    def write_index(self):
+        with open(os.path.join(self.fig_dir, "figures.json"), "w") as f:
+            json.dump(self.captions, f, indent=2)
+            f.write("\n")
+
+
+# ---------------------------------------------------------------- Figures 6, 7
+def control_maps(F):
+    if not F.have("control_map", "control_map.csv"):
+        print("plot.py: no control_map/, skipping Figures 6-7")
+        return
+    rows = read_csv(F.path("control_map", "control_map.csv"))
+    meta = read_json(F.path("control_map", "control_map.json"))
+    strain = meta["inputs"]["strain"]
+    curves = {}
+    for r in rows:
+        c = curves.setdefault((r["scheme"], r["scenario"]), ([], [], []))
+        c[0].append(num(r["F_tot_N"]))
+        c[1].append(num(r["output_force_N"]))
+        c[2].append(int(r["n"]))
+    info = {(c["scheme"], c["scenario"]): c for c in meta["curves"]}
+    for fig_no, scheme in ((6, "batch"), (7, "orderly")):
+        fig, axes = plt.subplots(2, 4, figsize=(17, 8), sharex=False)
+        for ax, scenario in zip(axes.flat, SCENARIOS):
+            if (scheme, scenario) not in curves:
+                ax.set_visible(False)
+                continue
+            x, y, n = curves[(scheme, scenario)]
+            ax.plot(x, x, color="0.75", lw=0.8, ls=":", label="output = control")
+            ax.plot(x, y, color="k", lw=1.2, label="output force")
+            transitions = info[(scheme, scenario)]["transitions"]
+            for t in transitions:
+                ax.axvline(t["control_signal_N"], color="tab:red", lw=0.7, ls="--")
+                ax.plot([t["control_signal_N"]] * 2, [t["force_before_N"], t["force_after_N"]], "o", ms=3.5,
+                        color="tab:red", mfc="white")
+            kind = info[(scheme, scenario)]["discontinuity_type"]
+            direction = info[(scheme, scenario)]["direction"]
+            kind = "smooth" if kind == "none" else kind + ("" if direction == "none" else " " + direction)
+            ax.set_title(f"{scenario}: {kind}", fontsize=10)
+            ax.set_xlabel("control signal F_tot [N]")
+            ax.set_ylabel("output force [N]")
+            ax.grid(alpha=0.3)
+            if transitions:
+                t = transitions[0]
+                c, fb, fa = t["control_signal_N"], t["force_before_N"], t["force_after_N"]
+                half_w = 0.04 * x[-1] + t["dwell_width_N"]
+                lo, hi = min(fb, fa), max(fb, fa)
+                pad = max(0.03 * x[-1], 0.6 * (hi - lo))
+                ins = inset_axes(ax, width="42%", height="38%", loc="lower right", borderpad=1.2)
+                ins.plot(x, y, color="k", lw=1.0)
+                ins.plot([c, c], [fb, fa], "o", ms=3, color="tab:red", mfc="white")
+                ins.axvline(c, color="tab:red", lw=0.6, ls="--")
+                ins.set_xlim(c - half_w, c + half_w)
+                ins.set_ylim(lo - pad, hi + pad)
+                ins.tick_params(labelsize=6)
+                what = (f"dwell {t['dwell_width_N']:.1f} N" if t["dwell_width_N"] > 0 else f"jump {t['jump_N']:+.1f} N")
+                ins.set_title(f"first transition {t['from']}->{t['to']}: {what}", fontsize=7)
+                ins.set_xlabel("F_tot [N]", fontsize=6, labelpad=1)
+                ins.set_ylabel("force [N]", fontsize=6, labelpad=1)
+                mark_inset(ax, ins, loc1=2, loc2=4, fc="none", ec="0.6", lw=0.6)
+        axes.flat[0].legend(loc="upper left", fontsize=8)
+        fig.suptitle(f"Figure {fig_no}: {scheme} recruitment, output force vs control signal at strain {strain}"
+                     " (red: recruitment transitions, open circles: one-sided limits)")
+        fig.tight_layout()
+        F.save(fig, f"fig{fig_no}_control_map_{scheme}.png",
+               f"Figure {fig_no}: {scheme} recruitment, plant output force vs control signal F_tot at strain {strain} "
+               f"for the eight controller models; red dashed lines mark recruitment transitions, open circles the "
+               f"one-sided output-force limits; insets zoom on the first transition.")
+
+
+# ---------------------------------------------------------------- Figures 8, 9
+def force_strain(F):
+    if not F.have("force_strain", "force_strain_states.csv"):
+        print("plot.py: no force_strain/, skipping Figures 8-9")
+        return
+    rows = read_csv(F.path("force_strain", "force_strain_states.csv"))
+    data = {}
+    for r in rows:
+        key = (r["scheme"], r["scenario"])
+        st = data.setdefault(key, {})
+        s = st.setdefault(int(r["state"]), ([], [], []))
+        if r["produced"] == "1":
+            s[0].append(num(r["strain"]))
+            s[1].append(num(r["lowest_force_N"]))
+            s[2].append(num(r["highest_force_N"]))
+    scenarios = ["corrected", "uncorrected", "over_both", "under_both"]
+    for fig_no, scheme in ((8, "batch"), (9, "orderly")):
+        fig, axes = plt.subplots(2, 2, figsize=(12, 9))
+        for ax, scenario in zip(axes.flat, scenarios):
+            states = data.get((scheme, scenario), {})
+            for n in sorted(states):
+                e, lo, hi = states[n]
+                color = STATE_COLORS[(n - 1) % len(STATE_COLORS)]
+                ax.fill_between(e, lo, hi, color=color, alpha=0.25, lw=0)
+                ax.plot(e, lo, color=color, lw=0.8)
+                ax.plot(e, hi, color=color, lw=0.8, label=f"n = {n}")
+            gap_label = overlap_label = True
+            for n in sorted(states):
+                if n + 1 not in states:
+                    continue
+                e1, _, hi1 = states[n]
+                e2, lo2, _ = states[n + 1]
+                common = sorted(set(e1) & set(e2))
+                h = dict(zip(e1, hi1))
+                l2 = dict(zip(e2, lo2))
+                xs = common
+                top = [l2[x] for x in xs]
+                bottom = [h[x] for x in xs]
+                gap_lo = [b if t > b else math.nan for t, b in zip(top, bottom)]
+                gap_hi = [t if t > b else math.nan for t, b in zip(top, bottom)]
+                ov_lo = [t if t < b else math.nan for t, b in zip(top, bottom)]
+                ov_hi = [b if t < b else math.nan for t, b in zip(top, bottom)]
+                if any(not math.isnan(v) for v in gap_lo):
+                    ax.fill_between(xs, gap_lo, gap_hi, color="red", alpha=0.55, hatch="///", lw=0,
+                                    label="gap (no state: chatter)" if gap_label else None)
+                    gap_label = False
+                if any(not math.isnan(v) for v in ov_lo):
+                    ax.fill_between(xs, ov_lo, ov_hi, color="black", alpha=0.35, hatch="\\\\\\", lw=0,
+                                    label="overlap" if overlap_label else None)
+                    overlap_label = False
+            ax.set_title(scenario)
+            ax.set_xlabel("strain eps [-]")
+            ax.set_ylabel("output force [N]")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8, loc="upper right")
+        fig.suptitle(f"Figure {fig_no}: force-strain space of {scheme} recruitment "
+                     "(bands: forces each state n produces; red: gaps, grey: overlaps)")
+        fig.tight_layout()
+        F.save(fig, f"fig{fig_no}_force_strain_{scheme}.png",
+               f"Figure {fig_no}: force-strain space of {scheme} recruitment for the corrected, uncorrected, "
+               f"over_both and under_both controller models; colored bands are the output forces of each "
+               f"recruitment state, red hatched areas gaps between states (jump up), grey hatched overlaps (jump down).")
+
+
+# ---------------------------------------------------------------- Figure 10
+def fig10(F):
+    if not F.have("fig10", "summary.json"):
+        print("plot.py: no fig10/, skipping Figure 10")
+        return
+    summary = read_json(F.path("fig10", "summary.json"))
+    runs = {r["name"]: r for r in summary["runs"]}
+    variants = [("csf", "c_SF = 1.1"), ("under_eps", "under_eps, no c_SF"), ("corrected", "corrected")]
+    for scheme in ("batch", "orderly"):
+        names = [(f"{scheme}_{v}", label) for v, label in variants if f"{scheme}_{v}" in runs]
+        if not names:
+            continue
+        fig, axes = plt.subplots(2, len(names), figsize=(6 * len(names), 8), sharex=True, squeeze=False)
+        for col, (name, label) in enumerate(names):
+            rows = read_csv(F.path("fig10", runs[name]["csv"]))
+            t = [num(r["t_s"]) for r in rows]
+            th_des = [num(r["theta_des_deg"]) for r in rows]
+            th = [num(r["theta_deg"]) for r in rows]
+            ax = axes[0][col]
+            ax.plot(t, th_des, color="0.5", ls="--", lw=1.0, label="theta_des")
+            ax.plot(t, th, color="k", lw=1.0, label="theta")
+            plus = [tr for tr in runs[name]["transitions"] if tr["bundle"] == "plus"]
+            if len(plus) <= 20:
+                for tr in plus:
+                    ax.axvline(tr["t_s"], color="tab:red", lw=0.5, alpha=0.5)
+            else:  # chatter: one rug mark per change instead of a forest of lines
+                ax.plot([tr["t_s"] for tr in plus], [ax.get_ylim()[0]] * len(plus), "|", color="tab:red", ms=8,
+                        label="+ bundle state changes")
+            r = runs[name]
+            ax.set_title(f"{name} ({label})\nefficiency {r['efficiency']:.3f}, IAE {r['IAE_rad_s']:.4f} rad s, "
+                         f"switches + {r['switches']['plus']}, chatter {'yes' if r['chatter'] else 'no'}",
+                         fontsize=9)
+            ax.set_ylabel("arm angle theta [deg]")
+            ax.grid(alpha=0.3)
+            ax.legend(loc="upper left", fontsize=8)
+            if len(plus) >= 2:
+                tc = plus[1]["t_s"]
+                window = 0.6
+                sel = [i for i, x in enumerate(t) if tc - window <= x <= tc + window]
+                if sel:
+                    ins = inset_axes(ax, width="40%", height="38%", loc="lower right", borderpad=1.5)
+                    ins.plot([t[i] for i in sel], [th_des[i] for i in sel], color="0.5", ls="--", lw=0.9)
+                    ins.plot([t[i] for i in sel], [th[i] for i in sel], color="k", lw=0.9)
+                    for tr in plus:
+                        if tc - window <= tr["t_s"] <= tc + window:
+                            ins.axvline(tr["t_s"], color="tab:red", lw=0.5, alpha=0.6)
+                    ins.set_xlim(tc - window, tc + window)
+                    ins.tick_params(labelsize=6)
+                    ins.set_title(f"second transition (t = {tc:.2f} s)", fontsize=7)
+                    ins.set_xlabel("t [s]", fontsize=6, labelpad=1)
+                    ins.set_ylabel("theta [deg]", fontsize=6, labelpad=1)
+                    mark_inset(ax, ins, loc1=2, loc2=4, fc="none", ec="0.6", lw=0.6)
+            ax = axes[1][col]
+            units = sorted(k for k in rows[0] if k.startswith("P_plus_"))
+            styles = [dict(lw=3.0, alpha=0.5), dict(lw=1.6, alpha=0.8), dict(lw=0.9, ls="--")]
+            for i, k in enumerate(units):  # wide to narrow: MUs at the same pressure stay visible
+                ax.plot(t, [num(r[k]) for r in rows], color=STATE_COLORS[i % len(STATE_COLORS)],
+                        label=f"MU {i + 1}", **styles[min(i, len(styles) - 1)])
+            ax.set_xlabel("time t [s]")
+            ax.set_ylabel("+ bundle MU pressure [kPa]")
+            ax.grid(alpha=0.3)
+            ax.legend(loc="upper left", fontsize=8)
+        fig.suptitle(f"Figure 10: slow lift, {scheme} recruitment (red: + bundle recruitment changes)")
+        fig.tight_layout()
+        F.save(fig, f"fig10_{scheme}.png",
+               f"Figure 10 ({scheme}): arm angle theta and theta_des vs time for the slow lift with c_SF = 1.1, "
+               f"the under_eps controller without c_SF and the corrected controller; insets zoom on the second "
+               f"+ bundle recruitment transition; bottom row: pressures of the + bundle MUs.")
+
+
+# ---------------------------------------------------------------- sensitivity
+def sensitivity(F):
+    if not F.have("sensitivity", "sensitivity_grid.csv"):
+        print("plot.py: no sensitivity/, skipping the sensitivity maps")
+        return
+    rows = read_csv(F.path("sensitivity", "sensitivity_grid.csv"))
+    point = read_json(F.path("sensitivity", "sensitivity_point.json"))
+    p = [num(r["pressure_Pa"]) / 1e3 for r in rows]
+    e = [num(r["strain"]) for r in rows]
+    fields = [("dF_dF_fit_N_per_N_analytic", "dF/dF_fit (E37) [N/N]"),
+              ("dF_deps_fit_N_analytic", "dF/deps_fit (E38) [N]"),
+              ("ratio_eps_to_F_10pct", "0.1 eps_fit dF/deps_fit / (0.1 F_fit dF/dF_fit) [-]")]
+    fig, axes = plt.subplots(1, 3, figsize=(17, 5))
+    for ax, (field, label) in zip(axes, fields):
+        v = [num(r[field]) for r in rows]
+        if field == "ratio_eps_to_F_10pct":
+            # 0 at eps = 0 (dF/deps_fit = 0), unbounded next to buckling: log colors, clipped at 1e-2 .. 1e2.
+            keep = [i for i, x in enumerate(v) if x > 0]
+            sc = ax.scatter([p[i] for i in keep], [e[i] for i in keep], c=[v[i] for i in keep], s=28, marker="s",
+                            cmap="coolwarm", norm=LogNorm(vmin=1e-2, vmax=1e2))
+            ax.scatter([p[i] for i, x in enumerate(v) if not x > 0], [e[i] for i, x in enumerate(v) if not x > 0],
+                       c="0.8", s=28, marker="s")
+            fig.colorbar(sc, ax=ax, label=label + " (log)", extend="both")
+        else:
+            sc = ax.scatter(p, e, c=v, s=28, marker="s", cmap="viridis")
+            fig.colorbar(sc, ax=ax, label=label)
+        ax.plot([point["pressure_Pa"] / 1e3], [point["strain"]], "r*", ms=12,
+                label=f"300 kPa, eps 0.15: ratio {point['ratio_eps_to_F_10pct']:.2f}")
+        ax.set_xlabel("pressure P [kPa]")
+        ax.set_ylabel("strain eps [-]")
+        ax.set_title(label, fontsize=10)
+        ax.legend(fontsize=8, loc="upper left")
+    fig.suptitle("Sensitivity of the force model to the fits (MODEL.md section 8), unbuckled points")
+    fig.tight_layout()
+    F.save(fig, "sensitivity_maps.png",
+           "Sensitivity maps over pressure and strain (unbuckled points): dF/dF_fit (E37), dF/deps_fit (E38) and "
+           "the ratio of the force changes for a 10 % error in eps_fit and in F_fit (log colors; red: the free-strain "
+           "fit matters more); grey: eps = 0, where the ratio is 0; the star marks 300 kPa, eps 0.15.")
+
+
+# ---------------------------------------------------------------- fit
+def fit(F):
+    if not F.have("fit", "fit.curves.csv"):
+        print("plot.py: no fit/, skipping the fit")
+        return
+    curves = read_csv(F.path("fit", "fit.curves.csv"))
+    residuals = read_csv(F.path("fit", "fit.residuals.csv"))
+    p = [num(r["pressure_kPa"]) for r in curves]
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5))
+    for ax, (name, col, label) in zip(axes, [("blocked_force", "blocked_force", "blocked force F_fit [N]"),
+                                             ("free_strain", "free_strain", "free strain eps_fit [-]")]):
+        suffix = "_N" if name == "blocked_force" else ""
+        val = [num(r[col + suffix]) for r in curves]
+        lo = [num(r[col + "_lo" + suffix]) for r in curves]
+        hi = [num(r[col + "_hi" + suffix]) for r in curves]
+        ax.fill_between(p, lo, hi, color="tab:blue", alpha=0.3, label="95 % confidence band")
+        ax.plot(p, val, color="tab:blue", lw=1.2, label="fit")
+        pts = [r for r in residuals if r["curve"] == name]
+        ax.plot([num(r["pressure_kPa"]) for r in pts], [num(r["measured"]) for r in pts], "k.", ms=4,
+                label="synthetic data")
+        ax.set_xlabel("pressure P [kPa]")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        if pts:
+            ins = inset_axes(ax, width="35%", height="30%", loc="lower right", borderpad=1.5)
+            ins.plot([num(r["pressure_kPa"]) for r in pts], [num(r["residual"]) for r in pts], "k.", ms=3)
+            ins.axhline(0, color="0.5", lw=0.6)
+            ins.set_xlabel("P [kPa]", fontsize=6, labelpad=1)
+            ins.set_ylabel("residual" + (" [N]" if suffix else " [-]"), fontsize=6, labelpad=1)
+            ins.tick_params(labelsize=6)
+    fig.suptitle("Fit of the synthetic characterization set (data/latex_characterization.csv)")
+    fig.tight_layout()
+    F.save(fig, "fit.png",
+           "Fit of blocked force and free strain to the synthetic characterization data, with the 95 % confidence "
+           "band of each fitted curve (band drawn as a shaded area) and the residuals in the insets.")
+
+
+# ---------------------------------------------------------------- Figure 11
+def fig11(F):
+    if not F.have("fig11", "fig11.csv"):
+        print("plot.py: no fig11/, skipping Figure 11")
+        return
+    rows = read_csv(F.path("fig11", "fig11.csv"))
+    schemes = ["batch", "orderly", "semu"]
+    durations = sorted({num(r["duration_s"]) for r in rows})
+    ranges = sorted({num(r["range_deg"]) for r in rows})
+    grid = {(r["scheme"], num(r["duration_s"]), num(r["range_deg"])): r for r in rows}
+    fig, axes = plt.subplots(2, 3, figsize=(17, 9))
+    for row, (metric, label, log) in enumerate([("efficiency", "efficiency eta [-]", False),
+                                                ("IAE_rad_s", "IAE [rad s]", True)]):
+        values = [num(r[metric]) for r in rows if not math.isnan(num(r[metric]))]
+        vmin, vmax = min(values), max(values)
+        for col, scheme in enumerate(schemes):
+            ax = axes[row][col]
+            z = [[num(grid[(scheme, d, a)][metric]) if (scheme, d, a) in grid else math.nan for d in durations]
+                 for a in ranges]
+            norm = LogNorm(vmin=max(vmin, 1e-12), vmax=vmax) if log and vmin > 0 else None
+            mesh = ax.pcolormesh(durations, ranges, z, shading="nearest", cmap="viridis",
+                                 norm=norm, vmin=None if norm else vmin, vmax=None if norm else vmax)
+            fig.colorbar(mesh, ax=ax, label=label)
+            chat = [(d, a) for (s, d, a), r in grid.items() if s == scheme and r.get("chatter") in ("1", "true")]
+            if chat:
+                ax.plot([c[0] for c in chat], [c[1] for c in chat], "rx", ms=5, label="chatter")
+                ax.legend(fontsize=8, loc="upper right")
+            ax.set_xscale("log")
+            ax.set_xlabel("lift duration [s]")
+            ax.set_ylabel("lift range dtheta [deg]")
+            ax.set_title(f"{scheme}: {label}")
+    fig.suptitle("Figure 11: efficiency and tracking error of lifts over duration and range (c_SF = 1.1)")
+    fig.tight_layout()
+    F.save(fig, "fig11_surfaces.png",
+           "Figure 11: heat maps of efficiency (top) and IAE (bottom, log color scale) over lift duration and "
+           "range for batch, orderly and SEMU; red crosses mark runs flagged as chattering.")
+
+
+# ---------------------------------------------------------------- c_SF design curve
+def csf_curve(F):
+    if not F.have("csf_design", "csf_design.csv"):
+        print("plot.py: no csf_design/, skipping the c_SF design curve")
+        return
+    rows = read_csv(F.path("csf_design", "csf_design.csv"))
+    x_key = next(k for k in rows[0] if k not in ("c_SF",) and k.endswith(("_deg", "_s", "_kg", "_kPa", "_Pa")))
+    x = [num(r[x_key]) for r in rows]
+    y = [num(r["c_SF"]) for r in rows]
+    fig, ax = plt.subplots(figsize=(7, 5))
+    ax.plot(x, y, "o-", color="tab:blue")
+    ax.set_xlabel(x_key.replace("_", " ").replace(" deg", " [deg]").replace(" s", " [s]"))
+    ax.set_ylabel("smallest chatter-free c_SF [-]")
+    ax.grid(alpha=0.3)
+    ax.set_title("c_SF design curve")
+    fig.tight_layout()
+    F.save(fig, "csf_design.png", f"c_SF design curve: the smallest chatter-free c_SF versus {x_key}.")
+
+
+def main(argv):
+    out_dir = argv[1] if len(argv) > 1 else "reports/out"
+    if not os.path.exists(os.path.join(out_dir, "manifest.json")):
+        sys.stderr.write(f"plot.py: {out_dir}/manifest.json not found; run `famvr reproduce --out {out_dir}` first\n")
+        return 2
+    F = Figures(out_dir)
+    for step in (fit, sensitivity, control_maps, force_strain, fig10, fig11, csf_curve):
+        step(F)
+    F.write_index()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

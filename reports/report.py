@@ -1,0 +1,232 @@
+#!/usr/bin/env python3
+"""REPORT.md from the output of `famvr reproduce --out DIR` (default reports/out).
+
+Standard library only (works with any python3): reads manifest.json and the parts' JSON / CSV,
+and DIR/figures/figures.json written by reports/plot.py when matplotlib is available. Every number
+in the report is read from famvr's output; nothing of the physics is recomputed here.
+"""
+
+import csv
+import json
+import math
+import os
+import sys
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(line for line in f if not line.startswith("#")))
+    return [dict(zip(rows[0], r)) for r in rows[1:]]
+
+
+def fmt(x, digits=4):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "n/a"
+    if isinstance(x, (int,)) and not isinstance(x, bool):
+        return str(x)
+    return f"{x:.{digits}g}"
+
+
+class Report:
+    def __init__(self, out_dir):
+        self.out_dir = out_dir
+        self.lines = []
+        fig_index = os.path.join(out_dir, "figures", "figures.json")
+        self.figures = read_json(fig_index) if os.path.exists(fig_index) else {}
+
+    def p(self, *parts):
+        return os.path.join(self.out_dir, *parts)
+
+    def have(self, *parts):
+        return os.path.exists(self.p(*parts))
+
+    def add(self, text=""):
+        self.lines.append(text)
+
+    def figure(self, name):
+        if name in self.figures:
+            self.add(f"![{name}](figures/{name})")
+            self.add("")
+            self.add(f"*{self.figures[name]}*")
+            self.add("")
+        elif not self.figures:
+            self.add(f"(figure `figures/{name}` not drawn: matplotlib missing, see the top of this report)")
+            self.add("")
+
+    def table(self, header, rows):
+        self.add("| " + " | ".join(header) + " |")
+        self.add("|" + "---|" * len(header))
+        for r in rows:
+            self.add("| " + " | ".join(str(c) for c in r) + " |")
+        self.add("")
+
+
+def efficiency_gain(rows):
+    """Per (duration, range) point, eta(scheme) / eta(semu); returns {scheme: (median, min, max, count)}."""
+    eta = {}
+    for r in rows:
+        try:
+            v = float(r["efficiency"])
+        except (KeyError, ValueError):
+            continue
+        eta[(r["scheme"], r["duration_s"], r["range_deg"])] = v
+    out = {}
+    for scheme in ("batch", "orderly"):
+        ratios = []
+        for (s, d, a), v in eta.items():
+            base = eta.get(("semu", d, a))
+            if s == scheme and base and base > 0 and not math.isnan(v) and not math.isnan(base):
+                ratios.append(v / base)
+        if ratios:
+            ratios.sort()
+            mid = len(ratios) // 2
+            median = ratios[mid] if len(ratios) % 2 else 0.5 * (ratios[mid - 1] + ratios[mid])
+            out[scheme] = (median, ratios[0], ratios[-1], len(ratios))
+    return out
+
+
+def main(argv):
+    out_dir = argv[1] if len(argv) > 1 else "reports/out"
+    manifest_path = os.path.join(out_dir, "manifest.json")
+    if not os.path.exists(manifest_path):
+        sys.stderr.write(f"report.py: {manifest_path} not found; run `famvr reproduce --out {out_dir}` first\n")
+        return 2
+    m = read_json(manifest_path)
+    R = Report(out_dir)
+    R.add("# famvr: reproduction of the variable-recruitment FAM study")
+    R.add("")
+    R.add(f"famvr {m['famvr_version']}, commit `{m['git_commit']}`"
+          f"{', QUICK run (coarse grids, short runs)' if m.get('quick') else ''}; "
+          f"{len(m['files'])} data files in {len(m['parts'])} parts, {m['total_wall_s']:.1f} s. "
+          "Physics: MODEL.md (equations E1-E38). Every number below is read from the JSON/CSV files listed "
+          "in `manifest.json`.")
+    R.add("")
+    if not R.figures:
+        R.add("**No figures**: matplotlib was not found. Install it (`sudo apt-get install python3-matplotlib` or "
+              "`make deps`) and run `/usr/bin/python3 reports/plot.py " + out_dir + "` then this script again "
+              "(or `make reproduce`).")
+        R.add("")
+
+    R.add("## Parts")
+    R.add("")
+    R.table(["folder", "what", "wall time [s]", "files"],
+            [(f"`{p['folder']}/`", p["description"], f"{p['wall_s']:.2f}", len(p["files"])) for p in m["parts"]])
+
+    if R.have("anchors", "anchors.json"):
+        R.add("## Anchors of MODEL.md section 3")
+        R.add("")
+        rows = read_json(R.p("anchors", "anchors.json"))["anchors"]
+        R.table(["quantity", "study", "MODEL.md (its fits)", "famvr", "unit", "famvr vs study"],
+                [(a["quantity"], fmt(a["study"]), fmt(a["model_md"]), f"{a['computed']:.2f}", a["unit"],
+                  f"{100 * a['relative_difference']:+.3f} %") for a in rows])
+
+    if R.have("fit", "fit.json"):
+        R.add("## Fit of the synthetic characterization set")
+        R.add("")
+        fit = read_json(R.p("fit", "fit.json"))
+        rows = []
+        for name in ("blocked_force", "free_strain"):
+            f = fit.get(name, {})
+            if "rmse" in f:
+                rows.append((name, f.get("model", ""), ", ".join(f"{c:.5g}" for c in f["coefficients"]),
+                             fmt(f["rmse"]), fmt(f["r2"], 6), f["n"]))
+        R.table(["curve", "model", "coefficients (ascending, P in Pa)", "RMSE", "R^2", "points"], rows)
+        R.figure("fit.png")
+
+    if R.have("sensitivity", "sensitivity_point.json"):
+        R.add("## Sensitivity comparison (section 8)")
+        R.add("")
+        s = read_json(R.p("sensitivity", "sensitivity_point.json"))
+        d_eps = 0.1 * s["free_strain_fit"] * s["dF_deps_fit"]["analytic"]
+        d_f = 0.1 * s["blocked_force_fit_N"] * s["dF_dF_fit"]["analytic"]
+        R.add(f"At P = {s['pressure_Pa'] / 1e3:g} kPa, eps = {s['strain']:g} (F = {s['force_N']:.2f} N): a 10 % "
+              f"increase in eps_fit changes the force by {d_eps:.2f} N, a 10 % increase in F_fit by {d_f:.2f} N; "
+              f"ratio **{s['ratio_eps_to_F_10pct']:.3f}**. The three methods (closed form, ceres::Jet, central "
+              f"differences) agree to {s['max_relative_disagreement']:.1e} (relative).")
+        R.add("")
+        R.table(["derivative", "unit", "analytic", "autodiff", "finite difference"],
+                [(q, s["field_units"][q], fmt(s[q]["analytic"], 6), fmt(s[q]["autodiff"], 6),
+                  fmt(s[q]["finite_difference"], 6))
+                 for q in ("dF_dkappa_F", "dF_dkappa_eps", "dF_dF_fit", "dF_deps_fit", "dF_dP")])
+        R.figure("sensitivity_maps.png")
+
+    if R.have("transition_map", "transition_map.json"):
+        tm = read_json(R.p("transition_map", "transition_map.json"))
+        R.add(f"## Table 2: recruitment transitions (strain {tm['strain']:g}, c_SF {tm['c_SF']:g})")
+        R.add("")
+        rows = []
+        for r in tm["rows"]:
+            jumps = "; ".join(f"{t['from']}->{t['to']}: {t['jump_N']:+.2f} N"
+                              + (f", dwell {t['dwell_width_N']:.2f} N" if t["dwell_width_N"] > 0 else "")
+                              for t in r["transitions"])
+            rows.append((r["scheme"], r["scenario"], r["discontinuity_type"], r["direction"], r["effect"], jumps))
+        R.table(["scheme", "controller model", "discontinuity", "direction", "effect on the plant",
+                 "transitions (jump, dwell)"], rows)
+
+    if R.have("control_map", "control_map.json"):
+        R.add("## Figures 6 and 7: input/output maps")
+        R.add("")
+        R.figure("fig6_control_map_batch.png")
+        R.figure("fig7_control_map_orderly.png")
+
+    if R.have("force_strain", "force_strain.json"):
+        R.add("## Figures 8 and 9: force-strain space")
+        R.add("")
+        fs = read_json(R.p("force_strain", "force_strain.json"))
+        R.table(["scheme", "controller model", "largest gap [N]", "largest overlap [N]", "largest dwell [N]"],
+                [(c["scheme"], c["scenario"], f"{c['max_gap_N']:.2f}", f"{c['max_overlap_N']:.2f}",
+                  f"{c['max_dwell_width_N']:.2f}") for c in fs["curves"]])
+        R.figure("fig8_force_strain_batch.png")
+        R.figure("fig9_force_strain_orderly.png")
+
+    if R.have("fig10", "summary.json"):
+        R.add("## Figure 10: slow lift")
+        R.add("")
+        runs = read_json(R.p("fig10", "summary.json"))["runs"]
+        R.table(["run", "scheme", "efficiency", "IAE [rad s]", "max error [deg]", "switches +/-", "reversals +/-",
+                 "chatter"],
+                [(r["name"], r["scheme"], fmt(r["efficiency"]), fmt(r["IAE_rad_s"]), fmt(r["max_abs_error_deg"]),
+                  f"{r['switches']['plus']}/{r['switches']['minus']}",
+                  f"{r['reversals']['plus']}/{r['reversals']['minus']}", "yes" if r["chatter"] else "no")
+                 for r in runs])
+        R.figure("fig10_batch.png")
+        R.figure("fig10_orderly.png")
+
+    if R.have("fig11", "fig11.csv"):
+        R.add("## Figure 11: efficiency and IAE over lift duration and range")
+        R.add("")
+        rows = read_csv(R.p("fig11", "fig11.csv"))
+        gain = efficiency_gain(rows)
+        if gain:
+            R.add("Efficiency gain of recruitment over SEMU, eta(scheme) / eta(SEMU) at the same lift:")
+            R.add("")
+            R.table(["scheme", "median", "min", "max", "grid points"],
+                    [(s, f"{g[0]:.3f}", f"{g[1]:.3f}", f"{g[2]:.3f}", g[3]) for s, g in gain.items()])
+        R.figure("fig11_surfaces.png")
+
+    if R.have("csf_design", "csf_design.json"):
+        R.add("## c_SF design curve")
+        R.add("")
+        R.figure("csf_design.png")
+
+    R.add("## Files")
+    R.add("")
+    R.add("Every data file, relative to this folder (see `manifest.json` for inputs and settings):")
+    R.add("")
+    for p in m["parts"]:
+        R.add(f"- `{p['folder']}/`: " + ", ".join(f"`{os.path.basename(f)}`" for f in p["files"]))
+    R.add("")
+    path = os.path.join(out_dir, "REPORT.md")
+    with open(path, "w") as f:
+        f.write("\n".join(R.lines))
+    print(f"report.py: wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

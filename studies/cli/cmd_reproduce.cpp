@@ -1,0 +1,354 @@
+// famvr reproduce: every figure and table of the reference study as data (MODEL.md
+// section 11, use 2), in-process, through the same run functions the individual
+// commands use (studies/cli/command_runs.h): the fit of the synthetic
+// characterization set, the sensitivity comparison (section 8), Figures 6-9 and
+// Table 2 (section 9), Figure 10 (section 10), plus the anchors of section 3.
+// Each part writes into its own folder; OUT/manifest.json records the inputs, the
+// famvr version and git commit, the wall time per part and every file produced.
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/recruitment.h"
+#include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
+#include "studies/cli/commands.h"
+#include "studies/cli/study_output.h"
+#include "studies/io/actuator_file.h"
+#include "studies/io/arm_file.h"
+#include "studies/io/atomic_file.h"
+#include "studies/io/input_error.h"
+
+#ifndef FAMVR_GIT_COMMIT
+#define FAMVR_GIT_COMMIT "unknown"
+#endif
+#ifndef FAMVR_STUDIES_DIR
+#define FAMVR_STUDIES_DIR "studies"
+#endif
+
+namespace famvr::cli {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+struct ReproduceOptions {
+  std::string out_dir;
+  bool quick = false;
+  std::string actuator_file = DefaultActuatorFile();
+  std::string arm_file = DefaultArmFile();
+  std::string characterization_file = DataPath("latex_characterization.csv");
+  std::string fig10_study = std::string(FAMVR_STUDIES_DIR) + "/fig10.json";
+};
+
+/// FNV-1a 64 of a file's bytes, as 16 hex digits: identifies the input that produced the outputs.
+std::string FileFingerprint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read this input file");
+  std::uint64_t h = 1469598103934665603ULL;
+  char c;
+  while (in.get(c)) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  std::ostringstream s;
+  s << std::hex << std::setw(16) << std::setfill('0') << h;
+  return s.str();
+}
+
+nlohmann::json InputRecord(const std::string& path) {
+  return {{"file", path}, {"bytes", std::filesystem::file_size(path)}, {"fnv1a64", FileFingerprint(path)}};
+}
+
+/// One part of the reproduction: its folder under OUT and the function that fills it.
+/// `run` returns the files it wrote (paths as the run functions return them) and a summary.
+struct PartOutput {
+  std::vector<std::string> files;
+  nlohmann::json summary = nlohmann::json::object();
+};
+struct Part {
+  std::string name;         ///< folder under OUT
+  std::string description;  ///< what of the study it reproduces
+  nlohmann::json settings;  ///< the options it ran with
+  std::function<PartOutput(const std::string& dir)> run;
+};
+
+std::string Relative(const std::string& path, const std::string& out_dir) {
+  return std::filesystem::relative(std::filesystem::path(path), std::filesystem::path(out_dir)).generic_string();
+}
+
+/// Anchors of MODEL.md section 3 computed with the engine: blocked force at P_sys, the
+/// no-load rotation eps_fit(P_sys) l0 / r_pulley, the fully recruited bundle force at eps = 0.15.
+PartOutput RunAnchors(const ReproduceOptions& o, const std::string& dir) {
+  const ActuatorData actuator = LoadActuatorFile(o.actuator_file);
+  const ArmData arm = LoadArmFile(o.arm_file);
+  // The anchors are published at P_sys = 600 kPa for a 3-MU bundle (MODEL.md sections 3, 5).
+  constexpr double p_sys = 600e3;
+  constexpr int units = 3;
+  const Actuator& a = actuator.actuator;
+  BundleSpec spec;
+  spec.scheme = RecruitmentScheme::kBatch;
+  spec.units = units;
+  spec.supply_pressure_pa = p_sys;
+  constexpr double kStrain = 0.15;
+  // A desired force beyond the bundle's reach recruits every MU at P_sys (E23, E24).
+  const BundleCommand full = CommandBundle(a, spec, 1e9, kStrain);
+  struct Anchor {
+    std::string quantity, unit;
+    double study;     ///< published value
+    double model_md;  ///< MODEL.md's value with its fits ("with the fits above")
+    double computed;  ///< this engine
+  };
+  const std::vector<Anchor> anchors = {
+      {"blocked force of one FAM at 600 kPa", "N", 371.0, 371.0, a.BlockedForce(p_sys)},
+      {"maximum no-load rotation at 600 kPa (eps_fit l0 / r_pulley)", "deg", 46.84, 46.84,
+       a.FreeStrain(p_sys) * a.geometry().l0_m / arm.arm.r_pulley_m * kRadToDeg},
+      {"force of a fully recruited 3-MU bundle at 600 kPa, eps = 0.15", "N", 403.7, 403.9,
+       BundleForce(a, full, kStrain)},
+  };
+  std::ostringstream csv;
+  csv << "quantity,unit,study,model_md,computed,relative_difference\n";
+  nlohmann::json rows = nlohmann::json::array();
+  for (const Anchor& x : anchors) {
+    const double rel = (x.computed - x.study) / x.study;
+    csv << CsvText(x.quantity) << "," << x.unit << "," << CsvNumber(x.study) << "," << CsvNumber(x.model_md) << ","
+        << CsvNumber(x.computed) << "," << CsvNumber(rel) << "\n";
+    rows.push_back({{"quantity", x.quantity},
+                    {"unit", x.unit},
+                    {"study", x.study},
+                    {"model_md", x.model_md},
+                    {"computed", x.computed},
+                    {"relative_difference", rel}});
+  }
+  PartOutput out;
+  out.files.push_back(WriteOutput(dir, "anchors.csv", csv.str()));
+  out.files.push_back(
+      WriteJsonOutput(dir, "anchors.json",
+                      {{"inputs", {{"actuator", ActuatorInputJson(o.actuator_file, actuator)}, {"arm", o.arm_file}}},
+                       {"anchors", rows}}));
+  out.summary = rows;
+  return out;
+}
+
+/// The sensitivity comparison of section 8 at 300 kPa, eps = 0.15 (one point, written as
+/// JSON and CSV) and the (P, eps) grid.
+PartOutput RunSensitivityPart(const ReproduceOptions& o, const std::string& dir) {
+  PartOutput out;
+  SensitivityCliOptions point;
+  point.actuator_file = o.actuator_file;
+  point.pressure_kPa = 300.0;
+  point.strain = 0.15;
+  const nlohmann::json p = RunSensitivity(point);
+  out.files.push_back(WriteJsonOutput(dir, "sensitivity_point.json", p));
+  std::ostringstream csv;
+  csv << "pressure_Pa,strain,quantity,unit,analytic,autodiff,finite_difference\n";
+  for (const char* q : {"dF_dkappa_F", "dF_dkappa_eps", "dF_dF_fit", "dF_deps_fit", "dF_dP"}) {
+    const nlohmann::json& e = p.at(q);
+    csv << CsvNumber(p.at("pressure_Pa").get<double>()) << "," << CsvNumber(p.at("strain").get<double>()) << "," << q
+        << "," << CsvText(p.at("field_units").at(q).get<std::string>()) << ","
+        << CsvNumber(e.at("analytic").get<double>()) << "," << CsvNumber(e.at("autodiff").get<double>()) << ","
+        << CsvNumber(e.at("finite_difference").get<double>()) << "\n";
+  }
+  out.files.push_back(WriteOutput(dir, "sensitivity_point.csv", csv.str()));
+
+  SensitivityCliOptions grid;
+  grid.actuator_file = o.actuator_file;
+  grid.grid = true;
+  grid.out_dir = dir;
+  if (o.quick) {
+    grid.pressure_points = 6;
+    grid.strain_points = 6;
+  }
+  const nlohmann::json g = RunSensitivity(grid);
+  out.files.push_back(g.at("csv"));
+  out.files.push_back(g.at("json"));
+  const nlohmann::json& eps = p.at("dF_deps_fit");
+  const nlohmann::json& f = p.at("dF_dF_fit");
+  out.summary = {
+      {"pressure_Pa", p.at("pressure_Pa")},
+      {"strain", p.at("strain")},
+      {"delta_F_10pct_eps_fit_N", 0.1 * p.at("free_strain_fit").get<double>() * eps.at("analytic").get<double>()},
+      {"delta_F_10pct_F_fit_N", 0.1 * p.at("blocked_force_fit_N").get<double>() * f.at("analytic").get<double>()},
+      {"ratio_eps_to_F_10pct", p.at("ratio_eps_to_F_10pct")},
+      {"grid_points", g.at("points")}};
+  return out;
+}
+
+std::vector<Part> MakeParts(const ReproduceOptions& o) {
+  std::vector<Part> parts;
+  parts.push_back({"anchors", "MODEL.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
+                     return RunAnchors(o, dir);
+                   }});
+
+  FitCommandOptions fit;
+  fit.data_file = o.characterization_file;
+  fit.actuator_file = o.actuator_file;
+  parts.push_back({"fit",
+                   "fit of F_fit / eps_fit to the synthetic characterization set (section 3, use 1)",
+                   {{"data", fit.data_file}, {"force_order", fit.force_order}, {"strain_order", fit.strain_order}},
+                   [fit](const std::string& dir) {
+                     FitCommandOptions f = fit;
+                     f.out_file = dir + "/fit.json";
+                     const nlohmann::json r = RunFit(f);
+                     PartOutput out;
+                     out.files = {r.at("json"), r.at("curves_csv"), r.at("residuals_csv")};
+                     out.summary = r;
+                     return out;
+                   }});
+
+  parts.push_back({"sensitivity",
+                   "sensitivity comparison at 300 kPa, eps = 0.15 and its (P, eps) grid (section 8)",
+                   {{"pressure_kPa", 300},
+                    {"strain", 0.15},
+                    {"grid_pressure_points", o.quick ? 6 : 23},
+                    {"grid_strain_points", o.quick ? 6 : 41}},
+                   [&o](const std::string& dir) { return RunSensitivityPart(o, dir); }});
+
+  ControlMapCliOptions cm;
+  cm.actuator_file = o.actuator_file;
+  if (o.quick) cm.points = 201;
+  parts.push_back({"control_map",
+                   "Figures 6 (batch) and 7 (orderly): output force vs control signal at eps = 0.15",
+                   {{"strain", cm.strain}, {"points", cm.points}, {"c_SF", cm.c_SF}},
+                   [cm](const std::string& dir) {
+                     ControlMapCliOptions c = cm;
+                     c.out_dir = dir;
+                     const nlohmann::json r = RunControlMap(c);
+                     return PartOutput{{r.at("csv"), r.at("json")}, r};
+                   }});
+
+  TransitionMapCliOptions tm;
+  tm.actuator_file = o.actuator_file;
+  tm.model_error_grid = true;
+  tm.grid_points = o.quick ? 5 : 41;
+  parts.push_back({"transition_map",
+                   "Table 2: recruitment transitions of batch and orderly x 8 scenarios",
+                   {{"strain", tm.strain}, {"c_SF", tm.c_SF}, {"model_error_grid_points", tm.grid_points}},
+                   [tm](const std::string& dir) {
+                     TransitionMapCliOptions t = tm;
+                     t.out_dir = dir;
+                     const nlohmann::json r = RunTransitionMap(t);
+                     return PartOutput{{r.at("json"), r.at("csv"), r.at("model_error_csv")}, r.at("rows")};
+                   }});
+
+  ForceStrainCliOptions fs;
+  fs.actuator_file = o.actuator_file;
+  if (o.quick) fs.strain_points = 11;
+  parts.push_back({"force_strain",
+                   "Figures 8 (batch) and 9 (orderly): force-strain space, gaps and overlaps",
+                   {{"strain_points", fs.strain_points}, {"c_SF", fs.c_SF}},
+                   [fs](const std::string& dir) {
+                     ForceStrainCliOptions f = fs;
+                     f.out_dir = dir;
+                     const nlohmann::json r = RunForceStrain(f);
+                     return PartOutput{{r.at("states_csv"), r.at("boundaries_csv"), r.at("json")}, r.at("curves")};
+                   }});
+
+  SimulateOptions sim;
+  sim.study_file = o.fig10_study;
+  sim.every = 10;
+  if (o.quick) sim.duration_s = 2.0;
+  parts.push_back({"fig10",
+                   "Figure 10: slow lift 0 -> 42 deg, batch and orderly, three controllers",
+                   {{"study", sim.study_file}, {"every", sim.every}, {"duration_s_override", o.quick ? 2.0 : 0.0}},
+                   [sim](const std::string& dir) {
+                     SimulateOptions s = sim;
+                     s.out_dir = dir;
+                     const nlohmann::json r = RunSimulate(s);
+                     PartOutput out;
+                     out.files.push_back(r.at("summary"));
+                     for (const nlohmann::json& run : r.at("runs")) out.files.push_back(run.at("csv"));
+                     out.summary = r.at("runs");
+                     return out;
+                   }});
+  return parts;
+}
+
+nlohmann::json RunReproduce(const ReproduceOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const nlohmann::json inputs = {{"actuator", InputRecord(o.actuator_file)},
+                                 {"arm", InputRecord(o.arm_file)},
+                                 {"characterization", InputRecord(o.characterization_file)},
+                                 {"fig10_study", InputRecord(o.fig10_study)}};
+  EnsureDirectory(o.out_dir);
+  const std::vector<Part> parts = MakeParts(o);
+  nlohmann::json manifest = {{"famvr_version", FAMVR_VERSION},
+                             {"git_commit", FAMVR_GIT_COMMIT},
+                             {"quick", o.quick},
+                             {"out_dir", o.out_dir},
+                             {"inputs", inputs},
+                             {"parts", nlohmann::json::array()},
+                             {"files", nlohmann::json::array()}};
+  nlohmann::json summary = {{"manifest", o.out_dir + "/manifest.json"}, {"parts", nlohmann::json::array()}};
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const Part& part = parts[i];
+    const std::string dir = o.out_dir + "/" + part.name;
+    std::cerr << "famvr: reproduce: [" << (i + 1) << "/" << parts.size() << "] " << part.name << ": "
+              << part.description << "...\n";
+    const auto t0 = std::chrono::steady_clock::now();
+    EnsureDirectory(dir);
+    const PartOutput out = part.run(dir);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json files = nlohmann::json::array();
+    for (const std::string& f : out.files) {
+      if (!std::filesystem::is_regular_file(f)) {
+        throw std::runtime_error("reproduce: part " + part.name + " did not write " + f);
+      }
+      files.push_back(Relative(f, o.out_dir));
+      manifest["files"].push_back(Relative(f, o.out_dir));
+    }
+    manifest["parts"].push_back({{"name", part.name},
+                                 {"folder", part.name},
+                                 {"description", part.description},
+                                 {"settings", part.settings},
+                                 {"wall_s", wall_s},
+                                 {"files", files},
+                                 {"summary", out.summary}});
+    manifest["total_wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // Rewritten after every part, so an interrupted run still lists what it finished.
+    WriteFileAtomically(o.out_dir + "/manifest.json", manifest.dump(2) + "\n");
+    std::cerr << "famvr: reproduce: [" << (i + 1) << "/" << parts.size() << "] " << part.name << ": " << files.size()
+              << " files in " << std::fixed << std::setprecision(2) << wall_s << " s\n"
+              << std::defaultfloat;
+    summary["parts"].push_back({{"name", part.name}, {"wall_s", wall_s}, {"files", files.size()}});
+    if (part.name == "anchors" || part.name == "sensitivity") summary[part.name] = out.summary;
+  }
+  const double total_s = manifest["total_wall_s"];
+  std::cerr << "famvr: reproduce: done, " << manifest["files"].size() << " files in " << parts.size() << " parts, "
+            << std::fixed << std::setprecision(1) << total_s << " s" << std::defaultfloat << "; manifest " << o.out_dir
+            << "/manifest.json\n";
+  for (const nlohmann::json& p : summary["parts"]) {
+    std::cerr << "  " << std::left << std::setw(16) << p["name"].get<std::string>() << std::right << std::setw(8)
+              << std::fixed << std::setprecision(2) << p["wall_s"].get<double>() << " s  " << p["files"] << " files\n"
+              << std::defaultfloat;
+  }
+  summary["total_wall_s"] = total_s;
+  return summary;
+}
+
+}  // namespace
+
+void RegisterReproduceCommand(CLI::App& app) {
+  auto o = std::make_shared<ReproduceOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "reproduce",
+      "Every figure and table of the study as JSON and CSV, one folder per part (anchors, fit, sensitivity,\n"
+      "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10), and\n"
+      "OUT/manifest.json (inputs, version, git commit, wall time and files per part). Plots: reports/plot.py.");
+  cmd->add_option("--out", o->out_dir, "output folder (created), e.g. reports/out")->required();
+  cmd->add_flag("--quick", o->quick, "coarse grids and short runs (seconds; for tests)");
+  cmd->callback([o] { PrintJson(RunReproduce(*o)); });
+}
+
+}  // namespace famvr::cli

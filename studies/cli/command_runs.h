@@ -1,0 +1,106 @@
+#pragma once
+// The run functions of the `famvr` study commands, shared by each command's callback
+// (cmd_<name>.cpp, which parses flags into the options below and prints the returned
+// JSON) and by `famvr reproduce` (cmd_reproduce.cpp, which calls them in-process with
+// its own options). One implementation per study: reproduce never re-implements one.
+//
+// Every Run... function validates its options (throwing InputError), writes its files
+// atomically and returns the JSON the command prints on stdout (paths of the files
+// written and a summary).
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "studies/cli/cli_common.h"
+
+namespace famvr::cli {
+
+/// famvr sensitivity (E29-E38): one point (returns its JSON, writes nothing) or a grid (--grid --out).
+struct SensitivityCliOptions {
+  std::string actuator_file = DefaultActuatorFile();
+  std::optional<double> pressure_kPa;
+  std::optional<double> strain;
+  int units = 3;
+  double psys_kPa = 600.0;
+  double fd_step = 1e-5;
+  bool grid = false;
+  std::string out_dir;
+  double p_min_kPa = 50.0;
+  std::optional<double> p_max_kPa;
+  int pressure_points = 23;
+  int strain_points = 41;
+};
+nlohmann::json RunSensitivity(const SensitivityCliOptions& o);
+
+/// famvr control-map (Figures 6, 7): DIR/control_map.csv, DIR/control_map.json.
+struct ControlMapCliOptions {
+  std::string actuator_file = DefaultActuatorFile();
+  double strain = 0.15;
+  double psys_kPa = 600.0;
+  int units = 3;
+  double c_SF = 1.0;
+  int points = 2001;
+  double range_factor = 1.05;
+  std::string out_dir;
+};
+nlohmann::json RunControlMap(const ControlMapCliOptions& o);
+
+/// famvr transition-map (Table 2): DIR/transition_map.json, .csv [, transition_map_model_error.csv].
+struct TransitionMapCliOptions {
+  std::string actuator_file = DefaultActuatorFile();
+  double strain = 0.15;
+  double psys_kPa = 600.0;
+  int units = 3;
+  double c_SF = 1.0;
+  std::string out_dir;
+  bool model_error_grid = false;
+  int grid_points = 41;
+  double scale_min = 0.8;
+  double scale_max = 1.2;
+};
+nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o);
+
+/// famvr force-strain (Figures 8, 9): DIR/force_strain_states.csv, force_strain_boundaries.csv, force_strain.json.
+struct ForceStrainCliOptions {
+  std::string actuator_file = DefaultActuatorFile();
+  double psys_kPa = 600.0;
+  int units = 3;
+  double c_SF = 1.0;
+  int strain_points = 61;
+  std::string out_dir;
+};
+nlohmann::json RunForceStrain(const ForceStrainCliOptions& o);
+
+/// famvr simulate (Figure 10 and any study file): DIR/NAME.csv per run, DIR/summary.json.
+struct SimulateOptions {
+  std::string study_file;
+  std::string out_dir;
+  int every = 1;
+  std::string run;
+  // Field overrides, applied to every run after the runs are expanded.
+  std::optional<std::string> scheme, scenario;
+  std::optional<double> c_SF, s_F, s_eps, KP, KI, KD, Ts_s;
+  std::optional<int> substeps, units;
+  std::optional<double> duration_s, theta_start_deg, theta_end_deg, range_deg, center_deg, hold_before_s, hold_after_s,
+      M_ext_kg, psys_kPa;
+};
+/// Returns {"summary": path, "runs": [{"name", "csv", "efficiency", "IAE_rad_s", ...}]}.
+nlohmann::json RunSimulate(const SimulateOptions& o);
+
+/// famvr fit: FIT.json, FIT.curves.csv, FIT.residuals.csv.
+struct FitCommandOptions {
+  std::string data_file;
+  std::string out_file;
+  std::optional<std::string> actuator_file;
+  int force_order = 2;
+  int strain_order = 3;
+  std::string strain_model = "polynomial";
+  std::string loss = "none";
+  std::optional<double> loss_scale;
+  bool with_constant = false;
+};
+/// Returns {"json", "curves_csv", "residuals_csv", "blocked_force": {rmse, r2, n}, "free_strain": {...}}.
+nlohmann::json RunFit(const FitCommandOptions& o);
+
+}  // namespace famvr::cli
