@@ -43,7 +43,7 @@ bench: build
 # Only the famvr program is needed (the tests and benchmarks are built by `make test` / `make bench`).
 reproduce: deps $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target famvr
-	$(BUILD_DIR)/famvr reproduce --out $(OUT)
+	$(BUILD_DIR)/famvr reproduce --out $(OUT) >/dev/null
 	@$(MAKE) --no-print-directory plots OUT=$(OUT)
 
 # PNGs (if matplotlib is there) and REPORT.md from the files in $(OUT).
