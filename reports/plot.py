@@ -155,6 +155,10 @@ def force_strain(F):
             s[0].append(num(r["strain"]))
             s[1].append(num(r["lowest_force_N"]))
             s[2].append(num(r["highest_force_N"]))
+    bounds = {}
+    for r in read_csv(F.path("force_strain", "force_strain_boundaries.csv")):
+        bounds.setdefault((r["scheme"], r["scenario"], int(r["from"])), []).append(
+            (num(r["strain"]), num(r["gap_N"]), num(r["overlap_N"])))
     scenarios = ["corrected", "uncorrected", "over_both", "under_both"]
     for fig_no, scheme in ((8, "batch"), (9, "orderly")):
         fig, axes = plt.subplots(2, 2, figsize=(12, 9))
@@ -166,29 +170,24 @@ def force_strain(F):
                 ax.fill_between(e, lo, hi, color=color, alpha=0.25, lw=0)
                 ax.plot(e, lo, color=color, lw=0.8)
                 ax.plot(e, hi, color=color, lw=0.8, label=f"n = {n}")
+            # Gaps and overlaps as the engine classified them (force_strain_boundaries.csv, with its
+            # tolerance), drawn from the top of state `from`: a gap up to the next state's lowest force.
             gap_label = overlap_label = True
             for n in sorted(states):
-                if n + 1 not in states:
-                    continue
-                e1, _, hi1 = states[n]
-                e2, lo2, _ = states[n + 1]
-                common = sorted(set(e1) & set(e2))
-                h = dict(zip(e1, hi1))
-                l2 = dict(zip(e2, lo2))
-                xs = common
-                top = [l2[x] for x in xs]
-                bottom = [h[x] for x in xs]
-                gap_lo = [b if t > b else math.nan for t, b in zip(top, bottom)]
-                gap_hi = [t if t > b else math.nan for t, b in zip(top, bottom)]
-                ov_lo = [t if t < b else math.nan for t, b in zip(top, bottom)]
-                ov_hi = [b if t < b else math.nan for t, b in zip(top, bottom)]
-                if any(not math.isnan(v) for v in gap_lo):
-                    ax.fill_between(xs, gap_lo, gap_hi, color="red", alpha=0.55, hatch="///", lw=0,
+                hi_of = dict(zip(states[n][0], states[n][2]))
+                b = bounds.get((scheme, scenario, n), [])
+                xs = [x for x, _, _ in b if x in hi_of]
+                gaps = {x: g for x, g, _ in b}
+                overlaps = {x: o for x, _, o in b}
+                if any(gaps[x] > 0 for x in xs):
+                    ax.fill_between(xs, [hi_of[x] for x in xs], [hi_of[x] + gaps[x] for x in xs],
+                                    where=[gaps[x] > 0 for x in xs], color="red", alpha=0.55, hatch="///", lw=0,
                                     label="gap (no state: chatter)" if gap_label else None)
                     gap_label = False
-                if any(not math.isnan(v) for v in ov_lo):
-                    ax.fill_between(xs, ov_lo, ov_hi, color="black", alpha=0.35, hatch="\\\\\\", lw=0,
-                                    label="overlap" if overlap_label else None)
+                if any(overlaps[x] > 0 for x in xs):
+                    ax.fill_between(xs, [hi_of[x] - overlaps[x] for x in xs], [hi_of[x] for x in xs],
+                                    where=[overlaps[x] > 0 for x in xs], color="black", alpha=0.35,
+                                    hatch="\\\\\\", lw=0, label="overlap" if overlap_label else None)
                     overlap_label = False
             ax.set_title(scenario)
             ax.set_xlabel("strain eps [-]")
