@@ -4,6 +4,7 @@ add_library(famvr_io
   io/actuator_file.cpp
   io/arm_file.cpp
   io/atomic_file.cpp
+  json_path.cpp
   study_file.cpp
 )
 target_link_libraries(famvr_io PUBLIC famvr_core nlohmann_json::nlohmann_json)
@@ -21,12 +22,12 @@ target_link_libraries(famvr_studies PUBLIC famvr_core)
 
 # libfamvr_sweep: parameter spaces, the parallel resumable sweep driver, result tables (issue 6).
 add_library(famvr_sweep
-  json_path.cpp
   sweep_space.cpp
   sweep_results.cpp
   sweep_partial.cpp
   sweep_driver.cpp
   point_evaluation.cpp
+  simulation_sweep.cpp
 )
 target_link_libraries(famvr_sweep PUBLIC famvr_io OpenMP::OpenMP_CXX)
 
@@ -47,6 +48,7 @@ add_executable(famvr
   cli/cmd_simulate.cpp
   cli/cmd_fit.cpp
   cli/cmd_synthesize_characterization.cpp
+  cli/cmd_sweep.cpp
   cli/cmd_merge.cpp
 )
 target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting famvr_sweep)

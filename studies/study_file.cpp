@@ -110,29 +110,6 @@ nlohmann::json DeepMerge(nlohmann::json base, const nlohmann::json& overrides) {
   return base;
 }
 
-void SetByDottedPath(nlohmann::json& j, std::string_view dotted_path, nlohmann::json value) {
-  nlohmann::json* node = &j;
-  std::string_view rest = dotted_path;
-  while (true) {
-    if (!node->is_object()) {
-      if (!node->is_null()) {
-        throw InputError("cannot set \"" + std::string(dotted_path) + "\": a part of the path is " +
-                         JsonValueText(*node) + ", not an object");
-      }
-      *node = nlohmann::json::object();
-    }
-    const size_t dot = rest.find('.');
-    const std::string key(rest.substr(0, dot));
-    if (key.empty()) throw InputError("invalid field path \"" + std::string(dotted_path) + "\"");
-    if (dot == std::string_view::npos) {
-      (*node)[key] = std::move(value);
-      return;
-    }
-    node = &(*node)[key];
-    rest = rest.substr(dot + 1);
-  }
-}
-
 nlohmann::json ResolveStudyReferences(const nlohmann::json& study, const std::string& study_path) {
   const FieldReader top(study, study_path);  // checks it is an object
   nlohmann::json resolved = study;

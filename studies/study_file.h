@@ -4,7 +4,8 @@
 // trajectory, with named runs deep-merged over a base (issue 4).
 //
 // Data flow: ReadJsonFile -> ResolveStudyReferences (the only file I/O) ->
-// ExpandRuns -> (a sweep may set fields by dotted path) -> ParseSimulationConfig.
+// ExpandRuns -> (a sweep may set fields by dotted path: SetJsonPath in json_path.h,
+// SetStudyField in point_evaluation.h) -> ParseSimulationConfig.
 
 #include <initializer_list>
 #include <nlohmann/json.hpp>
@@ -19,10 +20,6 @@ namespace famvr {
 /// Objects merge key by key, recursively; any other value (arrays included)
 /// replaces the base value.
 nlohmann::json DeepMerge(nlohmann::json base, const nlohmann::json& overrides);
-
-/// Sets `value` at a dotted path ("trajectory.duration_s"), creating objects
-/// on the way. Throws InputError if a step of the path is not an object.
-void SetByDottedPath(nlohmann::json& j, std::string_view dotted_path, nlohmann::json value);
 
 /// Replaces "actuator" and "arm" (at the top and in every run) by inline
 /// objects: a string is a file path relative to the study file; an object

@@ -8,6 +8,7 @@
 
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
+#include "studies/json_path.h"
 #include "studies/study_file.h"
 #include "tests/test_fixtures.h"
 
@@ -47,13 +48,13 @@ TEST(DeepMerge, MergesObjectsAndReplacesEverythingElse) {
   EXPECT_EQ(DeepMerge(json(1), json::parse(R"({"a": 1})")), json::parse(R"({"a": 1})"));
 }
 
-TEST(SetByDottedPath, CreatesObjectsAndRejectsNonObjects) {
+TEST(SetJsonPath, CreatesObjectsAndRejectsNonObjects) {
   json j = json::parse(R"({"trajectory": {"duration_s": 1}, "scheme": "batch"})");
-  SetByDottedPath(j, "trajectory.duration_s", 5.0);
-  SetByDottedPath(j, "controller.c_SF", 1.1);
+  SetJsonPath(j, "trajectory.duration_s", 5.0);
+  SetJsonPath(j, "controller.c_SF", 1.1);
   EXPECT_EQ(j["trajectory"]["duration_s"], 5.0);
   EXPECT_EQ(j["controller"]["c_SF"], 1.1);
-  EXPECT_THROW(SetByDottedPath(j, "scheme.x", 1), InputError);
+  EXPECT_THROW(SetJsonPath(j, "scheme.x", 1), InputError);
 }
 
 TEST(ResolveStudyReferences, InlinesFilesWithOverridesAndProvenance) {
@@ -154,12 +155,12 @@ TEST(ParseSimulationConfig, ReadsEveryField) {
   EXPECT_FALSE(plain.controller_model.uncorrected);
   // Every field a sweep sets by dotted path takes effect.
   json swept = ResolvedRun();
-  SetByDottedPath(swept, "trajectory.duration_s", 3.0);
-  SetByDottedPath(swept, "controller.c_SF", 1.2);
-  SetByDottedPath(swept, "arm.M_ext_kg", 0.4);
-  SetByDottedPath(swept, "arm.P_sys_Pa", 500e3);
-  SetByDottedPath(swept, "arm.units_per_bundle", 2);
-  SetByDottedPath(swept, "scheme", "semu");
+  SetJsonPath(swept, "trajectory.duration_s", 3.0);
+  SetJsonPath(swept, "controller.c_SF", 1.2);
+  SetJsonPath(swept, "arm.M_ext_kg", 0.4);
+  SetJsonPath(swept, "arm.P_sys_Pa", 500e3);
+  SetJsonPath(swept, "arm.units_per_bundle", 2);
+  SetJsonPath(swept, "scheme", "semu");
   const SimulationConfig s = ParseSimulationConfig(swept, "t");
   EXPECT_EQ(s.trajectory.duration_s, 3.0);
   EXPECT_EQ(s.controller_model.c_SF, 1.2);

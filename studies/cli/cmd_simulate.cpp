@@ -15,6 +15,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/point_evaluation.h"
 #include "studies/study_file.h"
 
 namespace famvr::cli {
@@ -66,8 +67,11 @@ nlohmann::ordered_json NumberOrNull(double x) {
 }
 
 void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
+  // SetStudyField keeps the two trajectory forms exclusive: explicit ends
+  // replace a range given by the study and vice versa (a range flag wins over
+  // end flags, being applied last).
   const auto set = [&spec](const char* path, const auto& value) {
-    if (value) SetByDottedPath(spec, path, *value);
+    if (value) SetStudyField(spec, path, *value);
   };
   set("scheme", o.scheme);
   set("controller.scenario", o.scenario);
@@ -81,27 +85,14 @@ void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
   set("controller.substeps", o.substeps);
   set("arm.units_per_bundle", o.units);
   set("arm.M_ext_kg", o.M_ext_kg);
-  if (o.psys_kPa) SetByDottedPath(spec, "arm.P_sys_Pa", *o.psys_kPa * 1e3);
+  if (o.psys_kPa) SetStudyField(spec, "arm.P_sys_Pa", *o.psys_kPa * 1e3);
   set("trajectory.duration_s", o.duration_s);
   set("trajectory.hold_before_s", o.hold_before_s);
   set("trajectory.hold_after_s", o.hold_after_s);
-  if (o.theta_start_deg || o.theta_end_deg) {
-    // Explicit ends replace a range given by the study.
-    if (spec.contains("trajectory") && spec["trajectory"].is_object()) {
-      spec["trajectory"].erase("range_deg");
-      spec["trajectory"].erase("center_deg");
-    }
-    set("trajectory.theta_start_deg", o.theta_start_deg);
-    set("trajectory.theta_end_deg", o.theta_end_deg);
-  }
-  if (o.range_deg || o.center_deg) {
-    if (spec.contains("trajectory") && spec["trajectory"].is_object()) {
-      spec["trajectory"].erase("theta_start_deg");
-      spec["trajectory"].erase("theta_end_deg");
-    }
-    set("trajectory.range_deg", o.range_deg);
-    set("trajectory.center_deg", o.center_deg);
-  }
+  set("trajectory.theta_start_deg", o.theta_start_deg);
+  set("trajectory.theta_end_deg", o.theta_end_deg);
+  set("trajectory.range_deg", o.range_deg);
+  set("trajectory.center_deg", o.center_deg);
 }
 
 nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfig& config, const SimulationResult& r,

@@ -14,5 +14,6 @@ void RegisterSimulateCommand(CLI::App& app);
 void RegisterFitCommand(CLI::App& app);
 void RegisterSynthesizeCharacterizationCommand(CLI::App& app);
 void RegisterMergeCommand(CLI::App& app);
+void RegisterSweepCommand(CLI::App& app);
 
 }  // namespace famvr::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterSimulateCommand(app);
   famvr::cli::RegisterFitCommand(app);
   famvr::cli::RegisterSynthesizeCharacterizationCommand(app);
+  famvr::cli::RegisterSweepCommand(app);
   famvr::cli::RegisterMergeCommand(app);
 
   try {

@@ -1,0 +1,93 @@
+// famvr sweep: the closed-loop simulator over a parameter space (issue 6;
+// MODEL.md sections 5-7, 10), in parallel, resumable and shardable.
+
+#include <iostream>
+#include <memory>
+#include <numbers>
+
+#include "studies/cli/commands.h"
+#include "studies/io/input_error.h"
+#include "studies/io/number_format.h"
+#include "studies/progress.h"
+#include "studies/simulation_sweep.h"
+
+namespace famvr::cli {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+struct SweepCommandOptions {
+  std::string study_file;
+  std::string out_dir;
+  int threads = 0;
+  bool resume = false;
+  std::string shard = "0/1";
+};
+
+void RunSweepCommand(const SweepCommandOptions& o) {
+  const SimulationSweepStudy study = LoadSimulationSweepStudy(o.study_file);
+  SweepOptions options;
+  options.out_dir = o.out_dir;
+  options.threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
+  options.resume = o.resume;
+  options.shard = ParseSweepShard(o.shard);
+  options.progress_terminal = ProgressReporter::StderrIsTerminal();
+
+  // Points whose trajectory the arm cannot hold statically at P_sys (the lift is
+  // still simulated; the bundle saturates): one warning for the whole sweep.
+  const std::vector<SimulationConfig> configs = ShardConfigs(study, options.shard);
+  size_t short_points = 0;
+  std::string first_short;
+  for (size_t i = 0; i < configs.size(); ++i) {
+    const auto shortfall = FindStaticHoldShortfall(configs[i]);
+    if (!shortfall) continue;
+    if (short_points++ == 0) {
+      const size_t point = static_cast<size_t>(options.shard.index) + i * static_cast<size_t>(options.shard.count);
+      first_short = "point " + std::to_string(point) + " (" +
+                    SweepPointText(study.space.fields, study.space.points[point]) + ") needs " +
+                    FormatNumber(shortfall->required_force_n) + " N at theta = " +
+                    FormatNumber(shortfall->theta_rad * kRadToDeg) + " deg, the bundle gives " +
+                    FormatNumber(shortfall->available_force_n) + " N";
+    }
+  }
+  if (short_points > 0) {
+    std::cerr << "famvr: warning: " << short_points << " of " << configs.size()
+              << " points cannot hold the arm statically at P_sys; first: " << first_short << "\n";
+  }
+
+  std::cerr << "famvr: sweep: " << study.file << ": " << configs.size() << " points"
+            << (options.shard.count > 1 ? " (shard " + options.shard.Text() + " of " +
+                                              std::to_string(study.space.size()) + ")"
+                                        : std::string())
+            << " on " << options.threads << " thread" << (options.threads == 1 ? "" : "s") << " -> " << o.out_dir
+            << "\n";
+  const SweepResult result = RunSimulationSweep(study, configs, options);
+  std::cerr << "famvr: " << result.BriefReport() << "\n"
+            << "famvr: sweep: wrote " << o.out_dir << "/results.csv and " << o.out_dir << "/results.json\n";
+}
+
+}  // namespace
+
+void RegisterSweepCommand(CLI::App& app) {
+  auto o = std::make_shared<SweepCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "Closed-loop simulations (MODEL.md sections 5-7, 10) over a parameter space: a simulation study plus\n"
+      "\"space\" (grid, lhs or points over dotted fields such as trajectory.duration_s, scheme, controller.c_SF).\n"
+      "Writes DIR/results.csv and DIR/results.json (one row per point, in the space's order; bit-identical for\n"
+      "any thread count); rows are appended to DIR/results.partial.csv as points finish (--resume continues).");
+  cmd->add_option("--study", o->study_file, "sweep study file (JSON): a simulation study plus \"space\"")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out_dir, "output folder (created)")->required();
+  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_flag("--resume", o->resume, "continue an interrupted run from DIR/results.partial.csv");
+  cmd->add_option("--shard", o->shard,
+                  "evaluate only points K, K+M, K+2M, ... (0 <= K < M), for job arrays; join with famvr merge")
+      ->capture_default_str();
+  cmd->callback([o] { RunSweepCommand(*o); });
+}
+
+}  // namespace famvr::cli
