@@ -82,19 +82,22 @@ void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bo
   for (int i = 1; i <= kGrid; ++i) {
     const double p = p_max_pa * i / kGrid;
     const double y = fit(p);
-    std::ostringstream message;
-    if (!std::isfinite(y)) {
-      message << symbol << "(" << Kpa(p) << ") is not finite";
-    } else if (!(y > 0.0)) {
-      message << "must be positive on (0, " << Kpa(p_max_pa) << "], but " << symbol << "(" << Kpa(p) << ") = " << y;
-    } else if (!(y > previous)) {
-      message << "must be strictly increasing on (0, " << Kpa(p_max_pa) << "], but " << symbol << "(" << Kpa(p)
-              << ") = " << y << " <= " << previous << " at " << Kpa(p_max_pa * (i - 1) / kGrid);
-    } else if (!(y < upper_bound)) {
-      message << "must stay below " << upper_bound << " on (0, " << Kpa(p_max_pa) << "], but " << symbol << "("
-              << Kpa(p) << ") = " << y;
+    const bool ok = std::isfinite(y) && y > 0.0 && y > previous && y < upper_bound;
+    if (!ok) {  // the message is built only on failure: a sweep validates every point's actuator
+      std::ostringstream message;
+      if (!std::isfinite(y)) {
+        message << symbol << "(" << Kpa(p) << ") is not finite";
+      } else if (!(y > 0.0)) {
+        message << "must be positive on (0, " << Kpa(p_max_pa) << "], but " << symbol << "(" << Kpa(p) << ") = " << y;
+      } else if (!(y > previous)) {
+        message << "must be strictly increasing on (0, " << Kpa(p_max_pa) << "], but " << symbol << "(" << Kpa(p)
+                << ") = " << y << " <= " << previous << " at " << Kpa(p_max_pa * (i - 1) / kGrid);
+      } else {
+        message << "must stay below " << upper_bound << " on (0, " << Kpa(p_max_pa) << "], but " << symbol << "("
+                << Kpa(p) << ") = " << y;
+      }
+      where.Fail(key, message.str());
     }
-    if (!message.str().empty()) where.Fail(key, message.str());
     previous = y;
   }
 }
