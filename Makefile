@@ -28,6 +28,7 @@ test: build
 
 bench: build
 	$(BUILD_DIR)/bench/famvr_bench
+	$(BUILD_DIR)/bench/famvr_sweep_bench
 
 reproduce: build
 	@echo "famvr: reproduce is added by the reproduce issue; the build is ready in $(BUILD_DIR)/"
