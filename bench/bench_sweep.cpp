@@ -108,7 +108,8 @@ int main(int argc, char** argv) {
     std::printf(
         "per CPU second (independent of other load on the machine): 1 thread %.3g, %d threads %.3g control "
         "steps/s per core (%.0f %%)\n",
-        best[1].steps_per_cpu_s, all, best[all].steps_per_cpu_s, 100.0 * best[all].steps_per_cpu_s / best[1].steps_per_cpu_s);
+        best[1].steps_per_cpu_s, all, best[all].steps_per_cpu_s,
+        100.0 * best[all].steps_per_cpu_s / best[1].steps_per_cpu_s);
     std::printf("(wall-time speed-up is meaningful only on an otherwise idle machine; load average: see the header)\n");
   } else if (best.count(1)) {
     std::printf("sweep throughput: 1 thread %.3g control steps/s, %.3g per CPU second (one core: no speed-up)\n",

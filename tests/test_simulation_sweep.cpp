@@ -19,8 +19,7 @@ TEST(SimulationSweep, Fig11IsTheStudysGrid) {
   const SimulationSweepStudy study = LoadSimulationSweepStudy(std::string(FAMVR_SOURCE_DIR) + "/studies/fig11.json");
   ASSERT_EQ(study.space.size(), 25u * 16u * 3u);
   EXPECT_EQ(study.space.shape, (std::vector<size_t>{25, 16, 3}));
-  EXPECT_EQ(study.space.fields,
-            (std::vector<std::string>{"trajectory.duration_s", "trajectory.range_deg", "scheme"}));
+  EXPECT_EQ(study.space.fields, (std::vector<std::string>{"trajectory.duration_s", "trajectory.range_deg", "scheme"}));
   const std::vector<SimulationConfig> configs = ShardConfigs(study, {});
   ASSERT_EQ(configs.size(), study.space.size());
   // Durations 0.1 ... 10 s log-spaced (the first dimension varies slowest).

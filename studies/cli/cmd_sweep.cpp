@@ -46,8 +46,8 @@ void RunSweepCommand(const SweepCommandOptions& o) {
       const size_t point = static_cast<size_t>(options.shard.index) + i * static_cast<size_t>(options.shard.count);
       first_short = "point " + std::to_string(point) + " (" +
                     SweepPointText(study.space.fields, study.space.points[point]) + ") needs " +
-                    FormatNumber(shortfall->required_force_n) + " N at theta = " +
-                    FormatNumber(shortfall->theta_rad * kRadToDeg) + " deg, the bundle gives " +
+                    FormatNumber(shortfall->required_force_n) +
+                    " N at theta = " + FormatNumber(shortfall->theta_rad * kRadToDeg) + " deg, the bundle gives " +
                     FormatNumber(shortfall->available_force_n) + " N";
     }
   }
@@ -57,9 +57,9 @@ void RunSweepCommand(const SweepCommandOptions& o) {
   }
 
   std::cerr << "famvr: sweep: " << study.file << ": " << configs.size() << " points"
-            << (options.shard.count > 1 ? " (shard " + options.shard.Text() + " of " +
-                                              std::to_string(study.space.size()) + ")"
-                                        : std::string())
+            << (options.shard.count > 1
+                    ? " (shard " + options.shard.Text() + " of " + std::to_string(study.space.size()) + ")"
+                    : std::string())
             << " on " << options.threads << " thread" << (options.threads == 1 ? "" : "s") << " -> " << o.out_dir
             << "\n";
   const SweepResult result = RunSimulationSweep(study, configs, options);
