@@ -162,9 +162,9 @@ pid_t Spawn(const std::vector<std::string>& args) {
 }
 
 TEST(CliSweep, KilledWithSigkillAndResumedEqualsUninterrupted) {
-  // 120 lifts of about 2 s each: long enough to kill the run part way.
+  // 120 lifts of about 4.3 s each (0.5 M control steps): long enough to kill the run part way.
   const std::string study_file = WriteStudy("kill", R"({"grid": [
-      {"field": "trajectory.duration_s", "from": 1.5, "to": 2.5, "count": 20},
+      {"field": "trajectory.duration_s", "from": 3.5, "to": 4.5, "count": 20},
       {"field": "trajectory.range_deg", "from": 10, "to": 40, "count": 2},
       {"field": "scheme", "values": ["batch", "orderly", "semu"]}]})");
   const std::string whole = Fresh("kill_whole");
