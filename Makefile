@@ -17,7 +17,7 @@ PLOT_PACKAGES = python3-matplotlib
 OUT ?= reports/out
 PLOT_PYTHON ?= /usr/bin/python3
 # The three figures shown in README.md (refreshed by `make figures`).
-README_FIGURES = fig7_control_map_orderly.png fig8_force_strain_batch.png fig10_batch.png
+README_FIGURES = fig7_control_map_orderly.png fig10_batch.png fig11_surfaces.png
 
 .PHONY: all deps build test reproduce plots bench figures format clean
 
@@ -39,6 +39,7 @@ test: build
 
 bench: build
 	$(BUILD_DIR)/bench/famvr_bench
+	$(BUILD_DIR)/bench/famvr_sweep_bench
 
 # Only the famvr program is needed (the tests and benchmarks are built by `make test` / `make bench`).
 reproduce: deps $(BUILD_DIR)/CMakeCache.txt

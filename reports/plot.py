@@ -353,14 +353,15 @@ def fit(F):
 
 # ---------------------------------------------------------------- Figure 11
 def fig11(F):
-    if not F.have("fig11", "fig11.csv"):
+    if not F.have("fig11", "results.csv"):
         print("plot.py: no fig11/, skipping Figure 11")
         return
-    rows = read_csv(F.path("fig11", "fig11.csv"))
+    rows = read_csv(F.path("fig11", "results.csv"))
     schemes = ["batch", "orderly", "semu"]
-    durations = sorted({num(r["duration_s"]) for r in rows})
-    ranges = sorted({num(r["range_deg"]) for r in rows})
-    grid = {(r["scheme"], num(r["duration_s"]), num(r["range_deg"])): r for r in rows}
+    d_key, r_key = "trajectory.duration_s", "trajectory.range_deg"
+    durations = sorted({num(r[d_key]) for r in rows})
+    ranges = sorted({num(r[r_key]) for r in rows})
+    grid = {(r["scheme"], num(r[d_key]), num(r[r_key])): r for r in rows}
     fig, axes = plt.subplots(2, 3, figsize=(17, 9))
     for row, (metric, label, log) in enumerate([("efficiency", "efficiency eta [-]", False),
                                                 ("IAE_rad_s", "IAE [rad s]", True)]):

@@ -74,7 +74,7 @@ def efficiency_gain(rows):
             v = float(r["efficiency"])
         except (KeyError, ValueError):
             continue
-        eta[(r["scheme"], r["duration_s"], r["range_deg"])] = v
+        eta[(r["scheme"], r["trajectory.duration_s"], r["trajectory.range_deg"])] = v
     out = {}
     for scheme in ("batch", "orderly"):
         ratios = []
@@ -197,16 +197,25 @@ def main(argv):
         R.figure("fig10_batch.png")
         R.figure("fig10_orderly.png")
 
-    if R.have("fig11", "fig11.csv"):
+    if R.have("fig11", "results.csv"):
         R.add("## Figure 11: efficiency and IAE over lift duration and range")
         R.add("")
-        rows = read_csv(R.p("fig11", "fig11.csv"))
+        rows = read_csv(R.p("fig11", "results.csv"))
         gain = efficiency_gain(rows)
         if gain:
             R.add("Efficiency gain of recruitment over SEMU, eta(scheme) / eta(SEMU) at the same lift:")
             R.add("")
             R.table(["scheme", "median", "min", "max", "grid points"],
                     [(s, f"{g[0]:.3f}", f"{g[1]:.3f}", f"{g[2]:.3f}", g[3]) for s, g in gain.items()])
+        per_scheme = []
+        for scheme in ("batch", "orderly", "semu"):
+            sel = [r for r in rows if r["scheme"] == scheme]
+            etas = sorted(float(r["efficiency"]) for r in sel if r["efficiency"] not in ("nan", ""))
+            iaes = sorted(float(r["IAE_rad_s"]) for r in sel)
+            if sel:
+                per_scheme.append((scheme, len(sel), f"{etas[len(etas) // 2]:.3f}" if etas else "n/a",
+                                   f"{iaes[len(iaes) // 2]:.4g}", sum(r["chatter"] in ("1", "true") for r in sel)))
+        R.table(["scheme", "lifts", "median efficiency", "median IAE [rad s]", "chattering lifts"], per_scheme)
         R.figure("fig11_surfaces.png")
 
     if R.have("csf_design", "csf_design.json"):

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -97,6 +99,8 @@ const std::vector<std::string> kExpectedFiles = {
     "fig10/orderly_under_eps.csv",
     "fig10/batch_corrected.csv",
     "fig10/orderly_corrected.csv",
+    "fig11/results.csv",
+    "fig11/results.json",
 };
 
 TEST_F(ReproduceQuick, ExitsZeroWithProgressAndSummary) {
@@ -127,7 +131,7 @@ TEST_F(ReproduceQuick, ManifestListsExactlyTheFilesWritten) {
   EXPECT_EQ(m["quick"], true);
   EXPECT_FALSE(m["famvr_version"].get<std::string>().empty());
   EXPECT_FALSE(m["git_commit"].get<std::string>().empty());
-  for (const char* input : {"actuator", "arm", "characterization", "fig10_study"}) {
+  for (const char* input : {"actuator", "arm", "characterization", "fig10_study", "fig11_study"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(m["inputs"][input]["file"].get<std::string>())) << input;
     EXPECT_EQ(m["inputs"][input]["fnv1a64"].get<std::string>().size(), 16u) << input;
   }
@@ -180,6 +184,29 @@ TEST_F(ReproduceQuick, PartsAreByteIdenticalToTheCommands) {
   std::filesystem::remove_all(dir);
 }
 
+// Figure 11 goes through the sweep engine: the quick grid (4 durations x 3 ranges x 3 schemes),
+// one row per point, and a recruiting bundle is more efficient than the SEMU at every lift.
+TEST_F(ReproduceQuick, Fig11IsTheSweepOfTheStudyOnACoarseGrid) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const auto j = nlohmann::json::parse(ReadWholeFile(*out_ + "/fig11/results.json"));
+  EXPECT_EQ(j["space"]["points"], 36);
+  EXPECT_EQ(j["space"]["shape"], nlohmann::json({4, 3, 3}));
+  EXPECT_EQ(j["space"]["fields"], nlohmann::json({"trajectory.duration_s", "trajectory.range_deg", "scheme"}));
+  ASSERT_EQ(j["rows"].size(), 36u);
+  const std::string csv = ReadWholeFile(*out_ + "/fig11/results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 37);
+  std::map<std::pair<double, double>, std::map<std::string, double>> eta;
+  for (const auto& row : j["rows"]) {
+    eta[{row["trajectory.duration_s"].get<double>(), row["trajectory.range_deg"].get<double>()}]
+       [row["scheme"].get<std::string>()] = row["efficiency"].get<double>();
+  }
+  ASSERT_EQ(eta.size(), 12u);
+  for (const auto& [lift, by_scheme] : eta) {
+    EXPECT_GT(by_scheme.at("batch"), by_scheme.at("semu")) << lift.first << " s, " << lift.second << " deg";
+    EXPECT_GT(by_scheme.at("orderly"), by_scheme.at("semu")) << lift.first << " s, " << lift.second << " deg";
+  }
+}
+
 TEST_F(ReproduceQuick, ReportPyWritesTheReport) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   if (!std::filesystem::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
@@ -190,6 +217,7 @@ TEST_F(ReproduceQuick, ReportPyWritesTheReport) {
   EXPECT_NE(report.find("Anchors of MODEL.md"), std::string::npos);
   EXPECT_NE(report.find("Table 2"), std::string::npos);
   EXPECT_NE(report.find("371.00"), std::string::npos);
+  EXPECT_NE(report.find("Efficiency gain of recruitment over SEMU"), std::string::npos);
   std::filesystem::remove(*out_ + "/REPORT.md");
 }
 

@@ -29,6 +29,9 @@
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
+#include "studies/io/json_fields.h"
+#include "studies/simulation_sweep.h"
+#include "studies/study_file.h"
 
 #ifndef FAMVR_GIT_COMMIT
 #define FAMVR_GIT_COMMIT "unknown"
@@ -50,6 +53,8 @@ struct ReproduceOptions {
   std::string arm_file = DefaultArmFile();
   std::string characterization_file = DataPath("latex_characterization.csv");
   std::string fig10_study = std::string(FAMVR_STUDIES_DIR) + "/fig10.json";
+  std::string fig11_study = std::string(FAMVR_STUDIES_DIR) + "/fig11.json";
+  int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
 /// FNV-1a 64 of a file's bytes, as 16 hex digits: identifies the input that produced the outputs.
@@ -185,6 +190,37 @@ PartOutput RunSensitivityPart(const ReproduceOptions& o, const std::string& dir)
   return out;
 }
 
+/// Figure 11 (section 10): studies/fig11.json through the sweep engine (RunSimulationSweep, as
+/// famvr sweep). --quick keeps the study and coarsens its grid to 4 durations x 3 ranges.
+/// Resumes an interrupted run of the same study in DIR (results.partial.csv).
+PartOutput RunFig11Part(const ReproduceOptions& o, const std::string& dir) {
+  nlohmann::json resolved = ResolveStudyReferences(ReadJsonFile(o.fig11_study), o.fig11_study);
+  if (o.quick) {
+    for (nlohmann::json& dim : resolved.at("space").at("grid")) {
+      if (!dim.contains("count")) continue;
+      const std::string field = dim.at("field").get<std::string>();
+      dim["count"] = field == "trajectory.duration_s" ? 4 : 3;
+    }
+  }
+  const SimulationSweepStudy study = ParseSimulationSweepStudy(resolved, o.fig11_study);
+  SweepOptions options;
+  options.out_dir = dir;
+  options.threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
+  options.resume = true;  // continues an interrupted run; starts fresh without a partial file
+  options.progress_label = "fig11 sweep";
+  std::cerr << "famvr: reproduce: fig11: " << study.space.size() << " simulations on " << options.threads << " thread"
+            << (options.threads == 1 ? "" : "s") << "\n";
+  const SweepResult result = RunSimulationSweep(study, options);
+  std::cerr << "famvr: reproduce: fig11: " << result.BriefReport() << "\n";
+  PartOutput out;
+  out.files = {dir + "/results.csv", dir + "/results.json"};
+  out.summary = {{"points", result.table.rows.size()},
+                 {"threads", result.threads},
+                 {"simulations_per_s", result.simulations_per_s()},
+                 {"control_steps_per_s", result.steps_per_s()}};
+  return out;
+}
+
 std::vector<Part> MakeParts(const ReproduceOptions& o) {
   std::vector<Part> parts;
   parts.push_back({"anchors", "MODEL.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
@@ -272,6 +308,12 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
                      out.summary = r.at("runs");
                      return out;
                    }});
+
+  parts.push_back(
+      {"fig11",
+       "Figure 11: efficiency and IAE over lift duration x range, batch / orderly / SEMU",
+       {{"study", o.fig11_study}, {"grid", o.quick ? "4 durations x 3 ranges x 3 schemes" : "as in the study"}},
+       [&o](const std::string& dir) { return RunFig11Part(o, dir); }});
   return parts;
 }
 
@@ -280,7 +322,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
   const nlohmann::json inputs = {{"actuator", InputRecord(o.actuator_file)},
                                  {"arm", InputRecord(o.arm_file)},
                                  {"characterization", InputRecord(o.characterization_file)},
-                                 {"fig10_study", InputRecord(o.fig10_study)}};
+                                 {"fig10_study", InputRecord(o.fig10_study)},
+                                 {"fig11_study", InputRecord(o.fig11_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
   nlohmann::json manifest = {{"famvr_version", FAMVR_VERSION},
@@ -344,10 +387,12 @@ void RegisterReproduceCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "reproduce",
       "Every figure and table of the study as JSON and CSV, one folder per part (anchors, fit, sensitivity,\n"
-      "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10), and\n"
+      "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10, fig11), and\n"
       "OUT/manifest.json (inputs, version, git commit, wall time and files per part). Plots: reports/plot.py.");
   cmd->add_option("--out", o->out_dir, "output folder (created), e.g. reports/out")->required();
   cmd->add_flag("--quick", o->quick, "coarse grids and short runs (seconds; for tests)");
+  cmd->add_option("--threads", o->threads, "threads of the Figure 11 sweep (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(1, 4096));
   cmd->callback([o] { PrintJson(RunReproduce(*o)); });
 }
 

@@ -15,5 +15,6 @@ void RegisterFitCommand(CLI::App& app);
 void RegisterSynthesizeCharacterizationCommand(CLI::App& app);
 void RegisterMergeCommand(CLI::App& app);
 void RegisterReproduceCommand(CLI::App& app);
+void RegisterSweepCommand(CLI::App& app);
 
 }  // namespace famvr::cli
