@@ -48,12 +48,19 @@ add_executable(famvr
   cli/cmd_fit.cpp
   cli/cmd_synthesize_characterization.cpp
   cli/cmd_merge.cpp
+  cli/cmd_tune.cpp
+  cli/cmd_tune_csf.cpp
 )
-target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting famvr_sweep)
+target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting famvr_sweep famvr_tuning)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# libfamvr_tuning: NLopt minimization for famvr tune / tune-csf.
-add_library(famvr_tuning nlopt_minimizer.cpp)
+# libfamvr_tuning: NLopt minimization, trajectory sets, famvr tune (gains, c_SF) and tune-csf (issue 7).
+add_library(famvr_tuning
+  nlopt_minimizer.cpp
+  trajectory_set.cpp
+  tuning.cpp
+  csf_curve.cpp
+)
 target_include_directories(famvr_tuning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(famvr_tuning PUBLIC ${FAMVR_NLOPT_TARGET})
+target_link_libraries(famvr_tuning PUBLIC famvr_sweep ${FAMVR_NLOPT_TARGET})

@@ -291,12 +291,13 @@ std::string SweepValueText(const json& value) {
   return value.dump();
 }
 
-SweepSpace ParseSweepSpace(const json& space, const std::string& file, const SweepFieldCheck& check) {
-  const FieldReader reader(space, file, "space");
+SweepSpace ParseSweepSpace(const json& space, const std::string& file, const SweepFieldCheck& check,
+                           const std::string& prefix) {
+  const FieldReader reader(space, file, prefix);
   reader.RejectUnknownKeys({"grid", "lhs", "points"});
   const int kinds = static_cast<int>(reader.Has("grid")) + reader.Has("lhs") + reader.Has("points");
   if (kinds != 1) {
-    throw InputError(file + ": field \"space\": give exactly one of \"grid\", \"lhs\" or \"points\", got " +
+    throw InputError(file + ": field \"" + prefix + "\": give exactly one of \"grid\", \"lhs\" or \"points\", got " +
                      JsonValueText(space));
   }
   if (reader.Has("grid")) return ParseGrid(reader, check);

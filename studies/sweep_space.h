@@ -46,7 +46,9 @@ using SweepFieldCheck = std::function<void(const std::string& field, const nlohm
 /// every error names the space field (e.g. `space.grid[1].count`) and its value.
 /// `check` (may be empty) is called for every listed value and for the from/to
 /// ends of every range; its InputError is re-thrown naming the space entry.
-SweepSpace ParseSweepSpace(const nlohmann::json& space, const std::string& file, const SweepFieldCheck& check);
+/// `prefix` is the space's own dotted path in messages ("tune.training" for a tuning study).
+SweepSpace ParseSweepSpace(const nlohmann::json& space, const std::string& file, const SweepFieldCheck& check,
+                           const std::string& prefix = "space");
 
 /// `count` values from `from` to `to` (both included, exactly), equally spaced.
 std::vector<double> LinearSpacedValues(double from, double to, int count);

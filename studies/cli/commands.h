@@ -14,5 +14,7 @@ void RegisterSimulateCommand(CLI::App& app);
 void RegisterFitCommand(CLI::App& app);
 void RegisterSynthesizeCharacterizationCommand(CLI::App& app);
 void RegisterMergeCommand(CLI::App& app);
+void RegisterTuneCommand(CLI::App& app);
+void RegisterTuneCsfCommand(CLI::App& app);
 
 }  // namespace famvr::cli

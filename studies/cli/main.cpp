@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterFitCommand(app);
   famvr::cli::RegisterSynthesizeCharacterizationCommand(app);
   famvr::cli::RegisterMergeCommand(app);
+  famvr::cli::RegisterTuneCommand(app);
+  famvr::cli::RegisterTuneCsfCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,135 @@
+// famvr tune: PID gains and c_SF minimizing the weighted, start-normalized sum
+// of IAE and fluid energy (E6) over a training set, with a chatter penalty
+// (studies/tuning.h); DIR/tune.json and DIR/history.csv.
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "studies/cli/cli_common.h"
+#include "studies/cli/commands.h"
+#include "studies/io/atomic_file.h"
+#include "studies/io/json_fields.h"
+#include "studies/io/number_format.h"
+#include "studies/progress.h"
+#include "studies/study_file.h"
+#include "studies/sweep_driver.h"
+#include "studies/tuning.h"
+
+namespace famvr::cli {
+
+namespace {
+
+struct TuneCommandOptions {
+  std::string study_file;
+  std::string out_dir;
+  int threads = 0;
+};
+
+nlohmann::ordered_json NumberOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json MetricsJson(const SetMetrics& m) {
+  return {{"trajectories", m.trajectories},
+          {"mean_IAE_rad_s", NumberOrNull(m.mean_IAE_rad_s)},
+          {"mean_E_in_J", NumberOrNull(m.mean_E_in_J)},
+          {"mean_efficiency", NumberOrNull(m.mean_efficiency)},
+          {"chatter_count", m.chatter_count}};
+}
+
+nlohmann::ordered_json EvaluationJson(const TuneSummary& s, const TuneEvaluation& e) {
+  nlohmann::ordered_json point = nlohmann::ordered_json::object();
+  for (size_t i = 0; i < s.variables.size(); ++i) point[s.variables[i].name] = e.x[i];
+  return {{"point", point}, {"objective", e.objective}, {"training", MetricsJson(e.training)}};
+}
+
+std::string Number(double x) { return std::isfinite(x) ? FormatNumber(x) : "nan"; }
+
+std::string HistoryCsv(const TuneSummary& s) {
+  std::string text = "evaluation,phase";
+  for (const TuneVariable& v : s.variables) text += "," + v.name;
+  text += ",objective,mean_IAE_rad_s,mean_E_in_J,mean_efficiency,chatter_count\n";
+  for (size_t k = 0; k < s.history.size(); ++k) {
+    const TuneEvaluation& e = s.history[k];
+    text += std::to_string(k + 1) + "," + e.phase;
+    for (double x : e.x) (text += ',') += Number(x);
+    for (double x : {e.objective, e.training.mean_IAE_rad_s, e.training.mean_E_in_J, e.training.mean_efficiency}) {
+      (text += ',') += Number(x);
+    }
+    ((text += ',') += std::to_string(e.training.chatter_count)) += '\n';
+  }
+  return text;
+}
+
+void RunTune(const TuneCommandOptions& c) {
+  const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
+  TuneOptions options = ParseTuneStudy(study, c.study_file);
+  options.threads = c.threads > 0 ? c.threads : DefaultSweepThreads();
+  options.progress_terminal = ProgressReporter::StderrIsTerminal();
+  EnsureDirectory(c.out_dir);
+  std::cerr << "famvr: tune: " << options.variables.size() << " variables, " << options.training.size()
+            << " training and " << options.test.size() << " test trajectories, " << options.minimizer.algorithm
+            << ", at most " << options.minimizer.max_evaluations << " evaluations on " << options.threads
+            << " threads\n";
+  const TuneSummary s = Tune(options);
+
+  nlohmann::ordered_json variables = nlohmann::ordered_json::array();
+  for (const TuneVariable& v : s.variables) {
+    variables.push_back({{"name", v.name}, {"field", v.field}, {"lower", v.lower}, {"upper", v.upper}, {"start", v.start}});
+  }
+  const MinimizerOptions& m = options.minimizer;
+  nlohmann::ordered_json out = {
+      {"study", c.study_file},
+      {"algorithm", s.algorithm},
+      {"local_algorithm", m.local_algorithm},
+      {"starts", m.starts},
+      {"seed", m.seed},
+      {"max_evaluations", m.max_evaluations},
+      {"x_tolerance_relative", m.x_tolerance_relative},
+      {"f_tolerance_relative", m.f_tolerance_relative},
+      {"objective_definition",
+       {{"formula",
+         "IAE_weight * mean_IAE / mean_IAE(start) + energy_weight * mean_E_in / mean_E_in(start) + chatter_penalty * "
+         "chattering / trajectories (training set)"},
+        {"IAE_weight", s.weights.IAE_weight},
+        {"energy_weight", s.weights.energy_weight},
+        {"chatter_penalty", s.weights.chatter_penalty}}},
+      {"variables", variables},
+      {"start", EvaluationJson(s, s.start)},
+      {"best", EvaluationJson(s, s.best)},
+      {"evaluations", s.evaluations},
+      {"simulations", s.simulations},
+      {"stop_reason", s.stop_reason},
+      {"validation",
+       {{"trajectories", s.best_test.trajectories},
+        {"start", MetricsJson(s.start_test)},
+        {"best", MetricsJson(s.best_test)}}},
+      {"training_trajectories", options.training.size()},
+      {"threads", options.threads},
+      {"wall_s", s.wall_s},
+      {"history", "history.csv"}};
+  WriteFileAtomically(c.out_dir + "/history.csv", HistoryCsv(s));
+  WriteFileAtomically(c.out_dir + "/tune.json", out.dump(2) + "\n");
+  std::cerr << "famvr: " << s.BriefReport() << "\n";
+  std::cerr << "famvr: tune: wrote " << c.out_dir << "/tune.json and " << c.out_dir << "/history.csv\n";
+}
+
+}  // namespace
+
+void RegisterTuneCommand(CLI::App& app) {
+  auto o = std::make_shared<TuneCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "tune",
+      "Tune PID gains and c_SF (any of KP, KI, KD, c_SF) with NLopt: minimize the weighted sum of IAE and fluid\n"
+      "energy over the study's training trajectories, each normalized by its start-point value, plus a chatter\n"
+      "penalty; validate start and best on the test trajectories. Writes DIR/tune.json and DIR/history.csv.");
+  cmd->add_option("--study", o->study_file, "tuning study file (JSON with a \"tune\" object; see README)")->required();
+  cmd->add_option("--out", o->out_dir, "output folder (created)")->required();
+  cmd->add_option("--threads", o->threads, "simulation threads (0: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
+  cmd->callback([o] { RunTune(*o); });
+}
+
+}  // namespace famvr::cli

@@ -1,0 +1,114 @@
+// famvr tune-csf: the smallest chatter-free c_SF for each controller
+// free-strain error s_eps (studies/csf_curve.h); DIR/csf_curve.csv and .json.
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "studies/cli/cli_common.h"
+#include "studies/cli/commands.h"
+#include "studies/csf_curve.h"
+#include "studies/io/atomic_file.h"
+#include "studies/io/json_fields.h"
+#include "studies/io/number_format.h"
+#include "studies/progress.h"
+#include "studies/study_file.h"
+#include "studies/sweep_driver.h"
+
+namespace famvr::cli {
+
+namespace {
+
+struct TuneCsfCommandOptions {
+  std::string study_file;
+  std::string out_dir;
+  int threads = 0;
+};
+
+nlohmann::ordered_json NumberOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+std::string Number(double x) { return std::isfinite(x) ? FormatNumber(x) : "nan"; }
+
+void RunTuneCsf(const TuneCsfCommandOptions& c) {
+  const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
+  CsfCurveOptions options = ParseCsfStudy(study, c.study_file);
+  options.threads = c.threads > 0 ? c.threads : DefaultSweepThreads();
+  options.progress_terminal = ProgressReporter::StderrIsTerminal();
+  EnsureDirectory(c.out_dir);
+  std::cerr << "famvr: tune-csf: " << options.s_eps.size() << " s_eps values, c_SF in [" << options.c_SF_lower << ", "
+            << options.c_SF_upper << "] to " << options.tolerance << ", " << options.set.size() << " trajectories on "
+            << options.threads << " threads\n";
+  const CsfCurveSummary curve = ComputeCsfCurve(options);
+
+  std::string csv =
+      "s_eps,required_c_SF,chatter_free_in_range,mean_efficiency,mean_IAE_rad_s,mean_E_in_J,"
+      "chattering_trajectories,evaluations\n";
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const CsfPoint& p : curve.points) {
+    // Without a chatter-free c_SF in range the metrics are those at c_SF_upper, reported apart.
+    const bool found = p.chatter_free_in_range;
+    csv += Number(p.s_eps) + "," + Number(p.required_c_SF) + "," + (found ? "1" : "0") + "," +
+           Number(found ? p.at_required.mean_efficiency : NAN) + "," +
+           Number(found ? p.at_required.mean_IAE_rad_s : NAN) + "," + Number(found ? p.at_required.mean_E_in_J : NAN) +
+           "," + std::to_string(p.at_required.chatter_count) + "," + std::to_string(p.evaluations) + "\n";
+    nlohmann::ordered_json row = {{"s_eps", p.s_eps},
+                                  {"required_c_SF", NumberOrNull(p.required_c_SF)},
+                                  {"chatter_free_in_range", found},
+                                  {"mean_efficiency", found ? NumberOrNull(p.at_required.mean_efficiency) : nullptr},
+                                  {"mean_IAE_rad_s", found ? NumberOrNull(p.at_required.mean_IAE_rad_s) : nullptr},
+                                  {"mean_E_in_J", found ? NumberOrNull(p.at_required.mean_E_in_J) : nullptr},
+                                  {"largest_chattering_c_SF", NumberOrNull(p.chattering_below)},
+                                  {"evaluations", p.evaluations}};
+    if (!found) {
+      row["at_c_SF_upper"] = {{"chattering_trajectories", p.at_required.chatter_count},
+                              {"mean_efficiency", NumberOrNull(p.at_required.mean_efficiency)},
+                              {"mean_IAE_rad_s", NumberOrNull(p.at_required.mean_IAE_rad_s)}};
+    }
+    rows.push_back(row);
+  }
+  const nlohmann::ordered_json out = {
+      {"study", c.study_file},
+      {"method",
+       "bisection on c_SF assuming chatter is monotone in c_SF over the range (chatter-free at c implies chatter-free "
+       "above c); required_c_SF is a verified chatter-free value within tolerance of the threshold"},
+      {"c_SF_lower", options.c_SF_lower},
+      {"c_SF_upper", options.c_SF_upper},
+      {"tolerance", options.tolerance},
+      {"trajectories", options.set.size()},
+      {"curve", rows},
+      {"rounds", curve.rounds},
+      {"simulations", curve.simulations},
+      {"threads", options.threads},
+      {"wall_s", curve.wall_s}};
+  WriteFileAtomically(c.out_dir + "/csf_curve.csv", csv);
+  WriteFileAtomically(c.out_dir + "/csf_curve.json", out.dump(2) + "\n");
+  std::cerr << "famvr: " << curve.BriefReport() << "\n";
+  for (const CsfPoint& p : curve.points) {
+    if (!p.chatter_free_in_range) {
+      std::cerr << "famvr: tune-csf: s_eps = " << p.s_eps << ": " << p.at_required.chatter_count << " of "
+                << p.at_required.trajectories << " trajectories still chatter at c_SF_upper = " << options.c_SF_upper
+                << " (required_c_SF null)\n";
+    }
+  }
+  std::cerr << "famvr: tune-csf: wrote " << c.out_dir << "/csf_curve.csv and " << c.out_dir << "/csf_curve.json\n";
+}
+
+}  // namespace
+
+void RegisterTuneCsfCommand(CLI::App& app) {
+  auto o = std::make_shared<TuneCsfCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "tune-csf",
+      "For each controller free-strain scale s_eps of the study's list, the smallest c_SF in a range for which no\n"
+      "trajectory of the set chatters (bisection, assuming chatter is monotone in c_SF), with the set's mean\n"
+      "efficiency and IAE there. Writes DIR/csf_curve.csv and DIR/csf_curve.json.");
+  cmd->add_option("--study", o->study_file, "study file (JSON with a \"tune_csf\" object; see README)")->required();
+  cmd->add_option("--out", o->out_dir, "output folder (created)")->required();
+  cmd->add_option("--threads", o->threads, "simulation threads (0: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
+  cmd->callback([o] { RunTuneCsf(*o); });
+}
+
+}  // namespace famvr::cli
