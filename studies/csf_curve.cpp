@@ -30,6 +30,9 @@ struct Bracket {
 CsfCurveOptions ParseCsfStudy(const nlohmann::json& resolved_study, const std::string& file) {
   const FieldReader top(resolved_study, file);
   if (top.Has("runs")) top.Fail("runs", "a tune-csf study has no runs (list its trajectories in tune_csf.trajectories)");
+  if (!top.Has("tune_csf") && top.Has("tune")) {
+    top.Fail("tune", "this is a study for famvr tune; famvr tune-csf needs a \"tune_csf\" object");
+  }
   if (!top.Has("tune_csf")) top.Fail("tune_csf", "missing: a tune-csf study needs a \"tune_csf\" object");
   const FieldReader t = top.Object("tune_csf");
   t.RejectUnknownKeys({"s_eps", "c_SF_lower", "c_SF_upper", "tolerance", "trajectories"});

@@ -230,7 +230,7 @@ SweepSpace ParsePoints(const FieldReader& space, const SweepFieldCheck& check) {
       for (const std::string& f : result.fields) expected += (expected.empty() ? "" : ", ") + f;
       FailAt(
           space.file(), path,
-          "every point must set the same fields as space.points[0] (" + expected + "), got " + JsonValueText(list[p]));
+          "every point must set the same fields as " + space.FieldPath("points") + "[0] (" + expected + "), got " + JsonValueText(list[p]));
     }
     result.points.push_back(std::move(point));
   }

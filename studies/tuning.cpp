@@ -95,6 +95,9 @@ double TuneObjective(const SetMetrics& at_x, const SetMetrics& at_start, const T
 TuneOptions ParseTuneStudy(const nlohmann::json& resolved_study, const std::string& file) {
   const FieldReader top(resolved_study, file);
   if (top.Has("runs")) top.Fail("runs", "a tuning study has no runs (list its trajectories in tune.training)");
+  if (!top.Has("tune") && top.Has("tune_csf")) {
+    top.Fail("tune_csf", "this is a study for famvr tune-csf; famvr tune needs a \"tune\" object");
+  }
   if (!top.Has("tune")) top.Fail("tune", "missing: a tuning study needs a \"tune\" object");
   const FieldReader tune = top.Object("tune");
   tune.RejectUnknownKeys({"variables", "objective", "algorithm", "local_algorithm", "starts", "seed",
