@@ -29,7 +29,8 @@ struct Bracket {
 
 CsfCurveOptions ParseCsfStudy(const nlohmann::json& resolved_study, const std::string& file) {
   const FieldReader top(resolved_study, file);
-  if (top.Has("runs")) top.Fail("runs", "a tune-csf study has no runs (list its trajectories in tune_csf.trajectories)");
+  if (top.Has("runs"))
+    top.Fail("runs", "a tune-csf study has no runs (list its trajectories in tune_csf.trajectories)");
   if (!top.Has("tune_csf") && top.Has("tune")) {
     top.Fail("tune", "this is a study for famvr tune; famvr tune-csf needs a \"tune_csf\" object");
   }
@@ -48,7 +49,8 @@ CsfCurveOptions ParseCsfStudy(const nlohmann::json& resolved_study, const std::s
   o.s_eps = t.NumberArray("s_eps");
   if (o.s_eps.empty()) t.Fail("s_eps", "expected a non-empty array of positive numbers, got []");
   for (size_t i = 0; i < o.s_eps.size(); ++i) {
-    if (!(o.s_eps[i] > 0.0)) t.Fail("s_eps", "s_eps[" + std::to_string(i) + "] must be > 0, got " + std::to_string(o.s_eps[i]));
+    if (!(o.s_eps[i] > 0.0))
+      t.Fail("s_eps", "s_eps[" + std::to_string(i) + "] must be > 0, got " + std::to_string(o.s_eps[i]));
   }
   if (t.Has("c_SF_lower")) o.c_SF_lower = t.PositiveNumber("c_SF_lower");
   if (t.Has("c_SF_upper")) o.c_SF_upper = t.PositiveNumber("c_SF_upper");
@@ -67,7 +69,8 @@ CsfCurveOptions ParseCsfStudy(const nlohmann::json& resolved_study, const std::s
   const std::vector<SimulationConfig> members = SetConfigs(o.set, {}, {});
   for (size_t i = 0; i < members.size(); ++i) {
     if (members[i].controller_model.uncorrected) {
-      t.Fail("trajectories", "member " + std::to_string(i + 1) + " uses the uncorrected controller (no s_eps to scale)");
+      t.Fail("trajectories",
+             "member " + std::to_string(i + 1) + " uses the uncorrected controller (no s_eps to scale)");
     }
   }
   return o;
@@ -81,12 +84,10 @@ CsfCurveSummary ComputeCsfCurve(const CsfCurveOptions& options) {
   std::vector<Bracket> brackets(n);
   const int bisection_steps =
       static_cast<int>(std::ceil(std::log2((options.c_SF_upper - options.c_SF_lower) / options.tolerance)));
-  ProgressReporter progress(n * options.set.size() * static_cast<size_t>(2 + std::max(0, bisection_steps)),
-                            {.label = "tune-csf",
-                             .unit = "simulations",
-                             .terminal = options.progress_terminal,
-                             .enabled = options.progress},
-                            std::cerr);
+  ProgressReporter progress(
+      n * options.set.size() * static_cast<size_t>(2 + std::max(0, bisection_steps)),
+      {.label = "tune-csf", .unit = "simulations", .terminal = options.progress_terminal, .enabled = options.progress},
+      std::cerr);
 
   // One round: the set at (s_eps[i], c[i]) for every listed i, in one parallel call.
   const auto round = [&](const std::vector<std::pair<size_t, double>>& jobs) {

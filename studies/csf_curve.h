@@ -41,7 +41,7 @@ struct CsfPoint {
   double s_eps = 1.0;
   /// False when even c_SF_upper chatters on some member: required_c_SF is NaN then.
   bool chatter_free_in_range = false;
-  double required_c_SF = 0.0;  ///< smallest chatter-free c_SF found (hi of the bisection)
+  double required_c_SF = 0.0;     ///< smallest chatter-free c_SF found (hi of the bisection)
   double chattering_below = 0.0;  ///< largest c_SF seen chattering (lo; NaN if c_SF_lower is chatter-free)
   SetMetrics at_required;         ///< set means at required_c_SF (at c_SF_upper when none is chatter-free)
   int evaluations = 0;            ///< c_SF values simulated for this s_eps

@@ -41,7 +41,8 @@ TrajectorySet ParseTrajectorySet(const nlohmann::json& space_json, const nlohman
     if (field == "tune" || field.rfind("tune.", 0) == 0 || field == "tune_csf" || field.rfind("tune_csf.", 0) == 0) {
       throw InputError("\"" + field + "\" is not a simulation field");
     }
-    ParseSimulationConfig(StudyAtPoint(study, {field}, {value}), file + " (" + field + " = " + SweepValueText(value) + ")");
+    ParseSimulationConfig(StudyAtPoint(study, {field}, {value}),
+                          file + " (" + field + " = " + SweepValueText(value) + ")");
   };
   set.space = ParseSweepSpace(space_json, file, check, prefix);
   // Every member as a whole must be a valid study (a check per value cannot see combinations).

@@ -35,8 +35,8 @@ std::string Percent(double from, double to) {
 std::vector<TuneVariable> ParseVariables(const FieldReader& tune, const SimulationConfig& base) {
   const nlohmann::json& list = tune.Get("variables");
   if (!list.is_array() || list.empty()) {
-    tune.Fail("variables", "expected a non-empty array of {\"name\", \"lower\", \"upper\", \"start\"}, got " +
-                               JsonValueText(list));
+    tune.Fail("variables",
+              "expected a non-empty array of {\"name\", \"lower\", \"upper\", \"start\"}, got " + JsonValueText(list));
   }
   std::string known;
   for (const auto& [name, field] : TunableVariables()) known += (known.empty() ? "" : ", ") + name;
@@ -100,9 +100,8 @@ TuneOptions ParseTuneStudy(const nlohmann::json& resolved_study, const std::stri
   }
   if (!top.Has("tune")) top.Fail("tune", "missing: a tuning study needs a \"tune\" object");
   const FieldReader tune = top.Object("tune");
-  tune.RejectUnknownKeys({"variables", "objective", "algorithm", "local_algorithm", "starts", "seed",
-                          "max_evaluations", "x_tolerance_relative", "f_tolerance_relative", "global_fraction",
-                          "training", "test"});
+  tune.RejectUnknownKeys({"variables", "objective", "algorithm", "local_algorithm", "starts", "seed", "max_evaluations",
+                          "x_tolerance_relative", "f_tolerance_relative", "global_fraction", "training", "test"});
   nlohmann::json study = resolved_study;
   study.erase("tune");
   const SimulationConfig base = ParseSimulationConfig(study, file);
@@ -124,7 +123,7 @@ TuneOptions ParseTuneStudy(const nlohmann::json& resolved_study, const std::stri
 
   MinimizerOptions& m = o.minimizer;
   if (tune.Has("algorithm")) m.algorithm = tune.String("algorithm");
-  m.local_algorithm = tune.Has("local_algorithm") ? tune.String("local_algorithm")
+  m.local_algorithm = tune.Has("local_algorithm")      ? tune.String("local_algorithm")
                       : IsGlobalAlgorithm(m.algorithm) ? "LN_BOBYQA"
                                                        : m.algorithm;
   for (const char* key : {"algorithm", "local_algorithm"}) {
@@ -139,7 +138,8 @@ TuneOptions ParseTuneStudy(const nlohmann::json& resolved_study, const std::stri
     }
   }
   if (IsGlobalAlgorithm(m.local_algorithm)) {
-    tune.Fail("local_algorithm", "\"" + m.local_algorithm + "\" is a global method; the polish needs a local one (LN_*)");
+    tune.Fail("local_algorithm",
+              "\"" + m.local_algorithm + "\" is a global method; the polish needs a local one (LN_*)");
   }
   if (tune.Has("starts")) m.starts = tune.Integer("starts", 1, 1000);
   if (tune.Has("seed")) m.seed = static_cast<std::uint64_t>(tune.Integer("seed", 0, std::numeric_limits<int>::max()));
@@ -155,7 +155,8 @@ TuneOptions ParseTuneStudy(const nlohmann::json& resolved_study, const std::stri
 
   std::vector<std::string> reserved;
   for (const TuneVariable& v : o.variables) reserved.push_back(v.field);
-  if (!tune.Has("training")) tune.Fail("training", "missing: the trajectories of the objective (a grid, lhs or points space)");
+  if (!tune.Has("training"))
+    tune.Fail("training", "missing: the trajectories of the objective (a grid, lhs or points space)");
   if (!tune.Has("test")) tune.Fail("test", "missing: the trajectories of the validation (a grid, lhs or points space)");
   o.training = ParseTrajectorySet(tune.Get("training"), study, file, tune.FieldPath("training"), reserved);
   o.test = ParseTrajectorySet(tune.Get("test"), study, file, tune.FieldPath("test"), reserved);
@@ -179,12 +180,10 @@ TuneSummary TuneWithEvaluator(const TuneOptions& options, const TuneSetEvaluator
   summary.variables = options.variables;
   summary.weights = options.objective;
 
-  ProgressReporter progress(static_cast<size_t>(options.minimizer.max_evaluations) + 1,
-                            {.label = "tune",
-                             .unit = "evaluations",
-                             .terminal = options.progress_terminal,
-                             .enabled = options.progress},
-                            std::cerr);
+  ProgressReporter progress(
+      static_cast<size_t>(options.minimizer.max_evaluations) + 1,
+      {.label = "tune", .unit = "evaluations", .terminal = options.progress_terminal, .enabled = options.progress},
+      std::cerr);
 
   // The start point first: it normalizes the objective.
   std::map<std::vector<double>, SetMetrics> cache;
@@ -250,8 +249,8 @@ TuneSummary Tune(const TuneOptions& options) {
 std::string TuneSummary::BriefReport() const {
   std::ostringstream s;
   s << "tune: " << algorithm << ", objective " << start.objective << " -> " << best.objective << " ("
-    << Percent(start.objective, best.objective) << ") after " << evaluations << " evaluations (" << stop_reason
-    << "), " << simulations << " simulations in " << wall_s << " s; best";
+    << Percent(start.objective, best.objective) << ") after " << evaluations << " evaluations (" << stop_reason << "), "
+    << simulations << " simulations in " << wall_s << " s; best";
   for (size_t i = 0; i < variables.size(); ++i) s << (i ? ", " : " ") << variables[i].name << " = " << best.x[i];
   s << "; test set: mean IAE " << start_test.mean_IAE_rad_s << " -> " << best_test.mean_IAE_rad_s
     << " rad s, mean efficiency " << start_test.mean_efficiency << " -> " << best_test.mean_efficiency << ", chatter "

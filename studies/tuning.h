@@ -43,9 +43,9 @@ struct TuneVariable {
 const std::vector<std::pair<std::string, std::string>>& TunableVariables();
 
 struct TuneObjectiveWeights {
-  double IAE_weight = 1.0;       ///< w_IAE, on mean IAE / mean IAE at the start
-  double energy_weight = 1.0;    ///< w_E, on mean E_in / mean E_in at the start
-  double chatter_penalty = 10.0; ///< added times the fraction of training trajectories that chatter
+  double IAE_weight = 1.0;        ///< w_IAE, on mean IAE / mean IAE at the start
+  double energy_weight = 1.0;     ///< w_E, on mean E_in / mean E_in at the start
+  double chatter_penalty = 10.0;  ///< added times the fraction of training trajectories that chatter
 };
 
 /// J(x) above, from the training metrics at x and at the start point x0.

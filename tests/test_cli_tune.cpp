@@ -31,7 +31,10 @@ nlohmann::json LiftStudy() {
   return {{"scheme", "batch"},
           {"controller", {{"scenario", "under_eps"}, {"c_SF", 1.0}}},
           {"trajectory",
-           {{"theta_start_deg", 0}, {"theta_end_deg", 42}, {"duration_s", 2}, {"hold_before_s", 0.2},
+           {{"theta_start_deg", 0},
+            {"theta_end_deg", 42},
+            {"duration_s", 2},
+            {"hold_before_s", 0.2},
             {"hold_after_s", 0.5}}}};
 }
 
@@ -123,6 +126,10 @@ TEST(CliTune, TuneCsfWritesTheCurveWithNullWhenTheRangeChatters) {
             "chattering_trajectories,evaluations");
   EXPECT_EQ(lines[1].rfind("0.8,nan,0,nan,nan,nan,", 0), 0u) << lines[1];
   EXPECT_EQ(lines[2].rfind("1,1,1,", 0), 0u) << lines[2];
+  // Bit-identical for any thread count.
+  const std::string out1 = TempPath("csf1");
+  ASSERT_EQ(RunFamvr("tune-csf --study '" + TempPath("csf.json") + "' --out '" + out1 + "' --threads 1").exit_code, 0);
+  EXPECT_EQ(ReadWholeFile(out1 + "/csf_curve.csv"), ReadWholeFile(out + "/csf_curve.csv"));
 }
 
 TEST(CliTune, InvalidStudiesExitTwoNamingFileAndField) {
@@ -136,7 +143,10 @@ TEST(CliTune, InvalidStudiesExitTwoNamingFileAndField) {
       {"outside", [](nlohmann::json& s) { s["tune"]["variables"][0]["start"] = 200; }, "tune.variables[0].start"},
       {"unknown_var", [](nlohmann::json& s) { s["tune"]["variables"][0]["name"] = "Kd"; }, "tune.variables[0].name"},
       {"unknown_alg", [](nlohmann::json& s) { s["tune"]["algorithm"] = "LN_FOO"; }, "tune.algorithm"},
-      {"empty_training", [](nlohmann::json& s) { s["tune"]["training"] = {{"points", nlohmann::json::array()}}; },
+      {"empty_training",
+       [](nlohmann::json& s) {
+         s["tune"]["training"] = {{"points", nlohmann::json::array()}};
+       },
        "tune.training.points"},
   };
   for (const Case& c : cases) {
@@ -150,7 +160,9 @@ TEST(CliTune, InvalidStudiesExitTwoNamingFileAndField) {
     EXPECT_NE(r.err.find("\"" + c.field + "\""), std::string::npos) << c.name << ": " << r.err;
   }
   nlohmann::json csf = LiftStudy();
-  csf["tune_csf"] = {{"s_eps", {0.9}}, {"c_SF_lower", 1.2}, {"c_SF_upper", 1.1},
+  csf["tune_csf"] = {{"s_eps", {0.9}},
+                     {"c_SF_lower", 1.2},
+                     {"c_SF_upper", 1.1},
                      {"trajectories", {{"points", {{{"scheme", "batch"}}}}}}};
   const std::string study = WriteStudy("csf_bad", csf);
   const auto r = RunFamvr("tune-csf --study '" + study + "' --out '" + TempPath("bad") + "'");

@@ -26,7 +26,10 @@ nlohmann::json ShortLiftStudy() {
   return {{"scheme", "batch"},
           {"controller", {{"scenario", "under_eps"}, {"c_SF", 1.0}}},
           {"trajectory",
-           {{"theta_start_deg", 0}, {"theta_end_deg", 42}, {"duration_s", 2}, {"hold_before_s", 0.2},
+           {{"theta_start_deg", 0},
+            {"theta_end_deg", 42},
+            {"duration_s", 2},
+            {"hold_before_s", 0.2},
             {"hold_after_s", 0.5}}}};
 }
 
@@ -93,7 +96,8 @@ TEST(Tuning, FindsTheKnownOptimumThroughTheTunerPath) {
     EXPECT_NEAR(s.start.objective, 1.0 + 0.5 + 10.0 * 3 / 4, 1e-12) << algorithm;
     EXPECT_NEAR(s.best.x[0], kp_star, 0.5) << algorithm;
     EXPECT_NEAR(s.best.x[1], 1.12, 1e-4) << algorithm;
-    const double j_star = (1.0 + 1e-6 * (kp_star - 1800) * (kp_star - 1800)) / iae0 + 0.5 * (10.0 + 1e-3 * kp_star) / e0;
+    const double j_star =
+        (1.0 + 1e-6 * (kp_star - 1800) * (kp_star - 1800)) / iae0 + 0.5 * (10.0 + 1e-3 * kp_star) / e0;
     EXPECT_NEAR(s.best.objective, j_star, 1e-8) << algorithm;
     EXPECT_EQ(static_cast<int>(s.history.size()), s.evaluations) << algorithm;
     EXPECT_LE(s.evaluations, 600) << algorithm;
@@ -178,7 +182,7 @@ TEST(CsfCurve, NonIncreasingInSepsAndOneSufficesAtSepsOne) {
   }
   EXPECT_EQ(sorted.back().s_eps, 1.0);
   EXPECT_EQ(sorted.back().required_c_SF, 1.0);
-  EXPECT_EQ(sorted.back().evaluations, 2);  // both ends only
+  EXPECT_EQ(sorted.back().evaluations, 2);                   // both ends only
   EXPECT_GT(sorted.front().required_c_SF, 1.0 + tolerance);  // s_eps = 0.85 needs a safety factor
   // Section 7: the controller's free-strain fit is s_eps c_SF eps_fit, so the
   // threshold product k is the same for every s_eps: s c(s) in (k, k + s tol].
@@ -300,10 +304,16 @@ TEST(CsfCurve, InvalidStudiesNameTheFileAndTheField) {
   expect([](nlohmann::json& s) { s["tune_csf"]["s_eps"] = nlohmann::json::array(); }, "tune_csf.s_eps");
   expect([](nlohmann::json& s) { s["tune_csf"]["s_eps"] = {0.9, -1.0}; }, "tune_csf.s_eps");
   expect([](nlohmann::json& s) { s["tune_csf"]["tolerance"] = 0.5; }, "tune_csf.tolerance");
-  expect([](nlohmann::json& s) { s["tune_csf"]["trajectories"] = {{"points", nlohmann::json::array()}}; },
-         "tune_csf.trajectories.points");
-  expect([](nlohmann::json& s) { s["tune_csf"]["trajectories"] = {{"points", {{{"controller.s_eps", 0.9}}}}}; },
-         "controller.s_eps");
+  expect(
+      [](nlohmann::json& s) {
+        s["tune_csf"]["trajectories"] = {{"points", nlohmann::json::array()}};
+      },
+      "tune_csf.trajectories.points");
+  expect(
+      [](nlohmann::json& s) {
+        s["tune_csf"]["trajectories"] = {{"points", {{{"controller.s_eps", 0.9}}}}};
+      },
+      "controller.s_eps");
   expect([](nlohmann::json& s) { s["controller"]["scenario"] = "uncorrected"; }, "uncorrected");
   expect([](nlohmann::json& s) { s.erase("tune_csf"); }, "tune_csf");
 }

@@ -76,7 +76,8 @@ void RunTune(const TuneCommandOptions& c) {
 
   nlohmann::ordered_json variables = nlohmann::ordered_json::array();
   for (const TuneVariable& v : s.variables) {
-    variables.push_back({{"name", v.name}, {"field", v.field}, {"lower", v.lower}, {"upper", v.upper}, {"start", v.start}});
+    variables.push_back(
+        {{"name", v.name}, {"field", v.field}, {"lower", v.lower}, {"upper", v.upper}, {"start", v.start}});
   }
   const MinimizerOptions& m = options.minimizer;
   nlohmann::ordered_json out = {
