@@ -15,5 +15,7 @@ void RegisterFitCommand(CLI::App& app);
 void RegisterSynthesizeCharacterizationCommand(CLI::App& app);
 void RegisterMergeCommand(CLI::App& app);
 void RegisterSweepCommand(CLI::App& app);
+void RegisterTuneCommand(CLI::App& app);
+void RegisterTuneCsfCommand(CLI::App& app);
 
 }  // namespace famvr::cli
