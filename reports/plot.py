@@ -392,21 +392,44 @@ def fig11(F):
 
 # ---------------------------------------------------------------- c_SF design curve
 def csf_curve(F):
-    if not F.have("csf_design", "csf_design.csv"):
+    if not F.have("csf_design", "csf_curve.csv"):
         print("plot.py: no csf_design/, skipping the c_SF design curve")
         return
-    rows = read_csv(F.path("csf_design", "csf_design.csv"))
-    x_key = next(k for k in rows[0] if k not in ("c_SF",) and k.endswith(("_deg", "_s", "_kg", "_kPa", "_Pa")))
-    x = [num(r[x_key]) for r in rows]
-    y = [num(r["c_SF"]) for r in rows]
-    fig, ax = plt.subplots(figsize=(7, 5))
-    ax.plot(x, y, "o-", color="tab:blue")
-    ax.set_xlabel(x_key.replace("_", " ").replace(" deg", " [deg]").replace(" s", " [s]"))
-    ax.set_ylabel("smallest chatter-free c_SF [-]")
+    rows = read_csv(F.path("csf_design", "csf_curve.csv"))
+    meta = read_json(F.path("csf_design", "csf_curve.json"))
+    found = [r for r in rows if r["chatter_free_in_range"] == "1"]
+    missing = [r for r in rows if r["chatter_free_in_range"] != "1"]
+    s_eps = [num(r["s_eps"]) for r in found]
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5))
+    ax = axes[0]
+    ax.plot(s_eps, [num(r["required_c_SF"]) for r in found], "o-", color="tab:blue",
+            label="smallest chatter-free c_SF (famvr tune-csf)")
+    grid = [min(s_eps) + (max(s_eps) - min(s_eps)) * k / 50 for k in range(51)] if s_eps else []
+    ax.plot(grid, [1 / x for x in grid], color="0.5", ls="--", lw=1,
+            label="c_SF = 1 / s_eps (controller free strain = true)")
+    if missing:
+        ax.plot([num(r["s_eps"]) for r in missing], [meta["c_SF_upper"]] * len(missing), "rx", ms=8,
+                label=f"chatters even at c_SF = {meta['c_SF_upper']}")
+    ax.set_xlabel("controller free-strain scale s_eps [-]")
+    ax.set_ylabel("required c_SF [-]")
+    ax.set_title(f"c_SF design curve ({meta['trajectories']} lifts per point, tolerance {meta['tolerance']})",
+                 fontsize=10)
     ax.grid(alpha=0.3)
-    ax.set_title("c_SF design curve")
+    ax.legend(fontsize=8)
+    ax = axes[1]
+    ax.plot(s_eps, [num(r["mean_efficiency"]) for r in found], "o-", color="tab:green")
+    ax.set_xlabel("controller free-strain scale s_eps [-]")
+    ax.set_ylabel("mean efficiency at the required c_SF [-]", color="tab:green")
+    ax2 = ax.twinx()
+    ax2.plot(s_eps, [num(r["mean_IAE_rad_s"]) for r in found], "s--", color="tab:purple")
+    ax2.set_ylabel("mean IAE at the required c_SF [rad s]", color="tab:purple")
+    ax.set_title("cost of the safety factor: efficiency and tracking error", fontsize=10)
+    ax.grid(alpha=0.3)
+    fig.suptitle("c_SF design curve: how much safety factor an under-estimated free-strain fit needs")
     fig.tight_layout()
-    F.save(fig, "csf_design.png", f"c_SF design curve: the smallest chatter-free c_SF versus {x_key}.")
+    F.save(fig, "csf_design.png",
+           "c_SF design curve: the smallest c_SF for which no lift of the set chatters, versus the controller's "
+           "free-strain scale s_eps (dashed: c_SF = 1 / s_eps), and the set's mean efficiency and IAE there.")
 
 
 def main(argv):

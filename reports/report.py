@@ -218,9 +218,18 @@ def main(argv):
         R.table(["scheme", "lifts", "median efficiency", "median IAE [rad s]", "chattering lifts"], per_scheme)
         R.figure("fig11_surfaces.png")
 
-    if R.have("csf_design", "csf_design.json"):
+    if R.have("csf_design", "csf_curve.json"):
         R.add("## c_SF design curve")
         R.add("")
+        c = read_json(R.p("csf_design", "csf_curve.json"))
+        R.add(f"Smallest chatter-free c_SF in [{c['c_SF_lower']:g}, {c['c_SF_upper']:g}] (bisection to "
+              f"{c['tolerance']:g}) over {c['trajectories']} lifts, per controller free-strain scale s_eps; "
+              f"{c['simulations']} simulations.")
+        R.add("")
+        R.table(["s_eps", "required c_SF", "mean efficiency", "mean IAE [rad s]"],
+                [(fmt(p["s_eps"]), fmt(p["required_c_SF"]) if p["chatter_free_in_range"] else
+                  f"> {c['c_SF_upper']:g}", fmt(p["mean_efficiency"]), fmt(p["mean_IAE_rad_s"]))
+                 for p in c["curve"]])
         R.figure("csf_design.png")
 
     R.add("## Files")

@@ -101,6 +101,8 @@ const std::vector<std::string> kExpectedFiles = {
     "fig10/orderly_corrected.csv",
     "fig11/results.csv",
     "fig11/results.json",
+    "csf_design/csf_curve.csv",
+    "csf_design/csf_curve.json",
 };
 
 TEST_F(ReproduceQuick, ExitsZeroWithProgressAndSummary) {
@@ -131,7 +133,7 @@ TEST_F(ReproduceQuick, ManifestListsExactlyTheFilesWritten) {
   EXPECT_EQ(m["quick"], true);
   EXPECT_FALSE(m["famvr_version"].get<std::string>().empty());
   EXPECT_FALSE(m["git_commit"].get<std::string>().empty());
-  for (const char* input : {"actuator", "arm", "characterization", "fig10_study", "fig11_study"}) {
+  for (const char* input : {"actuator", "arm", "characterization", "fig10_study", "fig11_study", "csf_study"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(m["inputs"][input]["file"].get<std::string>())) << input;
     EXPECT_EQ(m["inputs"][input]["fnv1a64"].get<std::string>().size(), 16u) << input;
   }
@@ -207,6 +209,21 @@ TEST_F(ReproduceQuick, Fig11IsTheSweepOfTheStudyOnACoarseGrid) {
   }
 }
 
+// The c_SF curve runs tune-csf on the quick s_eps list; c_SF = 1 suffices for the exact model
+// (s_eps = 1) and an under-estimated free strain needs more (MODEL.md section 7).
+TEST_F(ReproduceQuick, CsfDesignCurveNeedsMoreSafetyForLargerFreeStrainErrors) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const auto j = nlohmann::json::parse(ReadWholeFile(*out_ + "/csf_design/csf_curve.json"));
+  const auto& curve = j["curve"];
+  ASSERT_EQ(curve.size(), 3u);
+  EXPECT_EQ(curve[0]["s_eps"], 0.8);
+  EXPECT_EQ(curve[2]["s_eps"], 1.0);
+  for (const auto& p : curve) ASSERT_TRUE(p["chatter_free_in_range"].get<bool>()) << p.dump();
+  EXPECT_EQ(curve[2]["required_c_SF"], 1.0);
+  EXPECT_GT(curve[1]["required_c_SF"].get<double>(), 1.0);
+  EXPECT_GT(curve[0]["required_c_SF"].get<double>(), curve[1]["required_c_SF"].get<double>());
+}
+
 TEST_F(ReproduceQuick, ReportPyWritesTheReport) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   if (!std::filesystem::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
@@ -218,6 +235,7 @@ TEST_F(ReproduceQuick, ReportPyWritesTheReport) {
   EXPECT_NE(report.find("Table 2"), std::string::npos);
   EXPECT_NE(report.find("371.00"), std::string::npos);
   EXPECT_NE(report.find("Efficiency gain of recruitment over SEMU"), std::string::npos);
+  EXPECT_NE(report.find("c_SF design curve"), std::string::npos);
   std::filesystem::remove(*out_ + "/REPORT.md");
 }
 

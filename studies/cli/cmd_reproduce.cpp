@@ -54,6 +54,7 @@ struct ReproduceOptions {
   std::string characterization_file = DataPath("latex_characterization.csv");
   std::string fig10_study = std::string(FAMVR_STUDIES_DIR) + "/fig10.json";
   std::string fig11_study = std::string(FAMVR_STUDIES_DIR) + "/fig11.json";
+  std::string csf_study = std::string(FAMVR_STUDIES_DIR) + "/tune_csf.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
@@ -221,6 +222,27 @@ PartOutput RunFig11Part(const ReproduceOptions& o, const std::string& dir) {
   return out;
 }
 
+/// The c_SF design curve (section 7): studies/tune_csf.json through famvr tune-csf's run function.
+/// --quick: s_eps 0.8, 0.9, 1.0, tolerance 0.01, lifts of 2 s only.
+PartOutput RunCsfPart(const ReproduceOptions& o, const std::string& dir) {
+  TuneCsfCommandOptions c;
+  c.study_file = o.csf_study;
+  c.out_dir = dir;
+  c.threads = o.threads;
+  if (o.quick) {
+    nlohmann::json resolved = ResolveStudyReferences(ReadJsonFile(o.csf_study), o.csf_study);
+    nlohmann::json& tune = resolved.at("tune_csf");
+    tune["s_eps"] = {0.8, 0.9, 1.0};
+    tune["tolerance"] = 0.01;
+    for (nlohmann::json& dim : tune.at("trajectories").at("grid")) {
+      if (dim.at("field") == "trajectory.duration_s") dim["values"] = {2.0};
+    }
+    c.resolved_study = resolved;
+  }
+  const nlohmann::json r = RunTuneCsf(c);
+  return PartOutput{{r.at("csv"), r.at("json")}, r};
+}
+
 std::vector<Part> MakeParts(const ReproduceOptions& o) {
   std::vector<Part> parts;
   parts.push_back({"anchors", "MODEL.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
@@ -314,6 +336,12 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
        "Figure 11: efficiency and IAE over lift duration x range, batch / orderly / SEMU",
        {{"study", o.fig11_study}, {"grid", o.quick ? "4 durations x 3 ranges x 3 schemes" : "as in the study"}},
        [&o](const std::string& dir) { return RunFig11Part(o, dir); }});
+
+  parts.push_back({"csf_design",
+                   "c_SF design curve: smallest chatter-free c_SF vs the free-strain error s_eps",
+                   {{"study", o.csf_study},
+                    {"grid", o.quick ? "s_eps 0.8, 0.9, 1.0; tolerance 0.01; 2 s lifts" : "as in the study"}},
+                   [&o](const std::string& dir) { return RunCsfPart(o, dir); }});
   return parts;
 }
 
@@ -323,7 +351,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"arm", InputRecord(o.arm_file)},
                                  {"characterization", InputRecord(o.characterization_file)},
                                  {"fig10_study", InputRecord(o.fig10_study)},
-                                 {"fig11_study", InputRecord(o.fig11_study)}};
+                                 {"fig11_study", InputRecord(o.fig11_study)},
+                                 {"csf_study", InputRecord(o.csf_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
   nlohmann::json manifest = {{"famvr_version", FAMVR_VERSION},
@@ -387,11 +416,13 @@ void RegisterReproduceCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "reproduce",
       "Every figure and table of the study as JSON and CSV, one folder per part (anchors, fit, sensitivity,\n"
-      "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10, fig11), and\n"
-      "OUT/manifest.json (inputs, version, git commit, wall time and files per part). Plots: reports/plot.py.");
+      "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10, fig11,\n"
+      "csf_design = the c_SF design curve) and OUT/manifest.json (inputs, version, git commit, wall time and files per "
+      "part). Plots: reports/plot.py.");
   cmd->add_option("--out", o->out_dir, "output folder (created), e.g. reports/out")->required();
   cmd->add_flag("--quick", o->quick, "coarse grids and short runs (seconds; for tests)");
-  cmd->add_option("--threads", o->threads, "threads of the Figure 11 sweep (default: OMP_NUM_THREADS or all cores)")
+  cmd->add_option("--threads", o->threads,
+                  "threads of the Figure 11 sweep and the c_SF curve (default: OMP_NUM_THREADS or all cores)")
       ->check(CLI::Range(1, 4096));
   cmd->callback([o] { PrintJson(RunReproduce(*o)); });
 }

@@ -103,4 +103,16 @@ struct FitCommandOptions {
 /// Returns {"json", "curves_csv", "residuals_csv", "blocked_force": {rmse, r2, n}, "free_strain": {...}}.
 nlohmann::json RunFit(const FitCommandOptions& o);
 
+/// famvr tune-csf (the c_SF design curve, MODEL.md section 7): DIR/csf_curve.csv, DIR/csf_curve.json.
+struct TuneCsfCommandOptions {
+  std::string study_file;
+  std::string out_dir;
+  int threads = 0;
+  /// The resolved study to use instead of reading study_file (which then only names it), e.g. a
+  /// coarsened copy (famvr reproduce --quick).
+  std::optional<nlohmann::json> resolved_study;
+};
+/// Returns {"csv", "json", "points", "simulations", "wall_s"}.
+nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c);
+
 }  // namespace famvr::cli

@@ -16,5 +16,7 @@ void RegisterSynthesizeCharacterizationCommand(CLI::App& app);
 void RegisterMergeCommand(CLI::App& app);
 void RegisterReproduceCommand(CLI::App& app);
 void RegisterSweepCommand(CLI::App& app);
+void RegisterTuneCommand(CLI::App& app);
+void RegisterTuneCsfCommand(CLI::App& app);
 
 }  // namespace famvr::cli

@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterSynthesizeCharacterizationCommand(app);
   famvr::cli::RegisterSweepCommand(app);
   famvr::cli::RegisterMergeCommand(app);
+  famvr::cli::RegisterTuneCommand(app);
+  famvr::cli::RegisterTuneCsfCommand(app);
   famvr::cli::RegisterReproduceCommand(app);
 
   try {
