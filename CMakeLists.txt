@@ -15,6 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FAMVR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FAMVR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(FAMVR_WITH_MPI "Distribute sweeps and tuning over MPI ranks (Open MPI)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FamvrDependencies)

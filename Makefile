@@ -8,7 +8,8 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 # Debian packages the build, the tests and the plots need.
 DEBIAN_PACKAGES = build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev \
-  nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev python3-matplotlib
+  nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev python3-matplotlib \
+  libopenmpi-dev openmpi-bin
 
 .PHONY: all deps build test reproduce bench figures format clean
 

@@ -33,3 +33,14 @@ elseif(TARGET NLopt::nlopt)
 else()
   message(FATAL_ERROR "famvr: NLopt found but without its C++ library; install libnlopt-cxx-dev.")
 endif()
+
+# MPI (issue 9): Debian's Open MPI. -DFAMVR_WITH_MPI=OFF builds without it.
+if(FAMVR_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR
+      "famvr: MPI not found. Install the Debian packages 'libopenmpi-dev openmpi-bin' "
+      "(or run 'make deps'), or configure with -DFAMVR_WITH_MPI=OFF.")
+  endif()
+  find_program(FAMVR_MPIEXEC NAMES mpirun mpiexec HINTS ${MPI_CXX_COMPILER_DIR})
+endif()

@@ -30,6 +30,18 @@ add_library(famvr_sweep
 )
 target_link_libraries(famvr_sweep PUBLIC famvr_io OpenMP::OpenMP_CXX)
 
+# libfamvr_distributed: MPI session and the dynamic work queue over ranks (issue 9).
+add_library(famvr_distributed
+  distributed/mpi_session.cpp
+  distributed/work_queue.cpp
+)
+target_include_directories(famvr_distributed PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(famvr_distributed PUBLIC OpenMP::OpenMP_CXX)
+if(FAMVR_WITH_MPI)
+  target_link_libraries(famvr_distributed PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(famvr_distributed PRIVATE FAMVR_HAVE_MPI=1)
+endif()
+
 # The command-line program.
 add_library(famvr_cli_common cli/cli_common.cpp)
 target_link_libraries(famvr_cli_common PUBLIC famvr_io CLI11::CLI11)

@@ -32,3 +32,16 @@ famvr_add_test(test_sweep_driver test_sweep_driver.cpp LIBS famvr_sweep)
 add_dependencies(test_sweep_driver famvr)
 famvr_add_test(test_point_evaluation test_point_evaluation.cpp LIBS famvr_sweep)
 famvr_add_test(test_nlopt_minimizer test_nlopt_minimizer.cpp LIBS famvr_tuning)
+
+# Distributed runs (issue 9): the same suites under mpirun with 2 and 3 ranks.
+add_executable(test_work_queue test_work_queue.cpp)
+target_link_libraries(test_work_queue PRIVATE famvr_distributed famvr_io GTest::gtest)
+add_test(NAME WorkQueue.OneProcess COMMAND test_work_queue)
+if(FAMVR_WITH_MPI AND FAMVR_MPIEXEC)
+  # Open MPI refuses root without --allow-run-as-root; CI runs as root.
+  set(FAMVR_MPIRUN ${FAMVR_MPIEXEC} --oversubscribe --allow-run-as-root --bind-to none)
+  foreach(ranks 2 3)
+    add_test(NAME WorkQueue.MpiRanks${ranks} COMMAND ${FAMVR_MPIRUN} -np ${ranks} $<TARGET_FILE:test_work_queue>)
+    set_tests_properties(WorkQueue.MpiRanks${ranks} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 120)
+  endforeach()
+endif()
