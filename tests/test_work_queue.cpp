@@ -21,7 +21,7 @@ namespace {
 /// A deterministic per-item computation with uneven cost.
 void Model(size_t item, double* values) {
   double x = 0.1 + 1e-3 * static_cast<double>(item);
-  const int iterations = 200 + static_cast<int>((item * 7919) % 5000);
+  const int iterations = 100000 + static_cast<int>((item * 7919) % 200000);  // ~0.5 ms: every rank gets work
   for (int i = 0; i < iterations; ++i) x = 3.7 * x * (1.0 - x);
   values[0] = x;
   values[1] = static_cast<double>(item) * 0.5;
