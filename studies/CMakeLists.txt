@@ -61,7 +61,7 @@ add_executable(famvr
   cli/cmd_synthesize_characterization.cpp
   cli/cmd_merge.cpp
 )
-target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting famvr_sweep)
+target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting famvr_sweep famvr_distributed)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
