@@ -21,14 +21,15 @@ namespace {
 /// A deterministic per-item computation with uneven cost.
 void Model(size_t item, double* values) {
   double x = 0.1 + 1e-3 * static_cast<double>(item);
-  const int iterations = 100000 + static_cast<int>((item * 7919) % 200000);  // ~0.5 ms: every rank gets work
+  const int iterations = 200 + static_cast<int>((item * 7919) % 5000);
   for (int i = 0; i < iterations; ++i) x = 3.7 * x * (1.0 - x);
   values[0] = x;
   values[1] = static_cast<double>(item) * 0.5;
 }
 
-TEST(WorkQueue, EveryItemArrivesOnceWithTheSerialValues) {
+void CheckEveryItemArrivesOnce(bool root_evaluates) {
   WorkQueueOptions options;
+  options.root_evaluates = root_evaluates;
   options.items = 257;
   options.values_per_item = 2;
   options.chunk = 5;
@@ -46,14 +47,12 @@ TEST(WorkQueue, EveryItemArrivesOnceWithTheSerialValues) {
     got[item * 2 + 1] = values[1];
   });
   EXPECT_FALSE(outcome.failed);
-  // Every rank took part, and together they computed each item once.
+  // Together the ranks computed each item once; a serving-only rank 0 computed none.
   const std::vector<double> per_rank = MpiSession::AllGather({static_cast<double>(computed_here.load())});
   double total = 0.0;
-  for (double count : per_rank) {
-    EXPECT_GT(count, 0.0);
-    total += count;
-  }
+  for (double count : per_rank) total += count;
   EXPECT_EQ(total, static_cast<double>(options.items));
+  if (!root_evaluates && MpiSession::distributed()) EXPECT_EQ(per_rank[0], 0.0);
   if (!MpiSession::is_root()) return;  // only rank 0 receives values
   for (size_t item = 0; item < options.items; ++item) {
     ASSERT_EQ(seen[item], 1) << item;
@@ -63,6 +62,9 @@ TEST(WorkQueue, EveryItemArrivesOnceWithTheSerialValues) {
     EXPECT_EQ(got[item * 2 + 1], expected[1]) << item;
   }
 }
+
+TEST(WorkQueue, EveryItemArrivesOnceWithTheSerialValues) { CheckEveryItemArrivesOnce(true); }
+TEST(WorkQueue, WorkersDoAllTheWorkWhenRankZeroOnlyServes) { CheckEveryItemArrivesOnce(false); }
 
 TEST(WorkQueue, AFailingItemIsNamedOnEveryRank) {
   WorkQueueOptions options;

@@ -161,7 +161,8 @@ WorkQueueOutcome RunWorkQueue(const WorkQueueOptions& options,
     std::vector<double> values;
     std::vector<char> done;
     size_t begin = 0, end = 0;
-    while (take_chunk(&begin, &end)) {
+    const bool evaluate_here = options.root_evaluates || !MpiSession::distributed();
+    while (evaluate_here && take_chunk(&begin, &end)) {
       const ChunkFailure failure = EvaluateChunk(begin, end, per_item, threads, evaluate, values, done);
       for (size_t k = 0; k < done.size(); ++k) {
         if (done[k]) deliver(begin + k, values.data() + k * per_item);

@@ -18,6 +18,9 @@ struct WorkQueueOptions {
   size_t values_per_item = 0;  ///< doubles each item produces
   size_t chunk = 0;            ///< items per request (0: 2 x threads)
   int threads = 1;             ///< OpenMP threads on each rank
+  /// Rank 0 evaluates chunks too (between serving requests). Off: rank 0 only
+  /// serves the queue (for large jobs, or to see the workers do all the work).
+  bool root_evaluates = true;
 };
 
 struct WorkQueueOutcome {
