@@ -52,7 +52,9 @@ void CheckEveryItemArrivesOnce(bool root_evaluates) {
   double total = 0.0;
   for (double count : per_rank) total += count;
   EXPECT_EQ(total, static_cast<double>(options.items));
-  if (!root_evaluates && MpiSession::distributed()) EXPECT_EQ(per_rank[0], 0.0);
+  if (!root_evaluates && MpiSession::distributed()) {
+    EXPECT_EQ(per_rank[0], 0.0);
+  }
   if (!MpiSession::is_root()) return;  // only rank 0 receives values
   for (size_t item = 0; item < options.items; ++item) {
     ASSERT_EQ(seen[item], 1) << item;
