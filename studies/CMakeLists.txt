@@ -4,6 +4,7 @@ add_library(famvr_io
   io/actuator_file.cpp
   io/arm_file.cpp
   io/atomic_file.cpp
+  json_path.cpp
   study_file.cpp
 )
 target_link_libraries(famvr_io PUBLIC famvr_core nlohmann_json::nlohmann_json)
@@ -21,14 +22,14 @@ target_link_libraries(famvr_studies PUBLIC famvr_core)
 
 # libfamvr_sweep: parameter spaces, the parallel resumable sweep driver, result tables (issue 6).
 add_library(famvr_sweep
-  json_path.cpp
   sweep_space.cpp
   sweep_results.cpp
   sweep_partial.cpp
   sweep_driver.cpp
   point_evaluation.cpp
+  simulation_sweep.cpp
 )
-target_link_libraries(famvr_sweep PUBLIC famvr_io OpenMP::OpenMP_CXX)
+target_link_libraries(famvr_sweep PUBLIC famvr_io famvr_distributed OpenMP::OpenMP_CXX)
 
 # libfamvr_distributed: MPI session and the dynamic work queue over ranks (issue 9).
 add_library(famvr_distributed
@@ -59,13 +60,21 @@ add_executable(famvr
   cli/cmd_simulate.cpp
   cli/cmd_fit.cpp
   cli/cmd_synthesize_characterization.cpp
+  cli/cmd_sweep.cpp
   cli/cmd_merge.cpp
+  cli/cmd_tune.cpp
+  cli/cmd_tune_csf.cpp
 )
-target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting famvr_sweep famvr_distributed)
+target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting famvr_sweep famvr_tuning famvr_distributed)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# libfamvr_tuning: NLopt minimization for famvr tune / tune-csf.
-add_library(famvr_tuning nlopt_minimizer.cpp)
+# libfamvr_tuning: NLopt minimization, trajectory sets, famvr tune (gains, c_SF) and tune-csf (issue 7).
+add_library(famvr_tuning
+  nlopt_minimizer.cpp
+  trajectory_set.cpp
+  tuning.cpp
+  csf_curve.cpp
+)
 target_include_directories(famvr_tuning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(famvr_tuning PUBLIC ${FAMVR_NLOPT_TARGET})
+target_link_libraries(famvr_tuning PUBLIC famvr_sweep ${FAMVR_NLOPT_TARGET})

@@ -35,7 +35,10 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterSimulateCommand(app);
   famvr::cli::RegisterFitCommand(app);
   famvr::cli::RegisterSynthesizeCharacterizationCommand(app);
+  famvr::cli::RegisterSweepCommand(app);
   famvr::cli::RegisterMergeCommand(app);
+  famvr::cli::RegisterTuneCommand(app);
+  famvr::cli::RegisterTuneCsfCommand(app);
 
   try {
     app.parse(argc, argv);

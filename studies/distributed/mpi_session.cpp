@@ -1,7 +1,10 @@
 #include "studies/distributed/mpi_session.h"
 
 #include <cstdlib>
+#include <exception>
 #include <stdexcept>
+
+#include "studies/io/input_error.h"
 
 #ifdef FAMVR_HAVE_MPI
 #include <mpi.h>
@@ -79,6 +82,41 @@ std::string MpiSession::BroadcastText(const std::string& text) {
   }
 #endif
   return text;
+}
+
+std::vector<size_t> MpiSession::BroadcastIndices(const std::vector<size_t>& indices) {
+#ifdef FAMVR_HAVE_MPI
+  if (g_initialized && g_size > 1) {
+    unsigned long long count = indices.size();
+    MPI_Bcast(&count, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+    std::vector<unsigned long long> data(indices.begin(), indices.end());
+    data.resize(count);
+    MPI_Bcast(data.data(), static_cast<int>(count), MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+    return std::vector<size_t>(data.begin(), data.end());
+  }
+#endif
+  return indices;
+}
+
+void MpiSession::OnRoot(const std::function<void()>& step) {
+  if (!distributed()) {
+    step();
+    return;
+  }
+  std::exception_ptr failure;
+  std::string message;
+  if (is_root()) {
+    try {
+      step();
+    } catch (const std::exception& e) {
+      failure = std::current_exception();
+      message = e.what();
+    }
+  }
+  const std::string shared = BroadcastText(failure ? "1" + message : std::string("0"));
+  if (shared.empty() || shared[0] == '0') return;
+  if (failure) std::rethrow_exception(failure);
+  throw InputError(shared.substr(1));
 }
 
 std::vector<double> MpiSession::AllGather(const std::vector<double>& local) {

@@ -4,6 +4,8 @@
 // and in a build without MPI (FAMVR_WITH_MPI=OFF), it is a single process of
 // rank 0 and nothing here touches MPI.
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,12 @@ class MpiSession {
   static int MaxStatus(int status);
   /// Collective: rank 0's text on every rank.
   static std::string BroadcastText(const std::string& text);
+  /// Collective: rank 0's indices on every rank.
+  static std::vector<size_t> BroadcastIndices(const std::vector<size_t>& indices);
+  /// Collective: runs `step` on rank 0 only; if it throws, every rank throws an
+  /// InputError with its message (rank 0 rethrows the original), so no rank is
+  /// left waiting in a later collective call.
+  static void OnRoot(const std::function<void()>& step);
   /// Collective: concatenation, in rank order, of every rank's values.
   static std::vector<double> AllGather(const std::vector<double>& local);
   /// Ends every rank of the job with `exit_code` (after a failure that the other
