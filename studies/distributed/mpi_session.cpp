@@ -16,6 +16,7 @@ namespace {
 bool g_initialized = false;
 int g_rank = 0;
 int g_size = 1;
+bool g_thread_multiple = false;
 
 /// Launchers set these: Open MPI's mpirun, PMIx (srun --mpi=pmix), PMI-1/2 (srun, MPICH, Intel MPI).
 bool LaunchedByMpi() {
@@ -38,12 +39,13 @@ void MpiSession::Start([[maybe_unused]] int* argc, [[maybe_unused]] char*** argv
 #ifdef FAMVR_HAVE_MPI
   if (g_initialized || !LaunchedByMpi()) return;
   int provided = 0;
-  MPI_Init_thread(argc, argv, MPI_THREAD_SERIALIZED, &provided);
+  MPI_Init_thread(argc, argv, MPI_THREAD_MULTIPLE, &provided);
   if (provided < MPI_THREAD_SERIALIZED) {
     MPI_Finalize();
     throw std::runtime_error("the MPI library does not support MPI_THREAD_SERIALIZED");
   }
   g_initialized = true;
+  g_thread_multiple = provided >= MPI_THREAD_MULTIPLE;
   MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
   MPI_Comm_size(MPI_COMM_WORLD, &g_size);
 #endif
@@ -58,6 +60,7 @@ void MpiSession::Stop() {
 }
 
 int MpiSession::rank() { return g_rank; }
+bool MpiSession::thread_multiple() { return g_thread_multiple; }
 int MpiSession::size() { return g_size; }
 
 int MpiSession::MaxStatus(int status) {

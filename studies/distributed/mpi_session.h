@@ -13,7 +13,8 @@ namespace famvr {
 
 class MpiSession {
  public:
-  /// Initializes MPI (thread level SERIALIZED) when launched by an MPI
+  /// Initializes MPI (thread level MULTIPLE if the library offers it, at least
+  /// SERIALIZED) when launched by an MPI
   /// launcher; call once from main before anything else.
   static void Start(int* argc, char*** argv);
   /// Finalizes MPI if Start initialized it (idempotent).
@@ -23,6 +24,8 @@ class MpiSession {
   static int size();
   static bool distributed() { return size() > 1; }
   static bool is_root() { return rank() == 0; }
+  /// True when MPI accepts calls from several threads at once (MPI_THREAD_MULTIPLE).
+  static bool thread_multiple();
   /// True when famvr was built with MPI support.
   static bool compiled_with_mpi();
 

@@ -1,7 +1,8 @@
 #pragma once
 // A dynamic work queue over all MPI ranks (issue 9): rank 0 hands out chunks of
 // items on request, so slow items do not idle the other ranks; every rank
-// (rank 0 included) evaluates its chunks with its OpenMP threads. Without MPI,
+// (rank 0 included) evaluates chunks with its OpenMP threads, each thread asking
+// for its next chunk when it is done (no barrier between chunks). Without MPI,
 // or on one rank, it is a plain OpenMP loop.
 //
 // Determinism: an item's values depend only on the item, never on which rank
@@ -16,7 +17,7 @@ namespace famvr {
 struct WorkQueueOptions {
   size_t items = 0;            ///< items 0 .. items-1
   size_t values_per_item = 0;  ///< doubles each item produces
-  size_t chunk = 0;            ///< items per request (0: 2 x threads)
+  size_t chunk = 0;            ///< items per request of one thread (0: 1)
   int threads = 1;             ///< OpenMP threads on each rank
   /// Rank 0 evaluates chunks too (between serving requests). Off: rank 0 only
   /// serves the queue (for large jobs, or to see the workers do all the work).
