@@ -29,7 +29,19 @@ add_library(famvr_sweep
   point_evaluation.cpp
   simulation_sweep.cpp
 )
-target_link_libraries(famvr_sweep PUBLIC famvr_io OpenMP::OpenMP_CXX)
+target_link_libraries(famvr_sweep PUBLIC famvr_io famvr_distributed OpenMP::OpenMP_CXX)
+
+# libfamvr_distributed: MPI session and the dynamic work queue over ranks (issue 9).
+add_library(famvr_distributed
+  distributed/mpi_session.cpp
+  distributed/work_queue.cpp
+)
+target_include_directories(famvr_distributed PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(famvr_distributed PUBLIC OpenMP::OpenMP_CXX)
+if(FAMVR_WITH_MPI)
+  target_link_libraries(famvr_distributed PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(famvr_distributed PRIVATE FAMVR_HAVE_MPI=1)
+endif()
 
 # The command-line program.
 add_library(famvr_cli_common cli/cli_common.cpp)
@@ -54,7 +66,7 @@ add_executable(famvr
   cli/cmd_tune_csf.cpp
   cli/cmd_reproduce.cpp
 )
-target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting famvr_sweep famvr_tuning)
+target_link_libraries(famvr PRIVATE famvr_cli_common famvr_studies famvr_fitting famvr_sweep famvr_tuning famvr_distributed)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 # famvr reproduce: the commit for its manifest and the study files it runs (studies/fig10.json, ...).
 set_source_files_properties(cli/cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS

@@ -97,7 +97,7 @@ CsfCurveSummary ComputeCsfCurve(const CsfCurveOptions& options) {
           SetConfigs(options.set, {"controller.s_eps", "controller.c_SF"}, {options.s_eps[i], c});
       configs.insert(configs.end(), member.begin(), member.end());
     }
-    const std::vector<SimulationResult> results = SimulateAll(configs, options.threads);
+    const std::vector<SimulationResult> results = SimulateAll(configs, options.threads, /*across_ranks=*/true);
     progress.Advance(results.size());
     summary.simulations += static_cast<long>(results.size());
     ++summary.rounds;

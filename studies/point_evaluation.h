@@ -25,6 +25,14 @@ nlohmann::json StudyAtPoint(nlohmann::json study, const std::vector<std::string>
 /// Simulates every configuration, in parallel over `threads` OpenMP threads
 /// (0: omp_get_max_threads()), dynamic schedule. Results are in input order and
 /// bit-identical for any thread count (each run is independent and deterministic).
-std::vector<SimulationResult> SimulateAll(const std::vector<SimulationConfig>& configs, int threads = 0);
+///
+/// With `across_ranks` in an MPI run (studies/distributed/mpi_session.h) the call
+/// is collective: every rank passes the same configurations, simulates every
+/// size-th one from its rank on, and all ranks receive every result (the scalar
+/// fields; `transitions` only for the runs a rank simulated itself), bit for bit
+/// what one process computes. The tuner uses this so that every rank follows
+/// the same optimizer path.
+std::vector<SimulationResult> SimulateAll(const std::vector<SimulationConfig>& configs, int threads = 0,
+                                          bool across_ranks = false);
 
 }  // namespace famvr

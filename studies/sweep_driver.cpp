@@ -7,10 +7,14 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <cstdlib>
 #include <limits>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
+#include "studies/distributed/mpi_session.h"
+#include "studies/distributed/work_queue.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
 #include "studies/progress.h"
@@ -42,6 +46,14 @@ void ValidateOptions(const SweepOptions& o) {
 
 int DefaultSweepThreads() { return omp_get_max_threads(); }
 
+long long FaultInjectionPoint() {
+  const char* text = std::getenv("FAMVR_FAULT_INJECT_POINT");
+  if (text == nullptr || *text == '\0') return -1;
+  char* end = nullptr;
+  const long long point = std::strtoll(text, &end, 10);
+  return end != nullptr && *end == '\0' && point >= 0 ? point : -1;
+}
+
 std::string SweepPointText(const std::vector<std::string>& fields, const std::vector<nlohmann::json>& values) {
   std::string text;
   for (size_t j = 0; j < fields.size() && j < values.size(); ++j) {
@@ -51,13 +63,17 @@ std::string SweepPointText(const std::vector<std::string>& fields, const std::ve
 }
 
 std::string SweepResult::BriefReport() const {
-  char line[320];
+  const int workers = threads * ranks;
+  const std::string where = ranks > 1 ? std::to_string(ranks) + " ranks x " + std::to_string(threads) + " thread" +
+                                            (threads == 1 ? "" : "s")
+                                      : std::to_string(threads) + " thread" + (threads == 1 ? "" : "s");
+  char line[360];
   std::snprintf(line, sizeof line,
-                "%s: %zu points (%zu evaluated, %zu resumed) on %d thread%s in %s: %.4g simulations/s, "
+                "%s: %zu points (%zu evaluated, %zu resumed) on %s in %s: %.4g simulations/s, "
                 "%.4g control steps/s (%.4g per thread)",
-                "sweep", shard_points, evaluated_points, resumed_points, threads, threads == 1 ? "" : "s",
+                "sweep", shard_points, evaluated_points, resumed_points, where.c_str(),
                 ProgressReporter::DurationText(wall_s).c_str(), simulations_per_s(), steps_per_s(),
-                threads > 0 ? steps_per_s() / threads : 0.0);
+                workers > 0 ? steps_per_s() / workers : 0.0);
   return line;
 }
 
@@ -66,9 +82,9 @@ SweepResult RunSweep(const SweepOptions& options) {
   const SweepSpace& space = options.space;
   const size_t total = space.size();
   const size_t metric_count = options.metrics.size();
-  EnsureDirectory(options.out_dir);
   const std::string partial_path = options.out_dir + "/results.partial.csv";
   const std::string header = PartialResultsHeader(options.study_id, options.shard, total, options.metrics);
+  const bool root = MpiSession::is_root();
 
   // Points of this shard, in the space's order.
   std::vector<size_t> points;
@@ -78,120 +94,132 @@ SweepResult RunSweep(const SweepOptions& options) {
   std::vector<std::vector<double>> metrics(points.size());
   std::vector<char> finished(points.size(), 0);
 
-  const bool partial_exists = std::filesystem::exists(partial_path);
-  if (partial_exists && !options.resume) {
-    throw InputError(partial_path +
-                     " exists (an interrupted run); pass --resume to continue it, or delete it to "
-                     "start over");
-  }
+  // Rank 0 owns the files: it reads the partial results of an interrupted run
+  // and tells every rank which slots are still to do.
+  bool partial_exists = false;
   size_t resumed = 0;
-  if (partial_exists) {
-    const auto done = ReadPartialResults(partial_path, header, options.shard, total, metric_count);
-    for (auto& [point, values] : done) {
-      const size_t slot = (point - static_cast<size_t>(options.shard.index)) / static_cast<size_t>(options.shard.count);
-      metrics[slot] = values;
-      finished[slot] = 1;
-      ++resumed;
-    }
-  }
   std::vector<size_t> pending;  // slots
-  for (size_t s = 0; s < points.size(); ++s) {
-    if (!finished[s]) pending.push_back(s);
-  }
+  MpiSession::OnRoot([&] {
+    EnsureDirectory(options.out_dir);
+    partial_exists = std::filesystem::exists(partial_path);
+    if (partial_exists && !options.resume) {
+      throw InputError(partial_path +
+                       " exists (an interrupted run); pass --resume to continue it, or delete it to "
+                       "start over");
+    }
+    if (partial_exists) {
+      const auto done = ReadPartialResults(partial_path, header, options.shard, total, metric_count);
+      for (auto& [point, values] : done) {
+        const size_t slot =
+            (point - static_cast<size_t>(options.shard.index)) / static_cast<size_t>(options.shard.count);
+        metrics[slot] = values;
+        finished[slot] = 1;
+        ++resumed;
+      }
+    }
+    for (size_t s = 0; s < points.size(); ++s) {
+      if (!finished[s]) pending.push_back(s);
+    }
+  });
+  pending = MpiSession::BroadcastIndices(pending);
 
   SweepResult result;
   result.threads = options.threads > 0 ? options.threads : DefaultSweepThreads();
+  result.ranks = MpiSession::size();
   result.shard_points = points.size();
   result.resumed_points = resumed;
 
   if (!pending.empty()) {
-    PartialResultsWriter writer(partial_path, header, /*fresh=*/!partial_exists);
-    ProgressReporter::Options progress_options;
-    progress_options.label = options.progress_label;
-    progress_options.terminal = options.progress_terminal;
-    progress_options.enabled = options.progress;
-    ProgressReporter progress(pending.size(), progress_options,
-                              options.progress_out ? *options.progress_out : std::cerr);
-
-    std::atomic<bool> stop{false};
-    std::vector<std::string> errors(pending.size());
-    std::vector<char> input_error(pending.size(), 0);
-    const auto start = std::chrono::steady_clock::now();
-    const long n = static_cast<long>(pending.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(result.threads)
-    for (long k = 0; k < n; ++k) {
-      if (stop.load(std::memory_order_relaxed)) continue;
-      const size_t slot = pending[k];
-      const size_t point = points[slot];
-      try {
-        std::vector<double> values = options.evaluate(point, space.points[point]);
-        if (values.size() != metric_count) {
-          throw std::logic_error("evaluator returned " + std::to_string(values.size()) + " metrics, expected " +
-                                 std::to_string(metric_count));
-        }
-        for (double& x : values) {
-          if (!std::isfinite(x)) x = std::numeric_limits<double>::quiet_NaN();  // one spelling: nan / null
-        }
-        const std::string row = PartialResultsRow(point, values);
-        metrics[slot] = std::move(values);
-        std::string write_error;
-#pragma omp critical(famvr_sweep_partial_file)
-        {
-          try {
-            writer.Append(row);
-          } catch (const std::exception& e) {
-            write_error = e.what();
-          }
-        }
-        if (!write_error.empty()) throw InputError(write_error);
-        finished[slot] = 1;
-        progress.Advance();
-      } catch (const InputError& e) {
-        errors[k] = e.what();
-        input_error[k] = 1;
-        stop.store(true, std::memory_order_relaxed);
-      } catch (const std::exception& e) {
-        errors[k] = e.what();
-        stop.store(true, std::memory_order_relaxed);
-      }
+    std::optional<PartialResultsWriter> writer;
+    std::optional<ProgressReporter> progress;
+    if (root) {
+      writer.emplace(partial_path, header, /*fresh=*/!partial_exists);
+      ProgressReporter::Options progress_options;
+      progress_options.label = options.progress_label;
+      progress_options.terminal = options.progress_terminal;
+      progress_options.enabled = options.progress;
+      progress.emplace(pending.size(), progress_options, options.progress_out ? *options.progress_out : std::cerr);
     }
-    result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    progress.Finish();
-    for (long k = 0; k < n; ++k) {
-      if (errors[k].empty()) continue;
+    const long long fault_point = FaultInjectionPoint();
+
+    // Any rank, any thread: one point's metrics.
+    const auto evaluate = [&](size_t k, double* out) {
       const size_t point = points[pending[k]];
+      if (fault_point >= 0 && static_cast<long long>(point) == fault_point) {
+        throw std::runtime_error("injected failure (FAMVR_FAULT_INJECT_POINT=" + std::to_string(fault_point) + ")");
+      }
+      const std::vector<double> values = options.evaluate(point, space.points[point]);
+      if (values.size() != metric_count) {
+        throw std::logic_error("evaluator returned " + std::to_string(values.size()) + " metrics, expected " +
+                               std::to_string(metric_count));
+      }
+      for (size_t m = 0; m < metric_count; ++m) {
+        out[m] = std::isfinite(values[m]) ? values[m] : std::numeric_limits<double>::quiet_NaN();  // nan / null
+      }
+    };
+    // Rank 0, one call at a time: keep the row and append it to the partial file.
+    std::string write_error;
+    const auto on_item = [&](size_t k, const double* values) {
+      const size_t slot = pending[k];
+      metrics[slot].assign(values, values + metric_count);
+      if (!write_error.empty()) return;
+      try {
+        writer->Append(PartialResultsRow(points[slot], metrics[slot]));
+      } catch (const std::exception& e) {
+        write_error = e.what();
+        return;
+      }
+      finished[slot] = 1;
+      progress->Advance();
+    };
+
+    WorkQueueOptions queue;
+    queue.items = pending.size();
+    queue.values_per_item = metric_count;
+    queue.threads = result.threads;
+    const auto start = std::chrono::steady_clock::now();
+    const WorkQueueOutcome outcome = RunWorkQueue(queue, evaluate, on_item);
+    result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (progress) progress->Finish();
+    if (outcome.failed) {
+      const size_t point = points[pending[outcome.failed_item]];
       const std::string message = "point " + std::to_string(point) + " (" +
-                                  SweepPointText(space.fields, space.points[point]) + "): " + errors[k] +
+                                  SweepPointText(space.fields, space.points[point]) + "): " + outcome.message +
                                   "; finished points are kept in " + partial_path + " (rerun with --resume)";
-      if (input_error[k]) throw InputError(message);
+      if (outcome.input_error) throw InputError(message);
       throw std::runtime_error(message);
     }
+    MpiSession::OnRoot([&] {
+      if (!write_error.empty()) throw InputError(write_error);
+    });
     result.evaluated_points = pending.size();
     size_t steps_index = metric_count;
     for (size_t m = 0; m < metric_count; ++m) {
       if (options.metrics[m].name == options.steps_metric) steps_index = m;
     }
-    if (steps_index < metric_count) {
+    if (root && steps_index < metric_count) {
       for (size_t slot : pending) result.steps += metrics[slot][steps_index];
     }
   }
 
-  SweepTable& table = result.table;
-  table.study_id = options.study_id;
-  table.study_file = options.study_file;
-  table.kind = space.kind;
-  table.shape = space.shape;
-  table.total_points = total;
-  table.shard = options.shard;
-  table.fields = space.fields;
-  table.metrics = options.metrics;
-  table.rows.reserve(points.size());
-  for (size_t s = 0; s < points.size(); ++s) {
-    table.rows.push_back({points[s], space.points[points[s]], std::move(metrics[s])});
-  }
-  WriteSweepTable(table, options.out_dir);
-  std::error_code ec;
-  std::filesystem::remove(partial_path, ec);
+  MpiSession::OnRoot([&] {
+    SweepTable& table = result.table;
+    table.study_id = options.study_id;
+    table.study_file = options.study_file;
+    table.kind = space.kind;
+    table.shape = space.shape;
+    table.total_points = total;
+    table.shard = options.shard;
+    table.fields = space.fields;
+    table.metrics = options.metrics;
+    table.rows.reserve(points.size());
+    for (size_t s = 0; s < points.size(); ++s) {
+      table.rows.push_back({points[s], space.points[points[s]], std::move(metrics[s])});
+    }
+    WriteSweepTable(table, options.out_dir);
+    std::error_code ec;
+    std::filesystem::remove(partial_path, ec);
+  });
   return result;
 }
 

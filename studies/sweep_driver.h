@@ -57,7 +57,8 @@ struct SweepResult {
   size_t shard_points = 0;      ///< points of this shard
   size_t resumed_points = 0;    ///< taken from the partial file
   size_t evaluated_points = 0;  ///< evaluated in this run
-  int threads = 1;
+  int threads = 1;      ///< OpenMP threads per rank
+  int ranks = 1;        ///< MPI ranks (1 without MPI)
   double wall_s = 0.0;  ///< evaluation wall time of this run
   double steps = 0.0;   ///< sum of the steps metric over the evaluated points
 
@@ -67,9 +68,16 @@ struct SweepResult {
   std::string BriefReport() const;
 };
 
-/// Runs the sweep. Throws InputError for bad options (no out_dir, a partial file
+/// Runs the sweep; under MPI (studies/distributed) every rank calls it, rank 0
+/// serves the points as a dynamic queue (work_queue.h) and alone reads and
+/// writes the files, and every rank evaluates points with its threads. Throws InputError for bad options (no out_dir, a partial file
 /// of another run, a partial file without --resume, an evaluator's InputError).
 SweepResult RunSweep(const SweepOptions& options);
+
+/// Test hook for failure handling (issue 9): when the environment variable
+/// FAMVR_FAULT_INJECT_POINT holds a point index, evaluating that point throws,
+/// as a solver failure would. -1 when unset.
+long long FaultInjectionPoint();
 
 /// omp_get_max_threads(): OMP_NUM_THREADS if set, otherwise the number of cores.
 int DefaultSweepThreads();

@@ -171,7 +171,7 @@ SetMetrics EvaluateTuneSet(const TuneOptions& options, const std::vector<double>
     values.emplace_back(x.at(i));
   }
   const TrajectorySet& set = training ? options.training : options.test;
-  return SummarizeSet(SimulateAll(SetConfigs(set, fields, values), options.threads));
+  return SummarizeSet(SimulateAll(SetConfigs(set, fields, values), options.threads, /*across_ranks=*/true));
 }
 
 TuneSummary TuneWithEvaluator(const TuneOptions& options, const TuneSetEvaluator& evaluate) {

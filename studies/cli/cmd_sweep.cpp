@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "studies/cli/commands.h"
+#include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
 #include "studies/progress.h"
@@ -51,20 +52,26 @@ void RunSweepCommand(const SweepCommandOptions& o) {
                     FormatNumber(shortfall->available_force_n) + " N";
     }
   }
-  if (short_points > 0) {
+  const bool root = MpiSession::is_root();  // rank 0 alone talks (issue 9)
+  if (root && short_points > 0) {
     std::cerr << "famvr: warning: " << short_points << " of " << configs.size()
               << " points cannot hold the arm statically at P_sys; first: " << first_short << "\n";
   }
 
-  std::cerr << "famvr: sweep: " << study.file << ": " << configs.size() << " points"
+  if (root) {
+    std::cerr << "famvr: sweep: " << study.file << ": " << configs.size() << " points"
             << (options.shard.count > 1
                     ? " (shard " + options.shard.Text() + " of " + std::to_string(study.space.size()) + ")"
                     : std::string())
-            << " on " << options.threads << " thread" << (options.threads == 1 ? "" : "s") << " -> " << o.out_dir
-            << "\n";
+              << " on " << (MpiSession::distributed() ? std::to_string(MpiSession::size()) + " ranks x " : "")
+              << options.threads << " thread" << (options.threads == 1 ? "" : "s") << " -> " << o.out_dir << "\n";
+  }
+  options.progress = root;
   const SweepResult result = RunSimulationSweep(study, configs, options);
-  std::cerr << "famvr: " << result.BriefReport() << "\n"
-            << "famvr: sweep: wrote " << o.out_dir << "/results.csv and " << o.out_dir << "/results.json\n";
+  if (root) {
+    std::cerr << "famvr: " << result.BriefReport() << "\n"
+              << "famvr: sweep: wrote " << o.out_dir << "/results.csv and " << o.out_dir << "/results.json\n";
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "studies/cli/cli_common.h"
 #include "studies/cli/commands.h"
+#include "studies/distributed/mpi_session.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
@@ -63,12 +64,18 @@ std::string HistoryCsv(const TuneSummary& s) {
 }
 
 void RunTune(const TuneCommandOptions& c) {
+  // Under MPI every rank runs the same optimization in lockstep (SimulateAll
+  // across ranks); rank 0 alone reports and writes (issue 9).
+  const bool root = MpiSession::is_root();
+  static std::ostream silent(nullptr);
+  std::ostream& log = root ? std::cerr : silent;
   const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
   TuneOptions options = ParseTuneStudy(study, c.study_file);
   options.threads = c.threads > 0 ? c.threads : DefaultSweepThreads();
   options.progress_terminal = ProgressReporter::StderrIsTerminal();
-  EnsureDirectory(c.out_dir);
-  std::cerr << "famvr: tune: " << options.variables.size() << " variables, " << options.training.size()
+  options.progress = root;
+  if (root) EnsureDirectory(c.out_dir);
+  log << "famvr: tune: " << options.variables.size() << " variables, " << options.training.size()
             << " training and " << options.test.size() << " test trajectories, " << options.minimizer.algorithm
             << ", at most " << options.minimizer.max_evaluations << " evaluations on " << options.threads
             << " threads\n";
@@ -108,12 +115,13 @@ void RunTune(const TuneCommandOptions& c) {
         {"best", MetricsJson(s.best_test)}}},
       {"training_trajectories", options.training.size()},
       {"threads", options.threads},
+      {"ranks", MpiSession::size()},
       {"wall_s", s.wall_s},
       {"history", "history.csv"}};
-  WriteFileAtomically(c.out_dir + "/history.csv", HistoryCsv(s));
-  WriteFileAtomically(c.out_dir + "/tune.json", out.dump(2) + "\n");
-  std::cerr << "famvr: " << s.BriefReport() << "\n";
-  std::cerr << "famvr: tune: wrote " << c.out_dir << "/tune.json and " << c.out_dir << "/history.csv\n";
+  if (root) WriteFileAtomically(c.out_dir + "/history.csv", HistoryCsv(s));
+  if (root) WriteFileAtomically(c.out_dir + "/tune.json", out.dump(2) + "\n");
+  log << "famvr: " << s.BriefReport() << "\n";
+  log << "famvr: tune: wrote " << c.out_dir << "/tune.json and " << c.out_dir << "/history.csv\n";
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
+#include "studies/distributed/mpi_session.h"
 #include "studies/csf_curve.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
@@ -28,13 +29,19 @@ std::string Number(double x) { return std::isfinite(x) ? FormatNumber(x) : "nan"
 }  // namespace
 
 nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
+  // Under MPI every rank runs the same optimization in lockstep (SimulateAll
+  // across ranks); rank 0 alone reports and writes (issue 9).
+  const bool root = MpiSession::is_root();
+  static std::ostream silent(nullptr);
+  std::ostream& log = root ? std::cerr : silent;
   const nlohmann::json study =
       c.resolved_study ? *c.resolved_study : ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
   CsfCurveOptions options = ParseCsfStudy(study, c.study_file);
   options.threads = c.threads > 0 ? c.threads : DefaultSweepThreads();
   options.progress_terminal = ProgressReporter::StderrIsTerminal();
-  EnsureDirectory(c.out_dir);
-  std::cerr << "famvr: tune-csf: " << options.s_eps.size() << " s_eps values, c_SF in [" << options.c_SF_lower << ", "
+  options.progress = root;
+  if (root) EnsureDirectory(c.out_dir);
+  log << "famvr: tune-csf: " << options.s_eps.size() << " s_eps values, c_SF in [" << options.c_SF_lower << ", "
             << options.c_SF_upper << "] to " << options.tolerance << ", " << options.set.size() << " trajectories on "
             << options.threads << " threads\n";
   const CsfCurveSummary curve = ComputeCsfCurve(options);
@@ -79,17 +86,17 @@ nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
       {"simulations", curve.simulations},
       {"threads", options.threads},
       {"wall_s", curve.wall_s}};
-  WriteFileAtomically(c.out_dir + "/csf_curve.csv", csv);
-  WriteFileAtomically(c.out_dir + "/csf_curve.json", out.dump(2) + "\n");
-  std::cerr << "famvr: " << curve.BriefReport() << "\n";
+  if (root) WriteFileAtomically(c.out_dir + "/csf_curve.csv", csv);
+  if (root) WriteFileAtomically(c.out_dir + "/csf_curve.json", out.dump(2) + "\n");
+  log << "famvr: " << curve.BriefReport() << "\n";
   for (const CsfPoint& p : curve.points) {
     if (!p.chatter_free_in_range) {
-      std::cerr << "famvr: tune-csf: s_eps = " << p.s_eps << ": " << p.at_required.chatter_count << " of "
+      log << "famvr: tune-csf: s_eps = " << p.s_eps << ": " << p.at_required.chatter_count << " of "
                 << p.at_required.trajectories << " trajectories still chatter at c_SF_upper = " << options.c_SF_upper
                 << " (required_c_SF null)\n";
     }
   }
-  std::cerr << "famvr: tune-csf: wrote " << c.out_dir << "/csf_curve.csv and " << c.out_dir << "/csf_curve.json\n";
+  log << "famvr: tune-csf: wrote " << c.out_dir << "/csf_curve.csv and " << c.out_dir << "/csf_curve.json\n";
   return {{"csv", c.out_dir + "/csf_curve.csv"},
           {"json", c.out_dir + "/csf_curve.json"},
           {"points", curve.points.size()},
