@@ -1,5 +1,7 @@
 #include "studies/cli/cli_common.h"
 
+#include "core/recruitment.h"
+
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -43,6 +45,23 @@ CLI::Validator GreaterThan(double lo) { return NumberCheck("> " + Text(lo), [lo]
 CLI::Validator Between(double lo, double hi) {
   return NumberCheck("between " + Text(lo) + " and " + Text(hi) + " (exclusive)",
                      [lo, hi](double x) { return x > lo && x < hi; });
+}
+
+void AddBundleMapOptions(CLI::App* cmd, std::string* actuator_file, double* strain, double* psys_kPa, int* units,
+                         int min_units, double* c_SF) {
+  cmd->add_option("--actuator", *actuator_file, "actuator file (JSON), the true plant")->capture_default_str();
+  if (strain != nullptr) {
+    cmd->add_option("--strain", *strain, "strain eps of the bundle")->check(Between(-1.0, 1.0))->capture_default_str();
+  }
+  cmd->add_option("--psys-kPa", *psys_kPa, "supply pressure P_sys [kPa]")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
+  cmd->add_option("--units", *units, "MUs per bundle N")
+      ->check(CLI::Range(min_units, kMaxUnitsPerBundle))
+      ->capture_default_str();
+  cmd->add_option("--c-sf", *c_SF, "chatter safety factor c_SF on the controller's free-strain fit")
+      ->check(GreaterThan(0.0))
+      ->capture_default_str();
 }
 
 void PrintJson(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }

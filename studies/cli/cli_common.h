@@ -19,6 +19,12 @@ CLI::Validator AtLeast(double lo);        ///< finite and >= lo
 CLI::Validator GreaterThan(double lo);    ///< finite and > lo
 CLI::Validator Between(double lo, double hi);  ///< finite, lo < x < hi
 
+/// The flags shared by the recruitment-map commands (control-map, transition-map,
+/// force-strain): --actuator (the true plant), --strain (when `strain` is not
+/// null), --psys-kPa, --units (min_units .. kMaxUnitsPerBundle) and --c-sf.
+void AddBundleMapOptions(CLI::App* cmd, std::string* actuator_file, double* strain, double* psys_kPa, int* units,
+                         int min_units, double* c_SF);
+
 /// Prints a JSON value to stdout, indented.
 void PrintJson(const nlohmann::json& j);
 

@@ -68,17 +68,7 @@ void RegisterControlMapCommand(CLI::App& app) {
       "Figures 6-7: the plant's output force versus the control signal F_tot (0 to 1.05 x the controller\n"
       "model's full-bundle force) for batch and orderly bundles and the eight controller-model scenarios\n"
       "(MODEL.md sections 7, 9). Writes DIR/control_map.csv and DIR/control_map.json (transition points).");
-  cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON), the true plant")->capture_default_str();
-  cmd->add_option("--strain", o->strain, "strain eps of the bundle")->check(Between(-1.0, 1.0))->capture_default_str();
-  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")
-      ->check(GreaterThan(0.0))
-      ->capture_default_str();
-  cmd->add_option("--units", o->units, "MUs per bundle N")
-      ->check(CLI::Range(1, kMaxUnitsPerBundle))
-      ->capture_default_str();
-  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF on the controller's free-strain fit")
-      ->check(GreaterThan(0.0))
-      ->capture_default_str();
+  AddBundleMapOptions(cmd, &o->actuator_file, &o->strain, &o->psys_kPa, &o->units, 1, &o->c_SF);
   cmd->add_option("--points", o->points, "samples of F_tot per curve")
       ->check(CLI::Range(2, 1000000))
       ->capture_default_str();

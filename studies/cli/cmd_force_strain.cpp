@@ -108,16 +108,7 @@ void RegisterForceStrainCommand(CLI::App& app) {
       "Figures 8-9: on a strain grid from 0 to eps_fit(P_sys), the output-force interval of each recruitment\n"
       "state and the gaps, overlaps and dwells between consecutive states, for batch and orderly bundles and\n"
       "the corrected, uncorrected, over_both and under_both controller models (MODEL.md section 9).");
-  cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON), the true plant")->capture_default_str();
-  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")
-      ->check(GreaterThan(0.0))
-      ->capture_default_str();
-  cmd->add_option("--units", o->units, "MUs per bundle N")
-      ->check(CLI::Range(2, kMaxUnitsPerBundle))
-      ->capture_default_str();
-  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF on the controller's free-strain fit")
-      ->check(GreaterThan(0.0))
-      ->capture_default_str();
+  AddBundleMapOptions(cmd, &o->actuator_file, nullptr, &o->psys_kPa, &o->units, 2, &o->c_SF);
   cmd->add_option("--strain-points", o->strain_points, "strains from 0 to eps_fit(P_sys), both included")
       ->check(CLI::Range(2, 100000))
       ->capture_default_str();

@@ -114,17 +114,7 @@ void RegisterTransitionMapCommand(CLI::App& app) {
       "Table 2: classify each recruitment transition (none, jump up/down, dwell; MODEL.md section 9) of batch\n"
       "and orderly bundles for the eight controller-model scenarios, from exact one-sided limits of the output\n"
       "force. Writes DIR/transition_map.json and DIR/transition_map.csv.");
-  cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON), the true plant")->capture_default_str();
-  cmd->add_option("--strain", o->strain, "strain eps of the bundle")->check(Between(-1.0, 1.0))->capture_default_str();
-  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")
-      ->check(GreaterThan(0.0))
-      ->capture_default_str();
-  cmd->add_option("--units", o->units, "MUs per bundle N")
-      ->check(CLI::Range(2, kMaxUnitsPerBundle))
-      ->capture_default_str();
-  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF on the controller's free-strain fit")
-      ->check(GreaterThan(0.0))
-      ->capture_default_str();
+  AddBundleMapOptions(cmd, &o->actuator_file, &o->strain, &o->psys_kPa, &o->units, 2, &o->c_SF);
   cmd->add_option("--out", o->out_dir, "output folder")->required();
   cmd->add_flag("--model-error-grid", o->model_error_grid,
                 "also classify over s_eps x s_F (DIR/transition_map_model_error.csv)");
