@@ -21,6 +21,7 @@ namespace {
 
 using testing::ReadWholeFile;
 using testing::RunFamvr;
+using testing::ReadCsv;
 
 std::string TempPath(const std::string& name) { return ::testing::TempDir() + "/famvr_fit_" + name; }
 
@@ -32,17 +33,6 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(ReadWholeFile(path));
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::istringstream cell_stream(line);
-    for (std::string cell; std::getline(cell_stream, cell, ',');) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 TEST(CliFit, ActuatorFileLoadsBackAndGivesTheAnchors) {
   const std::string out = TempPath("latex.json");

@@ -17,24 +17,12 @@ namespace {
 using nlohmann::json;
 using testing::ReadWholeFile;
 using testing::RunFamvr;
+using testing::ReadCsv;
 
 std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "/famvr_sim_" + std::to_string(::getpid()) + "_" + name;
 }
 
-std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(ReadWholeFile(path));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::istringstream cells_in(line);
-    std::string cell;
-    while (std::getline(cells_in, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 /// A study file in a temp folder, referring to the project data files.
 std::string WriteStudy(const std::string& name, const std::string& body) {

@@ -31,6 +31,7 @@ namespace {
 using nlohmann::json;
 using testing::ReadWholeFile;
 using testing::RunFamvr;
+using testing::ReadCsv;
 
 std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "/famvr_cli_sweep_" + std::to_string(::getpid()) + "_" + name;
@@ -61,19 +62,6 @@ const std::string kSmallSpace = R"({"grid": [
     {"field": "trajectory.range_deg", "from": 10, "to": 40, "count": 2},
     {"field": "scheme", "values": ["batch", "orderly", "semu"]}]})";
 
-std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(ReadWholeFile(path));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::istringstream cells_in(line);
-    std::string cell;
-    while (std::getline(cells_in, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 size_t CountLines(const std::string& text) { return static_cast<size_t>(std::count(text.begin(), text.end(), '\n')); }
 
