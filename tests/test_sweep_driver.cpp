@@ -196,7 +196,10 @@ TEST(SweepDriver, StoppedRunKeepsItsRowsAndResumes) {
   const Files expected = ReadResults(full_dir);
 
   const std::string dir = FreshDir("stopped");
-  SweepOptions o = ToyOptions(dir, 2);
+  // One thread for the first run: with two, the other thread may run far past
+  // point 120 (even past 180) before the failure stops it, if the failing thread
+  // is descheduled, and the second failure below would then never be reached.
+  SweepOptions o = ToyOptions(dir, 1);
   o.evaluate = [](size_t p, const std::vector<json>& v) {
     if (p == 120) throw InputError("synthetic failure");
     return Synthetic(p, v);
@@ -218,6 +221,7 @@ TEST(SweepDriver, StoppedRunKeepsItsRowsAndResumes) {
   std::filesystem::resize_file(dir + "/results.partial.csv", partial.size() - 7);
   // Resumed, stopped again (at a point not reached before) and torn again, then resumed to the end.
   o.resume = true;
+  o.threads = 2;
   o.evaluate = [](size_t p, const std::vector<json>& v) {
     if (p == 180) throw InputError("second failure");
     return Synthetic(p, v);
