@@ -2,6 +2,7 @@
 // Runs the famvr binary for CLI tests and captures stdout, stderr and the exit code.
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -24,6 +25,11 @@ inline std::string ReadWholeFile(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// A path in the test temp folder unique to this process: TempDir/<prefix><pid>_<name>.
+inline std::string UniqueTempPath(const std::string& prefix, const std::string& name) {
+  return ::testing::TempDir() + "/" + prefix + std::to_string(::getpid()) + "_" + name;
 }
 
 /// Rows of a plain CSV file (no quoted commas), split at commas.

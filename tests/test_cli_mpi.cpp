@@ -19,9 +19,7 @@ using testing::RunResult;
 
 const std::string kData = std::string(FAMVR_SOURCE_DIR) + "/data/";
 
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/famvr_mpi_" + std::to_string(::getpid()) + "_" + name;
-}
+std::string TempPath(const std::string& name) { return testing::UniqueTempPath("famvr_mpi_", name); }
 
 std::string Fresh(const std::string& name) {
   const std::string dir = TempPath(name);

@@ -19,9 +19,7 @@ using testing::ReadWholeFile;
 using testing::RunFamvr;
 using testing::ReadCsv;
 
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/famvr_sim_" + std::to_string(::getpid()) + "_" + name;
-}
+std::string TempPath(const std::string& name) { return testing::UniqueTempPath("famvr_sim_", name); }
 
 
 /// A study file in a temp folder, referring to the project data files.

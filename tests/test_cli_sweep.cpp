@@ -33,9 +33,7 @@ using testing::ReadWholeFile;
 using testing::RunFamvr;
 using testing::ReadCsv;
 
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/famvr_cli_sweep_" + std::to_string(::getpid()) + "_" + name;
-}
+std::string TempPath(const std::string& name) { return testing::UniqueTempPath("famvr_cli_sweep_", name); }
 
 std::string Fresh(const std::string& name) {
   const std::string dir = TempPath(name);

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "tests/cli_runner.h"
+#include "tests/test_fixtures.h"
 
 namespace famvr {
 namespace {
@@ -17,9 +18,7 @@ namespace {
 using testing::ReadWholeFile;
 using testing::RunFamvr;
 
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/famvr_tune_" + std::to_string(::getpid()) + "_" + name;
-}
+std::string TempPath(const std::string& name) { return testing::UniqueTempPath("famvr_tune_", name); }
 
 std::string WriteStudy(const std::string& name, const nlohmann::json& study) {
   const std::string path = TempPath(name + ".json");
@@ -27,19 +26,8 @@ std::string WriteStudy(const std::string& name, const nlohmann::json& study) {
   return path;
 }
 
-nlohmann::json LiftStudy() {
-  return {{"scheme", "batch"},
-          {"controller", {{"scenario", "under_eps"}, {"c_SF", 1.0}}},
-          {"trajectory",
-           {{"theta_start_deg", 0},
-            {"theta_end_deg", 42},
-            {"duration_s", 2},
-            {"hold_before_s", 0.2},
-            {"hold_after_s", 0.5}}}};
-}
-
 nlohmann::json TuneStudy() {
-  nlohmann::json s = LiftStudy();
+  nlohmann::json s = testing::ShortUnderEpsLiftStudy();
   s["tune"] = {{"variables",
                 {{{"name", "KD"}, {"lower", 10}, {"upper", 150}, {"start", 47}},
                  {{"name", "c_SF"}, {"lower", 1.0}, {"upper", 1.3}}}},
@@ -100,7 +88,7 @@ TEST(CliTune, WritesTuneJsonAndHistory) {
 }
 
 TEST(CliTune, TuneCsfWritesTheCurveWithNullWhenTheRangeChatters) {
-  nlohmann::json s = LiftStudy();
+  nlohmann::json s = testing::ShortUnderEpsLiftStudy();
   s["controller"] = {{"scenario", "corrected"}};
   s["tune_csf"] = {{"s_eps", {0.8, 1.0}},
                    {"c_SF_lower", 1.0},
@@ -159,7 +147,7 @@ TEST(CliTune, InvalidStudiesExitTwoNamingFileAndField) {
     EXPECT_NE(r.err.find(study), std::string::npos) << c.name << ": " << r.err;
     EXPECT_NE(r.err.find("\"" + c.field + "\""), std::string::npos) << c.name << ": " << r.err;
   }
-  nlohmann::json csf = LiftStudy();
+  nlohmann::json csf = testing::ShortUnderEpsLiftStudy();
   csf["tune_csf"] = {{"s_eps", {0.9}},
                      {"c_SF_lower", 1.2},
                      {"c_SF_upper", 1.1},

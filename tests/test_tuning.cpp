@@ -4,6 +4,7 @@
 // only) and direct simulations, and invalid studies.
 
 #include "studies/tuning.h"
+#include "test_fixtures.h"
 
 #include <gtest/gtest.h>
 
@@ -20,19 +21,6 @@ namespace {
 
 const std::string kFile = std::string(FAMVR_SOURCE_DIR) + "/studies/test_tuning.json";
 
-/// A short lift 0 -> 42 deg (crosses two transitions, MODEL.md section 10) with
-/// the under_eps controller, which chatters at c_SF = 1.
-nlohmann::json ShortLiftStudy() {
-  return {{"scheme", "batch"},
-          {"controller", {{"scenario", "under_eps"}, {"c_SF", 1.0}}},
-          {"trajectory",
-           {{"theta_start_deg", 0},
-            {"theta_end_deg", 42},
-            {"duration_s", 2},
-            {"hold_before_s", 0.2},
-            {"hold_after_s", 0.5}}}};
-}
-
 nlohmann::json GainsTuneObject() {
   return {{"variables",
            {{{"name", "KP"}, {"lower", 500}, {"upper", 3000}, {"start", 1090}},
@@ -45,7 +33,7 @@ nlohmann::json GainsTuneObject() {
 }
 
 TuneOptions Parse(const nlohmann::json& tune) {
-  nlohmann::json study = ShortLiftStudy();
+  nlohmann::json study = testing::ShortUnderEpsLiftStudy();
   study["tune"] = tune;
   TuneOptions o = ParseTuneStudy(ResolveStudyReferences(study, kFile), kFile);
   o.progress = false;
@@ -112,7 +100,7 @@ TEST(Tuning, TunedObjectiveIsBelowTheStartOnTheTrainingSetRecomputedIndependentl
   const TuneSummary s = Tune(o);
 
   // Recompute both objectives from direct simulations of the training members.
-  nlohmann::json base = ResolveStudyReferences(ShortLiftStudy(), kFile);
+  nlohmann::json base = ResolveStudyReferences(testing::ShortUnderEpsLiftStudy(), kFile);
   const auto direct = [&](double kp, double c_sf) {
     std::vector<SimulationResult> results;
     for (const char* scheme : {"batch", "orderly"}) {
@@ -146,7 +134,7 @@ TEST(Tuning, TunedObjectiveIsBelowTheStartOnTheTrainingSetRecomputedIndependentl
 }
 
 CsfCurveOptions CsfOptions(const std::vector<double>& s_eps, double lower, double upper, double tolerance) {
-  nlohmann::json study = ShortLiftStudy();
+  nlohmann::json study = testing::ShortUnderEpsLiftStudy();
   study["controller"] = {{"scenario", "corrected"}};
   study["tune_csf"] = {{"s_eps", s_eps},
                        {"c_SF_lower", lower},
@@ -286,7 +274,7 @@ TEST(Tuning, InvalidStudiesNameTheFileAndTheField) {
 
 TEST(CsfCurve, InvalidStudiesNameTheFileAndTheField) {
   const auto expect = [](const std::function<void(nlohmann::json&)>& edit, const std::string& fragment) {
-    nlohmann::json study = ShortLiftStudy();
+    nlohmann::json study = testing::ShortUnderEpsLiftStudy();
     study["tune_csf"] = {{"s_eps", {0.9, 1.0}},
                          {"c_SF_lower", 1.0},
                          {"c_SF_upper", 1.3},

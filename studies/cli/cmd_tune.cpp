@@ -67,8 +67,7 @@ void RunTune(const TuneCommandOptions& c) {
   // Under MPI every rank runs the same optimization in lockstep (SimulateAll
   // across ranks); rank 0 alone reports and writes (issue 9).
   const bool root = MpiSession::is_root();
-  static std::ostream silent(nullptr);
-  std::ostream& log = root ? std::cerr : silent;
+  std::ostream& log = RootLog();
   const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
   TuneOptions options = ParseTuneStudy(study, c.study_file);
   options.threads = c.threads > 0 ? c.threads : DefaultSweepThreads();

@@ -32,8 +32,7 @@ nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
   // Under MPI every rank runs the same optimization in lockstep (SimulateAll
   // across ranks); rank 0 alone reports and writes (issue 9).
   const bool root = MpiSession::is_root();
-  static std::ostream silent(nullptr);
-  std::ostream& log = root ? std::cerr : silent;
+  std::ostream& log = RootLog();
   const nlohmann::json study =
       c.resolved_study ? *c.resolved_study : ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
   CsfCurveOptions options = ParseCsfStudy(study, c.study_file);

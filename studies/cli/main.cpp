@@ -9,14 +9,6 @@
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
 
-namespace {
-/// Errors are printed once, by rank 0 (every rank of an MPI run meets the same error).
-std::ostream& ErrorStream() {
-  static std::ostream silent(nullptr);
-  return famvr::MpiSession::is_root() ? std::cerr : silent;
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   // MPI only when started by mpirun / srun; a plain run is one process (issue 9).
   const famvr::MpiSessionGuard mpi(&argc, &argv);
@@ -45,16 +37,16 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    ErrorStream() << "famvr: error: " << e.what() << "\n(run 'famvr --help' for usage)\n";
+    famvr::RootLog() << "famvr: error: " << e.what() << "\n(run 'famvr --help' for usage)\n";
     return 2;
   } catch (const famvr::InputError& e) {
-    ErrorStream() << "famvr: error: " << e.what() << "\n";
+    famvr::RootLog() << "famvr: error: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
-    ErrorStream() << "famvr: error: " << e.what() << "\n";
+    famvr::RootLog() << "famvr: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    ErrorStream() << "famvr: error: internal: " << e.what() << "\n";
+    famvr::RootLog() << "famvr: error: internal: " << e.what() << "\n";
     return 1;
   }
   return 0;

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <exception>
+#include <iostream>
 #include <stdexcept>
 
 #include "studies/io/input_error.h"
@@ -140,6 +141,11 @@ std::vector<double> MpiSession::AllGather(const std::vector<double>& local) {
   }
 #endif
   return local;
+}
+
+std::ostream& RootLog() {
+  static std::ostream discard(nullptr);
+  return MpiSession::is_root() ? std::cerr : discard;
 }
 
 void MpiSession::Abort(int exit_code) {

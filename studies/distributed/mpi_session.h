@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,10 @@ class MpiSession {
   /// ranks cannot learn of through a collective call).
   [[noreturn]] static void Abort(int exit_code);
 };
+
+/// std::cerr on rank 0, a stream that discards everything on the other ranks:
+/// every rank of an MPI run meets the same messages, rank 0 alone prints them.
+std::ostream& RootLog();
 
 /// Finalizes MPI at scope exit (main's last line of defence, also on exceptions).
 struct MpiSessionGuard {
