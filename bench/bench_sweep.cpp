@@ -16,7 +16,7 @@
 #include <map>
 #include <string>
 
-#include "studies/simulation_sweep.h"
+#include "studies/sweep/simulation_sweep.h"
 
 namespace {
 

@@ -6,6 +6,7 @@ add_library(famvr_core
   recruitment.cpp
   controller_model.cpp
   simulator.cpp
+  static_hold.cpp
 )
 target_include_directories(famvr_core PUBLIC ${PROJECT_SOURCE_DIR})
 # ceres/jet.h (automatic differentiation of the templated force model) and Eigen.

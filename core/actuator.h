@@ -12,14 +12,20 @@ namespace famvr {
 
 /// Resting geometry of one FAM (Table 1 of the study).
 struct ActuatorGeometry {
-  double l0_m = 0.16;                                  ///< resting length l0
-  double r0_m = 0.00635;                               ///< resting radius r0
+  double l0_m = 0.16;                                   ///< resting length l0
+  double r0_m = 0.00635;                                ///< resting radius r0
   double alpha0_rad = 28.7 * std::numbers::pi / 180.0;  ///< resting braid angle alpha0
 
   /// a = 3 / tan^2(alpha0)   (E12)
-  double a() const { const double t = std::tan(alpha0_rad); return 3.0 / (t * t); }
+  double a() const {
+    const double t = std::tan(alpha0_rad);
+    return 3.0 / (t * t);
+  }
   /// b = 1 / sin^2(alpha0)   (E12)
-  double b() const { const double s = std::sin(alpha0_rad); return 1.0 / (s * s); }
+  double b() const {
+    const double s = std::sin(alpha0_rad);
+    return 1.0 / (s * s);
+  }
   /// pi r0^2 [m^2]
   double area_m2() const { return std::numbers::pi * r0_m * r0_m; }
   /// eps_ideal = 1 - 1 / (sqrt(3) cos(alpha0)), where E11 vanishes.
@@ -31,13 +37,24 @@ struct ActuatorGeometry {
     const T s = 1.0 - strain;
     return area_m2() * l0_m * (s * b() - s * s * s * (a() / 3.0));
   }
-  /// dV/deps = pi r0^2 l0 (a (1 - eps)^2 - b)   (E8); P dV/deps = F_ideal l0.
+  /// dV/deps (E8); P dV/deps = F_ideal l0. See VolumeStrainDerivative below.
   template <typename T>
-  T VolumeStrainDerivative(const T& strain) const {
-    const T s = 1.0 - strain;
-    return area_m2() * l0_m * (a() * s * s - b());
-  }
+  T VolumeStrainDerivative(const T& strain) const;
 };
+
+/// dV/deps = pi r0^2 l0 (a (1 - eps)^2 - b)   (E8), with scale = pi r0^2 l0 [m^3] and
+/// a, b of E12 given (the one implementation of E8: the geometry and the
+/// energetics' FamVolumeRate, which caches the constants, both call it).
+template <typename T>
+T VolumeStrainDerivative(double scale_m3, double a, double b, const T& strain) {
+  const T s = 1.0 - strain;
+  return scale_m3 * (a * s * s - b);
+}
+
+template <typename T>
+T ActuatorGeometry::VolumeStrainDerivative(const T& strain) const {
+  return famvr::VolumeStrainDerivative(area_m2() * l0_m, a(), b(), strain);
+}
 
 /// F_ideal(P, eps) = P pi r0^2 (a (1 - eps)^2 - b)   (E11, virtual work)
 template <typename T>
@@ -101,10 +118,14 @@ class Actuator {
 
   /// F_fit(P) [N]
   template <typename T>
-  T BlockedForce(const T& pressure_pa) const { return blocked_force_(pressure_pa); }
+  T BlockedForce(const T& pressure_pa) const {
+    return blocked_force_(pressure_pa);
+  }
   /// eps_fit(P)
   template <typename T>
-  T FreeStrain(const T& pressure_pa) const { return free_strain_(pressure_pa); }
+  T FreeStrain(const T& pressure_pa) const {
+    return free_strain_(pressure_pa);
+  }
   /// kappa_F(P) = F_fit(P) / (P pi r0^2 (a - b))   (E13); limit F_fit'(0) / (pi r0^2 (a - b)) at P = 0.
   template <typename T>
   T KappaF(const T& pressure_pa) const {
@@ -114,7 +135,9 @@ class Actuator {
   }
   /// kappa_eps(P) = eps_ideal / eps_fit(P)   (E14)
   template <typename T>
-  T KappaEps(const T& pressure_pa) const { return ideal_free_strain_ / FreeStrain(pressure_pa); }
+  T KappaEps(const T& pressure_pa) const {
+    return ideal_free_strain_ / FreeStrain(pressure_pa);
+  }
 
   /// The pressure-only factors of E15 at P (hoisted out of the integrator).
   template <typename T>
@@ -138,7 +161,9 @@ class Actuator {
     return terms.force_scale_n * (a_ * s * s - b_);
   }
   template <typename T>
-  T Force(const T& pressure_pa, const T& strain) const { return Force(AtPressure(pressure_pa), strain); }
+  T Force(const T& pressure_pa, const T& strain) const {
+    return Force(AtPressure(pressure_pa), strain);
+  }
 
   /// F and dF/dP at (P, eps), by forward-mode automatic differentiation of Force.
   double ForceWithPressureDerivative(double pressure_pa, double strain, double* dforce_dpressure) const;

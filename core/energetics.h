@@ -8,16 +8,15 @@
 
 namespace famvr {
 
-/// dV/deps = pi r0^2 l0 (a (1 - eps)^2 - b)   (E8), with the constants of E12
-/// computed once (ActuatorGeometry::VolumeStrainDerivative evaluates tan and sin).
+/// dV/deps (E8) with the constants of E12 computed once for the run
+/// (ActuatorGeometry::VolumeStrainDerivative evaluates tan and sin per call).
 class FamVolumeRate {
  public:
   explicit FamVolumeRate(const ActuatorGeometry& geometry)
       : scale_m3_(geometry.area_m2() * geometry.l0_m), a_(geometry.a()), b_(geometry.b()) {}
   template <typename T>
   T VolumeStrainDerivative(const T& strain) const {
-    const T s = 1.0 - strain;
-    return scale_m3_ * (a_ * s * s - b_);
+    return famvr::VolumeStrainDerivative(scale_m3_, a_, b_, strain);
   }
 
  private:

@@ -9,6 +9,13 @@
 
 namespace famvr {
 
+/// PID gains of E17 (the study's values by default).
+struct PidGains {
+  double KP_N_per_rad = 1090.0;
+  double KI_N_per_rad_s = 648.0;
+  double KD_N_s_per_rad = 47.0;
+};
+
 /// U_c,k = K_P e_k + K_I sum_{i<=k} e_i Ts + K_D (e_k - e_{k-1}) / Ts   (E17),
 /// derivative term 0 at the first sample k = 0; integrator starts at 0.
 class PidController {

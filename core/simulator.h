@@ -5,7 +5,6 @@
 // samples (sample-and-hold pressures), energetics, IAE and switching statistics.
 
 #include <array>
-#include <optional>
 #include <vector>
 
 #include "core/actuator.h"
@@ -121,19 +120,5 @@ class ClosedLoopSimulation {
 };
 
 SimulationResult Simulate(const SimulationConfig& config, TraceSink* trace = nullptr);
-
-/// Where the trajectory needs more static force than the bundle gives at P_sys.
-struct StaticHoldShortfall {
-  double theta_rad = 0.0;                 ///< first such angle along the trajectory
-  BundleSide bundle = BundleSide::kPlus;  ///< the bundle that must pull there
-  double required_force_n = 0.0;          ///< |U_g| (E18)
-  double available_force_n = 0.0;         ///< N F_true(P_sys, eps) of the pulling bundle
-};
-
-/// Checks the angles theta_start .. theta_end (a fine grid and both ends):
-/// holding theta still needs the gravity force U_g (E18) from the + bundle
-/// (U_g > 0) or the - bundle (U_g < 0), fully recruited at P_sys on the true
-/// actuator. Returns the first angle from theta_start where that falls short.
-std::optional<StaticHoldShortfall> FindStaticHoldShortfall(const SimulationConfig& config);
 
 }  // namespace famvr

@@ -11,8 +11,8 @@
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/cli/transition_output.h"
-#include "studies/control_map.h"
 #include "studies/io/actuator_file.h"
+#include "studies/maps/control_map.h"
 
 namespace famvr::cli {
 

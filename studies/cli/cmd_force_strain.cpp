@@ -11,8 +11,8 @@
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
-#include "studies/force_strain.h"
 #include "studies/io/actuator_file.h"
+#include "studies/maps/force_strain.h"
 
 namespace famvr::cli {
 

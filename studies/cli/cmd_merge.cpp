@@ -7,7 +7,7 @@
 
 #include "studies/cli/commands.h"
 #include "studies/io/input_error.h"
-#include "studies/sweep_results.h"
+#include "studies/sweep/sweep_results.h"
 
 namespace famvr::cli {
 

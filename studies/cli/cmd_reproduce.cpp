@@ -30,8 +30,8 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
-#include "studies/simulation_sweep.h"
-#include "studies/study_file.h"
+#include "studies/io/study_file.h"
+#include "studies/sweep/simulation_sweep.h"
 
 #ifndef FAMVR_GIT_COMMIT
 #define FAMVR_GIT_COMMIT "unknown"

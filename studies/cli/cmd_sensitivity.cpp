@@ -13,7 +13,7 @@
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/io/actuator_file.h"
-#include "studies/sensitivity.h"
+#include "studies/maps/sensitivity.h"
 
 namespace famvr::cli {
 

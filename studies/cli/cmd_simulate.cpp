@@ -10,14 +10,15 @@
 #include <sstream>
 
 #include "core/simulator.h"
+#include "core/static_hold.h"
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
-#include "studies/point_evaluation.h"
-#include "studies/study_file.h"
+#include "studies/io/study_file.h"
+#include "studies/sweep/point_evaluation.h"
 
 namespace famvr::cli {
 

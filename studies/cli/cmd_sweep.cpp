@@ -5,12 +5,13 @@
 #include <memory>
 #include <numbers>
 
+#include "core/static_hold.h"
 #include "studies/cli/commands.h"
+#include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
-#include "studies/progress.h"
-#include "studies/simulation_sweep.h"
+#include "studies/sweep/simulation_sweep.h"
 
 namespace famvr::cli {
 
@@ -60,9 +61,9 @@ void RunSweepCommand(const SweepCommandOptions& o) {
 
   if (root) {
     std::cerr << "famvr: sweep: " << study.file << ": " << configs.size() << " points"
-            << (options.shard.count > 1
-                    ? " (shard " + options.shard.Text() + " of " + std::to_string(study.space.size()) + ")"
-                    : std::string())
+              << (options.shard.count > 1
+                      ? " (shard " + options.shard.Text() + " of " + std::to_string(study.space.size()) + ")"
+                      : std::string())
               << " on " << (MpiSession::distributed() ? std::to_string(MpiSession::size()) + " ranks x " : "")
               << options.threads << " thread" << (options.threads == 1 ? "" : "s") << " -> " << o.out_dir << "\n";
   }

@@ -13,7 +13,7 @@
 #include "studies/cli/study_output.h"
 #include "studies/cli/transition_output.h"
 #include "studies/io/actuator_file.h"
-#include "studies/transition_map.h"
+#include "studies/maps/transition_map.h"
 
 namespace famvr::cli {
 

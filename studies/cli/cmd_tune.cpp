@@ -8,14 +8,14 @@
 
 #include "studies/cli/cli_common.h"
 #include "studies/cli/commands.h"
+#include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
-#include "studies/progress.h"
-#include "studies/study_file.h"
-#include "studies/sweep_driver.h"
-#include "studies/tuning.h"
+#include "studies/io/study_file.h"
+#include "studies/sweep/sweep_driver.h"
+#include "studies/tuning/tuning.h"
 
 namespace famvr::cli {
 
@@ -74,10 +74,9 @@ void RunTune(const TuneCommandOptions& c) {
   options.progress_terminal = ProgressReporter::StderrIsTerminal();
   options.progress = root;
   if (root) EnsureDirectory(c.out_dir);
-  log << "famvr: tune: " << options.variables.size() << " variables, " << options.training.size()
-            << " training and " << options.test.size() << " test trajectories, " << options.minimizer.algorithm
-            << ", at most " << options.minimizer.max_evaluations << " evaluations on " << options.threads
-            << " threads\n";
+  log << "famvr: tune: " << options.variables.size() << " variables, " << options.training.size() << " training and "
+      << options.test.size() << " test trajectories, " << options.minimizer.algorithm << ", at most "
+      << options.minimizer.max_evaluations << " evaluations on " << options.threads << " threads\n";
   const TuneSummary s = Tune(options);
 
   nlohmann::ordered_json variables = nlohmann::ordered_json::array();

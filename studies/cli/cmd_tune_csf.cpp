@@ -8,14 +8,14 @@
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
+#include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
-#include "studies/csf_curve.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
-#include "studies/progress.h"
-#include "studies/study_file.h"
-#include "studies/sweep_driver.h"
+#include "studies/io/study_file.h"
+#include "studies/sweep/sweep_driver.h"
+#include "studies/tuning/csf_curve.h"
 
 namespace famvr::cli {
 
@@ -41,8 +41,8 @@ nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
   options.progress = root;
   if (root) EnsureDirectory(c.out_dir);
   log << "famvr: tune-csf: " << options.s_eps.size() << " s_eps values, c_SF in [" << options.c_SF_lower << ", "
-            << options.c_SF_upper << "] to " << options.tolerance << ", " << options.set.size() << " trajectories on "
-            << options.threads << " threads\n";
+      << options.c_SF_upper << "] to " << options.tolerance << ", " << options.set.size() << " trajectories on "
+      << options.threads << " threads\n";
   const CsfCurveSummary curve = ComputeCsfCurve(options);
 
   std::string csv =
@@ -91,8 +91,8 @@ nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
   for (const CsfPoint& p : curve.points) {
     if (!p.chatter_free_in_range) {
       log << "famvr: tune-csf: s_eps = " << p.s_eps << ": " << p.at_required.chatter_count << " of "
-                << p.at_required.trajectories << " trajectories still chatter at c_SF_upper = " << options.c_SF_upper
-                << " (required_c_SF null)\n";
+          << p.at_required.trajectories << " trajectories still chatter at c_SF_upper = " << options.c_SF_upper
+          << " (required_c_SF null)\n";
     }
   }
   log << "famvr: tune-csf: wrote " << c.out_dir << "/csf_curve.csv and " << c.out_dir << "/csf_curve.json\n";

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "studies/transition_map.h"
+#include "studies/maps/transition_map.h"
 
 namespace famvr::cli {
 

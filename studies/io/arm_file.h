@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/arm_plant.h"
+#include "core/pid_controller.h"
 #include "studies/io/json_fields.h"
 
 namespace famvr {

@@ -1,0 +1,256 @@
+#include "studies/io/study_file.h"
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "studies/io/actuator_file.h"
+#include "studies/io/arm_file.h"
+#include "studies/io/json_fields.h"
+
+namespace famvr {
+
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+/// Arm angles are limited to |theta| < 90 deg (the arm above or below the pivot).
+constexpr double kMaxAngleDeg = 90.0;
+/// A run may have at most this many samples (the CSV and the run time stay finite).
+constexpr double kMaxSamples = 2e9;
+
+std::string ResolvePath(const std::string& reference, const std::string& study_path) {
+  const std::filesystem::path p(reference);
+  if (p.is_absolute()) return reference;
+  const std::filesystem::path dir = std::filesystem::path(study_path).parent_path();
+  return (dir / p).lexically_normal().string();
+}
+
+std::string DefaultDataFile(const char* name) { return std::string(FAMVR_DATA_DIR) + "/" + name; }
+
+/// Resolves one "actuator" / "arm" value (see ResolveStudyReferences).
+nlohmann::json ResolveReference(const nlohmann::json& value, const std::string& study_path, const std::string& field) {
+  std::string file;
+  nlohmann::json overrides = nlohmann::json::object();
+  if (value.is_string()) {
+    file = value.get<std::string>();
+  } else if (value.is_object()) {
+    if (!value.contains("file")) return value;  // inline data or run overrides
+    if (!value["file"].is_string()) {
+      throw InputError(study_path + ": field \"" + field + ".file\": expected a file path, got " +
+                       JsonValueText(value["file"]));
+    }
+    file = value["file"].get<std::string>();
+    overrides = value;
+    overrides.erase("file");
+  } else {
+    throw InputError(study_path + ": field \"" + field + "\": expected a file path or an object, got " +
+                     JsonValueText(value));
+  }
+  const std::string path = ResolvePath(file, study_path);
+  nlohmann::json contents;
+  try {
+    contents = ReadJsonFile(path);
+  } catch (const InputError& e) {
+    throw InputError(study_path + ": field \"" + field + "\": " + e.what());
+  }
+  if (!contents.is_object()) {
+    throw InputError(study_path + ": field \"" + field + "\": " + path + " does not hold a JSON object");
+  }
+  nlohmann::json resolved = DeepMerge(std::move(contents), overrides);
+  resolved["file"] = path;
+  return resolved;
+}
+
+void ResolveIn(nlohmann::json& object, const std::string& study_path, const std::string& prefix) {
+  for (const char* key : {"actuator", "arm"}) {
+    if (object.contains(key)) object[key] = ResolveReference(object[key], study_path, prefix + key);
+  }
+}
+
+bool ValidRunName(const std::string& name) {
+  if (name.empty() || name == "." || name == "..") return false;
+  for (char c : name) {
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+/// A resolved "actuator" / "arm" object without its provenance field, and the
+/// name to use in messages.
+std::pair<nlohmann::json, std::string> Inline(const FieldReader& top, std::string_view key) {
+  const nlohmann::json& value = top.Get(key);
+  if (!value.is_object()) {
+    top.Fail(key, "expected an object (references must be resolved first), got " + JsonValueText(value));
+  }
+  nlohmann::json data = value;
+  std::string where = top.file() + ": " + std::string(key);
+  if (data.contains("file")) {
+    if (data["file"].is_string()) where += " (" + data["file"].get<std::string>() + ")";
+    data.erase("file");
+  }
+  return {std::move(data), where};
+}
+
+}  // namespace
+
+nlohmann::json DeepMerge(nlohmann::json base, const nlohmann::json& overrides) {
+  if (!base.is_object() || !overrides.is_object()) return overrides;
+  for (const auto& item : overrides.items()) {
+    auto it = base.find(item.key());
+    if (it == base.end()) {
+      base[item.key()] = item.value();
+    } else {
+      *it = DeepMerge(std::move(*it), item.value());
+    }
+  }
+  return base;
+}
+
+nlohmann::json ResolveStudyReferences(const nlohmann::json& study, const std::string& study_path) {
+  const FieldReader top(study, study_path);  // checks it is an object
+  nlohmann::json resolved = study;
+  if (!resolved.contains("actuator")) resolved["actuator"] = DefaultDataFile("latex_fam.json");
+  if (!resolved.contains("arm")) resolved["arm"] = DefaultDataFile("arm.json");
+  ResolveIn(resolved, study_path, "");
+  if (resolved.contains("runs") && resolved["runs"].is_array()) {
+    nlohmann::json& runs = resolved["runs"];
+    for (size_t i = 0; i < runs.size(); ++i) {
+      if (runs[i].is_object()) ResolveIn(runs[i], study_path, "runs[" + std::to_string(i) + "].");
+    }
+  }
+  return resolved;
+}
+
+std::vector<StudyRun> ExpandRuns(const nlohmann::json& resolved_study, const std::string& study_path) {
+  const FieldReader top(resolved_study, study_path);
+  nlohmann::json base = resolved_study;
+  base.erase("runs");
+  std::vector<StudyRun> runs;
+  if (!top.Has("runs")) {
+    std::string name = top.Has("name") ? top.String("name") : std::filesystem::path(study_path).stem().string();
+    if (!ValidRunName(name))
+      top.Fail("name", "a run name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
+    base["name"] = name;
+    runs.push_back({name, std::move(base)});
+    return runs;
+  }
+  const nlohmann::json& list = top.Get("runs");
+  if (!list.is_array() || list.empty())
+    top.Fail("runs", "expected a non-empty array of run objects, got " + JsonValueText(list));
+  std::set<std::string> names;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string key = "runs[" + std::to_string(i) + "]";
+    const FieldReader run(list[i], study_path, key);
+    const std::string name = run.String("name");
+    if (!ValidRunName(name))
+      run.Fail("name", "a run name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
+    if (!names.insert(name).second) run.Fail("name", "duplicate run name \"" + name + "\"");
+    nlohmann::json spec = DeepMerge(base, list[i]);
+    runs.push_back({name, std::move(spec)});
+  }
+  return runs;
+}
+
+SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const std::string& where,
+                                       std::initializer_list<std::string_view> extra_top_level_keys) {
+  const FieldReader top(resolved_run, where);
+  for (const auto& item : resolved_run.items()) {
+    bool known = false;
+    for (std::string_view k : {"name", "description", "actuator", "arm", "scheme", "controller", "trajectory"}) {
+      known = known || k == item.key();
+    }
+    for (std::string_view k : extra_top_level_keys) known = known || k == item.key();
+    if (!known) {
+      std::string list = "name, description, actuator, arm, scheme, controller, trajectory";
+      for (std::string_view k : extra_top_level_keys) list += ", " + std::string(k);
+      top.Fail(item.key(), "unknown field (known: " + list + ")");
+    }
+  }
+  if (top.Has("name")) top.String("name");
+  if (top.Has("description")) top.String("description");
+
+  SimulationConfig config;
+  const auto [actuator_json, actuator_where] = Inline(top, "actuator");
+  const ActuatorData actuator = ParseActuatorJson(actuator_json, actuator_where);
+  config.truth = actuator.actuator;
+  const auto [arm_json, arm_where] = Inline(top, "arm");
+  const ArmData arm = ParseArmJson(arm_json, arm_where);
+  config.arm = arm.arm;
+  config.gains = arm.gains;
+  ValidateSupplyPressure(actuator, config.arm.P_sys_Pa, arm_where + ": field \"P_sys_Pa\"");
+
+  const std::string scheme = top.String("scheme");
+  const auto parsed_scheme = ParseScheme(scheme);
+  if (!parsed_scheme) top.Fail("scheme", "unknown scheme \"" + scheme + "\" (known: batch, orderly, semu)");
+  config.scheme = *parsed_scheme;
+
+  if (top.Has("controller")) {
+    const FieldReader c = top.Object("controller");
+    c.RejectUnknownKeys({"scenario", "s_F", "s_eps", "c_SF", "KP", "KI", "KD", "Ts_s", "substeps"});
+    ModelScenario scenario = ModelScenario::kCorrected;
+    if (c.Has("scenario")) {
+      const std::string key = c.String("scenario");
+      const auto parsed = ParseScenario(key);
+      if (!parsed) {
+        std::string list;
+        for (ModelScenario s : kAllScenarios) list += (list.empty() ? "" : ", ") + std::string(ScenarioKey(s));
+        c.Fail("scenario", "unknown scenario \"" + key + "\" (known: " + list + ")");
+      }
+      scenario = *parsed;
+    }
+    config.controller_model = SpecForScenario(scenario, c.Has("c_SF") ? c.PositiveNumber("c_SF") : 1.0);
+    if (c.Has("s_F")) config.controller_model.s_F = c.PositiveNumber("s_F");
+    if (c.Has("s_eps")) config.controller_model.s_eps = c.PositiveNumber("s_eps");
+    if (c.Has("KP")) config.gains.KP_N_per_rad = c.NonNegativeNumber("KP");
+    if (c.Has("KI")) config.gains.KI_N_per_rad_s = c.NonNegativeNumber("KI");
+    if (c.Has("KD")) config.gains.KD_N_s_per_rad = c.NonNegativeNumber("KD");
+    if (c.Has("Ts_s")) config.Ts_s = c.PositiveNumber("Ts_s");
+    if (c.Has("substeps")) config.substeps = c.Integer("substeps", 1, 1000);
+  }
+
+  const FieldReader t = top.Object("trajectory");
+  t.RejectUnknownKeys(
+      {"theta_start_deg", "theta_end_deg", "range_deg", "center_deg", "duration_s", "hold_before_s", "hold_after_s"});
+  LiftTrajectory& traj = config.trajectory;
+  const bool explicit_ends = t.Has("theta_start_deg") || t.Has("theta_end_deg");
+  const bool ranged = t.Has("range_deg") || t.Has("center_deg");
+  if (explicit_ends && ranged) {
+    t.Fail(t.Has("range_deg") ? "range_deg" : "center_deg",
+           "give either theta_start_deg and theta_end_deg, or range_deg (and center_deg), not both");
+  }
+  if (ranged) {
+    const double range = t.Number("range_deg");
+    const double center = t.Has("center_deg") ? t.Number("center_deg") : 0.0;
+    const double start = center - 0.5 * range, end = center + 0.5 * range;
+    for (double angle : {start, end}) {
+      if (!(std::abs(angle) < kMaxAngleDeg)) {
+        std::ostringstream m;
+        m << "the lift from " << start << " to " << end << " deg leaves the range (-90, 90) deg";
+        t.Fail("range_deg", m.str());
+      }
+    }
+    traj.theta_start_rad = start * kDegToRad;
+    traj.theta_end_rad = end * kDegToRad;
+  } else {
+    traj.theta_start_rad = t.NumberInRange("theta_start_deg", -kMaxAngleDeg, kMaxAngleDeg) * kDegToRad;
+    traj.theta_end_rad = t.NumberInRange("theta_end_deg", -kMaxAngleDeg, kMaxAngleDeg) * kDegToRad;
+  }
+  traj.duration_s = t.PositiveNumber("duration_s");
+  if (t.Has("hold_before_s")) traj.hold_before_s = t.NonNegativeNumber("hold_before_s");
+  if (t.Has("hold_after_s")) traj.hold_after_s = t.NonNegativeNumber("hold_after_s");
+
+  const double samples = traj.total_time_s() / config.Ts_s;
+  if (!(samples <= kMaxSamples)) {
+    std::ostringstream m;
+    m << "the run of " << traj.total_time_s() << " s needs " << samples << " samples of Ts = " << config.Ts_s
+      << " s (at most " << kMaxSamples << ")";
+    throw InputError(where + ": field \"controller.Ts_s\": " + m.str());
+  }
+  return config;
+}
+
+}  // namespace famvr

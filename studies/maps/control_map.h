@@ -1,0 +1,38 @@
+#pragma once
+// Input/output control maps (MODEL.md section 9, Figures 6 and 7): the true output
+// force of a batch or orderly bundle versus the control signal F_tot at a fixed strain,
+// for the eight controller-model scenarios of section 7.
+
+#include <vector>
+
+#include "core/actuator.h"
+#include "core/controller_model.h"
+#include "core/recruitment.h"
+#include "studies/maps/transition_map.h"
+
+namespace famvr {
+
+struct ControlMapOptions {
+  double strain = 0.15;
+  int units = 3;
+  double supply_pressure_pa = 600e3;
+  double c_SF = 1.0;
+  int points = 2001;           ///< samples of F_tot, evenly spaced, both ends included
+  double range_factor = 1.05;  ///< F_tot from 0 to range_factor x the controller model's N F_max
+  double relative_tolerance = 1e-6;
+};
+
+struct ControlMapCurve {
+  RecruitmentScheme scheme = RecruitmentScheme::kBatch;
+  ModelScenario scenario = ModelScenario::kCorrected;
+  double controller_full_bundle_force_n = 0.0;  ///< N F_c(P_sys, eps)
+  std::vector<double> control_signal_n;         ///< F_tot
+  std::vector<double> output_force_n;           ///< plant force for the commanded pressures
+  std::vector<int> state;                       ///< recruitment state n (E23)
+  TransitionAnalysis transitions;               ///< exact one-sided limits at the transitions
+};
+
+/// {batch, orderly} x kAllScenarios, batch first.
+std::vector<ControlMapCurve> ComputeControlMap(const Actuator& truth, const ControlMapOptions& options);
+
+}  // namespace famvr

@@ -1,0 +1,74 @@
+#include "studies/maps/force_strain.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "studies/maps/transition_map.h"
+
+namespace famvr {
+
+ForceStrainPoint ForceStrainAt(const Actuator& truth, const Actuator& model, const BundleSpec& spec, double strain,
+                               double relative_tolerance) {
+  const TransitionAnalysis a = AnalyzeTransitions(truth, model, spec, strain, relative_tolerance);
+  ForceStrainPoint point;
+  point.strain = strain;
+  const int n_units = spec.units;
+  point.states.resize(n_units);
+  for (int n = 1; n <= n_units; ++n) {
+    StateForceInterval& s = point.states[n - 1];
+    s.state = n;
+    s.highest_force_n = n * a.true_unit_force_n;  // state n ends with its MUs at P_sys
+  }
+  if (a.transitions.empty()) {  // F_max <= 0: only state N, every MU at P_sys
+    StateForceInterval& last = point.states.back();
+    last.produced = true;
+    last.lowest_force_n = a.onset_force_n;
+    last.highest_force_n = a.onset_force_n;
+    return point;
+  }
+  point.states[0].produced = true;
+  point.states[0].lowest_force_n = a.onset_force_n;
+  for (const Transition& t : a.transitions) {
+    StateForceInterval& s = point.states[t.to_state - 1];
+    s.produced = true;
+    s.lowest_force_n = t.force_after_n;
+    StateBoundary b;
+    b.from_state = t.from_state;
+    b.to_state = t.to_state;
+    b.gap_n = std::max(0.0, t.type == DiscontinuityType::kNone || t.type == DiscontinuityType::kDwell ? 0.0 : t.jump_n);
+    b.overlap_n =
+        std::max(0.0, t.type == DiscontinuityType::kNone || t.type == DiscontinuityType::kDwell ? 0.0 : -t.jump_n);
+    b.dwell_width_n = t.dwell_width_n;
+    point.boundaries.push_back(b);
+  }
+  return point;
+}
+
+std::vector<ForceStrainCurve> ComputeForceStrainSpace(const Actuator& truth, const ForceStrainOptions& o) {
+  if (o.strain_points < 2) throw std::invalid_argument("force-strain: need strain_points >= 2");
+  const double strain_max = truth.FreeStrain(o.supply_pressure_pa);
+  std::vector<ForceStrainCurve> curves;
+  for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
+    const BundleSpec spec{scheme, o.units, o.supply_pressure_pa};
+    for (ModelScenario scenario : o.scenarios) {
+      const Actuator model = BuildControllerModel(truth, SpecForScenario(scenario, o.c_SF));
+      ForceStrainCurve curve;
+      curve.scheme = scheme;
+      curve.scenario = scenario;
+      for (int i = 0; i < o.strain_points; ++i) {
+        const double strain = strain_max * i / (o.strain_points - 1);
+        ForceStrainPoint point = ForceStrainAt(truth, model, spec, strain, o.relative_tolerance);
+        for (const StateBoundary& b : point.boundaries) {
+          curve.max_gap_n = std::max(curve.max_gap_n, b.gap_n);
+          curve.max_overlap_n = std::max(curve.max_overlap_n, b.overlap_n);
+          curve.max_dwell_width_n = std::max(curve.max_dwell_width_n, b.dwell_width_n);
+        }
+        curve.points.push_back(std::move(point));
+      }
+      curves.push_back(std::move(curve));
+    }
+  }
+  return curves;
+}
+
+}  // namespace famvr

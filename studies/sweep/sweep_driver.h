@@ -1,0 +1,88 @@
+#pragma once
+// The sweep driver (issue 6): evaluates a model at every point of a space in
+// parallel (OpenMP, dynamic schedule), resumable and shardable.
+//
+// Options -> Result, Ceres style:
+//   SweepOptions options;  options.space = ParseSweepSpace(...);  options.metrics = ...;
+//   options.evaluate = [&](size_t point, const std::vector<nlohmann::json>& values) { ... };
+//   options.out_dir = "out";  const SweepResult result = RunSweep(options);
+//   std::cerr << result.BriefReport() << "\n";
+//
+// Determinism: each point is evaluated on its own and its metrics are stored by
+// point index, so the files are bit-identical for any thread count, any resume
+// history and any sharding (given an evaluator that is a pure function of the point).
+//
+// Files in out_dir: results.partial.csv while running (rows appended as points
+// finish; see sweep_partial.h), then results.csv and results.json written
+// atomically in the space's order, and the partial file removed.
+
+#include <cstddef>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "studies/sweep/sweep_results.h"
+#include "studies/sweep/sweep_space.h"
+
+namespace famvr {
+
+/// Metrics of one point, aligned with SweepOptions::metrics. Must be safe to call
+/// from several threads at once. Throwing InputError stops the sweep with that
+/// message (naming the point); finished points stay in the partial file.
+using SweepEvaluator = std::function<std::vector<double>(size_t point, const std::vector<nlohmann::json>& values)>;
+
+struct SweepOptions {
+  SweepSpace space;
+  std::vector<SweepMetric> metrics;
+  SweepEvaluator evaluate;
+  std::string steps_metric = "steps";  ///< metric summed for the control-steps rate ("" for none)
+
+  std::string out_dir;     ///< required
+  std::string study_id;    ///< StudyIdentity of the resolved study; ties partial files and shards to it
+  std::string study_file;  ///< provenance, written to results.json
+  int threads = 0;         ///< 0: OMP_NUM_THREADS or all cores (omp_get_max_threads())
+  bool resume = false;     ///< continue from out_dir/results.partial.csv
+  SweepShard shard;        ///< {0, 1}: every point
+
+  std::string progress_label = "sweep";
+  bool progress = true;                  ///< progress lines (see progress.h)
+  bool progress_terminal = false;        ///< redraw in place (stderr is a terminal)
+  std::ostream* progress_out = nullptr;  ///< nullptr: std::cerr
+};
+
+struct SweepResult {
+  SweepTable table;             ///< the rows of this shard, in the space's order
+  size_t shard_points = 0;      ///< points of this shard
+  size_t resumed_points = 0;    ///< taken from the partial file
+  size_t evaluated_points = 0;  ///< evaluated in this run
+  int threads = 1;              ///< OpenMP threads per rank
+  int ranks = 1;                ///< MPI ranks (1 without MPI)
+  double wall_s = 0.0;          ///< evaluation wall time of this run
+  double steps = 0.0;           ///< sum of the steps metric over the evaluated points
+
+  double simulations_per_s() const { return wall_s > 0 ? evaluated_points / wall_s : 0.0; }
+  double steps_per_s() const { return wall_s > 0 ? steps / wall_s : 0.0; }
+  /// "sweep: 1200 points (1200 evaluated, 0 resumed) on 2 threads in 3.2 s: 375 simulations/s, 4.1e+06 control steps/s"
+  std::string BriefReport() const;
+};
+
+/// Runs the sweep; under MPI (studies/distributed) every rank calls it, rank 0
+/// serves the points as a dynamic queue (work_queue.h) and alone reads and
+/// writes the files, and every rank evaluates points with its threads. Throws InputError for bad options (no out_dir, a
+/// partial file of another run, a partial file without --resume, an evaluator's InputError).
+SweepResult RunSweep(const SweepOptions& options);
+
+/// Test hook for failure handling (issue 9): when the environment variable
+/// FAMVR_FAULT_INJECT_POINT holds a point index, evaluating that point throws,
+/// as a solver failure would. -1 when unset.
+long long FaultInjectionPoint();
+
+/// omp_get_max_threads(): OMP_NUM_THREADS if set, otherwise the number of cores.
+int DefaultSweepThreads();
+
+/// The point's swept fields as "field=value, ..." for messages.
+std::string SweepPointText(const std::vector<std::string>& fields, const std::vector<nlohmann::json>& values);
+
+}  // namespace famvr

@@ -1,0 +1,300 @@
+#include "studies/sweep/sweep_results.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "studies/io/atomic_file.h"
+#include "studies/io/input_error.h"
+#include "studies/io/json_fields.h"
+#include "studies/io/number_format.h"
+
+namespace famvr {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kFormat = "famvr sweep results 1";
+
+std::string MetricKindName(SweepMetricKind kind) {
+  switch (kind) {
+    case SweepMetricKind::kReal:
+      return "real";
+    case SweepMetricKind::kInteger:
+      return "integer";
+    case SweepMetricKind::kBoolean:
+      return "boolean";
+  }
+  return "real";
+}
+
+SweepMetricKind ParseMetricKind(const FieldReader& r, std::string_view key) {
+  const std::string name = r.String(key);
+  if (name == "real") return SweepMetricKind::kReal;
+  if (name == "integer") return SweepMetricKind::kInteger;
+  if (name == "boolean") return SweepMetricKind::kBoolean;
+  r.Fail(key, "expected real, integer or boolean, got " + JsonValueText(r.Get(key)));
+}
+
+SweepSpaceKind ParseSpaceKind(const FieldReader& r, std::string_view key) {
+  const std::string name = r.String(key);
+  if (name == "grid") return SweepSpaceKind::kGrid;
+  if (name == "lhs") return SweepSpaceKind::kLatinHypercube;
+  if (name == "points") return SweepSpaceKind::kPoints;
+  r.Fail(key, "expected grid, lhs or points, got " + JsonValueText(r.Get(key)));
+}
+
+/// A CSV cell, quoted when it holds a separator, a quote, a line break or edge spaces.
+std::string CsvCell(const std::string& text) {
+  const bool quote = text.find_first_of(",\"\r\n") != std::string::npos ||
+                     (!text.empty() && (text.front() == ' ' || text.back() == ' '));
+  if (!quote) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+json MetricJson(double x, SweepMetricKind kind) {
+  if (!std::isfinite(x)) return nullptr;
+  switch (kind) {
+    case SweepMetricKind::kInteger:
+      return static_cast<int64_t>(x);
+    case SweepMetricKind::kBoolean:
+      return x != 0.0;
+    case SweepMetricKind::kReal:
+      break;
+  }
+  return x;
+}
+
+double MetricFromJson(const FieldReader& row, const std::string& key, SweepMetricKind kind) {
+  const json& v = row.Get(key);
+  if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (kind == SweepMetricKind::kBoolean) return row.Boolean(key) ? 1.0 : 0.0;
+  return row.Number(key);
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+}  // namespace
+
+std::string SweepSpaceKindName(SweepSpaceKind kind) {
+  switch (kind) {
+    case SweepSpaceKind::kGrid:
+      return "grid";
+    case SweepSpaceKind::kLatinHypercube:
+      return "lhs";
+    case SweepSpaceKind::kPoints:
+      return "points";
+  }
+  return "grid";
+}
+
+SweepShard ParseSweepShard(const std::string& text, const std::string& flag) {
+  const auto fail = [&](const std::string& why) -> SweepShard { throw InputError(flag + " " + text + ": " + why); };
+  const size_t slash = text.find('/');
+  if (slash == std::string::npos) return fail("expected K/M (shard K of M, 0 <= K < M), e.g. 0/4");
+  const auto parse = [&](std::string_view part, int& out) {
+    const auto r = std::from_chars(part.data(), part.data() + part.size(), out);
+    return !part.empty() && r.ec == std::errc() && r.ptr == part.data() + part.size();
+  };
+  SweepShard shard;
+  const std::string_view whole(text);
+  if (!parse(whole.substr(0, slash), shard.index) || !parse(whole.substr(slash + 1), shard.count)) {
+    return fail("expected two integers K/M, e.g. 0/4");
+  }
+  if (shard.count < 1) return fail("M must be >= 1, got " + std::to_string(shard.count));
+  if (shard.index < 0) return fail("K must be >= 0, got " + std::to_string(shard.index));
+  if (shard.index >= shard.count) {
+    return fail("K must be < M (shards are numbered 0 to " + std::to_string(shard.count - 1) +
+                "), got K = " + std::to_string(shard.index));
+  }
+  return shard;
+}
+
+std::string StudyIdentity(const json& resolved_study) {
+  const std::string text = resolved_study.dump();
+  uint64_t hash = 14695981039346656037ull;  // FNV-1a 64 offset basis
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 1099511628211ull;  // FNV prime
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return std::string("fnv1a64:") + hex;
+}
+
+std::string SweepTableCsv(const SweepTable& table) {
+  std::string out;
+  std::vector<std::string> header = table.fields;
+  for (const SweepMetric& m : table.metrics) header.push_back(m.name);
+  for (size_t i = 0; i < header.size(); ++i) {
+    if (i) out += ',';
+    out += CsvCell(header[i]);
+  }
+  out += '\n';
+  for (const SweepRow& row : table.rows) {
+    for (size_t j = 0; j < row.values.size(); ++j) {
+      if (j) out += ',';
+      out += CsvCell(SweepValueText(row.values[j]));
+    }
+    for (double x : row.metrics) {
+      out += ',';
+      out += FormatNumber(x);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+json SweepTableJson(const SweepTable& table) {
+  json metrics = json::array();
+  for (const SweepMetric& m : table.metrics) metrics.push_back({{"name", m.name}, {"kind", MetricKindName(m.kind)}});
+  json rows = json::array();
+  for (const SweepRow& row : table.rows) {
+    json r = json::object();
+    r["point"] = row.point;
+    for (size_t j = 0; j < table.fields.size(); ++j) r[table.fields[j]] = row.values[j];
+    for (size_t j = 0; j < table.metrics.size(); ++j) {
+      r[table.metrics[j].name] = MetricJson(row.metrics[j], table.metrics[j].kind);
+    }
+    rows.push_back(std::move(r));
+  }
+  return {{"format", kFormat},
+          {"study", {{"id", table.study_id}, {"file", table.study_file}}},
+          {"space",
+           {{"kind", SweepSpaceKindName(table.kind)},
+            {"fields", table.fields},
+            {"shape", table.shape},
+            {"points", table.total_points}}},
+          {"shard", {{"index", table.shard.index}, {"count", table.shard.count}}},
+          {"metrics", metrics},
+          {"rows", rows}};
+}
+
+SweepTable SweepTableFromJson(const json& j, const std::string& file) {
+  const FieldReader top(j, file);
+  if (top.String("format") != kFormat) {
+    top.Fail("format", "expected \"" + std::string(kFormat) + "\", got " + JsonValueText(top.Get("format")));
+  }
+  SweepTable t;
+  const FieldReader study = top.Object("study");
+  t.study_id = study.String("id");
+  t.study_file = study.String("file");
+  const FieldReader space = top.Object("space");
+  t.kind = ParseSpaceKind(space, "kind");
+  t.total_points = static_cast<size_t>(space.Integer("points", 1, static_cast<int>(kMaxSweepPoints)));
+  for (double n : space.NumberArray("shape")) t.shape.push_back(static_cast<size_t>(n));
+  const json& fields = space.Get("fields");
+  if (!fields.is_array()) space.Fail("fields", "expected an array of field paths, got " + JsonValueText(fields));
+  for (const json& f : fields) {
+    if (!f.is_string()) space.Fail("fields", "expected strings, got " + JsonValueText(f));
+    t.fields.push_back(f.get<std::string>());
+  }
+  const FieldReader shard = top.Object("shard");
+  t.shard.count = shard.Integer("count", 1, std::numeric_limits<int>::max());
+  t.shard.index = shard.Integer("index", 0, t.shard.count - 1);
+  const json& metrics = top.Get("metrics");
+  if (!metrics.is_array()) top.Fail("metrics", "expected an array, got " + JsonValueText(metrics));
+  for (size_t i = 0; i < metrics.size(); ++i) {
+    const FieldReader m(metrics[i], file, "metrics[" + std::to_string(i) + "]");
+    t.metrics.push_back({m.String("name"), ParseMetricKind(m, "kind")});
+  }
+  const json& rows = top.Get("rows");
+  if (!rows.is_array()) top.Fail("rows", "expected an array, got " + JsonValueText(rows));
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const FieldReader r(rows[i], file, "rows[" + std::to_string(i) + "]");
+    SweepRow row;
+    row.point = static_cast<size_t>(r.Integer("point", 0, static_cast<int>(t.total_points) - 1));
+    if (!t.shard.Contains(row.point))
+      r.Fail("point", "point " + std::to_string(row.point) + " is not in shard " + t.shard.Text());
+    if (i > 0 && row.point <= t.rows.back().point) r.Fail("point", "rows must be in ascending point order");
+    for (const std::string& f : t.fields) row.values.push_back(r.Get(f));
+    for (const SweepMetric& m : t.metrics) row.metrics.push_back(MetricFromJson(r, m.name, m.kind));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+void WriteSweepTable(const SweepTable& table, const std::string& dir) {
+  WriteFileAtomically(dir + "/results.csv", SweepTableCsv(table));
+  WriteFileAtomically(dir + "/results.json", SweepTableJson(table).dump(1) + "\n");
+}
+
+SweepTable ReadSweepTable(const std::string& dir) {
+  const std::string file = dir + "/results.json";
+  return SweepTableFromJson(ReadJsonFile(file), file);
+}
+
+SweepTable MergeSweepTables(const std::vector<SweepTable>& parts, const std::vector<std::string>& names) {
+  if (parts.empty()) throw InputError("merge: no result folders given");
+  const SweepTable& first = parts[0];
+  const auto name = [&](size_t i) { return i < names.size() ? names[i] : "part " + std::to_string(i); };
+  std::vector<const SweepRow*> by_point(first.total_points, nullptr);
+  std::vector<size_t> owner(first.total_points, 0);
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const SweepTable& p = parts[i];
+    const auto differs = [&](const std::string& what) {
+      throw InputError("merge: " + name(i) + " and " + name(0) + " are not parts of the same study (" + what +
+                       " differs)");
+    };
+    if (p.study_id != first.study_id) differs("study id " + p.study_id + " vs " + first.study_id);
+    if (p.kind != first.kind || p.shape != first.shape || p.total_points != first.total_points) differs("space");
+    if (p.fields != first.fields) differs("swept fields");
+    if (p.metrics.size() != first.metrics.size()) differs("metric columns");
+    for (size_t m = 0; m < p.metrics.size(); ++m) {
+      if (p.metrics[m].name != first.metrics[m].name || p.metrics[m].kind != first.metrics[m].kind) {
+        differs("metric columns");
+      }
+    }
+    for (const SweepRow& row : p.rows) {
+      if (by_point[row.point] != nullptr) {
+        throw InputError("merge: point " + std::to_string(row.point) + " is in both " + name(owner[row.point]) +
+                         " (shard " + parts[owner[row.point]].shard.Text() + ") and " + name(i) + " (shard " +
+                         p.shard.Text() + ")");
+      }
+      by_point[row.point] = &row;
+      owner[row.point] = i;
+    }
+  }
+  std::vector<size_t> missing;
+  for (size_t k = 0; k < by_point.size(); ++k) {
+    if (by_point[k] == nullptr) missing.push_back(k);
+  }
+  if (!missing.empty()) {
+    std::string message = "merge: " + std::to_string(missing.size()) + " of " + std::to_string(first.total_points) +
+                          " points are missing (first: point " + std::to_string(missing[0]) + ")";
+    // Name the missing shards when every part is a shard of one M.
+    bool same_m = true;
+    for (const SweepTable& p : parts) same_m = same_m && p.shard.count == first.shard.count;
+    if (same_m && first.shard.count > 1) {
+      std::set<int> given;
+      for (const SweepTable& p : parts) given.insert(p.shard.index);
+      std::vector<std::string> absent;
+      for (int k = 0; k < first.shard.count; ++k) {
+        if (!given.count(k)) absent.push_back(std::to_string(k) + "/" + std::to_string(first.shard.count));
+      }
+      if (!absent.empty()) message += "; shards not given: " + JoinNames(absent);
+    }
+    throw InputError(message);
+  }
+  SweepTable merged = first;
+  merged.shard = SweepShard{};
+  merged.rows.clear();
+  merged.rows.reserve(by_point.size());
+  for (const SweepRow* row : by_point) merged.rows.push_back(*row);
+  return merged;
+}
+
+}  // namespace famvr

@@ -1,0 +1,75 @@
+#pragma once
+// The result table of a sweep (issue 6): one row per point, the swept fields
+// then the metrics, in the space's order. Written as DIR/results.csv and
+// DIR/results.json (atomically), read back by `famvr merge`, which joins the
+// tables of shards into the table of a single run, byte for byte.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "studies/sweep/sweep_space.h"
+
+namespace famvr {
+
+/// How a metric is printed in results.json (the CSV prints every metric as a number; booleans as 0 / 1).
+enum class SweepMetricKind { kReal, kInteger, kBoolean };
+
+struct SweepMetric {
+  std::string name;  ///< column name with its unit, e.g. "IAE_rad_s"
+  SweepMetricKind kind = SweepMetricKind::kReal;
+};
+
+/// Shard K of M: the points K, K + M, K + 2M, ... of the space (0 <= K < M).
+struct SweepShard {
+  int index = 0;
+  int count = 1;
+  bool Contains(size_t point) const { return point % static_cast<size_t>(count) == static_cast<size_t>(index); }
+  std::string Text() const { return std::to_string(index) + "/" + std::to_string(count); }
+};
+
+/// Parses "K/M" (integers, M >= 1, 0 <= K < M); throws InputError naming `flag` and the text.
+SweepShard ParseSweepShard(const std::string& text, const std::string& flag = "--shard");
+
+struct SweepRow {
+  size_t point = 0;                    ///< index in the space's order
+  std::vector<nlohmann::json> values;  ///< swept values, aligned with SweepTable::fields
+  std::vector<double> metrics;         ///< aligned with SweepTable::metrics; NaN is written nan / null
+};
+
+struct SweepTable {
+  std::string study_id;    ///< StudyIdentity of the resolved study (shards of one study share it)
+  std::string study_file;  ///< provenance only (not compared by merge)
+  SweepSpaceKind kind = SweepSpaceKind::kGrid;
+  std::vector<size_t> shape;  ///< the space's shape
+  size_t total_points = 0;    ///< points of the whole space
+  SweepShard shard;           ///< which points this table holds ({0, 1}: all of them)
+  std::vector<std::string> fields;
+  std::vector<SweepMetric> metrics;
+  std::vector<SweepRow> rows;  ///< ascending point index
+};
+
+/// "fnv1a64:<16 hex digits>" of the compact dump of the resolved study (nlohmann
+/// sorts object keys and prints doubles round-trip, so equal studies give equal text).
+std::string StudyIdentity(const nlohmann::json& resolved_study);
+
+/// CSV: header `fields..., metrics...`, one line per row; numbers by FormatNumber.
+std::string SweepTableCsv(const SweepTable& table);
+nlohmann::json SweepTableJson(const SweepTable& table);
+/// Reads results.json back; `file` names it in messages.
+SweepTable SweepTableFromJson(const nlohmann::json& j, const std::string& file);
+
+/// DIR/results.csv and DIR/results.json, each written atomically.
+void WriteSweepTable(const SweepTable& table, const std::string& dir);
+/// Reads DIR/results.json.
+SweepTable ReadSweepTable(const std::string& dir);
+
+/// Joins the tables of the shards (or any disjoint parts) of one study into the
+/// table of a single run. Throws InputError, naming the folders in `names`, when
+/// the tables come from different studies or spaces, or a point is missing or duplicated.
+SweepTable MergeSweepTables(const std::vector<SweepTable>& parts, const std::vector<std::string>& names);
+
+std::string SweepSpaceKindName(SweepSpaceKind kind);
+
+}  // namespace famvr

@@ -1,0 +1,225 @@
+// Actuator model: MODEL.md section 2-4 anchors and invariants.
+
+#include "core/actuator.h"
+
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/pressure_inversion.h"
+#include "tests/support/test_fixtures.h"
+
+namespace famvr {
+namespace {
+
+using testing::kPulleyRadiusM;
+using testing::kSupplyPressurePa;
+using testing::LatexActuator;
+
+TEST(Geometry, IdealFreeStrainMatchesModel) {
+  const ActuatorGeometry g;
+  EXPECT_NEAR(g.ideal_free_strain(), 0.34179, 1e-5);
+  // E11 vanishes at eps_ideal.
+  EXPECT_NEAR(IdealForce(g, 500e3, g.ideal_free_strain()), 0.0, 1e-9);
+}
+
+TEST(Geometry, VolumeAtRestIsCylinder) {
+  const ActuatorGeometry g;
+  const double cylinder = std::numbers::pi * g.r0_m * g.r0_m * g.l0_m;
+  EXPECT_NEAR(g.Volume(0.0), cylinder, 1e-15 * cylinder);
+}
+
+TEST(Geometry, VirtualWorkPdVEqualsIdealForceTimesLength) {
+  const ActuatorGeometry g;
+  for (double p = 0.0; p <= 700e3; p += 50e3) {
+    for (double eps = -0.2; eps <= 0.45; eps += 0.01) {
+      const double lhs = p * g.VolumeStrainDerivative(eps);
+      const double rhs = IdealForce(g, p, eps) * g.l0_m;
+      EXPECT_NEAR(lhs, rhs, 1e-12 * std::max(1.0, std::abs(rhs))) << "P=" << p << " eps=" << eps;
+    }
+  }
+}
+
+TEST(Geometry, VolumeDerivativeMatchesVolumeByAutodiff) {
+  const ActuatorGeometry g;
+  using Jet = ceres::Jet<double, 1>;
+  for (double eps = -0.2; eps <= 0.45; eps += 0.05) {
+    const Jet v = g.Volume(Jet(eps, 0));
+    EXPECT_NEAR(v.v[0], g.VolumeStrainDerivative(eps), 1e-15) << eps;
+  }
+}
+
+TEST(Anchors, BlockedForceAt600kPa) { EXPECT_NEAR(LatexActuator().Force(kSupplyPressurePa, 0.0), 371.0, 0.1); }
+
+TEST(Anchors, MaximumNoLoadRotationAt600kPa) {
+  const Actuator actuator = LatexActuator();
+  const double rotation_deg =
+      actuator.FreeStrain(kSupplyPressurePa) * actuator.geometry().l0_m / kPulleyRadiusM * 180.0 / std::numbers::pi;
+  EXPECT_NEAR(rotation_deg, 46.84, 0.02);
+}
+
+TEST(Anchors, FullThreeUnitBundleAt600kPaAndStrain015) {
+  EXPECT_NEAR(3.0 * LatexActuator().Force(kSupplyPressurePa, 0.15), 403.9, 0.3);
+}
+
+TEST(CorrectedModel, BlockedForceAndFreeStrainAreReproduced) {
+  const Actuator actuator = LatexActuator();
+  for (double p = 10e3; p <= 700e3; p += 10e3) {
+    EXPECT_NEAR(actuator.Force(p, 0.0), actuator.BlockedForce(p), 1e-9) << p;
+    const ActuatorGeometry& g = actuator.geometry();
+    const double at_free = CorrectedForce(g, p, actuator.FreeStrain(p), actuator.KappaF(p), actuator.KappaEps(p));
+    EXPECT_NEAR(at_free, 0.0, 1e-9) << p;
+    // The buckling rule makes the force exactly zero at and beyond eps_fit.
+    EXPECT_EQ(actuator.Force(p, actuator.FreeStrain(p)), 0.0);
+    EXPECT_EQ(actuator.Force(p, actuator.FreeStrain(p) + 0.01), 0.0);
+  }
+}
+
+TEST(CorrectedModel, KappaDefinitionsE13E14) {
+  const Actuator actuator = LatexActuator();
+  const ActuatorGeometry& g = actuator.geometry();
+  const double p = 300e3;
+  EXPECT_NEAR(actuator.KappaF(p) * p * g.area_m2() * (g.a() - g.b()), actuator.BlockedForce(p), 1e-9);
+  EXPECT_NEAR(actuator.KappaEps(p) * actuator.FreeStrain(p), g.ideal_free_strain(), 1e-14);
+  // Limit at P = 0: F_fit'(0) / (pi r0^2 (a - b)).
+  EXPECT_NEAR(actuator.KappaF(0.0), 6.877e-4 / (g.area_m2() * (g.a() - g.b())), 1e-12);
+  EXPECT_NEAR(actuator.KappaF(1e-3), actuator.KappaF(0.0), 1e-9);
+}
+
+TEST(CorrectedModel, ExtensionRuleUsesUnitKappaEps) {
+  const Actuator actuator = LatexActuator();
+  const ActuatorGeometry& g = actuator.geometry();
+  for (double p : {5e3, 100e3, 600e3}) {
+    for (double eps : {-0.01, -0.1, -0.3}) {
+      const double expected = actuator.KappaF(p) * IdealForce(g, p, eps);
+      EXPECT_NEAR(actuator.Force(p, eps), expected, 1e-9 * expected);
+    }
+  }
+  // Continuous at eps = 0 from both sides.
+  EXPECT_NEAR(actuator.Force(200e3, -1e-12), actuator.Force(200e3, 1e-12), 1e-6);
+}
+
+TEST(CorrectedModel, NoForceWithoutPressure) {
+  const Actuator actuator = LatexActuator();
+  for (double eps : {-0.2, 0.0, 0.1}) {
+    EXPECT_EQ(actuator.Force(0.0, eps), 0.0);
+    EXPECT_EQ(actuator.Force(-5.0, eps), 0.0);
+  }
+}
+
+TEST(UncorrectedModel, IsTheIdealForce) {
+  const ActuatorGeometry g;
+  const Actuator ideal = Actuator::Uncorrected(g);
+  for (double p : {50e3, 600e3}) {
+    EXPECT_NEAR(ideal.KappaF(p), 1.0, 1e-14);
+    EXPECT_NEAR(ideal.KappaEps(p), 1.0, 1e-14);
+    for (double eps : {-0.1, 0.0, 0.2, 0.3}) EXPECT_NEAR(ideal.Force(p, eps), IdealForce(g, p, eps), 1e-9);
+    EXPECT_EQ(ideal.Force(p, 0.35), 0.0);
+  }
+  EXPECT_EQ(ideal.ThresholdPressure(0.3, 700e3), 0.0);
+  EXPECT_TRUE(std::isinf(ideal.ThresholdPressure(0.35, 700e3)));
+}
+
+TEST(ThresholdPressure, IsWhereTheFreeStrainReachesTheStrain) {
+  const Actuator actuator = LatexActuator();
+  EXPECT_EQ(actuator.ThresholdPressure(0.0, 700e3), 0.0);
+  EXPECT_EQ(actuator.ThresholdPressure(-0.1, 700e3), 0.0);
+  for (double eps = 0.02; eps < 0.25; eps += 0.02) {  // eps_fit(700 kPa) = 0.2568
+    const double p_th = actuator.ThresholdPressure(eps, 700e3);
+    ASSERT_TRUE(std::isfinite(p_th)) << eps;
+    EXPECT_NEAR(actuator.FreeStrain(p_th), eps, 1e-12) << eps;
+    EXPECT_TRUE(actuator.Buckled(p_th * (1 - 1e-6), eps));
+    EXPECT_FALSE(actuator.Buckled(p_th * (1 + 1e-6), eps));
+  }
+  EXPECT_TRUE(std::isinf(actuator.ThresholdPressure(actuator.FreeStrain(700e3) + 0.01, 700e3)));
+}
+
+TEST(PressureDerivative, AutodiffMatchesFiniteDifferences) {
+  const Actuator actuator = LatexActuator();
+  for (double p = 50e3; p <= 650e3; p += 50e3) {
+    for (double eps : {-0.1, 0.0, 0.05, 0.15}) {
+      if (actuator.Buckled(p * 0.999, eps)) continue;
+      double dfdp = 0.0;
+      const double f = actuator.ForceWithPressureDerivative(p, eps, &dfdp);
+      EXPECT_DOUBLE_EQ(f, actuator.Force(p, eps));
+      const double h = 1.0;  // Pa
+      const double fd = (actuator.Force(p + h, eps) - actuator.Force(p - h, eps)) / (2 * h);
+      EXPECT_NEAR(dfdp, fd, 1e-7 * std::abs(fd) + 1e-12) << p << " " << eps;
+    }
+  }
+}
+
+TEST(PressureInversion, RoundTripOverExtensionContractionAndBuckledRegion) {
+  const Actuator actuator = LatexActuator();
+  const double p_sys = kSupplyPressurePa;
+  int reachable = 0, unreachable = 0;
+  for (double eps = -0.2; eps <= 0.36; eps += 0.02) {
+    for (int n = 1; n <= 3; ++n) {
+      for (double p = 0.0; p <= 700e3; p += 25e3) {
+        // Request the force the model gives at P (beyond P_sys: unreachable ones).
+        const double requested = n * actuator.Force(p, eps);
+        if (requested <= 0.0) continue;
+        const PressureSolution s = SolvePressureForForce(actuator, requested, eps, n, p_sys);
+        ASSERT_TRUE(std::isfinite(s.pressure_pa));
+        ASSERT_GE(s.pressure_pa, 0.0);
+        ASSERT_LE(s.pressure_pa, p_sys);
+        if (s.reachable) {
+          ++reachable;
+          EXPECT_NEAR(n * actuator.Force(s.pressure_pa, eps), requested, 1e-9 * requested)
+              << "eps=" << eps << " n=" << n << " P=" << p;
+          // Smallest such pressure: a little less gives less force.
+          EXPECT_LT(n * actuator.Force(s.pressure_pa * (1 - 1e-7), eps), requested);
+        } else {
+          ++unreachable;
+          EXPECT_EQ(s.pressure_pa, p_sys);
+          EXPECT_LT(n * actuator.Force(p_sys, eps), requested);
+        }
+      }
+    }
+  }
+  EXPECT_GT(reachable, 500);
+  EXPECT_GT(unreachable, 50);
+}
+
+TEST(PressureInversion, EdgeCases) {
+  const Actuator actuator = LatexActuator();
+  const double p_sys = kSupplyPressurePa;
+  // Nothing asked: vent.
+  EXPECT_EQ(SolvePressureForForce(actuator, 0.0, 0.1, 1, p_sys).pressure_pa, 0.0);
+  EXPECT_EQ(SolvePressureForForce(actuator, -10.0, 0.1, 1, p_sys).pressure_pa, 0.0);
+  // Strain at and beyond eps_fit(P_sys): buckled at every pressure, saturate.
+  for (double eps : {actuator.FreeStrain(p_sys), actuator.FreeStrain(p_sys) + 0.05, 0.9}) {
+    const PressureSolution s = SolvePressureForForce(actuator, 1.0, eps, 1, p_sys);
+    EXPECT_EQ(s.pressure_pa, p_sys);
+    EXPECT_FALSE(s.reachable);
+  }
+  // NaN request: never NaN out.
+  const PressureSolution nan = SolvePressureForForce(actuator, std::nan(""), 0.1, 1, p_sys);
+  EXPECT_EQ(nan.pressure_pa, 0.0);
+  EXPECT_FALSE(nan.reachable);
+  // Warm start far off still converges.
+  const double f = actuator.Force(300e3, 0.1);
+  const PressureSolution warm = SolvePressureForForce(actuator, f, 0.1, 1, p_sys, 599e3);
+  EXPECT_NEAR(warm.pressure_pa, 300e3, 1e-4);
+}
+
+TEST(FitCurve, PolynomialAndLogarithmicWithDerivatives) {
+  const std::array<double, 3> c{1.0, 2.0, 3.0};
+  const FitCurve poly = FitCurve::Polynomial(c);
+  EXPECT_DOUBLE_EQ(poly(2.0), 1.0 + 4.0 + 12.0);
+  EXPECT_DOUBLE_EQ(poly.Derivative(2.0), 2.0 + 12.0);
+  EXPECT_DOUBLE_EQ(poly.Scaled(2.0)(2.0), 34.0);
+  const FitCurve log_fit = FitCurve::Logarithmic(0.3, 200e3);
+  EXPECT_NEAR(log_fit(200e3), 0.3 * std::log(2.0), 1e-15);
+  using Jet = ceres::Jet<double, 1>;
+  const Jet y = log_fit(Jet(200e3, 0));
+  EXPECT_NEAR(log_fit.Derivative(200e3), y.v[0], 1e-18);
+  EXPECT_NEAR(log_fit.Scaled(1.1)(200e3), 1.1 * log_fit(200e3), 1e-15);
+  EXPECT_THROW(FitCurve::Polynomial(std::span<const double>{}), std::invalid_argument);
+  EXPECT_THROW(FitCurve::Logarithmic(0.3, -1.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace famvr

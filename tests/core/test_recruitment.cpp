@@ -1,0 +1,120 @@
+// Recruitment schemes E20, E22-E25 and bundle forces E27, E28; controller
+// models of MODEL.md section 7.
+
+#include "core/recruitment.h"
+
+#include <gtest/gtest.h>
+
+#include "core/controller_model.h"
+#include "tests/support/test_fixtures.h"
+
+namespace famvr {
+namespace {
+
+using testing::kSupplyPressurePa;
+using testing::LatexActuator;
+
+TEST(RecruitmentState, E23) {
+  EXPECT_EQ(RecruitmentState(10.0, 100.0, 3), 1);
+  EXPECT_EQ(RecruitmentState(100.0, 100.0, 3), 1);
+  EXPECT_EQ(RecruitmentState(100.1, 100.0, 3), 2);
+  EXPECT_EQ(RecruitmentState(250.0, 100.0, 3), 3);
+  EXPECT_EQ(RecruitmentState(1000.0, 100.0, 3), 3);
+  EXPECT_EQ(RecruitmentState(1e-9, 100.0, 3), 1);
+  EXPECT_EQ(RecruitmentState(10.0, 0.0, 3), 3);  // F_max <= 0: all units
+}
+
+class Schemes : public ::testing::TestWithParam<RecruitmentScheme> {};
+
+TEST_P(Schemes, MatchedModelDeliversTheDesiredForce) {
+  const Actuator actuator = LatexActuator();
+  const BundleSpec spec{GetParam(), 3, kSupplyPressurePa};
+  for (double eps : {-0.05, 0.0, 0.1, 0.15, 0.2}) {
+    const double full = 3 * actuator.MaxForce(kSupplyPressurePa, eps);
+    for (double fraction = 0.01; fraction < 1.0; fraction += 0.03) {
+      const double desired = fraction * full;
+      const BundleCommand command = CommandBundle(actuator, spec, desired, eps);
+      ASSERT_TRUE(command.reachable);
+      EXPECT_NEAR(BundleForce(actuator, command, eps), desired, 1e-9 * desired) << eps << " " << fraction;
+    }
+  }
+}
+
+TEST_P(Schemes, VentsForNonPositiveForceAndSaturatesBeyondFullBundle) {
+  const Actuator actuator = LatexActuator();
+  const BundleSpec spec{GetParam(), 3, kSupplyPressurePa};
+  const BundleCommand vented = CommandBundle(actuator, spec, -5.0, 0.1);
+  EXPECT_EQ(vented.active_units, 0);
+  EXPECT_EQ(vented.ConnectedUnits(), 0);
+  EXPECT_EQ(BundleForce(actuator, vented, 0.1), 0.0);
+  const BundleCommand saturated = CommandBundle(actuator, spec, 1e4, 0.1);
+  EXPECT_FALSE(saturated.reachable);
+  EXPECT_EQ(saturated.active_units, 3);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(saturated.UnitPressure(i), kSupplyPressurePa);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllSchemes, Schemes,
+                         ::testing::Values(RecruitmentScheme::kSemu, RecruitmentScheme::kBatch,
+                                           RecruitmentScheme::kOrderly),
+                         [](const auto& info) { return std::string(SchemeName(info.param)); });
+
+TEST(Recruitment, OrderlyAndBatchUnitPressures) {
+  const Actuator actuator = LatexActuator();
+  const double eps = 0.15;
+  const double f_max = actuator.MaxForce(kSupplyPressurePa, eps);
+  const double desired = 1.5 * f_max;  // state 2
+
+  const BundleCommand orderly =
+      CommandBundle(actuator, {RecruitmentScheme::kOrderly, 3, kSupplyPressurePa}, desired, eps);
+  EXPECT_EQ(orderly.active_units, 2);
+  EXPECT_EQ(orderly.UnitPressure(0), kSupplyPressurePa);
+  EXPECT_GT(orderly.UnitPressure(1), 0.0);
+  EXPECT_LT(orderly.UnitPressure(1), kSupplyPressurePa);
+  EXPECT_EQ(orderly.UnitPressure(2), 0.0);
+  EXPECT_NEAR(actuator.Force(orderly.UnitPressure(1), eps), 0.5 * f_max, 1e-9 * f_max);  // E25
+
+  const BundleCommand batch = CommandBundle(actuator, {RecruitmentScheme::kBatch, 3, kSupplyPressurePa}, desired, eps);
+  EXPECT_EQ(batch.active_units, 2);
+  EXPECT_EQ(batch.UnitPressure(0), batch.UnitPressure(1));
+  EXPECT_EQ(batch.UnitPressure(2), 0.0);
+  EXPECT_NEAR(actuator.Force(batch.UnitPressure(0), eps), 0.75 * f_max, 1e-9 * f_max);  // E24
+
+  const BundleCommand semu = CommandBundle(actuator, {RecruitmentScheme::kSemu, 3, kSupplyPressurePa}, desired, eps);
+  EXPECT_EQ(semu.active_units, 3);
+  EXPECT_EQ(semu.ConnectedUnits(), 3);
+  EXPECT_NEAR(3 * actuator.Force(semu.UnitPressure(0), eps), desired, 1e-9 * desired);  // E20
+}
+
+TEST(Recruitment, WarmStartGivesTheSameAnswer) {
+  const Actuator actuator = LatexActuator();
+  const BundleSpec spec{RecruitmentScheme::kBatch, 3, kSupplyPressurePa};
+  const BundleCommand cold = CommandBundle(actuator, spec, 150.0, 0.12);
+  BundleCommand previous = cold;
+  previous.controlled_pressure_pa *= 1.05;
+  const BundleCommand warm = CommandBundle(actuator, spec, 150.0, 0.12, &previous);
+  EXPECT_NEAR(warm.controlled_pressure_pa, cold.controlled_pressure_pa, 1e-9 * cold.controlled_pressure_pa);
+}
+
+TEST(ControllerModel, ScenarioScales) {
+  const Actuator truth = LatexActuator();
+  const double p = 300e3;
+  EXPECT_EQ(ParseScenario("over_eps"), ModelScenario::kOverEps);
+  EXPECT_FALSE(ParseScenario("sideways").has_value());
+  for (ModelScenario scenario : kAllScenarios) {
+    EXPECT_EQ(ParseScenario(ScenarioKey(scenario)), scenario);
+    const ControllerModelSpec spec = SpecForScenario(scenario, 1.1);
+    const Actuator model = BuildControllerModel(truth, spec);
+    if (spec.uncorrected) {
+      EXPECT_NEAR(model.KappaF(p) / spec.s_F, 1.0, 1e-12);
+      continue;
+    }
+    EXPECT_NEAR(model.BlockedForce(p), spec.s_F * truth.BlockedForce(p), 1e-9);
+    EXPECT_NEAR(model.FreeStrain(p), spec.s_eps * 1.1 * truth.FreeStrain(p), 1e-12);
+  }
+  const ControllerModelSpec under_eps = SpecForScenario(ModelScenario::kUnderEps);
+  EXPECT_EQ(under_eps.s_eps, 0.9);
+  EXPECT_EQ(under_eps.s_F, 1.0);
+}
+
+}  // namespace
+}  // namespace famvr

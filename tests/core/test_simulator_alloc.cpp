@@ -1,0 +1,73 @@
+// The simulation step does not allocate: counts calls of the global operator new
+// (replaced in this test program only) while stepping.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <numbers>
+
+#include "core/simulator.h"
+#include "tests/support/test_fixtures.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace famvr {
+namespace {
+
+class CountingTrace : public TraceSink {
+ public:
+  void Record(const TraceSample& s) override {
+    sum += s.theta_rad + s.P_plus_pa[0];
+    ++count;
+  }
+  double sum = 0.0;
+  long count = 0;
+};
+
+TEST(SimulatorAllocation, StepNeverAllocates) {
+  // The counter works: a vector allocates.
+  const long before_check = g_allocations.load();
+  {
+    std::vector<double> v(10);
+    EXPECT_EQ(v.size(), 10u);
+  }
+  ASSERT_GT(g_allocations.load(), before_check);
+
+  for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly, RecruitmentScheme::kSemu}) {
+    for (const bool tracing : {false, true}) {
+      SimulationConfig c;
+      c.truth = testing::LatexActuator();
+      c.controller_model = SpecForScenario(ModelScenario::kCorrected, 1.1);
+      c.scheme = scheme;
+      c.trajectory = LiftTrajectory{-15.0 * std::numbers::pi / 180, 15.0 * std::numbers::pi / 180, 1.0};
+      ClosedLoopSimulation simulation(c);
+      CountingTrace trace;
+      const long before = g_allocations.load();
+      while (!simulation.done()) simulation.Step(tracing ? &trace : nullptr);
+      const long during = g_allocations.load() - before;
+      EXPECT_EQ(during, 0) << SchemeName(scheme) << (tracing ? " with trace" : "");
+      EXPECT_EQ(simulation.Result().steps, 3500);
+      if (tracing) {
+        EXPECT_EQ(trace.count, 3500);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace famvr

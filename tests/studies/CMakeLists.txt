@@ -1,0 +1,6 @@
+add_subdirectory(io)
+add_subdirectory(maps)
+add_subdirectory(sweep)
+add_subdirectory(tuning)
+add_subdirectory(distributed)
+add_subdirectory(cli)

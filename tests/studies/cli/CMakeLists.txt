@@ -1,0 +1,12 @@
+# The famvr program run as a user runs it.
+famvr_add_test(test_cli_actuator test_cli_actuator.cpp LIBS famvr_io CLI)
+famvr_add_test(test_cli_studies test_cli_studies.cpp LIBS famvr_io CLI)
+famvr_add_test(test_cli_simulate test_cli_simulate.cpp LIBS famvr_io CLI)
+famvr_add_test(test_cli_fit test_cli_fit.cpp LIBS famvr_io CLI)
+famvr_add_test(test_cli_reproduce test_cli_reproduce.cpp LIBS famvr_io CLI)
+famvr_add_test(test_cli_sweep test_cli_sweep.cpp LIBS famvr_sweep CLI)
+famvr_add_test(test_cli_tune test_cli_tune.cpp LIBS famvr_io CLI)
+if(FAMVR_WITH_MPI AND FAMVR_MPIEXEC)
+  famvr_add_test(test_cli_mpi test_cli_mpi.cpp LIBS famvr_io CLI)
+  target_compile_definitions(test_cli_mpi PRIVATE FAMVR_MPIRUN_LINE="${FAMVR_MPIRUN_LINE}")
+endif()

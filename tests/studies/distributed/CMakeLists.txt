@@ -1,0 +1,11 @@
+# The work queue in one process and under mpirun with 2 and 3 ranks (issue 9).
+add_executable(test_work_queue test_work_queue.cpp)
+target_link_libraries(test_work_queue PRIVATE famvr_distributed famvr_io GTest::gtest)
+add_test(NAME WorkQueue.OneProcess COMMAND test_work_queue)
+set_tests_properties(WorkQueue.OneProcess PROPERTIES TIMEOUT 120)
+if(FAMVR_WITH_MPI AND FAMVR_MPIEXEC)
+  foreach(ranks 2 3)
+    add_test(NAME WorkQueue.MpiRanks${ranks} COMMAND ${FAMVR_MPIRUN} -np ${ranks} $<TARGET_FILE:test_work_queue>)
+    set_tests_properties(WorkQueue.MpiRanks${ranks} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 120)
+  endforeach()
+endif()

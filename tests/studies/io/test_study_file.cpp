@@ -1,0 +1,251 @@
+// Study files: references, deep merge, run expansion, validation of every field.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "studies/io/input_error.h"
+#include "studies/io/json_fields.h"
+#include "studies/io/json_path.h"
+#include "studies/io/study_file.h"
+#include "tests/support/test_fixtures.h"
+
+namespace famvr {
+namespace {
+
+using nlohmann::json;
+
+const std::string kSource = FAMVR_SOURCE_DIR;
+
+json BaseStudy() {
+  return json::parse(R"({
+    "actuator": "data/latex_fam.json", "arm": "data/arm.json", "scheme": "batch",
+    "controller": {"scenario": "corrected", "c_SF": 1.0},
+    "trajectory": {"theta_start_deg": 0, "theta_end_deg": 42, "duration_s": 20}})");
+}
+
+/// A resolved single run from the base study (as the source folder's study file).
+json ResolvedRun(const json& study = BaseStudy()) {
+  const std::string path = kSource + "/study.json";
+  return ExpandRuns(ResolveStudyReferences(study, path), path).at(0).spec;
+}
+
+std::string ErrorOf(const json& run) {
+  try {
+    ParseSimulationConfig(run, "test.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DeepMerge, MergesObjectsAndReplacesEverythingElse) {
+  const json base = json::parse(R"({"a": 1, "o": {"x": 1, "y": [1, 2]}, "keep": true})");
+  const json merged = DeepMerge(base, json::parse(R"({"a": 2, "o": {"y": [3], "z": "new"}})"));
+  EXPECT_EQ(merged, json::parse(R"({"a": 2, "o": {"x": 1, "y": [3], "z": "new"}, "keep": true})"));
+  EXPECT_EQ(DeepMerge(json(1), json::parse(R"({"a": 1})")), json::parse(R"({"a": 1})"));
+}
+
+TEST(SetJsonPath, CreatesObjectsAndRejectsNonObjects) {
+  json j = json::parse(R"({"trajectory": {"duration_s": 1}, "scheme": "batch"})");
+  SetJsonPath(j, "trajectory.duration_s", 5.0);
+  SetJsonPath(j, "controller.c_SF", 1.1);
+  EXPECT_EQ(j["trajectory"]["duration_s"], 5.0);
+  EXPECT_EQ(j["controller"]["c_SF"], 1.1);
+  EXPECT_THROW(SetJsonPath(j, "scheme.x", 1), InputError);
+}
+
+TEST(ResolveStudyReferences, InlinesFilesWithOverridesAndProvenance) {
+  json study = BaseStudy();
+  study["arm"] = json::parse(R"({"file": "data/arm.json", "M_ext_kg": 0.5})");
+  const json resolved = ResolveStudyReferences(study, kSource + "/studies/../study.json");
+  ASSERT_TRUE(resolved["actuator"].is_object());
+  EXPECT_EQ(resolved["actuator"]["l0_m"], 0.16);
+  EXPECT_EQ(resolved["actuator"]["file"], kSource + "/data/latex_fam.json");
+  EXPECT_EQ(resolved["arm"]["M_ext_kg"], 0.5);  // override
+  EXPECT_EQ(resolved["arm"]["m_arm_kg"], 0.5);  // from the file
+  EXPECT_EQ(resolved["arm"]["P_sys_Pa"], 600000);
+  // Relative to the study file's folder.
+  const json nested =
+      ResolveStudyReferences(json::parse(R"({"actuator": "../data/latex_fam.json"})"), kSource + "/studies/x.json");
+  EXPECT_EQ(nested["actuator"]["file"], kSource + "/data/latex_fam.json");
+  // Missing: the project defaults.
+  const json defaults = ResolveStudyReferences(json::object(), "/nowhere/x.json");
+  EXPECT_EQ(defaults["arm"]["units_per_bundle"], 3);
+}
+
+TEST(ResolveStudyReferences, MissingFileNamesStudyAndField) {
+  json study = BaseStudy();
+  study["actuator"] = "data/nope.json";
+  try {
+    ResolveStudyReferences(study, kSource + "/s.json");
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("s.json"), std::string::npos) << m;
+    EXPECT_NE(m.find("\"actuator\""), std::string::npos) << m;
+    EXPECT_NE(m.find("nope.json"), std::string::npos) << m;
+  }
+  study["actuator"] = 3;
+  EXPECT_THROW(ResolveStudyReferences(study, "s.json"), InputError);
+}
+
+TEST(ExpandRuns, DeepMergesEachRunOverTheBase) {
+  json study = BaseStudy();
+  study["runs"] = json::parse(R"([{"name": "a", "controller": {"c_SF": 1.1}},
+                                   {"name": "b", "scheme": "orderly", "arm": {"M_ext_kg": 0.3}}])");
+  const std::string path = kSource + "/study.json";
+  const auto runs = ExpandRuns(ResolveStudyReferences(study, path), path);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].name, "a");
+  EXPECT_EQ(runs[0].spec["controller"]["c_SF"], 1.1);
+  EXPECT_EQ(runs[0].spec["controller"]["scenario"], "corrected");  // kept from the base
+  EXPECT_FALSE(runs[0].spec.contains("runs"));
+  EXPECT_EQ(runs[1].spec["scheme"], "orderly");
+  EXPECT_EQ(runs[1].spec["arm"]["M_ext_kg"], 0.3);
+  EXPECT_EQ(runs[1].spec["arm"]["r_pulley_m"], 0.05);
+  const SimulationConfig b = ParseSimulationConfig(runs[1].spec, "b");
+  EXPECT_EQ(b.scheme, RecruitmentScheme::kOrderly);
+  EXPECT_EQ(b.arm.M_ext_kg, 0.3);
+
+  // One run without "runs", named by the file stem; bad names and duplicates rejected.
+  EXPECT_EQ(ExpandRuns(ResolveStudyReferences(BaseStudy(), path), path).at(0).name, "study");
+  study["runs"] = json::parse(R"([{"name": "a"}, {"name": "a"}])");
+  EXPECT_THROW(ExpandRuns(study, path), InputError);
+  study["runs"] = json::parse(R"([{"name": "a/b"}])");
+  EXPECT_THROW(ExpandRuns(study, path), InputError);
+  study["runs"] = json::array();
+  EXPECT_THROW(ExpandRuns(study, path), InputError);
+}
+
+TEST(ParseSimulationConfig, ReadsEveryField) {
+  json run = ResolvedRun();
+  run["controller"] = json::parse(R"({"scenario": "under_eps", "c_SF": 1.1, "KP": 1000, "KI": 600, "KD": 40,
+                                      "Ts_s": 0.0005, "substeps": 2, "s_F": 0.95})");
+  run["trajectory"] = json::parse(R"({"range_deg": 30, "center_deg": 5, "duration_s": 2, "hold_before_s": 0.1,
+                                      "hold_after_s": 0.2})");
+  run["arm"]["units_per_bundle"] = 4;
+  const SimulationConfig c = ParseSimulationConfig(run, "t");
+  constexpr double d = std::numbers::pi / 180.0;
+  EXPECT_EQ(c.scheme, RecruitmentScheme::kBatch);
+  EXPECT_EQ(c.controller_model.s_eps, 0.9);  // scenario under_eps
+  EXPECT_EQ(c.controller_model.s_F, 0.95);   // explicit scale overrides the scenario
+  EXPECT_EQ(c.controller_model.c_SF, 1.1);
+  EXPECT_EQ(c.gains.KP_N_per_rad, 1000.0);
+  EXPECT_EQ(c.gains.KI_N_per_rad_s, 600.0);
+  EXPECT_EQ(c.gains.KD_N_s_per_rad, 40.0);
+  EXPECT_EQ(c.Ts_s, 0.0005);
+  EXPECT_EQ(c.substeps, 2);
+  EXPECT_NEAR(c.trajectory.theta_start_rad, -10.0 * d, 1e-15);
+  EXPECT_NEAR(c.trajectory.theta_end_rad, 20.0 * d, 1e-15);
+  EXPECT_EQ(c.trajectory.duration_s, 2.0);
+  EXPECT_EQ(c.trajectory.hold_before_s, 0.1);
+  EXPECT_EQ(c.trajectory.hold_after_s, 0.2);
+  EXPECT_EQ(c.arm.units_per_bundle, 4);
+  EXPECT_NEAR(c.truth.BlockedForce(600e3), testing::LatexActuator().BlockedForce(600e3), 1e-12);
+  // Gains default to the arm file's; defaults of section 10.
+  const SimulationConfig plain = ParseSimulationConfig(ResolvedRun(), "t");
+  EXPECT_EQ(plain.gains.KP_N_per_rad, 1090.0);
+  EXPECT_EQ(plain.Ts_s, 1e-3);
+  EXPECT_EQ(plain.substeps, 1);
+  EXPECT_EQ(plain.trajectory.hold_before_s, 0.5);
+  EXPECT_EQ(plain.trajectory.hold_after_s, 2.0);
+  EXPECT_FALSE(plain.controller_model.uncorrected);
+  // Every field a sweep sets by dotted path takes effect.
+  json swept = ResolvedRun();
+  SetJsonPath(swept, "trajectory.duration_s", 3.0);
+  SetJsonPath(swept, "controller.c_SF", 1.2);
+  SetJsonPath(swept, "arm.M_ext_kg", 0.4);
+  SetJsonPath(swept, "arm.P_sys_Pa", 500e3);
+  SetJsonPath(swept, "arm.units_per_bundle", 2);
+  SetJsonPath(swept, "scheme", "semu");
+  const SimulationConfig s = ParseSimulationConfig(swept, "t");
+  EXPECT_EQ(s.trajectory.duration_s, 3.0);
+  EXPECT_EQ(s.controller_model.c_SF, 1.2);
+  EXPECT_EQ(s.arm.M_ext_kg, 0.4);
+  EXPECT_EQ(s.arm.P_sys_Pa, 500e3);
+  EXPECT_EQ(s.arm.units_per_bundle, 2);
+  EXPECT_EQ(s.scheme, RecruitmentScheme::kSemu);
+}
+
+TEST(ParseSimulationConfig, RejectsBadFieldsNamingThem) {
+  const auto expect_error = [](json run, const std::string& fragment1, const std::string& fragment2) {
+    const std::string m = ErrorOf(run);
+    EXPECT_NE(m.find(fragment1), std::string::npos) << "message: " << m;
+    EXPECT_NE(m.find(fragment2), std::string::npos) << "message: " << m;
+  };
+  json r = ResolvedRun();
+  r["scheme"] = "lazy";
+  expect_error(r, "\"scheme\"", "lazy");
+  r = ResolvedRun();
+  r["colour"] = 1;
+  expect_error(r, "\"colour\"", "unknown field");
+  r = ResolvedRun();
+  r["controller"]["gain"] = 1;
+  expect_error(r, "controller.gain", "unknown field");
+  r = ResolvedRun();
+  r["trajectory"]["duration_s"] = -1;
+  expect_error(r, "trajectory.duration_s", "-1");
+  r = ResolvedRun();
+  r["controller"]["Ts_s"] = 0;
+  expect_error(r, "controller.Ts_s", "> 0");
+  r = ResolvedRun();
+  r["controller"]["substeps"] = 0;
+  expect_error(r, "controller.substeps", "0");
+  r = ResolvedRun();
+  r["controller"]["scenario"] = "under_everything";
+  expect_error(r, "controller.scenario", "under_eps");
+  r = ResolvedRun();
+  r["trajectory"]["range_deg"] = 10;
+  expect_error(r, "range_deg", "not both");
+  r = ResolvedRun();
+  r["trajectory"].erase("theta_end_deg");
+  expect_error(r, "trajectory.theta_end_deg", "missing");
+  r = ResolvedRun();
+  r["trajectory"]["theta_end_deg"] = 95;
+  expect_error(r, "theta_end_deg", "95");
+  r = ResolvedRun();
+  r["arm"]["P_sys_Pa"] = 800e3;  // beyond the fits' 700 kPa
+  expect_error(r, "P_sys_Pa", "800 kPa");
+  r = ResolvedRun();
+  r["arm"]["units_per_bundle"] = 0;
+  expect_error(r, "units_per_bundle", "arm.json");
+  r = ResolvedRun();
+  r["actuator"]["l0_m"] = -0.16;
+  expect_error(r, "l0_m", "latex_fam.json");
+  r = ResolvedRun();
+  r["controller"]["Ts_s"] = 1e-12;
+  expect_error(r, "Ts_s", "samples");
+  r = ResolvedRun();
+  r["actuator"] = "data/latex_fam.json";  // unresolved
+  expect_error(r, "actuator", "resolved");
+  // A caller's extra keys are allowed.
+  r = ResolvedRun();
+  r["space"] = json::object();
+  EXPECT_NO_THROW(ParseSimulationConfig(r, "t", {"space"}));
+  EXPECT_THROW(ParseSimulationConfig(r, "t"), InputError);
+}
+
+TEST(StudyFiles, Fig10StudyHasTheSixRunsOfSection10) {
+  const std::string path = kSource + "/studies/fig10.json";
+  const auto runs = ExpandRuns(ResolveStudyReferences(ReadJsonFile(path), path), path);
+  ASSERT_EQ(runs.size(), 6u);
+  int csf = 0, under = 0, corrected = 0;
+  for (const StudyRun& run : runs) {
+    const SimulationConfig c = ParseSimulationConfig(run.spec, run.name);
+    EXPECT_NE(c.scheme, RecruitmentScheme::kSemu);
+    EXPECT_NEAR(c.trajectory.theta_end_rad, 42.0 * std::numbers::pi / 180, 1e-12);
+    EXPECT_EQ(c.trajectory.duration_s, 20.0);
+    if (c.controller_model.c_SF == 1.1 && c.controller_model.s_eps == 1.0) ++csf;
+    if (c.controller_model.c_SF == 1.0 && c.controller_model.s_eps == 0.9 && c.controller_model.s_F == 1.0) ++under;
+    if (c.controller_model.c_SF == 1.0 && c.controller_model.s_eps == 1.0) ++corrected;
+  }
+  EXPECT_EQ(csf, 2);
+  EXPECT_EQ(under, 2);
+  EXPECT_EQ(corrected, 2);
+}
+
+}  // namespace
+}  // namespace famvr

@@ -1,0 +1,2 @@
+famvr_add_test(test_sensitivity test_sensitivity.cpp LIBS famvr_maps)
+famvr_add_test(test_transition_map test_transition_map.cpp LIBS famvr_maps)

@@ -1,0 +1,4 @@
+famvr_add_test(test_sweep_space test_sweep_space.cpp LIBS famvr_sweep)
+famvr_add_test(test_sweep_driver test_sweep_driver.cpp LIBS famvr_sweep CLI)
+famvr_add_test(test_point_evaluation test_point_evaluation.cpp LIBS famvr_sweep)
+famvr_add_test(test_simulation_sweep test_simulation_sweep.cpp LIBS famvr_sweep)
