@@ -6,6 +6,8 @@ add_library(famvr_core
   recruitment.cpp
   controller_model.cpp
   simulator.cpp
+  simulator_fluid.cpp
+  fluid_valve.cpp
   static_hold.cpp
 )
 target_include_directories(famvr_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -30,6 +30,7 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
   // Recruitment changes are rare except in chatter; reserve so a normal run
   // never allocates while stepping.
   switching_.transitions.reserve(256);
+  if (!config.fluid_valve.StudyModel()) initial_air_kg_ = TotalAirMassKg(pressure_pa_, state_.theta_rad);
 }
 
 ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double t_s, const OdeState& y) const {
@@ -86,8 +87,17 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
     for (int i = 0; i < spec_.units; ++i) {
       sample.P_plus_pa[i] = command_plus_.UnitPressure(i);
       sample.P_minus_pa[i] = command_minus_.UnitPressure(i);
+      const bool states = config_.fluid_valve.PressureStates();
+      sample.P_plus_actual_pa[i] = states ? pressure_pa_[i] : sample.P_plus_pa[i];
+      sample.P_minus_actual_pa[i] = states ? pressure_pa_[kMaxUnitsPerBundle + i] : sample.P_minus_pa[i];
     }
     trace->Record(sample);
+  }
+
+  if (!config_.fluid_valve.StudyModel()) {  // air and/or valve dynamics (X5-X10)
+    StepFluid(t_k);
+    ++k_;
+    return;
   }
 
   // Classical RK4 over [t_k, t_k + Ts] in `substeps` steps.
@@ -138,6 +148,22 @@ SimulationResult ClosedLoopSimulation::Result() const {
   r.mechanical_energy_change_J = plant_.MechanicalEnergyJ(state_) - plant_.MechanicalEnergyJ(initial_state_);
   r.unreachable_samples = unreachable_;
   r.pressure_solves = solves_;
+  r.max_substeps_per_sample = config_.fluid_valve.StudyModel() ? config_.substeps : max_substeps_;
+  if (!config_.fluid_valve.StudyModel()) {
+    const double time = r.simulated_time_s;
+    r.pressure_error_rms_Pa = time > 0.0 ? std::sqrt(error_sq_ / time) : 0.0;
+    r.pressure_error_max_Pa = error_max_;
+    if (config_.fluid_valve.fluid == FluidModel::kAir) {
+      r.air_mass_drawn_kg = supply_;
+      r.air_mass_vented_kg = vented_kg_;
+      r.air_mass_change_kg = TotalAirMassKg(pressure_pa_, state_.theta_rad) - initial_air_kg_;
+      r.peak_valve_flow_kg_per_s = peak_flow_;
+      r.E_in_J = SupplyAirExergyJ_per_kg(p_sys_) * supply_;  // X7
+    } else {
+      r.E_in_J = supply_;  // E6 with the valves' MU pressures
+    }
+    r.efficiency = Efficiency(r.W_out_J, r.E_in_J);
+  }
   return r;
 }
 

@@ -5,12 +5,14 @@
 // samples (sample-and-hold pressures), energetics, IAE and switching statistics.
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "core/actuator.h"
 #include "core/arm_plant.h"
 #include "core/controller_model.h"
 #include "core/energetics.h"
+#include "core/fluid_valve.h"
 #include "core/pid_controller.h"
 #include "core/recruitment.h"
 #include "core/switching_stats.h"
@@ -26,8 +28,17 @@ struct SimulationConfig {
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
   LiftTrajectory trajectory;
   double Ts_s = 1e-3;  ///< controller sample time
-  int substeps = 1;    ///< RK4 steps per sample
+  int substeps = 1;    ///< RK4 steps per sample (at least; valve models may take more, X8-X10)
+  /// Working fluid and valves (docs/model.md section 13); the defaults are the study's model.
+  FluidValveParameters fluid_valve;
 };
+
+/// RK4 steps for one sample of a fluid/valve model (X8-X10): at least `substeps`,
+/// and enough that a step is at most half the fastest pressure time constant
+/// (tau_v for X8; V dP_band / (R T C rho_0 (P_sys + P_atm)) at the smaller MU
+/// volume of the two bundles' strains for X9-X10).
+int FluidSubstepsFor(const FluidValveParameters& fluid_valve, const ActuatorGeometry& geometry, double p_sys_pa,
+                     double Ts_s, int substeps, double strain_plus, double strain_minus);
 
 /// What the simulator reports of one sample t_k (the state at t_k and the
 /// command held until t_k + Ts).
@@ -43,6 +54,10 @@ struct TraceSample {
   int n_minus = 0;
   std::array<double, kMaxUnitsPerBundle> P_plus_pa{};   ///< MU pressures of the + bundle (first `units`)
   std::array<double, kMaxUnitsPerBundle> P_minus_pa{};  ///< MU pressures of the - bundle
+  /// Actual MU pressures at t_k where valves make them plant states (X8-X10);
+  /// equal to the commands above otherwise.
+  std::array<double, kMaxUnitsPerBundle> P_plus_actual_pa{};
+  std::array<double, kMaxUnitsPerBundle> P_minus_actual_pa{};
 };
 
 /// Receives every sample when tracing (called once per sample, never in the integrator).
@@ -73,6 +88,15 @@ struct SimulationResult {
   double mechanical_energy_change_J = 0.0;  ///< change of I theta'^2 / 2 + potential energy
   long unreachable_samples = 0;             ///< samples where a bundle's desired force exceeded P_sys
   long pressure_solves = 0;                 ///< CommandBundle calls with a positive desired force
+
+  // Compressible air and valves (docs/model.md section 13, X5-X10); NaN where they do not apply.
+  double air_mass_drawn_kg = std::numeric_limits<double>::quiet_NaN();         ///< from the supply (air)
+  double air_mass_vented_kg = std::numeric_limits<double>::quiet_NaN();        ///< net to the atmosphere (air)
+  double air_mass_change_kg = std::numeric_limits<double>::quiet_NaN();        ///< change of the air in all MUs (X5)
+  double peak_valve_flow_kg_per_s = std::numeric_limits<double>::quiet_NaN();  ///< largest |mdot_i| (air)
+  double pressure_error_rms_Pa = 0.0;  ///< RMS over time and MUs of P_cmd,i - P_i (0 for ideal valves)
+  double pressure_error_max_Pa = 0.0;  ///< largest |P_cmd,i - P_i| at a sample time
+  int max_substeps_per_sample = 0;     ///< RK4 steps of the busiest sample
 };
 
 /// One simulation, advanced sample by sample (Simulate runs it to the end).
@@ -117,6 +141,27 @@ class ClosedLoopSimulation {
   double connected_plus_ = 0.0, connected_minus_ = 0.0;
   SwitchingStats switching_;
   long unreachable_ = 0, solves_ = 0;
+  int max_substeps_ = 0;
+
+  // Fluid and valve models (core/simulator_fluid.cpp, X5-X10): MU pressures as
+  // states, air masses, pressure tracking error. Unused for the study's model.
+  static constexpr int kMaxUnits = 2 * kMaxUnitsPerBundle;  ///< + bundle MUs, then - bundle MUs
+  struct FluidState {
+    double theta, omega, work_out, iae, supply, vented, error_sq;
+    std::array<double, kMaxUnits> unit;  ///< per MU: pressure [Pa] (incompressible) or air mass [kg] (air)
+  };
+  void StepFluid(double t_k);
+  FluidState FluidDerivative(double t_s, const FluidState& y, double* peak_flow) const;
+  int FluidSubsteps() const;
+  double TotalAirMassKg(const std::array<double, kMaxUnits>& pressure_pa, double theta_rad) const;
+  std::array<double, kMaxUnits> command_pa_{};   ///< P_cmd,i held over the sample
+  std::array<double, kMaxUnits> pressure_pa_{};  ///< P_i (valve models) at t_k
+  double supply_ = 0.0;                          ///< air: kg drawn from the supply; incompressible: E_in [J]
+  double vented_kg_ = 0.0;                       ///< air: net kg to the atmosphere
+  double error_sq_ = 0.0;                        ///< integral of the mean squared pressure error [Pa^2 s]
+  double error_max_ = 0.0;
+  double peak_flow_ = 0.0;
+  double initial_air_kg_ = 0.0;
 };
 
 SimulationResult Simulate(const SimulationConfig& config, TraceSink* trace = nullptr);

@@ -29,10 +29,15 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 /// Writes every K-th sample as a CSV row (units in the column names).
 class CsvTrace : public TraceSink {
  public:
-  CsvTrace(int every, int units) : every_(every) {
+  /// `actual`: valve models (X8-X10) add the MUs' actual pressures next to the commands.
+  CsvTrace(int every, int units, bool actual) : every_(every), actual_(actual) {
     text_ = "t_s,theta_des_deg,theta_deg,F_tot_N,n_plus,n_minus";
     for (int i = 1; i <= units; ++i) text_ += ",P_plus_" + std::to_string(i) + "_kPa";
     for (int i = 1; i <= units; ++i) text_ += ",P_minus_" + std::to_string(i) + "_kPa";
+    if (actual_) {
+      for (int i = 1; i <= units; ++i) text_ += ",P_plus_" + std::to_string(i) + "_actual_kPa";
+      for (int i = 1; i <= units; ++i) text_ += ",P_minus_" + std::to_string(i) + "_actual_kPa";
+    }
     text_ += '\n';
   }
   void Record(const TraceSample& s) override {
@@ -42,12 +47,17 @@ class CsvTrace : public TraceSink {
              ',' + std::to_string(s.n_minus);
     for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_pa[i] / 1e3);
     for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_pa[i] / 1e3);
+    if (actual_) {
+      for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_actual_pa[i] / 1e3);
+      for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_actual_pa[i] / 1e3);
+    }
     text_ += '\n';
   }
   const std::string& text() const { return text_; }
 
  private:
   int every_;
+  bool actual_;
   std::string text_;
 };
 
@@ -82,6 +92,12 @@ void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
   set("trajectory.theta_end_deg", o.theta_end_deg);
   set("trajectory.range_deg", o.range_deg);
   set("trajectory.center_deg", o.center_deg);
+  set("fluid", o.fluid);
+  set("valve.model", o.valve);
+  set("valve.tau_s", o.valve_tau_s);
+  set("valve.C_m3_per_s_Pa", o.valve_C);
+  set("valve.b_c", o.valve_b_c);
+  set("valve.dP_band_Pa", o.valve_dP_band_Pa);
 }
 
 nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfig& config, const SimulationResult& r,
@@ -92,7 +108,7 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
         {{"bundle", std::string(BundleSideName(t.bundle))}, {"t_s", t.t_s}, {"from", t.from}, {"to", t.to}});
   }
   const ControllerModelSpec& m = config.controller_model;
-  return {{"name", name},
+  nlohmann::ordered_json summary = {{"name", name},
           {"scheme", std::string(SchemeName(config.scheme))},
           {"controller", {{"uncorrected", m.uncorrected}, {"s_F", m.s_F}, {"s_eps", m.s_eps}, {"c_SF", m.c_SF}}},
           {"efficiency", NumberOrNull(r.efficiency)},
@@ -113,6 +129,29 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
           {"substeps", config.substeps},
           {"wall_s", wall_s},
           {"csv", csv_file}};
+  const FluidValveParameters& fv = config.fluid_valve;
+  if (!fv.StudyModel()) {  // docs/model.md section 13; the study's model keeps its summary as it was
+    nlohmann::ordered_json fluid = {{"fluid", std::string(FluidName(fv.fluid))},
+                                    {"valve", std::string(ValveName(fv.valve))},
+                                    {"pressure_error_rms_kPa", r.pressure_error_rms_Pa / 1e3},
+                                    {"pressure_error_max_kPa", r.pressure_error_max_Pa / 1e3},
+                                    {"max_substeps_per_sample", r.max_substeps_per_sample}};
+    if (fv.valve == ValveModel::kFirstOrder) fluid["tau_s"] = fv.tau_s;
+    if (fv.valve == ValveModel::kIso6358) {
+      fluid["C_m3_per_s_Pa"] = fv.C_m3_per_s_Pa;
+      fluid["b_c"] = fv.b_c;
+      fluid["dP_band_Pa"] = fv.dP_band_Pa;
+    }
+    if (fv.fluid == FluidModel::kAir) {
+      fluid["air_mass_drawn_kg"] = r.air_mass_drawn_kg;
+      fluid["air_mass_vented_kg"] = r.air_mass_vented_kg;
+      fluid["air_mass_change_kg"] = r.air_mass_change_kg;
+      fluid["peak_valve_flow_kg_per_s"] = r.peak_valve_flow_kg_per_s;
+      fluid["supply_exergy_J_per_kg"] = SupplyAirExergyJ_per_kg(config.arm.P_sys_Pa);
+    }
+    summary["fluid_valve"] = fluid;
+  }
+  return summary;
 }
 
 }  // namespace
@@ -149,7 +188,7 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
     }
     std::cerr << "famvr: simulate: run " << (i + 1) << "/" << runs.size() << " " << name << " ("
               << SchemeName(config.scheme) << ", " << config.trajectory.total_time_s() << " s)...\n";
-    CsvTrace trace(o.every, config.arm.units_per_bundle);
+    CsvTrace trace(o.every, config.arm.units_per_bundle, config.fluid_valve.PressureStates());
     const auto start = std::chrono::steady_clock::now();
     const SimulationResult result = Simulate(config, &trace);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -210,6 +249,12 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--center-deg", o->center_deg, "lift center [deg]")->check(Finite());
   cmd->add_option("--hold-before-s", o->hold_before_s, "hold before the lift [s]")->check(AtLeast(0.0));
   cmd->add_option("--hold-after-s", o->hold_after_s, "hold after the lift [s]")->check(AtLeast(0.0));
+  cmd->add_option("--fluid", o->fluid, "working fluid: incompressible (the study's) or air (X5-X7)");
+  cmd->add_option("--valve", o->valve, "valve model: ideal, first_order (X8) or iso6358 (X9, X10; air)");
+  cmd->add_option("--valve-tau-s", o->valve_tau_s, "first-order valve time constant tau_v [s]");
+  cmd->add_option("--valve-c", o->valve_C, "ISO 6358 sonic conductance C [m^3/(s Pa)]");
+  cmd->add_option("--valve-b-c", o->valve_b_c, "ISO 6358 critical pressure ratio b_c, in (0, 1)");
+  cmd->add_option("--valve-dp-band-pa", o->valve_dP_band_Pa, "ISO 6358 closing band dP_band [Pa]");
   cmd->callback([o] { RunSimulate(*o); });
 }
 

@@ -84,6 +84,8 @@ struct SimulateOptions {
   std::optional<int> substeps, units;
   std::optional<double> duration_s, theta_start_deg, theta_end_deg, range_deg, center_deg, hold_before_s, hold_after_s,
       M_ext_kg, psys_kPa;
+  std::optional<std::string> fluid, valve;  // docs/model.md section 13
+  std::optional<double> valve_tau_s, valve_C, valve_b_c, valve_dP_band_Pa;
 };
 /// Returns {"summary": path, "runs": [{"name", "csv", "efficiency", "IAE_rad_s", ...}]}.
 nlohmann::json RunSimulate(const SimulateOptions& o);

@@ -155,17 +155,56 @@ std::vector<StudyRun> ExpandRuns(const nlohmann::json& resolved_study, const std
   return runs;
 }
 
+namespace {
+/// "fluid": "incompressible" | "air" and "valve": {"model": "ideal" | "first_order" |
+/// "iso6358", "tau_s", "C_m3_per_s_Pa", "b_c", "dP_band_Pa"} (docs/model.md section 13).
+void ParseFluidAndValve(const FieldReader& top, SimulationConfig& config) {
+  FluidValveParameters& fv = config.fluid_valve;
+  if (top.Has("fluid")) {
+    const std::string name = top.String("fluid");
+    const auto fluid = ParseFluid(name);
+    if (!fluid) top.Fail("fluid", "unknown fluid \"" + name + "\" (known: incompressible, air)");
+    fv.fluid = *fluid;
+  }
+  if (top.Has("valve")) {
+    const FieldReader v = top.Object("valve");
+    v.RejectUnknownKeys({"model", "tau_s", "C_m3_per_s_Pa", "b_c", "dP_band_Pa"});
+    if (v.Has("model")) {
+      const std::string name = v.String("model");
+      const auto valve = ParseValve(name);
+      if (!valve) v.Fail("model", "unknown valve model \"" + name + "\" (known: ideal, first_order, iso6358)");
+      fv.valve = *valve;
+    }
+    if (v.Has("tau_s")) fv.tau_s = v.PositiveNumber("tau_s");
+    if (v.Has("C_m3_per_s_Pa")) fv.C_m3_per_s_Pa = v.PositiveNumber("C_m3_per_s_Pa");
+    if (v.Has("b_c")) {
+      fv.b_c = v.Number("b_c");
+      if (!(fv.b_c > 0.0 && fv.b_c < 1.0)) {
+        std::ostringstream m;
+        m << "the critical pressure ratio must lie in (0, 1), got " << fv.b_c;
+        v.Fail("b_c", m.str());
+      }
+    }
+    if (v.Has("dP_band_Pa")) fv.dP_band_Pa = v.PositiveNumber("dP_band_Pa");
+    if (fv.valve == ValveModel::kIso6358 && fv.fluid != FluidModel::kAir) {
+      v.Fail("model", "the iso6358 valve is a gas valve (X9, X10): it needs \"fluid\": \"air\"");
+    }
+  }
+}
+}  // namespace
+
 SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const std::string& where,
                                        std::initializer_list<std::string_view> extra_top_level_keys) {
   const FieldReader top(resolved_run, where);
   for (const auto& item : resolved_run.items()) {
     bool known = false;
-    for (std::string_view k : {"name", "description", "actuator", "arm", "scheme", "controller", "trajectory"}) {
+    for (std::string_view k :
+         {"name", "description", "actuator", "arm", "scheme", "controller", "trajectory", "fluid", "valve"}) {
       known = known || k == item.key();
     }
     for (std::string_view k : extra_top_level_keys) known = known || k == item.key();
     if (!known) {
-      std::string list = "name, description, actuator, arm, scheme, controller, trajectory";
+      std::string list = "name, description, actuator, arm, scheme, controller, trajectory, fluid, valve";
       for (std::string_view k : extra_top_level_keys) list += ", " + std::string(k);
       top.Fail(item.key(), "unknown field (known: " + list + ")");
     }
@@ -243,12 +282,27 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
   if (t.Has("hold_before_s")) traj.hold_before_s = t.NonNegativeNumber("hold_before_s");
   if (t.Has("hold_after_s")) traj.hold_after_s = t.NonNegativeNumber("hold_after_s");
 
+  ParseFluidAndValve(top, config);
+
   const double samples = traj.total_time_s() / config.Ts_s;
   if (!(samples <= kMaxSamples)) {
     std::ostringstream m;
     m << "the run of " << traj.total_time_s() << " s needs " << samples << " samples of Ts = " << config.Ts_s
       << " s (at most " << kMaxSamples << ")";
     throw InputError(where + ": field \"controller.Ts_s\": " + m.str());
+  }
+  if (!config.fluid_valve.StudyModel()) {
+    // The valve models' stiffness sets the RK4 steps per sample (X8-X10): refuse what would take hours.
+    // Estimated at the MUs' rest volume (a contracted, pulling MU is larger).
+    const int worst = FluidSubstepsFor(config.fluid_valve, config.truth.geometry(), config.arm.P_sys_Pa, config.Ts_s,
+                                       config.substeps, 0.0, 0.0);
+    constexpr double kMaxRk4Steps = 2e9;
+    if (worst >= 200000 || samples * worst > kMaxRk4Steps) {
+      std::ostringstream m;
+      m << "the valve needs about " << worst << " RK4 steps per sample of " << config.Ts_s << " s (" << samples * worst
+        << " in all; at most " << kMaxRk4Steps << "): the valve is too fast for this run";
+      throw InputError(where + ": field \"valve\": " + m.str());
+    }
   }
   return config;
 }
