@@ -17,6 +17,9 @@ option(FAMVR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FAMVR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FAMVR_WITH_MPI "Distribute sweeps and tuning over MPI ranks (Open MPI)" ON)
 
+# Every famvr library is linked into the Python module (python/), a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FamvrDependencies)
 
@@ -34,6 +37,9 @@ endif()
 add_subdirectory(core)
 add_subdirectory(fitting)
 add_subdirectory(studies)
+if(FAMVR_PYTHON_FOUND)
+  add_subdirectory(python)
+endif()
 
 if(FAMVR_BUILD_TESTS)
   enable_testing()

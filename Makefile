@@ -8,8 +8,11 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 # Debian packages the build and the tests need, and the one the plots need (optional:
 # without it `make reproduce` still writes every JSON/CSV file and the report).
+# The Python module and its tests (issue 16): pybind11-dev python3-dev python3-numpy, run by
+# python3-pytest; python3-scipy reads the MAT-files of famvr export --mat (libmatio-dev) back.
 DEBIAN_PACKAGES = build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev \
-  nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin
+  nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
+  pkg-config libmatio-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
 PLOT_PACKAGES = python3-matplotlib
 
 # reproduce: output folder, and Debian's python3 (python3-matplotlib is installed for it,

@@ -1,11 +1,13 @@
-# studies/cli: the `famvr` program: one cmd_*.cpp per command, the run functions the
-# commands share (command_runs.h) and the output writers. May use every other room.
+# studies/cli: the `famvr` program. famvr_commands holds every command (one cmd_*.cpp per
+# command), the run functions they share (command_runs.h) and the output writers; the
+# executable is main.cpp alone, and the Python module (python/) links the same library.
+# May use every other room.
 add_library(famvr_cli_common cli_common.cpp)
 target_link_libraries(famvr_cli_common PUBLIC famvr_io CLI11::CLI11)
 target_compile_definitions(famvr_cli_common PRIVATE FAMVR_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
-add_executable(famvr
-  main.cpp
+# A new command: add its cmd_<name>.cpp to this list.
+add_library(famvr_commands
   cmd_actuator.cpp
   study_output.cpp
   transition_output.cpp
@@ -21,10 +23,16 @@ add_executable(famvr
   cmd_tune.cpp
   cmd_tune_csf.cpp
   cmd_reproduce.cpp
+  cmd_export.cpp
 )
-target_link_libraries(famvr PRIVATE famvr_cli_common famvr_maps famvr_fitting famvr_sweep famvr_tuning famvr_distributed famvr_common)
-target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
+target_link_libraries(famvr_commands PUBLIC famvr_cli_common famvr_maps famvr_fitting famvr_sweep famvr_tuning
+                                            famvr_export famvr_distributed famvr_common)
+target_compile_definitions(famvr_commands PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 # famvr reproduce: the commit for its manifest and the study files it runs (studies/fig10.json, ...).
 set_source_files_properties(cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS
   "FAMVR_GIT_COMMIT=\"${FAMVR_GIT_COMMIT}\";FAMVR_STUDIES_DIR=\"${PROJECT_SOURCE_DIR}/studies\"")
+
+add_executable(famvr main.cpp)
+target_link_libraries(famvr PRIVATE famvr_commands)
+target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -26,28 +26,51 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-/// Writes every K-th sample as a CSV row (units in the column names).
+/// Every K-th sample as a CSV row (units in the column names) and, when `columns` is
+/// given, the same values in memory (the Python module).
 class CsvTrace : public TraceSink {
  public:
-  CsvTrace(int every, int units) : every_(every) {
-    text_ = "t_s,theta_des_deg,theta_deg,F_tot_N,n_plus,n_minus";
-    for (int i = 1; i <= units; ++i) text_ += ",P_plus_" + std::to_string(i) + "_kPa";
-    for (int i = 1; i <= units; ++i) text_ += ",P_minus_" + std::to_string(i) + "_kPa";
-    text_ += '\n';
+  CsvTrace(int every, int units, bool text, SimulateTrace* columns) : every_(every), text_on_(text), columns_(columns) {
+    std::vector<std::string> names = {"t_s", "theta_des_deg", "theta_deg", "F_tot_N", "n_plus", "n_minus"};
+    for (int i = 1; i <= units; ++i) names.push_back("P_plus_" + std::to_string(i) + "_kPa");
+    for (int i = 1; i <= units; ++i) names.push_back("P_minus_" + std::to_string(i) + "_kPa");
+    if (text_on_) {
+      for (size_t c = 0; c < names.size(); ++c) (text_ += c ? "," : "") += names[c];
+      text_ += '\n';
+    }
+    if (columns_ != nullptr) {
+      columns_->columns = names;
+      columns_->values.assign(names.size(), {});
+    }
   }
   void Record(const TraceSample& s) override {
     if (s.k % every_ != 0) return;
-    text_ += FormatNumber(s.t_s) + ',' + FormatNumber(s.theta_des_rad * kRadToDeg) + ',' +
-             FormatNumber(s.theta_rad * kRadToDeg) + ',' + FormatNumber(s.F_tot_n) + ',' + std::to_string(s.n_plus) +
-             ',' + std::to_string(s.n_minus);
-    for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_pa[i] / 1e3);
-    for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_pa[i] / 1e3);
-    text_ += '\n';
+    if (text_on_) {
+      text_ += FormatNumber(s.t_s) + ',' + FormatNumber(s.theta_des_rad * kRadToDeg) + ',' +
+               FormatNumber(s.theta_rad * kRadToDeg) + ',' + FormatNumber(s.F_tot_n) + ',' + std::to_string(s.n_plus) +
+               ',' + std::to_string(s.n_minus);
+      for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_pa[i] / 1e3);
+      for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_pa[i] / 1e3);
+      text_ += '\n';
+    }
+    if (columns_ != nullptr) {
+      std::vector<std::vector<double>>& v = columns_->values;
+      v[0].push_back(s.t_s);
+      v[1].push_back(s.theta_des_rad * kRadToDeg);
+      v[2].push_back(s.theta_rad * kRadToDeg);
+      v[3].push_back(s.F_tot_n);
+      v[4].push_back(s.n_plus);
+      v[5].push_back(s.n_minus);
+      for (int i = 0; i < s.units; ++i) v[6 + i].push_back(s.P_plus_pa[i] / 1e3);
+      for (int i = 0; i < s.units; ++i) v[6 + s.units + i].push_back(s.P_minus_pa[i] / 1e3);
+    }
   }
   const std::string& text() const { return text_; }
 
  private:
   int every_;
+  bool text_on_;
+  SimulateTrace* columns_;
   std::string text_;
 };
 
@@ -117,8 +140,10 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
 
 }  // namespace
 
-nlohmann::json RunSimulate(const SimulateOptions& o) {
-  const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(o.study_file), o.study_file);
+nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
+  if (o.out_dir.empty() && record == nullptr) throw InputError("simulate: an output folder is required (--out DIR)");
+  if (o.every < 1) throw InputError("simulate: every must be >= 1, got " + std::to_string(o.every));
+  const nlohmann::json study = ResolveStudyReferences(o.study ? *o.study : ReadJsonFile(o.study_file), o.study_file);
   std::vector<StudyRun> runs = ExpandRuns(study, o.study_file);
   if (!o.run.empty()) {
     std::string names;
@@ -133,7 +158,9 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
     ApplyOverrides(o, run.spec);
     configs.push_back(ParseSimulationConfig(run.spec, o.study_file + " run " + run.name));
   }
-  EnsureDirectory(o.out_dir);
+  const bool files = !o.out_dir.empty();
+  if (files) EnsureDirectory(o.out_dir);
+  if (record != nullptr) record->traces.assign(runs.size(), {});
 
   nlohmann::ordered_json summary = {
       {"study", o.study_file}, {"every", o.every}, {"runs", nlohmann::ordered_json::array()}};
@@ -149,14 +176,16 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
     }
     std::cerr << "famvr: simulate: run " << (i + 1) << "/" << runs.size() << " " << name << " ("
               << SchemeName(config.scheme) << ", " << config.trajectory.total_time_s() << " s)...\n";
-    CsvTrace trace(o.every, config.arm.units_per_bundle);
+    CsvTrace trace(o.every, config.arm.units_per_bundle, files, record != nullptr ? &record->traces[i] : nullptr);
     const auto start = std::chrono::steady_clock::now();
     const SimulationResult result = Simulate(config, &trace);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::string csv_file = name + ".csv";
-    WriteFileAtomically(o.out_dir + "/" + csv_file, trace.text());
-    summary["runs"].push_back(RunSummary(name, config, result, wall_s, csv_file));
-    WriteFileAtomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");  // after every run
+    summary["runs"].push_back(RunSummary(name, config, result, wall_s, files ? csv_file : ""));
+    if (files) {
+      WriteFileAtomically(o.out_dir + "/" + csv_file, trace.text());
+      WriteFileAtomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");  // after every run
+    }
     std::ostringstream line;
     line << "famvr: simulate: " << name << ": " << SchemeName(config.scheme) << ", efficiency " << result.efficiency
          << ", IAE " << result.IAE_rad_s << " rad s, max error " << result.max_abs_error_deg << " deg, switches +"
@@ -165,10 +194,11 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
          << " steps in " << wall_s << " s\n";
     std::cerr << line.str();
   }
-  nlohmann::json printed = {{"summary", o.out_dir + "/summary.json"}, {"runs", nlohmann::json::array()}};
+  if (record != nullptr) record->summary = summary;
+  nlohmann::json printed = {{"summary", files ? o.out_dir + "/summary.json" : ""}, {"runs", nlohmann::json::array()}};
   for (const auto& run : summary["runs"]) {
     printed["runs"].push_back({{"name", run["name"]},
-                               {"csv", o.out_dir + "/" + run["csv"].get<std::string>()},
+                               {"csv", files ? o.out_dir + "/" + run["csv"].get<std::string>() : ""},
                                {"scheme", run["scheme"]},
                                {"efficiency", run["efficiency"]},
                                {"IAE_rad_s", run["IAE_rad_s"]},

@@ -6,11 +6,13 @@
 #include <numbers>
 
 #include "core/static_hold.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
+#include "studies/io/study_file.h"
 #include "studies/sweep/simulation_sweep.h"
 
 namespace famvr::cli {
@@ -19,18 +21,15 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-struct SweepCommandOptions {
-  std::string study_file;
-  std::string out_dir;
-  int threads = 0;
-  bool resume = false;
-  std::string shard = "0/1";
-};
+}  // namespace
 
-void RunSweepCommand(const SweepCommandOptions& o) {
-  const SimulationSweepStudy study = LoadSimulationSweepStudy(o.study_file);
+SweepResult RunSweepCommand(const SweepCommandOptions& o) {
+  const SimulationSweepStudy study =
+      o.study ? ParseSimulationSweepStudy(ResolveStudyReferences(*o.study, o.study_file), o.study_file)
+              : LoadSimulationSweepStudy(o.study_file);
   SweepOptions options;
   options.out_dir = o.out_dir;
+  options.in_memory = o.out_dir.empty();
   options.threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
   options.resume = o.resume;
   options.shard = ParseSweepShard(o.shard);
@@ -53,7 +52,7 @@ void RunSweepCommand(const SweepCommandOptions& o) {
                     FormatNumber(shortfall->available_force_n) + " N";
     }
   }
-  const bool root = MpiSession::is_root();  // rank 0 alone talks (issue 9)
+  const bool root = MpiSession::is_root() && o.progress;  // rank 0 alone talks (issue 9)
   if (root && short_points > 0) {
     std::cerr << "famvr: warning: " << short_points << " of " << configs.size()
               << " points cannot hold the arm statically at P_sys; first: " << first_short << "\n";
@@ -65,17 +64,19 @@ void RunSweepCommand(const SweepCommandOptions& o) {
                       ? " (shard " + options.shard.Text() + " of " + std::to_string(study.space.size()) + ")"
                       : std::string())
               << " on " << (MpiSession::distributed() ? std::to_string(MpiSession::size()) + " ranks x " : "")
-              << options.threads << " thread" << (options.threads == 1 ? "" : "s") << " -> " << o.out_dir << "\n";
+              << options.threads << " thread" << (options.threads == 1 ? "" : "s") << " -> "
+              << (options.in_memory ? std::string("memory") : o.out_dir) << "\n";
   }
   options.progress = root;
   const SweepResult result = RunSimulationSweep(study, configs, options);
   if (root) {
-    std::cerr << "famvr: " << result.BriefReport() << "\n"
-              << "famvr: sweep: wrote " << o.out_dir << "/results.csv and " << o.out_dir << "/results.json\n";
+    std::cerr << "famvr: " << result.BriefReport() << "\n";
+    if (!options.in_memory) {
+      std::cerr << "famvr: sweep: wrote " << o.out_dir << "/results.csv and " << o.out_dir << "/results.json\n";
+    }
   }
+  return result;
 }
-
-}  // namespace
 
 void RegisterSweepCommand(CLI::App& app) {
   auto o = std::make_shared<SweepCommandOptions>();

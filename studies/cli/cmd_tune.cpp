@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
@@ -20,12 +21,6 @@
 namespace famvr::cli {
 
 namespace {
-
-struct TuneCommandOptions {
-  std::string study_file;
-  std::string out_dir;
-  int threads = 0;
-};
 
 nlohmann::ordered_json NumberOrNull(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
@@ -63,12 +58,15 @@ std::string HistoryCsv(const TuneSummary& s) {
   return text;
 }
 
-void RunTune(const TuneCommandOptions& c) {
+}  // namespace
+
+nlohmann::json RunTune(const TuneCommandOptions& c) {
   // Under MPI every rank runs the same optimization in lockstep (SimulateAll
   // across ranks); rank 0 alone reports and writes (issue 9).
   const bool root = MpiSession::is_root();
   std::ostream& log = RootLog();
-  const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
+  const nlohmann::json study =
+      c.resolved_study ? *c.resolved_study : ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
   TuneOptions options = ParseTuneStudy(study, c.study_file);
   options.threads = c.threads > 0 ? c.threads : DefaultSweepThreads();
   options.progress_terminal = ProgressReporter::StderrIsTerminal();
@@ -120,9 +118,8 @@ void RunTune(const TuneCommandOptions& c) {
   if (root) WriteFileAtomically(c.out_dir + "/tune.json", out.dump(2) + "\n");
   log << "famvr: " << s.BriefReport() << "\n";
   log << "famvr: tune: wrote " << c.out_dir << "/tune.json and " << c.out_dir << "/history.csv\n";
+  return out;
 }
-
-}  // namespace
 
 void RegisterTuneCommand(CLI::App& app) {
   auto o = std::make_shared<TuneCommandOptions>();

@@ -11,8 +11,10 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "studies/cli/cli_common.h"
+#include "studies/sweep/sweep_driver.h"
 
 namespace famvr::cli {
 
@@ -75,7 +77,10 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& o);
 /// famvr simulate (Figure 10 and any study file): DIR/NAME.csv per run, DIR/summary.json.
 struct SimulateOptions {
   std::string study_file;
-  std::string out_dir;
+  /// The study itself (not resolved) instead of reading study_file, which then only names it in
+  /// messages; its relative actuator / arm paths are taken from the current folder (the Python module).
+  std::optional<nlohmann::json> study;
+  std::string out_dir;  ///< empty: no files (with a SimulateRecord to receive the results)
   int every = 1;
   std::string run;
   // Field overrides, applied to every run after the runs are expanded.
@@ -85,8 +90,53 @@ struct SimulateOptions {
   std::optional<double> duration_s, theta_start_deg, theta_end_deg, range_deg, center_deg, hold_before_s, hold_after_s,
       M_ext_kg, psys_kPa;
 };
-/// Returns {"summary": path, "runs": [{"name", "csv", "efficiency", "IAE_rad_s", ...}]}.
-nlohmann::json RunSimulate(const SimulateOptions& o);
+/// One run's samples in memory: the CSV's columns (t_s, theta_des_deg, theta_deg, F_tot_N, n_plus,
+/// n_minus, P_plus_1_kPa ... P_minus_N_kPa), every K-th sample, the doubles the CSV prints.
+struct SimulateTrace {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> values;  ///< values[c][sample]
+};
+/// What RunSimulate gives in memory (the Python module): the summary.json object and the traces.
+struct SimulateRecord {
+  nlohmann::ordered_json summary;
+  std::vector<SimulateTrace> traces;  ///< per run, in summary["runs"] order
+};
+/// Returns {"summary": path, "runs": [{"name", "csv", "efficiency", "IAE_rad_s", ...}]}; fills
+/// `record` when given (the traces are then kept in memory, and files written only with out_dir).
+nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record = nullptr);
+
+/// famvr sweep: DIR/results.csv and DIR/results.json (studies/sweep/simulation_sweep.h).
+struct SweepCommandOptions {
+  std::string study_file;
+  /// The study itself (not resolved) instead of reading study_file (see SimulateOptions::study).
+  std::optional<nlohmann::json> study;
+  std::string out_dir;  ///< empty: no files, the table only in the result (SweepOptions::in_memory)
+  int threads = 0;
+  bool resume = false;
+  std::string shard = "0/1";
+  bool progress = true;
+};
+/// Returns the sweep's result (its table in the space's order).
+SweepResult RunSweepCommand(const SweepCommandOptions& o);
+
+/// famvr tune: DIR/tune.json and DIR/history.csv.
+struct TuneCommandOptions {
+  std::string study_file;
+  std::string out_dir;
+  int threads = 0;
+  /// The resolved study to use instead of reading study_file (which then only names it).
+  std::optional<nlohmann::json> resolved_study;
+};
+/// Returns the tune.json object.
+nlohmann::json RunTune(const TuneCommandOptions& c);
+
+/// famvr export --mat: every table and summary of a famvr output folder in one MAT-file.
+struct ExportCommandOptions {
+  std::string dir;
+  std::string mat_file;
+};
+/// Returns {"mat", "files": [...], "variables": [...]}.
+nlohmann::json RunExport(const ExportCommandOptions& o);
 
 /// famvr fit: FIT.json, FIT.curves.csv, FIT.residuals.csv.
 struct FitCommandOptions {

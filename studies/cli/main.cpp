@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterTuneCommand(app);
   famvr::cli::RegisterTuneCsfCommand(app);
   famvr::cli::RegisterReproduceCommand(app);
+  famvr::cli::RegisterExportCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -25,7 +25,7 @@ namespace famvr {
 namespace {
 
 void ValidateOptions(const SweepOptions& o) {
-  if (o.out_dir.empty()) throw InputError("sweep: an output folder is required (--out DIR)");
+  if (o.out_dir.empty() && !o.in_memory) throw InputError("sweep: an output folder is required (--out DIR)");
   if (!o.evaluate) throw std::logic_error("sweep: no evaluator");
   if (o.metrics.empty()) throw std::logic_error("sweep: no metrics");
   if (o.space.size() == 0) throw std::logic_error("sweep: empty space");
@@ -100,6 +100,10 @@ SweepResult RunSweep(const SweepOptions& options) {
   size_t resumed = 0;
   std::vector<size_t> pending;  // slots
   MpiSession::OnRoot([&] {
+    if (options.in_memory) {
+      for (size_t s = 0; s < points.size(); ++s) pending.push_back(s);
+      return;
+    }
     EnsureDirectory(options.out_dir);
     partial_exists = std::filesystem::exists(partial_path);
     if (partial_exists && !options.resume) {
@@ -133,7 +137,7 @@ SweepResult RunSweep(const SweepOptions& options) {
     std::optional<PartialResultsWriter> writer;
     std::optional<ProgressReporter> progress;
     if (root) {
-      writer.emplace(partial_path, header, /*fresh=*/!partial_exists);
+      if (!options.in_memory) writer.emplace(partial_path, header, /*fresh=*/!partial_exists);
       ProgressReporter::Options progress_options;
       progress_options.label = options.progress_label;
       progress_options.terminal = options.progress_terminal;
@@ -164,7 +168,7 @@ SweepResult RunSweep(const SweepOptions& options) {
       metrics[slot].assign(values, values + metric_count);
       if (!write_error.empty()) return;
       try {
-        writer->Append(PartialResultsRow(points[slot], metrics[slot]));
+        if (writer) writer->Append(PartialResultsRow(points[slot], metrics[slot]));
       } catch (const std::exception& e) {
         write_error = e.what();
         return;
@@ -183,9 +187,11 @@ SweepResult RunSweep(const SweepOptions& options) {
     if (progress) progress->Finish();
     if (outcome.failed) {
       const size_t point = points[pending[outcome.failed_item]];
-      const std::string message = "point " + std::to_string(point) + " (" +
-                                  SweepPointText(space.fields, space.points[point]) + "): " + outcome.message +
-                                  "; finished points are kept in " + partial_path + " (rerun with --resume)";
+      const std::string message =
+          "point " + std::to_string(point) + " (" + SweepPointText(space.fields, space.points[point]) +
+          "): " + outcome.message +
+          (options.in_memory ? std::string()
+                             : "; finished points are kept in " + partial_path + " (rerun with --resume)");
       if (outcome.input_error) throw InputError(message);
       throw std::runtime_error(message);
     }
@@ -216,6 +222,7 @@ SweepResult RunSweep(const SweepOptions& options) {
     for (size_t s = 0; s < points.size(); ++s) {
       table.rows.push_back({points[s], space.points[points[s]], std::move(metrics[s])});
     }
+    if (options.in_memory) return;
     WriteSweepTable(table, options.out_dir);
     std::error_code ec;
     std::filesystem::remove(partial_path, ec);

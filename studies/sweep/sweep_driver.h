@@ -39,7 +39,8 @@ struct SweepOptions {
   SweepEvaluator evaluate;
   std::string steps_metric = "steps";  ///< metric summed for the control-steps rate ("" for none)
 
-  std::string out_dir;     ///< required
+  std::string out_dir;     ///< required, unless in_memory
+  bool in_memory = false;  ///< no files at all (out_dir, resume unused): the table is only returned
   std::string study_id;    ///< StudyIdentity of the resolved study; ties partial files and shards to it
   std::string study_file;  ///< provenance, written to results.json
   int threads = 0;         ///< 0: OMP_NUM_THREADS or all cores (omp_get_max_threads())
