@@ -147,7 +147,8 @@ MatVar FromJson(const char* name, const nlohmann::json& v, const std::string& pa
   }
   std::vector<MatVar> items;
   for (const nlohmann::json& x : v) items.push_back(FromJson(nullptr, x, path + "{:}", mpath + "{:}", log));
-  return Cell(name, 1, items.size(), std::move(items));
+  const size_t count = items.size();  // before the vector is moved into the call
+  return Cell(name, 1, count, std::move(items));
 }
 
 MatVar FromCsv(const char* name, const CsvTable& table, NameLog& log) {

@@ -116,21 +116,23 @@ def test_errors():
 
 
 def test_gil_released_during_a_run():
+    # A pure-Python thread that never sleeps: it can run while simulate is in C++ only if
+    # simulate released the GIL (with the GIL held, it would wait for simulate to return).
     ticks = []
     done = threading.Event()
 
     def ticker():
         while not done.is_set():
             ticks.append(time.perf_counter())
-            time.sleep(0.001)
 
     t = threading.Thread(target=ticker)
     t.start()
-    time.sleep(0.01)
-    start = time.perf_counter()
-    famvr.simulate(FIG10, run="batch_csf", duration_s=2.0)
-    end = time.perf_counter()
-    done.set()
-    t.join()
-    # Another Python thread ran while the simulation was in C++.
-    assert any(start < x < end for x in ticks)
+    try:
+        start = time.perf_counter()
+        famvr.simulate(FIG10, every=100)  # six 22.5 s runs
+        end = time.perf_counter()
+    finally:
+        done.set()
+        t.join()
+    inside = [x for x in ticks if start < x < end]
+    assert len(inside) > 0
