@@ -117,7 +117,7 @@ def test_type_and_value_errors_name_the_argument(fam):
         famvr.Actuator.from_dict([1, 2])
 
 
-def test_input_errors_carry_the_cli_message(tmp_path_factory):
+def test_input_errors_carry_the_cli_message():
     missing = "/nonexistent/famvr_actuator.json"
     with pytest.raises(famvr.InputError) as e:
         famvr.Actuator.load(missing)

@@ -128,7 +128,7 @@ def test_json_values_equal(exported):
             same_json(got[key], want[key], "rows." + key)
 
 
-def test_errors(exported, tmp_path_factory):
+def test_errors(exported):
     folder, mat, _ = exported
     code, _, err = run_cli("export", "--mat", mat + ".x", "/nonexistent/folder", check=False)
     assert code == 2 and "famvr: error:" in err

@@ -24,7 +24,7 @@ def read_csv(path):
 
 
 @pytest.fixture(scope="module")
-def cli_runs(tmp_path_factory):
+def cli_runs():
     # One CLI run of two Figure 10 runs (shortened), every sample, into a fresh folder.
     import shutil
     import tempfile
