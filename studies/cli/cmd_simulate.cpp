@@ -30,7 +30,9 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 /// given, the same values in memory (the Python module).
 class CsvTrace : public TraceSink {
  public:
-  CsvTrace(int every, int units, bool text, SimulateTrace* columns) : every_(every), text_on_(text), columns_(columns) {
+  /// `samples`: the run's sample count, to reserve the columns (no allocation while simulating).
+  CsvTrace(int every, int units, size_t samples, bool text, SimulateTrace* columns)
+      : every_(every), text_on_(text), columns_(columns) {
     std::vector<std::string> names = {"t_s", "theta_des_deg", "theta_deg", "F_tot_N", "n_plus", "n_minus"};
     for (int i = 1; i <= units; ++i) names.push_back("P_plus_" + std::to_string(i) + "_kPa");
     for (int i = 1; i <= units; ++i) names.push_back("P_minus_" + std::to_string(i) + "_kPa");
@@ -41,6 +43,7 @@ class CsvTrace : public TraceSink {
     if (columns_ != nullptr) {
       columns_->columns = names;
       columns_->values.assign(names.size(), {});
+      for (std::vector<double>& v : columns_->values) v.reserve(samples / static_cast<size_t>(every) + 2);
     }
   }
   void Record(const TraceSample& s) override {
@@ -176,7 +179,9 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
     }
     std::cerr << "famvr: simulate: run " << (i + 1) << "/" << runs.size() << " " << name << " ("
               << SchemeName(config.scheme) << ", " << config.trajectory.total_time_s() << " s)...\n";
-    CsvTrace trace(o.every, config.arm.units_per_bundle, files, record != nullptr ? &record->traces[i] : nullptr);
+    const auto samples = static_cast<size_t>(config.trajectory.total_time_s() / config.Ts_s) + 1;
+    CsvTrace trace(o.every, config.arm.units_per_bundle, samples, files,
+                   record != nullptr ? &record->traces[i] : nullptr);
     const auto start = std::chrono::steady_clock::now();
     const SimulationResult result = Simulate(config, &trace);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
