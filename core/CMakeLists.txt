@@ -4,6 +4,7 @@ add_library(famvr_core
   actuator.cpp
   pressure_inversion.cpp
   recruitment.cpp
+  switching_rule.cpp
   controller_model.cpp
   simulator.cpp
   static_hold.cpp

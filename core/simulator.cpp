@@ -23,7 +23,9 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
       spec_{config.scheme, config.arm.units_per_bundle, config.arm.P_sys_Pa},
       pid_(config.gains, config.Ts_s),
       p_sys_(config.arm.P_sys_Pa),
-      total_steps_(SampleCount(config.trajectory, config.Ts_s)) {
+      total_steps_(SampleCount(config.trajectory, config.Ts_s)),
+      switching_rule_plus_(config.switching),
+      switching_rule_minus_(config.switching) {
   state_.theta_rad = config.trajectory.AngleRad(0.0);  // theta_start, at rest (MODEL.md section 10)
   state_.omega_rad_per_s = 0.0;
   initial_state_ = state_;
@@ -59,8 +61,11 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
   const double total_force = pid_.Update(error) + GravityCompensationForce(config_.arm, state_.theta_rad);
   const BundleDemand demand = SplitBundleForce(total_force, plant_.Strains(state_.theta_rad));
   // Warm start from the previous sample's command (CommandBundle copies what it needs first).
-  command_plus_ = CommandBundle(model_, spec_, demand.force_plus_n, demand.strains.plus, &command_plus_);
-  command_minus_ = CommandBundle(model_, spec_, demand.force_minus_n, demand.strains.minus, &command_minus_);
+  // The switching rule (X1-X4) is CommandBundle with its defaults.
+  command_plus_ =
+      switching_rule_plus_.Command(model_, spec_, demand.force_plus_n, demand.strains.plus, t_k, &command_plus_);
+  command_minus_ =
+      switching_rule_minus_.Command(model_, spec_, demand.force_minus_n, demand.strains.minus, t_k, &command_minus_);
   solves_ += (demand.force_plus_n > 0.0) + (demand.force_minus_n > 0.0);
   unreachable_ += !command_plus_.reachable || !command_minus_.reachable;
 

@@ -13,6 +13,7 @@
 #include "core/energetics.h"
 #include "core/pid_controller.h"
 #include "core/recruitment.h"
+#include "core/switching_rule.h"
 #include "core/switching_stats.h"
 #include "core/trajectory.h"
 
@@ -25,8 +26,9 @@ struct SimulationConfig {
   PidGains gains;
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
   LiftTrajectory trajectory;
-  double Ts_s = 1e-3;  ///< controller sample time
-  int substeps = 1;    ///< RK4 steps per sample
+  double Ts_s = 1e-3;       ///< controller sample time
+  int substeps = 1;         ///< RK4 steps per sample
+  SwitchingRule switching;  ///< hysteresis and minimum dwell (X1-X4); defaults: E23 exactly
 };
 
 /// What the simulator reports of one sample t_k (the state at t_k and the
@@ -114,6 +116,7 @@ class ClosedLoopSimulation {
   // Held over the current sample.
   BundleCommand command_plus_, command_minus_;
   BundleForceTerms terms_plus_, terms_minus_;
+  BundleSwitching switching_rule_plus_, switching_rule_minus_;  // X1-X4 state per bundle
   double connected_plus_ = 0.0, connected_minus_ = 0.0;
   SwitchingStats switching_;
   long unreachable_ = 0, solves_ = 0;

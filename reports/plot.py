@@ -31,6 +31,8 @@ except ImportError:  # pragma: no cover - message for the user
     )
     sys.exit(3)
 
+import plot_switching  # noqa: E402  (after the matplotlib check)
+
 SCENARIOS = ["corrected", "uncorrected", "over_both", "over_eps", "over_F", "under_both", "under_eps", "under_F"]
 STATE_COLORS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
 
@@ -440,6 +442,7 @@ def main(argv):
     F = Figures(out_dir)
     for step in (fit, sensitivity, control_maps, force_strain, fig10, fig11, csf_curve):
         step(F)
+    F.captions.update(plot_switching.plot(out_dir, F.fig_dir))
     F.write_index()
     return 0
 

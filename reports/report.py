@@ -12,6 +12,8 @@ import math
 import os
 import sys
 
+import report_switching
+
 
 def read_json(path):
     with open(path) as f:
@@ -231,6 +233,8 @@ def main(argv):
                   f"> {c['c_SF_upper']:g}", fmt(p["mean_efficiency"]), fmt(p["mean_IAE_rad_s"]))
                  for p in c["curve"]])
         R.figure("csf_design.png")
+
+    R.lines += report_switching.section(out_dir, R.figures)
 
     R.add("## Files")
     R.add("")

@@ -20,6 +20,7 @@ add_executable(famvr
   cmd_merge.cpp
   cmd_tune.cpp
   cmd_tune_csf.cpp
+  cmd_anti_chatter.cpp
   cmd_reproduce.cpp
 )
 target_link_libraries(famvr PRIVATE famvr_cli_common famvr_maps famvr_fitting famvr_sweep famvr_tuning famvr_distributed famvr_common)

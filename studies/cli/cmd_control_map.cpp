@@ -10,6 +10,7 @@
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
+#include "studies/cli/switching_options.h"
 #include "studies/cli/transition_output.h"
 #include "studies/io/actuator_file.h"
 #include "studies/maps/control_map.h"
@@ -25,12 +26,17 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& o) {
   options.units = o.units;
   options.supply_pressure_pa = p_sys;
   options.c_SF = o.c_SF;
+  options.hysteresis = o.hysteresis;
   options.points = o.points;
   options.range_factor = o.range_factor;
   const std::vector<ControlMapCurve> curves = ComputeControlMap(data.actuator, options);
 
   std::ostringstream csv;
-  csv << "strain,psys_Pa,units,c_SF,actuator_file,scheme,scenario,F_tot_N,output_force_N,n\n";
+  // With h > 0 every row also names its branch (rising E23, falling X2); at h = 0 the map is
+  // single-valued and the file keeps its layout.
+  const bool branches = o.hysteresis > 0.0;
+  csv << "strain,psys_Pa,units,c_SF,actuator_file,scheme,scenario,F_tot_N,output_force_N,n"
+      << (branches ? ",hysteresis,branch\n" : "\n");
   const std::string prefix = CsvNumber(o.strain) + "," + CsvNumber(p_sys) + "," + std::to_string(o.units) + "," +
                              CsvNumber(o.c_SF) + "," + CsvText(o.actuator_file) + ",";
   nlohmann::json json_curves = nlohmann::json::array();
@@ -38,24 +44,31 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& o) {
     const std::string key = std::string(SchemeName(c.scheme)) + "," + std::string(ScenarioKey(c.scenario)) + ",";
     for (size_t i = 0; i < c.control_signal_n.size(); ++i) {
       csv << prefix << key << CsvNumber(c.control_signal_n[i]) << "," << CsvNumber(c.output_force_n[i]) << ","
-          << c.state[i] << "\n";
+          << c.state[i];
+      if (branches) csv << "," << CsvNumber(o.hysteresis) << "," << MapBranchName(c.branch);
+      csv << "\n";
     }
     nlohmann::json j = TransitionAnalysisJson(c.transitions);
     j["scheme"] = std::string(SchemeName(c.scheme));
     j["scenario"] = std::string(ScenarioKey(c.scenario));
+    if (branches) {
+      j["branch"] = std::string(MapBranchName(c.branch));
+      j["hysteresis"] = o.hysteresis;
+    }
     j["controller_full_bundle_force_N"] = c.controller_full_bundle_force_n;
     j["F_tot_max_N"] = c.control_signal_n.back();
     json_curves.push_back(j);
   }
-  const nlohmann::json out = {{"inputs",
-                               {{"strain", o.strain},
-                                {"psys_Pa", p_sys},
-                                {"units", o.units},
-                                {"c_SF", o.c_SF},
-                                {"points", o.points},
-                                {"range_factor", o.range_factor},
-                                {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
-                              {"curves", json_curves}};
+  nlohmann::json out = {{"inputs",
+                         {{"strain", o.strain},
+                          {"psys_Pa", p_sys},
+                          {"units", o.units},
+                          {"c_SF", o.c_SF},
+                          {"points", o.points},
+                          {"range_factor", o.range_factor},
+                          {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
+                        {"curves", json_curves}};
+  if (branches) out["inputs"]["hysteresis"] = o.hysteresis;
   const std::string csv_path = WriteOutput(o.out_dir, "control_map.csv", csv.str());
   const std::string json_path = WriteJsonOutput(o.out_dir, "control_map.json", out);
   return {{"csv", csv_path}, {"json", json_path}, {"curves", curves.size()}, {"points_per_curve", o.points}};
@@ -74,6 +87,11 @@ void RegisterControlMapCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--range-factor", o->range_factor, "F_tot up to this times the controller's full-bundle force")
       ->check(Between(0.0, 100.0))
+      ->capture_default_str();
+  cmd->add_option("--hysteresis", o->hysteresis,
+                  "hysteresis h (0 <= h < 1, docs/model.md X2): h > 0 adds the falling branch, transitions k+1 -> k "
+                  "at k (1 - h) F_max, and the columns hysteresis,branch")
+      ->check(HysteresisRange())
       ->capture_default_str();
   cmd->add_option("--out", o->out_dir, "output folder")->required();
   cmd->callback([o] { PrintJson(RunControlMap(*o)); });

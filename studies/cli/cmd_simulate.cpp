@@ -14,6 +14,7 @@
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
+#include "studies/cli/switching_options.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
@@ -72,6 +73,8 @@ void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
   set("controller.KD", o.KD);
   set("controller.Ts_s", o.Ts_s);
   set("controller.substeps", o.substeps);
+  set("controller.hysteresis", o.hysteresis);
+  set("controller.min_dwell_s", o.min_dwell_s);
   set("arm.units_per_bundle", o.units);
   set("arm.M_ext_kg", o.M_ext_kg);
   if (o.psys_kPa) SetStudyField(spec, "arm.P_sys_Pa", *o.psys_kPa * 1e3);
@@ -94,7 +97,13 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
   const ControllerModelSpec& m = config.controller_model;
   return {{"name", name},
           {"scheme", std::string(SchemeName(config.scheme))},
-          {"controller", {{"uncorrected", m.uncorrected}, {"s_F", m.s_F}, {"s_eps", m.s_eps}, {"c_SF", m.c_SF}}},
+          {"controller",
+           {{"uncorrected", m.uncorrected},
+            {"s_F", m.s_F},
+            {"s_eps", m.s_eps},
+            {"c_SF", m.c_SF},
+            {"hysteresis", config.switching.hysteresis},
+            {"min_dwell_s", config.switching.min_dwell_s}}},
           {"efficiency", NumberOrNull(r.efficiency)},
           {"W_out_J", r.W_out_J},
           {"E_in_J", r.E_in_J},
@@ -200,6 +209,12 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--kd", o->KD, "K_D [N s/rad]")->check(AtLeast(0.0));
   cmd->add_option("--ts-s", o->Ts_s, "controller sample time Ts [s]")->check(GreaterThan(0.0));
   cmd->add_option("--substeps", o->substeps, "RK4 steps per sample")->check(CLI::Range(1, 1000));
+  cmd->add_option("--hysteresis", o->hysteresis,
+                  "hysteresis band h on de-recruitment, a fraction of F_max, 0 <= h < 1 (docs/model.md, X1-X3)")
+      ->check(HysteresisRange());
+  cmd->add_option("--min-dwell-s", o->min_dwell_s,
+                  "minimum dwell t_d [s] before a down-switch (docs/model.md, X4); up-switches never wait")
+      ->check(AtLeast(0.0));
   cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(1, kMaxUnitsPerBundle));
   cmd->add_option("--m-ext-kg", o->M_ext_kg, "tip mass M_ext [kg]")->check(AtLeast(0.0));
   cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0));

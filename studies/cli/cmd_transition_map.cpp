@@ -11,6 +11,7 @@
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
+#include "studies/cli/switching_options.h"
 #include "studies/cli/transition_output.h"
 #include "studies/io/actuator_file.h"
 #include "studies/maps/transition_map.h"
@@ -28,6 +29,8 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
   options.units = o.units;
   options.supply_pressure_pa = p_sys;
   options.c_SF = o.c_SF;
+  options.hysteresis = o.hysteresis;
+  const bool branches = o.hysteresis > 0.0;  // rows of both branches (section 12); h = 0 keeps the layout
   const std::vector<TransitionMapRow> rows = ComputeTransitionMap(data.actuator, options);
 
   const nlohmann::json actuator = ActuatorInputJson(o.actuator_file, data);
@@ -40,31 +43,41 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
     csv << ",control_signal" << t << "_N,force_before" << t << "_N,force_after" << t << "_N,jump" << t
         << "_N,dwell_width" << t << "_N";
   }
+  // The falling branch's k+1 -> k shares the columns of k -> k+1 (the branch column says which).
+  if (branches) csv << ",hysteresis,branch";
   csv << "\n";
   for (const TransitionMapRow& row : rows) {
     const TransitionAnalysis& a = row.analysis;
     nlohmann::json j = TransitionAnalysisJson(a);
     j["scheme"] = std::string(SchemeName(row.scheme));
     j["scenario"] = std::string(ScenarioKey(row.scenario));
+    if (branches) {
+      j["branch"] = std::string(MapBranchName(a.branch));
+      j["hysteresis"] = a.hysteresis;
+    }
     json_rows.push_back(j);
     printed_rows.push_back({{"scheme", j["scheme"]},
                             {"scenario", j["scenario"]},
                             {"discontinuity_type", j["discontinuity_type"]},
                             {"direction", j["direction"]},
                             {"effect", j["effect"]}});
+    if (branches) printed_rows.back()["branch"] = j["branch"];
     csv << CsvNumber(o.strain) << "," << CsvNumber(p_sys) << "," << o.units << "," << CsvNumber(o.c_SF) << ","
         << CsvText(o.actuator_file) << "," << SchemeName(row.scheme) << "," << ScenarioKey(row.scenario) << ","
         << DiscontinuityTypeName(a.type) << "," << JumpDirectionName(a.direction) << "," << CsvText(a.effect) << ","
         << CsvNumber(a.onset_force_n);
     for (int k = 1; k < o.units; ++k) {
       if (static_cast<size_t>(k) <= a.transitions.size()) {
-        const Transition& t = a.transitions[k - 1];
+        // Falling transitions are listed k = N-1 .. 1: the one between k and k+1 is at N-1-k.
+        const Transition& t =
+            a.branch == MapBranch::kRising ? a.transitions[k - 1] : a.transitions[a.transitions.size() - k];
         csv << "," << CsvNumber(t.control_signal_n) << "," << CsvNumber(t.force_before_n) << ","
             << CsvNumber(t.force_after_n) << "," << CsvNumber(t.jump_n) << "," << CsvNumber(t.dwell_width_n);
       } else {
         csv << ",,,,,";  // no transition: the controller model sees no force at P_sys
       }
     }
+    if (branches) csv << "," << CsvNumber(a.hysteresis) << "," << MapBranchName(a.branch);
     csv << "\n";
   }
   nlohmann::json out = {{"strain", o.strain},
@@ -74,6 +87,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
                         {"relative_jump_tolerance", options.relative_tolerance},
                         {"actuator", actuator},
                         {"rows", json_rows}};
+  if (branches) out["hysteresis"] = o.hysteresis;
   nlohmann::json printed = {{"json", WriteJsonOutput(o.out_dir, "transition_map.json", out)},
                             {"csv", WriteOutput(o.out_dir, "transition_map.csv", csv.str())}};
 
@@ -115,6 +129,11 @@ void RegisterTransitionMapCommand(CLI::App& app) {
       "and orderly bundles for the eight controller-model scenarios, from exact one-sided limits of the output\n"
       "force. Writes DIR/transition_map.json and DIR/transition_map.csv.");
   AddBundleMapOptions(cmd, &o->actuator_file, &o->strain, &o->psys_kPa, &o->units, 2, &o->c_SF);
+  cmd->add_option("--hysteresis", o->hysteresis,
+                  "hysteresis h (0 <= h < 1, docs/model.md X2): h > 0 adds the falling branch, transitions k+1 -> k "
+                  "at k (1 - h) F_max, and the columns hysteresis,branch")
+      ->check(HysteresisRange())
+      ->capture_default_str();
   cmd->add_option("--out", o->out_dir, "output folder")->required();
   cmd->add_flag("--model-error-grid", o->model_error_grid,
                 "also classify over s_eps x s_F (DIR/transition_map_model_error.csv)");

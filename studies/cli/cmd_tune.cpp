@@ -128,7 +128,8 @@ void RegisterTuneCommand(CLI::App& app) {
   auto o = std::make_shared<TuneCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "tune",
-      "Tune PID gains and c_SF (any of KP, KI, KD, c_SF) with NLopt: minimize the weighted sum of IAE and fluid\n"
+      "Tune PID gains, c_SF and the switching rules (any of KP, KI, KD, c_SF, hysteresis, min_dwell_s) with NLopt: "
+      "minimize the weighted sum of IAE and fluid\n"
       "energy over the study's training trajectories, each normalized by its start-point value, plus a chatter\n"
       "penalty; validate start and best on the test trajectories. Writes DIR/tune.json and DIR/history.csv.");
   cmd->add_option("--study", o->study_file, "tuning study file (JSON with a \"tune\" object; see README)")->required();

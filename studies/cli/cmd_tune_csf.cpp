@@ -40,14 +40,15 @@ nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
   options.progress_terminal = ProgressReporter::StderrIsTerminal();
   options.progress = root;
   if (root) EnsureDirectory(c.out_dir);
-  log << "famvr: tune-csf: " << options.s_eps.size() << " s_eps values, c_SF in [" << options.c_SF_lower << ", "
-      << options.c_SF_upper << "] to " << options.tolerance << ", " << options.set.size() << " trajectories on "
+  const std::string& var = options.variable;  // c_SF, or a switching rule (docs/model.md section 12)
+  log << "famvr: tune-csf: " << options.s_eps.size() << " s_eps values, " << var << " in [" << options.c_SF_lower
+      << ", " << options.c_SF_upper << "] to " << options.tolerance << ", " << options.set.size() << " trajectories on "
       << options.threads << " threads\n";
   const CsfCurveSummary curve = ComputeCsfCurve(options);
 
-  std::string csv =
-      "s_eps,required_c_SF,chatter_free_in_range,mean_efficiency,mean_IAE_rad_s,mean_E_in_J,"
-      "chattering_trajectories,evaluations\n";
+  std::string csv = "s_eps,required_" + var +
+                    ",chatter_free_in_range,mean_efficiency,mean_IAE_rad_s,mean_E_in_J,"
+                    "chattering_trajectories,evaluations\n";
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const CsfPoint& p : curve.points) {
     // Without a chatter-free c_SF in range the metrics are those at c_SF_upper, reported apart.
@@ -57,27 +58,29 @@ nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
            Number(found ? p.at_required.mean_IAE_rad_s : NAN) + "," + Number(found ? p.at_required.mean_E_in_J : NAN) +
            "," + std::to_string(p.at_required.chatter_count) + "," + std::to_string(p.evaluations) + "\n";
     nlohmann::ordered_json row = {{"s_eps", p.s_eps},
-                                  {"required_c_SF", NumberOrNull(p.required_c_SF)},
+                                  {"required_" + var, NumberOrNull(p.required_c_SF)},
                                   {"chatter_free_in_range", found},
                                   {"mean_efficiency", found ? NumberOrNull(p.at_required.mean_efficiency) : nullptr},
                                   {"mean_IAE_rad_s", found ? NumberOrNull(p.at_required.mean_IAE_rad_s) : nullptr},
                                   {"mean_E_in_J", found ? NumberOrNull(p.at_required.mean_E_in_J) : nullptr},
-                                  {"largest_chattering_c_SF", NumberOrNull(p.chattering_below)},
+                                  {"largest_chattering_" + var, NumberOrNull(p.chattering_below)},
                                   {"evaluations", p.evaluations}};
     if (!found) {
-      row["at_c_SF_upper"] = {{"chattering_trajectories", p.at_required.chatter_count},
-                              {"mean_efficiency", NumberOrNull(p.at_required.mean_efficiency)},
-                              {"mean_IAE_rad_s", NumberOrNull(p.at_required.mean_IAE_rad_s)}};
+      row["at_" + var + "_upper"] = {{"chattering_trajectories", p.at_required.chatter_count},
+                                     {"mean_efficiency", NumberOrNull(p.at_required.mean_efficiency)},
+                                     {"mean_IAE_rad_s", NumberOrNull(p.at_required.mean_IAE_rad_s)}};
     }
     rows.push_back(row);
   }
   const nlohmann::ordered_json out = {
       {"study", c.study_file},
-      {"method",
-       "bisection on c_SF assuming chatter is monotone in c_SF over the range (chatter-free at c implies chatter-free "
-       "above c); required_c_SF is a verified chatter-free value within tolerance of the threshold"},
-      {"c_SF_lower", options.c_SF_lower},
-      {"c_SF_upper", options.c_SF_upper},
+      {"variable", var},
+      {"field", options.field},
+      {"method", "bisection on " + var + " assuming chatter is monotone in " + var +
+                     " over the range (chatter-free at c implies chatter-free above c); required_" + var +
+                     " is a verified chatter-free value within tolerance of the threshold"},
+      {var + "_lower", options.c_SF_lower},
+      {var + "_upper", options.c_SF_upper},
       {"tolerance", options.tolerance},
       {"trajectories", options.set.size()},
       {"curve", rows},
@@ -91,8 +94,8 @@ nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
   for (const CsfPoint& p : curve.points) {
     if (!p.chatter_free_in_range) {
       log << "famvr: tune-csf: s_eps = " << p.s_eps << ": " << p.at_required.chatter_count << " of "
-          << p.at_required.trajectories << " trajectories still chatter at c_SF_upper = " << options.c_SF_upper
-          << " (required_c_SF null)\n";
+          << p.at_required.trajectories << " trajectories still chatter at " << var << " = " << options.c_SF_upper
+          << " (required_" << var << " null)\n";
     }
   }
   log << "famvr: tune-csf: wrote " << c.out_dir << "/csf_curve.csv and " << c.out_dir << "/csf_curve.json\n";
@@ -109,7 +112,8 @@ void RegisterTuneCsfCommand(CLI::App& app) {
       "tune-csf",
       "For each controller free-strain scale s_eps of the study's list, the smallest c_SF in a range for which no\n"
       "trajectory of the set chatters (bisection, assuming chatter is monotone in c_SF), with the set's mean\n"
-      "efficiency and IAE there. Writes DIR/csf_curve.csv and DIR/csf_curve.json.");
+      "efficiency and IAE there. With tune_csf.variable = hysteresis or min_dwell_s the same for the switching\n"
+      "rules' h or t_d (docs/model.md, X1-X4). Writes DIR/csf_curve.csv and DIR/csf_curve.json.");
   cmd->add_option("--study", o->study_file, "study file (JSON with a \"tune_csf\" object; see README)")->required();
   cmd->add_option("--out", o->out_dir, "output folder (created)")->required();
   cmd->add_option("--threads", o->threads, "simulation threads (0: OMP_NUM_THREADS or all cores)")

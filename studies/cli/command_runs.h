@@ -40,6 +40,7 @@ struct ControlMapCliOptions {
   double psys_kPa = 600.0;
   int units = 3;
   double c_SF = 1.0;
+  double hysteresis = 0.0;  ///< > 0: also the falling branch (X2), with hysteresis,branch columns
   int points = 2001;
   double range_factor = 1.05;
   std::string out_dir;
@@ -53,6 +54,7 @@ struct TransitionMapCliOptions {
   double psys_kPa = 600.0;
   int units = 3;
   double c_SF = 1.0;
+  double hysteresis = 0.0;  ///< > 0: also the falling branch (X2), with hysteresis,branch columns
   std::string out_dir;
   bool model_error_grid = false;
   int grid_points = 41;
@@ -80,7 +82,7 @@ struct SimulateOptions {
   std::string run;
   // Field overrides, applied to every run after the runs are expanded.
   std::optional<std::string> scheme, scenario;
-  std::optional<double> c_SF, s_F, s_eps, KP, KI, KD, Ts_s;
+  std::optional<double> c_SF, s_F, s_eps, KP, KI, KD, Ts_s, hysteresis, min_dwell_s;
   std::optional<int> substeps, units;
   std::optional<double> duration_s, theta_start_deg, theta_end_deg, range_deg, center_deg, hold_before_s, hold_after_s,
       M_ext_kg, psys_kPa;

@@ -190,7 +190,8 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
 
   if (top.Has("controller")) {
     const FieldReader c = top.Object("controller");
-    c.RejectUnknownKeys({"scenario", "s_F", "s_eps", "c_SF", "KP", "KI", "KD", "Ts_s", "substeps"});
+    c.RejectUnknownKeys(
+        {"scenario", "s_F", "s_eps", "c_SF", "KP", "KI", "KD", "Ts_s", "substeps", "hysteresis", "min_dwell_s"});
     ModelScenario scenario = ModelScenario::kCorrected;
     if (c.Has("scenario")) {
       const std::string key = c.String("scenario");
@@ -210,6 +211,15 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
     if (c.Has("KD")) config.gains.KD_N_s_per_rad = c.NonNegativeNumber("KD");
     if (c.Has("Ts_s")) config.Ts_s = c.PositiveNumber("Ts_s");
     if (c.Has("substeps")) config.substeps = c.Integer("substeps", 1, 1000);
+    // Switching rules (docs/model.md section 12, X1-X4).
+    if (c.Has("hysteresis")) {
+      const double h = c.Number("hysteresis");
+      if (!(h >= 0.0 && h < 1.0)) {
+        c.Fail("hysteresis", "the band is a fraction of F_max, 0 <= h < 1, got " + JsonValueText(c.Get("hysteresis")));
+      }
+      config.switching.hysteresis = h;
+    }
+    if (c.Has("min_dwell_s")) config.switching.min_dwell_s = c.NonNegativeNumber("min_dwell_s");
   }
 
   const FieldReader t = top.Object("trajectory");

@@ -32,6 +32,19 @@ std::vector<ControlMapCurve> ComputeControlMap(const Actuator& truth, const Cont
         previous = command;
       }
       curve.transitions = AnalyzeTransitions(truth, model, spec, o.strain, o.relative_tolerance);
+      if (o.hysteresis > 0.0) {
+        ControlMapCurve falling = curve;
+        falling.branch = MapBranch::kFalling;
+        for (int i = 0; i < o.points; ++i) {
+          falling.output_force_n[i] = FallingOutputForce(truth, model, spec, falling.control_signal_n[i], o.strain,
+                                                         o.hysteresis, &falling.state[i]);
+        }
+        falling.transitions =
+            AnalyzeFallingTransitions(truth, model, spec, o.strain, o.hysteresis, o.relative_tolerance);
+        curves.push_back(std::move(curve));
+        curves.push_back(std::move(falling));
+        continue;
+      }
       curves.push_back(std::move(curve));
     }
   }

@@ -17,6 +17,7 @@ struct ControlMapOptions {
   int units = 3;
   double supply_pressure_pa = 600e3;
   double c_SF = 1.0;
+  double hysteresis = 0.0;     ///< h > 0 adds the falling branch (X2) after each rising curve
   int points = 2001;           ///< samples of F_tot, evenly spaced, both ends included
   double range_factor = 1.05;  ///< F_tot from 0 to range_factor x the controller model's N F_max
   double relative_tolerance = 1e-6;
@@ -24,15 +25,17 @@ struct ControlMapOptions {
 
 struct ControlMapCurve {
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
+  MapBranch branch = MapBranch::kRising;  ///< rising: E23; falling: X2 with the options' h
   ModelScenario scenario = ModelScenario::kCorrected;
   double controller_full_bundle_force_n = 0.0;  ///< N F_c(P_sys, eps)
   std::vector<double> control_signal_n;         ///< F_tot
   std::vector<double> output_force_n;           ///< plant force for the commanded pressures
-  std::vector<int> state;                       ///< recruitment state n (E23)
+  std::vector<int> state;                       ///< recruitment state n (E23 rising, X2 falling)
   TransitionAnalysis transitions;               ///< exact one-sided limits at the transitions
 };
 
-/// {batch, orderly} x kAllScenarios, batch first.
+/// {batch, orderly} x kAllScenarios, batch first; with h > 0 each rising curve is followed
+/// by its falling branch (the same signal grid; the state coming down from N, section 12).
 std::vector<ControlMapCurve> ComputeControlMap(const Actuator& truth, const ControlMapOptions& options);
 
 }  // namespace famvr

@@ -1,5 +1,7 @@
 #include "studies/maps/transition_map.h"
 
+#include "core/switching_rule.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -35,6 +37,8 @@ std::string_view JumpDirectionName(JumpDirection direction) {
   return "unknown";
 }
 
+std::string_view MapBranchName(MapBranch branch) { return branch == MapBranch::kRising ? "rising" : "falling"; }
+
 namespace {
 constexpr std::string_view kSmooth = "Smooth transition";
 constexpr std::string_view kJerkDown = "Jerk downward, efficiency reduction";
@@ -60,6 +64,43 @@ std::string JoinEffects(const std::vector<std::string_view>& effects) {
     text += e;
   }
   return text;
+}
+}  // namespace
+
+namespace {
+/// Sets the dwell width (kept when above the tolerance), the jump direction and the type.
+void ClassifyTransition(Transition& t, double dwell_width_n, double tolerance) {
+  t.dwell_width_n = dwell_width_n > tolerance ? dwell_width_n : 0.0;
+  const bool jump = std::abs(t.jump_n) > tolerance;
+  if (jump) t.direction = t.jump_n > 0.0 ? JumpDirection::kIncrease : JumpDirection::kDecrease;
+  const bool dwell = t.dwell_width_n > 0.0;
+  t.type = jump && dwell ? DiscontinuityType::kMixed
+           : jump        ? DiscontinuityType::kJump
+           : dwell       ? DiscontinuityType::kDwell
+                         : DiscontinuityType::kNone;
+}
+
+/// The row's type, direction and effect from its transitions: the distinct non-"none"
+/// types (one -> it, several -> mixed), directions likewise over the jumps.
+void CombineTransitions(TransitionAnalysis& a) {
+  std::vector<DiscontinuityType> types;
+  std::vector<JumpDirection> directions;
+  std::vector<std::string_view> effects;
+  for (const Transition& t : a.transitions) {
+    if (t.type != DiscontinuityType::kNone && std::find(types.begin(), types.end(), t.type) == types.end()) {
+      types.push_back(t.type);
+    }
+    if (t.direction != JumpDirection::kNone &&
+        std::find(directions.begin(), directions.end(), t.direction) == directions.end()) {
+      directions.push_back(t.direction);
+    }
+    AddTransitionEffects(effects, t);
+  }
+  a.type = types.empty() ? DiscontinuityType::kNone : types.size() == 1 ? types[0] : DiscontinuityType::kMixed;
+  a.direction = directions.empty()       ? JumpDirection::kNone
+                : directions.size() == 1 ? directions[0]
+                                         : JumpDirection::kMixed;
+  a.effect = JoinEffects(effects);
 }
 }  // namespace
 
@@ -103,9 +144,6 @@ TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& mod
   const double model_force_at_true_threshold =
       std::isfinite(true_threshold) ? model.Force(true_threshold, strain) : std::numeric_limits<double>::infinity();
 
-  std::vector<DiscontinuityType> types;
-  std::vector<JumpDirection> directions;
-  std::vector<std::string_view> effects;
   for (int k = 1; k < spec.units; ++k) {
     const TransitionCommands limits = CommandsAtTransition(model, spec, strain, k);
     Transition t;
@@ -125,29 +163,70 @@ TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& mod
                                        limits.after.supply_units * a.controller_unit_force_n
                                  : state_end;
     const double width = std::min(dwell_end, state_end) - t.control_signal_n;
-    t.dwell_width_n = width > tolerance ? width : 0.0;
-    const bool jump = std::abs(t.jump_n) > tolerance;
-    if (jump) t.direction = t.jump_n > 0.0 ? JumpDirection::kIncrease : JumpDirection::kDecrease;
-    const bool dwell = t.dwell_width_n > 0.0;
-    t.type = jump && dwell ? DiscontinuityType::kMixed
-             : jump        ? DiscontinuityType::kJump
-             : dwell       ? DiscontinuityType::kDwell
-                           : DiscontinuityType::kNone;
-    if (t.type != DiscontinuityType::kNone && std::find(types.begin(), types.end(), t.type) == types.end()) {
-      types.push_back(t.type);
-    }
-    if (jump && std::find(directions.begin(), directions.end(), t.direction) == directions.end()) {
-      directions.push_back(t.direction);
-    }
-    AddTransitionEffects(effects, t);
+    ClassifyTransition(t, width, tolerance);
     a.transitions.push_back(t);
   }
-  a.type = types.empty() ? DiscontinuityType::kNone : types.size() == 1 ? types[0] : DiscontinuityType::kMixed;
-  a.direction = directions.empty()       ? JumpDirection::kNone
-                : directions.size() == 1 ? directions[0]
-                                         : JumpDirection::kMixed;
-  a.effect = JoinEffects(effects);
+  CombineTransitions(a);
   return a;
+}
+
+TransitionAnalysis AnalyzeFallingTransitions(const Actuator& truth, const Actuator& model, const BundleSpec& spec,
+                                             double strain, double hysteresis, double relative_tolerance) {
+  if (!(hysteresis >= 0.0 && hysteresis < 1.0)) throw std::invalid_argument("hysteresis must be in [0, 1)");
+  // The rising analysis gives the scales, the onset and F_max <= 0 (no transition on either branch).
+  TransitionAnalysis a = AnalyzeTransitions(truth, model, spec, strain, relative_tolerance);
+  a.branch = MapBranch::kFalling;
+  a.hysteresis = hysteresis;
+  a.transitions.clear();
+  if (!(a.controller_unit_force_n > 0.0)) {
+    CombineTransitions(a);
+    return a;
+  }
+  const double p_sys = spec.supply_pressure_pa;
+  const double f_max = a.controller_unit_force_n;
+  const double scale = std::max(a.full_bundle_force_n, spec.units * f_max);
+  const double tolerance = relative_tolerance * (scale > 0.0 ? scale : 1.0);
+  const double true_threshold = truth.ThresholdPressure(strain, p_sys);
+  // The controller force per MU below which a controlled MU adds no plant force (E26).
+  const double flat_force =
+      std::isfinite(true_threshold) ? model.Force(true_threshold, strain) : std::numeric_limits<double>::infinity();
+  for (int k = spec.units - 1; k >= 1; --k) {
+    Transition t;
+    t.from_state = k + 1;
+    t.to_state = k;
+    t.control_signal_n = k * (1.0 - hysteresis) * f_max;  // X2
+    const BundleCommand before = CommandBundleInBand(model, spec, t.control_signal_n, strain, k + 1);
+    const BundleCommand after = CommandBundleInBand(model, spec, t.control_signal_n, strain, k);
+    t.force_before_n = BundleForce(truth, before, strain);
+    t.force_after_n = BundleForce(truth, after, strain);
+    t.jump_n = t.force_after_n - t.force_before_n;
+    t.pressure_after_pa = after.controlled_pressure_pa;
+    // State k holds on [(k-1)(1-h) F_max, k (1-h) F_max) (down to 0 for k = 1); its output is
+    // constant right below the transition when the controlled MU(s) get at most flat_force there
+    // (batch: F / k; orderly: the remainder F - (k-1) F_max, clamped at 0), and then down to the
+    // state's lower end, as the demand per controlled MU only falls.
+    const double per_unit =
+        spec.scheme == RecruitmentScheme::kBatch ? t.control_signal_n / k : t.control_signal_n - (k - 1) * f_max;
+    const bool flat = per_unit <= std::max(flat_force, 0.0);
+    const double lower_end = (k - 1) * (1.0 - hysteresis) * f_max;
+    ClassifyTransition(t, flat ? t.control_signal_n - lower_end : 0.0, tolerance);
+    a.transitions.push_back(t);
+  }
+  CombineTransitions(a);
+  return a;
+}
+
+double FallingOutputForce(const Actuator& truth, const Actuator& model, const BundleSpec& spec, double control_signal_n,
+                          double strain, double hysteresis, int* state) {
+  const double f_max = model.MaxForce(spec.supply_pressure_pa, strain);
+  int n = 0;
+  if (control_signal_n > 0.0) {
+    n = f_max > 0.0 ? static_cast<int>(std::clamp(std::ceil(control_signal_n / ((1.0 - hysteresis) * f_max)), 1.0,
+                                                  static_cast<double>(spec.units)))
+                    : spec.units;  // X2, E23
+  }
+  if (state != nullptr) *state = n;
+  return BundleForce(truth, CommandBundleInBand(model, spec, control_signal_n, strain, n), strain);
 }
 
 std::vector<TransitionMapRow> ComputeTransitionMap(const Actuator& truth, const TransitionMapOptions& o) {
@@ -157,6 +236,10 @@ std::vector<TransitionMapRow> ComputeTransitionMap(const Actuator& truth, const 
     for (ModelScenario scenario : kAllScenarios) {
       const Actuator model = BuildControllerModel(truth, SpecForScenario(scenario, o.c_SF));
       rows.push_back({scheme, scenario, AnalyzeTransitions(truth, model, spec, o.strain, o.relative_tolerance)});
+      if (o.hysteresis > 0.0) {
+        rows.push_back({scheme, scenario,
+                        AnalyzeFallingTransitions(truth, model, spec, o.strain, o.hysteresis, o.relative_tolerance)});
+      }
     }
   }
   return rows;

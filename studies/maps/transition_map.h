@@ -47,8 +47,15 @@ struct Transition {
   JumpDirection direction = JumpDirection::kNone;
 };
 
+/// The branches of the static map with hysteresis (docs/model.md section 12): rising
+/// (E23, transitions k -> k+1 at k F_max) and falling (X2, k+1 -> k at k (1 - h) F_max).
+enum class MapBranch { kRising, kFalling };
+std::string_view MapBranchName(MapBranch branch);  ///< "rising", "falling"
+
 struct TransitionAnalysis {
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
+  MapBranch branch = MapBranch::kRising;
+  double hysteresis = 0.0;  ///< h of the falling branch (0 on the rising branch)
   double strain = 0.0;
   double controller_unit_force_n = 0.0;               ///< F_max = F_c(P_sys, eps)  (E22)
   double true_unit_force_n = 0.0;                     ///< F(P_sys, eps) of the plant
@@ -67,22 +74,40 @@ struct TransitionAnalysis {
 TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& model, const BundleSpec& spec,
                                       double strain, double relative_tolerance = 1e-6);
 
+/// The falling branch with hysteresis h (X2): transitions k+1 -> k (k = N-1 .. 1) at the
+/// control signal k (1 - h) F_max, with exact one-sided limits: before = state k+1 as the
+/// signal falls to it (CommandBundleInBand, orderly's newest MU clamped at P_th), after =
+/// state k just below it. Classified by the rules of section 9 with jump = after - before;
+/// dwell: the output stays constant on an interval of positive width right below the
+/// transition (the MU(s) still controlled commanded below the plant's threshold, or orderly's
+/// remainder clamped). At h = 0 each falling transition mirrors the rising one (jump -> -jump).
+/// onset_force_n is the rising branch's. Requires 0 <= h < 1.
+TransitionAnalysis AnalyzeFallingTransitions(const Actuator& truth, const Actuator& model, const BundleSpec& spec,
+                                             double strain, double hysteresis, double relative_tolerance = 1e-6);
+
+/// The output force on the falling branch (X2 with the state coming down from N):
+/// n = min(N, max(1, ceil(F / ((1 - h) F_max)))), the command by CommandBundleInBand.
+double FallingOutputForce(const Actuator& truth, const Actuator& model, const BundleSpec& spec, double control_signal_n,
+                          double strain, double hysteresis, int* state = nullptr);
+
 /// Inputs of the transition map (Table 2).
 struct TransitionMapOptions {
   double strain = 0.15;
   int units = 3;
   double supply_pressure_pa = 600e3;
   double c_SF = 1.0;
+  double hysteresis = 0.0;  ///< h > 0 adds the falling branch (X2) after each rising row
   double relative_tolerance = 1e-6;
 };
 
 struct TransitionMapRow {
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
   ModelScenario scenario = ModelScenario::kCorrected;
-  TransitionAnalysis analysis;
+  TransitionAnalysis analysis;  ///< analysis.branch says which branch
 };
 
-/// {batch, orderly} x kAllScenarios: 16 rows, batch first.
+/// {batch, orderly} x kAllScenarios: 16 rows, batch first (with h > 0, 32: each rising row
+/// followed by its falling row).
 std::vector<TransitionMapRow> ComputeTransitionMap(const Actuator& truth, const TransitionMapOptions& options);
 
 /// Classification over a grid of fit errors s_eps x s_F (controller model built from the

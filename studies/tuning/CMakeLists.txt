@@ -5,6 +5,7 @@ add_library(famvr_tuning
   trajectory_set.cpp
   tuning.cpp
   csf_curve.cpp
+  anti_chatter.cpp
 )
 target_include_directories(famvr_tuning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(famvr_tuning PUBLIC famvr_sweep ${FAMVR_NLOPT_TARGET})

@@ -27,6 +27,11 @@ struct Bracket {
 
 }  // namespace
 
+const std::vector<std::string>& CsfCurveVariables() {
+  static const std::vector<std::string> kVariables = {"c_SF", "hysteresis", "min_dwell_s"};
+  return kVariables;
+}
+
 CsfCurveOptions ParseCsfStudy(const nlohmann::json& resolved_study, const std::string& file) {
   const FieldReader top(resolved_study, file);
   if (top.Has("runs"))
@@ -36,7 +41,7 @@ CsfCurveOptions ParseCsfStudy(const nlohmann::json& resolved_study, const std::s
   }
   if (!top.Has("tune_csf")) top.Fail("tune_csf", "missing: a tune-csf study needs a \"tune_csf\" object");
   const FieldReader t = top.Object("tune_csf");
-  t.RejectUnknownKeys({"s_eps", "c_SF_lower", "c_SF_upper", "tolerance", "trajectories"});
+  t.RejectUnknownKeys({"s_eps", "variable", "lower", "upper", "c_SF_lower", "c_SF_upper", "tolerance", "trajectories"});
   nlohmann::json study = resolved_study;
   study.erase("tune_csf");
   const SimulationConfig base = ParseSimulationConfig(study, file);
@@ -52,20 +57,48 @@ CsfCurveOptions ParseCsfStudy(const nlohmann::json& resolved_study, const std::s
     if (!(o.s_eps[i] > 0.0))
       t.Fail("s_eps", "s_eps[" + std::to_string(i) + "] must be > 0, got " + std::to_string(o.s_eps[i]));
   }
-  if (t.Has("c_SF_lower")) o.c_SF_lower = t.PositiveNumber("c_SF_lower");
-  if (t.Has("c_SF_upper")) o.c_SF_upper = t.PositiveNumber("c_SF_upper");
+  if (t.Has("variable")) {
+    o.variable = t.String("variable");
+    bool known = false;
+    for (const std::string& v : CsfCurveVariables()) known = known || v == o.variable;
+    if (!known) t.Fail("variable", "unknown variable \"" + o.variable + "\" (known: c_SF, hysteresis, min_dwell_s)");
+  }
+  o.field = "controller." + o.variable;
+  const bool is_c_SF = o.variable == "c_SF";
+  for (const char* key : {"lower", "upper"}) {
+    if (t.Has(std::string("c_SF_") + key) && !is_c_SF) {
+      t.Fail(std::string("c_SF_") + key, "the variable is " + o.variable + ": give its range as \"lower\", \"upper\"");
+    }
+    if (t.Has(std::string("c_SF_") + key) && t.Has(key)) {
+      t.Fail(key, std::string("give either c_SF_") + key + " or " + key + ", not both");
+    }
+  }
+  const std::string lower_key = t.Has("lower") || !is_c_SF ? "lower" : "c_SF_lower";
+  const std::string upper_key = t.Has("upper") || !is_c_SF ? "upper" : "c_SF_upper";
+  if (is_c_SF) {
+    if (t.Has(lower_key)) o.c_SF_lower = t.PositiveNumber(lower_key);
+    if (t.Has(upper_key)) o.c_SF_upper = t.PositiveNumber(upper_key);
+  } else {
+    // Section 12: 0 <= h < 1, t_d >= 0; defaults [0, 0.5] (h) and [0, 0.5] s (t_d).
+    o.c_SF_lower = t.Has(lower_key) ? t.NonNegativeNumber(lower_key) : 0.0;
+    o.c_SF_upper = t.Has(upper_key) ? t.NonNegativeNumber(upper_key) : 0.5;
+    if (o.variable == "hysteresis" && !(o.c_SF_upper < 1.0)) {
+      t.Fail(upper_key, "the hysteresis band is a fraction of F_max below 1, got " + JsonValueText(t.Get(upper_key)));
+    }
+  }
   if (!(o.c_SF_lower < o.c_SF_upper)) {
     std::ostringstream m;
-    m << "must be above c_SF_lower = " << o.c_SF_lower << " (range reversed or empty), got " << o.c_SF_upper;
-    t.Fail("c_SF_upper", m.str());
+    m << "must be above " << lower_key << " = " << o.c_SF_lower << " (range reversed or empty), got " << o.c_SF_upper;
+    t.Fail(upper_key, m.str());
   }
   if (t.Has("tolerance")) o.tolerance = t.PositiveNumber("tolerance");
   if (!(o.tolerance < o.c_SF_upper - o.c_SF_lower)) {
-    t.Fail("tolerance", "must be below c_SF_upper - c_SF_lower = " + std::to_string(o.c_SF_upper - o.c_SF_lower));
+    t.Fail("tolerance",
+           "must be below " + upper_key + " - " + lower_key + " = " + std::to_string(o.c_SF_upper - o.c_SF_lower));
   }
   if (!t.Has("trajectories")) t.Fail("trajectories", "missing: the trajectories that must not chatter (a space)");
   o.set = ParseTrajectorySet(t.Get("trajectories"), study, file, t.FieldPath("trajectories"),
-                             {"controller.s_eps", "controller.c_SF"});
+                             {"controller.s_eps", o.field});
   const std::vector<SimulationConfig> members = SetConfigs(o.set, {}, {});
   for (size_t i = 0; i < members.size(); ++i) {
     if (members[i].controller_model.uncorrected) {
@@ -80,6 +113,7 @@ CsfCurveSummary ComputeCsfCurve(const CsfCurveOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   const size_t n = options.s_eps.size();
   CsfCurveSummary summary;
+  summary.variable = options.variable;
   summary.points.resize(n);
   std::vector<Bracket> brackets(n);
   const int bisection_steps =
@@ -94,7 +128,7 @@ CsfCurveSummary ComputeCsfCurve(const CsfCurveOptions& options) {
     std::vector<SimulationConfig> configs;
     for (const auto& [i, c] : jobs) {
       std::vector<SimulationConfig> member =
-          SetConfigs(options.set, {"controller.s_eps", "controller.c_SF"}, {options.s_eps[i], c});
+          SetConfigs(options.set, {"controller.s_eps", options.field}, {options.s_eps[i], c});
       configs.insert(configs.end(), member.begin(), member.end());
     }
     const std::vector<SimulationResult> results = SimulateAll(configs, options.threads, /*across_ranks=*/true);
@@ -169,7 +203,7 @@ CsfCurveSummary ComputeCsfCurve(const CsfCurveOptions& options) {
 std::string CsfCurveSummary::BriefReport() const {
   std::ostringstream s;
   int none = 0;
-  s << "tune-csf: " << points.size() << " s_eps values, required c_SF";
+  s << "tune-csf: " << points.size() << " s_eps values, required " << variable;
   for (const CsfPoint& p : points) {
     s << " " << p.s_eps << ":";
     if (p.chatter_free_in_range) {
@@ -179,7 +213,7 @@ std::string CsfCurveSummary::BriefReport() const {
       ++none;
     }
   }
-  s << "; " << none << " without a chatter-free c_SF in range; " << rounds << " rounds, " << simulations
+  s << "; " << none << " without a chatter-free " << variable << " in range; " << rounds << " rounds, " << simulations
     << " simulations in " << wall_s << " s";
   return s.str();
 }

@@ -25,14 +25,25 @@
 
 namespace famvr {
 
+// The same bisection gives the design curve of the anti-chatter switching rules
+// (docs/model.md section 12): with "variable": "hysteresis" (or "min_dwell_s") the
+// bisected field is controller.hysteresis h (X1-X3) or controller.min_dwell_s t_d
+// (X4), between "lower" and "upper", with c_SF as the study sets it; the fields
+// named c_SF below then hold the values of that variable.
+
+/// The variables tune-csf can bisect: "c_SF", "hysteresis", "min_dwell_s".
+const std::vector<std::string>& CsfCurveVariables();
+
 struct CsfCurveOptions {
-  std::string where;          ///< the study file, for messages
-  std::vector<double> s_eps;  ///< controller free-strain scales, in the study's order
-  double c_SF_lower = 1.0;
-  double c_SF_upper = 1.5;
-  double tolerance = 1e-3;  ///< bisection stops at hi - lo <= tolerance
-  TrajectorySet set;        ///< trajectories that must not chatter
-  int threads = 0;          ///< SimulateAll threads (0: all)
+  std::string where;                      ///< the study file, for messages
+  std::vector<double> s_eps;              ///< controller free-strain scales, in the study's order
+  std::string variable = "c_SF";          ///< the bisected variable (CsfCurveVariables)
+  std::string field = "controller.c_SF";  ///< its study field
+  double c_SF_lower = 1.0;                ///< range of the variable (c_SF_lower / lower in the study)
+  double c_SF_upper = 1.5;                ///< (c_SF_upper / upper)
+  double tolerance = 1e-3;                ///< bisection stops at hi - lo <= tolerance
+  TrajectorySet set;                      ///< trajectories that must not chatter
+  int threads = 0;                        ///< SimulateAll threads (0: all)
   bool progress = true;
   bool progress_terminal = false;
 };
@@ -48,8 +59,9 @@ struct CsfPoint {
 };
 
 struct CsfCurveSummary {
-  std::vector<CsfPoint> points;  ///< one per s_eps, in the study's order
-  int rounds = 0;                ///< parallel rounds (2 ends + bisection steps)
+  std::string variable = "c_SF";  ///< the bisected variable
+  std::vector<CsfPoint> points;   ///< one per s_eps, in the study's order
+  int rounds = 0;                 ///< parallel rounds (2 ends + bisection steps)
   long simulations = 0;
   double wall_s = 0.0;
   /// "tune-csf: 5 s_eps values, required c_SF 1.25 .. 1, 0 without one in range, 1200 simulations in 9 s"

@@ -22,6 +22,8 @@ double StudyValue(const SimulationConfig& config, const std::string& name) {
   if (name == "KP") return config.gains.KP_N_per_rad;
   if (name == "KI") return config.gains.KI_N_per_rad_s;
   if (name == "KD") return config.gains.KD_N_s_per_rad;
+  if (name == "hysteresis") return config.switching.hysteresis;
+  if (name == "min_dwell_s") return config.switching.min_dwell_s;
   return config.controller_model.c_SF;
 }
 
@@ -57,6 +59,11 @@ std::vector<TuneVariable> ParseVariables(const FieldReader& tune, const Simulati
     var.upper = v.Number("upper");
     if (var.name == "c_SF") {
       if (!(var.lower > 0.0)) v.Fail("lower", "c_SF must be > 0, got " + JsonValueText(v.Get("lower")));
+    } else if (var.name == "hysteresis") {  // X2: 0 <= h < 1
+      if (!(var.lower >= 0.0)) v.Fail("lower", "hysteresis must be >= 0, got " + JsonValueText(v.Get("lower")));
+      if (!(var.upper < 1.0)) v.Fail("upper", "hysteresis must be < 1, got " + JsonValueText(v.Get("upper")));
+    } else if (var.name == "min_dwell_s") {  // X4: t_d >= 0
+      if (!(var.lower >= 0.0)) v.Fail("lower", "min_dwell_s must be >= 0, got " + JsonValueText(v.Get("lower")));
     } else if (!(var.lower >= 0.0)) {
       v.Fail("lower", "a gain must be >= 0, got " + JsonValueText(v.Get("lower")));
     }
@@ -80,7 +87,12 @@ std::vector<TuneVariable> ParseVariables(const FieldReader& tune, const Simulati
 
 const std::vector<std::pair<std::string, std::string>>& TunableVariables() {
   static const std::vector<std::pair<std::string, std::string>> kVariables = {
-      {"KP", "controller.KP"}, {"KI", "controller.KI"}, {"KD", "controller.KD"}, {"c_SF", "controller.c_SF"}};
+      {"KP", "controller.KP"},
+      {"KI", "controller.KI"},
+      {"KD", "controller.KD"},
+      {"c_SF", "controller.c_SF"},
+      {"hysteresis", "controller.hysteresis"},
+      {"min_dwell_s", "controller.min_dwell_s"}};
   return kVariables;
 }
 

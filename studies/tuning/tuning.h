@@ -30,9 +30,10 @@
 
 namespace famvr {
 
-/// A decision variable: one of KP [N/rad], KI [N/(rad s)], KD [N s/rad], c_SF [-].
+/// A decision variable: one of KP [N/rad], KI [N/(rad s)], KD [N s/rad], c_SF [-], hysteresis h [-]
+/// and min_dwell_s t_d [s] (docs/model.md, X1-X4).
 struct TuneVariable {
-  std::string name;   ///< "KP", "KI", "KD" or "c_SF"
+  std::string name;   ///< "KP", "KI", "KD", "c_SF", "hysteresis" or "min_dwell_s"
   std::string field;  ///< the study field it sets, e.g. "controller.KP"
   double lower = 0.0;
   double upper = 0.0;

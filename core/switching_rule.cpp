@@ -1,0 +1,54 @@
+#include "core/switching_rule.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace famvr {
+
+namespace {
+/// Slack on t - t_last >= t_d for sample times k Ts computed in floating point [s].
+constexpr double kDwellSlackS = 1e-9;
+}  // namespace
+
+int HysteresisState(double desired_force_n, double max_unit_force_n, int units, int previous_state, double hysteresis) {
+  const int n_up = RecruitmentState(desired_force_n, max_unit_force_n, units);  // X1 (E23)
+  if (n_up >= previous_state) return n_up;                                      // X3
+  // X2: the band (1 - h) F_max per MU; F_max > 0 here (otherwise n_up = N >= n_prev).
+  const double ratio = std::ceil(desired_force_n / ((1.0 - hysteresis) * max_unit_force_n));
+  return std::min(previous_state, static_cast<int>(std::clamp(ratio, 1.0, static_cast<double>(units))));
+}
+
+BundleCommand CommandBundleInBand(const Actuator& model, const BundleSpec& spec, double desired_force_n, double strain,
+                                  int active_units, const BundleCommand* previous) {
+  BundleCommand command = CommandBundleInState(model, spec, desired_force_n, strain, active_units, previous);
+  if (spec.scheme != RecruitmentScheme::kOrderly || command.active_units == 0) return command;
+  const double p_sys = spec.supply_pressure_pa;
+  if (!(desired_force_n - command.supply_units * model.MaxForce(p_sys, strain) > 0.0)) {
+    // Inside the band the remainder is <= 0: clamp at 0, the model's P_th(eps) (section 12).
+    const double p_th = model.ThresholdPressure(strain, p_sys);
+    command.controlled_pressure_pa = std::isfinite(p_th) ? p_th : p_sys;
+    command.reachable = true;
+  }
+  return command;
+}
+
+BundleCommand BundleSwitching::Command(const Actuator& model, const BundleSpec& spec, double desired_force_n,
+                                       double strain, double t_s, const BundleCommand* previous) {
+  BundleCommand command;
+  if (!rule_.active() || spec.scheme == RecruitmentScheme::kSemu || !(desired_force_n > 0.0)) {
+    command = CommandBundle(model, spec, desired_force_n, strain, previous);  // E23 (vents at F_des <= 0)
+  } else {
+    const double p_sys = spec.supply_pressure_pa;
+    const double max_unit_force = model.MaxForce(p_sys, strain);  // E22
+    int n = HysteresisState(desired_force_n, max_unit_force, spec.units, state_, rule_.hysteresis);
+    // X4: a down-switch waits until t_d has passed since the last change.
+    if (started_ && n > 0 && n < state_ && t_s - last_change_s_ + kDwellSlackS < rule_.min_dwell_s) n = state_;
+    command = CommandBundleInBand(model, spec, desired_force_n, strain, n, previous);
+  }
+  if (started_ && command.active_units != state_) last_change_s_ = t_s;
+  started_ = true;
+  state_ = command.active_units;
+  return command;
+}
+
+}  // namespace famvr

@@ -1,0 +1,176 @@
+"""REPORT.md section of the anti-chatter comparison (issue 18; docs/model.md section 12), from the
+files of `famvr anti-chatter` in OUT/anti_chatter. Called by report.py:
+
+    report_switching.section(out_dir, figures) -> list of markdown lines
+
+Standard library only; every number is read from famvr's output.
+"""
+
+import csv
+import json
+import math
+import os
+
+NEAR_FREE_STRAIN = "near_free_strain"
+
+
+def _read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(line for line in f if not line.startswith("#")))
+    return [dict(zip(rows[0], r)) for r in rows[1:]]
+
+
+def _num(x):
+    return float(x) if x not in ("", "nan", None) else math.nan
+
+
+def _fmt(x, digits=4):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "n/a"
+    if isinstance(x, int):
+        return str(x)
+    return f"{x:.{digits}g}"
+
+
+def _aggregate(rows, near):
+    groups = {}
+    for r in rows:
+        if (NEAR_FREE_STRAIN in r["trajectory"]) != near:
+            continue
+        groups.setdefault((_num(r["s_eps"]), r["scheme"], r["rule"]), []).append(r)
+    out = {}
+    for key, g in groups.items():
+        etas = [_num(r["efficiency"]) for r in g if not math.isnan(_num(r["efficiency"]))]
+        out[key] = {
+            "members": len(g),
+            "chatter": sum(r["chatter"] == "1" for r in g),
+            "reversals": sum(int(r["reversals_plus"]) + int(r["reversals_minus"]) for r in g),
+            "IAE": sum(_num(r["IAE_rad_s"]) for r in g) / len(g),
+            "efficiency": sum(etas) / len(etas) if etas else math.nan,
+            "max_error": max(_num(r["max_abs_error_deg"]) for r in g),
+            "value": _num(g[0]["value"]),
+            "variable": g[0]["variable"],
+            "found": g[0]["chatter_free_in_range"] == "1",
+        }
+    return out
+
+
+def _value_text(v):
+    if v["variable"] == "":
+        return "-"
+    text = _fmt(v["value"], 3) + (" s" if v["variable"] == "min_dwell_s" else "")
+    return text if v["found"] else f"none in range (at {text})"
+
+
+def _table(lines, header, rows):
+    lines.append("| " + " | ".join(header) + " |")
+    lines.append("|" + "---|" * len(header))
+    for r in rows:
+        lines.append("| " + " | ".join(str(c) for c in r) + " |")
+    lines.append("")
+
+
+def _figure(lines, figures, name):
+    if name in figures:
+        lines += [f"![{name}](figures/{name})", "", f"*{figures[name]}*", ""]
+
+
+def _winners(table, schemes, s_eps_values):
+    """Per scheme and s_eps, the chatter-free rule with the lowest mean IAE and the one with the highest
+    mean efficiency (among rules other than 'none' when 'none' chatters)."""
+    out = {}
+    for scheme in schemes:
+        for s in s_eps_values:
+            cands = {k[2]: v for k, v in table.items() if k[0] == s and k[1] == scheme and v["chatter"] == 0}
+            if not cands:
+                out[(scheme, s)] = None
+                continue
+            best_iae = min(cands, key=lambda r: cands[r]["IAE"])
+            best_eta = max(cands, key=lambda r: (cands[r]["efficiency"] if not math.isnan(cands[r]["efficiency"])
+                                                 else -1))
+            out[(scheme, s)] = (best_iae, best_eta)
+    return out
+
+
+def section(out_dir, figures):
+    folder = os.path.join(out_dir, "anti_chatter")
+    if not os.path.exists(os.path.join(folder, "anti_chatter.csv")):
+        return []
+    meta = json.load(open(os.path.join(folder, "anti_chatter.json")))
+    rows = _read_csv(os.path.join(folder, "anti_chatter.csv"))
+    schemes = meta["schemes"]
+    s_eps_values = sorted(meta["s_eps"])
+    rules = ["none"] + [r["name"] for r in meta["rules"]]
+    lines = ["## Anti-chatter switching rules: hysteresis and minimum dwell vs c_SF", ""]
+    lines.append(
+        "The study prevents chatter only by inflating the controller's free-strain fit (c_SF, section 7). "
+        "docs/model.md section 12 adds two switching rules: a hysteresis band h on de-recruitment (a bundle in "
+        "state n drops only when F_des < (n-1)(1-h) F_max, X1-X3) and a minimum dwell t_d (a down-switch waits "
+        "t_d after the last state change, X4); up-switches and venting are never delayed, and with h = t_d = 0 "
+        "the controller is E23 bit for bit. `famvr anti-chatter --study studies/anti_chatter.json` finds, for "
+        "each s_eps and scheme, the smallest value of each rule for which no lift of the design set chatters "
+        "(tune-csf's bisection), then simulates the evaluation set there "
+        f"({meta['simulations']} simulations, {_fmt(meta['wall_s'], 3)} s).")
+    lines.append("")
+    lines.append("Design set: " + ", ".join(meta["evaluation_labels"][:-1]) + "; the evaluation set adds "
+                 f"`{meta['evaluation_labels'][-1]}`. Rules: " +
+                 "; ".join(f"{r['name']} ({r['variable']} in [{r['lower']:g}, {r['upper']:g}]"
+                           + (", " + ", ".join(f"{k} = {v}" for k, v in r["fixed"].items()) if r["fixed"] else "")
+                           + ")" for r in meta["rules"]) + ".")
+    lines.append("")
+    table = _aggregate(rows, near=False)
+    for scheme in schemes:
+        lines.append(f"**{scheme}**, over the design lifts (chatter: lifts that chatter of "
+                     f"{next(v['members'] for k, v in table.items() if k[1] == scheme)}; reversals summed over both "
+                     "bundles and the lifts; IAE and efficiency: means; max error: the largest):")
+        lines.append("")
+        body = []
+        for s in s_eps_values:
+            for rule in rules:
+                v = table.get((s, scheme, rule))
+                if v is None:
+                    continue
+                body.append((_fmt(s, 3), rule, _value_text(v), v["chatter"], v["reversals"], _fmt(v["IAE"]),
+                             _fmt(v["efficiency"]), _fmt(v["max_error"])))
+        _table(lines, ["s_eps", "rule", "design value", "chatter", "reversals", "mean IAE [rad s]",
+                       "mean efficiency", "max error [deg]"], body)
+    _figure(lines, figures, "anti_chatter_design.png")
+    _figure(lines, figures, "anti_chatter_comparison.png")
+
+    near = _aggregate(rows, near=True)
+    if near:
+        lines.append(f"**Near the controller model's own free strain** (`{meta['evaluation_labels'][-1]}`, each rule "
+                     "at its design value from the design set):")
+        lines.append("")
+        body = []
+        for scheme in schemes:
+            for s in s_eps_values:
+                for rule in rules:
+                    v = near.get((s, scheme, rule))
+                    if v is not None:
+                        body.append((scheme, _fmt(s, 3), rule, _value_text(v), "yes" if v["chatter"] else "no",
+                                     v["reversals"], _fmt(v["IAE"]), _fmt(v["efficiency"]), _fmt(v["max_error"])))
+        _table(lines, ["scheme", "s_eps", "rule", "value", "chatter", "reversals", "IAE [rad s]", "efficiency",
+                       "max error [deg]"], body)
+    lines += findings(table, near, schemes, s_eps_values, rules)
+    return lines
+
+
+def findings(table, near, schemes, s_eps_values, rules):
+    """The paragraph on which rule wins where, from the numbers above."""
+    lines = ["**Which rule wins where.** "]
+    text = []
+    winners = _winners(table, schemes, s_eps_values)
+    for scheme in schemes:
+        parts = []
+        for s in s_eps_values:
+            w = winners[(scheme, s)]
+            if w is None:
+                parts.append(f"s_eps {s:g}: no chatter-free rule")
+            elif table.get((s, scheme, "none"), {}).get("chatter", 1) == 0:
+                parts.append(f"s_eps {s:g}: no rule needed")
+            else:
+                parts.append(f"s_eps {s:g}: lowest IAE {w[0]}, highest efficiency {w[1]}")
+        text.append(f"{scheme}: " + "; ".join(parts) + ".")
+    lines[0] += " ".join(text)
+    return lines + [""]
