@@ -156,21 +156,87 @@ def section(out_dir, figures):
     return lines
 
 
+def _get(table, s, scheme, rule, key):
+    v = table.get((s, scheme, rule))
+    return v[key] if v is not None else math.nan
+
+
 def findings(table, near, schemes, s_eps_values, rules):
     """The paragraph on which rule wins where, from the numbers above."""
-    lines = ["**Which rule wins where.** "]
-    text = []
+    lines = []
     winners = _winners(table, schemes, s_eps_values)
+    per = []
     for scheme in schemes:
         parts = []
         for s in s_eps_values:
             w = winners[(scheme, s)]
             if w is None:
                 parts.append(f"s_eps {s:g}: no chatter-free rule")
-            elif table.get((s, scheme, "none"), {}).get("chatter", 1) == 0:
-                parts.append(f"s_eps {s:g}: no rule needed")
+            elif _get(table, s, scheme, "none", "chatter") == 0:
+                parts.append(f"s_eps {s:g}: none needed")
             else:
                 parts.append(f"s_eps {s:g}: lowest IAE {w[0]}, highest efficiency {w[1]}")
-        text.append(f"{scheme}: " + "; ".join(parts) + ".")
-    lines[0] += " ".join(text)
-    return lines + [""]
+        per.append(f"{scheme}: " + "; ".join(parts))
+    lines.append("**Which rule wins where.** Among the chatter-free rules per s_eps (design lifts): " +
+                 ". ".join(per) + ".")
+    lines.append("")
+    worst = [s for s in s_eps_values if _get(table, s, schemes[0], "none", "chatter") > 0]
+    if worst and "hysteresis" in rules and "c_SF" in rules and "dwell" in rules:
+        s0 = worst[len(worst) // 2]
+        sch = schemes[0]
+        lines.append(
+            f"c_SF removes the cause: it moves the controller's free strain back over the true one, so the jump up at "
+            f"the transition (section 9) disappears, the lifts make no reversal at all and IAE falls to the corrected "
+            f"controller's level (at s_eps = {s0:g}, {sch}: c_SF = {_fmt(_get(table, s0, sch, 'c_SF', 'value'), 3)}, "
+            f"{_get(table, s0, sch, 'c_SF', 'reversals')} reversals, mean IAE "
+            f"{_fmt(_get(table, s0, sch, 'c_SF', 'IAE'))} rad s vs {_fmt(_get(table, s0, sch, 'none', 'IAE'))} "
+            f"without a rule) at the same efficiency. The hysteresis band and the dwell only slow the switching down: "
+            f"they make the lifts chatter-free by section 10's definition (fewer than 4 reversals within 0.1 s) but "
+            f"the gap in the force-strain space stays, the bundle still cycles across the transition "
+            f"({_get(table, s0, sch, 'hysteresis', 'reversals')} reversals with h = "
+            f"{_fmt(_get(table, s0, sch, 'hysteresis', 'value'), 3)}, "
+            f"{_get(table, s0, sch, 'dwell', 'reversals')} with t_d = {_fmt(_get(table, s0, sch, 'dwell', 'value'), 3)} s) "
+            f"and IAE stays where it was without a rule ({_fmt(_get(table, s0, sch, 'hysteresis', 'IAE'))} and "
+            f"{_fmt(_get(table, s0, sch, 'dwell', 'IAE'))} rad s). They are the rules to use when the free-strain fit "
+            f"cannot be trusted or changed (they need no model of the error and cost little efficiency), and where "
+            f"the switching rate, not the tracking, is the concern. The dwell has two limits: it never postpones "
+            f"venting or an up-switch, so where the cycling runs through those (the largest errors) no t_d <= "
+            f"0.5 s helps, and its design value is not monotone in s_eps (chatter is not monotone in t_d; the "
+            f"bisection then reports a verified chatter-free value, not necessarily the smallest). A small c_SF "
+            f"with a band (c_SF_1.05+hysteresis) needs a much smaller h than the band alone and at mild errors "
+            f"(s_eps >= 0.95) c_SF = 1.05 alone is enough, but it costs IAE where no error exists (s_eps = 1: "
+            f"{_fmt(_get(table, 1.0, sch, 'c_SF_1.05+hysteresis', 'IAE'))} vs "
+            f"{_fmt(_get(table, 1.0, sch, 'none', 'IAE'))} rad s).")
+        lines.append("")
+    if "orderly" in schemes and "batch" in schemes and "hysteresis" in rules:
+        cmp = [(s, _get(table, s, "batch", "hysteresis", "value"), _get(table, s, "orderly", "hysteresis", "value"))
+               for s in worst]
+        lines.append(
+            "Orderly's force floor inside the band: a batch bundle held in state n by the band still meets the demand "
+            "(n MUs at n F_c(P) = F_des), while orderly keeps n-1 MUs at P_sys and the n-th at its threshold, so it "
+            "produces at least (n-1) F_max and over-produces by (n-1) F_max - F_des, up to (n-1) h F_max at the "
+            "bottom of the band (section 12; the falling branch of `transition-map --hysteresis h` shows it as a jump "
+            "down of k h F_max at each k+1 -> k with the corrected controller). The surplus pushes the arm past the "
+            "reference when the demand falls, so orderly needs the wider band (h batch / orderly: " +
+            ", ".join(f"s_eps {s:g}: {_fmt(b, 3)} / {_fmt(o, 3)}" for s, b, o in cmp) +
+            ") and cycles more with the band or the dwell at mild errors.")
+        lines.append("")
+    if near:
+        others = [k for k in near if k[2] not in ("none", "c_SF") and k[0] < 1.0]
+        still = [k for k in others if near[k]["chatter"] > 0]
+        csf_rows = [k for k in near if k[2] == "c_SF"]
+        lines.append(
+            "Near the controller model's own free strain no band on F_max helps. Figure 10's 0 -> 42 deg lift ends "
+            "where the under-estimating controller's free strain lies (s_eps eps_fit(P_sys) l0 / r_pulley), so its "
+            "F_max tends to 0 (or below) and E23 (and X1, which the band leaves alone) sends every MU to P_sys for "
+            "the smallest positive demand; the plant, which still has force there, overshoots, the demand turns "
+            "negative and the bundle vents, so the state cycles between 0 and N -- venting and an up-switch, the two "
+            "moves that no band on F_max and no dwell may delay (section 12): "
+            f"{len(still)} of the "
+            f"{len(others)} rule settings with s_eps < 1 other than c_SF still chatter on it, with reversals in "
+            "the thousands at the larger errors (table above). c_SF at its design value is chatter-free on it in "
+            f"{sum(1 for k in csf_rows if near[k]['chatter'] == 0)} of {len(csf_rows)} cases: it is the only rule "
+            "that moves the model's free strain past the lift's end. We report this case rather than tune around "
+            "it: the design values above come from a set that stops at 36 deg.")
+        lines.append("")
+    return lines

@@ -53,7 +53,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
     j["scenario"] = std::string(ScenarioKey(row.scenario));
     if (branches) {
       j["branch"] = std::string(MapBranchName(a.branch));
-      j["hysteresis"] = a.hysteresis;
+      j["hysteresis"] = o.hysteresis;
     }
     json_rows.push_back(j);
     printed_rows.push_back({{"scheme", j["scheme"]},
@@ -77,7 +77,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
         csv << ",,,,,";  // no transition: the controller model sees no force at P_sys
       }
     }
-    if (branches) csv << "," << CsvNumber(a.hysteresis) << "," << MapBranchName(a.branch);
+    if (branches) csv << "," << CsvNumber(o.hysteresis) << "," << MapBranchName(a.branch);
     csv << "\n";
   }
   nlohmann::json out = {{"strain", o.strain},

@@ -203,6 +203,17 @@ TEST_F(CliSwitching, TransitionMapFallingBranchAtKTimesOneMinusHTimesFmax) {
       EXPECT_EQ(t["control_signal_N"].get<double>(), k * (1.0 - h) * f_max);  // X2, exactly
       ++falling_transitions;
     }
+    // Closed form where the controller's model is the plant (corrected): batch stays continuous on
+    // the falling branch; orderly drops by exactly k h F_max at k+1 -> k, its force floor: before, k MUs
+    // at P_sys and one at P_th (k F_max); after, k-1 at P_sys and F_max (1 - k h) from the k-th.
+    if (falling["scenario"] == "corrected") {
+      for (const json& t : falling["transitions"]) {
+        const int k = t["to"];
+        const double expected = falling["scheme"] == "orderly" ? -k * h * f_max : 0.0;
+        EXPECT_NEAR(t["jump_N"].get<double>(), expected, 1e-7 * f_max) << falling["scheme"] << " k " << k;
+      }
+      EXPECT_EQ(falling["direction"], falling["scheme"] == "orderly" ? "decrease" : "none");
+    }
     for (const json& t : rising["transitions"]) {
       EXPECT_EQ(t["control_signal_N"].get<double>(), t["from"].get<int>() * f_max);  // E23 unchanged
     }
