@@ -69,5 +69,23 @@ TEST(SimulatorAllocation, StepNeverAllocates) {
   }
 }
 
+TEST(SimulatorAllocation, SwitchingRulesNeverAllocate) {
+  // Hysteresis and dwell (X1-X4) are per-bundle state of fixed size; the under_eps lift
+  // switches often, inside the band too.
+  for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
+    SimulationConfig c;
+    c.truth = testing::LatexActuator();
+    c.controller_model = SpecForScenario(ModelScenario::kUnderEps, 1.0);
+    c.scheme = scheme;
+    c.trajectory = LiftTrajectory{0.0, 36.0 * std::numbers::pi / 180, 2.0};
+    c.switching = SwitchingRule{0.05, 0.02};
+    ClosedLoopSimulation simulation(c);
+    const long before = g_allocations.load();
+    while (!simulation.done()) simulation.Step(nullptr);
+    EXPECT_EQ(g_allocations.load() - before, 0) << SchemeName(scheme);
+    EXPECT_GT(simulation.Result().switches_plus, 0);
+  }
+}
+
 }  // namespace
 }  // namespace famvr

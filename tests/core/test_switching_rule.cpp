@@ -162,7 +162,7 @@ TEST(BundleSwitching, DwellPostponesDownSwitchesOnlyToExactlyTdAfterTheLastChang
       if (k >= 140) f = -1.0;                    // venting at once, inside the dwell
       if (k >= 150) f = 2.5 * f_max;             // up from vented at once
       if (k >= 151) f = 0.5 * f_max;             // down: waits until k = 150 + 50
-      states.push_back(rule.Command(model, spec, f, static_cast<double>(k) * Ts, nullptr).active_units);
+      states.push_back(rule.Command(model, spec, f, kStrain, static_cast<double>(k) * Ts, nullptr).active_units);
     }
     EXPECT_EQ(states[0], 1);
     EXPECT_EQ(states[9], 1);
@@ -179,8 +179,8 @@ TEST(BundleSwitching, DwellPostponesDownSwitchesOnlyToExactlyTdAfterTheLastChang
     EXPECT_EQ(states[200], 1);  // t_d after the change at k = 150
     // Without the dwell every down-switch happens at the demand's sample.
     BundleSwitching plain(SwitchingRule{});
-    EXPECT_EQ(plain.Command(model, spec, 2.5 * f_max, 0.0, nullptr).active_units, 3);
-    EXPECT_EQ(plain.Command(model, spec, 0.5 * f_max, Ts, nullptr).active_units, 1);
+    EXPECT_EQ(plain.Command(model, spec, 2.5 * f_max, kStrain, 0.0, nullptr).active_units, 3);
+    EXPECT_EQ(plain.Command(model, spec, 0.5 * f_max, kStrain, Ts, nullptr).active_units, 1);
   }
 }
 
