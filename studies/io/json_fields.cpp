@@ -13,6 +13,8 @@ nlohmann::json ReadJsonFile(const std::string& path) {
     return nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path + ": invalid JSON: " + e.what());
+  } catch (const nlohmann::json::out_of_range& e) {  // e.g. a number beyond double's range (1e999)
+    throw InputError(path + ": invalid JSON (a number is not finite as a double): " + e.what());
   }
 }
 

@@ -157,13 +157,13 @@ TEST_F(CliSwitching, BadRuleValuesExitTwoNamingTheField) {
     EXPECT_NE(r.err.find("famvr: error:"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("controller." + field), std::string::npos) << r.err;
   }
-  // Non-finite in a file: 1e999 parses as infinity.
+  // Non-finite in a file: 1e999 overflows double; the file is named (the parser stops before the field).
   {
     std::ofstream(Path("inf.json")) << R"({"actuator": ")" << kSource << R"(/data/latex_fam.json", "scheme": "batch",
       "controller": {"min_dwell_s": 1e999}, "trajectory": {"theta_start_deg": 0, "theta_end_deg": 10, "duration_s": 1}})";
     const auto r = RunFamvr("simulate --study '" + Path("inf.json") + "' --out '" + Path("bad_out") + "'");
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_NE(r.err.find("min_dwell_s"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("famvr: error: " + Path("inf.json")), std::string::npos) << r.err;
   }
   for (const std::string& flag : {"--hysteresis -0.1", "--hysteresis 1", "--hysteresis nan", "--hysteresis inf",
                                   "--min-dwell-s -1", "--min-dwell-s nan", "--min-dwell-s inf"}) {
