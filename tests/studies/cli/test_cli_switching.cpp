@@ -165,13 +165,14 @@ TEST_F(CliSwitching, BadRuleValuesExitTwoNamingTheField) {
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.err.find("famvr: error: " + Path("inf.json")), std::string::npos) << r.err;
   }
-  for (const std::string& flag : {"--hysteresis -0.1", "--hysteresis 1", "--hysteresis nan", "--hysteresis inf",
-                                  "--min-dwell-s -1", "--min-dwell-s nan", "--min-dwell-s inf"}) {
+  for (const std::string& flag :
+       std::vector<std::string>{"--hysteresis -0.1", "--hysteresis 1", "--hysteresis nan", "--hysteresis inf",
+                                "--min-dwell-s -1", "--min-dwell-s nan", "--min-dwell-s inf"}) {
     const auto r = RunFamvr("simulate --study studies/fig10.json " + flag + " --out '" + Path("bad_out") + "'");
     EXPECT_EQ(r.exit_code, 2) << flag;
     EXPECT_NE(r.err.find(flag.substr(0, flag.find(' '))), std::string::npos) << flag << ": " << r.err;
   }
-  for (const std::string& cmd : {"control-map", "transition-map"}) {
+  for (const std::string& cmd : std::vector<std::string>{"control-map", "transition-map"}) {
     const auto r = RunFamvr(cmd + " --hysteresis 1 --out '" + Path("bad_map") + "'");
     EXPECT_EQ(r.exit_code, 2) << cmd;
     EXPECT_NE(r.err.find("--hysteresis"), std::string::npos) << r.err;
@@ -310,7 +311,7 @@ TEST_F(CliSwitching, HysteresisDesignCurveIsTheChatterThresholdBySimulation) {
   // famvr simulate, independently: at h no member chatters, at the largest chattering value one does.
   for (const auto& [value, expect_chatter] : std::vector<std::pair<double, bool>>{{h, false}, {below, true}}) {
     bool any = false;
-    for (const std::string& scheme : {"batch", "orderly"}) {
+    for (const std::string& scheme : std::vector<std::string>{"batch", "orderly"}) {
       std::ostringstream flags;
       flags.precision(17);
       flags << " --scheme " << scheme << " --s-eps 0.9 --hysteresis " << value;
