@@ -22,6 +22,7 @@ add_library(famvr_commands
   cmd_merge.cpp
   cmd_tune.cpp
   cmd_tune_csf.cpp
+  cmd_anti_chatter.cpp
   cmd_reproduce.cpp
   cmd_export.cpp
 )
