@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterTuneCsfCommand(app);
   famvr::cli::RegisterAntiChatterCommand(app);
   famvr::cli::RegisterReproduceCommand(app);
+  famvr::cli::RegisterExportCommand(app);
 
   try {
     app.parse(argc, argv);
