@@ -37,9 +37,15 @@ build: deps $(BUILD_DIR)/CMakeCache.txt
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
+# PREV_FAMVR: the previous main's famvr for the side-by-side fig11 benchmark (issue 12);
+# empty: bench/compare_previous_main.py builds it from commit 4a1833d in a temporary worktree.
+PREV_FAMVR ?=
+
 bench: build
 	$(BUILD_DIR)/bench/famvr_bench
 	$(BUILD_DIR)/bench/famvr_sweep_bench
+	$(PLOT_PYTHON) bench/compare_previous_main.py --famvr $(BUILD_DIR)/famvr --build-dir $(abspath $(BUILD_DIR)) \
+	  $(if $(PREV_FAMVR),--previous $(PREV_FAMVR))
 
 # Only the famvr program is needed (the tests and benchmarks are built by `make test` / `make bench`).
 reproduce: deps $(BUILD_DIR)/CMakeCache.txt

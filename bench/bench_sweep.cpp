@@ -3,7 +3,8 @@
 // 20, 30, 40 deg, batch / orderly / SEMU: 84 lifts) through the real sweep
 // driver (OpenMP, partial file, result tables), on 1 thread and on all
 // threads; prints the speed-up and the parallel efficiency at the end.
-// The time is the driver's evaluation wall time (configurations parsed before).
+// The time is the driver's evaluation wall time (each point's configuration is
+// built when it is evaluated, as in famvr sweep).
 
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -52,7 +53,6 @@ std::map<int, Rate> best;  // by thread count (the best repetition: least distur
 
 void BM_SweepFig11Subset(benchmark::State& state) {
   static const famvr::SimulationSweepStudy study = Fig11Subset();
-  static const std::vector<famvr::SimulationConfig> configs = famvr::ShardConfigs(study, {});
   const int threads = state.range(0) > 0 ? static_cast<int>(state.range(0)) : omp_get_max_threads();
   const std::string dir = (std::filesystem::temp_directory_path() /
                            ("famvr_sweep_bench_" + std::to_string(::getpid()) + "_" + std::to_string(threads)))
@@ -65,7 +65,7 @@ void BM_SweepFig11Subset(benchmark::State& state) {
     options.threads = threads;
     options.progress = false;
     const double cpu_start = ProcessCpuSeconds();
-    const famvr::SweepResult r = famvr::RunSimulationSweep(study, configs, options);
+    const famvr::SweepResult r = famvr::RunCheckedSimulationSweep(study, options);
     const double cpu_s = ProcessCpuSeconds() - cpu_start;
     state.SetIterationTime(r.wall_s);
     steps += r.steps;

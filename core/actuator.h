@@ -168,6 +168,13 @@ class Actuator {
   /// F and dF/dP at (P, eps), by forward-mode automatic differentiation of Force.
   double ForceWithPressureDerivative(double pressure_pa, double strain, double* dforce_dpressure) const;
 
+  /// F and dF/dP at (P, eps) in closed form (the pressure solve's Newton step; the
+  /// same F as Force, a derivative equal to ForceWithPressureDerivative's to round-off).
+  /// Unbuckled (E26), with s = 1 - kappa_eps(P) eps (E15; s = 1 - eps for eps < 0):
+  ///   dF/dP = F_fit'(P) (a s^2 - b) / (a - b) + F_fit(P) / (a - b) 2 a s ds/dP,
+  ///   ds/dP = eps_ideal eps eps_fit'(P) / eps_fit(P)^2   (0 for eps < 0).
+  double ForceAndPressureDerivative(double pressure_pa, double strain, double* dforce_dpressure) const;
+
   /// True when the FAM produces no force: P <= 0 or eps >= eps_fit(P)   (E26).
   bool Buckled(double pressure_pa, double strain) const {
     return !(pressure_pa > 0.0) || !(strain < FreeStrain(pressure_pa));

@@ -86,6 +86,12 @@ class ArmPlant {
   T AngularAcceleration(const T& theta_rad, const T& omega_rad_per_s, const T& actuator_torque_n_m) const {
     return (actuator_torque_n_m + ExternalTorque(theta_rad) - damping_ * omega_rad_per_s) / inertia_;
   }
+  /// E1 with cos(theta) given (evaluated once and shared, see the simulator).
+  double AngularAccelerationFromCos(double cos_theta, double omega_rad_per_s, double actuator_torque_n_m) const {
+    return (actuator_torque_n_m + -gravity_ * cos_theta - damping_ * omega_rad_per_s) / inertia_;
+  }
+  /// U_g = (m_arm g L / 2 + M_ext g L) cos(theta) / r_pulley   (E18) [N], cos(theta) given.
+  double GravityCompensationForceFromCos(double cos_theta) const { return gravity_ * cos_theta / r_; }
   /// Kinetic plus gravitational potential energy, I theta'^2 / 2 + A sin(theta)
   /// with A the amplitude of E3 (tau_ext = -dU/dtheta) [J].
   double MechanicalEnergyJ(const ArmState& state) const {

@@ -50,6 +50,9 @@ class FitCurve {
   /// c_SF of MODEL.md section 7).
   FitCurve Scaled(double factor) const;
 
+  /// Same model and coefficients (so the same function of P).
+  bool operator==(const FitCurve&) const = default;
+
  private:
   FitModel model_ = FitModel::kPolynomial;
   int size_ = 1;  // default: the zero polynomial

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "core/actuator.h"
+#include "core/pressure_inversion.h"
 
 namespace famvr {
 
@@ -45,12 +46,34 @@ struct BundleCommand {
 /// Bundle configuration shared by every sample.
 struct BundleSpec {
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
-  int units = 3;                 ///< N
+  int units = 3;                      ///< N
   double supply_pressure_pa = 600e3;  ///< P_sys
 };
 
 /// n = min(N, max(1, ceil(F_des / F_max))), n = N if F_max <= 0   (E23)
 int RecruitmentState(double desired_force_n, double max_unit_force_n, int units);
+
+/// The controller's model of one bundle with its pressure-only terms at P_sys
+/// computed once: P_sys is constant for a run, so F_max = F_c(P_sys, eps) (E22)
+/// at any strain costs a few multiplications. Built once per simulation.
+struct BundleModel {
+  BundleModel(const Actuator& controller_model, const BundleSpec& bundle_spec)
+      : model(controller_model),
+        spec(bundle_spec),
+        at_supply(controller_model.AtPressure(bundle_spec.supply_pressure_pa)) {}
+  /// F_max = F_c(P_sys, eps)   (E22)
+  double MaxUnitForce(double strain) const { return model.Force(at_supply, strain); }
+
+  Actuator model;                   ///< F_c
+  BundleSpec spec;                  ///< scheme, N, P_sys
+  PressureTerms<double> at_supply;  ///< F_c's pressure-only terms at P_sys
+};
+
+/// CommandBundle of the simulation step: E22 once, the pressure solve
+/// warm-started from `warm_start` (this bundle's previous samples), which is
+/// updated with this sample's outcome.
+BundleCommand CommandBundle(const BundleModel& bundle, double desired_force_n, double strain,
+                            PressureWarmStart& warm_start);
 
 /// Turns a desired bundle force into MU pressures with the controller's model
 /// (E20, E22-E25). desired_force_n <= 0 (or NaN) vents every MU. The pressure
@@ -96,6 +119,10 @@ struct BundleForceTerms {
 };
 
 BundleForceTerms MakeBundleForceTerms(const Actuator& actuator, const BundleCommand& command);
+/// The same with the actuator's terms at P_sys given (computed once per run):
+/// a MU at P_sys (orderly's n-1, or a saturated command) takes them as they are.
+BundleForceTerms MakeBundleForceTerms(const Actuator& actuator, const BundleCommand& command,
+                                      const PressureTerms<double>& at_supply);
 
 /// F_bundle = n_c F(P_act, eps) + n_s F(P_sys, eps)   (E27 batch/SEMU, E28 orderly)
 inline double BundleForce(const Actuator& actuator, const BundleForceTerms& terms, double strain) {

@@ -17,10 +17,11 @@ long SampleCount(const LiftTrajectory& trajectory, double Ts_s) {
 
 ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
     : config_(config),
-      model_(BuildControllerModel(config.truth, config.controller_model)),
+      controller_(BuildControllerModel(config.truth, config.controller_model),
+                  BundleSpec{config.scheme, config.arm.units_per_bundle, config.arm.P_sys_Pa}),
+      truth_at_supply_(config.truth.AtPressure(config.arm.P_sys_Pa)),
       plant_(config.arm, config.truth.geometry().l0_m),
       volume_(config.truth.geometry()),
-      spec_{config.scheme, config.arm.units_per_bundle, config.arm.P_sys_Pa},
       pid_(config.gains, config.Ts_s),
       p_sys_(config.arm.P_sys_Pa),
       total_steps_(SampleCount(config.trajectory, config.Ts_s)) {
@@ -32,7 +33,7 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
   switching_.transitions.reserve(256);
 }
 
-ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double t_s, const OdeState& y) const {
+ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double t_s, const OdeState& y, double cos_theta) const {
   const BundleStrains strains = plant_.Strains(y.theta);
   const double force_plus = BundleForce(config_.truth, terms_plus_, strains.plus);     // E27, E28
   const double force_minus = BundleForce(config_.truth, terms_minus_, strains.minus);  // E27, E28
@@ -40,7 +41,7 @@ ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double t_s, cons
   const double strain_rate_plus = plant_.StrainRatePlus(y.omega);
   OdeState dy;
   dy.theta = y.omega;
-  dy.omega = plant_.AngularAcceleration(y.theta, y.omega, torque);                     // E1, E3
+  dy.omega = plant_.AngularAccelerationFromCos(cos_theta, y.omega, torque);            // E1, E3
   dy.work_out = MechanicalPowerW(torque, plant_.rotational_damping_N_m_s(), y.omega);  // E9, E10
   dy.energy_in = SupplyPowerW(volume_, p_sys_, connected_plus_, strains.plus, strain_rate_plus) +
                  SupplyPowerW(volume_, p_sys_, connected_minus_, strains.minus, -strain_rate_plus);  // E6
@@ -56,18 +57,20 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
   max_abs_error_ = std::max(max_abs_error_, std::abs(error));
 
   // Controller (E17-E19, E21) and recruitment with the controller's model (E20, E22-E25).
-  const double total_force = pid_.Update(error) + GravityCompensationForce(config_.arm, state_.theta_rad);
+  // cos(theta_k) serves U_g (E18) and the first RK4 stage's tau_ext (E3).
+  const double cos_theta_k = std::cos(state_.theta_rad);
+  const double total_force = pid_.Update(error) + plant_.GravityCompensationForceFromCos(cos_theta_k);
   const BundleDemand demand = SplitBundleForce(total_force, plant_.Strains(state_.theta_rad));
-  // Warm start from the previous sample's command (CommandBundle copies what it needs first).
-  command_plus_ = CommandBundle(model_, spec_, demand.force_plus_n, demand.strains.plus, &command_plus_);
-  command_minus_ = CommandBundle(model_, spec_, demand.force_minus_n, demand.strains.minus, &command_minus_);
+  // Pressure solves warm-started from each bundle's previous samples.
+  command_plus_ = CommandBundle(controller_, demand.force_plus_n, demand.strains.plus, warm_plus_);
+  command_minus_ = CommandBundle(controller_, demand.force_minus_n, demand.strains.minus, warm_minus_);
   solves_ += (demand.force_plus_n > 0.0) + (demand.force_minus_n > 0.0);
   unreachable_ += !command_plus_.reachable || !command_minus_.reachable;
 
   // Sample-and-hold: the pressure-only factors of the true actuator's force are
   // computed once per sample, outside the RK4 stages.
-  terms_plus_ = MakeBundleForceTerms(config_.truth, command_plus_);
-  terms_minus_ = MakeBundleForceTerms(config_.truth, command_minus_);
+  terms_plus_ = MakeBundleForceTerms(config_.truth, command_plus_, truth_at_supply_);
+  terms_minus_ = MakeBundleForceTerms(config_.truth, command_minus_, truth_at_supply_);
   connected_plus_ = command_plus_.ConnectedUnits();
   connected_minus_ = command_minus_.ConnectedUnits();
   switching_.Observe(t_k, command_plus_.active_units, command_minus_.active_units);
@@ -80,10 +83,10 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
     sample.theta_rad = state_.theta_rad;
     sample.omega_rad_per_s = state_.omega_rad_per_s;
     sample.F_tot_n = total_force;
-    sample.units = spec_.units;
+    sample.units = controller_.spec.units;
     sample.n_plus = command_plus_.active_units;
     sample.n_minus = command_minus_.active_units;
-    for (int i = 0; i < spec_.units; ++i) {
+    for (int i = 0; i < controller_.spec.units; ++i) {
       sample.P_plus_pa[i] = command_plus_.UnitPressure(i);
       sample.P_minus_pa[i] = command_minus_.UnitPressure(i);
     }
@@ -99,10 +102,11 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
       return OdeState{y.theta + a * d.theta, y.omega + a * d.omega, y.work_out + a * d.work_out,
                       y.energy_in + a * d.energy_in, y.iae + a * d.iae};
     };
-    const OdeState k1 = Derivative(t, y);
-    const OdeState k2 = Derivative(t + 0.5 * h, axpy(k1, 0.5 * h));
-    const OdeState k3 = Derivative(t + 0.5 * h, axpy(k2, 0.5 * h));
-    const OdeState k4 = Derivative(t + h, axpy(k3, h));
+    const auto at = [this](double t_s, const OdeState& y_s) { return Derivative(t_s, y_s, std::cos(y_s.theta)); };
+    const OdeState k1 = s == 0 ? Derivative(t, y, cos_theta_k) : at(t, y);  // y = theta_k at s = 0
+    const OdeState k2 = at(t + 0.5 * h, axpy(k1, 0.5 * h));
+    const OdeState k3 = at(t + 0.5 * h, axpy(k2, 0.5 * h));
+    const OdeState k4 = at(t + h, axpy(k3, h));
     const double w = h / 6.0;
     y.theta += w * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta);
     y.omega += w * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega);

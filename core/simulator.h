@@ -97,13 +97,15 @@ class ClosedLoopSimulation {
   struct OdeState {
     double theta, omega, work_out, energy_in, iae;
   };
-  OdeState Derivative(double t_s, const OdeState& y) const;
+  /// The right-hand side at (t, y); cos_theta = cos(y.theta) (E3), which the first
+  /// RK4 stage shares with the gravity compensation of the same sample (E18).
+  OdeState Derivative(double t_s, const OdeState& y, double cos_theta) const;
 
   SimulationConfig config_;
-  Actuator model_;
+  BundleModel controller_;                 ///< the controller's model F_c with its terms at P_sys (E22)
+  PressureTerms<double> truth_at_supply_;  ///< the true actuator's terms at P_sys (orderly's n-1 MUs)
   ArmPlant plant_;
   FamVolumeRate volume_;
-  BundleSpec spec_;
   PidController pid_;
   double p_sys_;
   long total_steps_;
@@ -113,6 +115,7 @@ class ClosedLoopSimulation {
   double work_out_ = 0.0, energy_in_ = 0.0, iae_ = 0.0, max_abs_error_ = 0.0;
   // Held over the current sample.
   BundleCommand command_plus_, command_minus_;
+  PressureWarmStart warm_plus_, warm_minus_;  ///< each bundle's previous solved pressures
   BundleForceTerms terms_plus_, terms_minus_;
   double connected_plus_ = 0.0, connected_minus_ = 0.0;
   SwitchingStats switching_;

@@ -36,31 +36,33 @@ void RunSweepCommand(const SweepCommandOptions& o) {
   options.shard = ParseSweepShard(o.shard);
   options.progress_terminal = ProgressReporter::StderrIsTerminal();
 
-  // Points whose trajectory the arm cannot hold statically at P_sys (the lift is
-  // still simulated; the bundle saturates): one warning for the whole sweep.
-  const std::vector<SimulationConfig> configs = ShardConfigs(study, options.shard);
+  // One pass over the shard validates every point before any is simulated (keeping
+  // no configuration) and finds the points whose trajectory the arm cannot hold
+  // statically at P_sys (the lift is still simulated; the bundle saturates): one
+  // warning for the whole sweep.
+  size_t shard_points = 0;
   size_t short_points = 0;
   std::string first_short;
-  for (size_t i = 0; i < configs.size(); ++i) {
-    const auto shortfall = FindStaticHoldShortfall(configs[i]);
-    if (!shortfall) continue;
+  CheckShardConfigs(study, options.shard, [&](size_t point, const SimulationConfig& config) {
+    ++shard_points;
+    const auto shortfall = FindStaticHoldShortfall(config);
+    if (!shortfall) return;
     if (short_points++ == 0) {
-      const size_t point = static_cast<size_t>(options.shard.index) + i * static_cast<size_t>(options.shard.count);
       first_short = "point " + std::to_string(point) + " (" +
                     SweepPointText(study.space.fields, study.space.points[point]) + ") needs " +
                     FormatNumber(shortfall->required_force_n) +
                     " N at theta = " + FormatNumber(shortfall->theta_rad * kRadToDeg) + " deg, the bundle gives " +
                     FormatNumber(shortfall->available_force_n) + " N";
     }
-  }
+  });
   const bool root = MpiSession::is_root();  // rank 0 alone talks (issue 9)
   if (root && short_points > 0) {
-    std::cerr << "famvr: warning: " << short_points << " of " << configs.size()
+    std::cerr << "famvr: warning: " << short_points << " of " << shard_points
               << " points cannot hold the arm statically at P_sys; first: " << first_short << "\n";
   }
 
   if (root) {
-    std::cerr << "famvr: sweep: " << study.file << ": " << configs.size() << " points"
+    std::cerr << "famvr: sweep: " << study.file << ": " << shard_points << " points"
               << (options.shard.count > 1
                       ? " (shard " + options.shard.Text() + " of " + std::to_string(study.space.size()) + ")"
                       : std::string())
@@ -68,7 +70,7 @@ void RunSweepCommand(const SweepCommandOptions& o) {
               << options.threads << " thread" << (options.threads == 1 ? "" : "s") << " -> " << o.out_dir << "\n";
   }
   options.progress = root;
-  const SweepResult result = RunSimulationSweep(study, configs, options);
+  const SweepResult result = RunCheckedSimulationSweep(study, options);
   if (root) {
     std::cerr << "famvr: " << result.BriefReport() << "\n"
               << "famvr: sweep: wrote " << o.out_dir << "/results.csv and " << o.out_dir << "/results.json\n";

@@ -1,5 +1,6 @@
 #include "studies/io/actuator_file.h"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -61,7 +62,8 @@ FitCurve ParseFitCurve(const FieldReader& fit) {
     return FitCurve::Polynomial(c);
   }
   if (model == "log") {
-    if (c.size() != 2) fit.Fail("coefficients", "the log model needs [c1, c2], got " + std::to_string(c.size()) + " values");
+    if (c.size() != 2)
+      fit.Fail("coefficients", "the log model needs [c1, c2], got " + std::to_string(c.size()) + " values");
     if (!(c[1] > 0.0)) fit.Fail("coefficients", "the log model needs c2 > 0, got " + JsonValueText(c[1]));
     return FitCurve::Logarithmic(c[0], c[1]);
   }
@@ -75,8 +77,46 @@ nlohmann::json FitCurveToJson(const FitCurve& fit) {
   return j;
 }
 
+namespace {
+
+/// The fits that passed ValidateFitIncreasing lately, per thread. The check is a
+/// pure function of (fit, p_max, upper bound), and a sweep parses the same actuator
+/// at every point: a repeated check is then one comparison instead of 4096
+/// evaluations. Only passes are remembered (a failure throws each time, with its message).
+class PassedFitChecks {
+ public:
+  bool Contains(const FitCurve& fit, double p_max_pa, double upper_bound) const {
+    for (int i = 0; i < count_; ++i) {
+      const Entry& e = entries_[i];
+      if (e.fit == fit && e.p_max_pa == p_max_pa && e.upper_bound == upper_bound) return true;
+    }
+    return false;
+  }
+  void Insert(const FitCurve& fit, double p_max_pa, double upper_bound) {
+    entries_[next_] = {fit, p_max_pa, upper_bound};
+    next_ = (next_ + 1) % kEntries;
+    if (count_ < kEntries) ++count_;
+  }
+
+ private:
+  struct Entry {
+    FitCurve fit;
+    double p_max_pa = 0.0;
+    double upper_bound = 0.0;
+  };
+  static constexpr int kEntries = 8;  // an actuator has two fits; a few actuators per study
+  std::array<Entry, kEntries> entries_{};
+  int count_ = 0;
+  int next_ = 0;
+};
+
+thread_local PassedFitChecks passed_fit_checks;
+
+}  // namespace
+
 void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bound, const FieldReader& where,
                            std::string_view key, std::string_view symbol) {
+  if (passed_fit_checks.Contains(fit, p_max_pa, upper_bound)) return;
   constexpr int kGrid = 4096;
   double previous = fit(0.0);
   for (int i = 1; i <= kGrid; ++i) {
@@ -100,6 +140,7 @@ void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bo
     }
     previous = y;
   }
+  passed_fit_checks.Insert(fit, p_max_pa, upper_bound);
 }
 
 ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file) {
@@ -116,7 +157,8 @@ ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file)
   g.alpha0_rad = top.NumberInRange("alpha0_deg", 0.0, kMagicAngleDeg) * std::numbers::pi / 180.0;
 
   const std::vector<double> range = top.NumberArray("pressure_range_Pa");
-  if (range.size() != 2) top.Fail("pressure_range_Pa", "expected [lo, hi], got " + JsonValueText(top.Get("pressure_range_Pa")));
+  if (range.size() != 2)
+    top.Fail("pressure_range_Pa", "expected [lo, hi], got " + JsonValueText(top.Get("pressure_range_Pa")));
   if (!(range[0] >= 0.0 && range[1] > range[0])) {
     top.Fail("pressure_range_Pa", "expected 0 <= lo < hi, got " + JsonValueText(top.Get("pressure_range_Pa")));
   }

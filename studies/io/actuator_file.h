@@ -34,7 +34,9 @@ ActuatorData LoadActuatorFile(const std::string& path);
 nlohmann::json ActuatorToJson(const ActuatorData& data);
 
 /// Throws unless `fit` is positive and strictly increasing on (0, p_max_pa]
-/// (checked on a fine grid), and below `upper_bound` there.
+/// (checked on a grid of 4096 pressures), and below `upper_bound` there. A check that
+/// passed is remembered per thread (it is a pure function of its arguments), so the
+/// same fit validated again, as a sweep does at every point, costs a comparison.
 void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bound, const FieldReader& where,
                            std::string_view key, std::string_view symbol);
 

@@ -75,44 +75,54 @@ std::vector<double> SimulationSweepMetricValues(const SimulationResult& r) {
           static_cast<double>(r.steps)};
 }
 
-std::vector<SimulationConfig> ShardConfigs(const SimulationSweepStudy& study, const SweepShard& shard) {
+namespace {
+
+void ValidateShard(const SweepShard& shard) {
   if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count) {
     throw InputError("sweep: invalid shard " + shard.Text() + " (K/M needs 0 <= K < M)");
   }
-  std::vector<SimulationConfig> configs;
+}
+
+}  // namespace
+
+SimulationConfig PointConfig(const SimulationSweepStudy& study, size_t point) {
   const SweepSpace& space = study.space;
-  for (size_t p = static_cast<size_t>(shard.index); p < space.size(); p += static_cast<size_t>(shard.count)) {
-    const std::string where =
-        study.file + " point " + std::to_string(p) + " (" + SweepPointText(space.fields, space.points[p]) + ")";
-    configs.push_back(ParseSimulationConfig(StudyAtPoint(study.base, space.fields, space.points[p]), where));
+  const std::vector<nlohmann::json>& values = space.points.at(point);
+  const std::string where =
+      study.file + " point " + std::to_string(point) + " (" + SweepPointText(space.fields, values) + ")";
+  return ParseSimulationConfig(StudyAtPoint(study.base, space.fields, values), where);
+}
+
+void CheckShardConfigs(const SimulationSweepStudy& study, const SweepShard& shard, const ShardConfigVisitor& visit) {
+  ValidateShard(shard);
+  const size_t stride = static_cast<size_t>(shard.count);
+  for (size_t p = static_cast<size_t>(shard.index); p < study.space.size(); p += stride) {
+    const SimulationConfig config = PointConfig(study, p);
+    if (visit) visit(p, config);
   }
+}
+
+std::vector<SimulationConfig> ShardConfigs(const SimulationSweepStudy& study, const SweepShard& shard) {
+  std::vector<SimulationConfig> configs;
+  CheckShardConfigs(study, shard, [&configs](size_t, const SimulationConfig& config) { configs.push_back(config); });
   return configs;
 }
 
 SweepResult RunSimulationSweep(const SimulationSweepStudy& study, SweepOptions options) {
-  const std::vector<SimulationConfig> configs = ShardConfigs(study, options.shard);
-  return RunSimulationSweep(study, configs, std::move(options));
+  CheckShardConfigs(study, options.shard);
+  return RunCheckedSimulationSweep(study, std::move(options));
 }
 
-SweepResult RunSimulationSweep(const SimulationSweepStudy& study, const std::vector<SimulationConfig>& configs,
-                               SweepOptions options) {
-  const size_t shard_points =
-      options.shard.count >= 1 && options.shard.index >= 0 && options.shard.index < options.shard.count
-          ? (study.space.size() + options.shard.count - 1 - options.shard.index) / options.shard.count
-          : 0;
-  if (configs.size() != shard_points) {
-    throw std::logic_error("RunSimulationSweep: " + std::to_string(configs.size()) + " configurations for shard " +
-                           options.shard.Text() + " of " + std::to_string(study.space.size()) + " points");
-  }
-  const size_t first = static_cast<size_t>(options.shard.index);
-  const size_t stride = static_cast<size_t>(options.shard.count);
+SweepResult RunCheckedSimulationSweep(const SimulationSweepStudy& study, SweepOptions options) {
+  ValidateShard(options.shard);
   options.space = study.space;
   options.metrics = SimulationSweepMetrics();
   options.steps_metric = "steps";
   options.study_id = study.study_id;
   options.study_file = study.file;
-  options.evaluate = [&configs, first, stride](size_t point, const std::vector<nlohmann::json>&) {
-    return SimulationSweepMetricValues(Simulate(configs[(point - first) / stride]));
+  // The configuration is built when the point is evaluated and dropped after it.
+  options.evaluate = [&study](size_t point, const std::vector<nlohmann::json>&) {
+    return SimulationSweepMetricValues(Simulate(PointConfig(study, point)));
   };
   return RunSweep(options);
 }

@@ -10,9 +10,15 @@
 // The study without its space (the "base") must be a valid simulation study on
 // its own; every point sets its swept fields on the base (SetStudyField) and is
 // parsed by ParseSimulationConfig, so a swept field is validated exactly as the
-// same field in `famvr simulate`. All points of a shard are parsed before any
-// is simulated: a bad point fails the run before it starts.
+// same field in `famvr simulate`. All points of a shard are validated before any
+// is simulated (a bad point fails the run before it starts), by a pass that keeps
+// no configuration; each point's configuration is built again when the point is
+// evaluated, so a sweep's memory does not grow with its points beyond the result
+// table. What is the same at every point is not recomputed: the actuator's fit
+// check is remembered per distinct fit (ValidateFitIncreasing), and a simulation
+// builds its P_sys terms once (ClosedLoopSimulation).
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -47,16 +53,31 @@ const std::vector<SweepMetric>& SimulationSweepMetrics();
 /// (efficiency E5 is NaN when E_in = 0).
 std::vector<double> SimulationSweepMetricValues(const SimulationResult& result);
 
-/// The configurations of the points of `shard` (points K, K + M, ...), in
-/// order. Throws InputError naming the file and the point, or for an invalid shard.
+/// The configuration of point `point` of the space. Throws InputError naming the
+/// file and the point ("fig11.json point 7 (trajectory.duration_s=0.1, ...)").
+SimulationConfig PointConfig(const SimulationSweepStudy& study, size_t point);
+
+/// Receives each point's configuration during CheckShardConfigs (the point's index
+/// in the space); the configuration is dropped after the call.
+using ShardConfigVisitor = std::function<void(size_t point, const SimulationConfig& config)>;
+
+/// Validates the points of `shard` (points K, K + M, ...) in order, keeping none:
+/// PointConfig of each, passed to `visit` if given. Throws InputError for the first
+/// bad point, or for an invalid shard.
+void CheckShardConfigs(const SimulationSweepStudy& study, const SweepShard& shard,
+                       const ShardConfigVisitor& visit = {});
+
+/// All configurations of the points of `shard`, in order (for tests and small
+/// studies: the sweep itself never holds them). Throws as CheckShardConfigs.
 std::vector<SimulationConfig> ShardConfigs(const SimulationSweepStudy& study, const SweepShard& shard);
 
 /// Runs the sweep of `study` with `options` (out_dir, threads, resume, shard,
 /// progress); fills options' space, metrics, evaluator and study identity.
-/// `shard_configs` are ShardConfigs(study, options.shard).
-SweepResult RunSimulationSweep(const SimulationSweepStudy& study, const std::vector<SimulationConfig>& shard_configs,
-                               SweepOptions options);
-/// The same, parsing the shard's configurations first.
+/// Validates every point first (CheckShardConfigs), then evaluates each with the
+/// configuration built when it is evaluated.
 SweepResult RunSimulationSweep(const SimulationSweepStudy& study, SweepOptions options);
+/// The same for a shard the caller has validated already with CheckShardConfigs
+/// (famvr sweep, which looks at every configuration once for its warnings).
+SweepResult RunCheckedSimulationSweep(const SimulationSweepStudy& study, SweepOptions options);
 
 }  // namespace famvr

@@ -151,6 +151,26 @@ TEST(PressureDerivative, AutodiffMatchesFiniteDifferences) {
   }
 }
 
+TEST(PressureDerivative, ClosedFormMatchesAutodiff) {
+  // Two independent methods for dF/dP of E15: the hand-derived closed form (used by
+  // the pressure solve) against forward-mode autodiff through the same force model,
+  // over extension (kappa_eps = 1), contraction and pressures near the threshold.
+  const Actuator actuator = LatexActuator();
+  int compared = 0;
+  for (double p = 10e3; p <= 700e3; p += 10e3) {
+    for (double eps : {-0.15, -0.01, 0.0, 0.02, 0.1, 0.2, 0.3}) {
+      double closed = -1.0, autodiff = -1.0;
+      const double f = actuator.ForceAndPressureDerivative(p, eps, &closed);
+      EXPECT_EQ(f, actuator.Force(p, eps)) << p << " " << eps;  // the same arithmetic as Force
+      actuator.ForceWithPressureDerivative(p, eps, &autodiff);
+      EXPECT_NEAR(closed, autodiff, 1e-12 * std::abs(autodiff) + 1e-18) << p << " " << eps;
+      if (actuator.Buckled(p, eps)) EXPECT_EQ(closed, 0.0);
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 70 * 7);
+}
+
 TEST(PressureInversion, RoundTripOverExtensionContractionAndBuckledRegion) {
   const Actuator actuator = LatexActuator();
   const double p_sys = kSupplyPressurePa;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/controller_model.h"
 #include "tests/support/test_fixtures.h"
 
@@ -93,6 +95,45 @@ TEST(Recruitment, WarmStartGivesTheSameAnswer) {
   previous.controlled_pressure_pa *= 1.05;
   const BundleCommand warm = CommandBundle(actuator, spec, 150.0, 0.12, &previous);
   EXPECT_NEAR(warm.controlled_pressure_pa, cold.controlled_pressure_pa, 1e-9 * cold.controlled_pressure_pa);
+}
+
+TEST(Recruitment, ExtrapolatedWarmStartGivesTheSameAnswer) {
+  // The simulation step's CommandBundle (P_sys terms cached, warm start extrapolated
+  // from the last two samples) agrees with the cold solve of the studies' CommandBundle,
+  // for every scheme along a smoothly varying demand with state changes in between.
+  const Actuator actuator = LatexActuator();
+  for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly, RecruitmentScheme::kSemu}) {
+    const BundleSpec spec{scheme, 3, kSupplyPressurePa};
+    const BundleModel bundle(actuator, spec);
+    PressureWarmStart warm;
+    int solved = 0;
+    for (int k = 0; k < 400; ++k) {
+      const double eps = 0.12 + 0.03 * std::sin(0.01 * k);
+      const double desired = 20.0 + 2.0 * k;  // 20 ... 818 N: from 1 to 3 MUs and saturation
+      const BundleCommand cold = CommandBundle(actuator, spec, desired, eps);
+      const BundleCommand fast = CommandBundle(bundle, desired, eps, warm);
+      EXPECT_EQ(fast.active_units, cold.active_units) << k;
+      EXPECT_EQ(fast.supply_units, cold.supply_units) << k;
+      EXPECT_EQ(fast.reachable, cold.reachable) << k;
+      EXPECT_NEAR(fast.controlled_pressure_pa, cold.controlled_pressure_pa, 1e-9 * cold.controlled_pressure_pa) << k;
+      solved += fast.reachable && fast.controlled_pressure_pa < kSupplyPressurePa;
+    }
+    EXPECT_GT(solved, 100) << SchemeName(scheme);
+  }
+}
+
+TEST(Recruitment, WarmStartExtrapolatesTheLastTwoSolvedPressures) {
+  PressureWarmStart warm;
+  EXPECT_EQ(warm.Guess(2), -1.0);  // nothing solved yet
+  warm.Record(2, true, 300e3);
+  EXPECT_EQ(warm.Guess(2), 300e3);
+  EXPECT_EQ(warm.Guess(1), -1.0);  // another state
+  warm.Record(2, true, 310e3);
+  EXPECT_EQ(warm.Guess(2), 320e3);  // 2 P_{k-1} - P_{k-2}
+  warm.Record(2, false, 600e3);     // saturated: restart
+  EXPECT_EQ(warm.Guess(2), -1.0);
+  warm.Record(3, true, 200e3);
+  EXPECT_EQ(warm.Guess(3), 200e3);
 }
 
 TEST(ControllerModel, ScenarioScales) {
