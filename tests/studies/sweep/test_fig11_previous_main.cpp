@@ -26,7 +26,7 @@ namespace {
 /// The reference CSV without its '#' provenance lines: header, then one row per point.
 std::vector<std::vector<std::string>> ReferenceTable() {
   std::vector<std::vector<std::string>> rows;
-  for (auto& row : ReadCsv(std::string(FAMVR_SOURCE_DIR) + "/tests/data/fig11_results_4a1833d.csv")) {
+  for (auto& row : testing::ReadCsv(std::string(FAMVR_SOURCE_DIR) + "/tests/data/fig11_results_4a1833d.csv")) {
     if (!row.empty() && !row[0].empty() && row[0][0] == '#') continue;
     rows.push_back(std::move(row));
   }
@@ -42,7 +42,7 @@ TEST(Fig11PreviousMain, EveryPointAgreesWithCommit4a1833d) {
   const SimulationSweepStudy study = LoadSimulationSweepStudy(std::string(FAMVR_SOURCE_DIR) + "/studies/fig11.json");
   ASSERT_EQ(reference.size(), study.space.size() + 1);  // header + 1200 points
 
-  const std::string dir = UniqueTempPath("famvr_fig11_prev_", "sweep");
+  const std::string dir = testing::UniqueTempPath("famvr_fig11_prev_", "sweep");
   std::filesystem::remove_all(dir);
   SweepOptions options;
   options.out_dir = dir;
