@@ -28,6 +28,7 @@ def build_previous(commit, build_root):
     binary = os.path.join(build, "famvr")
     if os.path.exists(binary):
         return binary
+    shutil.rmtree(build, ignore_errors=True)  # an earlier, interrupted build (its source tree is gone)
     tree = tempfile.mkdtemp(prefix="famvr_prev_")
     os.rmdir(tree)
     print(f"bench: building the previous main ({commit}) in a temporary worktree {tree}", file=sys.stderr)

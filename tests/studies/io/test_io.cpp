@@ -3,14 +3,17 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <string>
 
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
+#include "studies/io/input_error.h"
 
 namespace famvr {
 namespace {
@@ -139,6 +142,26 @@ TEST(ActuatorFile, FileErrors) {
     EXPECT_NE(std::string(e.what()).find("invalid JSON"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
   }
+}
+
+TEST(ActuatorFile, RememberedFitChecksNeverHideAFailure) {
+  // y = P - P^2 / 1.4e6 rises up to 700 kPa and falls beyond: valid on (0, 700 kPa] only.
+  const std::array<double, 3> c{0.0, 1.0, -1.0 / 1.4e6};
+  const FitCurve fit = FitCurve::Polynomial(c);
+  const nlohmann::json j = nlohmann::json::object();
+  const FieldReader where(j, "check.json");
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int repeat = 0; repeat < 3; ++repeat) {  // the pass is remembered; each failure is still found
+    EXPECT_NO_THROW(ValidateFitIncreasing(fit, 600e3, inf, where, "blocked_force", "F_fit"));
+    EXPECT_THROW(ValidateFitIncreasing(fit, 900e3, inf, where, "blocked_force", "F_fit"), InputError);
+    EXPECT_THROW(ValidateFitIncreasing(fit, 600e3, 1e5, where, "blocked_force", "F_fit"), InputError);
+    EXPECT_THROW(ValidateFitIncreasing(fit.Scaled(-1.0), 600e3, inf, where, "blocked_force", "F_fit"), InputError);
+  }
+  // Many distinct fits (more than are remembered) then the first again: still checked correctly.
+  for (int k = 1; k <= 20; ++k) {
+    EXPECT_NO_THROW(ValidateFitIncreasing(fit.Scaled(k), 600e3, inf, where, "blocked_force", "F_fit"));
+  }
+  EXPECT_THROW(ValidateFitIncreasing(fit, 900e3, inf, where, "blocked_force", "F_fit"), InputError);
 }
 
 TEST(ActuatorFile, SupplyPressureMustBeInsideTheFitRange) {
