@@ -8,8 +8,11 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 # Debian packages the build and the tests need, and the one the plots need (optional:
 # without it `make reproduce` still writes every JSON/CSV file and the report).
+# The Python module and its tests (issue 16): pybind11-dev python3-dev python3-numpy, run by
+# python3-pytest; python3-scipy reads the MAT-files of famvr export --mat (libmatio-dev) back.
 DEBIAN_PACKAGES = build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev \
-  nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin
+  nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
+  pkg-config libmatio-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
 PLOT_PACKAGES = python3-matplotlib
 
 # reproduce: output folder, and Debian's python3 (python3-matplotlib is installed for it,
@@ -37,14 +40,21 @@ build: deps $(BUILD_DIR)/CMakeCache.txt
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
+# PREV_FAMVR: the previous main's famvr for the side-by-side fig11 benchmark (issue 12);
+# empty: bench/compare_previous_main.py builds it from commit 4a1833d in a temporary worktree.
+PREV_FAMVR ?=
+
 bench: build
 	$(BUILD_DIR)/bench/famvr_bench
 	$(BUILD_DIR)/bench/famvr_sweep_bench
+	$(PLOT_PYTHON) bench/compare_previous_main.py --famvr $(BUILD_DIR)/famvr --build-dir $(abspath $(BUILD_DIR)) \
+	  $(if $(PREV_FAMVR),--previous $(PREV_FAMVR))
 
 # Only the famvr program is needed (the tests and benchmarks are built by `make test` / `make bench`).
 reproduce: deps $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target famvr
 	$(BUILD_DIR)/famvr reproduce --out $(OUT) >/dev/null
+	$(BUILD_DIR)/famvr anti-chatter --study studies/anti_chatter.json --out $(OUT)/anti_chatter >/dev/null
 	@$(MAKE) --no-print-directory plots OUT=$(OUT)
 
 # PNGs (if matplotlib is there) and REPORT.md from the files in $(OUT).

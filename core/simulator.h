@@ -15,6 +15,7 @@
 #include "core/fluid_valve.h"
 #include "core/pid_controller.h"
 #include "core/recruitment.h"
+#include "core/switching_rule.h"
 #include "core/switching_stats.h"
 #include "core/trajectory.h"
 
@@ -27,8 +28,9 @@ struct SimulationConfig {
   PidGains gains;
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
   LiftTrajectory trajectory;
-  double Ts_s = 1e-3;  ///< controller sample time
-  int substeps = 1;    ///< RK4 steps per sample (at least; valve models may take more, X8-X10)
+  double Ts_s = 1e-3;       ///< controller sample time
+  int substeps = 1;         ///< RK4 steps per sample (at least; valve models may take more, X8-X10)
+  SwitchingRule switching;  ///< hysteresis and minimum dwell (X1-X4); defaults: E23 exactly
   /// Working fluid and valves (docs/model.md section 13); the defaults are the study's model.
   FluidValveParameters fluid_valve;
 };
@@ -121,13 +123,15 @@ class ClosedLoopSimulation {
   struct OdeState {
     double theta, omega, work_out, energy_in, iae;
   };
-  OdeState Derivative(double t_s, const OdeState& y) const;
+  /// The right-hand side at (t, y); cos_theta = cos(y.theta) (E3), which the first
+  /// RK4 stage shares with the gravity compensation of the same sample (E18).
+  OdeState Derivative(double t_s, const OdeState& y, double cos_theta) const;
 
   SimulationConfig config_;
-  Actuator model_;
+  BundleModel controller_;                 ///< the controller's model F_c with its terms at P_sys (E22)
+  PressureTerms<double> truth_at_supply_;  ///< the true actuator's terms at P_sys (orderly's n-1 MUs)
   ArmPlant plant_;
   FamVolumeRate volume_;
-  BundleSpec spec_;
   PidController pid_;
   double p_sys_;
   long total_steps_;
@@ -137,7 +141,9 @@ class ClosedLoopSimulation {
   double work_out_ = 0.0, energy_in_ = 0.0, iae_ = 0.0, max_abs_error_ = 0.0;
   // Held over the current sample.
   BundleCommand command_plus_, command_minus_;
+  PressureWarmStart warm_plus_, warm_minus_;  ///< each bundle's previous solved pressures
   BundleForceTerms terms_plus_, terms_minus_;
+  BundleSwitching switching_rule_plus_, switching_rule_minus_;  // X1-X4 state per bundle
   double connected_plus_ = 0.0, connected_minus_ = 0.0;
   SwitchingStats switching_;
   long unreachable_ = 0, solves_ = 0;

@@ -74,7 +74,7 @@ double ClosedLoopSimulation::TotalAirMassKg(const std::array<double, kMaxUnits>&
   const double volume[2] = {mu.Volume(strains.plus), mu.Volume(strains.minus)};
   double mass = 0.0;
   for (int side = 0; side < 2; ++side) {
-    for (int i = 0; i < spec_.units; ++i) mass += AirMassKg(pressure_pa[side * kMaxUnitsPerBundle + i], volume[side]);
+    for (int i = 0; i < controller_.spec.units; ++i) mass += AirMassKg(pressure_pa[side * kMaxUnitsPerBundle + i], volume[side]);
   }
   return mass;
 }
@@ -95,7 +95,7 @@ ClosedLoopSimulation::FluidState ClosedLoopSimulation::FluidDerivative(double t_
   for (int side = 0; side < 2; ++side) {
     const double volume = mu.Volume(strain[side]);                        // E7
     const double volume_rate = mu.Rate(strain[side], strain_rate[side]);  // E8
-    for (int i = 0; i < spec_.units; ++i) {
+    for (int i = 0; i < controller_.spec.units; ++i) {
       const int u = side * kMaxUnitsPerBundle + i;
       const double p_cmd = command_pa_[u];
       // Ideal valves: the MU is at its command. Otherwise the state is its pressure
@@ -139,13 +139,13 @@ ClosedLoopSimulation::FluidState ClosedLoopSimulation::FluidDerivative(double t_
   dy.omega = plant_.AngularAcceleration(y.theta, y.omega, torque);                     // E1, E3
   dy.work_out = MechanicalPowerW(torque, plant_.rotational_damping_N_m_s(), y.omega);  // E9, E10
   dy.iae = std::abs(config_.trajectory.AngleRad(t_s) - y.theta);
-  dy.error_sq = error_sq / (2.0 * spec_.units);
+  dy.error_sq = error_sq / (2.0 * controller_.spec.units);
   return dy;
 }
 
 void ClosedLoopSimulation::StepFluid(double t_k) {
   const FluidValveParameters& v = config_.fluid_valve;
-  const int units = spec_.units;
+  const int units = controller_.spec.units;
   // The commands held over this sample, MU by MU (+ bundle first).
   std::array<double, kMaxUnits> previous_command = command_pa_;
   for (int i = 0; i < units; ++i) {

@@ -14,6 +14,7 @@
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
+#include "studies/cli/switching_options.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
@@ -26,38 +27,68 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-/// Writes every K-th sample as a CSV row (units in the column names).
+/// Every K-th sample as a CSV row (units in the column names) and, when `columns` is
+/// given, the same values in memory (the Python module).
 class CsvTrace : public TraceSink {
  public:
+  /// `samples`: the run's sample count, to reserve the columns (no allocation while simulating).
   /// `actual`: valve models (X8-X10) add the MUs' actual pressures next to the commands.
-  CsvTrace(int every, int units, bool actual) : every_(every), actual_(actual) {
-    text_ = "t_s,theta_des_deg,theta_deg,F_tot_N,n_plus,n_minus";
-    for (int i = 1; i <= units; ++i) text_ += ",P_plus_" + std::to_string(i) + "_kPa";
-    for (int i = 1; i <= units; ++i) text_ += ",P_minus_" + std::to_string(i) + "_kPa";
+  CsvTrace(int every, int units, size_t samples, bool text, SimulateTrace* columns, bool actual = false)
+      : every_(every), text_on_(text), actual_(actual), columns_(columns) {
+    std::vector<std::string> names = {"t_s", "theta_des_deg", "theta_deg", "F_tot_N", "n_plus", "n_minus"};
+    for (int i = 1; i <= units; ++i) names.push_back("P_plus_" + std::to_string(i) + "_kPa");
+    for (int i = 1; i <= units; ++i) names.push_back("P_minus_" + std::to_string(i) + "_kPa");
     if (actual_) {
-      for (int i = 1; i <= units; ++i) text_ += ",P_plus_" + std::to_string(i) + "_actual_kPa";
-      for (int i = 1; i <= units; ++i) text_ += ",P_minus_" + std::to_string(i) + "_actual_kPa";
+      for (int i = 1; i <= units; ++i) names.push_back("P_plus_" + std::to_string(i) + "_actual_kPa");
+      for (int i = 1; i <= units; ++i) names.push_back("P_minus_" + std::to_string(i) + "_actual_kPa");
     }
-    text_ += '\n';
+    if (text_on_) {
+      for (size_t c = 0; c < names.size(); ++c) (text_ += c ? "," : "") += names[c];
+      text_ += '\n';
+    }
+    if (columns_ != nullptr) {
+      columns_->columns = names;
+      columns_->values.assign(names.size(), {});
+      for (std::vector<double>& v : columns_->values) v.reserve(samples / static_cast<size_t>(every) + 2);
+    }
   }
   void Record(const TraceSample& s) override {
     if (s.k % every_ != 0) return;
-    text_ += FormatNumber(s.t_s) + ',' + FormatNumber(s.theta_des_rad * kRadToDeg) + ',' +
-             FormatNumber(s.theta_rad * kRadToDeg) + ',' + FormatNumber(s.F_tot_n) + ',' + std::to_string(s.n_plus) +
-             ',' + std::to_string(s.n_minus);
-    for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_pa[i] / 1e3);
-    for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_pa[i] / 1e3);
-    if (actual_) {
-      for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_actual_pa[i] / 1e3);
-      for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_actual_pa[i] / 1e3);
+    if (text_on_) {
+      text_ += FormatNumber(s.t_s) + ',' + FormatNumber(s.theta_des_rad * kRadToDeg) + ',' +
+               FormatNumber(s.theta_rad * kRadToDeg) + ',' + FormatNumber(s.F_tot_n) + ',' + std::to_string(s.n_plus) +
+               ',' + std::to_string(s.n_minus);
+      for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_pa[i] / 1e3);
+      for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_pa[i] / 1e3);
+      if (actual_) {
+        for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_actual_pa[i] / 1e3);
+        for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_actual_pa[i] / 1e3);
+      }
+      text_ += '\n';
     }
-    text_ += '\n';
+    if (columns_ != nullptr) {
+      std::vector<std::vector<double>>& v = columns_->values;
+      v[0].push_back(s.t_s);
+      v[1].push_back(s.theta_des_rad * kRadToDeg);
+      v[2].push_back(s.theta_rad * kRadToDeg);
+      v[3].push_back(s.F_tot_n);
+      v[4].push_back(s.n_plus);
+      v[5].push_back(s.n_minus);
+      for (int i = 0; i < s.units; ++i) v[6 + i].push_back(s.P_plus_pa[i] / 1e3);
+      for (int i = 0; i < s.units; ++i) v[6 + s.units + i].push_back(s.P_minus_pa[i] / 1e3);
+      if (actual_) {
+        for (int i = 0; i < s.units; ++i) v[6 + 2 * s.units + i].push_back(s.P_plus_actual_pa[i] / 1e3);
+        for (int i = 0; i < s.units; ++i) v[6 + 3 * s.units + i].push_back(s.P_minus_actual_pa[i] / 1e3);
+      }
+    }
   }
   const std::string& text() const { return text_; }
 
  private:
   int every_;
+  bool text_on_;
   bool actual_;
+  SimulateTrace* columns_;
   std::string text_;
 };
 
@@ -82,6 +113,8 @@ void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
   set("controller.KD", o.KD);
   set("controller.Ts_s", o.Ts_s);
   set("controller.substeps", o.substeps);
+  set("controller.hysteresis", o.hysteresis);
+  set("controller.min_dwell_s", o.min_dwell_s);
   set("arm.units_per_bundle", o.units);
   set("arm.M_ext_kg", o.M_ext_kg);
   if (o.psys_kPa) SetStudyField(spec, "arm.P_sys_Pa", *o.psys_kPa * 1e3);
@@ -110,7 +143,13 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
   const ControllerModelSpec& m = config.controller_model;
   nlohmann::ordered_json summary = {{"name", name},
           {"scheme", std::string(SchemeName(config.scheme))},
-          {"controller", {{"uncorrected", m.uncorrected}, {"s_F", m.s_F}, {"s_eps", m.s_eps}, {"c_SF", m.c_SF}}},
+          {"controller",
+           {{"uncorrected", m.uncorrected},
+            {"s_F", m.s_F},
+            {"s_eps", m.s_eps},
+            {"c_SF", m.c_SF},
+            {"hysteresis", config.switching.hysteresis},
+            {"min_dwell_s", config.switching.min_dwell_s}}},
           {"efficiency", NumberOrNull(r.efficiency)},
           {"W_out_J", r.W_out_J},
           {"E_in_J", r.E_in_J},
@@ -156,8 +195,10 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
 
 }  // namespace
 
-nlohmann::json RunSimulate(const SimulateOptions& o) {
-  const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(o.study_file), o.study_file);
+nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
+  if (o.out_dir.empty() && record == nullptr) throw InputError("simulate: an output folder is required (--out DIR)");
+  if (o.every < 1) throw InputError("simulate: every must be >= 1, got " + std::to_string(o.every));
+  const nlohmann::json study = ResolveStudyReferences(o.study ? *o.study : ReadJsonFile(o.study_file), o.study_file);
   std::vector<StudyRun> runs = ExpandRuns(study, o.study_file);
   if (!o.run.empty()) {
     std::string names;
@@ -172,7 +213,9 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
     ApplyOverrides(o, run.spec);
     configs.push_back(ParseSimulationConfig(run.spec, o.study_file + " run " + run.name));
   }
-  EnsureDirectory(o.out_dir);
+  const bool files = !o.out_dir.empty();
+  if (files) EnsureDirectory(o.out_dir);
+  if (record != nullptr) record->traces.assign(runs.size(), {});
 
   nlohmann::ordered_json summary = {
       {"study", o.study_file}, {"every", o.every}, {"runs", nlohmann::ordered_json::array()}};
@@ -188,14 +231,18 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
     }
     std::cerr << "famvr: simulate: run " << (i + 1) << "/" << runs.size() << " " << name << " ("
               << SchemeName(config.scheme) << ", " << config.trajectory.total_time_s() << " s)...\n";
-    CsvTrace trace(o.every, config.arm.units_per_bundle, config.fluid_valve.PressureStates());
+    const auto samples = static_cast<size_t>(config.trajectory.total_time_s() / config.Ts_s) + 1;
+    CsvTrace trace(o.every, config.arm.units_per_bundle, samples, files,
+                   record != nullptr ? &record->traces[i] : nullptr, config.fluid_valve.PressureStates());
     const auto start = std::chrono::steady_clock::now();
     const SimulationResult result = Simulate(config, &trace);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::string csv_file = name + ".csv";
-    WriteFileAtomically(o.out_dir + "/" + csv_file, trace.text());
-    summary["runs"].push_back(RunSummary(name, config, result, wall_s, csv_file));
-    WriteFileAtomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");  // after every run
+    summary["runs"].push_back(RunSummary(name, config, result, wall_s, files ? csv_file : ""));
+    if (files) {
+      WriteFileAtomically(o.out_dir + "/" + csv_file, trace.text());
+      WriteFileAtomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");  // after every run
+    }
     std::ostringstream line;
     line << "famvr: simulate: " << name << ": " << SchemeName(config.scheme) << ", efficiency " << result.efficiency
          << ", IAE " << result.IAE_rad_s << " rad s, max error " << result.max_abs_error_deg << " deg, switches +"
@@ -204,10 +251,11 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
          << " steps in " << wall_s << " s\n";
     std::cerr << line.str();
   }
-  nlohmann::json printed = {{"summary", o.out_dir + "/summary.json"}, {"runs", nlohmann::json::array()}};
+  if (record != nullptr) record->summary = summary;
+  nlohmann::json printed = {{"summary", files ? o.out_dir + "/summary.json" : ""}, {"runs", nlohmann::json::array()}};
   for (const auto& run : summary["runs"]) {
     printed["runs"].push_back({{"name", run["name"]},
-                               {"csv", o.out_dir + "/" + run["csv"].get<std::string>()},
+                               {"csv", files ? o.out_dir + "/" + run["csv"].get<std::string>() : ""},
                                {"scheme", run["scheme"]},
                                {"efficiency", run["efficiency"]},
                                {"IAE_rad_s", run["IAE_rad_s"]},
@@ -239,6 +287,12 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--kd", o->KD, "K_D [N s/rad]")->check(AtLeast(0.0));
   cmd->add_option("--ts-s", o->Ts_s, "controller sample time Ts [s]")->check(GreaterThan(0.0));
   cmd->add_option("--substeps", o->substeps, "RK4 steps per sample")->check(CLI::Range(1, 1000));
+  cmd->add_option("--hysteresis", o->hysteresis,
+                  "hysteresis band h on de-recruitment, a fraction of F_max, 0 <= h < 1 (docs/model.md, X1-X3)")
+      ->check(HysteresisRange());
+  cmd->add_option("--min-dwell-s", o->min_dwell_s,
+                  "minimum dwell t_d [s] before a down-switch (docs/model.md, X4); up-switches never wait")
+      ->check(AtLeast(0.0));
   cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(1, kMaxUnitsPerBundle));
   cmd->add_option("--m-ext-kg", o->M_ext_kg, "tip mass M_ext [kg]")->check(AtLeast(0.0));
   cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0));

@@ -11,8 +11,10 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "studies/cli/cli_common.h"
+#include "studies/sweep/sweep_driver.h"
 
 namespace famvr::cli {
 
@@ -40,6 +42,7 @@ struct ControlMapCliOptions {
   double psys_kPa = 600.0;
   int units = 3;
   double c_SF = 1.0;
+  double hysteresis = 0.0;  ///< > 0: also the falling branch (X2), with hysteresis,branch columns
   int points = 2001;
   double range_factor = 1.05;
   std::string out_dir;
@@ -53,6 +56,7 @@ struct TransitionMapCliOptions {
   double psys_kPa = 600.0;
   int units = 3;
   double c_SF = 1.0;
+  double hysteresis = 0.0;  ///< > 0: also the falling branch (X2), with hysteresis,branch columns
   std::string out_dir;
   bool model_error_grid = false;
   int grid_points = 41;
@@ -75,20 +79,68 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& o);
 /// famvr simulate (Figure 10 and any study file): DIR/NAME.csv per run, DIR/summary.json.
 struct SimulateOptions {
   std::string study_file;
-  std::string out_dir;
+  /// The study itself (not resolved) instead of reading study_file, which then only names it in
+  /// messages; its relative actuator / arm paths are taken from the current folder (the Python module).
+  std::optional<nlohmann::json> study;
+  std::string out_dir;  ///< empty: no files (with a SimulateRecord to receive the results)
   int every = 1;
   std::string run;
   // Field overrides, applied to every run after the runs are expanded.
   std::optional<std::string> scheme, scenario;
-  std::optional<double> c_SF, s_F, s_eps, KP, KI, KD, Ts_s;
+  std::optional<double> c_SF, s_F, s_eps, KP, KI, KD, Ts_s, hysteresis, min_dwell_s;
   std::optional<int> substeps, units;
   std::optional<double> duration_s, theta_start_deg, theta_end_deg, range_deg, center_deg, hold_before_s, hold_after_s,
       M_ext_kg, psys_kPa;
   std::optional<std::string> fluid, valve;  // docs/model.md section 13
   std::optional<double> valve_tau_s, valve_C, valve_b_c, valve_dP_band_Pa;
 };
-/// Returns {"summary": path, "runs": [{"name", "csv", "efficiency", "IAE_rad_s", ...}]}.
-nlohmann::json RunSimulate(const SimulateOptions& o);
+/// One run's samples in memory: the CSV's columns (t_s, theta_des_deg, theta_deg, F_tot_N, n_plus,
+/// n_minus, P_plus_1_kPa ... P_minus_N_kPa), every K-th sample, the doubles the CSV prints.
+struct SimulateTrace {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> values;  ///< values[c][sample]
+};
+/// What RunSimulate gives in memory (the Python module): the summary.json object and the traces.
+struct SimulateRecord {
+  nlohmann::ordered_json summary;
+  std::vector<SimulateTrace> traces;  ///< per run, in summary["runs"] order
+};
+/// Returns {"summary": path, "runs": [{"name", "csv", "efficiency", "IAE_rad_s", ...}]}; fills
+/// `record` when given (the traces are then kept in memory, and files written only with out_dir).
+nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record = nullptr);
+
+/// famvr sweep: DIR/results.csv and DIR/results.json (studies/sweep/simulation_sweep.h).
+struct SweepCommandOptions {
+  std::string study_file;
+  /// The study itself (not resolved) instead of reading study_file (see SimulateOptions::study).
+  std::optional<nlohmann::json> study;
+  std::string out_dir;  ///< empty: no files, the table only in the result (SweepOptions::in_memory)
+  int threads = 0;
+  bool resume = false;
+  std::string shard = "0/1";
+  bool progress = true;
+};
+/// Returns the sweep's result (its table in the space's order).
+SweepResult RunSweepCommand(const SweepCommandOptions& o);
+
+/// famvr tune: DIR/tune.json and DIR/history.csv.
+struct TuneCommandOptions {
+  std::string study_file;
+  std::string out_dir;
+  int threads = 0;
+  /// The resolved study to use instead of reading study_file (which then only names it).
+  std::optional<nlohmann::json> resolved_study;
+};
+/// Returns the tune.json object.
+nlohmann::json RunTune(const TuneCommandOptions& c);
+
+/// famvr export --mat: every table and summary of a famvr output folder in one MAT-file.
+struct ExportCommandOptions {
+  std::string dir;
+  std::string mat_file;
+};
+/// Returns {"mat", "files": [...], "variables": [...]}.
+nlohmann::json RunExport(const ExportCommandOptions& o);
 
 /// famvr fit: FIT.json, FIT.curves.csv, FIT.residuals.csv.
 struct FitCommandOptions {

@@ -18,5 +18,7 @@ void RegisterReproduceCommand(CLI::App& app);
 void RegisterSweepCommand(CLI::App& app);
 void RegisterTuneCommand(CLI::App& app);
 void RegisterTuneCsfCommand(CLI::App& app);
+void RegisterExportCommand(CLI::App& app);
+void RegisterAntiChatterCommand(CLI::App& app);
 
 }  // namespace famvr::cli

@@ -31,7 +31,9 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterMergeCommand(app);
   famvr::cli::RegisterTuneCommand(app);
   famvr::cli::RegisterTuneCsfCommand(app);
+  famvr::cli::RegisterAntiChatterCommand(app);
   famvr::cli::RegisterReproduceCommand(app);
+  famvr::cli::RegisterExportCommand(app);
 
   try {
     app.parse(argc, argv);
