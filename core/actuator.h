@@ -26,6 +26,13 @@ struct ActuatorGeometry {
     const double s = std::sin(alpha0_rad);
     return 1.0 / (s * s);
   }
+  /// The strain range the engine accepts, kMinStrain < eps < kMaxStrain (docs/input_ranges.md):
+  /// eps < 1 keeps the length l0 (1 - eps) positive; eps > -0.5 bounds the extension
+  /// (stretched to at most 1.5 l0). The inextensible braid would stop at
+  /// 1 - 1 / cos(alpha0) = -0.14, but the study's own Figure 10 lift stretches the - bundle
+  /// to -0.23 under the extension rule of docs/model.md section 2, so the bound is looser.
+  static constexpr double kMinStrain = -0.5;
+  static constexpr double kMaxStrain = 1.0;
   /// pi r0^2 [m^2]
   double area_m2() const { return std::numbers::pi * r0_m * r0_m; }
   /// eps_ideal = 1 - 1 / (sqrt(3) cos(alpha0)), where E11 vanishes.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 namespace famvr {
 
@@ -12,6 +13,37 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 long SampleCount(const LiftTrajectory& trajectory, double Ts_s) {
   // Samples k = 0 .. K-1 cover [0, K Ts]; K Ts >= total time (1e-9 slack for round-off).
   return static_cast<long>(std::ceil(trajectory.total_time_s() / Ts_s - 1e-9));
+}
+constexpr double kMaxAngleRad = 0.5 * std::numbers::pi;
+
+/// The physical domain of a simulated state (E1-E4): finite, |theta| < 90 deg and
+/// both bundle strains +-r theta / l0 inside the actuator's strain range.
+bool InDomain(double theta, double omega, double work_out, double energy_in, double iae, double strain_plus) {
+  const double strain = std::abs(strain_plus);
+  return std::isfinite(theta) && std::isfinite(omega) && std::isfinite(work_out) && std::isfinite(energy_in) &&
+         std::isfinite(iae) && std::abs(theta) < kMaxAngleRad && strain < ActuatorGeometry::kMaxStrain &&
+         -strain > ActuatorGeometry::kMinStrain;
+}
+
+/// Builds the message only on failure (never in a normal step).
+[[noreturn]] void ThrowOutOfDomain(double t_s, double theta, double omega, double work_out, double energy_in,
+                                   double iae, double strain_plus) {
+  std::ostringstream m;
+  m << "the simulated state left the physical domain at t = " << t_s << " s: ";
+  const double strain = strain_plus;
+  if (!std::isfinite(theta) || !std::isfinite(omega)) {
+    m << "theta = " << theta * kRadToDeg << " deg, omega = " << omega << " rad/s (not finite)";
+  } else if (!(std::abs(theta) < kMaxAngleRad)) {
+    m << "|theta| = " << std::abs(theta) * kRadToDeg << " deg >= 90 deg";
+  } else if (!(std::abs(strain) < ActuatorGeometry::kMaxStrain && -std::abs(strain) > ActuatorGeometry::kMinStrain)) {
+    m << "bundle strains +-" << std::abs(strain) << " outside the actuator's strain range ("
+      << ActuatorGeometry::kMinStrain << ", " << ActuatorGeometry::kMaxStrain << ") at theta = " << theta * kRadToDeg
+      << " deg";
+  } else {
+    m << "W_out = " << work_out << " J, E_in = " << energy_in << " J, IAE = " << iae << " rad s (not finite)";
+  }
+  m << " (gains, masses or model scales too large for a stable run?)";
+  throw SimulationDomainError(m.str(), t_s);
 }
 }  // namespace
 
@@ -109,6 +141,10 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
     y.work_out += w * (k1.work_out + 2.0 * k2.work_out + 2.0 * k3.work_out + k4.work_out);
     y.energy_in += w * (k1.energy_in + 2.0 * k2.energy_in + 2.0 * k3.energy_in + k4.energy_in);
     y.iae += w * (k1.iae + 2.0 * k2.iae + 2.0 * k3.iae + k4.iae);
+  }
+  const double strain_plus = plant_.Strains(y.theta).plus;  // E4; the - bundle's is its negative
+  if (!InDomain(y.theta, y.omega, y.work_out, y.energy_in, y.iae, strain_plus)) [[unlikely]] {
+    ThrowOutOfDomain(t_k + Ts, y.theta, y.omega, y.work_out, y.energy_in, y.iae, strain_plus);
   }
   state_ = {y.theta, y.omega};
   work_out_ = y.work_out;

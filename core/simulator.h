@@ -5,6 +5,8 @@
 // samples (sample-and-hold pressures), energetics, IAE and switching statistics.
 
 #include <array>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/actuator.h"
@@ -75,6 +77,19 @@ struct SimulationResult {
   long pressure_solves = 0;                 ///< CommandBundle calls with a positive desired force
 };
 
+/// Thrown by ClosedLoopSimulation::Step when the state leaves the physical domain:
+/// |theta| >= 90 deg, a bundle strain outside ActuatorGeometry's strain range, or a
+/// non-finite angle, rate, energy or IAE. what() names the time and the quantity; the
+/// caller adds the run's name. A run never continues (or reports results) past it.
+class SimulationDomainError : public std::runtime_error {
+ public:
+  SimulationDomainError(const std::string& message, double t_s) : std::runtime_error(message), t_s_(t_s) {}
+  double t_s() const { return t_s_; }  ///< simulated time at which the state left the domain
+
+ private:
+  double t_s_;
+};
+
 /// One simulation, advanced sample by sample (Simulate runs it to the end).
 /// The constructor builds the controller model and everything that allocates;
 /// Step() does not allocate except when a recruitment state changes (the
@@ -86,7 +101,8 @@ class ClosedLoopSimulation {
   bool done() const { return k_ >= total_steps_; }
   long total_steps() const { return total_steps_; }
   /// Samples theta, runs the controller, holds the pressures and integrates
-  /// the arm to the next sample time.
+  /// the arm to the next sample time. Throws SimulationDomainError when the new
+  /// state leaves the physical domain (one comparison chain per sample, no allocation).
   void Step(TraceSink* trace = nullptr);
   /// The result so far (complete once done()).
   SimulationResult Result() const;

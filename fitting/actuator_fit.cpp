@@ -2,8 +2,11 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -163,6 +166,41 @@ Solution Solve(const Problem& problem, std::vector<double> start, double residua
   return solution;
 }
 
+/// Largest pressure a characterization row may hold [Pa] (as ranges::kPressurePa of studies/io).
+constexpr double kMaxFitPressurePa = 1e8;
+/// A polynomial whose design matrix is worse conditioned than this (ratio of its largest to
+/// smallest singular value) leaves the covariance singular: refused before solving.
+constexpr double kMaxDesignCondition = 1e7;
+
+double DesignCondition(const Problem& problem, int parameters) {
+  Eigen::MatrixXd design(static_cast<Eigen::Index>(problem.x.size()), parameters);
+  for (size_t j = 0; j < problem.x.size(); ++j) {
+    double power = problem.with_constant ? 1.0 : problem.x[j];
+    for (int k = 0; k < parameters; ++k) {
+      design(static_cast<Eigen::Index>(j), k) = power;
+      power *= problem.x[j];
+    }
+  }
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(design).singularValues();
+  return sv(sv.size() - 1) > 0.0 ? sv(0) / sv(sv.size() - 1) : std::numeric_limits<double>::infinity();
+}
+
+/// Throws InputError naming the order and the largest order the pressures determine.
+void RequireWellConditioned(const Problem& problem, int order, const std::string& what) {
+  const double condition = DesignCondition(problem, problem.parameters);
+  if (condition <= kMaxDesignCondition) return;
+  int usable = 0;
+  const int constant = problem.with_constant ? 1 : 0;
+  for (int k = 1; k < order; ++k) {
+    if (DesignCondition(problem, k + constant) <= kMaxDesignCondition) usable = k;
+  }
+  std::ostringstream message;
+  message << what << ": a polynomial of order " << order << " is not determined by these pressures (design matrix "
+          << "condition number " << condition << " > " << kMaxDesignCondition << "); use order "
+          << (usable > 0 ? "<= " + std::to_string(usable) : std::string("1 with more distinct pressures"));
+  throw InputError(message.str());
+}
+
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
@@ -238,6 +276,16 @@ CurveFit FitOneCurve(std::span<const Measurement> data, std::string name, FitMod
                      std::to_string(p) + " parameters; need at least " + std::to_string(p + 1) +
                      " points, more than parameters, for the uncertainty)");
   }
+  // Pressures beyond 100 MPa (1e200 kPa ...) would overflow the polynomial's powers in the solver.
+  for (const Measurement& m : data) {
+    if (!(std::isfinite(m.pressure_pa) && m.pressure_pa >= 0.0 && m.pressure_pa <= kMaxFitPressurePa) ||
+        !std::isfinite(m.value)) {
+      std::ostringstream message;
+      message << what << ": line " << m.line << ": pressure " << m.pressure_pa << " Pa and value " << m.value
+              << " must be finite with 0 <= P <= " << kMaxFitPressurePa << " Pa";
+      throw InputError(message.str());
+    }
+  }
   std::set<double> distinct;
   for (const Measurement& m : data) {
     if (with_constant || m.pressure_pa > 0.0) distinct.insert(m.pressure_pa);
@@ -266,6 +314,8 @@ CurveFit FitOneCurve(std::span<const Measurement> data, std::string name, FitMod
   fit.pressure_max_pa = std::max_element(data.begin(), data.end(), [](auto& a, auto& b) {
                           return a.pressure_pa < b.pressure_pa;
                         })->pressure_pa;
+
+  if (model == FitModel::kPolynomial) RequireWellConditioned(problem, order, what);
 
   // Plain least squares first; a robust fit starts from it and whitens with its MAD.
   Solution solution = Solve(problem, InitialGuess(problem), 1.0, nullptr, options.max_num_iterations, what);

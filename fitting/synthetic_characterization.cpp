@@ -32,8 +32,11 @@ std::vector<double> SyntheticOptions::DefaultPressures() {
 
 CharacterizationData SynthesizeCharacterization(const Actuator& truth, const SyntheticOptions& options) {
   if (options.repeats < 1) throw std::invalid_argument("synthetic data needs repeats >= 1");
-  if (!(options.force_sigma_n >= 0.0) || !(options.strain_sigma >= 0.0)) {
-    throw std::invalid_argument("synthetic noise sigmas must be >= 0");
+  if (!(options.force_sigma_n >= 0.0 && options.force_sigma_n <= kMaxForceSigmaN) ||
+      !(options.strain_sigma >= 0.0 && options.strain_sigma <= kMaxStrainSigma)) {
+    throw std::invalid_argument("synthetic noise sigmas must be in [0, " + std::to_string(kMaxForceSigmaN) +
+                                "] N (force) and [0, " + std::to_string(kMaxStrainSigma) + "] (strain), got " +
+                                std::to_string(options.force_sigma_n) + " and " + std::to_string(options.strain_sigma));
   }
   GaussianGenerator rng(options.seed);
   const int outlier_every =
@@ -47,10 +50,21 @@ CharacterizationData SynthesizeCharacterization(const Actuator& truth, const Syn
     for (int r = 0; r < options.repeats; ++r, ++row) {
       const bool outlier = outlier_every > 0 && row % outlier_every == outlier_every / 2;
       double force = truth.BlockedForce(p) + options.force_sigma_n * rng.Normal();
-      double strain = 0.0;
-      do {
+      double strain = -1.0;
+      // Redraw a strain outside [0, 1) at most kMaxStrainDraws times: the loop always ends.
+      for (int draw = 0; draw < kMaxStrainDraws && !(strain >= 0.0 && strain < 1.0); ++draw) {
         strain = truth.FreeStrain(p) + options.strain_sigma * rng.Normal();
-      } while (!(strain >= 0.0 && strain < 1.0));
+      }
+      if (!(strain >= 0.0 && strain < 1.0)) {
+        throw std::invalid_argument("synthetic free strain at " + std::to_string(p / 1e3) +
+                                    " kPa: " + std::to_string(kMaxStrainDraws) + " draws with strain sigma " +
+                                    std::to_string(options.strain_sigma) +
+                                    " all fell outside [0, 1); use a smaller --strain-sigma");
+      }
+      if (!std::isfinite(force)) {
+        throw std::invalid_argument("synthetic blocked force at " + std::to_string(p / 1e3) +
+                                    " kPa is not finite; use a smaller --force-sigma-N");
+      }
       if (outlier) {
         force += options.outlier_sigmas * options.force_sigma_n;
         strain = std::min(0.999, strain + options.outlier_sigmas * options.strain_sigma);

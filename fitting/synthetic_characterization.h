@@ -33,6 +33,13 @@ class GaussianGenerator {
   double spare_ = 0.0;
 };
 
+/// Noise bounds of synthetic data: a strain sigma above 0.5 puts most draws outside
+/// [0, 1); a force sigma above 1e6 N is no instrument (and can overflow to inf).
+inline constexpr double kMaxStrainSigma = 0.5;
+inline constexpr double kMaxForceSigmaN = 1e6;
+/// Draws of one free strain before SynthesizeCharacterization gives up.
+inline constexpr int kMaxStrainDraws = 1000;
+
 struct SyntheticOptions {
   std::uint64_t seed = 20240611;
   std::vector<double> pressures_pa = DefaultPressures();  ///< 50, 100, ..., 700 kPa

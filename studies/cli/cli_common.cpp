@@ -1,6 +1,8 @@
 #include "studies/cli/cli_common.h"
 
 #include "core/recruitment.h"
+#include "studies/io/input_file.h"
+#include "studies/io/numeric_field.h"
 
 #include <cmath>
 #include <iostream>
@@ -19,15 +21,9 @@ CLI::Validator NumberCheck(std::string description, std::function<bool(double)> 
   return CLI::Validator(
       [ok, description](std::string& text) -> std::string {
         double x = 0.0;
-        std::size_t used = 0;
-        try {
-          x = std::stod(text, &used);
-        } catch (const std::exception&) {
-          return "expected a number, got \"" + text + "\"";
-        }
-        if (used != text.size()) return "expected a number, got \"" + text + "\"";
-        if (!std::isfinite(x)) return "expected a finite number, got \"" + text + "\"";
-        if (!ok(x)) return "must be " + description + ", got " + text;
+        const std::string problem = DecimalNumberProblem(text, &x);
+        if (!problem.empty()) return problem;
+        if (!ok(x)) return "must be " + description + ", got " + PrintableText(text);
         return std::string();
       },
       description);
@@ -39,28 +35,63 @@ std::string Text(double x) {
 }
 }  // namespace
 
-CLI::Validator Finite() { return NumberCheck("finite", [](double) { return true; }); }
-CLI::Validator AtLeast(double lo) { return NumberCheck(">= " + Text(lo), [lo](double x) { return x >= lo; }); }
-CLI::Validator GreaterThan(double lo) { return NumberCheck("> " + Text(lo), [lo](double x) { return x > lo; }); }
+CLI::Validator Finite() {
+  return NumberCheck("finite", [](double) { return true; });
+}
+CLI::Validator AtLeast(double lo) {
+  return NumberCheck(">= " + Text(lo), [lo](double x) { return x >= lo; });
+}
+CLI::Validator GreaterThan(double lo) {
+  return NumberCheck("> " + Text(lo), [lo](double x) { return x > lo; });
+}
 CLI::Validator Between(double lo, double hi) {
   return NumberCheck("between " + Text(lo) + " and " + Text(hi) + " (exclusive)",
                      [lo, hi](double x) { return x > lo && x < hi; });
+}
+
+CLI::Validator InRange(const NumericRange& range) {
+  return NumberCheck("in " + range.Text(), [range](double x) { return range.Contains(x); });
+}
+
+void ApplyPlainNumberChecks(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) ApplyPlainNumberChecks(*sub);
+  for (CLI::Option* option : app.get_options()) {
+    if (option->get_expected_min() == 0) continue;  // a flag
+    // get_type_name() is the type and the validators' descriptions, e.g. "INT:INT in [1 - 8]".
+    const std::string full_type = option->get_type_name();
+    const std::string type = full_type.substr(0, full_type.find(':'));
+    if (type == "INT" || type == "UINT") {
+      const bool is_unsigned = type == "UINT";
+      option->check(CLI::Validator(
+          [is_unsigned](std::string& text) {
+            long long x = 0;
+            std::string problem = DecimalIntegerProblem(text, &x);
+            if (problem.empty() && is_unsigned && x < 0) problem = "must be >= 0, got " + PrintableText(text);
+            return problem;
+          },
+          "", "decimal integer"));
+    } else if (type == "FLOAT") {
+      option->check(CLI::Validator([](std::string& text) { return DecimalNumberProblem(text); }, "", "decimal number"));
+    }
+  }
 }
 
 void AddBundleMapOptions(CLI::App* cmd, std::string* actuator_file, double* strain, double* psys_kPa, int* units,
                          int min_units, double* c_SF) {
   cmd->add_option("--actuator", *actuator_file, "actuator file (JSON), the true plant")->capture_default_str();
   if (strain != nullptr) {
-    cmd->add_option("--strain", *strain, "strain eps of the bundle")->check(Between(-1.0, 1.0))->capture_default_str();
+    cmd->add_option("--strain", *strain, "strain eps of the bundle")
+        ->check(Between(ActuatorGeometry::kMinStrain, ActuatorGeometry::kMaxStrain))
+        ->capture_default_str();
   }
   cmd->add_option("--psys-kPa", *psys_kPa, "supply pressure P_sys [kPa]")
-      ->check(GreaterThan(0.0))
+      ->check(InRange(kPressureKPa))
       ->capture_default_str();
   cmd->add_option("--units", *units, "MUs per bundle N")
       ->check(CLI::Range(min_units, kMaxUnitsPerBundle))
       ->capture_default_str();
   cmd->add_option("--c-sf", *c_SF, "chatter safety factor c_SF on the controller's free-strain fit")
-      ->check(GreaterThan(0.0))
+      ->check(InRange(ranges::kModelScale))
       ->capture_default_str();
 }
 

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "studies/io/numeric_field.h"
+
 namespace famvr::cli {
 
 /// data/ of the source tree (compiled in), so defaults work from any folder.
@@ -15,9 +17,18 @@ inline std::string DefaultArmFile() { return DataPath("arm.json"); }
 
 /// Validators that also reject NaN and infinities (CLI11's Range lets NaN through).
 CLI::Validator Finite();
-CLI::Validator AtLeast(double lo);        ///< finite and >= lo
-CLI::Validator GreaterThan(double lo);    ///< finite and > lo
+CLI::Validator AtLeast(double lo);             ///< finite and >= lo
+CLI::Validator GreaterThan(double lo);         ///< finite and > lo
 CLI::Validator Between(double lo, double hi);  ///< finite, lo < x < hi
+/// Finite and inside a field's physical range (numeric_field.h, docs/input_ranges.md).
+CLI::Validator InRange(const NumericRange& range);
+/// ranges::kPressurePa in kPa, for the *-kPa flags.
+inline constexpr NumericRange kPressureKPa{0.0, ranges::kPressurePa.hi / 1e3, true};
+
+/// Adds to every numeric option of `app` and its subcommands the plain-decimal check of
+/// numeric_field.h: "0x10", "010", "1e3" for an integer, " 5" are refused, 1e-320 accepted
+/// (CLI11 alone reads 0x10 as 16 and 010 as 8). Called once by main after registering.
+void ApplyPlainNumberChecks(CLI::App& app);
 
 /// The flags shared by the recruitment-map commands (control-map, transition-map,
 /// force-strain): --actuator (the true plant), --strain (when `strain` is not

@@ -78,22 +78,23 @@ void RunActuator(const ActuatorOptions& o) {
 
 void RegisterActuatorCommand(CLI::App& app) {
   auto options = std::make_shared<ActuatorOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "actuator",
-      "Evaluate the FAM force model (MODEL.md E11-E15, E26) at a pressure and strain, or invert it\n"
-      "for the pressure that gives a force. Prints one JSON object.");
+  CLI::App* cmd =
+      app.add_subcommand("actuator",
+                         "Evaluate the FAM force model (MODEL.md E11-E15, E26) at a pressure and strain, or invert it\n"
+                         "for the pressure that gives a force. Prints one JSON object.");
   cmd->add_option("--actuator", options->actuator_file, "actuator file (JSON)")->capture_default_str();
-  cmd->add_option("--pressure-kPa", options->pressure_kPa, "applied pressure [kPa]")->check(AtLeast(0.0));
+  cmd->add_option("--pressure-kPa", options->pressure_kPa, "applied pressure [kPa]")
+      ->check(InRange({0.0, kPressureKPa.hi}));
   cmd->add_option("--strain", options->strain, "strain eps = (l0 - l) / l0, > 0 is contraction")
-      ->check(Between(-1.0, 1.0));
+      ->check(Between(ActuatorGeometry::kMinStrain, ActuatorGeometry::kMaxStrain));
   cmd->add_option("--invert-force-N", options->invert_force_N,
                   "find the smallest pressure giving this bundle force [N] (units MUs at one pressure)")
-      ->check(Finite());
+      ->check(InRange(ranges::kForceN));
   cmd->add_option("--units", options->units, "number of MUs acting together")
       ->check(CLI::Range(1, kMaxUnitsPerBundle))
       ->capture_default_str();
   cmd->add_option("--psys-kPa", options->psys_kPa, "supply pressure P_sys [kPa]")
-      ->check(GreaterThan(0.0))
+      ->check(InRange(kPressureKPa))
       ->capture_default_str();
   cmd->callback([options] { RunActuator(*options); });
 }

@@ -20,6 +20,7 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& o) {
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
+  ValidateStrainBelowFreeStrain(data, p_sys, o.strain, "--strain / --psys-kPa");
   ControlMapOptions options;
   options.strain = o.strain;
   options.units = o.units;

@@ -14,6 +14,7 @@
 #include "studies/cli/commands.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/atomic_file.h"
+#include "studies/io/input_file.h"
 #include "studies/io/number_format.h"
 
 namespace famvr::cli {
@@ -111,6 +112,7 @@ nlohmann::json RunFit(const FitCommandOptions& o) {
     options.loss_scale = *o.loss_scale;
   }
 
+  RequireRegularFile(o.data_file, "--data");
   const CharacterizationData data = ReadCharacterizationCsv(o.data_file);
   std::optional<ActuatorData> base;
   if (o.actuator_file) base = LoadActuatorFile(*o.actuator_file);

@@ -16,11 +16,24 @@
 
 namespace famvr::cli {
 
+namespace {
+/// Strain points of force-strain at most (about 12 s and 0.7 GB).
+constexpr int kMaxForceStrainPoints = 10000;
+}  // namespace
+
 nlohmann::json RunForceStrain(const ForceStrainCliOptions& o) {
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
   if (o.units < 2) throw InputError("--units " + std::to_string(o.units) + ": a bundle needs 2 or more MUs to recruit");
+  if (o.strain_points > kMaxForceStrainPoints) {
+    // Measured (issue 13): 100,000 points took 117 s and 6.6 GB, i.e. about 1.2 ms and 66 kB per point.
+    std::ostringstream m;
+    m << "--strain-points " << o.strain_points << ": would take about " << o.strain_points * 1.2e-3 << " s and "
+      << o.strain_points * 66e3 / 1e9 << " GB (about 1.2 ms and 66 kB per strain point); at most "
+      << kMaxForceStrainPoints;
+    throw InputError(m.str());
+  }
   ForceStrainOptions options;
   options.units = o.units;
   options.supply_pressure_pa = p_sys;
@@ -110,7 +123,7 @@ void RegisterForceStrainCommand(CLI::App& app) {
       "the corrected, uncorrected, over_both and under_both controller models (MODEL.md section 9).");
   AddBundleMapOptions(cmd, &o->actuator_file, nullptr, &o->psys_kPa, &o->units, 2, &o->c_SF);
   cmd->add_option("--strain-points", o->strain_points, "strains from 0 to eps_fit(P_sys), both included")
-      ->check(CLI::Range(2, 100000))
+      ->check(CLI::Range(2, 1000000000))
       ->capture_default_str();
   cmd->add_option("--out", o->out_dir, "output folder")->required();
   cmd->callback([o] { PrintJson(RunForceStrain(*o)); });

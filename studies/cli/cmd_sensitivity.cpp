@@ -2,6 +2,7 @@
 // E29-E32 (MODEL.md sections 6 and 8), each by closed form, ceres::Jet automatic
 // differentiation and central finite differences; one point or a (P, eps) grid.
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -18,6 +19,9 @@
 namespace famvr::cli {
 
 namespace {
+
+/// Points of a sensitivity grid at most (about 1.5 GB of results and output).
+constexpr double kMaxSensitivityGridPoints = 1e6;
 
 nlohmann::json Estimates(const DerivativeEstimates& d) {
   return {{"analytic", d.analytic}, {"autodiff", d.autodiff}, {"finite_difference", d.finite_difference}};
@@ -90,7 +94,15 @@ nlohmann::json RunSensitivity(const SensitivityCliOptions& o) {
         << " kPa), 0 <= eps < eps_fit(P) = " << data.actuator.FreeStrain(p) << " (the FAM is buckled or extended)";
       throw InputError(m.str());
     }
-    nlohmann::json j = SummaryJson(ComputeSensitivities(data.actuator, p, *o.strain, point));
+    const SensitivitySummary summary = ComputeSensitivities(data.actuator, p, *o.strain, point);
+    if (std::isnan(summary.max_relative_disagreement)) {
+      std::ostringstream m;
+      m << "--pressure-kPa " << *o.pressure_kPa << " --strain " << *o.strain
+        << ": the derivatives are not finite there (the pressure is too close to 0 for the force model's "
+           "kappa_F, kappa_eps); choose a larger pressure";
+      throw InputError(m.str());
+    }
+    nlohmann::json j = SummaryJson(summary);
     j["field_units"] = FieldUnits();
     j["inputs"] = inputs;
     return j;
@@ -105,9 +117,24 @@ nlohmann::json RunSensitivity(const SensitivityCliOptions& o) {
   grid.pressure_max_pa = o.p_max_kPa ? *o.p_max_kPa * 1e3 : p_sys;
   if (!(grid.pressure_max_pa <= p_sys)) throw InputError("--p-max-kPa must not exceed --psys-kPa");
   if (!(grid.pressure_max_pa >= grid.pressure_min_pa)) throw InputError("--p-max-kPa must be >= --p-min-kPa");
+  const double grid_points = static_cast<double>(o.pressure_points) * o.strain_points;
+  if (grid_points > kMaxSensitivityGridPoints) {
+    // Each point is kept (SensitivitySummary) and written as a CSV row (~600 bytes) and JSON.
+    std::ostringstream m;
+    m << "--pressure-points " << o.pressure_points << " x --strain-points " << o.strain_points << " = " << grid_points
+      << " grid points would need about " << grid_points * (sizeof(SensitivitySummary) + 1200.0) / 1e9
+      << " GB; at most " << kMaxSensitivityGridPoints << " points";
+    throw InputError(m.str());
+  }
   grid.pressure_points = o.pressure_points;
   grid.strain_points = o.strain_points;
   const SensitivityGridResult result = ComputeSensitivityGrid(data.actuator, grid);
+  if (std::isnan(result.max_relative_disagreement)) {
+    std::ostringstream m;
+    m << "--p-min-kPa " << o.p_min_kPa << ": the derivatives are not finite at P = " << result.worst_pressure_pa / 1e3
+      << " kPa, eps = " << result.worst_strain << " (the pressure is too close to 0); choose a larger --p-min-kPa";
+    throw InputError(m.str());
+  }
 
   inputs["pressure_min_Pa"] = grid.pressure_min_pa;
   inputs["pressure_max_Pa"] = grid.pressure_max_pa;

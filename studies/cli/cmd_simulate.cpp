@@ -55,10 +55,29 @@ nlohmann::ordered_json NumberOrNull(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
 }
 
+/// The CSV of a run is built in memory: refuse one above kMaxCsvBytes, with the estimate.
+constexpr double kMaxCsvBytes = 4e9;
+
+void RequireModestCsv(const SimulationConfig& config, int every, const std::string& where) {
+  const double samples = std::ceil(config.trajectory.total_time_s() / config.Ts_s);
+  const double bytes = std::ceil(samples / every) * (6 + 2 * config.arm.units_per_bundle) * 12.0;  // ~12 per cell
+  if (bytes > kMaxCsvBytes) {
+    std::ostringstream m;
+    m << where << ": " << samples << " samples with --every " << every << " would make a CSV of about " << bytes / 1e9
+      << " GB (at most " << kMaxCsvBytes / 1e9 << " GB); write every K-th sample with a larger --every";
+    throw InputError(m.str());
+  }
+}
+
 void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
   // SetStudyField keeps the two trajectory forms exclusive: explicit ends
   // replace a range given by the study and vice versa (a range flag wins over
   // end flags, being applied last).
+  if ((o.theta_start_deg || o.theta_end_deg) && (o.range_deg || o.center_deg)) {
+    throw InputError(std::string(o.theta_start_deg ? "--theta-start-deg" : "--theta-end-deg") + " and " +
+                     (o.range_deg ? "--range-deg" : "--center-deg") +
+                     " conflict: give the lift's ends or its range (and center), not both");
+  }
   const auto set = [&spec](const char* path, const auto& value) {
     if (value) SetStudyField(spec, path, *value);
   };
@@ -133,6 +152,7 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
     ApplyOverrides(o, run.spec);
     configs.push_back(ParseSimulationConfig(run.spec, o.study_file + " run " + run.name));
   }
+  for (size_t i = 0; i < runs.size(); ++i) RequireModestCsv(configs[i], o.every, o.study_file + " run " + runs[i].name);
   EnsureDirectory(o.out_dir);
 
   nlohmann::ordered_json summary = {
@@ -151,7 +171,12 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
               << SchemeName(config.scheme) << ", " << config.trajectory.total_time_s() << " s)...\n";
     CsvTrace trace(o.every, config.arm.units_per_bundle);
     const auto start = std::chrono::steady_clock::now();
-    const SimulationResult result = Simulate(config, &trace);
+    SimulationResult result;
+    try {
+      result = Simulate(config, &trace);
+    } catch (const SimulationDomainError& e) {  // nothing of the run is written
+      throw InputError(o.study_file + " run " + name + ": " + e.what());
+    }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::string csv_file = name + ".csv";
     WriteFileAtomically(o.out_dir + "/" + csv_file, trace.text());
@@ -192,24 +217,25 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--scheme", o->scheme, "recruitment scheme: batch, orderly or semu");
   cmd->add_option("--scenario", o->scenario,
                   "controller model scenario (MODEL.md section 7), e.g. corrected, under_eps");
-  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF")->check(GreaterThan(0.0));
-  cmd->add_option("--s-f", o->s_F, "controller scale s_F of F_fit")->check(GreaterThan(0.0));
-  cmd->add_option("--s-eps", o->s_eps, "controller scale s_eps of eps_fit")->check(GreaterThan(0.0));
-  cmd->add_option("--kp", o->KP, "K_P [N/rad]")->check(AtLeast(0.0));
-  cmd->add_option("--ki", o->KI, "K_I [N/(rad s)]")->check(AtLeast(0.0));
-  cmd->add_option("--kd", o->KD, "K_D [N s/rad]")->check(AtLeast(0.0));
-  cmd->add_option("--ts-s", o->Ts_s, "controller sample time Ts [s]")->check(GreaterThan(0.0));
+  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF")->check(InRange(ranges::kModelScale));
+  cmd->add_option("--s-f", o->s_F, "controller scale s_F of F_fit")->check(InRange(ranges::kModelScale));
+  cmd->add_option("--s-eps", o->s_eps, "controller scale s_eps of eps_fit")->check(InRange(ranges::kModelScale));
+  cmd->add_option("--kp", o->KP, "K_P [N/rad]")->check(InRange(ranges::kGain));
+  cmd->add_option("--ki", o->KI, "K_I [N/(rad s)]")->check(InRange(ranges::kGain));
+  cmd->add_option("--kd", o->KD, "K_D [N s/rad]")->check(InRange(ranges::kGain));
+  cmd->add_option("--ts-s", o->Ts_s, "controller sample time Ts [s]")->check(InRange(ranges::kSampleTimeS));
   cmd->add_option("--substeps", o->substeps, "RK4 steps per sample")->check(CLI::Range(1, 1000));
   cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(1, kMaxUnitsPerBundle));
-  cmd->add_option("--m-ext-kg", o->M_ext_kg, "tip mass M_ext [kg]")->check(AtLeast(0.0));
-  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0));
-  cmd->add_option("--duration-s", o->duration_s, "lift duration [s]")->check(GreaterThan(0.0));
-  cmd->add_option("--theta-start-deg", o->theta_start_deg, "start angle [deg]")->check(Finite());
-  cmd->add_option("--theta-end-deg", o->theta_end_deg, "end angle [deg]")->check(Finite());
-  cmd->add_option("--range-deg", o->range_deg, "lift range [deg] (start = center - range/2)")->check(Finite());
-  cmd->add_option("--center-deg", o->center_deg, "lift center [deg]")->check(Finite());
-  cmd->add_option("--hold-before-s", o->hold_before_s, "hold before the lift [s]")->check(AtLeast(0.0));
-  cmd->add_option("--hold-after-s", o->hold_after_s, "hold after the lift [s]")->check(AtLeast(0.0));
+  cmd->add_option("--m-ext-kg", o->M_ext_kg, "tip mass M_ext [kg]")->check(InRange(ranges::kMassKg));
+  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(InRange(kPressureKPa));
+  cmd->add_option("--duration-s", o->duration_s, "lift duration [s]")->check(InRange(ranges::kDurationS));
+  cmd->add_option("--theta-start-deg", o->theta_start_deg, "start angle [deg]")->check(InRange(ranges::kAngleDeg));
+  cmd->add_option("--theta-end-deg", o->theta_end_deg, "end angle [deg]")->check(InRange(ranges::kAngleDeg));
+  cmd->add_option("--range-deg", o->range_deg, "lift range [deg] (start = center - range/2)")
+      ->check(InRange(ranges::kRangeDeg));
+  cmd->add_option("--center-deg", o->center_deg, "lift center [deg]")->check(InRange(ranges::kAngleDeg));
+  cmd->add_option("--hold-before-s", o->hold_before_s, "hold before the lift [s]")->check(InRange(ranges::kHoldS));
+  cmd->add_option("--hold-after-s", o->hold_after_s, "hold after the lift [s]")->check(InRange(ranges::kHoldS));
   cmd->callback([o] { RunSimulate(*o); });
 }
 

@@ -68,10 +68,10 @@ void RegisterSynthesizeCharacterizationCommand(CLI::App& app) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cmd->add_option("--force-sigma-N", o->force_sigma_n, "standard deviation of the blocked-force noise [N]")
-      ->check(AtLeast(0.0))
+      ->check(InRange({0.0, kMaxForceSigmaN}))
       ->capture_default_str();
   cmd->add_option("--strain-sigma", o->strain_sigma, "standard deviation of the free-strain noise [-]")
-      ->check(AtLeast(0.0))
+      ->check(InRange({0.0, kMaxStrainSigma}))
       ->capture_default_str();
   cmd->callback([o] { RunSynthesize(*o); });
 }

@@ -21,6 +21,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
+  ValidateStrainBelowFreeStrain(data, p_sys, o.strain, "--strain / --psys-kPa");
   if (o.units < 2) throw InputError("--units " + std::to_string(o.units) + ": a bundle needs 2 or more MUs to recruit");
   if (!(o.scale_max > o.scale_min)) throw InputError("--scale-max must exceed --scale-min");
   TransitionMapOptions options;

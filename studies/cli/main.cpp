@@ -5,6 +5,8 @@
 #include <exception>
 #include <iostream>
 
+#include "core/simulator.h"
+#include "studies/cli/cli_common.h"
 #include "studies/cli/commands.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
@@ -33,6 +35,8 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterTuneCsfCommand(app);
   famvr::cli::RegisterReproduceCommand(app);
 
+  famvr::cli::ApplyPlainNumberChecks(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -40,6 +44,9 @@ int main(int argc, char** argv) {
     famvr::RootLog() << "famvr: error: " << e.what() << "\n(run 'famvr --help' for usage)\n";
     return 2;
   } catch (const famvr::InputError& e) {
+    famvr::RootLog() << "famvr: error: " << e.what() << "\n";
+    return 2;
+  } catch (const famvr::SimulationDomainError& e) {  // a run left the physical domain (issue 13)
     famvr::RootLog() << "famvr: error: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {

@@ -2,6 +2,8 @@
 # paths into JSON, atomic writes, number text. May use core/ only.
 add_library(famvr_io
   json_fields.cpp
+  input_file.cpp
+  numeric_field.cpp
   actuator_file.cpp
   arm_file.cpp
   atomic_file.cpp

@@ -61,7 +61,8 @@ FitCurve ParseFitCurve(const FieldReader& fit) {
     return FitCurve::Polynomial(c);
   }
   if (model == "log") {
-    if (c.size() != 2) fit.Fail("coefficients", "the log model needs [c1, c2], got " + std::to_string(c.size()) + " values");
+    if (c.size() != 2)
+      fit.Fail("coefficients", "the log model needs [c1, c2], got " + std::to_string(c.size()) + " values");
     if (!(c[1] > 0.0)) fit.Fail("coefficients", "the log model needs c2 > 0, got " + JsonValueText(c[1]));
     return FitCurve::Logarithmic(c[0], c[1]);
   }
@@ -111,14 +112,17 @@ ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file)
   data.source = top.String("source");
 
   ActuatorGeometry g;
-  g.l0_m = top.PositiveNumber("l0_m");
-  g.r0_m = top.PositiveNumber("r0_m");
+  g.l0_m = top.NumberIn("l0_m", ranges::kLengthM);
+  g.r0_m = top.NumberIn("r0_m", ranges::kLengthM);
   g.alpha0_rad = top.NumberInRange("alpha0_deg", 0.0, kMagicAngleDeg) * std::numbers::pi / 180.0;
 
   const std::vector<double> range = top.NumberArray("pressure_range_Pa");
-  if (range.size() != 2) top.Fail("pressure_range_Pa", "expected [lo, hi], got " + JsonValueText(top.Get("pressure_range_Pa")));
-  if (!(range[0] >= 0.0 && range[1] > range[0])) {
-    top.Fail("pressure_range_Pa", "expected 0 <= lo < hi, got " + JsonValueText(top.Get("pressure_range_Pa")));
+  if (range.size() != 2)
+    top.Fail("pressure_range_Pa", "expected [lo, hi], got " + JsonValueText(top.Get("pressure_range_Pa")));
+  if (!(range[0] >= 0.0 && range[1] > range[0] && range[1] <= ranges::kPressurePa.hi)) {
+    top.Fail("pressure_range_Pa",
+             "expected 0 <= lo < hi <= " + std::to_string(static_cast<long long>(ranges::kPressurePa.hi)) +
+                 " Pa, got " + JsonValueText(top.Get("pressure_range_Pa")));
   }
   data.pressure_min_pa = range[0];
   data.pressure_max_pa = range[1];
@@ -155,6 +159,24 @@ void ValidateSupplyPressure(const ActuatorData& actuator, double p_sys_pa, const
             << Kpa(actuator.pressure_max_pa) << "] of " << actuator.name;
     throw InputError(message.str());
   }
+}
+
+void ValidateStrainBelowFreeStrain(const ActuatorData& actuator, double p_sys_pa, double strain,
+                                   const std::string& where) {
+  const double free_strain = actuator.actuator.FreeStrain(p_sys_pa);
+  if (strain < free_strain) return;
+  std::ostringstream message;
+  message << where << ": at strain " << strain
+          << " the FAM is buckled at every pressure up to P_sys = " << Kpa(p_sys_pa)
+          << " (eps_fit(P_sys) = " << free_strain << " <= strain), so every output force is 0";
+  const double threshold = actuator.actuator.ThresholdPressure(strain, actuator.pressure_max_pa);
+  if (std::isfinite(threshold)) {
+    message << "; the threshold pressure P_th(" << strain << ") is " << Kpa(threshold) << ": raise P_sys above it";
+  } else {
+    message << "; eps_fit stays below it over the actuator's whole range (up to " << Kpa(actuator.pressure_max_pa)
+            << "): lower the strain";
+  }
+  throw InputError(message.str());
 }
 
 }  // namespace famvr

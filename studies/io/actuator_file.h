@@ -41,4 +41,10 @@ void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bo
 /// Throws unless 0 < P_sys <= the actuator's maximum valid pressure.
 void ValidateSupplyPressure(const ActuatorData& actuator, double p_sys_pa, const std::string& where);
 
+/// Throws InputError starting with `where` unless the true FAM produces force at `strain`
+/// for some pressure up to P_sys, i.e. strain < eps_fit(P_sys) (E26): below the threshold
+/// pressure every map would be all zeros. The message gives P_th(strain) when it exists.
+void ValidateStrainBelowFreeStrain(const ActuatorData& actuator, double p_sys_pa, double strain,
+                                   const std::string& where);
+
 }  // namespace famvr

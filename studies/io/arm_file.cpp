@@ -12,22 +12,22 @@ ArmData ParseArmJson(const nlohmann::json& j, const std::string& file) {
   data.name = top.String("name");
   data.source = top.String("source");
   ArmParameters& a = data.arm;
-  a.r_pulley_m = top.PositiveNumber("r_pulley_m");
-  a.m_pulley_kg = top.NonNegativeNumber("m_pulley_kg");
-  a.m_arm_kg = top.NonNegativeNumber("m_arm_kg");
-  a.L_arm_m = top.PositiveNumber("L_arm_m");
-  a.M_ext_kg = top.NonNegativeNumber("M_ext_kg");
-  a.b_damping_N_s_per_m = top.NonNegativeNumber("b_damping_N_s_per_m");
-  a.g_m_per_s2 = top.NonNegativeNumber("g_m_per_s2");
-  a.P_sys_Pa = top.PositiveNumber("P_sys_Pa");
+  a.r_pulley_m = top.NumberIn("r_pulley_m", ranges::kLengthM);
+  a.m_pulley_kg = top.NumberIn("m_pulley_kg", ranges::kMassKg);
+  a.m_arm_kg = top.NumberIn("m_arm_kg", ranges::kMassKg);
+  a.L_arm_m = top.NumberIn("L_arm_m", ranges::kLengthM);
+  a.M_ext_kg = top.NumberIn("M_ext_kg", ranges::kMassKg);
+  a.b_damping_N_s_per_m = top.NumberIn("b_damping_N_s_per_m", ranges::kDampingNsPerM);
+  a.g_m_per_s2 = top.NumberIn("g_m_per_s2", ranges::kGravity);
+  a.P_sys_Pa = top.NumberIn("P_sys_Pa", ranges::kPressurePa);
   a.units_per_bundle = top.Integer("units_per_bundle", 1, kMaxUnitsPerBundle);
   if (!(a.inertia_kg_m2() > 0.0)) top.Fail("m_arm_kg", "the arm needs a positive moment of inertia (all masses are 0)");
 
   const FieldReader gains = top.Object("gains");
   gains.RejectUnknownKeys({"KP_N_per_rad", "KI_N_per_rad_s", "KD_N_s_per_rad"});
-  data.gains.KP_N_per_rad = gains.NonNegativeNumber("KP_N_per_rad");
-  data.gains.KI_N_per_rad_s = gains.NonNegativeNumber("KI_N_per_rad_s");
-  data.gains.KD_N_s_per_rad = gains.NonNegativeNumber("KD_N_s_per_rad");
+  data.gains.KP_N_per_rad = gains.NumberIn("KP_N_per_rad", ranges::kGain);
+  data.gains.KI_N_per_rad_s = gains.NumberIn("KI_N_per_rad_s", ranges::kGain);
+  data.gains.KD_N_s_per_rad = gains.NumberIn("KD_N_s_per_rad", ranges::kGain);
   return data;
 }
 

@@ -7,10 +7,29 @@ namespace famvr {
 
 /// Writes `contents` to `path` through a temporary file in the same folder and
 /// a rename, so readers see the old file or the complete new one. Creates the
-/// parent folders. Throws InputError naming the path on failure.
+/// parent folders. Throws InputError naming the path on failure. The temporary
+/// is removed on error and, through the handlers of InstallTemporaryFileCleanup,
+/// when SIGINT, SIGTERM or SIGHUP ends the process while it is written.
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 
 /// Creates `dir` and its parents; throws InputError naming it on failure.
 void EnsureDirectory(const std::string& dir);
+
+/// Installs (once) handlers for SIGINT, SIGTERM and SIGHUP, where their action is the
+/// default, that unlink every registered temporary file and then end the process by
+/// the same signal. WriteFileAtomically calls it; async-signal-safe (unlink only).
+void InstallTemporaryFileCleanup();
+
+/// Registers a temporary file for removal by those handlers while it exists.
+class PendingTemporaryFile {
+ public:
+  explicit PendingTemporaryFile(const std::string& path);
+  ~PendingTemporaryFile();
+  PendingTemporaryFile(const PendingTemporaryFile&) = delete;
+  PendingTemporaryFile& operator=(const PendingTemporaryFile&) = delete;
+
+ private:
+  int slot_ = -1;  ///< -1 when the registry was full (the file is then only removed on errors)
+};
 
 }  // namespace famvr

@@ -2,24 +2,133 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <set>
 #include <sstream>
+
+#include "studies/io/input_file.h"
 
 namespace famvr {
 
-nlohmann::json ReadJsonFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open file");
-  try {
-    return nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": invalid JSON: " + e.what());
+namespace {
+
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
+/// Checks the nesting depth before nlohmann sees the text (strings and comments
+/// skipped), so a file nested 100,000 levels deep is refused without recursion.
+void CheckJsonDepth(std::string_view text, const std::string& file) {
+  int depth = 0;
+  long line = 1;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '"') {
+      for (++i; i < text.size() && text[i] != '"'; ++i) {
+        if (text[i] == '\\')
+          ++i;
+        else if (text[i] == '\n')
+          ++line;
+      }
+    } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
+      while (i < text.size() && text[i] != '\n') ++i;
+      --i;
+    } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
+      for (i += 2; i + 1 < text.size() && !(text[i] == '*' && text[i + 1] == '/'); ++i) line += text[i] == '\n';
+      ++i;
+    } else if (c == '{' || c == '[') {
+      if (++depth > kMaxJsonDepth) {
+        throw InputError(file + ": line " + std::to_string(line) + ": JSON nested deeper than " +
+                         std::to_string(kMaxJsonDepth) + " levels");
+      }
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
   }
 }
 
+/// Tracks the field being parsed (for messages) and rejects duplicate keys.
+class KeyTracker {
+ public:
+  explicit KeyTracker(const std::string& file) : file_(file) {}
+
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        frames_.push_back({event == Event::array_start, 0, {}, ElementPath(), {}});
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        break;
+      case Event::key: {
+        Frame& top = frames_.back();
+        top.key = parsed.get<std::string>();
+        field_ = top.path.empty() ? top.key : top.path + "." + top.key;
+        if (!top.keys.insert(top.key).second) {
+          throw InputError(file_ + ": field \"" + PrintableText(field_) +
+                           "\": given twice in the same object (a duplicate key; remove one)");
+        }
+        break;
+      }
+      case Event::value:
+        ElementPath();
+        break;
+    }
+    return true;
+  }
+  /// The last field whose key was read ("" before the first key).
+  const std::string& field() const { return field_; }
+
+ private:
+  struct Frame {
+    bool is_array = false;
+    size_t index = 0;
+    std::set<std::string> keys;
+    std::string path;
+    std::string key;
+  };
+  /// The path of the element starting now (advances the index of an enclosing array).
+  std::string ElementPath() {
+    if (frames_.empty()) return "";
+    Frame& top = frames_.back();
+    if (top.is_array) return top.path + "[" + std::to_string(top.index++) + "]";
+    return top.path.empty() ? top.key : top.path + "." + top.key;
+  }
+
+  const std::string& file_;
+  std::vector<Frame> frames_;
+  std::string field_;
+};
+
+}  // namespace
+
+nlohmann::json ParseJsonText(std::string_view text, const std::string& file) {
+  if (text.substr(0, kUtf8Bom.size()) == kUtf8Bom) text.remove_prefix(kUtf8Bom.size());
+  CheckJsonDepth(text, file);
+  KeyTracker tracker(file);
+  try {
+    return nlohmann::json::parse(text.begin(), text.end(), std::ref(tracker), /*allow_exceptions=*/true,
+                                 /*ignore_comments=*/true);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // nlohmann reports a number outside the range of a double as out_of_range 406.
+    throw InputError(
+        file + ": " +
+        (tracker.field().empty() ? std::string() : "near field \"" + PrintableText(tracker.field()) + "\": ") +
+        "a number is outside the range of a double: " + PrintableText(e.what(), 200));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": invalid JSON: " + PrintableText(e.what(), 200));
+  }
+}
+
+nlohmann::json ReadJsonFile(const std::string& path) { return ParseJsonText(ReadInputFile(path), path); }
+
 std::string JsonValueText(const nlohmann::json& value) {
-  std::string text = value.dump();
+  std::string text = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   if (text.size() > 60) text = text.substr(0, 57) + "...";
-  return text;
+  return PrintableText(text, 80);
 }
 
 FieldReader::FieldReader(const nlohmann::json& object, std::string file, std::string prefix)
@@ -73,6 +182,12 @@ double FieldReader::NumberInRange(std::string_view key, double lo, double hi) co
     message << "must be between " << lo << " and " << hi << " (exclusive), got " << JsonValueText(Get(key));
     Fail(key, message.str());
   }
+  return x;
+}
+
+double FieldReader::NumberIn(std::string_view key, const NumericRange& range) const {
+  const double x = Number(key);
+  if (!range.Contains(x)) Fail(key, "must be in " + range.Text() + ", got " + JsonValueText(Get(key)));
   return x;
 }
 

@@ -9,11 +9,22 @@
 #include <vector>
 
 #include "studies/io/input_error.h"
+#include "studies/io/numeric_field.h"
 
 namespace famvr {
 
-/// Parses a JSON file; errors name the file (and nlohmann's line/column).
+/// JSON objects and arrays may nest at most this deep (a study nests about 5 levels).
+inline constexpr int kMaxJsonDepth = 64;
+
+/// Parses a JSON file (ReadInputFile, then ParseJsonText): the one JSON reader of famvr.
 nlohmann::json ReadJsonFile(const std::string& path);
+
+/// Parses JSON text read from `file` (named in messages). // and /* */ comments are
+/// allowed and a UTF-8 byte order mark is skipped. Throws InputError naming the file
+/// (line, field) for a syntax error, nesting deeper than kMaxJsonDepth, a key given
+/// twice in one object, or a number outside the range of a double (e.g. 1e999).
+/// Quoted bytes in messages are escaped (PrintableText).
+nlohmann::json ParseJsonText(std::string_view text, const std::string& file);
 
 /// Reads the fields of one JSON object, e.g. FieldReader(j, "data/arm.json").
 class FieldReader {
@@ -22,12 +33,14 @@ class FieldReader {
   FieldReader(const nlohmann::json& object, std::string file, std::string prefix = "");
 
   bool Has(std::string_view key) const;
-  const nlohmann::json& Get(std::string_view key) const;  ///< throws if missing
-  double Number(std::string_view key) const;               ///< finite number
-  double PositiveNumber(std::string_view key) const;       ///< > 0
-  double NonNegativeNumber(std::string_view key) const;    ///< >= 0
+  const nlohmann::json& Get(std::string_view key) const;                   ///< throws if missing
+  double Number(std::string_view key) const;                               ///< finite number
+  double PositiveNumber(std::string_view key) const;                       ///< > 0
+  double NonNegativeNumber(std::string_view key) const;                    ///< >= 0
   double NumberInRange(std::string_view key, double lo, double hi) const;  ///< lo < x < hi
   int Integer(std::string_view key, int lo, int hi) const;                 ///< lo <= x <= hi
+  /// Finite and inside the field's physical range (numeric_field.h, docs/input_ranges.md).
+  double NumberIn(std::string_view key, const NumericRange& range) const;
   bool Boolean(std::string_view key) const;
   std::string String(std::string_view key) const;
   std::vector<double> NumberArray(std::string_view key) const;  ///< finite numbers

@@ -202,13 +202,13 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
       }
       scenario = *parsed;
     }
-    config.controller_model = SpecForScenario(scenario, c.Has("c_SF") ? c.PositiveNumber("c_SF") : 1.0);
-    if (c.Has("s_F")) config.controller_model.s_F = c.PositiveNumber("s_F");
-    if (c.Has("s_eps")) config.controller_model.s_eps = c.PositiveNumber("s_eps");
-    if (c.Has("KP")) config.gains.KP_N_per_rad = c.NonNegativeNumber("KP");
-    if (c.Has("KI")) config.gains.KI_N_per_rad_s = c.NonNegativeNumber("KI");
-    if (c.Has("KD")) config.gains.KD_N_s_per_rad = c.NonNegativeNumber("KD");
-    if (c.Has("Ts_s")) config.Ts_s = c.PositiveNumber("Ts_s");
+    config.controller_model = SpecForScenario(scenario, c.Has("c_SF") ? c.NumberIn("c_SF", ranges::kModelScale) : 1.0);
+    if (c.Has("s_F")) config.controller_model.s_F = c.NumberIn("s_F", ranges::kModelScale);
+    if (c.Has("s_eps")) config.controller_model.s_eps = c.NumberIn("s_eps", ranges::kModelScale);
+    if (c.Has("KP")) config.gains.KP_N_per_rad = c.NumberIn("KP", ranges::kGain);
+    if (c.Has("KI")) config.gains.KI_N_per_rad_s = c.NumberIn("KI", ranges::kGain);
+    if (c.Has("KD")) config.gains.KD_N_s_per_rad = c.NumberIn("KD", ranges::kGain);
+    if (c.Has("Ts_s")) config.Ts_s = c.NumberIn("Ts_s", ranges::kSampleTimeS);
     if (c.Has("substeps")) config.substeps = c.Integer("substeps", 1, 1000);
   }
 
@@ -223,7 +223,7 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
            "give either theta_start_deg and theta_end_deg, or range_deg (and center_deg), not both");
   }
   if (ranged) {
-    const double range = t.Number("range_deg");
+    const double range = t.NumberIn("range_deg", ranges::kRangeDeg);
     const double center = t.Has("center_deg") ? t.Number("center_deg") : 0.0;
     const double start = center - 0.5 * range, end = center + 0.5 * range;
     for (double angle : {start, end}) {
@@ -239,10 +239,17 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
     traj.theta_start_rad = t.NumberInRange("theta_start_deg", -kMaxAngleDeg, kMaxAngleDeg) * kDegToRad;
     traj.theta_end_rad = t.NumberInRange("theta_end_deg", -kMaxAngleDeg, kMaxAngleDeg) * kDegToRad;
   }
-  traj.duration_s = t.PositiveNumber("duration_s");
-  if (t.Has("hold_before_s")) traj.hold_before_s = t.NonNegativeNumber("hold_before_s");
-  if (t.Has("hold_after_s")) traj.hold_after_s = t.NonNegativeNumber("hold_after_s");
+  traj.duration_s = t.NumberIn("duration_s", ranges::kDurationS);
+  if (t.Has("hold_before_s")) traj.hold_before_s = t.NumberIn("hold_before_s", ranges::kHoldS);
+  if (t.Has("hold_after_s")) traj.hold_after_s = t.NumberIn("hold_after_s", ranges::kHoldS);
 
+  if (!(traj.duration_s >= kMinSamplesPerLift * config.Ts_s)) {
+    std::ostringstream m;
+    m << "the lift of " << traj.duration_s << " s needs at least " << kMinSamplesPerLift
+      << " controller samples, but Ts = " << config.Ts_s << " s (Ts must be <= duration_s / " << kMinSamplesPerLift
+      << ")";
+    throw InputError(where + ": field \"controller.Ts_s\": " + m.str());
+  }
   const double samples = traj.total_time_s() / config.Ts_s;
   if (!(samples <= kMaxSamples)) {
     std::ostringstream m;

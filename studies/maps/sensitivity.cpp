@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +13,10 @@
 namespace famvr {
 
 double DerivativeEstimates::MaxRelativeDisagreement() const {
+  // Non-finite estimates agree on nothing: NaN, never a small number (issue 13).
+  if (!std::isfinite(analytic) || !std::isfinite(autodiff) || !std::isfinite(finite_difference)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   const double scale = std::max({std::abs(analytic), std::abs(autodiff), std::abs(finite_difference)});
   if (scale == 0.0) return 0.0;
   const double spread = std::max(
@@ -179,7 +184,10 @@ SensitivitySummary ComputeSensitivities(const Actuator& actuator, double p, doub
   for (const DerivativeEstimates* d :
        {&s.dF_dkappa_F, &s.dF_dkappa_eps, &s.dF_dF_fit, &s.dF_deps_fit, &s.dF_dP, &s.batch.dF_dP_act,
         &s.batch.dF_dP_sys, &s.orderly.dF_dP_act, &s.orderly.dF_dP_sys}) {
-    s.max_relative_disagreement = std::max(s.max_relative_disagreement, d->MaxRelativeDisagreement());
+    const double disagreement = d->MaxRelativeDisagreement();
+    s.max_relative_disagreement = std::isnan(disagreement) || std::isnan(s.max_relative_disagreement)
+                                      ? std::numeric_limits<double>::quiet_NaN()
+                                      : std::max(s.max_relative_disagreement, disagreement);
   }
   return s;
 }
@@ -208,7 +216,7 @@ SensitivityGridResult ComputeSensitivityGrid(const Actuator& actuator, const Sen
         continue;
       }
       SensitivitySummary s = ComputeSensitivities(actuator, p, eps, o.point);
-      if (s.max_relative_disagreement > result.max_relative_disagreement || result.points.empty()) {
+      if (!(s.max_relative_disagreement <= result.max_relative_disagreement) || result.points.empty()) {
         result.max_relative_disagreement = s.max_relative_disagreement;
         result.worst_pressure_pa = p;
         result.worst_strain = eps;

@@ -7,7 +7,9 @@
 #include <stdexcept>
 
 #include "studies/distributed/mpi_session.h"
+#include "studies/io/input_error.h"
 #include "studies/io/json_path.h"
+#include "studies/sweep/sweep_driver.h"
 
 namespace famvr {
 
@@ -89,7 +91,7 @@ void Unpack(const double* v, SimulationResult& r) {
 std::vector<SimulationResult> SimulateAll(const std::vector<SimulationConfig>& configs, int threads,
                                           bool across_ranks) {
   std::vector<SimulationResult> results(configs.size());
-  const int thread_count = threads > 0 ? threads : omp_get_max_threads();
+  const int thread_count = threads > 0 ? threads : DefaultSweepThreads();
   const bool distributed = across_ranks && MpiSession::distributed();
   const long rank = distributed ? MpiSession::rank() : 0;
   const long stride = distributed ? MpiSession::size() : 1;
@@ -99,6 +101,12 @@ std::vector<SimulationResult> SimulateAll(const std::vector<SimulationConfig>& c
   for (long i = rank; i < n; i += stride) {
     try {
       results[i] = Simulate(configs[i]);
+    } catch (const SimulationDomainError& e) {
+#pragma omp critical(famvr_simulate_all_failure)
+      if (!failure) {
+        failure = std::make_exception_ptr(
+            InputError("simulation " + std::to_string(i + 1) + " of " + std::to_string(n) + ": " + e.what()));
+      }
     } catch (...) {
 #pragma omp critical(famvr_simulate_all_failure)
       if (!failure) failure = std::current_exception();

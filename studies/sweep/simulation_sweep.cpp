@@ -112,7 +112,11 @@ SweepResult RunSimulationSweep(const SimulationSweepStudy& study, const std::vec
   options.study_id = study.study_id;
   options.study_file = study.file;
   options.evaluate = [&configs, first, stride](size_t point, const std::vector<nlohmann::json>&) {
-    return SimulationSweepMetricValues(Simulate(configs[(point - first) / stride]));
+    try {
+      return SimulationSweepMetricValues(Simulate(configs[(point - first) / stride]));
+    } catch (const SimulationDomainError& e) {  // a named failed point (the driver adds the point)
+      throw InputError(e.what());
+    }
   };
   return RunSweep(options);
 }

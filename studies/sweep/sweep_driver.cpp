@@ -44,7 +44,17 @@ void ValidateOptions(const SweepOptions& o) {
 
 }  // namespace
 
-int DefaultSweepThreads() { return omp_get_max_threads(); }
+int DefaultSweepThreads() {
+  const int threads = omp_get_max_threads();
+  if (threads <= kMaxThreads) return threads;
+#pragma omp critical(famvr_default_threads)
+  if (omp_get_max_threads() > kMaxThreads) {
+    std::cerr << "famvr: warning: OMP_NUM_THREADS = " << threads << " is above the limit; using " << kMaxThreads
+              << " threads\n";
+    omp_set_num_threads(kMaxThreads);
+  }
+  return kMaxThreads;
+}
 
 long long FaultInjectionPoint() {
   const char* text = std::getenv("FAMVR_FAULT_INJECT_POINT");
@@ -110,6 +120,14 @@ SweepResult RunSweep(const SweepOptions& options) {
     if (partial_exists) {
       const auto done = ReadPartialResults(partial_path, header, options.shard, total, metric_count);
       for (auto& [point, values] : done) {
+        for (size_t m = 0; m < metric_count; ++m) {  // an edited row is not trusted (issue 13)
+          const std::string problem = MetricValueProblem(options.metrics[m], values[m]);
+          if (!problem.empty()) {
+            throw InputError(partial_path + ": point " + std::to_string(point) + ": column \"" +
+                             options.metrics[m].name + "\": " + problem +
+                             "; delete the file (or the row) to recompute it");
+          }
+        }
         const size_t slot =
             (point - static_cast<size_t>(options.shard.index)) / static_cast<size_t>(options.shard.count);
         metrics[slot] = values;

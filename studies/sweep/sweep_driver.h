@@ -79,7 +79,13 @@ SweepResult RunSweep(const SweepOptions& options);
 /// as a solver failure would. -1 when unset.
 long long FaultInjectionPoint();
 
-/// omp_get_max_threads(): OMP_NUM_THREADS if set, otherwise the number of cores.
+/// The most threads any command uses (the --threads flags accept 1 to this).
+inline constexpr int kMaxThreads = 4096;
+
+/// omp_get_max_threads() (OMP_NUM_THREADS if set, otherwise the number of cores),
+/// capped at kMaxThreads like the --threads flags; a larger OMP_NUM_THREADS is
+/// lowered for the whole process (with a warning on stderr) so no parallel region
+/// tries to start 100,000 threads.
 int DefaultSweepThreads();
 
 /// The point's swept fields as "field=value, ..." for messages.

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "studies/io/input_error.h"
+#include "studies/io/input_file.h"
 #include "studies/io/number_format.h"
 
 namespace famvr {
@@ -55,14 +56,7 @@ std::string PartialResultsRow(size_t point, const std::vector<double>& metrics) 
 std::map<size_t, std::vector<double>> ReadPartialResults(const std::string& path, const std::string& header,
                                                          const SweepShard& shard, size_t total_points,
                                                          size_t metric_count) {
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot open file");
-    std::ostringstream s;
-    s << in.rdbuf();
-    text = s.str();
-  }
+  std::string text = ReadInputFile(path);
   // Drop a torn last line and cut it off the file.
   const size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
   if (complete < text.size()) {
@@ -83,7 +77,7 @@ std::map<size_t, std::vector<double>> ReadPartialResults(const std::string& path
     return done;
   }
   if (text.compare(0, header.size(), header) != 0) {
-    const std::string first_line = text.substr(0, text.find('\n'));
+    const std::string first_line = PrintableText(text.substr(0, text.find('\n')), 120);
     throw InputError(path + ": belongs to another run (its header is \"" + first_line + "\", this run's is \"" +
                      header.substr(0, header.find('\n')) +
                      "\"); use another --out folder or delete the file to start over");
@@ -95,8 +89,8 @@ std::map<size_t, std::vector<double>> ReadPartialResults(const std::string& path
     const std::string_view line(text.data() + begin, end - begin);
     ++line_number;
     const auto fail = [&](const std::string& why) {
-      throw InputError(path + ": line " + std::to_string(line_number) + ": " + why + ": \"" +
-                       std::string(line.substr(0, 80)) + "\"");
+      throw InputError(path + ": line " + std::to_string(line_number) + ": " + why + ": \"" + PrintableText(line, 80) +
+                       "\"");
     };
     std::vector<std::string_view> cells;
     size_t cell_begin = 0;

@@ -101,6 +101,49 @@ std::string SweepSpaceKindName(SweepSpaceKind kind) {
   return "grid";
 }
 
+std::string MetricValueProblem(const SweepMetric& m, double x) {
+  if (std::isnan(x)) return {};
+  if (std::isinf(x)) return "expected a finite number or null, got " + FormatNumber(x);
+  if (m.kind == SweepMetricKind::kBoolean && !(x == 0.0 || x == 1.0)) {
+    return "expected a boolean (0 or 1), got " + FormatNumber(x);
+  }
+  if (m.kind == SweepMetricKind::kInteger && !(x >= 0.0 && x <= 9007199254740992.0 && x == std::floor(x))) {
+    return "expected a whole number >= 0, got " + FormatNumber(x);
+  }
+  return {};
+}
+
+namespace {
+/// For a grid with one field per dimension: every row with the same index along a
+/// dimension has the same value of its field (an edited value is off the grid).
+void CheckGridValuesConsistent(const SweepTable& t, const std::string& file) {
+  if (t.kind != SweepSpaceKind::kGrid || t.shape.size() != t.fields.size() || t.rows.empty()) return;
+  size_t product = 1;
+  for (size_t n : t.shape) product *= n;
+  if (product != t.total_points) {
+    throw InputError(file + ": field \"space.shape\": its product " + std::to_string(product) +
+                     " is not the number of points " + std::to_string(t.total_points));
+  }
+  for (size_t d = 0; d < t.shape.size(); ++d) {
+    size_t stride = 1;  // the last dimension varies fastest
+    for (size_t e = d + 1; e < t.shape.size(); ++e) stride *= t.shape[e];
+    std::vector<const nlohmann::json*> seen(t.shape[d], nullptr);
+    std::vector<size_t> seen_at(t.shape[d], 0);
+    for (const SweepRow& row : t.rows) {
+      const size_t index = (row.point / stride) % t.shape[d];
+      if (seen[index] == nullptr) {
+        seen[index] = &row.values[d];
+        seen_at[index] = row.point;
+      } else if (*seen[index] != row.values[d]) {
+        throw InputError(file + ": point " + std::to_string(row.point) + ": field \"" + t.fields[d] + "\" = " +
+                         JsonValueText(row.values[d]) + " is not on the grid (point " + std::to_string(seen_at[index]) +
+                         " at the same grid index has " + JsonValueText(*seen[index]) + ")");
+      }
+    }
+  }
+}
+}  // namespace
+
 SweepShard ParseSweepShard(const std::string& text, const std::string& flag) {
   const auto fail = [&](const std::string& why) -> SweepShard { throw InputError(flag + " " + text + ": " + why); };
   const size_t slash = text.find('/');
@@ -221,9 +264,14 @@ SweepTable SweepTableFromJson(const json& j, const std::string& file) {
       r.Fail("point", "point " + std::to_string(row.point) + " is not in shard " + t.shard.Text());
     if (i > 0 && row.point <= t.rows.back().point) r.Fail("point", "rows must be in ascending point order");
     for (const std::string& f : t.fields) row.values.push_back(r.Get(f));
-    for (const SweepMetric& m : t.metrics) row.metrics.push_back(MetricFromJson(r, m.name, m.kind));
+    for (const SweepMetric& m : t.metrics) {
+      row.metrics.push_back(MetricFromJson(r, m.name, m.kind));
+      const std::string problem = MetricValueProblem(m, row.metrics.back());
+      if (!problem.empty()) r.Fail(m.name, problem);
+    }
     t.rows.push_back(std::move(row));
   }
+  CheckGridValuesConsistent(t, file);
   return t;
 }
 
@@ -294,6 +342,7 @@ SweepTable MergeSweepTables(const std::vector<SweepTable>& parts, const std::vec
   merged.rows.clear();
   merged.rows.reserve(by_point.size());
   for (const SweepRow* row : by_point) merged.rows.push_back(*row);
+  CheckGridValuesConsistent(merged, "merge of " + JoinNames(names));
   return merged;
 }
 

@@ -29,6 +29,11 @@ struct SweepShard {
   std::string Text() const { return std::to_string(index) + "/" + std::to_string(count); }
 };
 
+/// Empty when `x` is a value a sweep can produce for metric `m` (NaN: not defined;
+/// an integer metric: a whole number >= 0; a boolean: 0 or 1), else the reason.
+/// merge and --resume check every row they read with it (issue 13).
+std::string MetricValueProblem(const SweepMetric& m, double x);
+
 /// Parses "K/M" (integers, M >= 1, 0 <= K < M); throws InputError naming `flag` and the text.
 SweepShard ParseSweepShard(const std::string& text, const std::string& flag = "--shard");
 

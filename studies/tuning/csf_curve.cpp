@@ -15,6 +15,11 @@
 namespace famvr {
 
 namespace {
+/// The smallest tolerance of the c_SF bisection, relative to c_SF_upper.
+constexpr double kMinRelativeCsfTolerance = 1e-9;
+}  // namespace
+
+namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -59,7 +64,16 @@ CsfCurveOptions ParseCsfStudy(const nlohmann::json& resolved_study, const std::s
     m << "must be above c_SF_lower = " << o.c_SF_lower << " (range reversed or empty), got " << o.c_SF_upper;
     t.Fail("c_SF_upper", m.str());
   }
+  if (t.Has("c_SF_upper")) t.NumberIn("c_SF_upper", ranges::kModelScale);
   if (t.Has("tolerance")) o.tolerance = t.PositiveNumber("tolerance");
+  // A bisection step must still change c_SF: far above the double spacing at c_SF_upper (issue 13).
+  const double min_tolerance = kMinRelativeCsfTolerance * o.c_SF_upper;
+  if (!(o.tolerance >= min_tolerance)) {
+    std::ostringstream m;
+    m << "must be >= " << min_tolerance << " (1e-9 of c_SF_upper; below that bisection cannot resolve c_SF), got "
+      << JsonValueText(t.Get("tolerance"));
+    t.Fail("tolerance", m.str());
+  }
   if (!(o.tolerance < o.c_SF_upper - o.c_SF_lower)) {
     t.Fail("tolerance", "must be below c_SF_upper - c_SF_lower = " + std::to_string(o.c_SF_upper - o.c_SF_lower));
   }
@@ -139,8 +153,10 @@ CsfCurveSummary ComputeCsfCurve(const CsfCurveOptions& options) {
     jobs.clear();
     for (size_t i = 0; i < n; ++i) {
       Bracket& b = brackets[i];
-      if (!b.resolved && b.hi - b.lo <= options.tolerance) b.resolved = true;
-      if (!b.resolved) jobs.push_back({i, 0.5 * (b.lo + b.hi)});
+      const double mid = 0.5 * (b.lo + b.hi);
+      // Terminates: the gap halves each round, and a midpoint equal to an end (double spacing) stops it.
+      if (!b.resolved && (b.hi - b.lo <= options.tolerance || !(mid > b.lo && mid < b.hi))) b.resolved = true;
+      if (!b.resolved) jobs.push_back({i, mid});
     }
     if (jobs.empty()) break;
     metrics = round(jobs);

@@ -53,8 +53,9 @@ std::vector<TuneVariable> ParseVariables(const FieldReader& tune, const Simulati
     for (const TuneVariable& other : variables) {
       if (other.name == var.name) v.Fail("name", "variable \"" + var.name + "\" is listed twice");
     }
-    var.lower = v.Number("lower");
-    var.upper = v.Number("upper");
+    const NumericRange& range = var.name == "c_SF" ? ranges::kModelScale : ranges::kGain;
+    var.lower = v.NumberIn("lower", range);
+    var.upper = v.NumberIn("upper", range);
     if (var.name == "c_SF") {
       if (!(var.lower > 0.0)) v.Fail("lower", "c_SF must be > 0, got " + JsonValueText(v.Get("lower")));
     } else if (!(var.lower >= 0.0)) {
@@ -113,9 +114,9 @@ TuneOptions ParseTuneStudy(const nlohmann::json& resolved_study, const std::stri
   if (tune.Has("objective")) {
     const FieldReader w = tune.Object("objective");
     w.RejectUnknownKeys({"IAE_weight", "energy_weight", "chatter_penalty"});
-    if (w.Has("IAE_weight")) o.objective.IAE_weight = w.NonNegativeNumber("IAE_weight");
-    if (w.Has("energy_weight")) o.objective.energy_weight = w.NonNegativeNumber("energy_weight");
-    if (w.Has("chatter_penalty")) o.objective.chatter_penalty = w.NonNegativeNumber("chatter_penalty");
+    if (w.Has("IAE_weight")) o.objective.IAE_weight = w.NumberIn("IAE_weight", ranges::kObjectiveWeight);
+    if (w.Has("energy_weight")) o.objective.energy_weight = w.NumberIn("energy_weight", ranges::kObjectiveWeight);
+    if (w.Has("chatter_penalty")) o.objective.chatter_penalty = w.NumberIn("chatter_penalty", ranges::kObjectiveWeight);
     if (!(o.objective.IAE_weight > 0.0 || o.objective.energy_weight > 0.0)) {
       w.Fail("IAE_weight", "IAE_weight and energy_weight are both 0: nothing to minimize");
     }
