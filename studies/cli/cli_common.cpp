@@ -50,7 +50,7 @@ CLI::Validator Between(double lo, double hi) {
 }
 
 CLI::Validator InRange(const NumericRange& range) {
-  return NumberCheck("in " + range.Text(), [range](double x) { return range.Contains(x); });
+  return NumberCheck(range.Text(), [range](double x) { return range.Contains(x); });
 }
 
 void ApplyPlainNumberChecks(CLI::App& app) {

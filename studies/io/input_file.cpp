@@ -14,9 +14,9 @@ void RequireRegularFile(const std::string& path, std::string_view what) {
   const std::string who = what.empty() ? path : std::string(what) + " " + path;
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) throw InputError(who + ": no such file");
-  if (std::filesystem::is_directory(status)) throw InputError(who + ": is a folder, expected a file");
-  if (!std::filesystem::is_regular_file(status)) throw InputError(who + ": is not a regular file");
+  if (ec || !std::filesystem::exists(status)) throw InputError(who + ": cannot open: no such file");
+  if (std::filesystem::is_directory(status)) throw InputError(who + ": cannot open: is a folder, expected a file");
+  if (!std::filesystem::is_regular_file(status)) throw InputError(who + ": cannot open: not a regular file");
 }
 
 std::string ReadInputFile(const std::string& path) {

@@ -187,7 +187,7 @@ double FieldReader::NumberInRange(std::string_view key, double lo, double hi) co
 
 double FieldReader::NumberIn(std::string_view key, const NumericRange& range) const {
   const double x = Number(key);
-  if (!range.Contains(x)) Fail(key, "must be in " + range.Text() + ", got " + JsonValueText(Get(key)));
+  if (!range.Contains(x)) Fail(key, "must be " + range.Text() + ", got " + JsonValueText(Get(key)));
   return x;
 }
 

@@ -18,7 +18,7 @@ std::string Text(double x) {
 }  // namespace
 
 std::string NumericRange::Text() const {
-  return std::string(lo_open ? "(" : "[") + famvr::Text(lo) + ", " + famvr::Text(hi) + (hi_open ? ")" : "]");
+  return std::string(lo_open ? "> " : ">= ") + famvr::Text(lo) + " and " + (hi_open ? "< " : "<= ") + famvr::Text(hi);
 }
 
 std::string DecimalNumberProblem(std::string_view text, double* value) {
@@ -83,7 +83,7 @@ long long ParseDecimalInteger(std::string_view text, std::string_view name, long
 
 void RequireInRange(double x, const NumericRange& range, std::string_view name) {
   if (!std::isfinite(x) || !range.Contains(x)) {
-    throw InputError(std::string(name) + ": must be in " + range.Text() + ", got " + Text(x));
+    throw InputError(std::string(name) + ": must be " + range.Text() + ", got " + Text(x));
   }
 }
 

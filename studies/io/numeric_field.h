@@ -17,7 +17,7 @@ struct NumericRange {
   bool hi_open = false;
 
   bool Contains(double x) const { return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi); }
-  /// "[0, 1e4]", "(0, 1]".
+  /// ">= 0 and <= 10000", "> 0 and <= 1".
   std::string Text() const;
 };
 
@@ -56,7 +56,7 @@ std::string DecimalNumberProblem(std::string_view text, double* value = nullptr)
 /// Empty when `text` is a plain decimal integer (fits a long long), else the reason.
 std::string DecimalIntegerProblem(std::string_view text, long long* value = nullptr);
 
-/// Throws InputError "`name`: must be in RANGE, got X" unless range.Contains(x) (and x is finite).
+/// Throws InputError "`name`: must be RANGE, got X" unless range.Contains(x) (and x is finite).
 void RequireInRange(double x, const NumericRange& range, std::string_view name);
 
 }  // namespace famvr

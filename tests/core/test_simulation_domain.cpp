@@ -66,11 +66,13 @@ TEST(SimulationDomain, NonFiniteGainsStopTheRunInsteadOfNanResults) {
 }
 
 TEST(SimulationDomain, AStrainOutsideTheActuatorsRangeStopsTheRun) {
-  // A pulley of 0.3 m on a 0.16 m FAM and a tip mass the bundles cannot hold: the arm
-  // falls, and at -15.3 deg the + bundle is stretched to eps = -0.5, long before -90 deg.
+  // A pulley of 0.3 m on a 0.16 m FAM and a tip mass the bundles cannot hold (about
+  // 1960 N m of gravity against at most about 1070 N m of the stretched + bundle at
+  // eps = -0.5): the arm falls, and at -15.3 deg the + bundle reaches eps = -0.5,
+  // long before -90 deg.
   SimulationConfig config = Lift(5.0, 1.0);
   config.arm.r_pulley_m = 0.3;
-  config.arm.M_ext_kg = 50.0;
+  config.arm.M_ext_kg = 200.0;
   try {
     Simulate(config);
     FAIL() << "no error for bundle strains beyond the actuator's range";

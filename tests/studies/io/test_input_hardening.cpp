@@ -69,7 +69,7 @@ TEST(JsonReader, NumberOverflowingADoubleNamesFileAndField) {
 TEST(JsonReader, BomAndCommentsAreAcceptedGarbageIsEscaped) {
   const auto j = ParseJsonText("\xEF\xBB\xBF// a comment\n{\"a\": 1 /* inline */}", "bom.json");
   EXPECT_EQ(j["a"], 1);
-  const std::string message = InputErrorOf([] { ParseJsonText("{\"a\": \x01\xfe\xff}", "bin.json"); });
+  const std::string message = InputErrorOf([] { ParseJsonText("{\"a\": \"\x80\xfe\xff\"}", "bin.json"); });
   ASSERT_NE(message.find("bin.json"), std::string::npos) << message;
   for (char c : message) {
     const auto byte = static_cast<unsigned char>(c);
