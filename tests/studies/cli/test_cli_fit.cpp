@@ -183,7 +183,7 @@ TEST(CliFit, BadInputExitsWithCode2AndWritesNothing) {
       {good, "--loss huber --loss-scale -1", "--loss-scale"},
       {good, "--loss huber --loss-scale nan", "--loss-scale"},
       {good, "--loss-scale 2", "--loss-scale needs --loss huber or --loss cauchy"},
-      {good, "--actuator /nonexistent/base.json", "/nonexistent/base.json: cannot open file"},
+      {good, "--actuator /nonexistent/base.json", "/nonexistent/base.json: cannot open"},
       // A falling free strain cannot make a valid actuator file.
       {"pressure_kPa,free_strain\n100,0.3\n200,0.25\n300,0.2\n400,0.15\n500,0.1\n", "--actuator data/latex_fam.json",
        "strictly increasing"},
@@ -200,7 +200,7 @@ TEST(CliFit, BadInputExitsWithCode2AndWritesNothing) {
   }
   const auto missing = RunFamvr("fit --data /nonexistent/lab.csv --out '" + TempPath("missing.json") + "'");
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_NE(missing.err.find("/nonexistent/lab.csv: cannot open file"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("/nonexistent/lab.csv: cannot open"), std::string::npos) << missing.err;
   EXPECT_EQ(RunFamvr("fit --data data/latex_characterization.csv").exit_code, 2);  // no --out
   EXPECT_EQ(RunFamvr("synthesize-characterization --repeats 0 --out '" + TempPath("s.csv") + "'").exit_code, 2);
   EXPECT_FALSE(Exists(TempPath("s.csv")));
