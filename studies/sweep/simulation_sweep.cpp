@@ -122,7 +122,11 @@ SweepResult RunCheckedSimulationSweep(const SimulationSweepStudy& study, SweepOp
   options.study_file = study.file;
   // The configuration is built when the point is evaluated and dropped after it.
   options.evaluate = [&study](size_t point, const std::vector<nlohmann::json>&) {
-    return SimulationSweepMetricValues(Simulate(PointConfig(study, point)));
+    try {
+      return SimulationSweepMetricValues(Simulate(PointConfig(study, point)));
+    } catch (const SimulationDomainError& e) {  // a named failed point (the driver adds the point)
+      throw InputError(e.what());
+    }
   };
   return RunSweep(options);
 }
