@@ -16,11 +16,34 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FAMVR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FAMVR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FAMVR_WITH_MPI "Distribute sweeps and tuning over MPI ranks (Open MPI)" ON)
+# Sanitizers (make test-sanitize): e.g. -DFAMVR_SANITIZE=address,undefined or thread.
+set(FAMVR_SANITIZE "" CACHE STRING "Build everything with -fsanitize=<list> (address,undefined | thread)")
+# libFuzzer targets in fuzz/ (make fuzz): configure with clang++; builds only the
+# libraries the readers need, no tests, benchmarks, MPI or famvr program.
+option(FAMVR_FUZZ "Build the libFuzzer targets of fuzz/ (clang++ only)" OFF)
+if(FAMVR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "famvr: -DFAMVR_FUZZ=ON needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  set(FAMVR_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(FAMVR_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+  set(FAMVR_WITH_MPI OFF CACHE BOOL "" FORCE)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FamvrDependencies)
 
 add_compile_options(-Wall -Wextra)
+if(FAMVR_SANITIZE)
+  # UBSan must fail the test, not print and go on.
+  add_compile_options(-fsanitize=${FAMVR_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=${FAMVR_SANITIZE})
+endif()
+if(FAMVR_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Version and commit for manifests (reports).
 execute_process(COMMAND git rev-parse --short HEAD
@@ -35,6 +58,9 @@ add_subdirectory(core)
 add_subdirectory(fitting)
 add_subdirectory(studies)
 
+if(FAMVR_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(FAMVR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -19,7 +19,17 @@ PLOT_PYTHON ?= /usr/bin/python3
 # The three figures shown in README.md (refreshed by `make figures`).
 README_FIGURES = fig7_control_map_orderly.png fig10_batch.png fig11_surfaces.png
 
-.PHONY: all deps build test reproduce plots bench figures format clean
+# Sanitizers (make test-sanitize) and fuzzing (make fuzz): own build folders.
+SANITIZE_DIR ?= build-sanitize
+TSAN_DIR ?= build-tsan
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+# Open MPI's own leaks at exit are suppressed by name (tools/sanitizers/lsan.supp); famvr's never.
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tools/sanitizers/lsan.supp:print_suppressions=0 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+.PHONY: all deps build test test-sanitize fuzz reproduce plots bench figures format clean
 
 all: build
 
@@ -36,6 +46,19 @@ build: deps $(BUILD_DIR)/CMakeCache.txt
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# The whole suite built with -fsanitize=address,undefined (UBSan fails the test) in $(SANITIZE_DIR).
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release -DFAMVR_BUILD_BENCHMARKS=OFF \
+	  -DFAMVR_SANITIZE=address,undefined
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	cd $(SANITIZE_DIR) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer targets (fuzz/) built with clang++ in $(FUZZ_DIR), each run FUZZ_SECONDS.
+fuzz:
+	cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DFAMVR_FUZZ=ON
+	cmake --build $(FUZZ_DIR) -j $(JOBS)
+	sh tools/run_fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
 
 bench: build
 	$(BUILD_DIR)/bench/famvr_bench
@@ -67,4 +90,4 @@ format:
 	clang-format -i $$(git ls-files '*.h' '*.cpp')
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(TSAN_DIR) $(FUZZ_DIR)

@@ -5,7 +5,11 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,9 +31,32 @@ inline std::string ReadWholeFile(const std::string& path) {
   return s.str();
 }
 
-/// A path in the test temp folder unique to this process: TempDir/<prefix><pid>_<name>.
+/// This process's folder under the test temp folder, TempDir/famvr_test_<pid>:
+/// created empty on first use and removed (with everything in it) when the process exits.
+inline const std::string& ProcessTempRoot() {
+  static const std::string root = [] {
+    static std::string path = ::testing::TempDir() + "/famvr_test_" + std::to_string(::getpid());
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+    std::atexit([] {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    });
+    return path;
+  }();
+  return root;
+}
+
+/// A path unique to this process: ProcessTempRoot()/<prefix><name>. The first
+/// request of a path in the process removes whatever is there, so a test never
+/// reads a file of an earlier run; later requests of the same path return it as is.
 inline std::string UniqueTempPath(const std::string& prefix, const std::string& name) {
-  return ::testing::TempDir() + "/" + prefix + std::to_string(::getpid()) + "_" + name;
+  static std::mutex mutex;
+  static std::set<std::string> handed_out;
+  const std::string path = ProcessTempRoot() + "/" + prefix + name;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (handed_out.insert(path).second) std::filesystem::remove_all(path);
+  return path;
 }
 
 /// Rows of a plain CSV file (no quoted commas), split at commas.
@@ -48,8 +75,7 @@ inline std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
 /// Runs `famvr ARGS` (a shell-quoted argument string) from the source folder.
 inline RunResult RunFamvr(const std::string& args) {
   static int counter = 0;
-  const std::string base =
-      ::testing::TempDir() + "/famvr_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string base = UniqueTempPath("famvr_cli_", std::to_string(counter++));
   const std::string command = std::string("cd '") + FAMVR_SOURCE_DIR + "' && '" + FAMVR_BINARY + "' " + args + " >'" +
                               base + ".out' 2>'" + base + ".err' </dev/null";
   const int status = std::system(command.c_str());

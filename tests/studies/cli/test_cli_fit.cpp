@@ -23,7 +23,7 @@ using testing::ReadCsv;
 using testing::ReadWholeFile;
 using testing::RunFamvr;
 
-std::string TempPath(const std::string& name) { return ::testing::TempDir() + "/famvr_fit_" + name; }
+std::string TempPath(const std::string& name) { return testing::UniqueTempPath("famvr_fit_", name); }
 
 bool Exists(const std::string& path) { return std::ifstream(path).good(); }
 

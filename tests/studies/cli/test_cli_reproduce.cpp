@@ -58,7 +58,7 @@ std::string CsvProblem(const std::string& path) {
 class ReproduceQuick : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    out_ = new std::string(::testing::TempDir() + "/famvr_reproduce_quick_" + std::to_string(::getpid()));
+    out_ = new std::string(testing::UniqueTempPath("famvr_reproduce_", "quick"));
     std::filesystem::remove_all(*out_);
     result_ = new testing::RunResult(RunFamvr("reproduce --quick --out '" + *out_ + "'"));
   }
@@ -139,6 +139,7 @@ TEST_F(ReproduceQuick, ManifestListsExactlyTheFilesWritten) {
   }
   std::set<std::string> listed, in_parts;
   for (const auto& f : m["files"]) listed.insert(f.get<std::string>());
+  ASSERT_FALSE(m["parts"].empty());
   for (const auto& part : m["parts"]) {
     EXPECT_GE(part["wall_s"].get<double>(), 0.0) << part["name"];
     EXPECT_FALSE(part["files"].empty()) << part["name"];

@@ -62,16 +62,44 @@ TEST(CliTune, WritesTuneJsonAndHistory) {
   EXPECT_EQ(j["variables"][1]["upper"], 1.3);
   EXPECT_EQ(j["start"]["point"]["c_SF"], 1.0);  // the study's own value
   EXPECT_EQ(j["start"]["point"]["KD"], 47);
-  EXPECT_LE(j["best"]["objective"].get<double>(), j["start"]["objective"].get<double>());
+  // J(start) = IAE_weight + energy_weight + penalty * (chattering training trajectories) / M.
+  EXPECT_NEAR(j["start"]["objective"].get<double>(),
+              2.0 + 10.0 * j["start"]["training"]["chatter_count"].get<int>() / 2.0, 1e-12);
   EXPECT_LE(j["evaluations"].get<int>(), 16);
   EXPECT_FALSE(j["stop_reason"].get<std::string>().empty());
   EXPECT_EQ(j["validation"]["trajectories"], 2);
+  // The validation of start and best, recomputed by `famvr simulate` of the two
+  // test trajectories with the start's and the best point's KD and c_SF.
   for (const char* which : {"start", "best"}) {
+    SCOPED_TRACE(which);
     const nlohmann::json& v = j["validation"][which];
-    EXPECT_GT(v["mean_IAE_rad_s"].get<double>(), 0.0) << which;
-    EXPECT_GT(v["mean_efficiency"].get<double>(), 0.0) << which;
-    EXPECT_LE(v["chatter_count"].get<int>(), 2) << which;
+    nlohmann::json study = TuneStudy();
+    study.erase("tune");
+    study["controller"]["KD"] = j[which]["point"]["KD"];
+    study["controller"]["c_SF"] = j[which]["point"]["c_SF"];
+    study["runs"] = {{{"name", "test0"}, {"trajectory", {{"duration_s", 3}, {"theta_end_deg", 42}}}},
+                     {{"name", "test1"}, {"trajectory", {{"duration_s", 2}, {"theta_end_deg", 35}}}}};
+    const std::string sim_out = TempPath(std::string("validate_") + which);
+    const auto sim = RunFamvr("simulate --study '" + WriteStudy(std::string("validate_") + which, study) + "' --out '" +
+                              sim_out + "' --every 1000");
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+    const nlohmann::json runs = nlohmann::json::parse(ReadWholeFile(sim_out + "/summary.json"))["runs"];
+    ASSERT_EQ(runs.size(), 2u);
+    double iae = 0.0, efficiency = 0.0, energy = 0.0;
+    int chatter = 0;
+    for (const auto& run : runs) {
+      iae += run["IAE_rad_s"].get<double>() / 2;
+      efficiency += run["efficiency"].get<double>() / 2;
+      energy += run["E_in_J"].get<double>() / 2;
+      chatter += run["chatter"].get<bool>();
+    }
+    EXPECT_NEAR(v["mean_IAE_rad_s"].get<double>(), iae, 1e-12 * iae);
+    EXPECT_NEAR(v["mean_efficiency"].get<double>(), efficiency, 1e-12);
+    EXPECT_NEAR(v["mean_E_in_J"].get<double>(), energy, 1e-12 * energy);
+    EXPECT_EQ(v["chatter_count"].get<int>(), chatter);
   }
+  // The under_eps start chatters on the test set; c_SF > 1 is how the tuner can remove it.
+  EXPECT_GT(j["validation"]["start"]["chatter_count"].get<int>(), 0);
   // history.csv: one row per evaluation; its smallest objective is the best one.
   const std::vector<std::string> lines = Lines(ReadWholeFile(out + "/history.csv"));
   ASSERT_EQ(static_cast<int>(lines.size()), j["evaluations"].get<int>() + 1);

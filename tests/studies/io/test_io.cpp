@@ -11,6 +11,7 @@
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
+#include "tests/support/cli_runner.h"
 
 namespace famvr {
 namespace {
@@ -130,7 +131,7 @@ TEST(ActuatorFile, FileErrors) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/famvr.json: cannot open"), std::string::npos);
   }
-  const std::string bad = ::testing::TempDir() + "/bad.json";
+  const std::string bad = testing::UniqueTempPath("famvr_io_", "bad.json");
   std::ofstream(bad) << "{\n \"name\": \"x\",\n oops }";
   try {
     LoadActuatorFile(bad);
@@ -207,7 +208,7 @@ TEST(ArmFile, EveryFieldIsValidated) {
 }
 
 TEST(AtomicFile, WritesCompleteFilesOnly) {
-  const std::string dir = ::testing::TempDir() + "/famvr_atomic/sub";
+  const std::string dir = testing::UniqueTempPath("famvr_io_", "atomic") + "/sub";
   const std::string path = dir + "/out.txt";
   WriteFileAtomically(path, "first");
   WriteFileAtomically(path, "second");

@@ -75,6 +75,7 @@ TEST(Transitions, HandBuiltBatchJumpUpAndDown) {
   EXPECT_EQ(up.effect, "Jerk upwards, potential for chatter");
 
   const TransitionAnalysis down = AnalyzeTransitions(quadratic, linear, spec, eps);
+  ASSERT_EQ(down.transitions.size(), 2u);
   for (const Transition& t : down.transitions) {
     const int k = t.from_state;
     EXPECT_NEAR(t.jump_n, -c * beta * kSupplyPressurePa * kSupplyPressurePa * k / (k + 1.0), 1e-7);
@@ -107,6 +108,7 @@ TEST(Transitions, HandBuiltOrderlyDwellAndJumpUp) {
   EXPECT_EQ(dwell.type, DiscontinuityType::kDwell);
   EXPECT_EQ(dwell.direction, JumpDirection::kNone);
   EXPECT_EQ(dwell.effect, "Dwell at constant position");
+  ASSERT_EQ(dwell.transitions.size(), 2u);
   for (const Transition& t : dwell.transitions) {
     EXPECT_NEAR(t.dwell_width_n, width, 1e-8 * width);
     EXPECT_NEAR(t.jump_n, 0.0, 1e-9);
@@ -118,6 +120,7 @@ TEST(Transitions, HandBuiltOrderlyDwellAndJumpUp) {
   const double jump = alpha * (eps / gamma_low) * shape(gamma_low / gamma);
   EXPECT_EQ(up.type, DiscontinuityType::kJump);
   EXPECT_EQ(up.direction, JumpDirection::kIncrease);
+  ASSERT_EQ(up.transitions.size(), 2u);
   for (const Transition& t : up.transitions) {
     EXPECT_NEAR(t.jump_n, jump, 1e-8 * jump);
     EXPECT_EQ(t.dwell_width_n, 0.0);
@@ -254,6 +257,8 @@ TEST(ForceStrain, MatchedModelTilesTheForceRangeAndErrorsOpenGaps) {
     EXPECT_NEAR(c.points.back().strain, truth.FreeStrain(kSupplyPressurePa), 1e-15);
     const Actuator model = BuildControllerModel(truth, SpecForScenario(c.scenario));
     for (const ForceStrainPoint& p : c.points) {
+      ASSERT_EQ(p.states.size(), 3u);
+      ASSERT_EQ(p.boundaries.size(), 2u);
       for (const StateForceInterval& s : p.states) {
         if (s.produced) {
           EXPECT_LE(s.lowest_force_n, s.highest_force_n + 1e-9);
@@ -297,12 +302,31 @@ TEST(CoreTransitionCommands, RejectsSemuAndOutOfRangeStates) {
                std::invalid_argument);
   EXPECT_THROW(CommandsAtTransition(truth, {RecruitmentScheme::kBatch, 3, kSupplyPressurePa}, 0.5, 1),
                std::invalid_argument);  // buckled at P_sys: no transition
-  // CommandBundle is CommandBundleInState with the E23 state.
-  const BundleSpec spec{RecruitmentScheme::kOrderly, 3, kSupplyPressurePa};
-  const BundleCommand a = CommandBundle(truth, spec, 200.0, 0.15);
-  const BundleCommand b = CommandBundleInState(truth, spec, 200.0, 0.15, a.active_units);
-  EXPECT_EQ(a.controlled_pressure_pa, b.controlled_pressure_pa);
-  EXPECT_EQ(a.supply_units, b.supply_units);
+}
+
+TEST(CoreTransitionCommands, CommandBundleFollowsE23ToE25ByHand) {
+  // Independent of CommandBundleInState: n from E23 by hand, then the commanded
+  // pressures must give the desired force on the model (E24, E25), at the
+  // smallest such pressure. 200 N at eps = 0.15 needs two of the three MUs.
+  const Actuator truth = LatexActuator();
+  const double strain = 0.15, desired = 200.0;
+  const double f_max = truth.Force(kSupplyPressurePa, strain);  // E22
+  const int n = static_cast<int>(std::ceil(desired / f_max));   // E23
+  ASSERT_EQ(n, 2);
+  for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
+    const BundleSpec spec{scheme, 3, kSupplyPressurePa};
+    const BundleCommand c = CommandBundle(truth, spec, desired, strain);
+    EXPECT_EQ(c.active_units, n);
+    const bool orderly = scheme == RecruitmentScheme::kOrderly;
+    EXPECT_EQ(c.supply_units, orderly ? n - 1 : 0);
+    EXPECT_EQ(c.controlled_units, orderly ? 1 : n);
+    const double p = c.controlled_pressure_pa;
+    const double produced = orderly ? truth.Force(p, strain) + (n - 1) * f_max : n * truth.Force(p, strain);
+    EXPECT_NEAR(produced, desired, 1e-7 * desired) << SchemeName(scheme);
+    const double below =
+        orderly ? truth.Force(p * (1 - 1e-6), strain) + (n - 1) * f_max : n * truth.Force(p * (1 - 1e-6), strain);
+    EXPECT_LT(below, desired) << SchemeName(scheme);
+  }
 }
 
 }  // namespace

@@ -69,7 +69,7 @@ SweepSpace ToySpace() {
 }
 
 std::string FreshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/famvr_sweep_" + std::to_string(::getpid()) + "_" + name;
+  const std::string dir = testing::UniqueTempPath("famvr_sweep_", name);
   std::filesystem::remove_all(dir);
   return dir;
 }
@@ -309,6 +309,7 @@ TEST(SweepShards, MergedShardsEqualASingleRunByteForByte) {
     o.shard = SweepShard{k, 3};
     const SweepResult r = RunSweep(o);
     EXPECT_EQ(r.shard_points, 70u);
+    ASSERT_EQ(r.table.rows.size(), 70u);
     for (const SweepRow& row : r.table.rows) EXPECT_EQ(row.point % 3, static_cast<size_t>(k));
     parts.push_back(ReadSweepTable(dir));
     names.push_back(dir);
@@ -361,6 +362,7 @@ TEST(SweepShards, ShardTextIsValidated) {
   }
   try {
     ParseSweepShard("3/3");
+    ADD_FAILURE() << "3/3 accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("K must be < M"), std::string::npos) << e.what();
   }

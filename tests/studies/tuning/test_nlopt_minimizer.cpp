@@ -74,7 +74,7 @@ TEST(NloptMinimizer, GlobalThenPolishEscapesALocalMinimum) {
   EXPECT_NEAR(local.best_x[0], 1.0, 1e-2);
 }
 
-TEST(NloptMinimizer, SeededMultiStartIsDeterministicAndNeverWorseThanTheStart) {
+TEST(NloptMinimizer, SeededMultiStartIsDeterministicAndFindsTheOptimum) {
   const std::vector<double> center{2.0, 1.0, 20.0};
   MinimizerOptions o = Box3();
   o.starts = 4;
@@ -85,7 +85,11 @@ TEST(NloptMinimizer, SeededMultiStartIsDeterministicAndNeverWorseThanTheStart) {
   const MinimizerSummary b = MinimizeBounded(f, o);
   EXPECT_EQ(a.best_x, b.best_x);
   EXPECT_EQ(a.evaluations, b.evaluations);
-  EXPECT_LE(a.best_objective, f(o.start));
+  // Not "no worse than the start" (the start is evaluated first, so that cannot fail):
+  // the known minimum 3 at the center (center[2] = 20 is inside [10, 50]).
+  EXPECT_NEAR(a.best_objective, 3.0, 1e-4);
+  ASSERT_EQ(a.best_x.size(), 3u);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.best_x[i], center[i], 1e-2 * std::max(1.0, std::abs(center[i])));
 }
 
 TEST(NloptMinimizer, InvalidOptionsAreRejected) {

@@ -123,7 +123,6 @@ TEST(Tuning, TunedObjectiveIsBelowTheStartOnTheTrainingSetRecomputedIndependentl
                         10.0 * (at_best[0].chatter + at_best[1].chatter) / 2.0;
   EXPECT_NEAR(s.start.objective, j_start, 1e-12);
   EXPECT_NEAR(s.best.objective, j_best, 1e-12 * j_best);
-  EXPECT_LE(s.best.objective, s.start.objective);
   EXPECT_LT(s.best.objective, j_start - 1.0);  // the tuner removed the chatter (a penalty of >= 5)
   EXPECT_FALSE(at_best[0].chatter || at_best[1].chatter);
   EXPECT_GT(s.best.x[1], 1.0);  // by raising c_SF
