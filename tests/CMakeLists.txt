@@ -2,14 +2,19 @@
 # shared helpers in support/. Every test gets a ctest TIMEOUT.
 include(GoogleTest)
 
+# Where the tests read the project's data files (data/, studies/, tests/data/). The
+# mutation tool (tools/mutate.py) builds a mutated copy with this set to the
+# unmodified repository, so the tests' compile commands, and ccache, are unchanged.
+set(FAMVR_TEST_SOURCE_DIR "${PROJECT_SOURCE_DIR}" CACHE PATH "Source folder the tests read data files from")
+
 # famvr_add_test(name sources... LIBS libs... [CLI]): one suite; CLI suites run the famvr binary.
 function(famvr_add_test name)
   cmake_parse_arguments(T "CLI" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE FAMVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             FAMVR_BINARY="$<TARGET_FILE:famvr>")
+  target_compile_definitions(${name} PRIVATE FAMVR_SOURCE_DIR="${FAMVR_TEST_SOURCE_DIR}")
   if(T_CLI)
+    target_compile_definitions(${name} PRIVATE FAMVR_BINARY="$<TARGET_FILE:famvr>")
     add_dependencies(${name} famvr)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -14,7 +14,9 @@ score. A developer tool, not part of `make test`.
 
 The scratch folder (default build-mutate/ in the repository, ignored by git)
 holds a copy of the tracked files (refreshed on every run) and its own build/
-folder; the repository itself is never modified. A mutation whose text is not
+folder; the repository itself is never modified. The tests read their data
+files (data/, studies/, tests/data/) from the repository (FAMVR_TEST_SOURCE_DIR),
+so their compile commands equal the repository build's and ccache serves them. A mutation whose text is not
 found exactly once is an error of this list (the code moved: update it). A
 mutation that does not compile counts as neither killed nor survived.
 """
@@ -163,11 +165,11 @@ MUTATIONS = [
     Mutation("transition_onset_zero", "studies/maps/transition_map.cpp",
              "a.onset_force_n = truth.Force(model.ThresholdPressure(strain, p_sys), strain);",
              "a.onset_force_n = 0.0;",
-             "section 9: the transition map's onset force always 0", ["test_transition_map", "test_cli_studies"]),
+             "section 9: the transition map's onset force always 0", ["test_transition_map"]),
     Mutation("transition_dwell_ignored", "studies/maps/transition_map.cpp",
              "t.dwell_width_n = width > tolerance ? width : 0.0;",
              "t.dwell_width_n = 0.0;",
-             "section 9: dwells never detected", ["test_transition_map", "test_cli_studies"]),
+             "section 9: dwells never detected", ["test_transition_map"]),
     Mutation("e34_factor", "studies/maps/sensitivity.cpp",
              "return -2.0 * g.a() * eps * kappa_F * p * g.area_m2() * (1.0 - kappa_eps * eps);",
              "return -1.0 * g.a() * eps * kappa_F * p * g.area_m2() * (1.0 - kappa_eps * eps);",
@@ -205,7 +207,7 @@ MUTATIONS = [
     Mutation("merge_keeps_duplicates", "studies/sweep/sweep_results.cpp",
              "if (by_point[row.point] != nullptr) {",
              "if (false && by_point[row.point] != nullptr) {",
-             "merge: a point in two parts is accepted (the last wins)", ["test_sweep_driver", "test_cli_sweep"]),
+             "merge: a point in two parts is accepted (the last wins)", ["test_sweep_driver"]),
     Mutation("tune_energy_not_normalized", "studies/tuning/tuning.cpp",
              "j += w.energy_weight * at_x.mean_E_in_J / at_start.mean_E_in_J;",
              "j += w.energy_weight * at_x.mean_E_in_J;",
@@ -295,7 +297,8 @@ def main():
     env.setdefault("CCACHE_BASEDIR", os.path.dirname(repo))
     if not os.path.exists(os.path.join(build, "CMakeCache.txt")):
         code, out = run(["cmake", "-S", src, "-B", build, "-DCMAKE_BUILD_TYPE=Release",
-                         "-DFAMVR_BUILD_BENCHMARKS=OFF", "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"], src, log, env)
+                         "-DFAMVR_BUILD_BENCHMARKS=OFF", "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache",
+                         "-DFAMVR_TEST_SOURCE_DIR=" + repo], src, log, env)
         if code != 0:
             print(out)
             return 2

@@ -35,10 +35,12 @@ nlohmann::json ReferenceFile() {
   return nlohmann::json::parse(in);
 }
 
-const nlohmann::json& Cases() {
-  static const nlohmann::json cases = ReferenceFile().at("cases");
-  return cases;
+const nlohmann::json& Reference() {
+  static const nlohmann::json reference = ReferenceFile();
+  return reference;
 }
+
+const nlohmann::json& Cases() { return Reference().at("cases"); }
 
 /// The configuration a case describes: the MODEL.md section 3 actuator, the
 /// section 5 arm and the study's gains, then the case's scheme, controller
@@ -46,7 +48,7 @@ const nlohmann::json& Cases() {
 SimulationConfig CaseConfig(const nlohmann::json& c) {
   SimulationConfig config;
   config.truth = testing::LatexActuator();
-  const nlohmann::json& defaults = ReferenceFile().at("model_defaults");
+  const nlohmann::json& defaults = Reference().at("model_defaults");
   config.Ts_s = defaults.at("Ts_s").get<double>();
   config.substeps = 1;  // the reference: one RK4 step per 1 ms sample
   config.arm.units_per_bundle = defaults.at("N").get<int>();

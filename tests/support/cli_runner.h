@@ -5,16 +5,14 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 #include <fstream>
-#include <mutex>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "tests/support/temp_path.h"
 
 namespace famvr::testing {
 
@@ -29,34 +27,6 @@ inline std::string ReadWholeFile(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-/// This process's folder under the test temp folder, TempDir/famvr_test_<pid>:
-/// created empty on first use and removed (with everything in it) when the process exits.
-inline const std::string& ProcessTempRoot() {
-  static const std::string root = [] {
-    static std::string path = ::testing::TempDir() + "/famvr_test_" + std::to_string(::getpid());
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-    std::atexit([] {
-      std::error_code ignored;
-      std::filesystem::remove_all(path, ignored);
-    });
-    return path;
-  }();
-  return root;
-}
-
-/// A path unique to this process: ProcessTempRoot()/<prefix><name>. The first
-/// request of a path in the process removes whatever is there, so a test never
-/// reads a file of an earlier run; later requests of the same path return it as is.
-inline std::string UniqueTempPath(const std::string& prefix, const std::string& name) {
-  static std::mutex mutex;
-  static std::set<std::string> handed_out;
-  const std::string path = ProcessTempRoot() + "/" + prefix + name;
-  const std::lock_guard<std::mutex> lock(mutex);
-  if (handed_out.insert(path).second) std::filesystem::remove_all(path);
-  return path;
 }
 
 /// Rows of a plain CSV file (no quoted commas), split at commas.

@@ -11,7 +11,7 @@
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
-#include "tests/support/cli_runner.h"
+#include "tests/support/temp_path.h"
 
 namespace famvr {
 namespace {

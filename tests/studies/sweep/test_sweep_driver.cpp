@@ -334,6 +334,9 @@ TEST(SweepShards, MergedShardsEqualASingleRunByteForByte) {
   const auto twice = testing::RunFamvr("merge" + dirs + " '" + names[0] + "' --out '" + out + "'");
   EXPECT_EQ(twice.exit_code, 2);
   EXPECT_NE(twice.err.find("is in both"), std::string::npos) << twice.err;
+  std::vector<SweepTable> duplicated = parts;
+  duplicated.push_back(parts[0]);
+  EXPECT_THROW(MergeSweepTables(duplicated, {names[0], names[1], names[2], names[0]}), InputError);
   std::vector<SweepTable> foreign = parts;
   foreign[1].study_id = "fnv1a64:0000000000000000";
   EXPECT_THROW(MergeSweepTables(foreign, names), InputError);
