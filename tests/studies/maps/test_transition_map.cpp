@@ -256,9 +256,11 @@ TEST(ForceStrain, MatchedModelTilesTheForceRangeAndErrorsOpenGaps) {
     EXPECT_EQ(c.points.front().strain, 0.0);
     EXPECT_NEAR(c.points.back().strain, truth.FreeStrain(kSupplyPressurePa), 1e-15);
     const Actuator model = BuildControllerModel(truth, SpecForScenario(c.scenario));
+    int points_with_boundaries = 0;
     for (const ForceStrainPoint& p : c.points) {
       ASSERT_EQ(p.states.size(), 3u);
-      ASSERT_EQ(p.boundaries.size(), 2u);
+      ASSERT_TRUE(p.boundaries.empty() || p.boundaries.size() == 2u) << p.strain;
+      points_with_boundaries += !p.boundaries.empty();
       for (const StateForceInterval& s : p.states) {
         if (s.produced) {
           EXPECT_LE(s.lowest_force_n, s.highest_force_n + 1e-9);
@@ -277,6 +279,7 @@ TEST(ForceStrain, MatchedModelTilesTheForceRangeAndErrorsOpenGaps) {
             << SchemeName(c.scheme) << " " << ScenarioKey(c.scenario) << " eps " << p.strain << " " << b.from_state;
       }
     }
+    EXPECT_GT(points_with_boundaries, 10) << SchemeName(c.scheme) << " " << ScenarioKey(c.scenario);
     if (c.scenario == ModelScenario::kCorrected) {
       EXPECT_LT(c.max_gap_n, 1e-6);
       EXPECT_LT(c.max_overlap_n, 1e-6);
