@@ -219,6 +219,11 @@ MUTATIONS = [
 ]
 
 
+# Mutations of .cpp files first (one object to rebuild), then of headers (every
+# includer of the listed tests rebuilds), so a run cut short has the cheap ones.
+MUTATIONS.sort(key=lambda m: m.file.endswith(".h"))
+
+
 def run(cmd, cwd, log=None, env=None):
     p = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     if log is not None:
