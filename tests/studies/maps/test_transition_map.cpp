@@ -201,6 +201,28 @@ TEST(TransitionMap, SixteenRowsClassifiedByThresholdOrdering) {
   }
 }
 
+// The onset force (state 1 as F_tot -> 0+) against sampling the map at a tiny
+// signal: zero where the controller's threshold pressure is at or below the plant's
+// (the new MU starts buckled), positive for an under-estimated free strain.
+TEST(TransitionMap, OnsetForceIsTheOutputAtTheSmallestSignal) {
+  const Actuator truth = LatexActuator();
+  const std::vector<TransitionMapRow> rows = ComputeTransitionMap(truth, {});
+  ASSERT_EQ(rows.size(), 16u);
+  int positive = 0;
+  for (const TransitionMapRow& row : rows) {
+    const Actuator model = BuildControllerModel(truth, SpecForScenario(row.scenario));
+    const BundleSpec spec{row.scheme, 3, kSupplyPressurePa};
+    const double tiny = 1e-9 * model.MaxForce(kSupplyPressurePa, 0.15);
+    const double sampled = OutputForce(truth, model, spec, tiny, 0.15);
+    EXPECT_NEAR(row.analysis.onset_force_n, sampled, 1e-6) << ScenarioKey(row.scenario);
+    if (row.scenario == ModelScenario::kUnderEps || row.scenario == ModelScenario::kUnderBoth) {
+      EXPECT_GT(row.analysis.onset_force_n, 1.0) << ScenarioKey(row.scenario);
+      ++positive;
+    }
+  }
+  EXPECT_EQ(positive, 4);
+}
+
 TEST(TransitionMap, ModelErrorGridOrderlyFollowsTheFreeStrainScale) {
   const std::vector<ModelErrorPoint> grid = ComputeModelErrorGrid(LatexActuator(), {}, 0.8, 1.2, 5);
   ASSERT_EQ(grid.size(), 50u);
