@@ -5,8 +5,6 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <mutex>
-#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -29,16 +27,10 @@ inline const std::string& ProcessTempRoot() {
   return root;
 }
 
-/// A path unique to this process: ProcessTempRoot()/<prefix><name>. The first
-/// request of a path in the process removes whatever is there, so a test never
-/// reads a file of an earlier run; later requests of the same path return it as is.
+/// A path unique to this process: ProcessTempRoot()/<prefix><name>. The root is
+/// created empty by the process, so nothing there comes from an earlier run.
 inline std::string UniqueTempPath(const std::string& prefix, const std::string& name) {
-  static std::mutex mutex;
-  static std::set<std::string> handed_out;
-  const std::string path = ProcessTempRoot() + "/" + prefix + name;
-  const std::lock_guard<std::mutex> lock(mutex);
-  if (handed_out.insert(path).second) std::filesystem::remove_all(path);
-  return path;
+  return ProcessTempRoot() + "/" + prefix + name;
 }
 
 }  // namespace famvr::testing

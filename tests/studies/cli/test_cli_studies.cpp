@@ -144,7 +144,12 @@ TEST(CliTransitionMap, RowsAgreeWithSampledLimitsAndTable2) {
       EXPECT_EQ(type, "none");
       EXPECT_EQ(row["effect"], "Smooth transition");
     }
-    if (scenario_key == "over_eps" || scenario_key == "over_both") EXPECT_TRUE(any_dwell);
+    // (Orderly: the new MU starts below the plant's threshold and dwells; batch lowers
+    // every MU's pressure, so it may jump down but never up.)
+    if (scenario_key == "over_eps" || scenario_key == "over_both") {
+      if (*scheme == RecruitmentScheme::kOrderly) EXPECT_TRUE(any_dwell);
+      EXPECT_FALSE(any_jump_up);
+    }
     if (scenario_key == "under_eps" || scenario_key == "under_both") {
       EXPECT_TRUE(any_jump_up);
       EXPECT_NE(row["effect"].get<std::string>().find("Jerk upwards"), std::string::npos);
