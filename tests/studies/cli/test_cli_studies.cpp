@@ -147,14 +147,18 @@ TEST(CliTransitionMap, RowsAgreeWithSampledLimitsAndTable2) {
     // (Orderly: the new MU starts below the plant's threshold and dwells; batch lowers
     // every MU's pressure, so it may jump down but never up.)
     if (scenario_key == "over_eps" || scenario_key == "over_both") {
-      if (*scheme == RecruitmentScheme::kOrderly) EXPECT_TRUE(any_dwell);
+      if (*scheme == RecruitmentScheme::kOrderly) {
+        EXPECT_TRUE(any_dwell);
+      }
       EXPECT_FALSE(any_jump_up);
     }
     if (scenario_key == "under_eps" || scenario_key == "under_both") {
       EXPECT_TRUE(any_jump_up);
       EXPECT_NE(row["effect"].get<std::string>().find("Jerk upwards"), std::string::npos);
     }
-    if (scenario_key == "under_eps") EXPECT_GT(row["onset_force_N"].get<double>(), 1.0);
+    if (scenario_key == "under_eps") {
+      EXPECT_GT(row["onset_force_N"].get<double>(), 1.0);
+    }
   }
   EXPECT_EQ(checked_transitions, 32);
 
@@ -193,7 +197,7 @@ TEST(CliForceStrain, WritesStatesAndBoundaries) {
 
 TEST(CliStudies, MissingOutOrBadFlagsExitTwo) {
   const std::string out = " --out '" + OutDir("never_written") + "'";
-  for (const std::string args :
+  for (const std::string& args :
        {std::string("transition-map"), std::string("control-map"), std::string("force-strain"),
         "transition-map" + out + " --units 1", "control-map" + out + " --strain inf",
         "force-strain" + out + " --c-sf -1", "transition-map" + out + " --actuator /nonexistent.json"}) {
