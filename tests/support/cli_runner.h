@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/temp_path.h"
+
 namespace famvr::testing {
 
 struct RunResult {
@@ -25,11 +27,6 @@ inline std::string ReadWholeFile(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-/// A path in the test temp folder unique to this process: TempDir/<prefix><pid>_<name>.
-inline std::string UniqueTempPath(const std::string& prefix, const std::string& name) {
-  return ::testing::TempDir() + "/" + prefix + std::to_string(::getpid()) + "_" + name;
 }
 
 /// Rows of a plain CSV file (no quoted commas), split at commas.
@@ -48,8 +45,7 @@ inline std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
 /// Runs `famvr ARGS` (a shell-quoted argument string) from the source folder.
 inline RunResult RunFamvr(const std::string& args) {
   static int counter = 0;
-  const std::string base =
-      ::testing::TempDir() + "/famvr_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string base = UniqueTempPath("famvr_cli_", std::to_string(counter++));
   const std::string command = std::string("cd '") + FAMVR_SOURCE_DIR + "' && '" + FAMVR_BINARY + "' " + args + " >'" +
                               base + ".out' 2>'" + base + ".err' </dev/null";
   const int status = std::system(command.c_str());
