@@ -432,13 +432,19 @@ def csf_curve(F):
            "free-strain scale s_eps (dashed: c_SF = 1 / s_eps), and the set's mean efficiency and IAE there.")
 
 
+def gsa_lift(F):
+    import plot_gsa  # reports/plot_gsa.py (issue 14)
+
+    F.captions.update(plot_gsa.plot_gsa(F.path("gsa_lift"), F.fig_dir, prefix="gsa_lift"))
+
+
 def main(argv):
     out_dir = argv[1] if len(argv) > 1 else "reports/out"
     if not os.path.exists(os.path.join(out_dir, "manifest.json")):
         sys.stderr.write(f"plot.py: {out_dir}/manifest.json not found; run `famvr reproduce --out {out_dir}` first\n")
         return 2
     F = Figures(out_dir)
-    for step in (fit, sensitivity, control_maps, force_strain, fig10, fig11, csf_curve):
+    for step in (fit, sensitivity, control_maps, force_strain, fig10, fig11, csf_curve, gsa_lift):
         step(F)
     F.write_index()
     return 0

@@ -232,6 +232,10 @@ def main(argv):
                  for p in c["curve"]])
         R.figure("csf_design.png")
 
+    import report_gsa  # reports/report_gsa.py (issue 14)
+
+    report_gsa.gsa_section(R, "gsa_lift")
+
     R.add("## Files")
     R.add("")
     R.add("Every data file, relative to this folder (see `manifest.json` for inputs and settings):")

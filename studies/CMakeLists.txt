@@ -1,10 +1,12 @@
 # studies/: everything built on the core that reads or writes files, runs many
 # simulations or talks to the user. One CMake library per folder; dependencies
-# point one way: cli -> {maps, sweep, tuning} -> {io, distributed, common} -> core.
+# point one way: cli -> {maps, tuning, gsa} -> sweep -> sampling -> {io, distributed, common} -> core.
 add_subdirectory(common)
 add_subdirectory(io)
 add_subdirectory(distributed)
+add_subdirectory(sampling)
 add_subdirectory(maps)
 add_subdirectory(sweep)
 add_subdirectory(tuning)
+add_subdirectory(gsa)
 add_subdirectory(cli)

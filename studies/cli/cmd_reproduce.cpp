@@ -25,6 +25,7 @@
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
+#include "studies/gsa/gsa_run.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
@@ -55,6 +56,7 @@ struct ReproduceOptions {
   std::string fig10_study = std::string(FAMVR_STUDIES_DIR) + "/fig10.json";
   std::string fig11_study = std::string(FAMVR_STUDIES_DIR) + "/fig11.json";
   std::string csf_study = std::string(FAMVR_STUDIES_DIR) + "/tune_csf.json";
+  std::string gsa_study = std::string(FAMVR_STUDIES_DIR) + "/gsa_lift.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
@@ -243,6 +245,38 @@ PartOutput RunCsfPart(const ReproduceOptions& o, const std::string& dir) {
   return PartOutput{{r.at("csv"), r.at("json")}, r};
 }
 
+/// Global sensitivity of a lift (issue 14): studies/gsa_lift.json through famvr gsa's run
+/// function. --quick: N = 8, 200 bootstrap resamples, a 1 s lift.
+PartOutput RunGsaPart(const ReproduceOptions& o, const std::string& dir) {
+  nlohmann::json resolved = ResolveStudyReferences(ReadJsonFile(o.gsa_study), o.gsa_study);
+  if (o.quick) {
+    resolved["gsa"]["N"] = 8;
+    resolved["gsa"]["bootstrap"] = 200;
+    resolved["trajectory"]["duration_s"] = 1.0;
+    resolved["trajectory"]["hold_after_s"] = 0.3;
+  }
+  const GsaStudy study = ParseGsaStudy(resolved, o.gsa_study);
+  GsaRunOptions options;
+  options.out_dir = dir;
+  options.threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
+  options.resume = true;  // continues an interrupted run; starts fresh without a partial file
+  options.famvr_version = FAMVR_VERSION;
+  std::cerr << "famvr: reproduce: gsa_lift: " << study.design_rows() * study.runs.size() << " lifts on "
+            << options.threads << " thread" << (options.threads == 1 ? "" : "s") << "\n";
+  const GsaRunSummary r = RunGsa(study, options);
+  std::cerr << "famvr: reproduce: gsa_lift: " << r.sweep.BriefReport() << "\n" << r.analysis.summary;
+  PartOutput out;
+  for (const char* f :
+       {"study.json", "design.csv", "results.csv", "results.json", "indices.csv", "convergence.csv", "indices.json"}) {
+    out.files.push_back(dir + "/" + f);
+  }
+  out.summary = {{"lifts", r.sweep.table.rows.size()},
+                 {"threads", r.sweep.threads},
+                 {"wall_s", r.sweep.wall_s},
+                 {"simulations_per_s", r.sweep.simulations_per_s()}};
+  return out;
+}
+
 std::vector<Part> MakeParts(const ReproduceOptions& o) {
   std::vector<Part> parts;
   parts.push_back({"anchors", "MODEL.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
@@ -342,6 +376,10 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
                    {{"study", o.csf_study},
                     {"grid", o.quick ? "s_eps 0.8, 0.9, 1.0; tolerance 0.01; 2 s lifts" : "as in the study"}},
                    [&o](const std::string& dir) { return RunCsfPart(o, dir); }});
+  parts.push_back({"gsa_lift",
+                   "Global sensitivity (Sobol' indices) of efficiency, IAE and chatter of a lift, batch and orderly",
+                   {{"study", o.gsa_study}, {"N", o.quick ? "8 (quick)" : "as in the study"}},
+                   [&o](const std::string& dir) { return RunGsaPart(o, dir); }});
   return parts;
 }
 
@@ -352,7 +390,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"characterization", InputRecord(o.characterization_file)},
                                  {"fig10_study", InputRecord(o.fig10_study)},
                                  {"fig11_study", InputRecord(o.fig11_study)},
-                                 {"csf_study", InputRecord(o.csf_study)}};
+                                 {"csf_study", InputRecord(o.csf_study)},
+                                 {"gsa_study", InputRecord(o.gsa_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
   nlohmann::json manifest = {{"famvr_version", FAMVR_VERSION},
@@ -417,7 +456,8 @@ void RegisterReproduceCommand(CLI::App& app) {
       "reproduce",
       "Every figure and table of the study as JSON and CSV, one folder per part (anchors, fit, sensitivity,\n"
       "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10, fig11,\n"
-      "csf_design = the c_SF design curve) and OUT/manifest.json (inputs, version, git commit, wall time and files per "
+      "csf_design = the c_SF design curve, gsa_lift = Sobol' indices of a lift) and OUT/manifest.json (inputs, "
+      "version, git commit, wall time and files per "
       "part). Plots: reports/plot.py.");
   cmd->add_option("--out", o->out_dir, "output folder (created), e.g. reports/out")->required();
   cmd->add_flag("--quick", o->quick, "coarse grids and short runs (seconds; for tests)");

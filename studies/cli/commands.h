@@ -18,5 +18,6 @@ void RegisterReproduceCommand(CLI::App& app);
 void RegisterSweepCommand(CLI::App& app);
 void RegisterTuneCommand(CLI::App& app);
 void RegisterTuneCsfCommand(CLI::App& app);
+void RegisterGsaCommand(CLI::App& app);
 
 }  // namespace famvr::cli

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterMergeCommand(app);
   famvr::cli::RegisterTuneCommand(app);
   famvr::cli::RegisterTuneCsfCommand(app);
+  famvr::cli::RegisterGsaCommand(app);
   famvr::cli::RegisterReproduceCommand(app);
 
   try {

@@ -1,6 +1,6 @@
 # studies/sweep: parameter spaces, the parallel resumable sweep driver, partial and
 # final result tables, and the evaluation of one point (a closed-loop simulation).
-# May use io/, distributed/, common/ and core/.
+# May use sampling/, io/, distributed/, common/ and core/.
 add_library(famvr_sweep
   sweep_space.cpp
   sweep_results.cpp
@@ -9,4 +9,4 @@ add_library(famvr_sweep
   point_evaluation.cpp
   simulation_sweep.cpp
 )
-target_link_libraries(famvr_sweep PUBLIC famvr_io famvr_distributed famvr_common OpenMP::OpenMP_CXX)
+target_link_libraries(famvr_sweep PUBLIC famvr_sampling famvr_io famvr_distributed famvr_common OpenMP::OpenMP_CXX)

@@ -45,7 +45,9 @@ SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_st
     ParseSimulationConfig(point, "the study");
   };
   study.space = ParseSweepSpace(top.Get("space"), file, check);
-  study.study_id = StudyIdentity(WithoutProvenance(resolved_study));
+  nlohmann::json identity = WithoutProvenance(resolved_study);
+  if (!study.space.source_digest.empty()) identity["space"]["points_file_contents"] = study.space.source_digest;
+  study.study_id = StudyIdentity(identity);
   return study;
 }
 

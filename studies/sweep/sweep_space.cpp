@@ -1,13 +1,17 @@
 #include "studies/sweep/sweep_space.h"
 
 #include <cmath>
-#include <random>
+#include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/json_path.h"
 #include "studies/io/number_format.h"
+#include "studies/sampling/design_csv.h"
+#include "studies/sweep/sweep_results.h"
 
 namespace famvr {
 
@@ -197,6 +201,73 @@ SweepSpace ParseLatinHypercube(const FieldReader& space, const SweepFieldCheck& 
   return result;
 }
 
+/// "points_file": a design CSV (header = field paths), relative to the study file's folder.
+SweepSpace ParsePointsFile(const FieldReader& space, const SweepFieldCheck& check) {
+  const std::string name = space.String("points_file");
+  if (name.empty()) space.Fail("points_file", "expected a file name, got \"\"");
+  std::filesystem::path path(name);
+  if (path.is_relative()) path = std::filesystem::path(space.file()).parent_path() / path;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) space.Fail("points_file", "cannot open \"" + path.string() + "\"");
+  std::ostringstream text;
+  text << in.rdbuf();
+  DesignTable design;
+  try {
+    design = ParseDesignCsv(text.str(), path.string());
+  } catch (const InputError& e) {
+    space.Fail("points_file", e.what());
+  }
+  if (design.rows.size() > kMaxSweepPoints) {
+    space.Fail("points_file", "more than " + std::to_string(kMaxSweepPoints) + " points");
+  }
+  SweepSpace result;
+  result.kind = SweepSpaceKind::kPoints;
+  for (const std::string& field : design.fields) {
+    try {
+      SplitJsonPath(field);
+    } catch (const InputError& e) {
+      space.Fail("points_file", path.string() + ": column \"" + field + "\": " + e.what());
+    }
+    if (field == "space" || field.rfind("space.", 0) == 0) {
+      space.Fail("points_file", path.string() + ": column \"" + field + "\": cannot sweep the space itself");
+    }
+  }
+  // Like the ends of an lhs range: each column's smallest and largest number and
+  // every distinct other value are checked (each row's fields are parsed again by the run).
+  if (check) {
+    for (size_t j = 0; j < design.fields.size(); ++j) {
+      std::vector<std::pair<size_t, json>> probes;  // (row, value)
+      size_t lo = SIZE_MAX, hi = SIZE_MAX;
+      std::set<std::string> texts;
+      for (size_t i = 0; i < design.rows.size(); ++i) {
+        const json& v = design.rows[i][j];
+        if (v.is_number()) {
+          if (lo == SIZE_MAX || v.get<double>() < design.rows[lo][j].get<double>()) lo = i;
+          if (hi == SIZE_MAX || v.get<double>() > design.rows[hi][j].get<double>()) hi = i;
+        } else if (texts.insert(v.dump()).second) {
+          probes.emplace_back(i, v);
+        }
+      }
+      if (lo != SIZE_MAX) probes.emplace_back(lo, design.rows[lo][j]);
+      if (hi != SIZE_MAX && hi != lo) probes.emplace_back(hi, design.rows[hi][j]);
+      for (const auto& [row, value] : probes) {
+        try {
+          check(design.fields[j], value);
+        } catch (const InputError& e) {
+          space.Fail("points_file", path.string() + " row " + std::to_string(row + 1) + ": setting \"" +
+                                        design.fields[j] + "\" to " + JsonValueText(value) +
+                                        " gives an invalid study: " + e.what());
+        }
+      }
+    }
+  }
+  result.fields = design.fields;
+  result.points = std::move(design.rows);
+  result.shape = {result.points.size()};
+  result.source_digest = StudyIdentity(nlohmann::json(text.str()));
+  return result;
+}
+
 SweepSpace ParsePoints(const FieldReader& space, const SweepFieldCheck& check) {
   const json& list = space.Get("points");
   if (!list.is_array()) space.Fail("points", "expected an array of objects, got " + JsonValueText(list));
@@ -238,15 +309,6 @@ SweepSpace ParsePoints(const FieldReader& space, const SweepFieldCheck& check) {
   return result;
 }
 
-/// Unbiased integer in [0, n) from raw 64-bit draws (rejection of the top remainder).
-uint64_t BoundedDraw(std::mt19937_64& rng, uint64_t n) {
-  const uint64_t limit = UINT64_MAX - (UINT64_MAX % n + 1) % n;  // largest multiple of n, minus 1
-  while (true) {
-    const uint64_t x = rng();
-    if (x <= limit) return x % n;
-  }
-}
-
 }  // namespace
 
 std::vector<double> LinearSpacedValues(double from, double to, int count) {
@@ -267,21 +329,6 @@ std::vector<double> LogSpacedValues(double from, double to, int count) {
   return values;
 }
 
-std::vector<std::vector<double>> LatinHypercubeUnitSamples(int samples, int dimensions, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<std::vector<double>> unit(samples, std::vector<double>(dimensions));
-  std::vector<uint64_t> strata(samples);
-  for (int d = 0; d < dimensions; ++d) {
-    for (int k = 0; k < samples; ++k) strata[k] = static_cast<uint64_t>(k);
-    for (int k = samples - 1; k > 0; --k) std::swap(strata[k], strata[BoundedDraw(rng, k + 1)]);
-    for (int i = 0; i < samples; ++i) {
-      const double offset = static_cast<double>(rng() >> 11) * 0x1.0p-53;  // [0, 1)
-      unit[i][d] = (static_cast<double>(strata[i]) + offset) / samples;
-    }
-  }
-  return unit;
-}
-
 std::string SweepValueText(const json& value) {
   if (value.is_string()) return value.get<std::string>();
   if (value.is_boolean()) return value.get<bool>() ? "true" : "false";
@@ -294,12 +341,15 @@ std::string SweepValueText(const json& value) {
 SweepSpace ParseSweepSpace(const json& space, const std::string& file, const SweepFieldCheck& check,
                            const std::string& prefix) {
   const FieldReader reader(space, file, prefix);
-  reader.RejectUnknownKeys({"grid", "lhs", "points"});
-  const int kinds = static_cast<int>(reader.Has("grid")) + reader.Has("lhs") + reader.Has("points");
+  reader.RejectUnknownKeys({"grid", "lhs", "points", "points_file"});
+  const int kinds =
+      static_cast<int>(reader.Has("grid")) + reader.Has("lhs") + reader.Has("points") + reader.Has("points_file");
   if (kinds != 1) {
-    throw InputError(file + ": field \"" + prefix + "\": give exactly one of \"grid\", \"lhs\" or \"points\", got " +
+    throw InputError(file + ": field \"" + prefix +
+                     "\": give exactly one of \"grid\", \"lhs\", \"points\" or \"points_file\", got " +
                      JsonValueText(space));
   }
+  if (reader.Has("points_file")) return ParsePointsFile(reader, check);
   if (reader.Has("grid")) return ParseGrid(reader, check);
   if (reader.Has("lhs")) return ParseLatinHypercube(reader, check);
   return ParsePoints(reader, check);

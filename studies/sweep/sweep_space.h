@@ -7,19 +7,24 @@
 //   "space": {"lhs": {"samples": 200, "seed": 7,
 //                     "ranges": [{"field": "controller.c_SF", "from": 1, "to": 1.3}, ...]}}
 //   "space": {"points": [{"scheme": "batch", "controller.c_SF": 1.1}, ...]}
+//   "space": {"points_file": "design.csv"}   (a design CSV, studies/sampling/design_csv.h:
+//            header = field paths; the path is relative to the study file's folder)
 //
 // Order of the points ("the space's order", also the order of the result table):
 // - grid: row-major, the FIRST grid dimension varies SLOWEST and the last fastest
 //   (nested loops in the order listed, like itertools.product);
 // - lhs: sample 0 ... samples-1;
 // - points: as listed. Points name their fields as object keys, so the columns of
-//   a points space are the field paths in alphabetical order.
+//   a points space are the field paths in alphabetical order;
+// - points_file: the file's rows, its columns in the header's order.
 
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "studies/sampling/unit_design.h"
 
 namespace famvr {
 
@@ -30,6 +35,9 @@ struct SweepSpace {
   std::vector<std::string> fields;                  ///< swept fields (dotted paths), the table's leading columns
   std::vector<std::vector<nlohmann::json>> points;  ///< points[i][j]: value of fields[j] at point i
   std::vector<size_t> shape;                        ///< grid: values per dimension; otherwise {points.size()}
+  /// points_file: "fnv1a64:..." of the file's contents, so a run's identity
+  /// (resume, merge) changes with the design and not only with its name; "" otherwise.
+  std::string source_digest;
 
   size_t size() const { return points.size(); }
 };
@@ -56,14 +64,7 @@ std::vector<double> LinearSpacedValues(double from, double to, int count);
 /// exactly): 10^(log10 from + i / (count - 1) (log10 to - log10 from)).
 std::vector<double> LogSpacedValues(double from, double to, int count);
 
-/// Latin hypercube on the unit cube: result[i][j] in [0, 1) is sample i of
-/// dimension j; each dimension has exactly one sample in every stratum
-/// [k / samples, (k + 1) / samples). Deterministic from `seed` on every platform:
-/// it uses only the raw 64-bit output of std::mt19937_64 (fully specified by the
-/// C++ standard), not the implementation-defined std distributions. Per
-/// dimension: a Fisher-Yates shuffle of the strata (unbiased bounded integers by
-/// rejection), then one uniform offset per sample (top 53 bits of one draw).
-std::vector<std::vector<double>> LatinHypercubeUnitSamples(int samples, int dimensions, uint64_t seed);
+// LatinHypercubeUnitSamples lives in the sampling layer (studies/sampling/unit_design.h).
 
 /// Text of a swept value for tables and messages: numbers by FormatNumber
 /// (integers as integers), strings unquoted, booleans true/false.

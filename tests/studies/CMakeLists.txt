@@ -1,6 +1,8 @@
 add_subdirectory(io)
 add_subdirectory(maps)
+add_subdirectory(sampling)
 add_subdirectory(sweep)
 add_subdirectory(tuning)
+add_subdirectory(gsa)
 add_subdirectory(distributed)
 add_subdirectory(cli)

@@ -103,6 +103,13 @@ const std::vector<std::string> kExpectedFiles = {
     "fig11/results.json",
     "csf_design/csf_curve.csv",
     "csf_design/csf_curve.json",
+    "gsa_lift/study.json",
+    "gsa_lift/design.csv",
+    "gsa_lift/results.csv",
+    "gsa_lift/results.json",
+    "gsa_lift/indices.csv",
+    "gsa_lift/convergence.csv",
+    "gsa_lift/indices.json",
 };
 
 TEST_F(ReproduceQuick, ExitsZeroWithProgressAndSummary) {
@@ -133,7 +140,8 @@ TEST_F(ReproduceQuick, ManifestListsExactlyTheFilesWritten) {
   EXPECT_EQ(m["quick"], true);
   EXPECT_FALSE(m["famvr_version"].get<std::string>().empty());
   EXPECT_FALSE(m["git_commit"].get<std::string>().empty());
-  for (const char* input : {"actuator", "arm", "characterization", "fig10_study", "fig11_study", "csf_study"}) {
+  for (const char* input :
+       {"actuator", "arm", "characterization", "fig10_study", "fig11_study", "csf_study", "gsa_study"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(m["inputs"][input]["file"].get<std::string>())) << input;
     EXPECT_EQ(m["inputs"][input]["fnv1a64"].get<std::string>().size(), 16u) << input;
   }

@@ -1,0 +1,113 @@
+// famvr gsa: global sensitivity analysis (issue 14; docs/model.md sections 14, 15):
+// Sobol' indices (Saltelli design, X12-X14) or Morris screening (X15) of
+// efficiency, IAE, max |e|, switches, reversals and chatter, on the sweep engine
+// (parallel, resumable, shardable, MPI like `famvr sweep`).
+
+#include <iostream>
+#include <memory>
+
+#include "studies/cli/commands.h"
+#include "studies/common/progress.h"
+#include "studies/distributed/mpi_session.h"
+#include "studies/gsa/gsa_run.h"
+#include "studies/io/input_error.h"
+#include "studies/io/json_fields.h"
+#include "studies/sweep/sweep_results.h"
+
+namespace famvr::cli {
+
+namespace {
+
+struct GsaCommandOptions {
+  std::string study_file;
+  std::string out_dir;
+  std::string analyze_dir;
+  int threads = 0;
+  bool resume = false;
+  bool design_only = false;
+  std::string shard = "0/1";
+};
+
+void PrintAnalysis(const GsaAnalysis& analysis, const std::string& dir) {
+  for (const std::string& w : analysis.warnings) std::cerr << "famvr: warning: " << w << "\n";
+  std::cerr << analysis.summary << "famvr: gsa: wrote " << dir << "/indices.csv, " << dir << "/convergence.csv and "
+            << dir << "/indices.json\n";
+}
+
+void RunGsaCommand(const GsaCommandOptions& o) {
+  const bool root = MpiSession::is_root();
+  if (!o.analyze_dir.empty()) {
+    if (o.resume || o.design_only || o.shard != "0/1") {
+      throw InputError("gsa: --analyze DIR only reads DIR/results.csv; it takes no --resume, --design-only or --shard");
+    }
+    const GsaStudy study =
+        o.study_file.empty() ? ParseGsaStudy(ReadJsonFile(o.analyze_dir + "/study.json"), o.analyze_dir + "/study.json")
+                             : LoadGsaStudy(o.study_file);
+    const std::string out = o.out_dir.empty() ? o.analyze_dir : o.out_dir;
+    if (!root) return;
+    const GsaAnalysis analysis = AnalyzeGsaDirectory(study, o.analyze_dir, out,
+                                                     o.threads > 0 ? o.threads : DefaultSweepThreads(), FAMVR_VERSION);
+    PrintAnalysis(analysis, out);
+    return;
+  }
+  if (o.study_file.empty()) throw InputError("gsa: --study FILE is required (or --analyze DIR)");
+  if (o.out_dir.empty()) throw InputError("gsa: --out DIR is required");
+  const GsaStudy study = LoadGsaStudy(o.study_file);
+  GsaRunOptions options;
+  options.out_dir = o.out_dir;
+  options.threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
+  options.resume = o.resume;
+  options.shard = ParseSweepShard(o.shard);
+  options.design_only = o.design_only;
+  options.progress_terminal = ProgressReporter::StderrIsTerminal();
+  options.famvr_version = FAMVR_VERSION;
+  const size_t runs = std::max<size_t>(1, study.runs.size());
+  if (root) {
+    std::cerr << "famvr: gsa: " << study.file << ": " << (study.gsa.method == GsaMethod::kSobol ? "Sobol'" : "Morris")
+              << ", " << study.gsa.factors.size() << " factors, " << study.design_rows() << " design rows"
+              << (runs > 1 ? " x " + std::to_string(runs) + " runs" : std::string()) << " -> " << o.out_dir << "\n";
+  }
+  const GsaRunSummary summary = RunGsa(study, options);
+  if (!root) return;
+  if (o.design_only) {
+    std::cerr << "famvr: gsa: wrote " << o.out_dir << "/design.csv (" << summary.design_rows << " rows) and "
+              << o.out_dir << "/study.json\n";
+    return;
+  }
+  std::cerr << "famvr: " << summary.sweep.BriefReport() << "\n";
+  if (!summary.analyzed) {
+    std::cerr << "famvr: gsa: shard " << options.shard.Text() << " written to " << o.out_dir
+              << "; join the shards with famvr merge, then run famvr gsa --analyze DIR\n";
+    return;
+  }
+  PrintAnalysis(summary.analysis, o.out_dir);
+}
+
+}  // namespace
+
+void RegisterGsaCommand(CLI::App& app) {
+  auto o = std::make_shared<GsaCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "gsa",
+      "Global sensitivity analysis (docs/model.md sections 14, 15): Sobol' indices S1 / ST with bootstrap 95 %\n"
+      "intervals (Saltelli design) or Morris screening (mu, mu*, sigma) of efficiency, IAE_rad_s,\n"
+      "max_abs_error_deg, switches, reversals and chatter over the study's \"gsa\".\"factors\" (distributions), or of\n"
+      "the Ishigami / G test functions. Writes DIR/study.json, design.csv, results.csv/.json (every run),\n"
+      "indices.csv, convergence.csv and indices.json; resumable (--resume) and shardable like famvr sweep.");
+  cmd->add_option("--study", o->study_file, "gsa study file (JSON): a simulation study plus \"gsa\"")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out_dir, "output folder (created)");
+  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_flag("--resume", o->resume, "continue an interrupted run from DIR/results.partial.csv");
+  cmd->add_option("--shard", o->shard,
+                  "evaluate only points K, K+M, ... (0 <= K < M); join with famvr merge, then --analyze")
+      ->capture_default_str();
+  cmd->add_flag("--design-only", o->design_only, "write DIR/design.csv (a points_file for any sweep) and stop");
+  cmd->add_option("--analyze", o->analyze_dir,
+                  "recompute the indices from DIR/results.csv (famvr's or another tool's; the study from --study or "
+                  "DIR/study.json)");
+  cmd->callback([o] { RunGsaCommand(*o); });
+}
+
+}  // namespace famvr::cli

@@ -1,0 +1,13 @@
+# studies/gsa: global sensitivity analysis (issue 14; docs/model.md X12-X17): the
+# validation functions with closed-form indices, the Sobol' (Saltelli, Jansen) and
+# Morris estimators with bootstrap intervals, the Wilson interval of the chatter
+# probability, the gsa study and its run on the sweep engine. May use sampling/,
+# sweep/, io/, distributed/, common/ and core/.
+add_library(famvr_gsa
+  test_functions.cpp
+  sobol_indices.cpp
+  morris_indices.cpp
+  gsa_study.cpp
+  gsa_run.cpp
+)
+target_link_libraries(famvr_gsa PUBLIC famvr_sampling famvr_sweep OpenMP::OpenMP_CXX)

@@ -1,0 +1,507 @@
+#include "studies/gsa/gsa_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "core/simulator.h"
+#include "studies/distributed/mpi_session.h"
+#include "studies/gsa/morris_indices.h"
+#include "studies/gsa/sobol_indices.h"
+#include "studies/gsa/test_functions.h"
+#include "studies/gsa/wilson_interval.h"
+#include "studies/io/atomic_file.h"
+#include "studies/io/input_error.h"
+#include "studies/io/number_format.h"
+#include "studies/sampling/morris_design.h"
+#include "studies/sweep/point_evaluation.h"
+
+namespace famvr {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+json Num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+double CellNumber(const json& v) {
+  if (v.is_number()) return v.get<double>();
+  if (v.is_boolean()) return v.get<bool>() ? 1.0 : 0.0;
+  return kNaN;
+}
+
+/// One simulation's outputs in GsaMetrics order.
+std::vector<double> SimulationOutputs(const SimulationResult& r) {
+  return {r.efficiency,
+          r.IAE_rad_s,
+          r.max_abs_error_deg,
+          static_cast<double>(r.switches_plus + r.switches_minus),
+          static_cast<double>(r.reversals_plus + r.reversals_minus),
+          r.chatter ? 1.0 : 0.0,
+          static_cast<double>(r.steps)};
+}
+
+size_t ColumnIndex(const std::vector<std::string>& columns, const std::string& name) {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  return it == columns.end() ? SIZE_MAX : static_cast<size_t>(it - columns.begin());
+}
+
+/// The subset sizes of the convergence table: N/8, N/4, N/2, N (>= 2, distinct).
+std::vector<size_t> ConvergenceSizes(size_t n) {
+  std::vector<size_t> sizes;
+  for (size_t div : {8, 4, 2, 1}) {
+    const size_t m = n / div;
+    if (m >= 2 && (sizes.empty() || sizes.back() != m)) sizes.push_back(m);
+  }
+  return sizes;
+}
+
+/// Rows of one run, in table order.
+struct RunRows {
+  std::string name;  ///< "" without named runs
+  std::vector<size_t> rows;
+};
+
+std::string Csv(const std::vector<std::string>& cells) {
+  std::string line;
+  for (size_t i = 0; i < cells.size(); ++i) line += (i ? "," : "") + cells[i];
+  return line + "\n";
+}
+
+std::string Interval(double x, double lo, double hi) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.3g [%.3g, %.3g]", x, lo, hi);
+  return text;
+}
+
+}  // namespace
+
+std::vector<SweepMetric> GsaMetrics(const GsaStudy& study) {
+  if (study.gsa.model != GsaModel::kSimulation) return {{"y", SweepMetricKind::kReal}};
+  return {{"efficiency", SweepMetricKind::kReal},        {"IAE_rad_s", SweepMetricKind::kReal},
+          {"max_abs_error_deg", SweepMetricKind::kReal}, {"switches", SweepMetricKind::kInteger},
+          {"reversals", SweepMetricKind::kInteger},      {"chatter", SweepMetricKind::kBoolean},
+          {"steps", SweepMetricKind::kInteger}};
+}
+
+GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, const std::string& where, int threads,
+                            const std::string& famvr_version) {
+  const GsaSettings& s = study.gsa;
+  const size_t d = s.factors.size();
+  const std::vector<std::string> factor_names = s.factors.fields();
+  const bool sobol = s.method == GsaMethod::kSobol;
+
+  // Group the rows by run.
+  std::vector<RunRows> groups;
+  const size_t run_column = ColumnIndex(table.fields, "run");
+  if (study.named_runs) {
+    if (run_column == SIZE_MAX) throw InputError(where + ": no \"run\" column (the study lists runs)");
+    for (const StudyRun& run : study.runs) groups.push_back({run.name, {}});
+    for (size_t i = 0; i < table.rows.size(); ++i) {
+      const json& cell = table.rows[i][run_column];
+      const std::string name = cell.is_string() ? cell.get<std::string>() : cell.dump();
+      auto it = std::find_if(groups.begin(), groups.end(), [&](const RunRows& g) { return g.name == name; });
+      if (it == groups.end()) {
+        throw InputError(where + ": row " + std::to_string(i + 1) + ": run \"" + name + "\" is not a run of the study");
+      }
+      it->rows.push_back(i);
+    }
+  } else {
+    groups.push_back({"", {}});
+    for (size_t i = 0; i < table.rows.size(); ++i) groups[0].rows.push_back(i);
+  }
+  std::vector<size_t> output_columns;
+  for (const std::string& out : s.outputs) {
+    const size_t c = ColumnIndex(table.fields, out);
+    if (c == SIZE_MAX) throw InputError(where + ": no column \"" + out + "\" (an output of the study)");
+    output_columns.push_back(c);
+  }
+  std::vector<size_t> factor_columns;
+  if (!sobol) {
+    for (const std::string& f : factor_names) {
+      const size_t c = ColumnIndex(table.fields, f);
+      if (c == SIZE_MAX) throw InputError(where + ": no column \"" + f + "\" (Morris needs the factor values)");
+      factor_columns.push_back(c);
+    }
+  }
+  const size_t block = sobol ? d + 2 : d + 1;
+  for (const RunRows& g : groups) {
+    if (g.rows.empty() || g.rows.size() % block != 0) {
+      throw InputError(where + ": " + std::to_string(g.rows.size()) + " rows" +
+                       (g.name.empty() ? std::string() : " of run " + g.name) + " is not " +
+                       (sobol ? "N (d + 2)" : "r (d + 1)") + " for d = " + std::to_string(d) + " factors");
+    }
+  }
+
+  // Morris moves: exact from the study's own design when the table holds it, else from the values.
+  std::optional<std::vector<MorrisStep>> own_steps;
+  std::vector<std::vector<json>> own_values;
+  if (!sobol) {
+    const UnitDesign unit = GsaUnitDesign(study);
+    own_values = GsaDesignValues(study, unit);
+    own_steps = MorrisStepsFromUnitDesign(unit, s.factors);
+  }
+
+  GsaAnalysis analysis;
+  const bool with_run = study.named_runs;
+  std::vector<std::string> header;
+  if (with_run) header.push_back("run");
+  header.insert(header.end(), {"output", "factor"});
+  if (sobol) {
+    header.insert(header.end(), {"S1", "S1_low", "S1_high", "ST", "ST_low", "ST_high"});
+  } else {
+    header.insert(header.end(), {"mu", "mu_star", "sigma", "mu_star_low", "mu_star_high"});
+  }
+  std::vector<std::string> convergence_header = header;
+  convergence_header.insert(convergence_header.begin() + (with_run ? 3 : 2), sobol ? "N" : "trajectories");
+  analysis.indices_csv = Csv(header);
+  analysis.convergence_csv = Csv(convergence_header);
+  json indices = json::array(), convergence = json::array(), chatter = json::array();
+
+  for (const RunRows& g : groups) {
+    const size_t units = g.rows.size() / block;  // N or r
+    std::vector<MorrisStep> steps;
+    if (!sobol) {
+      bool own = g.rows.size() == own_values.size();
+      for (size_t k = 0; own && k < g.rows.size(); ++k) {
+        for (size_t i = 0; own && i < d; ++i) own = table.rows[g.rows[k]][factor_columns[i]] == own_values[k][i];
+      }
+      if (own) {
+        steps = *own_steps;
+      } else {
+        std::vector<std::vector<json>> values;
+        for (size_t r : g.rows) {
+          std::vector<json> v;
+          for (size_t c : factor_columns) v.push_back(table.rows[r][c]);
+          values.push_back(std::move(v));
+        }
+        steps = MorrisStepsFromValues(values, d, where + (g.name.empty() ? "" : " run " + g.name));
+      }
+    }
+    for (size_t o = 0; o < s.outputs.size(); ++o) {
+      const std::string& output = s.outputs[o];
+      std::vector<double> y;
+      y.reserve(g.rows.size());
+      size_t nonfinite = 0;
+      for (size_t r : g.rows) {
+        y.push_back(CellNumber(table.rows[r][output_columns[o]]));
+        if (!std::isfinite(y.back())) ++nonfinite;
+      }
+      const std::string label = output + (g.name.empty() ? "" : " [" + g.name + "]");
+      if (nonfinite > 0) {
+        analysis.warnings.push_back(label + ": " + std::to_string(nonfinite) + " of " + std::to_string(y.size()) +
+                                    " runs are not finite (efficiency without supply energy?); its indices are NaN");
+      }
+      const auto prefix = [&](const std::string& factor) {
+        std::vector<std::string> cells;
+        if (with_run) cells.push_back(g.name);
+        cells.push_back(output);
+        cells.push_back(factor);
+        return cells;
+      };
+      const auto entry = [&](const std::string& factor) {
+        json e;
+        if (with_run) e["run"] = g.name;
+        e["output"] = output;
+        e["factor"] = factor;
+        return e;
+      };
+      if (sobol) {
+        const SaltelliOutputs split = SplitSaltelliOutputs(y, d);
+        for (size_t n : ConvergenceSizes(units)) {
+          SobolOptions options;
+          options.rows = n;
+          options.resamples = s.bootstrap;
+          options.seed = s.seed;
+          options.threads = threads;
+          const std::vector<SobolIndex> est = EstimateSobolIndices(split, options);
+          for (size_t i = 0; i < d; ++i) {
+            const SobolIndex& x = est[i];
+            std::vector<std::string> cells = prefix(factor_names[i]);
+            const std::vector<double> numbers = {x.S1, x.S1_low, x.S1_high, x.ST, x.ST_low, x.ST_high};
+            std::vector<std::string> conv = cells;
+            conv.push_back(std::to_string(n));
+            for (double v : numbers) conv.push_back(FormatNumber(v));
+            analysis.convergence_csv += Csv(conv);
+            json c = entry(factor_names[i]);
+            c["N"] = n;
+            c["S1"] = Num(x.S1);
+            c["S1_low"] = Num(x.S1_low);
+            c["S1_high"] = Num(x.S1_high);
+            c["ST"] = Num(x.ST);
+            c["ST_low"] = Num(x.ST_low);
+            c["ST_high"] = Num(x.ST_high);
+            convergence.push_back(c);
+            if (n == units) {
+              for (double v : numbers) cells.push_back(FormatNumber(v));
+              analysis.indices_csv += Csv(cells);
+              c.erase("N");
+              indices.push_back(c);
+            }
+          }
+          if (n == units) {
+            size_t best = 0;
+            for (size_t i = 1; i < d; ++i) {
+              if (est[i].ST > est[best].ST || !std::isfinite(est[best].ST)) best = i;
+            }
+            analysis.summary += "famvr: gsa: " + label + ": largest ST " + factor_names[best] + " " +
+                                Interval(est[best].ST, est[best].ST_low, est[best].ST_high) + ", its S1 " +
+                                Interval(est[best].S1, est[best].S1_low, est[best].S1_high) + "\n";
+          }
+        }
+      } else {
+        for (size_t r : ConvergenceSizes(units)) {
+          MorrisOptions options;
+          options.delta = MorrisDelta(s.levels);
+          options.trajectories = r;
+          options.resamples = s.bootstrap;
+          options.seed = s.seed;
+          const std::vector<MorrisIndex> est = EstimateMorrisIndices(y, steps, d, options);
+          for (size_t i = 0; i < d; ++i) {
+            const MorrisIndex& x = est[i];
+            std::vector<std::string> cells = prefix(factor_names[i]);
+            const std::vector<double> numbers = {x.mu, x.mu_star, x.sigma, x.mu_star_low, x.mu_star_high};
+            std::vector<std::string> conv = cells;
+            conv.push_back(std::to_string(r));
+            for (double v : numbers) conv.push_back(FormatNumber(v));
+            analysis.convergence_csv += Csv(conv);
+            json c = entry(factor_names[i]);
+            c["trajectories"] = r;
+            c["mu"] = Num(x.mu);
+            c["mu_star"] = Num(x.mu_star);
+            c["sigma"] = Num(x.sigma);
+            c["mu_star_low"] = Num(x.mu_star_low);
+            c["mu_star_high"] = Num(x.mu_star_high);
+            convergence.push_back(c);
+            if (r == units) {
+              for (double v : numbers) cells.push_back(FormatNumber(v));
+              analysis.indices_csv += Csv(cells);
+              c.erase("trajectories");
+              indices.push_back(c);
+            }
+          }
+          if (r == units) {
+            size_t best = 0;
+            for (size_t i = 1; i < d; ++i) {
+              if (est[i].mu_star > est[best].mu_star) best = i;
+            }
+            analysis.summary += "famvr: gsa: " + label + ": largest mu* " + factor_names[best] + " " +
+                                Interval(est[best].mu_star, est[best].mu_star_low, est[best].mu_star_high) +
+                                ", sigma " + FormatNumber(est[best].sigma) + "\n";
+          }
+        }
+      }
+      // X17: the chatter probability over the independent draws (A and B rows of a
+      // Saltelli design; every row of the Morris trajectories).
+      if (output == "chatter") {
+        size_t chattering = 0, trials = 0;
+        for (size_t k = 0; k < y.size(); ++k) {
+          if (sobol && k % block != 0 && k % block != block - 1) continue;
+          if (!std::isfinite(y[k])) continue;
+          ++trials;
+          if (y[k] > 0.5) ++chattering;
+        }
+        const ProportionInterval p = WilsonInterval(chattering, trials);
+        json c;
+        if (with_run) c["run"] = g.name;
+        c["probability"] = Num(p.p);
+        c["wilson_low"] = Num(p.low);
+        c["wilson_high"] = Num(p.high);
+        c["chattering_runs"] = chattering;
+        c["runs"] = trials;
+        c["draws"] = sobol ? "A and B rows (2N independent draws)" : "every row of the trajectories";
+        chatter.push_back(c);
+        analysis.summary += "famvr: gsa: chatter probability" + (g.name.empty() ? "" : " [" + g.name + "]") + ": " +
+                            Interval(p.p, p.low, p.high) + " (Wilson 95 %, " + std::to_string(chattering) + " of " +
+                            std::to_string(trials) + " draws)\n";
+      }
+    }
+  }
+
+  json& j = analysis.indices_json;
+  j["famvr_version"] = famvr_version;
+  j["study_file"] = study.file;
+  j["results"] = where;
+  j["method"] = sobol ? "sobol" : "morris";
+  if (sobol) {
+    j["N"] = s.N;
+    j["design"] = BaseSamplerName(s.design);
+    j["estimators"] = {{"S1", "Saltelli et al. 2010 (docs/model.md X13)"}, {"ST", "Jansen 1999 (X14)"}};
+  } else {
+    j["trajectories"] = s.trajectories;
+    j["levels"] = s.levels;
+    j["delta"] = MorrisDelta(s.levels);
+  }
+  j["rows_per_run"] = groups.front().rows.size();
+  j["seed"] = s.seed;
+  j["bootstrap_resamples"] = s.bootstrap;
+  j["confidence"] = 0.95;
+  j["model"] = s.model == GsaModel::kSimulation ? json("simulation")
+               : s.model == GsaModel::kIshigami ? json("ishigami")
+                                                : json({{"sobol_g", s.g_a}});
+  j["factors"] = s.factors.Spec();
+  j["outputs"] = s.outputs;
+  json runs = json::array();
+  for (const RunRows& g : groups) runs.push_back(g.name);
+  if (with_run) j["runs"] = runs;
+  j["indices"] = indices;
+  j["convergence"] = convergence;
+  if (!chatter.empty()) j["chatter_probability"] = chatter;
+  j["warnings"] = analysis.warnings;
+  j["study"] = study.resolved;
+  return analysis;
+}
+
+void WriteGsaAnalysis(const GsaAnalysis& analysis, const std::string& dir) {
+  WriteFileAtomically(dir + "/indices.csv", analysis.indices_csv);
+  WriteFileAtomically(dir + "/convergence.csv", analysis.convergence_csv);
+  WriteFileAtomically(dir + "/indices.json", analysis.indices_json.dump(2) + "\n");
+}
+
+GsaAnalysis AnalyzeGsaDirectory(const GsaStudy& study, const std::string& dir, const std::string& out_dir, int threads,
+                                const std::string& famvr_version) {
+  const std::string path = dir + "/results.csv";
+  const DesignTable table = ReadDesignCsv(path, /*allow_nonfinite=*/true);
+  GsaAnalysis analysis = AnalyzeGsaTable(study, table, path, threads, famvr_version);
+  WriteGsaAnalysis(analysis, out_dir);
+  return analysis;
+}
+
+GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options) {
+  if (options.out_dir.empty()) throw InputError("gsa: an output folder is required (--out DIR)");
+  const GsaSettings& s = study.gsa;
+  const UnitDesign unit = GsaUnitDesign(study);
+  std::vector<std::vector<json>> values = GsaDesignValues(study, unit);
+  const std::vector<std::string> factor_fields = s.factors.fields();
+  GsaRunSummary summary;
+  summary.design_rows = values.size();
+  MpiSession::OnRoot([&] {
+    EnsureDirectory(options.out_dir);
+    WriteFileAtomically(options.out_dir + "/study.json", study.resolved.dump(2) + "\n");
+    WriteFileAtomically(options.out_dir + "/design.csv", DesignCsv({factor_fields, values}));
+  });
+  if (options.design_only) return summary;
+
+  // The sweep space: every run of the study x every row of the design (run-major).
+  SweepSpace space;
+  space.kind = SweepSpaceKind::kPoints;
+  if (study.named_runs) space.fields.push_back("run");
+  space.fields.insert(space.fields.end(), factor_fields.begin(), factor_fields.end());
+  const size_t run_count = std::max<size_t>(1, study.runs.size());
+  space.points.reserve(run_count * values.size());
+  for (size_t r = 0; r < run_count; ++r) {
+    for (const std::vector<json>& row : values) {
+      if (study.named_runs) {
+        std::vector<json> point;
+        point.reserve(row.size() + 1);
+        point.push_back(study.runs[r].name);
+        point.insert(point.end(), row.begin(), row.end());
+        space.points.push_back(std::move(point));
+      } else {
+        space.points.push_back(row);
+      }
+    }
+  }
+  space.shape = {space.points.size()};
+  values.clear();
+  values.shrink_to_fit();
+
+  SweepOptions sweep;
+  sweep.space = std::move(space);
+  sweep.metrics = GsaMetrics(study);
+  sweep.steps_metric = s.model == GsaModel::kSimulation ? "steps" : "";
+  sweep.out_dir = options.out_dir;
+  sweep.study_id = study.study_id;
+  sweep.study_file = study.file;
+  sweep.threads = options.threads > 0 ? options.threads : DefaultSweepThreads();
+  sweep.resume = options.resume;
+  sweep.shard = options.shard;
+  sweep.progress_label = "gsa";
+  sweep.progress = options.progress && MpiSession::is_root();
+  sweep.progress_terminal = options.progress_terminal;
+  const size_t offset = study.named_runs ? 1 : 0;
+  const size_t rows = summary.design_rows;
+  if (s.model != GsaModel::kSimulation) {
+    // A test function costs nanoseconds per point: evaluated in process (no partial
+    // file or work queue, whose per-point cost would dominate), written as the
+    // sweep writes its table.
+    if (options.shard.count > 1) {
+      throw InputError("gsa: " + study.file + ": a test-function study runs in one piece; --shard is for simulations");
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const SweepSpace& sp = sweep.space;
+    std::vector<double> y(sp.size());
+    const long count = static_cast<long>(sp.size());
+#pragma omp parallel for num_threads(sweep.threads) schedule(static)
+    for (long p = 0; p < count; ++p) {
+      const std::vector<json>& v = sp.points[static_cast<size_t>(p)];
+      if (s.model == GsaModel::kIshigami) {
+        y[p] = Ishigami(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+      } else {
+        double x[64];
+        std::vector<double> heap;
+        double* xs = x;
+        if (v.size() > 64) {
+          heap.resize(v.size());
+          xs = heap.data();
+        }
+        for (size_t i = 0; i < v.size(); ++i) xs[i] = v[i].get<double>();
+        y[p] = SobolG(xs, s.g_a);
+      }
+    }
+    SweepResult& r = summary.sweep;
+    r.threads = sweep.threads;
+    r.shard_points = r.evaluated_points = sp.size();
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    MpiSession::OnRoot([&] {
+      SweepTable& t = r.table;
+      t.study_id = study.study_id;
+      t.study_file = study.file;
+      t.kind = sp.kind;
+      t.shape = sp.shape;
+      t.total_points = sp.size();
+      t.fields = sp.fields;
+      t.metrics = sweep.metrics;
+      t.rows.reserve(sp.size());
+      for (size_t p = 0; p < sp.size(); ++p) t.rows.push_back({p, sp.points[p], {y[p]}});
+      WriteSweepTable(t, options.out_dir);
+    });
+  } else {
+    sweep.evaluate = [&study, &factor_fields, offset, rows](size_t point, const std::vector<json>& v) {
+      const StudyRun& run = study.runs[point / rows];
+      const std::vector<json> factor_values(v.begin() + static_cast<long>(offset), v.end());
+      const std::string where = study.file + (study.named_runs ? " run " + run.name : std::string()) +
+                                " design row " + std::to_string(point % rows);
+      const SimulationConfig config = ParseSimulationConfig(StudyAtPoint(run.spec, factor_fields, factor_values), where);
+      return SimulationOutputs(Simulate(config));
+    };
+    summary.sweep = RunSweep(sweep);
+  }
+  summary.ran = true;
+  if (options.shard.count > 1 || !MpiSession::is_root()) return summary;
+
+  // The analysis reads the table as --analyze reads results.csv.
+  const SweepTable& t = summary.sweep.table;
+  DesignTable table;
+  table.fields = t.fields;
+  for (const SweepMetric& m : t.metrics) table.fields.push_back(m.name);
+  table.rows.reserve(t.rows.size());
+  for (const SweepRow& row : t.rows) {
+    std::vector<json> cells = row.values;
+    for (double m : row.metrics) cells.emplace_back(m);
+    table.rows.push_back(std::move(cells));
+  }
+  summary.analysis = AnalyzeGsaTable(study, table, "results.csv", sweep.threads, options.famvr_version);
+  WriteGsaAnalysis(summary.analysis, options.out_dir);
+  summary.analyzed = true;
+  return summary;
+}
+
+}  // namespace famvr

@@ -1,0 +1,81 @@
+#pragma once
+// `famvr gsa` (issue 14): a gsa study (gsa_study.h) run on the sweep engine
+// (studies/sweep: OpenMP, resumable partial results, shards, MPI) and analyzed.
+//
+//   const GsaStudy study = LoadGsaStudy("studies/gsa_lift.json");
+//   GsaRunOptions options;  options.out_dir = "out";  options.threads = 2;
+//   const GsaRunSummary summary = RunGsa(study, options);
+//
+// Files in DIR:
+//   study.json         the resolved study (so `--analyze DIR` needs nothing else)
+//   design.csv         the design: one column per factor (field path), one row per
+//                      run of the design in SALib's order (a valid points_file)
+//   results.csv/.json  every run (the sweep table: [run,] factors..., outputs..., steps)
+//   indices.csv        [run,] output, factor, S1, S1_low, S1_high, ST, ST_low, ST_high   (Sobol)
+//                      [run,] output, factor, mu, mu_star, sigma, mu_star_low, mu_star_high (Morris)
+//   convergence.csv    the same indices at N/8, N/4, N/2, N (Morris: r/8 ... r trajectories)
+//   indices.json       all of the above plus the resolved study, seed, N, method, famvr
+//                      version and the chatter probability with its Wilson interval (X17)
+// The "run" column appears when the study lists "runs" (e.g. batch and orderly).
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "studies/gsa/gsa_study.h"
+#include "studies/sampling/design_csv.h"
+#include "studies/sweep/sweep_driver.h"
+
+namespace famvr {
+
+struct GsaRunOptions {
+  std::string out_dir;
+  int threads = 0;  ///< 0: OMP_NUM_THREADS or all cores
+  bool resume = false;
+  SweepShard shard;
+  bool design_only = false;  ///< write study.json and design.csv only
+  bool progress = true;
+  bool progress_terminal = false;
+  std::string famvr_version = "unknown";
+};
+
+struct GsaAnalysis {
+  std::string indices_csv;
+  std::string convergence_csv;
+  nlohmann::json indices_json;
+  std::vector<std::string> warnings;  ///< e.g. outputs that are not finite in some runs
+  std::string summary;                ///< a few lines for the console
+};
+
+struct GsaRunSummary {
+  size_t design_rows = 0;
+  bool ran = false;       ///< the sweep ran (not --design-only)
+  bool analyzed = false;  ///< every point present (not a partial shard)
+  SweepResult sweep;
+  GsaAnalysis analysis;
+};
+
+/// Writes study.json and design.csv, runs the design (unless design_only) and,
+/// for an unsharded run on rank 0, writes the analysis files.
+GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options);
+
+/// The metric columns a study's runs produce (the outputs plus "steps" for a simulation).
+std::vector<SweepMetric> GsaMetrics(const GsaStudy& study);
+
+/// Analyzes a results table: columns [run,] factors (needed for Morris only), the
+/// study's outputs; rows in the design's order (per run). `unit`, when given, is
+/// the study's own unit design (exact Morris moves; otherwise they are read
+/// from the factor values). Throws InputError naming `where` for a table that
+/// does not fit the study.
+GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, const std::string& where, int threads,
+                            const std::string& famvr_version);
+
+/// `famvr gsa --analyze DIR`: reads DIR/results.csv (from famvr or another tool)
+/// and writes the analysis files to `out_dir`.
+GsaAnalysis AnalyzeGsaDirectory(const GsaStudy& study, const std::string& dir, const std::string& out_dir, int threads,
+                                const std::string& famvr_version);
+
+/// indices.csv, convergence.csv, indices.json in `dir`, each atomically.
+void WriteGsaAnalysis(const GsaAnalysis& analysis, const std::string& dir);
+
+}  // namespace famvr

@@ -1,0 +1,65 @@
+#pragma once
+// Variance-based sensitivity indices from the outputs of Saltelli's design
+// (docs/model.md X12-X14; studies/sampling/saltelli_design.h):
+//
+//   S_i  = mean_j f(B)_j (f(AB_i)_j - f(A)_j) / V          (X13, Saltelli et al. 2010)
+//   ST_i = mean_j (f(A)_j - f(AB_i)_j)^2 / (2 V)           (X14, Jansen 1999)
+//   V    = variance (1/(2N) sum, not 1/(2N - 1)) of the 2N outputs of A and B,
+//
+// with 95 % bootstrap intervals: B resamples of the rows j with replacement
+// (the same rows for A, B and every AB_i), percentiles 2.5 and 97.5 (linear
+// interpolation between order statistics, numpy's default). The resamples are
+// drawn by boost::random::mt19937_64 seeded per resample, so the intervals are the
+// same for any thread count.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace famvr {
+
+/// The outputs of one Saltelli design, split by matrix.
+struct SaltelliOutputs {
+  std::vector<double> f_A;                ///< f(A)_j, j = 0 ... N-1
+  std::vector<double> f_B;                ///< f(B)_j
+  std::vector<std::vector<double>> f_AB;  ///< f_AB[i][j] = f(AB_i)_j
+
+  size_t rows() const { return f_A.size(); }
+  size_t factors() const { return f_AB.size(); }
+};
+
+/// Splits the outputs of a design in block order (A_j, AB_1,j ... AB_d,j, B_j per j).
+/// outputs.size() must be a multiple of d + 2.
+SaltelliOutputs SplitSaltelliOutputs(const std::vector<double>& outputs, size_t factors);
+
+/// Point estimates on the rows rows[0 .. n-1] (indices into the design's j; may repeat).
+struct SobolPointEstimate {
+  std::vector<double> S1;
+  std::vector<double> ST;
+  double variance = 0.0;
+};
+SobolPointEstimate SobolPointEstimates(const SaltelliOutputs& outputs, const size_t* rows, size_t n);
+
+struct SobolIndex {
+  double S1 = 0.0, S1_low = 0.0, S1_high = 0.0;
+  double ST = 0.0, ST_low = 0.0, ST_high = 0.0;
+};
+
+struct SobolOptions {
+  size_t rows = 0;       ///< use the first `rows` rows j (0: all)
+  int resamples = 1000;  ///< bootstrap resamples (0: no intervals, low = high = estimate)
+  uint64_t seed = 1;     ///< bootstrap seed
+  int threads = 1;       ///< OpenMP threads for the resamples
+};
+
+/// S_i, ST_i and their intervals for every factor. A non-finite output or a
+/// zero variance gives NaN indices (the caller reports it).
+std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& outputs, const SobolOptions& options);
+
+/// Percentile q in [0, 1] of sorted values, linear interpolation (numpy "linear").
+double SortedPercentile(const std::vector<double>& sorted, double q);
+
+/// The rows of bootstrap resample b of n rows (seeded by seed and b).
+void BootstrapRows(uint64_t seed, int b, size_t n, size_t* rows);
+
+}  // namespace famvr

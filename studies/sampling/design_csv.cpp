@@ -1,0 +1,130 @@
+#include "studies/sampling/design_csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "studies/io/input_error.h"
+#include "studies/io/number_format.h"
+
+namespace famvr {
+
+namespace {
+
+std::vector<std::string> SplitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  for (std::string& c : cells) {  // trim blanks
+    const size_t b = c.find_first_not_of(" \t");
+    const size_t e = c.find_last_not_of(" \t");
+    c = b == std::string::npos ? std::string() : c.substr(b, e - b + 1);
+  }
+  return cells;
+}
+
+std::string CellText(const nlohmann::json& v) {
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  if (v.is_number_unsigned()) return std::to_string(v.get<unsigned long long>());
+  if (v.is_number()) return FormatNumber(v.get<double>());
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_string()) {
+    const std::string s = v.get<std::string>();
+    if (s.find_first_of(",\"\n\r") != std::string::npos || s.empty()) {
+      throw std::invalid_argument("design CSV: the text value \"" + s + "\" cannot be written (empty, comma or quote)");
+    }
+    return s;
+  }
+  throw std::invalid_argument("design CSV: cannot write the value " + v.dump());
+}
+
+}  // namespace
+
+std::string DesignCsv(const DesignTable& design) {
+  std::string text;
+  for (size_t j = 0; j < design.fields.size(); ++j) text += (j ? "," : "") + design.fields[j];
+  text += "\n";
+  for (const auto& row : design.rows) {
+    for (size_t j = 0; j < row.size(); ++j) {
+      if (j) text += ",";
+      text += CellText(row[j]);
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+DesignTable ParseDesignCsv(const std::string& text, const std::string& file, bool allow_nonfinite) {
+  DesignTable design;
+  std::istringstream in(text);
+  std::string line;
+  int line_number = 0;
+  bool have_header = false;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+    const std::string where = file + ":" + std::to_string(line_number);
+    std::vector<std::string> cells = SplitCells(line);
+    if (!have_header) {
+      std::set<std::string> seen;
+      for (size_t j = 0; j < cells.size(); ++j) {
+        if (cells[j].empty()) throw InputError(where + ": column " + std::to_string(j + 1) + " of the header is empty");
+        if (!seen.insert(cells[j]).second) {
+          throw InputError(where + ": column \"" + cells[j] + "\" appears twice in the header");
+        }
+      }
+      design.fields = cells;
+      have_header = true;
+      continue;
+    }
+    if (cells.size() != design.fields.size()) {
+      throw InputError(where + ": expected " + std::to_string(design.fields.size()) + " cells (" +
+                       std::to_string(design.fields.size()) + " columns in the header), got " +
+                       std::to_string(cells.size()));
+    }
+    std::vector<nlohmann::json> row;
+    row.reserve(cells.size());
+    for (size_t j = 0; j < cells.size(); ++j) {
+      const std::string& c = cells[j];
+      const std::string cell_where = where + ", column \"" + design.fields[j] + "\"";
+      if (c.empty()) throw InputError(cell_where + ": empty cell");
+      double x = 0.0;
+      const auto [end, ec] = std::from_chars(c.data(), c.data() + c.size(), x);
+      const bool numeric = ec == std::errc() && end == c.data() + c.size();
+      const bool looks_numeric =
+          c.find_first_not_of("0123456789+-.eE") == std::string::npos || c == "nan" || c == "inf" || c == "-inf";
+      if (numeric && (std::isfinite(x) || allow_nonfinite)) {
+        row.emplace_back(x);
+      } else if (looks_numeric || (ec == std::errc::result_out_of_range)) {
+        throw InputError(cell_where + ": expected a finite number, got \"" + c + "\"");
+      } else if (c == "true" || c == "false") {
+        row.emplace_back(c == "true");
+      } else {
+        row.emplace_back(c);
+      }
+    }
+    design.rows.push_back(std::move(row));
+  }
+  if (!have_header) throw InputError(file + ": empty design (expected a header naming the fields)");
+  if (design.rows.empty()) throw InputError(file + ": the design has a header but no rows");
+  return design;
+}
+
+DesignTable ReadDesignCsv(const std::string& path, bool allow_nonfinite) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the design file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return ParseDesignCsv(s.str(), path, allow_nonfinite);
+}
+
+}  // namespace famvr

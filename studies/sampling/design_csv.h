@@ -1,0 +1,38 @@
+#pragma once
+// Design files: a CSV whose header names study fields (dotted paths) and whose
+// rows are the points to run, so a design made here (`famvr gsa --design-only`),
+// by SALib or by a lab plan runs as is in any sweep
+// ("space": {"points_file": "design.csv"}).
+//
+//   controller.c_SF,controller.s_eps,scheme
+//   1.05,0.93,batch
+//
+// Cells: numbers (written by FormatNumber, so they read back bit for bit),
+// true / false, or other text (a string value, e.g. a scheme); no quoting, so a
+// text cell may not hold a comma or a quote. Blank lines and lines starting
+// with '#' are skipped.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace famvr {
+
+struct DesignTable {
+  std::vector<std::string> fields;
+  std::vector<std::vector<nlohmann::json>> rows;  ///< rows[i][j]: value of fields[j]
+};
+
+/// The CSV text of a design (throws std::invalid_argument for a text value the format cannot hold).
+std::string DesignCsv(const DesignTable& design);
+
+/// Parses design CSV text; `file` names it in messages. Throws InputError naming
+/// the file, line and column for a bad header (empty or repeated name), a row
+/// with the wrong number of cells, an empty cell or a non-finite number.
+/// `allow_nonfinite`: read nan / inf as numbers (a results table, whose outputs may be NaN).
+DesignTable ParseDesignCsv(const std::string& text, const std::string& file, bool allow_nonfinite = false);
+
+/// Reads and parses a design file.
+DesignTable ReadDesignCsv(const std::string& path, bool allow_nonfinite = false);
+
+}  // namespace famvr

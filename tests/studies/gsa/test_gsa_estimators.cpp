@@ -1,0 +1,237 @@
+// Sobol' (X13, X14) and Morris (X15) estimators and the Wilson interval (X17):
+// a hand-made table computed directly, the Ishigami and G functions against their
+// closed forms (X16) with interval coverage over the fixed seeds 1 ... 20, Morris
+// on a linear function and its ranking of the G function's factors.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "studies/gsa/morris_indices.h"
+#include "studies/gsa/sobol_indices.h"
+#include "studies/gsa/test_functions.h"
+#include "studies/gsa/wilson_interval.h"
+#include "studies/sampling/morris_design.h"
+#include "studies/sampling/saltelli_design.h"
+
+namespace famvr {
+namespace {
+
+using nlohmann::json;
+
+TEST(SobolEstimators, HandMadeTableComputedDirectly) {
+  // N = 4, d = 2, in block order A_j, AB_1,j, AB_2,j, B_j:
+  //   f(A) = 1 2 3 4,  f(B) = 2 0 1 3,  f(AB_1) = 2 2 4 5,  f(AB_2) = 0 2 3 6.
+  // V = variance of {1 2 3 4 2 0 1 3} = (1 + 0 + 1 + 4 + 0 + 4 + 1 + 1) / 8 = 1.5 (mean 2).
+  // S_1 = mean(2*1, 0*0, 1*1, 3*1) / V = 1.5 / 1.5 = 1;       ST_1 = mean(1, 0, 1, 1) / 3 = 0.25.
+  // S_2 = mean(2*-1, 0*0, 1*0, 3*2) / V = 1 / 1.5 = 2/3;      ST_2 = mean(1, 0, 0, 4) / 3 = 5/12.
+  const std::vector<double> y = {1, 2, 0, 2, 2, 2, 2, 0, 3, 4, 3, 1, 4, 5, 6, 3};
+  const SaltelliOutputs split = SplitSaltelliOutputs(y, 2);
+  EXPECT_EQ(split.f_A, (std::vector<double>{1, 2, 3, 4}));
+  EXPECT_EQ(split.f_B, (std::vector<double>{2, 0, 1, 3}));
+  SobolOptions options;
+  options.resamples = 0;
+  const auto est = EstimateSobolIndices(split, options);
+  EXPECT_NEAR(est[0].S1, 1.0, 1e-15);
+  EXPECT_NEAR(est[0].ST, 0.25, 1e-15);
+  EXPECT_NEAR(est[1].S1, 2.0 / 3.0, 1e-15);
+  EXPECT_NEAR(est[1].ST, 5.0 / 12.0, 1e-15);
+  // The first two rows only: V = var{1 2 2 0} = 0.6875; S_1 = mean(2*1, 0) / V; ST_2 = mean(1, 0) / (2 V).
+  options.rows = 2;
+  const auto half = EstimateSobolIndices(split, options);
+  EXPECT_NEAR(half[0].S1, 1.0 / 0.6875, 1e-14);
+  EXPECT_NEAR(half[1].ST, 0.5 / (2 * 0.6875), 1e-14);
+}
+
+TEST(SobolEstimators, PercentileIsNumpysLinear) {
+  EXPECT_DOUBLE_EQ(SortedPercentile({1, 2, 3, 4}, 0.25), 1.75);  // numpy.percentile([1,2,3,4], 25)
+  EXPECT_DOUBLE_EQ(SortedPercentile({1, 2, 3, 4}, 0.975), 3.925);
+}
+
+/// Ishigami evaluated here (not by the library) on a unit design mapped to [-pi, pi]^3.
+std::vector<double> IshigamiOutputs(const UnitDesign& d) {
+  std::vector<double> y(d.rows);
+  const double pi = std::numbers::pi;
+  for (size_t i = 0; i < d.rows; ++i) {
+    const double x1 = -pi + 2 * pi * d.at(i, 0), x2 = -pi + 2 * pi * d.at(i, 1), x3 = -pi + 2 * pi * d.at(i, 2);
+    y[i] = std::sin(x1) + 7.0 * std::sin(x2) * std::sin(x2) + 0.1 * std::pow(x3, 4) * std::sin(x1);
+  }
+  return y;
+}
+
+FactorSet UnitFactors(size_t d) {
+  json spec = json::object();
+  for (size_t i = 0; i < d; ++i) spec["x" + std::to_string(i + 1)] = {{"dist", "uniform"}, {"a", 0}, {"b", 1}};
+  FactorSet set = ParseFactorSet(spec, "test", "factors");
+  std::sort(set.factors.begin(), set.factors.end(), [](const Factor& a, const Factor& b) {
+    return std::stoi(a.field.substr(1)) < std::stoi(b.field.substr(1));
+  });
+  return MakeFactorSet(set.factors);
+}
+
+// Published closed form (docs/model.md X16, from Saltelli et al. 2008, a = 7, b = 0.1).
+const std::vector<double> kIshigamiS1 = {0.3139, 0.4424, 0.0};
+const std::vector<double> kIshigamiST = {0.5576, 0.4424, 0.2437};
+
+TEST(ClosedForms, IshigamiAndGReproduceThePublishedNumbers) {
+  const ClosedFormIndices c = IshigamiIndices();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(c.S1[i], kIshigamiS1[i], 1e-4);
+    EXPECT_NEAR(c.ST[i], kIshigamiST[i], 1e-4);
+  }
+  // G with a = (0, 1): V_1 = 1/3, V_2 = 1/12, V = (4/3)(13/12) - 1 = 4/9; S = (3/4, 3/16), ST = (13/16, 1/4).
+  const ClosedFormIndices g = SobolGIndices({0.0, 1.0});
+  EXPECT_NEAR(g.S1[0], 0.75, 1e-15);
+  EXPECT_NEAR(g.S1[1], 0.1875, 1e-15);
+  EXPECT_NEAR(g.ST[0], 13.0 / 16.0, 1e-15);
+  EXPECT_NEAR(g.ST[1], 0.25, 1e-15);
+  const double pi = std::numbers::pi;
+  EXPECT_NEAR(Ishigami(pi / 2, pi / 2, 1.0), 1 + 7 + 0.1, 1e-14);
+  const double x[2] = {0.0, 0.75};
+  EXPECT_NEAR(SobolG(x, {0.0, 1.0}), 2.0 * 2.0 / 2.0, 1e-15);
+}
+
+TEST(SobolEstimators, IshigamiWithin002AtN8192) {
+  const FactorSet f = UnitFactors(3);
+  const UnitDesign d = SaltelliDesign(f, 8192, BaseSampler::kSobol, 1);
+  SobolOptions options;
+  options.resamples = 200;
+  const auto est = EstimateSobolIndices(SplitSaltelliOutputs(IshigamiOutputs(d), 3), options);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(est[i].S1, kIshigamiS1[i], 0.02) << "S1 x" << i + 1;
+    EXPECT_NEAR(est[i].ST, kIshigamiST[i], 0.02) << "ST x" << i + 1;
+    EXPECT_LE(est[i].S1_low, est[i].S1);
+    EXPECT_GE(est[i].S1_high, est[i].S1);
+  }
+}
+
+/// Fraction of (index, seed) pairs, seeds 1 ... 20, whose 95 % interval holds the closed form.
+double Coverage(const std::function<std::vector<double>(const UnitDesign&)>& model, const FactorSet& f, size_t n,
+                const ClosedFormIndices& truth, BaseSampler sampler) {
+  int inside = 0, pairs = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const UnitDesign d = SaltelliDesign(f, n, sampler, seed);
+    SobolOptions options;
+    options.resamples = 1000;
+    options.seed = seed;
+    options.threads = 2;
+    const auto est = EstimateSobolIndices(SplitSaltelliOutputs(model(d), f.size()), options);
+    for (size_t i = 0; i < f.size(); ++i) {
+      inside += est[i].S1_low <= truth.S1[i] && truth.S1[i] <= est[i].S1_high;
+      inside += est[i].ST_low <= truth.ST[i] && truth.ST[i] <= est[i].ST_high;
+      pairs += 2;
+    }
+  }
+  return static_cast<double>(inside) / pairs;
+}
+
+TEST(SobolEstimators, IshigamiIntervalsCoverTheTruthOverSeeds1To20) {
+  const FactorSet f = UnitFactors(3);
+  for (BaseSampler sampler : {BaseSampler::kSobol, BaseSampler::kRandom}) {
+    const double coverage = Coverage(IshigamiOutputs, f, 1024, IshigamiIndices(), sampler);
+    EXPECT_GE(coverage, 0.85) << BaseSamplerName(sampler);
+  }
+}
+
+std::function<std::vector<double>(const UnitDesign&)> GOutputs(const std::vector<double>& a) {
+  return [a](const UnitDesign& d) {
+    std::vector<double> y(d.rows);
+    for (size_t r = 0; r < d.rows; ++r) {
+      double p = 1.0;
+      for (size_t i = 0; i < a.size(); ++i) p *= (std::fabs(4 * d.at(r, static_cast<int>(i)) - 2) + a[i]) / (1 + a[i]);
+      y[r] = p;
+    }
+    return y;
+  };
+}
+
+TEST(SobolEstimators, GFunctionForSeveralAVectors) {
+  for (const std::vector<double>& a : {std::vector<double>{0, 1, 4.5, 9, 99, 99}, std::vector<double>{0.5, 0.5, 3},
+                                       std::vector<double>{0, 2, 6, 12}}) {
+    const FactorSet f = UnitFactors(a.size());
+    const ClosedFormIndices truth = SobolGIndices(a);
+    const UnitDesign d = SaltelliDesign(f, 8192, BaseSampler::kSobol, 1);
+    SobolOptions options;
+    options.resamples = 0;
+    const auto est = EstimateSobolIndices(SplitSaltelliOutputs(GOutputs(a)(d), a.size()), options);
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_NEAR(est[i].S1, truth.S1[i], 0.02) << "a_" << i << " = " << a[i];
+      EXPECT_NEAR(est[i].ST, truth.ST[i], 0.02) << "a_" << i << " = " << a[i];
+    }
+    EXPECT_GE(Coverage(GOutputs(a), f, 1024, truth, BaseSampler::kSobol), 0.85) << a.size() << " factors";
+  }
+}
+
+TEST(SobolEstimators, BootstrapIsTheSameForOneAndTwoThreads) {
+  const FactorSet f = UnitFactors(3);
+  const UnitDesign d = SaltelliDesign(f, 512, BaseSampler::kSobol, 4);
+  const SaltelliOutputs split = SplitSaltelliOutputs(IshigamiOutputs(d), 3);
+  SobolOptions one;
+  one.threads = 1;
+  SobolOptions two = one;
+  two.threads = 2;
+  const auto a = EstimateSobolIndices(split, one), b = EstimateSobolIndices(split, two);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(a[i].S1_low, b[i].S1_low);
+    EXPECT_EQ(a[i].ST_high, b[i].ST_high);
+    EXPECT_LT(a[i].S1_low, a[i].S1_high);
+  }
+}
+
+TEST(MorrisEstimators, LinearFunctionHasExactEffects) {
+  // y = 3 a - 2 b + 0.5 c with a in [0, 1], b in [10, 20], c in [0, 4]: a unit step Delta moves b by 10 Delta,
+  // so EE = (3, -20, 2), sigma = 0.
+  const FactorSet f = ParseFactorSet({{"a", {{"dist", "uniform"}, {"a", 0}, {"b", 1}}},
+                                      {"b", {{"dist", "uniform"}, {"a", 10}, {"b", 20}}},
+                                      {"c", {{"dist", "uniform"}, {"a", 0}, {"b", 4}}}},
+                                     "t", "factors");
+  const UnitDesign d = MorrisDesign(f, 12, 4, 2);
+  std::vector<double> y;
+  std::vector<std::vector<json>> values;
+  for (size_t r = 0; r < d.rows; ++r) {
+    const auto v = f.Values(std::vector<double>(d.row(r), d.row(r) + 3));
+    y.push_back(3 * v[0].get<double>() - 2 * v[1].get<double>() + 0.5 * v[2].get<double>());
+    values.push_back(v);
+  }
+  MorrisOptions options;
+  options.delta = MorrisDelta(4);
+  const auto from_unit = EstimateMorrisIndices(y, MorrisStepsFromUnitDesign(d, f), 3, options);
+  const auto from_values = EstimateMorrisIndices(y, MorrisStepsFromValues(values, 3, "t"), 3, options);
+  const double expected[3] = {3, -20, 2};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(from_unit[i].mu, expected[i], 1e-9);
+    EXPECT_NEAR(from_unit[i].mu_star, std::fabs(expected[i]), 1e-9);
+    EXPECT_NEAR(from_unit[i].sigma, 0.0, 1e-9);
+    EXPECT_NEAR(from_values[i].mu, expected[i], 1e-9);
+    EXPECT_NEAR(from_unit[i].mu_star_low, std::fabs(expected[i]), 1e-9);
+  }
+}
+
+TEST(MorrisEstimators, MuStarRanksGFactorsAsOneOverOnePlusA) {
+  const std::vector<double> a = {0, 1, 4.5, 9, 30};
+  const FactorSet f = UnitFactors(a.size());
+  const UnitDesign d = MorrisDesign(f, 100, 4, 1);
+  MorrisOptions options;
+  options.delta = MorrisDelta(4);
+  const auto est = EstimateMorrisIndices(GOutputs(a)(d), MorrisStepsFromUnitDesign(d, f), a.size(), options);
+  for (size_t i = 0; i + 1 < a.size(); ++i) {
+    EXPECT_GT(est[i].mu_star, est[i + 1].mu_star) << "a = " << a[i] << " vs " << a[i + 1];
+  }
+}
+
+TEST(WilsonInterval, MatchesTheScoreFormula) {
+  // 0 of 10: [0, 0.2775]; 5 of 10: [0.2366, 0.7634] (Wilson 1927, z = 1.96).
+  const ProportionInterval none = WilsonInterval(0, 10);
+  EXPECT_EQ(none.low, 0.0);
+  EXPECT_NEAR(none.high, 0.27754, 1e-5);
+  const ProportionInterval half = WilsonInterval(5, 10);
+  EXPECT_NEAR(half.low, 0.23659, 1e-5);
+  EXPECT_NEAR(half.high, 0.76341, 1e-5);
+  const ProportionInterval all = WilsonInterval(10, 10);
+  EXPECT_EQ(all.high, 1.0);
+  EXPECT_NEAR(all.low, 1 - 0.27754, 1e-5);
+}
+
+}  // namespace
+}  // namespace famvr

@@ -1,0 +1,232 @@
+// The gsa study and its run on the sweep engine (issue 14): every bad input
+// names its field; the Ishigami run through RunGsa agrees with the closed form,
+// is byte-identical for 1 and 2 threads, and --analyze of the same table (or of
+// a table computed outside famvr) gives the same indices.
+
+#include "studies/gsa/gsa_run.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "studies/gsa/test_functions.h"
+#include "studies/io/input_error.h"
+#include "studies/io/study_file.h"
+#include "tests/support/cli_runner.h"
+
+namespace famvr {
+namespace {
+
+using nlohmann::json;
+using testing::ReadCsv;
+using testing::ReadWholeFile;
+using testing::UniqueTempPath;
+
+/// A short simulation gsa study (resolved from the project's defaults).
+json LiftStudy(const json& gsa) {
+  json study = {{"scheme", "batch"},
+                {"controller", {{"scenario", "corrected"}, {"c_SF", 1.0}}},
+                {"trajectory",
+                 {{"theta_start_deg", 0},
+                  {"theta_end_deg", 30},
+                  {"duration_s", 0.5},
+                  {"hold_before_s", 0.1},
+                  {"hold_after_s", 0.2}}},
+                {"gsa", gsa}};
+  return ResolveStudyReferences(study, std::string(FAMVR_SOURCE_DIR) + "/studies/test.json");
+}
+
+json SobolGsa(const json& factors) {
+  return {{"method", "sobol"}, {"N", 16}, {"seed", 1}, {"outputs", {"IAE_rad_s", "chatter"}}, {"factors", factors}};
+}
+
+std::string ErrorOf(const json& study) {
+  try {
+    ParseGsaStudy(study, "s.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const json kSEps = {{"dist", "uniform"}, {"a", 0.85}, {"b", 1.15}};
+
+TEST(GsaStudy, BadInputNamesTheField) {
+  EXPECT_NE(ErrorOf(LiftStudy(SobolGsa({{"controller.s_eps", {{"dist", "beta"}}}})))
+                .find("\"gsa.factors.controller.s_eps.dist\": unknown distribution"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(LiftStudy(SobolGsa({{"controller.s_eps", {{"dist", "uniform"}, {"a", 1.2}, {"b", 1.0}}}})))
+                .find("\"gsa.factors.controller.s_eps.b\": must be > a"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(LiftStudy(SobolGsa({{"arm.M_ext_kg", {{"dist", "normal"}, {"mu", 0.2}, {"sigma", 0}}}})))
+                .find("\"gsa.factors.arm.M_ext_kg.sigma\": must be > 0"),
+            std::string::npos);
+  const std::string path = ErrorOf(LiftStudy(SobolGsa({{"controller.K_P", kSEps}})));
+  EXPECT_NE(path.find("\"gsa.factors.controller.K_P\": setting"), std::string::npos) << path;
+  EXPECT_NE(path.find("K_P"), std::string::npos) << path;
+  EXPECT_NE(
+      ErrorOf(LiftStudy(SobolGsa({{"controller.s_eps", {{"dist", "fit"}}}}))).find("gsa.factors.controller.s_eps"),
+      std::string::npos);
+  // N unsuitable for a Sobol' design: refused, with the nearest powers of 2.
+  json gsa = SobolGsa({{"controller.s_eps", kSEps}});
+  gsa["N"] = 1000;
+  const std::string n = ErrorOf(LiftStudy(gsa));
+  EXPECT_NE(n.find("\"gsa.N\": a Sobol' design needs N a power of 2"), std::string::npos) << n;
+  EXPECT_NE(n.find("use 512 or 1024"), std::string::npos) << n;
+  gsa["design"] = "random";  // a random design takes any N >= 8
+  EXPECT_EQ(ErrorOf(LiftStudy(gsa)), "");
+  gsa["N"] = 4;
+  EXPECT_NE(ErrorOf(LiftStudy(gsa)).find("\"gsa.N\": expected an integer >= 8"), std::string::npos);
+  json morris = {{"method", "morris"},
+                 {"trajectories", 4},
+                 {"levels", 5},
+                 {"seed", 1},
+                 {"factors", {{"controller.s_eps", kSEps}}}};
+  EXPECT_NE(ErrorOf(LiftStudy(morris)).find("\"gsa.levels\": must be even"), std::string::npos);
+  morris["levels"] = 4;
+  morris["factors"] = {{"controller.s_eps", {{"dist", "normal"}, {"mu", 1}, {"sigma", 0.05}}}};
+  EXPECT_NE(ErrorOf(LiftStudy(morris)).find("needs a bounded distribution"), std::string::npos);
+  json out = SobolGsa({{"controller.s_eps", kSEps}});
+  out["outputs"] = {"IAE"};
+  EXPECT_NE(ErrorOf(LiftStudy(out)).find("\"gsa.outputs[0]\": unknown output \"IAE\""), std::string::npos);
+  EXPECT_NE(ErrorOf({{"gsa", {{"N", 16}, {"seed", 1}, {"model", "ishigami"}, {"factors", json::object()}}}})
+                .find("\"gsa.factors\""),
+            std::string::npos);
+  EXPECT_NE(ErrorOf({{"gsa", {{"N", 16}, {"seed", -1}, {"model", "ishigami"}}}}).find("\"gsa.seed\""),
+            std::string::npos);
+}
+
+std::string FreshDir(const std::string& name) {
+  const std::string dir = UniqueTempPath("gsa_run_", name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+struct TempDirs {
+  std::vector<std::string> dirs;
+  ~TempDirs() {
+    for (const auto& d : dirs) std::filesystem::remove_all(d);
+  }
+  std::string Make(const std::string& name) {
+    dirs.push_back(FreshDir(name));
+    return dirs.back();
+  }
+};
+
+GsaRunOptions Options(const std::string& dir, int threads) {
+  GsaRunOptions o;
+  o.out_dir = dir;
+  o.threads = threads;
+  o.progress = false;
+  return o;
+}
+
+TEST(GsaRun, IshigamiThroughTheSweepEngine) {
+  TempDirs temp;
+  const GsaStudy study = ParseGsaStudy({{"gsa", {{"N", 2048}, {"seed", 2}, {"model", "ishigami"}}}}, "ishigami.json");
+  const std::string one = temp.Make("ish1"), two = temp.Make("ish2");
+  const GsaRunSummary a = RunGsa(study, Options(one, 1));
+  const GsaRunSummary b = RunGsa(study, Options(two, 2));
+  ASSERT_TRUE(a.analyzed);
+  EXPECT_EQ(a.design_rows, 2048u * 5);
+  for (const char* f :
+       {"design.csv", "results.csv", "results.json", "indices.csv", "convergence.csv", "indices.json", "study.json"}) {
+    EXPECT_EQ(ReadWholeFile(one + "/" + f), ReadWholeFile(two + "/" + f)) << f;
+  }
+  // indices.csv: output, factor, S1, S1_low, S1_high, ST, ST_low, ST_high; near the closed form.
+  const auto rows = ReadCsv(one + "/indices.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0],
+            (std::vector<std::string>{"output", "factor", "S1", "S1_low", "S1_high", "ST", "ST_low", "ST_high"}));
+  const ClosedFormIndices truth = IshigamiIndices();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(rows[i + 1][1], "x" + std::to_string(i + 1));
+    EXPECT_NEAR(std::stod(rows[i + 1][2]), truth.S1[i], 0.05);
+    EXPECT_NEAR(std::stod(rows[i + 1][5]), truth.ST[i], 0.05);
+  }
+  // Convergence: N/8, N/4, N/2, N for each factor; the last equals indices.csv.
+  const auto conv = ReadCsv(one + "/convergence.csv");
+  ASSERT_EQ(conv.size(), 1u + 4 * 3);
+  EXPECT_EQ(conv[1][2], "256");
+  EXPECT_EQ(conv[12][2], "2048");
+  EXPECT_EQ(conv[12][3], rows[3][2]);
+  // --analyze of the same table gives the same indices.
+  const std::string again = temp.Make("ish_again");
+  std::filesystem::create_directories(again);
+  AnalyzeGsaDirectory(study, one, again, 2, "test");
+  EXPECT_EQ(ReadWholeFile(again + "/indices.csv"), ReadWholeFile(one + "/indices.csv"));
+  const json j = json::parse(ReadWholeFile(one + "/indices.json"));
+  EXPECT_EQ(j["method"], "sobol");
+  EXPECT_EQ(j["N"], 2048);
+  EXPECT_EQ(j["seed"], 2);
+  EXPECT_EQ(j["indices"].size(), 3u);
+  EXPECT_EQ(j["study"]["gsa"]["model"], "ishigami");
+}
+
+TEST(GsaRun, AnalyzesATableComputedOutsideFamvr) {
+  // The design from --design-only, y computed here, written as another tool would (x1,x2,x3,y).
+  TempDirs temp;
+  const GsaStudy study = ParseGsaStudy({{"gsa", {{"N", 4096}, {"seed", 5}, {"model", "ishigami"}}}}, "ishigami.json");
+  const std::string dir = temp.Make("external");
+  GsaRunOptions o = Options(dir, 1);
+  o.design_only = true;
+  RunGsa(study, o);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/results.csv"));
+  const auto design = ReadCsv(dir + "/design.csv");
+  ASSERT_EQ(design.size(), 1u + 4096 * 5);
+  std::ostringstream table;
+  table << "x1,x2,x3,y\n";
+  for (size_t r = 1; r < design.size(); ++r) {
+    const double x1 = std::stod(design[r][0]), x2 = std::stod(design[r][1]), x3 = std::stod(design[r][2]);
+    table << design[r][0] << "," << design[r][1] << "," << design[r][2] << ","
+          << std::sin(x1) + 7 * std::pow(std::sin(x2), 2) + 0.1 * std::pow(x3, 4) * std::sin(x1) << "\n";
+  }
+  std::ofstream(dir + "/results.csv") << table.str();
+  const GsaAnalysis analysis = AnalyzeGsaDirectory(study, dir, dir, 1, "test");
+  const ClosedFormIndices truth = IshigamiIndices();
+  ASSERT_EQ(analysis.indices_json["indices"].size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(analysis.indices_json["indices"][i]["S1"].get<double>(), truth.S1[i], 0.03);
+    EXPECT_NEAR(analysis.indices_json["indices"][i]["ST"].get<double>(), truth.ST[i], 0.03);
+  }
+  // A table that does not fit the design is refused, naming it.
+  std::ofstream(dir + "/results.csv") << "x1,x2,x3,y\n1,2,3,4\n";
+  try {
+    AnalyzeGsaDirectory(study, dir, dir, 1, "test");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("results.csv: 1 rows is not N (d + 2)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GsaRun, MorrisOfTheGFunctionRanksAsOneOverOnePlusA) {
+  TempDirs temp;
+  const GsaStudy study = ParseGsaStudy({{"gsa",
+                                         {{"method", "morris"},
+                                          {"trajectories", 60},
+                                          {"levels", 4},
+                                          {"seed", 1},
+                                          {"model", {{"sobol_g", {0, 2, 9, 50}}}}}}},
+                                       "g.json");
+  const std::string dir = temp.Make("morris");
+  const GsaRunSummary s = RunGsa(study, Options(dir, 2));
+  const auto rows = ReadCsv(dir + "/indices.csv");
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[0],
+            (std::vector<std::string>{"output", "factor", "mu", "mu_star", "sigma", "mu_star_low", "mu_star_high"}));
+  for (int i = 1; i < 4; ++i) EXPECT_GT(std::stod(rows[i][3]), std::stod(rows[i + 1][3])) << rows[i][1];
+  // --analyze of the table gives the same indices.
+  const std::string again = temp.Make("morris_again");
+  std::filesystem::create_directories(again);
+  const std::string csv = ReadWholeFile(dir + "/results.csv");
+  std::ofstream(again + "/results.csv") << csv;
+  AnalyzeGsaDirectory(study, again, again, 1, "test");
+  EXPECT_EQ(ReadWholeFile(again + "/indices.csv"), ReadWholeFile(dir + "/indices.csv"));
+}
+
+}  // namespace
+}  // namespace famvr

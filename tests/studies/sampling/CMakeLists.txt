@@ -1,0 +1,2 @@
+famvr_add_test(test_distribution test_distribution.cpp LIBS famvr_sampling)
+famvr_add_test(test_designs test_designs.cpp LIBS famvr_sampling)

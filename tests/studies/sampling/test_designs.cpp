@@ -1,0 +1,152 @@
+// Designs of the unit cube (Sobol' with a random shift, random, LHS) and the
+// Saltelli and Morris designs built on them (docs/model.md X12, X15), and design
+// CSV files.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "studies/io/input_error.h"
+#include "studies/sampling/design_csv.h"
+#include "studies/sampling/factor_set.h"
+#include "studies/sampling/morris_design.h"
+#include "studies/sampling/saltelli_design.h"
+#include "studies/sampling/unit_design.h"
+
+namespace famvr {
+namespace {
+
+using nlohmann::json;
+
+double Frac(double x) { return x - std::floor(x); }
+
+TEST(UnitDesign, ShiftedSobolKeepsTheSobolStructure) {
+  const UnitDesign d = ShiftedSobolDesign(1024, 5, 11);
+  ASSERT_EQ(d.rows, 1024u);
+  for (int j = 0; j < d.columns; ++j) {
+    // Sobol' point 1 is (1/2, ..., 1/2) and point 0 the origin, so (p1 - p0) mod 1 = 1/2 whatever the shift.
+    EXPECT_NEAR(Frac(d.at(1, j) - d.at(0, j)), 0.5, 1e-15);
+    // Points 2 and 3 are (1/4 or 3/4) in every dimension.
+    const double q = Frac(d.at(2, j) - d.at(0, j));
+    EXPECT_TRUE(std::fabs(q - 0.25) < 1e-15 || std::fabs(q - 0.75) < 1e-15) << q;
+    // n = 2^10 points: exactly one in every interval [m / n, (m + 1) / n) of each coordinate.
+    std::set<long> cells;
+    for (size_t i = 0; i < d.rows; ++i) {
+      const double u = d.at(i, j);
+      ASSERT_GE(u, 0.0);
+      ASSERT_LT(u, 1.0);
+      cells.insert(static_cast<long>(std::floor(u * 1024)));
+    }
+    EXPECT_EQ(cells.size(), 1024u) << "dimension " << j;
+  }
+  // Two dimensions are not the same sequence (a real multi-dimensional design).
+  EXPECT_NE(Frac(d.at(5, 0) - d.at(0, 0)), Frac(d.at(5, 1) - d.at(0, 1)));
+}
+
+TEST(UnitDesign, SeedsAreReproducibleAndDistinct) {
+  EXPECT_EQ(ShiftedSobolDesign(64, 3, 1).values, ShiftedSobolDesign(64, 3, 1).values);
+  EXPECT_NE(ShiftedSobolDesign(64, 3, 1).values, ShiftedSobolDesign(64, 3, 2).values);
+  EXPECT_EQ(RandomUnitDesign(64, 3, 1).values, RandomUnitDesign(64, 3, 1).values);
+  EXPECT_NE(RandomUnitDesign(64, 3, 1).values, RandomUnitDesign(64, 3, 2).values);
+  const UnitDesign r = RandomUnitDesign(20000, 2, 9);
+  double sum = 0;
+  for (double u : r.values) sum += u;
+  EXPECT_NEAR(sum / r.values.size(), 0.5, 0.005);  // 5 standard errors (0.289 / sqrt(40000) = 0.0014)
+}
+
+TEST(UnitDesign, LatinHypercubeHasOnePointPerStratum) {
+  const UnitDesign d = LatinHypercubeDesign(50, 3, 4);
+  for (int j = 0; j < 3; ++j) {
+    std::set<long> cells;
+    for (size_t i = 0; i < d.rows; ++i) cells.insert(static_cast<long>(std::floor(d.at(i, j) * 50)));
+    EXPECT_EQ(cells.size(), 50u);
+  }
+}
+
+FactorSet ThreeFactors() {
+  return ParseFactorSet({{"a", {{"dist", "uniform"}, {"a", 0}, {"b", 1}}},
+                         {"b", {{"dist", "uniform"}, {"a", 10}, {"b", 20}}},
+                         {"c", {{"dist", "discrete"}, {"values", {1, 2, 3, 4}}}}},
+                        "s.json", "gsa.factors");
+}
+
+TEST(SaltelliDesign, BlocksAreAThenEachABiThenB) {
+  const FactorSet f = ThreeFactors();
+  const size_t n = 16;
+  const UnitDesign base = SaltelliBase(n, 3, BaseSampler::kSobol, 7);
+  const UnitDesign d = SaltelliDesign(f, n, BaseSampler::kSobol, 7);
+  ASSERT_EQ(d.rows, n * 5);
+  for (size_t j = 0; j < n; ++j) {
+    const double* a = base.row(j);
+    const double* b = a + 3;
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(d.at(j * 5, c), a[c]);
+      EXPECT_EQ(d.at(j * 5 + 4, c), b[c]);
+      for (int i = 0; i < 3; ++i) EXPECT_EQ(d.at(j * 5 + 1 + i, c), c == i ? b[c] : a[c]) << j << " AB_" << i;
+    }
+  }
+}
+
+TEST(MorrisDesign, EachMoveChangesOneFactorByDeltaOnTheGrid) {
+  const FactorSet f = ThreeFactors();
+  const int levels = 6, r = 30;
+  const double delta = MorrisDelta(levels);
+  EXPECT_DOUBLE_EQ(delta, 0.6);
+  const UnitDesign d = MorrisDesign(f, r, levels, 3);
+  ASSERT_EQ(d.rows, static_cast<size_t>(r) * 4);
+  std::vector<int> level_count(levels, 0);
+  for (int t = 0; t < r; ++t) {
+    std::set<int> moved;
+    for (int m = 0; m < 4; ++m) {
+      for (int c = 0; c < 3; ++c) {
+        const double u = d.at(t * 4 + m, c);
+        const double k = u * (levels - 1);
+        EXPECT_NEAR(k, std::round(k), 1e-12);  // on the grid
+        if (m == 0) ++level_count[static_cast<int>(std::round(k))];
+      }
+      if (m == 0) continue;
+      int changed = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double step = d.at(t * 4 + m, c) - d.at(t * 4 + m - 1, c);
+        if (step != 0.0) {
+          ++changed;
+          EXPECT_NEAR(std::fabs(step), delta, 1e-12);
+          moved.insert(c);
+        }
+      }
+      EXPECT_EQ(changed, 1);
+    }
+    EXPECT_EQ(moved.size(), 3u);  // every factor moves once
+  }
+  for (int k = 0; k < levels; ++k) EXPECT_GT(level_count[k], 0) << "level " << k << " never used";
+}
+
+TEST(DesignCsv, RoundTripsBitForBitAndNamesBadCells) {
+  DesignTable t;
+  t.fields = {"controller.s_eps", "scheme", "arm.M_ext_kg"};
+  t.rows = {{0.1 + 0.2, "batch", 1e-300}, {1.0 / 3.0, "orderly", 0.25}};
+  const DesignTable back = ParseDesignCsv(DesignCsv(t), "d.csv");
+  EXPECT_EQ(back.fields, t.fields);
+  ASSERT_EQ(back.rows.size(), 2u);
+  EXPECT_EQ(back.rows[0][0].get<double>(), 0.1 + 0.2);
+  EXPECT_EQ(back.rows[1][0].get<double>(), 1.0 / 3.0);
+  EXPECT_EQ(back.rows[1][1], "orderly");
+  const auto error = [](const std::string& text) {
+    try {
+      ParseDesignCsv(text, "d.csv");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("a,b\n1,2\n3\n").find("d.csv:3: expected 2 cells"), std::string::npos);
+  EXPECT_NE(error("a,b\n1,\n").find("d.csv:2, column \"b\": empty cell"), std::string::npos);
+  EXPECT_NE(error("a,b\n1,nan\n").find("column \"b\": expected a finite number"), std::string::npos);
+  EXPECT_NE(error("a,a\n1,2\n").find("appears twice"), std::string::npos);
+  EXPECT_NE(error("a,b\n").find("no rows"), std::string::npos);
+  EXPECT_TRUE(std::isnan(ParseDesignCsv("y\nnan\n", "r.csv", true).rows[0][0].get<double>()));
+}
+
+}  // namespace
+}  // namespace famvr
