@@ -40,9 +40,11 @@ UnitDesign ShiftedSobolDesign(size_t rows, int columns, uint64_t seed) {
   design.rows = rows;
   design.columns = columns;
   design.values.resize(rows * static_cast<size_t>(columns));
+  // Boost's engine starts at point 1 of the sequence; point 0 is the origin. Taking
+  // it first gives points 0 ... n-1, balanced for n a power of 2 (points 1 ... n are not).
   for (size_t i = 0; i < rows; ++i) {
     for (int j = 0; j < columns; ++j) {
-      const double s = std::ldexp(static_cast<double>(sequence()), -64);  // [0, 1)
+      const double s = i == 0 ? 0.0 : std::ldexp(static_cast<double>(sequence()), -64);  // [0, 1)
       double u = s + shift[j];
       if (u >= 1.0) u -= 1.0;
       design.values[i * static_cast<size_t>(columns) + static_cast<size_t>(j)] = u;

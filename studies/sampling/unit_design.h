@@ -3,8 +3,8 @@
 // (Saltelli, Morris, sweeps), mapped to field values by the factors' inverse CDFs
 // (factor_set.h). All are deterministic from their seed on every platform:
 //
-// - Sobol': Boost.Random's `sobol` (Joe-Kuo direction numbers, Gray-code order,
-//   starting at the origin) with a Cranley-Patterson random shift: every
+// - Sobol': Boost.Random's `sobol` (Joe-Kuo direction numbers, Gray-code order),
+//   preceded by the origin (point 0, which Boost's engine skips), with a Cranley-Patterson random shift: every
 //   coordinate is (s + U_j) mod 1 with one U_j ~ U[0, 1) per dimension drawn by
 //   boost::random::mt19937_64 and uniform_01 (Boost's, so the same on every
 //   standard library). For n a power of 2 every elementary interval of width

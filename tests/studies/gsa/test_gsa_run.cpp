@@ -125,7 +125,7 @@ GsaRunOptions Options(const std::string& dir, int threads) {
   return o;
 }
 
-TEST(GsaRun, IshigamiThroughTheSweepEngine) {
+TEST(GsaRun, IshigamiRunAgreesAndIsThreadIndependent) {
   TempDirs temp;
   const GsaStudy study = ParseGsaStudy({{"gsa", {{"N", 2048}, {"seed", 2}, {"model", "ishigami"}}}}, "ishigami.json");
   const std::string one = temp.Make("ish1"), two = temp.Make("ish2");
