@@ -50,7 +50,7 @@ def _save(fig, fig_dir, name, captions, caption):
 def sobol_bars(j, fig_dir, prefix, captions):
     runs, outputs = _runs(j), j["outputs"]
     fig, axes = plt.subplots(len(runs), len(outputs), figsize=(2.7 * len(outputs) + 1, 2.8 * len(runs) + 0.6),
-                             squeeze=False, sharey=True)
+                             squeeze=False)
     for r, run in enumerate(runs):
         for o, output in enumerate(outputs):
             ax = axes[r][o]

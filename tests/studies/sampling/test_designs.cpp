@@ -40,8 +40,11 @@ TEST(UnitDesign, ShiftedSobolKeepsTheSobolStructure) {
     }
     EXPECT_EQ(cells.size(), 1024u) << "dimension " << j;
   }
-  // Two dimensions are not the same sequence (a real multi-dimensional design).
-  EXPECT_NE(Frac(d.at(5, 0) - d.at(0, 0)), Frac(d.at(5, 1) - d.at(0, 1)));
+  // Two dimensions are not the same sequence: Sobol' point 2 is (3/4, 1/4, ...) and point 6 (5/8, 1/8, ...).
+  EXPECT_NEAR(Frac(d.at(2, 0) - d.at(0, 0)), 0.75, 1e-15);
+  EXPECT_NEAR(Frac(d.at(2, 1) - d.at(0, 1)), 0.25, 1e-15);
+  EXPECT_NEAR(Frac(d.at(6, 0) - d.at(0, 0)), 0.625, 1e-15);
+  EXPECT_NEAR(Frac(d.at(6, 1) - d.at(0, 1)), 0.125, 1e-15);
 }
 
 TEST(UnitDesign, SeedsAreReproducibleAndDistinct) {
