@@ -8,9 +8,12 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 # Debian packages the build and the tests need, and the one the plots need (optional:
 # without it `make reproduce` still writes every JSON/CSV file and the report).
+# The Python module and its tests (issue 16): pybind11-dev python3-dev python3-numpy, run by
+# python3-pytest; python3-scipy reads the MAT-files of famvr export --mat (libmatio-dev) back.
 DEBIAN_PACKAGES = build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev \
   nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
-  libboost-dev
+  libboost-dev \
+  pkg-config libmatio-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
 PLOT_PACKAGES = python3-matplotlib
 
 # reproduce: output folder, and Debian's python3 (python3-matplotlib is installed for it,
@@ -46,6 +49,7 @@ bench: build
 reproduce: deps $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target famvr
 	$(BUILD_DIR)/famvr reproduce --out $(OUT) >/dev/null
+	$(BUILD_DIR)/famvr anti-chatter --study studies/anti_chatter.json --out $(OUT)/anti_chatter >/dev/null
 	@$(MAKE) --no-print-directory plots OUT=$(OUT)
 
 # PNGs (if matplotlib is there) and REPORT.md from the files in $(OUT).

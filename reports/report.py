@@ -12,6 +12,8 @@ import math
 import os
 import sys
 
+import report_switching
+
 
 def read_json(path):
     with open(path) as f:
@@ -235,6 +237,7 @@ def main(argv):
     import report_gsa  # reports/report_gsa.py (issue 14)
 
     report_gsa.gsa_section(R, "gsa_lift")
+    R.lines += report_switching.section(out_dir, R.figures)
 
     R.add("## Files")
     R.add("")

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
@@ -20,12 +21,6 @@
 namespace famvr::cli {
 
 namespace {
-
-struct TuneCommandOptions {
-  std::string study_file;
-  std::string out_dir;
-  int threads = 0;
-};
 
 nlohmann::ordered_json NumberOrNull(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
@@ -63,12 +58,15 @@ std::string HistoryCsv(const TuneSummary& s) {
   return text;
 }
 
-void RunTune(const TuneCommandOptions& c) {
+}  // namespace
+
+nlohmann::json RunTune(const TuneCommandOptions& c) {
   // Under MPI every rank runs the same optimization in lockstep (SimulateAll
   // across ranks); rank 0 alone reports and writes (issue 9).
   const bool root = MpiSession::is_root();
   std::ostream& log = RootLog();
-  const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
+  const nlohmann::json study =
+      c.resolved_study ? *c.resolved_study : ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
   TuneOptions options = ParseTuneStudy(study, c.study_file);
   options.threads = c.threads > 0 ? c.threads : DefaultSweepThreads();
   options.progress_terminal = ProgressReporter::StderrIsTerminal();
@@ -120,15 +118,15 @@ void RunTune(const TuneCommandOptions& c) {
   if (root) WriteFileAtomically(c.out_dir + "/tune.json", out.dump(2) + "\n");
   log << "famvr: " << s.BriefReport() << "\n";
   log << "famvr: tune: wrote " << c.out_dir << "/tune.json and " << c.out_dir << "/history.csv\n";
+  return out;
 }
-
-}  // namespace
 
 void RegisterTuneCommand(CLI::App& app) {
   auto o = std::make_shared<TuneCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "tune",
-      "Tune PID gains and c_SF (any of KP, KI, KD, c_SF) with NLopt: minimize the weighted sum of IAE and fluid\n"
+      "Tune PID gains, c_SF and the switching rules (any of KP, KI, KD, c_SF, hysteresis, min_dwell_s) with NLopt: "
+      "minimize the weighted sum of IAE and fluid\n"
       "energy over the study's training trajectories, each normalized by its start-point value, plus a chatter\n"
       "penalty; validate start and best on the test trajectories. Writes DIR/tune.json and DIR/history.csv.");
   cmd->add_option("--study", o->study_file, "tuning study file (JSON with a \"tune\" object; see README)")->required();

@@ -19,5 +19,7 @@ void RegisterSweepCommand(CLI::App& app);
 void RegisterTuneCommand(CLI::App& app);
 void RegisterTuneCsfCommand(CLI::App& app);
 void RegisterGsaCommand(CLI::App& app);
+void RegisterExportCommand(CLI::App& app);
+void RegisterAntiChatterCommand(CLI::App& app);
 
 }  // namespace famvr::cli

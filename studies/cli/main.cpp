@@ -32,7 +32,9 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterTuneCommand(app);
   famvr::cli::RegisterTuneCsfCommand(app);
   famvr::cli::RegisterGsaCommand(app);
+  famvr::cli::RegisterAntiChatterCommand(app);
   famvr::cli::RegisterReproduceCommand(app);
+  famvr::cli::RegisterExportCommand(app);
 
   try {
     app.parse(argc, argv);
