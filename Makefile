@@ -12,6 +12,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 # python3-pytest; python3-scipy reads the MAT-files of famvr export --mat (libmatio-dev) back.
 DEBIAN_PACKAGES = build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev \
   nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
+  libboost-dev \
   pkg-config libmatio-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
 PLOT_PACKAGES = python3-matplotlib
 

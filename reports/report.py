@@ -234,6 +234,9 @@ def main(argv):
                  for p in c["curve"]])
         R.figure("csf_design.png")
 
+    import report_gsa  # reports/report_gsa.py (issue 14)
+
+    report_gsa.gsa_section(R, "gsa_lift")
     R.lines += report_switching.section(out_dir, R.figures)
 
     R.add("## Files")

@@ -22,12 +22,13 @@ add_library(famvr_commands
   cmd_merge.cpp
   cmd_tune.cpp
   cmd_tune_csf.cpp
+  cmd_gsa.cpp
   cmd_anti_chatter.cpp
   cmd_reproduce.cpp
   cmd_export.cpp
 )
 target_link_libraries(famvr_commands PUBLIC famvr_cli_common famvr_maps famvr_fitting famvr_sweep famvr_tuning
-                                            famvr_export famvr_distributed famvr_common)
+                                            famvr_gsa famvr_export famvr_distributed famvr_common)
 target_compile_definitions(famvr_commands PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 # famvr reproduce: the commit for its manifest and the study files it runs (studies/fig10.json, ...).
 set_source_files_properties(cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS
