@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(famvr VERSION 0.1.0 LANGUAGES CXX)
 
 # famvr: parametric studies and sensitivity analysis of variable-recruitment
-# fluidic artificial muscle bundles. Physics contract: ../shared/docs/MODEL.md.
+# fluidic artificial muscle bundles. Physics contract: docs/model.md.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -1,4 +1,4 @@
-// Control steps per second of the closed-loop simulation (MODEL.md section 10)
+// Control steps per second of the closed-loop simulation (docs/model.md section 10)
 // on a Figure 11-like lift: -15 -> +15 deg in 1 s (+0.5 s and 2 s holds),
 // Ts = 1 ms, one RK4 step per sample, c_SF = 1.1, corrected controller.
 

@@ -1,4 +1,4 @@
-# libfamvr_core: the physics of MODEL.md. No file or console I/O here.
+# libfamvr_core: the physics of docs/model.md. No file or console I/O here.
 add_library(famvr_core
   fit_curve.cpp
   actuator.cpp

@@ -1,6 +1,6 @@
 #pragma once
 // McKibben fluidic artificial muscle (FAM): geometry, volume and force model.
-// MODEL.md sections 2 and 4, equations E7, E8, E11-E15, E22, E26.
+// docs/model.md sections 2 and 4, equations E7, E8, E11-E15, E22, E26.
 
 #include <cmath>
 #include <limits>
@@ -95,7 +95,7 @@ struct PressureTerms {
   T free_strain = T(0.0);
 };
 
-/// The semi-empirical actuator of MODEL.md section 2: E15 with the tensile-only
+/// The semi-empirical actuator of docs/model.md section 2: E15 with the tensile-only
 /// (buckling) rule E26 and the extension rule (kappa_eps = 1 for eps < 0).
 /// The uncorrected model E11 is the special case F_fit = P pi r0^2 (a - b),
 /// eps_fit = eps_ideal (kappa_F = kappa_eps = 1, P_th = 0).

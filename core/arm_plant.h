@@ -1,6 +1,6 @@
 #pragma once
 // One-degree-of-freedom arm driven by two antagonistic bundles over a pulley
-// (MODEL.md section 5, Table 3, E1-E4).
+// (docs/model.md section 5, Table 3, E1-E4).
 
 #include <cmath>
 

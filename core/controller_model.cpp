@@ -10,7 +10,7 @@ struct ScenarioRow {
   double s_F;
   double s_eps;
 };
-// MODEL.md section 7.
+// docs/model.md section 7.
 constexpr std::array<ScenarioRow, 8> kScenarioTable = {{
     {ModelScenario::kCorrected, "corrected", false, 1.0, 1.0},
     {ModelScenario::kUncorrected, "uncorrected", true, 1.0, 1.0},

@@ -1,6 +1,6 @@
 #pragma once
 // The controller's model of the actuator: modeling-error scenarios and the
-// chatter-prevention safety factor c_SF (MODEL.md section 7).
+// chatter-prevention safety factor c_SF (docs/model.md section 7).
 
 #include <array>
 #include <optional>
@@ -30,7 +30,7 @@ struct ControllerModelSpec {
   double c_SF = 1.0;
 };
 
-/// The scales of a scenario's row in the table of MODEL.md section 7, with c_SF.
+/// The scales of a scenario's row in the table of docs/model.md section 7, with c_SF.
 ControllerModelSpec SpecForScenario(ModelScenario scenario, double c_SF = 1.0);
 
 /// The actuator the controller inverts.

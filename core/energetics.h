@@ -1,6 +1,6 @@
 #pragma once
 // Fluid energy drawn from the supply and mechanical work on the arm
-// (MODEL.md sections 4 and 5, E5-E10).
+// (docs/model.md sections 4 and 5, E5-E10).
 
 #include <limits>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Empirical fits of the actuator versus pressure (MODEL.md section 2-3):
+// Empirical fits of the actuator versus pressure (docs/model.md section 2-3):
 // the blocked force F_fit(P) [N] and the free strain eps_fit(P) [-].
 
 #include <array>
@@ -43,11 +43,11 @@ class FitCurve {
   T operator()(const T& pressure_pa) const;
   /// dy/dP at P.
   double Derivative(double pressure_pa) const;
-  /// dy/dP at P = 0 (used for the limit kappa_F(0), MODEL.md section 2).
+  /// dy/dP at P = 0 (used for the limit kappa_F(0), docs/model.md section 2).
   double SlopeAtZero() const { return Derivative(0.0); }
 
   /// The fit multiplied by a constant factor (controller scales s_F, s_eps,
-  /// c_SF of MODEL.md section 7).
+  /// c_SF of docs/model.md section 7).
   FitCurve Scaled(double factor) const;
 
  private:

@@ -1,5 +1,5 @@
 #pragma once
-// The discrete controller of MODEL.md section 6: PID (E17), gravity
+// The discrete controller of docs/model.md section 6: PID (E17), gravity
 // compensation (E18, E19) and the split of the control signal between the two
 // bundles (E21).
 

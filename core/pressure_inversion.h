@@ -1,5 +1,5 @@
 #pragma once
-// Inversion of the force model for a pressure (MODEL.md section 6, used by E20,
+// Inversion of the force model for a pressure (docs/model.md section 6, used by E20,
 // E24 and E25).
 
 #include "core/actuator.h"

@@ -1,6 +1,6 @@
 #pragma once
 // Recruitment of motor units in a bundle: SEMU, batch and orderly schemes
-// (MODEL.md section 6, E20, E22-E25) and the bundle force they produce (E27, E28).
+// (docs/model.md section 6, E20, E22-E25) and the bundle force they produce (E27, E28).
 // This is the one implementation used by the simulator and the studies.
 
 #include <optional>
@@ -66,7 +66,7 @@ BundleCommand CommandBundleInState(const Actuator& controller_model, const Bundl
 
 /// The commands on both sides of the recruitment transition k -> k+1 of batch or
 /// orderly recruitment, at the control signal F_des = k F_max (E22, E23), as exact
-/// one-sided limits of CommandBundle (MODEL.md section 9):
+/// one-sided limits of CommandBundle (docs/model.md section 9):
 /// - before (F_des -> k F_max from below, state k): batch k MUs at P_sys; orderly k-1 at
 ///   P_sys and the k-th at P_sys (E24, E25 with F_c(P) = F_max).
 /// - after (F_des -> k F_max from above, state k+1): batch k+1 MUs at the P with

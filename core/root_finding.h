@@ -1,5 +1,5 @@
 #pragma once
-// Bracketed, derivative-aided scalar root finding (MODEL.md section 6:
+// Bracketed, derivative-aided scalar root finding (docs/model.md section 6:
 // "a bracketed, derivative-aided method; never return NaN").
 
 #include <algorithm>

@@ -24,7 +24,7 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
       pid_(config.gains, config.Ts_s),
       p_sys_(config.arm.P_sys_Pa),
       total_steps_(SampleCount(config.trajectory, config.Ts_s)) {
-  state_.theta_rad = config.trajectory.AngleRad(0.0);  // theta_start, at rest (MODEL.md section 10)
+  state_.theta_rad = config.trajectory.AngleRad(0.0);  // theta_start, at rest (docs/model.md section 10)
   state_.omega_rad_per_s = 0.0;
   initial_state_ = state_;
   // Recruitment changes are rare except in chatter; reserve so a normal run

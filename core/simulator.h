@@ -1,5 +1,5 @@
 #pragma once
-// Closed-loop simulation of the arm (MODEL.md sections 5, 6, 7, 10): discrete
+// Closed-loop simulation of the arm (docs/model.md sections 5, 6, 7, 10): discrete
 // PID with gravity compensation, recruitment of both bundles with the
 // controller's model, the arm with the true actuator integrated by RK4 between
 // samples (sample-and-hold pressures), energetics, IAE and switching statistics.

@@ -1,5 +1,5 @@
 #pragma once
-// Recruitment switching statistics of a simulation (MODEL.md section 10):
+// Recruitment switching statistics of a simulation (docs/model.md section 10):
 // state changes, reversals and the chatter flag.
 
 #include <array>
@@ -19,7 +19,7 @@ struct Transition {
   int to = 0;
 };
 
-/// Chatter: 4 or more reversals within any 0.1 s window (MODEL.md section 10).
+/// Chatter: 4 or more reversals within any 0.1 s window (docs/model.md section 10).
 inline constexpr int kChatterReversals = 4;
 inline constexpr double kChatterWindowS = 0.1;
 

@@ -1,5 +1,5 @@
 #pragma once
-// Reference trajectory of the simulation studies (MODEL.md section 10): a hold,
+// Reference trajectory of the simulation studies (docs/model.md section 10): a hold,
 // a cubic lift and a second hold.
 
 #include <algorithm>
@@ -10,7 +10,7 @@ namespace famvr {
 ///              = theta_start + (theta_end - theta_start)(3 s^2 - 2 s^3),
 ///                s = (t - hold_before) / duration             during the lift
 ///              = theta_end                                     afterwards
-/// (MODEL.md section 10). Velocity is zero at both ends of the lift.
+/// (docs/model.md section 10). Velocity is zero at both ends of the lift.
 struct LiftTrajectory {
   double theta_start_rad = 0.0;
   double theta_end_rad = 0.0;

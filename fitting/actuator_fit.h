@@ -1,5 +1,5 @@
 #pragma once
-// Fitting F_fit(P) and eps_fit(P) (MODEL.md section 2-3, use 1 of section 11)
+// Fitting F_fit(P) and eps_fit(P) (docs/model.md section 2-3, use 1 of section 11)
 // to characterization data with Ceres Solver, with the parameter covariance and
 // 95 % confidence bands of the curves and of kappa_F (E13) and kappa_eps (E14).
 //

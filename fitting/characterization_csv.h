@@ -1,6 +1,6 @@
 #pragma once
 // Lab characterization data of one FAM: blocked force and free strain measured
-// versus pressure (MODEL.md section 11, use 1), read from a CSV file.
+// versus pressure (docs/model.md section 11, use 1), read from a CSV file.
 //
 // Format: a header row naming one pressure column (`pressure_Pa`, `pressure_kPa`
 // or `pressure_bar`; the unit comes from the name) and one or both of

@@ -305,7 +305,7 @@ def sensitivity(F):
         ax.set_ylabel("strain eps [-]")
         ax.set_title(label, fontsize=10)
         ax.legend(fontsize=8, loc="upper left")
-    fig.suptitle("Sensitivity of the force model to the fits (MODEL.md section 8), unbuckled points")
+    fig.suptitle("Sensitivity of the force model to the fits (docs/model.md section 8), unbuckled points")
     fig.tight_layout()
     F.save(fig, "sensitivity_maps.png",
            "Sensitivity maps over pressure and strain (unbuckled points): dF/dF_fit (E37), dF/deps_fit (E38) and "

@@ -103,7 +103,7 @@ def main(argv):
     R.add(f"famvr {m['famvr_version']}, commit `{m['git_commit']}`"
           f"{', QUICK run (coarse grids, short runs)' if m.get('quick') else ''}; "
           f"{len(m['files'])} data files in {len(m['parts'])} parts, {m['total_wall_s']:.1f} s. "
-          "Physics: MODEL.md (equations E1-E38). Every number below is read from the JSON/CSV files listed "
+          "Physics: docs/model.md (equations E1-E38). Every number below is read from the JSON/CSV files listed "
           "in `manifest.json`.")
     R.add("")
     if not R.figures:
@@ -118,10 +118,10 @@ def main(argv):
             [(f"`{p['folder']}/`", p["description"], f"{p['wall_s']:.2f}", len(p["files"])) for p in m["parts"]])
 
     if R.have("anchors", "anchors.json"):
-        R.add("## Anchors of MODEL.md section 3")
+        R.add("## Anchors of docs/model.md section 3")
         R.add("")
         rows = read_json(R.p("anchors", "anchors.json"))["anchors"]
-        R.table(["quantity", "study", "MODEL.md (its fits)", "famvr", "unit", "famvr vs study"],
+        R.table(["quantity", "study", "docs/model.md (its fits)", "famvr", "unit", "famvr vs study"],
                 [(a["quantity"], fmt(a["study"]), fmt(a["model_md"]), f"{a['computed']:.2f}", a["unit"],
                   f"{100 * a['relative_difference']:+.3f} %") for a in rows])
 

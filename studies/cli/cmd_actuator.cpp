@@ -1,4 +1,4 @@
-// famvr actuator: evaluate the force model of MODEL.md section 2 at one point,
+// famvr actuator: evaluate the force model of docs/model.md section 2 at one point,
 // or invert it for the pressure that gives a force (section 6).
 
 #include <cmath>
@@ -80,7 +80,7 @@ void RegisterActuatorCommand(CLI::App& app) {
   auto options = std::make_shared<ActuatorOptions>();
   CLI::App* cmd = app.add_subcommand(
       "actuator",
-      "Evaluate the FAM force model (MODEL.md E11-E15, E26) at a pressure and strain, or invert it\n"
+      "Evaluate the FAM force model (docs/model.md E11-E15, E26) at a pressure and strain, or invert it\n"
       "for the pressure that gives a force. Prints one JSON object.");
   cmd->add_option("--actuator", options->actuator_file, "actuator file (JSON)")->capture_default_str();
   cmd->add_option("--pressure-kPa", options->pressure_kPa, "applied pressure [kPa]")->check(AtLeast(0.0));

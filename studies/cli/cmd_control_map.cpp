@@ -1,4 +1,4 @@
-// famvr control-map: input/output maps of Figures 6 and 7 (MODEL.md section 9): the
+// famvr control-map: input/output maps of Figures 6 and 7 (docs/model.md section 9): the
 // plant's output force versus the control signal F_tot for batch and orderly bundles and
 // the eight controller-model scenarios, with the exact transition points.
 
@@ -67,7 +67,7 @@ void RegisterControlMapCommand(CLI::App& app) {
       "control-map",
       "Figures 6-7: the plant's output force versus the control signal F_tot (0 to 1.05 x the controller\n"
       "model's full-bundle force) for batch and orderly bundles and the eight controller-model scenarios\n"
-      "(MODEL.md sections 7, 9). Writes DIR/control_map.csv and DIR/control_map.json (transition points).");
+      "(docs/model.md sections 7, 9). Writes DIR/control_map.csv and DIR/control_map.json (transition points).");
   AddBundleMapOptions(cmd, &o->actuator_file, &o->strain, &o->psys_kPa, &o->units, 1, &o->c_SF);
   cmd->add_option("--points", o->points, "samples of F_tot per curve")
       ->check(CLI::Range(2, 1000000))

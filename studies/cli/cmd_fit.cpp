@@ -1,4 +1,4 @@
-// famvr fit: F_fit(P) and eps_fit(P) from characterization data (MODEL.md section 11,
+// famvr fit: F_fit(P) and eps_fit(P) from characterization data (docs/model.md section 11,
 // use 1), with covariance and 95 % bands of the curves and of kappa_F (E13), kappa_eps (E14).
 
 #include <cmath>
@@ -189,7 +189,7 @@ void RegisterFitCommand(CLI::App& app) {
   auto o = std::make_shared<FitCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "fit",
-      "Fit the blocked force F_fit(P) and free strain eps_fit(P) (MODEL.md section 3) to lab data with\n"
+      "Fit the blocked force F_fit(P) and free strain eps_fit(P) (docs/model.md section 3) to lab data with\n"
       "Ceres; writes FIT.json (fits, covariance, RMSE, R^2), FIT.curves.csv (curves, kappa_F, kappa_eps\n"
       "and their 95 % bands) and FIT.residuals.csv; a brief report goes to stderr.");
   cmd->add_option("--data", o->data_file,

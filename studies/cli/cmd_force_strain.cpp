@@ -1,4 +1,4 @@
-// famvr force-strain: the force-strain space of Figures 8 and 9 (MODEL.md section 9):
+// famvr force-strain: the force-strain space of Figures 8 and 9 (docs/model.md section 9):
 // per strain, the output-force interval of each recruitment state and the gaps,
 // overlaps and dwells between consecutive states.
 
@@ -107,7 +107,7 @@ void RegisterForceStrainCommand(CLI::App& app) {
       "force-strain",
       "Figures 8-9: on a strain grid from 0 to eps_fit(P_sys), the output-force interval of each recruitment\n"
       "state and the gaps, overlaps and dwells between consecutive states, for batch and orderly bundles and\n"
-      "the corrected, uncorrected, over_both and under_both controller models (MODEL.md section 9).");
+      "the corrected, uncorrected, over_both and under_both controller models (docs/model.md section 9).");
   AddBundleMapOptions(cmd, &o->actuator_file, nullptr, &o->psys_kPa, &o->units, 2, &o->c_SF);
   cmd->add_option("--strain-points", o->strain_points, "strains from 0 to eps_fit(P_sys), both included")
       ->check(CLI::Range(2, 100000))

@@ -1,4 +1,4 @@
-// famvr reproduce: every figure and table of the reference study as data (MODEL.md
+// famvr reproduce: every figure and table of the reference study as data (docs/model.md
 // section 11, use 2), in-process, through the same run functions the individual
 // commands use (studies/cli/command_runs.h): the fit of the synthetic
 // characterization set, the sensitivity comparison (section 8), Figures 6-9 and
@@ -94,12 +94,12 @@ std::string Relative(const std::string& path, const std::string& out_dir) {
   return std::filesystem::relative(std::filesystem::path(path), std::filesystem::path(out_dir)).generic_string();
 }
 
-/// Anchors of MODEL.md section 3 computed with the engine: blocked force at P_sys, the
+/// Anchors of docs/model.md section 3 computed with the engine: blocked force at P_sys, the
 /// no-load rotation eps_fit(P_sys) l0 / r_pulley, the fully recruited bundle force at eps = 0.15.
 PartOutput RunAnchors(const ReproduceOptions& o, const std::string& dir) {
   const ActuatorData actuator = LoadActuatorFile(o.actuator_file);
   const ArmData arm = LoadArmFile(o.arm_file);
-  // The anchors are published at P_sys = 600 kPa for a 3-MU bundle (MODEL.md sections 3, 5).
+  // The anchors are published at P_sys = 600 kPa for a 3-MU bundle (docs/model.md sections 3, 5).
   constexpr double p_sys = 600e3;
   constexpr int units = 3;
   const Actuator& a = actuator.actuator;
@@ -113,7 +113,7 @@ PartOutput RunAnchors(const ReproduceOptions& o, const std::string& dir) {
   struct Anchor {
     std::string quantity, unit;
     double study;     ///< published value
-    double model_md;  ///< MODEL.md's value with its fits ("with the fits above")
+    double model_md;  ///< docs/model.md's value with its fits ("with the fits above")
     double computed;  ///< this engine
   };
   const std::vector<Anchor> anchors = {
@@ -245,7 +245,7 @@ PartOutput RunCsfPart(const ReproduceOptions& o, const std::string& dir) {
 
 std::vector<Part> MakeParts(const ReproduceOptions& o) {
   std::vector<Part> parts;
-  parts.push_back({"anchors", "MODEL.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
+  parts.push_back({"anchors", "docs/model.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
                      return RunAnchors(o, dir);
                    }});
 

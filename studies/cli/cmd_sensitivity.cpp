@@ -1,5 +1,5 @@
 // famvr sensitivity: force sensitivities E33-E38 and bundle pressure sensitivities
-// E29-E32 (MODEL.md sections 6 and 8), each by closed form, ceres::Jet automatic
+// E29-E32 (docs/model.md sections 6 and 8), each by closed form, ceres::Jet automatic
 // differentiation and central finite differences; one point or a (P, eps) grid.
 
 #include <iostream>
@@ -158,7 +158,7 @@ void RegisterSensitivityCommand(CLI::App& app) {
   auto o = std::make_shared<SensitivityCliOptions>();
   CLI::App* cmd = app.add_subcommand(
       "sensitivity",
-      "Force sensitivities dF/dkappa_F, dF/dkappa_eps, dF/dF_fit, dF/deps_fit (MODEL.md E33-E38) and the\n"
+      "Force sensitivities dF/dkappa_F, dF/dkappa_eps, dF/dF_fit, dF/deps_fit (docs/model.md E33-E38) and the\n"
       "bundle pressure sensitivities (E29-E32), each by closed form, automatic differentiation (ceres::Jet)\n"
       "and central finite differences. One point prints JSON; --grid --out DIR writes a (P, eps) grid.");
   cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON)")->capture_default_str();

@@ -1,4 +1,4 @@
-// famvr simulate: closed-loop simulations of a study file (MODEL.md sections
+// famvr simulate: closed-loop simulations of a study file (docs/model.md sections
 // 5-7, 10): one CSV time series per run and a summary.json.
 
 #include <chrono>
@@ -181,7 +181,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "simulate",
-      "Closed-loop simulation of the arm (MODEL.md sections 5-7, 10) for every run of a study file:\n"
+      "Closed-loop simulation of the arm (docs/model.md sections 5-7, 10) for every run of a study file:\n"
       "writes DIR/NAME.csv (every K-th sample) and DIR/summary.json; field flags override every run.");
   cmd->add_option("--study", o->study_file, "study file (JSON)")->required();
   cmd->add_option("--out", o->out_dir, "output folder (created)")->required();
@@ -191,7 +191,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--run", o->run, "simulate only the run with this name");
   cmd->add_option("--scheme", o->scheme, "recruitment scheme: batch, orderly or semu");
   cmd->add_option("--scenario", o->scenario,
-                  "controller model scenario (MODEL.md section 7), e.g. corrected, under_eps");
+                  "controller model scenario (docs/model.md section 7), e.g. corrected, under_eps");
   cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF")->check(GreaterThan(0.0));
   cmd->add_option("--s-f", o->s_F, "controller scale s_F of F_fit")->check(GreaterThan(0.0));
   cmd->add_option("--s-eps", o->s_eps, "controller scale s_eps of eps_fit")->check(GreaterThan(0.0));

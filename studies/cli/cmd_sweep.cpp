@@ -1,5 +1,5 @@
 // famvr sweep: the closed-loop simulator over a parameter space (issue 6;
-// MODEL.md sections 5-7, 10), in parallel, resumable and shardable.
+// docs/model.md sections 5-7, 10), in parallel, resumable and shardable.
 
 #include <iostream>
 #include <memory>
@@ -81,7 +81,7 @@ void RegisterSweepCommand(CLI::App& app) {
   auto o = std::make_shared<SweepCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "sweep",
-      "Closed-loop simulations (MODEL.md sections 5-7, 10) over a parameter space: a simulation study plus\n"
+      "Closed-loop simulations (docs/model.md sections 5-7, 10) over a parameter space: a simulation study plus\n"
       "\"space\" (grid, lhs or points over dotted fields such as trajectory.duration_s, scheme, controller.c_SF).\n"
       "Writes DIR/results.csv and DIR/results.json (one row per point, in the space's order; bit-identical for\n"
       "any thread count); rows are appended to DIR/results.partial.csv as points finish (--resume continues).");

@@ -41,7 +41,7 @@ void RunSynthesize(const SynthesizeOptions& o) {
   const std::string sigma_f = FormatNumber(o.force_sigma_n), sigma_eps = FormatNumber(o.strain_sigma);
   const std::vector<std::string> comment = {
       "SYNTHETIC characterization data (not measured): " + truth.name,
-      "generated from its fits F_fit(P), eps_fit(P) (MODEL.md section 3) at 50, 100, ..., 700 kPa, " +
+      "generated from its fits F_fit(P), eps_fit(P) (docs/model.md section 3) at 50, 100, ..., 700 kPa, " +
           std::to_string(o.repeats) + " repeats each",
       "noise: F = F_fit(P) + " + sigma_f + " N * z, eps = eps_fit(P) + " + sigma_eps +
           " * w, z, w ~ N(0, 1) independent (mt19937_64 + Box-Muller), rounded to 0.01 N and 1e-5",

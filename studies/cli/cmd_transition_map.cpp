@@ -1,6 +1,6 @@
 // famvr transition-map: Table 2 of the study, the classification of every recruitment
 // transition (none / jump up / jump down / dwell) for {batch, orderly} x the eight
-// controller-model scenarios (MODEL.md sections 7 and 9), from exact one-sided limits.
+// controller-model scenarios (docs/model.md sections 7 and 9), from exact one-sided limits.
 
 #include <iostream>
 #include <memory>
@@ -111,7 +111,7 @@ void RegisterTransitionMapCommand(CLI::App& app) {
   auto o = std::make_shared<TransitionMapCliOptions>();
   CLI::App* cmd = app.add_subcommand(
       "transition-map",
-      "Table 2: classify each recruitment transition (none, jump up/down, dwell; MODEL.md section 9) of batch\n"
+      "Table 2: classify each recruitment transition (none, jump up/down, dwell; docs/model.md section 9) of batch\n"
       "and orderly bundles for the eight controller-model scenarios, from exact one-sided limits of the output\n"
       "force. Writes DIR/transition_map.json and DIR/transition_map.csv.");
   AddBundleMapOptions(cmd, &o->actuator_file, &o->strain, &o->psys_kPa, &o->units, 2, &o->c_SF);

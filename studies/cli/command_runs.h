@@ -103,7 +103,7 @@ struct FitCommandOptions {
 /// Returns {"json", "curves_csv", "residuals_csv", "blocked_force": {rmse, r2, n}, "free_strain": {...}}.
 nlohmann::json RunFit(const FitCommandOptions& o);
 
-/// famvr tune-csf (the c_SF design curve, MODEL.md section 7): DIR/csf_curve.csv, DIR/csf_curve.json.
+/// famvr tune-csf (the c_SF design curve, docs/model.md section 7): DIR/csf_curve.csv, DIR/csf_curve.json.
 struct TuneCsfCommandOptions {
   std::string study_file;
   std::string out_dir;

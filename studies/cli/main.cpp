@@ -1,5 +1,5 @@
 // famvr: parametric studies and sensitivity analysis of variable-recruitment
-// fluidic artificial muscle bundles (physics: MODEL.md).
+// fluidic artificial muscle bundles (physics: docs/model.md).
 
 #include <CLI/CLI.hpp>
 #include <exception>

@@ -1,5 +1,5 @@
 #pragma once
-// JSON of a transition analysis (MODEL.md section 9), shared by the transition-map
+// JSON of a transition analysis (docs/model.md section 9), shared by the transition-map
 // and control-map commands.
 
 #include <nlohmann/json.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// Input/output control maps (MODEL.md section 9, Figures 6 and 7): the true output
+// Input/output control maps (docs/model.md section 9, Figures 6 and 7): the true output
 // force of a batch or orderly bundle versus the control signal F_tot at a fixed strain,
 // for the eight controller-model scenarios of section 7.
 

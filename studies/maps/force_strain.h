@@ -1,5 +1,5 @@
 #pragma once
-// The force-strain space of a bundle (MODEL.md section 9, Figures 8 and 9): over a
+// The force-strain space of a bundle (docs/model.md section 9, Figures 8 and 9): over a
 // strain grid from 0 to eps_fit(P_sys), the interval of true output forces each
 // recruitment state produces, and the gaps (jump up: forces no state produces, chatter),
 // overlaps (jump down) and dwells between consecutive states. Built from the exact

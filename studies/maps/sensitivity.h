@@ -1,5 +1,5 @@
 #pragma once
-// Force sensitivities of the FAM model (MODEL.md section 8, E33-E38) and of the
+// Force sensitivities of the FAM model (docs/model.md section 8, E33-E38) and of the
 // bundle force to its pressures (section 6, E29-E32), each computed three ways:
 // closed form, forward-mode automatic differentiation (ceres::Jet) of the templated
 // force model of core/actuator.h, and central finite differences.

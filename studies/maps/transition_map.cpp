@@ -45,7 +45,7 @@ void AddEffect(std::vector<std::string_view>& effects, std::string_view effect) 
   if (std::find(effects.begin(), effects.end(), effect) == effects.end()) effects.push_back(effect);
 }
 
-// The effects of one transition: its jump part, then its dwell part (MODEL.md section 9).
+// The effects of one transition: its jump part, then its dwell part (docs/model.md section 9).
 void AddTransitionEffects(std::vector<std::string_view>& effects, const Transition& t) {
   if (t.direction == JumpDirection::kIncrease) AddEffect(effects, kJerkUp);
   if (t.direction == JumpDirection::kDecrease) AddEffect(effects, kJerkDown);

@@ -1,6 +1,6 @@
 #pragma once
 // Recruitment transitions of batch and orderly bundles under modeling error
-// (MODEL.md section 9): the input/output map at a fixed strain, the exact one-sided
+// (docs/model.md section 9): the input/output map at a fixed strain, the exact one-sided
 // limits of the output force at each transition, and their classification
 // (none / jump up / jump down / dwell), which the transition map (Table 2) collects
 // over {batch, orderly} x the eight controller-model scenarios of section 7.
@@ -21,7 +21,7 @@ enum class JumpDirection { kNone, kIncrease, kDecrease, kMixed };
 std::string_view DiscontinuityTypeName(DiscontinuityType type);  ///< "none", "jump", "dwell", "mixed"
 std::string_view JumpDirectionName(JumpDirection direction);     ///< "none", "increase", "decrease", "mixed"
 
-/// Physical effect on the plant (MODEL.md section 9): none -> "Smooth transition"; jump
+/// Physical effect on the plant (docs/model.md section 9): none -> "Smooth transition"; jump
 /// decrease -> "Jerk downward, efficiency reduction"; jump increase -> "Jerk upwards,
 /// potential for chatter"; dwell -> "Dwell at constant position".
 std::string_view TransitionEffect(DiscontinuityType type, JumpDirection direction);

@@ -1,7 +1,7 @@
 #pragma once
 // The required chatter safety factor versus the controller's free-strain error
 // (issue 7, `famvr tune-csf`): for each s_eps of a list, the smallest c_SF in
-// [c_SF_lower, c_SF_upper] for which no trajectory of a set chatters (MODEL.md
+// [c_SF_lower, c_SF_upper] for which no trajectory of a set chatters (docs/model.md
 // section 10: 4 or more reversals within 0.1 s).
 //
 // The controller's free-strain fit is eps_fit_c = s_eps c_SF eps_fit (section 7).

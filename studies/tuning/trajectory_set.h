@@ -16,7 +16,7 @@ namespace famvr {
 /// Means over a set of trajectories at one point.
 struct SetMetrics {
   int trajectories = 0;
-  double mean_IAE_rad_s = 0.0;   ///< mean of IAE (MODEL.md section 5)
+  double mean_IAE_rad_s = 0.0;   ///< mean of IAE (docs/model.md section 5)
   double mean_E_in_J = 0.0;      ///< mean of the supply energy E_in (E6)
   double mean_efficiency = 0.0;  ///< mean of eta (E5) over the members with E_in > 0 (NaN if none)
   int chatter_count = 0;         ///< members that chatter (4+ reversals within 0.1 s, section 10)

@@ -1,5 +1,5 @@
 #pragma once
-// Tuning of the PID gains and the chatter safety factor (issue 7, MODEL.md
+// Tuning of the PID gains and the chatter safety factor (issue 7, docs/model.md
 // section 11 use 3): minimize a weighted sum of tracking error (IAE) and fluid
 // energy (E6) over a training set of trajectories, with a chatter penalty,
 // through MinimizeBounded (studies/nlopt_minimizer.h); then validate the start
@@ -16,7 +16,7 @@
 //        + chatter_penalty * chattering(x) / M
 //
 // x0 the start point, so J(x0) = w_IAE + w_E + chatter_penalty * chattering(x0) / M.
-// Chatter (4 or more reversals within 0.1 s, MODEL.md section 10) is a penalty,
+// Chatter (4 or more reversals within 0.1 s, docs/model.md section 10) is a penalty,
 // not a constraint (docs/decisions.md): the chatter indicator is discontinuous and
 // derivative-free methods handle a penalized objective robustly.
 

@@ -1,4 +1,4 @@
-// Actuator model: MODEL.md section 2-4 anchors and invariants.
+// Actuator model: docs/model.md section 2-4 anchors and invariants.
 
 #include "core/actuator.h"
 

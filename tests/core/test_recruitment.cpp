@@ -1,5 +1,5 @@
 // Recruitment schemes E20, E22-E25 and bundle forces E27, E28; controller
-// models of MODEL.md section 7.
+// models of docs/model.md section 7.
 
 #include "core/recruitment.h"
 

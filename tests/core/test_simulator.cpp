@@ -1,4 +1,4 @@
-// Closed-loop simulation (MODEL.md sections 5, 6, 7, 10): trajectory, PID,
+// Closed-loop simulation (docs/model.md sections 5, 6, 7, 10): trajectory, PID,
 // arm dynamics, energetics, switching statistics and the acceptance items of
 // issue 4 (energy balance, convergence, SEMU identity, chatter, efficiency).
 
@@ -26,7 +26,7 @@ SimulationConfig Fig10Config(RecruitmentScheme scheme, ModelScenario scenario, d
   c.truth = testing::LatexActuator();
   c.controller_model = SpecForScenario(scenario, c_SF);
   c.scheme = scheme;
-  c.trajectory = LiftTrajectory{0.0, 42.0 * kDeg, 20.0};  // MODEL.md section 10, Figure 10
+  c.trajectory = LiftTrajectory{0.0, 42.0 * kDeg, 20.0};  // docs/model.md section 10, Figure 10
   return c;
 }
 

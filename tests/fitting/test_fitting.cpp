@@ -1,6 +1,6 @@
 // fitting/: Ceres fits of F_fit / eps_fit against an independent Eigen QR solve,
 // robust losses with outliers, coverage of the 95 % bands, refit of the
-// synthetic Latex set to the MODEL.md section 3 anchors, the CSV reader's errors.
+// synthetic Latex set to the docs/model.md section 3 anchors, the CSV reader's errors.
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The default Latex actuator of MODEL.md section 3, built in code so core tests
+// The default Latex actuator of docs/model.md section 3, built in code so core tests
 // do not depend on file loading.
 
 #include <array>
@@ -15,7 +15,7 @@ inline Actuator LatexActuator() {
   return Actuator(ActuatorGeometry{}, FitCurve::Polynomial(force), FitCurve::Polynomial(strain));
 }
 
-/// A short lift 0 -> 42 deg (crosses two recruitment transitions, MODEL.md
+/// A short lift 0 -> 42 deg (crosses two recruitment transitions, docs/model.md
 /// section 10) with the under_eps controller, which chatters at c_SF = 1: the
 /// base study of the tuning tests.
 inline nlohmann::json ShortUnderEpsLiftStudy() {

@@ -1,7 +1,7 @@
 // famvr reproduce --quick: every expected file exists and parses (JSON parses, CSV has a
 // header and rows of the header's width), the manifest lists exactly what was written,
 // the parts share the individual commands' implementation (byte-identical files), the
-// anchors part gives MODEL.md's numbers, and reports/report.py turns it into REPORT.md.
+// anchors part gives docs/model.md's numbers, and reports/report.py turns it into REPORT.md.
 
 #include <gtest/gtest.h>
 
@@ -163,7 +163,7 @@ TEST_F(ReproduceQuick, AnchorsMatchModelMd) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const auto a = nlohmann::json::parse(ReadWholeFile(*out_ + "/anchors/anchors.json"))["anchors"];
   ASSERT_EQ(a.size(), 3u);
-  // MODEL.md section 3: 371.0 N, 46.84 deg, 403.9 N with its fits (study: 371, 46.84, 403.7).
+  // docs/model.md section 3: 371.0 N, 46.84 deg, 403.9 N with its fits (study: 371, 46.84, 403.7).
   EXPECT_NEAR(a[0]["computed"].get<double>(), 371.0, 0.05);
   EXPECT_NEAR(a[1]["computed"].get<double>(), 46.84, 0.005);
   EXPECT_NEAR(a[2]["computed"].get<double>(), 403.9, 0.05);
@@ -210,7 +210,7 @@ TEST_F(ReproduceQuick, Fig11IsTheSweepOfTheStudyOnACoarseGrid) {
 }
 
 // The c_SF curve runs tune-csf on the quick s_eps list; c_SF = 1 suffices for the exact model
-// (s_eps = 1) and an under-estimated free strain needs more (MODEL.md section 7).
+// (s_eps = 1) and an under-estimated free strain needs more (docs/model.md section 7).
 TEST_F(ReproduceQuick, CsfDesignCurveNeedsMoreSafetyForLargerFreeStrainErrors) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const auto j = nlohmann::json::parse(ReadWholeFile(*out_ + "/csf_design/csf_curve.json"));
@@ -231,7 +231,7 @@ TEST_F(ReproduceQuick, ReportPyWritesTheReport) {
       std::string("/usr/bin/python3 '") + FAMVR_SOURCE_DIR + "/reports/report.py' '" + *out_ + "' >/dev/null 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0);
   const std::string report = ReadWholeFile(*out_ + "/REPORT.md");
-  EXPECT_NE(report.find("Anchors of MODEL.md"), std::string::npos);
+  EXPECT_NE(report.find("Anchors of docs/model.md"), std::string::npos);
   EXPECT_NE(report.find("Table 2"), std::string::npos);
   EXPECT_NE(report.find("371.00"), std::string::npos);
   EXPECT_NE(report.find("Efficiency gain of recruitment over SEMU"), std::string::npos);

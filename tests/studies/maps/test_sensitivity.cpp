@@ -1,4 +1,4 @@
-// Sensitivities E29-E38 (MODEL.md sections 6, 8): closed form, ceres::Jet and central
+// Sensitivities E29-E38 (docs/model.md sections 6, 8): closed form, ceres::Jet and central
 // differences agree over the unbuckled grid; chain rules E37 = E33 E35, E38 = E34 E36;
 // the fit derivatives match perturbing the Actuator's own fits (a separate code path).
 

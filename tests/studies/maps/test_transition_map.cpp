@@ -1,4 +1,4 @@
-// Recruitment transitions (MODEL.md section 9): exact one-sided limits against brute-force
+// Recruitment transitions (docs/model.md section 9): exact one-sided limits against brute-force
 // sampling of the control signal, a controller identical to the plant, hand-built
 // plant/model pairs with a known jump up, jump down and dwell, the transition map (Table 2),
 // the control map (Figures 6, 7) and the force-strain space (Figures 8, 9).

@@ -1,4 +1,4 @@
-// Simulation sweeps (issue 6): studies/fig11.json is Figure 11 of MODEL.md
+// Simulation sweeps (issue 6): studies/fig11.json is Figure 11 of docs/model.md
 // section 10, the metrics are the simulation's, shards partition the space.
 
 #include "studies/sweep/simulation_sweep.h"

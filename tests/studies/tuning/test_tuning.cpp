@@ -1,6 +1,6 @@
 // famvr tune / tune-csf engines (issue 7): the tuner's code path on a known
 // optimum, real tuning against independently recomputed objectives, the c_SF
-// curve against MODEL.md section 7 (the controller model depends on s_eps c_SF
+// curve against docs/model.md section 7 (the controller model depends on s_eps c_SF
 // only) and direct simulations, and invalid studies.
 
 #include "studies/tuning/tuning.h"
