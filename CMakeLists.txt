@@ -22,18 +22,20 @@ include(FamvrDependencies)
 
 add_compile_options(-Wall -Wextra)
 
-# Version and commit for manifests (reports).
-execute_process(COMMAND git rev-parse --short HEAD
-                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE FAMVR_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT FAMVR_GIT_COMMIT)
-  set(FAMVR_GIT_COMMIT "unknown")
-endif()
+# Version and git commit of the build, for the provenance of every output
+# (studies/io/provenance.h): regenerated at every build, rewritten only when it changes.
+set(FAMVR_BUILD_INFO_HEADER ${PROJECT_BINARY_DIR}/generated/famvr_build_info.h)
+add_custom_target(famvr_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${FAMVR_BUILD_INFO_HEADER}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/FamvrBuildInfo.cmake
+  BYPRODUCTS ${FAMVR_BUILD_INFO_HEADER}
+  COMMENT "famvr: git commit of the build"
+  VERBATIM)
 
 add_subdirectory(core)
 add_subdirectory(fitting)
 add_subdirectory(studies)
+include(FamvrInstall)
 
 if(FAMVR_BUILD_TESTS)
   enable_testing()

@@ -9,7 +9,8 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 # Debian packages the build and the tests need, and the one the plots need (optional:
 # without it `make reproduce` still writes every JSON/CSV file and the report).
 DEBIAN_PACKAGES = build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev \
-  nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin
+  nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
+  python3 python3-jsonschema
 PLOT_PACKAGES = python3-matplotlib
 
 # reproduce: output folder, and Debian's python3 (python3-matplotlib is installed for it,
@@ -19,7 +20,7 @@ PLOT_PYTHON ?= /usr/bin/python3
 # The three figures shown in README.md (refreshed by `make figures`).
 README_FIGURES = fig7_control_map_orderly.png fig10_batch.png fig11_surfaces.png
 
-.PHONY: all deps build test reproduce plots bench figures format clean
+.PHONY: all deps build test install reproduce plots bench figures format clean
 
 all: build
 
@@ -36,6 +37,12 @@ build: deps $(BUILD_DIR)/CMakeCache.txt
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# make install PREFIX=/opt/famvr: famvr, its data, studies, report scripts, docs, the physics headers and
+# library with a CMake package (find_package(famvr) -> famvr::core), and the Python module when built.
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 bench: build
 	$(BUILD_DIR)/bench/famvr_bench

@@ -8,6 +8,6 @@ add_library(famvr_core
   simulator.cpp
   static_hold.cpp
 )
-target_include_directories(famvr_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(famvr_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 # ceres/jet.h (automatic differentiation of the templated force model) and Eigen.
 target_link_libraries(famvr_core PUBLIC Ceres::ceres Eigen3::Eigen)

@@ -1,12 +1,24 @@
 #pragma once
 // Lab characterization data of one FAM: blocked force and free strain measured
-// versus pressure (docs/model.md section 11, use 1), read from a CSV file.
+// versus pressure (docs/model.md section 11, use 1), read from a CSV file as labs
+// write it (spreadsheets, acquisition software). The accepted form (data/README.md):
 //
-// Format: a header row naming one pressure column (`pressure_Pa`, `pressure_kPa`
-// or `pressure_bar`; the unit comes from the name) and one or both of
-// `blocked_force_N` and `free_strain`. A row may leave one measurement empty;
-// repeated pressures are fine; a line whose first non-blank character is `#` is
-// a comment; blank lines are skipped.
+// - text in UTF-8, with or without a byte-order mark; lines end in LF, CRLF or CR;
+// - cells separated by commas (or by semicolons / tabs when the header has no comma),
+//   optionally quoted ("a ""quoted"" cell", quotes may hold the separator); blanks
+//   around cells are ignored; blank lines are skipped; a line whose first non-blank
+//   character is `#` is a comment;
+// - a header row naming one pressure column and one or both measurements, the unit in
+//   the name (case-insensitive): pressure_Pa, pressure_kPa, pressure_bar, pressure_psi;
+//   blocked_force_N or blocked_force_lbf (also force_N, force_lbf); free_strain (a
+//   fraction) or free_strain_percent;
+// - any other column (trial, temperature, notes, ...) is ignored, with one warning that
+//   lists them; a column named like a measurement with an unknown unit is an error;
+// - a row may leave one measurement empty; repeated pressures are fine.
+//
+// Every error names file:line and shows the line with invisible characters escaped
+// (\t, \r, \x00, \u{00A0} for a no-break space, \u{FEFF}, ...), so a stray character
+// that a spreadsheet hides is visible.
 
 #include <string>
 #include <string_view>
@@ -27,19 +39,27 @@ struct CharacterizationData {
   bool has_free_strain_column = false;
   std::vector<Measurement> blocked_force;  ///< F_fit data [N]
   std::vector<Measurement> free_strain;    ///< eps_fit data, each in [0, 1)
+  std::vector<std::string> warnings;       ///< e.g. the ignored extra columns (one message)
 };
 
 /// Parses CSV text; `source` names it in messages. Throws InputError naming
-/// source:line and the offending text for: an empty file, a missing or unknown
-/// header, no pressure column, a non-numeric cell, a negative pressure, a free
-/// strain outside [0, 1), a row with the wrong number of cells or no measurement.
+/// source:line and the offending text (invisible characters escaped) for: an empty
+/// file, a missing header, no or two pressure columns, a measurement column with an
+/// unknown unit, a duplicate column, a non-numeric cell, a negative pressure, a free
+/// strain outside [0, 1), a row with the wrong number of cells or no measurement, an
+/// unterminated quote.
 CharacterizationData ParseCharacterizationCsv(std::string_view text, const std::string& source);
 
 /// Reads and parses a file (InputError when it cannot be opened).
 CharacterizationData ReadCharacterizationCsv(const std::string& path);
 
-/// CSV text of `data` in the format above (pressure_kPa), preceded by `comment`
-/// lines (each prefixed with "# "). Force printed to 0.01 N, strain to 1e-5.
+/// CSV text of `data` in the canonical form (pressure_kPa, blocked_force_N,
+/// free_strain; LF, no quotes), preceded by `comment` lines (each prefixed with "# ").
+/// Force printed to 0.01 N, strain to 1e-5.
 std::string CharacterizationCsvText(const CharacterizationData& data, const std::vector<std::string>& comment);
+
+/// `text` with control characters, invisible / space-like Unicode characters and
+/// invalid UTF-8 bytes escaped (\t, \r, \n, \xNN, \u{XXXX}); printable text unchanged.
+std::string EscapeInvisible(std::string_view text);
 
 }  // namespace famvr

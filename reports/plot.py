@@ -1,10 +1,14 @@
 #!/usr/bin/python3
-"""PNG figures from the output of `famvr reproduce --out DIR` (default reports/out).
+"""Figures of any famvr output folder: `famvr plot DIR` or `/usr/bin/python3 reports/plot.py DIR`.
 
-Run with Debian's python3 (python3-matplotlib), e.g. `/usr/bin/python3 reports/plot.py reports/out`.
-Only reads the JSON / CSV files famvr wrote; computes nothing of the physics. Writes DIR/figures/*.png
-and DIR/figures/figures.json (file -> caption), which reports/report.py puts into REPORT.md.
-A part missing from DIR (e.g. fig11 before the sweep exists) is skipped with a note.
+DIR may be a `famvr reproduce` folder (every figure of the study), a `famvr simulate` run, a 1-D or
+2-D (or any) `famvr sweep` / `famvr merge` table, a `famvr tune` history, a `famvr tune-csf` curve, a
+map (control-map, force-strain, sensitivity --grid) or a `famvr fit` output. Each kind of folder is
+one detector and one drawing function in KINDS below; reports/plot_gsa.py and reports/plot_uq.py,
+when present, add theirs through register(). Only reads famvr's files; computes nothing of the
+physics. Writes DIR/figures/*.png (200 dpi; `--format pdf,svg` adds those) and
+DIR/figures/figures.json (file -> caption), which reports/report.py puts into REPORT.md. Titles drawn
+in the figures carry no "Figure N", so they go into papers as they are.
 """
 
 import csv
@@ -51,24 +55,27 @@ def num(x):
     return float(x) if x not in ("", "nan", None) else math.nan
 
 
+def have(d, *parts):
+    return os.path.exists(os.path.join(d, *parts))
+
+
 class Figures:
-    def __init__(self, out_dir):
+    def __init__(self, out_dir, formats=("png",)):
         self.out_dir = out_dir
         self.fig_dir = os.path.join(out_dir, "figures")
         os.makedirs(self.fig_dir, exist_ok=True)
+        self.formats = formats
         self.captions = {}
 
-    def path(self, *parts):
-        return os.path.join(self.out_dir, *parts)
-
-    def have(self, *parts):
-        return os.path.exists(self.path(*parts))
-
     def save(self, fig, name, caption):
-        fig.savefig(os.path.join(self.fig_dir, name), dpi=110)
+        """Writes name (a .png) at 200 dpi, and the same figure in every other requested format."""
+        stem = os.path.splitext(name)[0]
+        for fmt in self.formats:
+            path = os.path.join(self.fig_dir, f"{stem}.{fmt}")
+            fig.savefig(path, dpi=200)
+            print(f"plot.py: wrote {path}")
         plt.close(fig)
-        self.captions[name] = caption
-        print(f"plot.py: wrote {os.path.join(self.fig_dir, name)}")
+        self.captions[f"{stem}.png"] = caption
 
     def write_index(self):
         with open(os.path.join(self.fig_dir, "figures.json"), "w") as f:
@@ -77,12 +84,12 @@ class Figures:
 
 
 # ---------------------------------------------------------------- Figures 6, 7
-def control_maps(F):
-    if not F.have("control_map", "control_map.csv"):
+def control_maps(F, d):
+    if not have(d, "control_map.csv"):
         print("plot.py: no control_map/, skipping Figures 6-7")
         return
-    rows = read_csv(F.path("control_map", "control_map.csv"))
-    meta = read_json(F.path("control_map", "control_map.json"))
+    rows = read_csv(os.path.join(d, "control_map.csv"))
+    meta = read_json(os.path.join(d, "control_map.json"))
     strain = meta["inputs"]["strain"]
     curves = {}
     for r in rows:
@@ -131,7 +138,7 @@ def control_maps(F):
                 ins.set_ylabel("force [N]", fontsize=6, labelpad=1)
                 mark_inset(ax, ins, loc1=2, loc2=4, fc="none", ec="0.6", lw=0.6)
         axes.flat[0].legend(loc="upper left", fontsize=8)
-        fig.suptitle(f"Figure {fig_no}: {scheme} recruitment, output force vs control signal at strain {strain}"
+        fig.suptitle(f"{scheme.capitalize()} recruitment: output force vs control signal at strain {strain}"
                      " (red: recruitment transitions, open circles: one-sided limits)")
         fig.tight_layout()
         F.save(fig, f"fig{fig_no}_control_map_{scheme}.png",
@@ -141,11 +148,11 @@ def control_maps(F):
 
 
 # ---------------------------------------------------------------- Figures 8, 9
-def force_strain(F):
-    if not F.have("force_strain", "force_strain_states.csv"):
+def force_strain(F, d):
+    if not have(d, "force_strain_states.csv"):
         print("plot.py: no force_strain/, skipping Figures 8-9")
         return
-    rows = read_csv(F.path("force_strain", "force_strain_states.csv"))
+    rows = read_csv(os.path.join(d, "force_strain_states.csv"))
     data = {}
     for r in rows:
         key = (r["scheme"], r["scenario"])
@@ -156,7 +163,7 @@ def force_strain(F):
             s[1].append(num(r["lowest_force_N"]))
             s[2].append(num(r["highest_force_N"]))
     bounds = {}
-    for r in read_csv(F.path("force_strain", "force_strain_boundaries.csv")):
+    for r in read_csv(os.path.join(d, "force_strain_boundaries.csv")):
         bounds.setdefault((r["scheme"], r["scenario"], int(r["from"])), []).append(
             (num(r["strain"]), num(r["gap_N"]), num(r["overlap_N"])))
     scenarios = ["corrected", "uncorrected", "over_both", "under_both"]
@@ -194,7 +201,7 @@ def force_strain(F):
             ax.set_ylabel("output force [N]")
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8, loc="upper right")
-        fig.suptitle(f"Figure {fig_no}: force-strain space of {scheme} recruitment "
+        fig.suptitle(f"Force-strain space of {scheme} recruitment "
                      "(bands: forces each state n produces; red: gaps, grey: overlaps)")
         fig.tight_layout()
         F.save(fig, f"fig{fig_no}_force_strain_{scheme}.png",
@@ -204,11 +211,11 @@ def force_strain(F):
 
 
 # ---------------------------------------------------------------- Figure 10
-def fig10(F):
-    if not F.have("fig10", "summary.json"):
+def fig10(F, d):
+    if not have(d, "summary.json"):
         print("plot.py: no fig10/, skipping Figure 10")
         return
-    summary = read_json(F.path("fig10", "summary.json"))
+    summary = read_json(os.path.join(d, "summary.json"))
     runs = {r["name"]: r for r in summary["runs"]}
     variants = [("csf", "c_SF = 1.1"), ("under_eps", "under_eps, no c_SF"), ("corrected", "corrected")]
     for scheme in ("batch", "orderly"):
@@ -217,7 +224,7 @@ def fig10(F):
             continue
         fig, axes = plt.subplots(2, len(names), figsize=(6 * len(names), 8), sharex=True, squeeze=False)
         for col, (name, label) in enumerate(names):
-            rows = read_csv(F.path("fig10", runs[name]["csv"]))
+            rows = read_csv(os.path.join(d, runs[name]["csv"]))
             t = [num(r["t_s"]) for r in rows]
             th_des = [num(r["theta_des_deg"]) for r in rows]
             th = [num(r["theta_deg"]) for r in rows]
@@ -238,8 +245,11 @@ def fig10(F):
             ax.set_ylabel("arm angle theta [deg]")
             ax.grid(alpha=0.3)
             ax.legend(loc="upper left", fontsize=8)
-            if len(plus) >= 2:
-                tc = plus[1]["t_s"]
+            # The second recruitment transition is the first change 2 -> 3 (in a chattering run the
+            # second state change is usually a reversal 2 -> 1, which is not a recruitment transition).
+            second = next((tr for tr in plus if tr.get("from") == 2 and tr.get("to") == 3), None)
+            if second is not None:
+                tc = second["t_s"]
                 window = 0.6
                 sel = [i for i, x in enumerate(t) if tc - window <= x <= tc + window]
                 if sel:
@@ -251,7 +261,7 @@ def fig10(F):
                             ins.axvline(tr["t_s"], color="tab:red", lw=0.5, alpha=0.6)
                     ins.set_xlim(tc - window, tc + window)
                     ins.tick_params(labelsize=6)
-                    ins.set_title(f"second transition (t = {tc:.2f} s)", fontsize=7)
+                    ins.set_title(f"second recruitment transition 2 -> 3 (t = {tc:.2f} s)", fontsize=7)
                     ins.set_xlabel("t [s]", fontsize=6, labelpad=1)
                     ins.set_ylabel("theta [deg]", fontsize=6, labelpad=1)
                     mark_inset(ax, ins, loc1=2, loc2=4, fc="none", ec="0.6", lw=0.6)
@@ -265,7 +275,7 @@ def fig10(F):
             ax.set_ylabel("+ bundle MU pressure [kPa]")
             ax.grid(alpha=0.3)
             ax.legend(loc="upper left", fontsize=8)
-        fig.suptitle(f"Figure 10: slow lift, {scheme} recruitment (red: + bundle recruitment changes)")
+        fig.suptitle(f"Slow lift, {scheme} recruitment (red: + bundle recruitment changes)")
         fig.tight_layout()
         F.save(fig, f"fig10_{scheme}.png",
                f"Figure 10 ({scheme}): arm angle theta and theta_des vs time for the slow lift with c_SF = 1.1, "
@@ -274,12 +284,12 @@ def fig10(F):
 
 
 # ---------------------------------------------------------------- sensitivity
-def sensitivity(F):
-    if not F.have("sensitivity", "sensitivity_grid.csv"):
+def sensitivity(F, d):
+    if not have(d, "sensitivity_grid.csv"):
         print("plot.py: no sensitivity/, skipping the sensitivity maps")
         return
-    rows = read_csv(F.path("sensitivity", "sensitivity_grid.csv"))
-    point = read_json(F.path("sensitivity", "sensitivity_point.json"))
+    rows = read_csv(os.path.join(d, "sensitivity_grid.csv"))
+    point = read_json(os.path.join(d, "sensitivity_point.json"))
     p = [num(r["pressure_Pa"]) / 1e3 for r in rows]
     e = [num(r["strain"]) for r in rows]
     fields = [("dF_dF_fit_N_per_N_analytic", "dF/dF_fit (E37) [N/N]"),
@@ -314,12 +324,13 @@ def sensitivity(F):
 
 
 # ---------------------------------------------------------------- fit
-def fit(F):
-    if not F.have("fit", "fit.curves.csv"):
+def fit(F, d):
+    stems = sorted(f[: -len(".curves.csv")] for f in os.listdir(d) if f.endswith(".curves.csv"))
+    if not stems:
         print("plot.py: no fit/, skipping the fit")
         return
-    curves = read_csv(F.path("fit", "fit.curves.csv"))
-    residuals = read_csv(F.path("fit", "fit.residuals.csv"))
+    curves = read_csv(os.path.join(d, stems[0] + ".curves.csv"))
+    residuals = read_csv(os.path.join(d, stems[0] + ".residuals.csv"))
     p = [num(r["pressure_kPa"]) for r in curves]
     fig, axes = plt.subplots(1, 2, figsize=(13, 5))
     for ax, (name, col, label) in zip(axes, [("blocked_force", "blocked_force", "blocked force F_fit [N]"),
@@ -344,7 +355,7 @@ def fit(F):
             ins.set_xlabel("P [kPa]", fontsize=6, labelpad=1)
             ins.set_ylabel("residual" + (" [N]" if suffix else " [-]"), fontsize=6, labelpad=1)
             ins.tick_params(labelsize=6)
-    fig.suptitle("Fit of the synthetic characterization set (data/latex_characterization.csv)")
+    fig.suptitle("Fit of blocked force and free strain to the characterization data")
     fig.tight_layout()
     F.save(fig, "fit.png",
            "Fit of blocked force and free strain to the synthetic characterization data, with the 95 % confidence "
@@ -352,11 +363,11 @@ def fit(F):
 
 
 # ---------------------------------------------------------------- Figure 11
-def fig11(F):
-    if not F.have("fig11", "results.csv"):
+def fig11(F, d):
+    if not have(d, "results.csv"):
         print("plot.py: no fig11/, skipping Figure 11")
         return
-    rows = read_csv(F.path("fig11", "results.csv"))
+    rows = read_csv(os.path.join(d, "results.csv"))
     schemes = ["batch", "orderly", "semu"]
     d_key, r_key = "trajectory.duration_s", "trajectory.range_deg"
     durations = sorted({num(r[d_key]) for r in rows})
@@ -383,7 +394,7 @@ def fig11(F):
             ax.set_xlabel("lift duration [s]")
             ax.set_ylabel("lift range dtheta [deg]")
             ax.set_title(f"{scheme}: {label}")
-    fig.suptitle("Figure 11: efficiency and tracking error of lifts over duration and range (c_SF = 1.1)")
+    fig.suptitle("Efficiency and tracking error of lifts over duration and range (c_SF = 1.1)")
     fig.tight_layout()
     F.save(fig, "fig11_surfaces.png",
            "Figure 11: heat maps of efficiency (top) and IAE (bottom, log color scale) over lift duration and "
@@ -391,12 +402,12 @@ def fig11(F):
 
 
 # ---------------------------------------------------------------- c_SF design curve
-def csf_curve(F):
-    if not F.have("csf_design", "csf_curve.csv"):
+def csf_curve(F, d):
+    if not have(d, "csf_curve.csv"):
         print("plot.py: no csf_design/, skipping the c_SF design curve")
         return
-    rows = read_csv(F.path("csf_design", "csf_curve.csv"))
-    meta = read_json(F.path("csf_design", "csf_curve.json"))
+    rows = read_csv(os.path.join(d, "csf_curve.csv"))
+    meta = read_json(os.path.join(d, "csf_curve.json"))
     found = [r for r in rows if r["chatter_free_in_range"] == "1"]
     missing = [r for r in rows if r["chatter_free_in_range"] != "1"]
     s_eps = [num(r["s_eps"]) for r in found]
@@ -432,14 +443,230 @@ def csf_curve(F):
            "free-strain scale s_eps (dashed: c_SF = 1 / s_eps), and the set's mean efficiency and IAE there.")
 
 
+# ---------------------------------------------------------------- any simulate run
+def simulate_runs(F, d):
+    summary = read_json(os.path.join(d, "summary.json"))
+    runs = summary["runs"]
+    names = {r["name"] for r in runs}
+    if any(n.endswith(("_csf", "_under_eps", "_corrected")) for n in names):
+        fig10(F, d)  # the Figure 10 layout (studies/fig10.json)
+        return
+    for first in range(0, len(runs), 4):
+        group = runs[first:first + 4]
+        fig, axes = plt.subplots(2, len(group), figsize=(6 * len(group), 7), sharex="col", squeeze=False)
+        for col, r in enumerate(group):
+            rows = read_csv(os.path.join(d, r["csv"]))
+            t = [num(x["t_s"]) for x in rows]
+            ax = axes[0][col]
+            ax.plot(t, [num(x["theta_des_deg"]) for x in rows], color="0.5", ls="--", lw=1, label="theta_des")
+            ax.plot(t, [num(x["theta_deg"]) for x in rows], color="k", lw=1, label="theta")
+            for tr in r["transitions"][:200]:
+                if tr["bundle"] == "plus":
+                    ax.axvline(tr["t_s"], color="tab:red", lw=0.4, alpha=0.4)
+            eff = "n/a" if r["efficiency"] is None else f"{r['efficiency']:.3f}"
+            ax.set_title(f"{r['name']} ({r['scheme']}): efficiency {eff}, IAE {r['IAE_rad_s']:.4g} rad s,\n"
+                         f"switches + {r['switches']['plus']}, chatter {'yes' if r['chatter'] else 'no'}", fontsize=9)
+            ax.set_ylabel("arm angle [deg]")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8, loc="best")
+            ax = axes[1][col]
+            for i, k in enumerate(sorted(k for k in rows[0] if k.startswith("P_plus_"))):
+                ax.plot(t, [num(x[k]) for x in rows], color=STATE_COLORS[i % len(STATE_COLORS)], lw=1.2,
+                        label=f"MU {i + 1}")
+            ax.set_xlabel("time t [s]")
+            ax.set_ylabel("+ bundle MU pressure [kPa]")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8, loc="best")
+        fig.suptitle("Closed-loop lifts (red: + bundle recruitment changes)")
+        fig.tight_layout()
+        F.save(fig, f"simulate_{first // 4 + 1}.png",
+               "Arm angle and theta_des (top) and + bundle MU pressures (bottom) of each run of the simulation; "
+               "red lines mark the + bundle's recruitment changes.")
+
+
+# ---------------------------------------------------------------- any sweep table
+SWEEP_METRICS = [("efficiency", "efficiency eta [-]", False), ("IAE_rad_s", "IAE [rad s]", True)]
+
+
+def sweep_table(F, d):
+    meta = read_json(os.path.join(d, "results.json"))
+    rows = read_csv(os.path.join(d, "results.csv"))
+    fields = meta["space"]["fields"]
+    numeric = [f for f in fields if all(_is_number(r[f]) for r in rows)]
+    categorical = [f for f in fields if f not in numeric]
+    if fields == ["trajectory.duration_s", "trajectory.range_deg", "scheme"] and meta["space"]["kind"] == "grid":
+        fig11(F, d)  # the Figure 11 layout
+        return
+    groups = sorted({tuple(r[c] for c in categorical) for r in rows})
+    label = lambda g: ", ".join(f"{c.split('.')[-1]}={v}" for c, v in zip(categorical, g)) or "all points"
+    if len(numeric) == 2 and meta["space"]["kind"] == "grid":
+        xk, yk = numeric
+        xs = sorted({num(r[xk]) for r in rows})
+        ys = sorted({num(r[yk]) for r in rows})
+        fig, axes = plt.subplots(2, len(groups), figsize=(5.5 * len(groups), 8.5), squeeze=False)
+        for row, (metric, mlabel, log) in enumerate(SWEEP_METRICS):
+            values = [num(r[metric]) for r in rows if not math.isnan(num(r[metric]))]
+            for col, g in enumerate(groups):
+                ax = axes[row][col]
+                cell = {(num(r[xk]), num(r[yk])): num(r[metric]) for r in rows
+                        if tuple(r[c] for c in categorical) == g}
+                z = [[cell.get((x, y), math.nan) for x in xs] for y in ys]
+                norm = LogNorm(vmin=max(min(values), 1e-12), vmax=max(values)) if log and values and min(values) > 0 \
+                    else None
+                mesh = ax.pcolormesh(xs, ys, z, shading="nearest", cmap="viridis", norm=norm)
+                fig.colorbar(mesh, ax=ax, label=mlabel)
+                if _log_spaced(xs):
+                    ax.set_xscale("log")
+                ax.set_xlabel(xk)
+                ax.set_ylabel(yk)
+                ax.set_title(f"{label(g)}: {mlabel}", fontsize=9)
+        fig.suptitle(f"Sweep over {xk} x {yk}")
+        caption = f"Heat maps of efficiency (top) and IAE (bottom) over {xk} x {yk}, one column per {label(())}."
+    else:
+        xs_fields = numeric or fields[:1]
+        fig, axes = plt.subplots(2, len(xs_fields), figsize=(6 * len(xs_fields), 8), squeeze=False)
+        for col, xk in enumerate(xs_fields):
+            for row, (metric, mlabel, log) in enumerate(SWEEP_METRICS):
+                ax = axes[row][col]
+                for i, g in enumerate(groups):
+                    sel = sorted(((num(r[xk]) if xk in numeric else r[xk], num(r[metric])) for r in rows
+                                  if tuple(r[c] for c in categorical) == g), key=lambda p: p[0])
+                    style = "o-" if len(numeric) == 1 else "o"
+                    ax.plot([p[0] for p in sel], [p[1] for p in sel], style, ms=3, lw=1,
+                            color=STATE_COLORS[i % len(STATE_COLORS)], label=label(g))
+                if xk in numeric and _log_spaced(sorted({num(r[xk]) for r in rows})):
+                    ax.set_xscale("log")
+                if log:
+                    ax.set_yscale("log")
+                ax.set_xlabel(xk)
+                ax.set_ylabel(mlabel)
+                ax.grid(alpha=0.3)
+                ax.legend(fontsize=8)
+        fig.suptitle("Sweep: efficiency and IAE against " + ", ".join(xs_fields))
+        caption = "Efficiency (top) and IAE (bottom) of every point of the sweep against " + ", ".join(xs_fields) + "."
+    fig.tight_layout()
+    F.save(fig, "sweep.png", caption)
+
+
+def _is_number(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def _log_spaced(values):
+    v = [x for x in values if x > 0]
+    return len(v) >= 3 and len(v) == len(values) and v[-1] / v[0] > 50
+
+
+# ---------------------------------------------------------------- tune history
+def tune_history(F, d):
+    meta = read_json(os.path.join(d, "tune.json"))
+    rows = read_csv(os.path.join(d, "history.csv"))
+    names = [v["name"] for v in meta["variables"]]
+    fig, axes = plt.subplots(1 + len(names), 1, figsize=(9, 2.4 * (1 + len(names))), sharex=True, squeeze=False)
+    k = [int(r["evaluation"]) for r in rows]
+    obj = [num(r["objective"]) for r in rows]
+    best = []
+    for x in obj:
+        best.append(x if not best or x < best[-1] else best[-1])
+    ax = axes[0][0]
+    ax.plot(k, obj, ".", ms=3, color="0.5", label="objective J")
+    ax.plot(k, best, "-", color="tab:blue", label="best so far")
+    ax.set_ylabel("objective J [-]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"{meta['algorithm']}: J {meta['start']['objective']:.4g} -> {meta['best']['objective']:.4g} "
+                 f"in {meta['evaluations']} evaluations ({meta['stop_reason']})", fontsize=9)
+    bounds = {v["name"]: v for v in meta["variables"]}
+    for i, n in enumerate(names):
+        ax = axes[i + 1][0]
+        ax.plot(k, [num(r[n]) for r in rows], ".", ms=3, color=STATE_COLORS[i % len(STATE_COLORS)])
+        for b in ("lower", "upper"):
+            ax.axhline(bounds[n][b], color="0.6", ls=":", lw=1)
+        ax.axhline(meta["best"]["point"][n], color="k", lw=0.8, label=f"best {meta['best']['point'][n]:.4g}")
+        ax.set_ylabel(n)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper right")
+    axes[-1][0].set_xlabel("evaluation")
+    fig.suptitle("Tuning history")
+    fig.tight_layout()
+    F.save(fig, "tune_history.png",
+           "Objective of every evaluation and the best so far (top); each tuned variable per evaluation, its "
+           "bounds (dotted) and the best point (solid).")
+
+
+# ---------------------------------------------------------------- kinds of folders
+# (name, detect(dir) -> bool, draw(F, dir)). A new kind of folder is one detector and one function.
+KINDS = [
+    ("reproduce", lambda d: have(d, "manifest.json"), None),  # every part below, in its subfolder
+    ("simulate", lambda d: have(d, "summary.json"), simulate_runs),
+    ("sweep", lambda d: have(d, "results.json") and have(d, "results.csv"), sweep_table),
+    ("tune", lambda d: have(d, "tune.json") and have(d, "history.csv"), tune_history),
+    ("tune-csf", lambda d: have(d, "csf_curve.json"), csf_curve),
+    ("control-map", lambda d: have(d, "control_map.json"), control_maps),
+    ("force-strain", lambda d: have(d, "force_strain.json"), force_strain),
+    ("sensitivity", lambda d: have(d, "sensitivity_grid.csv"), sensitivity),
+    ("fit", lambda d: any(f.endswith(".curves.csv") for f in os.listdir(d)), fit),
+]
+
+
+def register(name, detect, draw):
+    """For reports/plot_gsa.py, plot_uq.py, ...: a new kind of folder."""
+    KINDS.insert(len(KINDS), (name, detect, draw))
+
+
+def load_extensions():
+    here = os.path.dirname(os.path.abspath(__file__))
+    sys.path.insert(0, here)
+    for module in ("plot_gsa", "plot_uq"):
+        if os.path.exists(os.path.join(here, module + ".py")):
+            __import__(module).register(register)
+
+
+def kinds_of(d):
+    return [(name, draw) for name, detect, draw in KINDS if detect(d)]
+
+
+def draw_folder(F, d, depth=0):
+    found = kinds_of(d)
+    drawn = 0
+    for name, draw in found:
+        if draw is None:  # a reproduce folder: its parts are subfolders
+            for sub in sorted(os.listdir(d)):
+                if os.path.isdir(os.path.join(d, sub)) and sub != "figures" and depth < 2:
+                    drawn += draw_folder(F, os.path.join(d, sub), depth + 1)
+            continue
+        print(f"plot.py: {d}: {name}")
+        draw(F, d)
+        drawn += 1
+        break  # one kind per folder (the first that fits)
+    return drawn
+
+
 def main(argv):
-    out_dir = argv[1] if len(argv) > 1 else "reports/out"
-    if not os.path.exists(os.path.join(out_dir, "manifest.json")):
-        sys.stderr.write(f"plot.py: {out_dir}/manifest.json not found; run `famvr reproduce --out {out_dir}` first\n")
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("dir", nargs="?", default="reports/out", help="a famvr output folder")
+    parser.add_argument("--format", default="", help="extra formats besides PNG, e.g. pdf,svg")
+    args = parser.parse_args(argv[1:])
+    formats = ["png"] + [f for f in args.format.replace(" ", "").split(",") if f and f != "png"]
+    for f in formats:
+        if f not in ("png", "pdf", "svg"):
+            sys.stderr.write(f"plot.py: error: unknown format {f!r} (png, pdf, svg)\n")
+            return 2
+    if not os.path.isdir(args.dir):
+        sys.stderr.write(f"plot.py: error: {args.dir} is not a folder\n")
         return 2
-    F = Figures(out_dir)
-    for step in (fit, sensitivity, control_maps, force_strain, fig10, fig11, csf_curve):
-        step(F)
+    load_extensions()
+    F = Figures(args.dir, formats)
+    if draw_folder(F, args.dir) == 0:
+        sys.stderr.write(f"plot.py: error: {args.dir} holds no famvr output that plot.py knows "
+                         f"(kinds: {', '.join(k[0] for k in KINDS)})\n")
+        return 2
     F.write_index()
     return 0
 

@@ -90,6 +90,74 @@ def efficiency_gain(rows):
     return out
 
 
+def median(values):
+    v = sorted(values)
+    if not v:
+        return math.nan
+    mid = len(v) // 2
+    return v[mid] if len(v) % 2 else 0.5 * (v[mid - 1] + v[mid])
+
+
+def misleading_numbers(R):
+    """Where a number of this report could mislead, measured on the files (REPORT.md section)."""
+    notes = []
+    if R.have("fig11", "results.csv"):
+        rows = read_csv(R.p("fig11", "results.csv"))
+        key = lambda r: (r["trajectory.duration_s"], r["trajectory.range_deg"])
+        by = {(r["scheme"], key(r)): r for r in rows}
+        eta = lambda r: float(r["efficiency"]) if r["efficiency"] not in ("", "nan") else math.nan
+        pairs = [(eta(by[("batch", k)]), eta(by[("orderly", k)])) for (s, k) in by if s == "batch"
+                 and ("orderly", k) in by]
+        rel = [abs(b - o) / o for b, o in pairs if o > 0 and not math.isnan(b) and not math.isnan(o)]
+        batch = [r for r in rows if r["scheme"] == "batch"]
+        one_mu = [r for r in batch if r.get("max_units_plus") == "1"]
+        gains_one, gains_more = [], []
+        for r in batch:
+            base = by.get(("semu", key(r)))
+            if base is None or not eta(base) > 0 or math.isnan(eta(r)):
+                continue
+            (gains_one if r.get("max_units_plus") == "1" else gains_more).append(eta(r) / eta(base))
+        if rel and batch:
+            notes.append(
+                f"**Figure 11, batch vs orderly.** The two recruitment schemes are nearly identical on this grid: the "
+                f"median relative difference of their efficiencies is {100 * median(rel):.2g} % (largest "
+                f"{100 * max(rel):.2g} %). Read the two surfaces as one result, not as a comparison of the schemes.")
+            notes.append(
+                f"**Figure 11, the gain over the SEMU.** {len(one_mu)} of {len(batch)} batch lifts never recruit more "
+                f"than one MU of the + bundle (`max_units_plus` = 1); there recruitment is simply a smaller actuator "
+                f"(one MU instead of the SEMU's N-fold volume), and its median gain over the SEMU is "
+                f"{median(gains_one):.2f}x. On the {len(gains_more)} lifts that recruit more MUs the median gain is "
+                f"{median(gains_more):.2f}x. The overall \"about 3x\" comes mostly from the one-MU lifts, i.e. from "
+                f"the grid's many light lifts, not from recruitment transitions.")
+    if R.have("fig10", "summary.json"):
+        runs = {r["name"]: r for r in read_json(R.p("fig10", "summary.json"))["runs"]}
+        for scheme in ("batch", "orderly"):
+            chat, ok = runs.get(f"{scheme}_under_eps"), runs.get(f"{scheme}_csf")
+            if chat and ok and chat["chatter"] and chat["efficiency"] is not None and ok["efficiency"] is not None:
+                higher = chat["efficiency"] > ok["efficiency"]
+                notes.append(
+                    f"**Chatter and efficiency ({scheme}).** The chattering run {chat['name']} has efficiency "
+                    f"{chat['efficiency']:.3f} against {ok['efficiency']:.3f} for {ok['name']} (c_SF = 1.1)"
+                    + (" — it looks *more* efficient" if higher else "") +
+                    f". Venting is free in E6 (only inflow at P_sys is charged), so the {chat['reversals']['plus']} "
+                    f"reversals of the + bundle cost almost nothing in E_in, while the jerks they cause are invisible "
+                    f"in eta. Judge chatter by the reversal count and the chatter flag, not by efficiency.")
+        marks, others = [], []
+        for name, r in runs.items():
+            plus = [t for t in r["transitions"] if t["bundle"] == "plus"]
+            second = next((t for t in plus if t["from"] == 2 and t["to"] == 3), None)
+            if second is not None:
+                marks.append(f"{name} {second['t_s']:.2f} s")
+            if len(plus) >= 2 and (plus[1]["from"], plus[1]["to"]) != (2, 3):
+                others.append(f"{name}: {plus[1]['from']} -> {plus[1]['to']} at {plus[1]['t_s']:.2f} s")
+        if marks:
+            notes.append(
+                "**Figure 10 insets.** Each inset is centred on the second recruitment transition, the + bundle's "
+                "first change 2 -> 3 (" + ", ".join(marks) + "), not on its second state change"
+                + (", which is a chatter reversal in " + "; ".join(others) if others else "") + ".")
+    return notes
+
+
 def main(argv):
     out_dir = argv[1] if len(argv) > 1 else "reports/out"
     manifest_path = os.path.join(out_dir, "manifest.json")
@@ -217,6 +285,14 @@ def main(argv):
                                    f"{iaes[len(iaes) // 2]:.4g}", sum(r["chatter"] in ("1", "true") for r in sel)))
         R.table(["scheme", "lifts", "median efficiency", "median IAE [rad s]", "chattering lifts"], per_scheme)
         R.figure("fig11_surfaces.png")
+
+    notes = misleading_numbers(R)
+    if notes:
+        R.add("## Where a number could mislead")
+        R.add("")
+        for n in notes:
+            R.add("- " + n)
+        R.add("")
 
     if R.have("csf_design", "csf_curve.json"):
         R.add("## c_SF design curve")

@@ -2,7 +2,6 @@
 # commands share (command_runs.h) and the output writers. May use every other room.
 add_library(famvr_cli_common cli_common.cpp)
 target_link_libraries(famvr_cli_common PUBLIC famvr_io CLI11::CLI11)
-target_compile_definitions(famvr_cli_common PRIVATE FAMVR_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(famvr
   main.cpp
@@ -21,10 +20,9 @@ add_executable(famvr
   cmd_tune.cpp
   cmd_tune_csf.cpp
   cmd_reproduce.cpp
+  cmd_rerun.cpp
+  cmd_plot.cpp
 )
 target_link_libraries(famvr PRIVATE famvr_cli_common famvr_maps famvr_fitting famvr_sweep famvr_tuning famvr_distributed famvr_common)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
-# famvr reproduce: the commit for its manifest and the study files it runs (studies/fig10.json, ...).
-set_source_files_properties(cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS
-  "FAMVR_GIT_COMMIT=\"${FAMVR_GIT_COMMIT}\";FAMVR_STUDIES_DIR=\"${PROJECT_SOURCE_DIR}/studies\"")
 set_target_properties(famvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

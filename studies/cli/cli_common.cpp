@@ -1,18 +1,15 @@
 #include "studies/cli/cli_common.h"
 
 #include "core/recruitment.h"
+#include "studies/io/install_paths.h"
 
 #include <cmath>
 #include <iostream>
 #include <sstream>
 
-#ifndef FAMVR_DATA_DIR
-#define FAMVR_DATA_DIR "data"
-#endif
-
 namespace famvr::cli {
 
-std::string DataPath(const std::string& file_name) { return std::string(FAMVR_DATA_DIR) + "/" + file_name; }
+std::string DataPath(const std::string& file_name) { return DataDirectoryOrHint() + "/" + file_name; }
 
 namespace {
 CLI::Validator NumberCheck(std::string description, std::function<bool(double)> ok) {
@@ -39,9 +36,15 @@ std::string Text(double x) {
 }
 }  // namespace
 
-CLI::Validator Finite() { return NumberCheck("finite", [](double) { return true; }); }
-CLI::Validator AtLeast(double lo) { return NumberCheck(">= " + Text(lo), [lo](double x) { return x >= lo; }); }
-CLI::Validator GreaterThan(double lo) { return NumberCheck("> " + Text(lo), [lo](double x) { return x > lo; }); }
+CLI::Validator Finite() {
+  return NumberCheck("finite", [](double) { return true; });
+}
+CLI::Validator AtLeast(double lo) {
+  return NumberCheck(">= " + Text(lo), [lo](double x) { return x >= lo; });
+}
+CLI::Validator GreaterThan(double lo) {
+  return NumberCheck("> " + Text(lo), [lo](double x) { return x > lo; });
+}
 CLI::Validator Between(double lo, double hi) {
   return NumberCheck("between " + Text(lo) + " and " + Text(hi) + " (exclusive)",
                      [lo, hi](double x) { return x > lo && x < hi; });

@@ -12,6 +12,7 @@
 #include "studies/cli/study_output.h"
 #include "studies/cli/transition_output.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/provenance.h"
 #include "studies/maps/control_map.h"
 
 namespace famvr::cli {
@@ -47,15 +48,17 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& o) {
     j["F_tot_max_N"] = c.control_signal_n.back();
     json_curves.push_back(j);
   }
-  const nlohmann::json out = {{"inputs",
-                               {{"strain", o.strain},
-                                {"psys_Pa", p_sys},
-                                {"units", o.units},
-                                {"c_SF", o.c_SF},
-                                {"points", o.points},
-                                {"range_factor", o.range_factor},
-                                {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
-                              {"curves", json_curves}};
+  nlohmann::json out = {{"inputs",
+                         {{"strain", o.strain},
+                          {"psys_Pa", p_sys},
+                          {"units", o.units},
+                          {"c_SF", o.c_SF},
+                          {"points", o.points},
+                          {"range_factor", o.range_factor},
+                          {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
+                        {"curves", json_curves}};
+  out["provenance"] =
+      Provenance(out["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
   const std::string csv_path = WriteOutput(o.out_dir, "control_map.csv", csv.str());
   const std::string json_path = WriteJsonOutput(o.out_dir, "control_map.json", out);
   return {{"csv", csv_path}, {"json", json_path}, {"curves", curves.size()}, {"points_per_curve", o.points}};

@@ -15,6 +15,7 @@
 #include "studies/io/actuator_file.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 
 namespace famvr::cli {
 
@@ -112,6 +113,7 @@ nlohmann::json RunFit(const FitCommandOptions& o) {
   }
 
   const CharacterizationData data = ReadCharacterizationCsv(o.data_file);
+  for (const std::string& w : data.warnings) std::cerr << "famvr: warning: " << w << "\n";
   std::optional<ActuatorData> base;
   if (o.actuator_file) base = LoadActuatorFile(*o.actuator_file);
   const ActuatorGeometry geometry =
@@ -169,6 +171,17 @@ nlohmann::json RunFit(const FitCommandOptions& o) {
     out["pressure_range_Pa"] = {lo, hi};
   }
 
+  out["provenance"] = Provenance(
+      {{"force_order", o.force_order},
+       {"strain_order", o.strain_order},
+       {"strain_model", o.strain_model},
+       {"loss", o.loss},
+       {"loss_scale", o.loss_scale ? nlohmann::json(*o.loss_scale) : nlohmann::json()},
+       {"with_constant", o.with_constant},
+       {"base_actuator", base ? ActuatorToJson(*base) : nlohmann::json()}},
+      o.actuator_file ? nlohmann::json{{"--data", ProvenanceTextFile(o.data_file)},
+                                       {"--actuator", ProvenanceJsonFile(*o.actuator_file, ActuatorToJson(*base))}}
+                      : nlohmann::json{{"--data", ProvenanceTextFile(o.data_file)}});
   const std::string curves_file = SiblingPath(o.out_file, "curves.csv");
   const std::string residuals_file = SiblingPath(o.out_file, "residuals.csv");
   const std::string curves = CurvesCsv(summary, geometry);

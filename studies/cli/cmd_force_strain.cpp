@@ -12,6 +12,7 @@
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/provenance.h"
 #include "studies/maps/force_strain.h"
 
 namespace famvr::cli {
@@ -76,15 +77,17 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& o) {
   }
   nlohmann::json scenarios = nlohmann::json::array();
   for (ModelScenario s : options.scenarios) scenarios.push_back(std::string(ScenarioKey(s)));
-  const nlohmann::json out = {{"inputs",
-                               {{"psys_Pa", p_sys},
-                                {"units", o.units},
-                                {"c_SF", o.c_SF},
-                                {"strain_points", o.strain_points},
-                                {"strain_max", data.actuator.FreeStrain(p_sys)},
-                                {"scenarios", scenarios},
-                                {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
-                              {"curves", json_curves}};
+  nlohmann::json out = {{"inputs",
+                         {{"psys_Pa", p_sys},
+                          {"units", o.units},
+                          {"c_SF", o.c_SF},
+                          {"strain_points", o.strain_points},
+                          {"strain_max", data.actuator.FreeStrain(p_sys)},
+                          {"scenarios", scenarios},
+                          {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
+                        {"curves", json_curves}};
+  out["provenance"] =
+      Provenance(out["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
   nlohmann::json printed = {
       {"states_csv", WriteOutput(o.out_dir, "force_strain_states.csv", states_csv.str())},
       {"boundaries_csv", WriteOutput(o.out_dir, "force_strain_boundaries.csv", boundaries_csv.str())},

@@ -7,6 +7,7 @@
 
 #include "studies/cli/commands.h"
 #include "studies/io/input_error.h"
+#include "studies/io/provenance.h"
 #include "studies/sweep/sweep_results.h"
 
 namespace famvr::cli {
@@ -28,7 +29,12 @@ void RunMerge(const MergeOptions& o) {
     }
     parts.push_back(ReadSweepTable(dir));
   }
-  const SweepTable merged = MergeSweepTables(parts, o.inputs);
+  SweepTable merged = MergeSweepTables(parts, o.inputs);
+  merged.provenance = Provenance({{"parts", [&parts] {
+                                     nlohmann::json p = nlohmann::json::array();
+                                     for (const SweepTable& t : parts) p.push_back(t.provenance);
+                                     return p;
+                                   }()}});
   WriteSweepTable(merged, o.out_dir);
   std::cerr << "merge: " << parts.size() << " parts, " << merged.rows.size() << " points of study " << merged.study_id
             << " -> " << o.out_dir << "/results.csv, " << o.out_dir << "/results.json\n";

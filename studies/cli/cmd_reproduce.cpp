@@ -29,16 +29,11 @@
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
+#include "studies/io/install_paths.h"
 #include "studies/io/json_fields.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/simulation_sweep.h"
-
-#ifndef FAMVR_GIT_COMMIT
-#define FAMVR_GIT_COMMIT "unknown"
-#endif
-#ifndef FAMVR_STUDIES_DIR
-#define FAMVR_STUDIES_DIR "studies"
-#endif
 
 namespace famvr::cli {
 
@@ -52,9 +47,9 @@ struct ReproduceOptions {
   std::string actuator_file = DefaultActuatorFile();
   std::string arm_file = DefaultArmFile();
   std::string characterization_file = DataPath("latex_characterization.csv");
-  std::string fig10_study = std::string(FAMVR_STUDIES_DIR) + "/fig10.json";
-  std::string fig11_study = std::string(FAMVR_STUDIES_DIR) + "/fig11.json";
-  std::string csf_study = std::string(FAMVR_STUDIES_DIR) + "/tune_csf.json";
+  std::string fig10_study = StudiesDirectoryOrHint() + "/fig10.json";
+  std::string fig11_study = StudiesDirectoryOrHint() + "/fig11.json";
+  std::string csf_study = StudiesDirectoryOrHint() + "/tune_csf.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
@@ -245,9 +240,10 @@ PartOutput RunCsfPart(const ReproduceOptions& o, const std::string& dir) {
 
 std::vector<Part> MakeParts(const ReproduceOptions& o) {
   std::vector<Part> parts;
-  parts.push_back({"anchors", "docs/model.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
-                     return RunAnchors(o, dir);
-                   }});
+  parts.push_back(
+      {"anchors", "docs/model.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
+         return RunAnchors(o, dir);
+       }});
 
   FitCommandOptions fit;
   fit.data_file = o.characterization_file;
@@ -355,8 +351,9 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"csf_study", InputRecord(o.csf_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
-  nlohmann::json manifest = {{"famvr_version", FAMVR_VERSION},
-                             {"git_commit", FAMVR_GIT_COMMIT},
+  nlohmann::json manifest = {{"famvr_version", FamvrVersion()},
+                             {"git_commit", FamvrGitCommit()},
+                             {"provenance", Provenance(inputs)},
                              {"quick", o.quick},
                              {"out_dir", o.out_dir},
                              {"inputs", inputs},

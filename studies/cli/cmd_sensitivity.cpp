@@ -13,6 +13,7 @@
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/provenance.h"
 #include "studies/maps/sensitivity.h"
 
 namespace famvr::cli {
@@ -145,9 +146,13 @@ nlohmann::json RunSensitivity(const SensitivityCliOptions& o) {
                                   {"worst_pressure_Pa", result.worst_pressure_pa},
                                   {"worst_strain", result.worst_strain}};
   const std::string csv_path = WriteOutput(o.out_dir, "sensitivity_grid.csv", csv.str());
-  const std::string json_path =
-      WriteJsonOutput(o.out_dir, "sensitivity_grid.json",
-                      {{"inputs", inputs}, {"summary", summary}, {"field_units", FieldUnits()}, {"points", points}});
+  const std::string json_path = WriteJsonOutput(
+      o.out_dir, "sensitivity_grid.json",
+      {{"inputs", inputs},
+       {"provenance", Provenance(inputs, {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}})},
+       {"summary", summary},
+       {"field_units", FieldUnits()},
+       {"points", points}});
   nlohmann::json printed = summary;
   printed["csv"] = csv_path;
   printed["json"] = json_path;

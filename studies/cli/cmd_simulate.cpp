@@ -17,6 +17,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/point_evaluation.h"
 
@@ -129,14 +130,19 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
   }
   // Validate every run before simulating any, so a bad run fails fast.
   std::vector<SimulationConfig> configs;
+  nlohmann::json resolved_runs = nlohmann::json::array();  // the runs after overrides, for the provenance
   for (StudyRun& run : runs) {
     ApplyOverrides(o, run.spec);
+    resolved_runs.push_back(run.spec);
     configs.push_back(ParseSimulationConfig(run.spec, o.study_file + " run " + run.name));
   }
   EnsureDirectory(o.out_dir);
 
   nlohmann::ordered_json summary = {
-      {"study", o.study_file}, {"every", o.every}, {"runs", nlohmann::ordered_json::array()}};
+      {"study", o.study_file},
+      {"every", o.every},
+      {"provenance", Provenance({{"runs", resolved_runs}}, {{"--study", ProvenanceJsonFile(o.study_file, study)}})},
+      {"runs", nlohmann::ordered_json::array()}};
   for (size_t i = 0; i < runs.size(); ++i) {
     const std::string& name = runs[i].name;
     const SimulationConfig& config = configs[i];

@@ -11,6 +11,7 @@
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/sweep/simulation_sweep.h"
 
 namespace famvr::cli {
@@ -35,6 +36,8 @@ void RunSweepCommand(const SweepCommandOptions& o) {
   options.resume = o.resume;
   options.shard = ParseSweepShard(o.shard);
   options.progress_terminal = ProgressReporter::StderrIsTerminal();
+  options.provenance =
+      Provenance({{"study", study.resolved}}, {{"--study", ProvenanceJsonFile(o.study_file, study.resolved)}});
 
   // Points whose trajectory the arm cannot hold statically at P_sys (the lift is
   // still simulated; the bundle saturates): one warning for the whole sweep.

@@ -13,6 +13,7 @@
 #include "studies/cli/study_output.h"
 #include "studies/cli/transition_output.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/provenance.h"
 #include "studies/maps/transition_map.h"
 
 namespace famvr::cli {
@@ -74,6 +75,9 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
                         {"relative_jump_tolerance", options.relative_tolerance},
                         {"actuator", actuator},
                         {"rows", json_rows}};
+  out["provenance"] = Provenance(
+      {{"strain", o.strain}, {"psys_Pa", p_sys}, {"units", o.units}, {"c_SF", o.c_SF}, {"actuator", actuator}},
+      {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
   nlohmann::json printed = {{"json", WriteJsonOutput(o.out_dir, "transition_map.json", out)},
                             {"csv", WriteOutput(o.out_dir, "transition_map.csv", csv.str())}};
 

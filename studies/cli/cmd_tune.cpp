@@ -13,6 +13,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/sweep_driver.h"
 #include "studies/tuning/tuning.h"
@@ -43,6 +44,20 @@ nlohmann::ordered_json EvaluationJson(const TuneSummary& s, const TuneEvaluation
   nlohmann::ordered_json point = nlohmann::ordered_json::object();
   for (size_t i = 0; i < s.variables.size(); ++i) point[s.variables[i].name] = e.x[i];
   return {{"point", point}, {"objective", e.objective}, {"training", MetricsJson(e.training)}};
+}
+
+/// The variables of the best point that lie on a bound of their range (within 1e-6 of the range's
+/// width): [{"name", "bound": "lower"|"upper", "value"}].
+nlohmann::ordered_json BestOnBoundJson(const TuneSummary& s) {
+  nlohmann::ordered_json on_bound = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < s.variables.size(); ++i) {
+    const TuneVariable& v = s.variables[i];
+    const double x = s.best.x[i], tolerance = 1e-6 * (v.upper - v.lower);
+    if (x <= v.lower + tolerance || x >= v.upper - tolerance) {
+      on_bound.push_back({{"name", v.name}, {"bound", x <= v.lower + tolerance ? "lower" : "upper"}, {"value", x}});
+    }
+  }
+  return on_bound;
 }
 
 std::string Number(double x) { return std::isfinite(x) ? FormatNumber(x) : "nan"; }
@@ -87,6 +102,7 @@ void RunTune(const TuneCommandOptions& c) {
   const MinimizerOptions& m = options.minimizer;
   nlohmann::ordered_json out = {
       {"study", c.study_file},
+      {"provenance", Provenance({{"study", study}}, {{"--study", ProvenanceJsonFile(c.study_file, study)}})},
       {"algorithm", s.algorithm},
       {"local_algorithm", m.local_algorithm},
       {"starts", m.starts},
@@ -104,6 +120,7 @@ void RunTune(const TuneCommandOptions& c) {
       {"variables", variables},
       {"start", EvaluationJson(s, s.start)},
       {"best", EvaluationJson(s, s.best)},
+      {"best_on_bound", BestOnBoundJson(s)},
       {"evaluations", s.evaluations},
       {"simulations", s.simulations},
       {"stop_reason", s.stop_reason},
@@ -118,6 +135,11 @@ void RunTune(const TuneCommandOptions& c) {
       {"history", "history.csv"}};
   if (root) WriteFileAtomically(c.out_dir + "/history.csv", HistoryCsv(s));
   if (root) WriteFileAtomically(c.out_dir + "/tune.json", out.dump(2) + "\n");
+  for (const auto& b : out["best_on_bound"]) {
+    log << "famvr: warning: tune: the best point lies on the " << b["bound"].get<std::string>() << " bound of "
+        << b["name"].get<std::string>() << " (" << b["name"].get<std::string>() << " = " << b["value"].dump()
+        << "): the optimum may lie beyond it; widen that bound and tune again\n";
+  }
   log << "famvr: " << s.BriefReport() << "\n";
   log << "famvr: tune: wrote " << c.out_dir << "/tune.json and " << c.out_dir << "/history.csv\n";
 }

@@ -13,6 +13,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/sweep_driver.h"
 #include "studies/tuning/csf_curve.h"
@@ -73,6 +74,7 @@ nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
   }
   const nlohmann::ordered_json out = {
       {"study", c.study_file},
+      {"provenance", Provenance({{"study", study}}, {{"--study", ProvenanceJsonFile(c.study_file, study)}})},
       {"method",
        "bisection on c_SF assuming chatter is monotone in c_SF over the range (chatter-free at c implies chatter-free "
        "above c); required_c_SF is a verified chatter-free value within tolerance of the threshold"},

@@ -18,5 +18,7 @@ void RegisterReproduceCommand(CLI::App& app);
 void RegisterSweepCommand(CLI::App& app);
 void RegisterTuneCommand(CLI::App& app);
 void RegisterTuneCsfCommand(CLI::App& app);
+void RegisterRerunCommand(CLI::App& app);
+void RegisterPlotCommand(CLI::App& app);
 
 }  // namespace famvr::cli

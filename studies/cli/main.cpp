@@ -8,9 +8,11 @@
 #include "studies/cli/commands.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
+#include "studies/io/provenance.h"
 
 int main(int argc, char** argv) {
   // MPI only when started by mpirun / srun; a plain run is one process (issue 9).
+  famvr::SetCommandLine(argc, argv);  // before MPI may rewrite argv: every output records it
   const famvr::MpiSessionGuard mpi(&argc, &argv);
   CLI::App app{
       "famvr: parametric studies and sensitivity analysis of variable-recruitment\n"
@@ -32,9 +34,13 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterTuneCommand(app);
   famvr::cli::RegisterTuneCsfCommand(app);
   famvr::cli::RegisterReproduceCommand(app);
+  famvr::cli::RegisterRerunCommand(app);
+  famvr::cli::RegisterPlotCommand(app);
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own exit code (famvr rerun: 3 = does not match)
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     famvr::RootLog() << "famvr: error: " << e.what() << "\n(run 'famvr --help' for usage)\n";

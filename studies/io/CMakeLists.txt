@@ -7,7 +7,12 @@ add_library(famvr_io
   atomic_file.cpp
   json_path.cpp
   study_file.cpp
+  install_paths.cpp
+  provenance.cpp
 )
 target_link_libraries(famvr_io PUBLIC famvr_core nlohmann_json::nlohmann_json)
-# Study files default to the project's data/ files (data/latex_fam.json, data/arm.json).
-set_source_files_properties(study_file.cpp PROPERTIES COMPILE_DEFINITIONS FAMVR_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+# provenance.cpp: the generated famvr_build_info.h (version, git commit of the build).
+add_dependencies(famvr_io famvr_build_info)
+set_source_files_properties(provenance.cpp PROPERTIES INCLUDE_DIRECTORIES ${PROJECT_BINARY_DIR}/generated
+                            OBJECT_DEPENDS ${FAMVR_BUILD_INFO_HEADER})
+# Study files default to the shipped data/ files, found at run time (install_paths.h).

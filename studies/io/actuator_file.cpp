@@ -61,7 +61,8 @@ FitCurve ParseFitCurve(const FieldReader& fit) {
     return FitCurve::Polynomial(c);
   }
   if (model == "log") {
-    if (c.size() != 2) fit.Fail("coefficients", "the log model needs [c1, c2], got " + std::to_string(c.size()) + " values");
+    if (c.size() != 2)
+      fit.Fail("coefficients", "the log model needs [c1, c2], got " + std::to_string(c.size()) + " values");
     if (!(c[1] > 0.0)) fit.Fail("coefficients", "the log model needs c2 > 0, got " + JsonValueText(c[1]));
     return FitCurve::Logarithmic(c[0], c[1]);
   }
@@ -104,11 +105,12 @@ void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bo
 
 ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file) {
   const FieldReader top(j, file);
-  top.RejectUnknownKeys(
-      {"name", "source", "l0_m", "r0_m", "alpha0_deg", "pressure_range_Pa", "blocked_force", "free_strain"});
+  top.RejectUnknownKeys({"name", "source", "description", "provenance", "l0_m", "r0_m", "alpha0_deg",
+                         "pressure_range_Pa", "blocked_force", "free_strain"});
   ActuatorData data;
   data.name = top.String("name");
   data.source = top.String("source");
+  if (top.Has("description")) data.description = top.String("description");
 
   ActuatorGeometry g;
   g.l0_m = top.PositiveNumber("l0_m");
@@ -116,7 +118,8 @@ ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file)
   g.alpha0_rad = top.NumberInRange("alpha0_deg", 0.0, kMagicAngleDeg) * std::numbers::pi / 180.0;
 
   const std::vector<double> range = top.NumberArray("pressure_range_Pa");
-  if (range.size() != 2) top.Fail("pressure_range_Pa", "expected [lo, hi], got " + JsonValueText(top.Get("pressure_range_Pa")));
+  if (range.size() != 2)
+    top.Fail("pressure_range_Pa", "expected [lo, hi], got " + JsonValueText(top.Get("pressure_range_Pa")));
   if (!(range[0] >= 0.0 && range[1] > range[0])) {
     top.Fail("pressure_range_Pa", "expected 0 <= lo < hi, got " + JsonValueText(top.Get("pressure_range_Pa")));
   }
@@ -139,6 +142,7 @@ nlohmann::json ActuatorToJson(const ActuatorData& data) {
   nlohmann::json j;
   j["name"] = data.name;
   j["source"] = data.source;
+  if (!data.description.empty()) j["description"] = data.description;
   j["l0_m"] = g.l0_m;
   j["r0_m"] = g.r0_m;
   j["alpha0_deg"] = g.alpha0_rad * 180.0 / std::numbers::pi;

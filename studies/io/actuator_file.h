@@ -1,6 +1,6 @@
 #pragma once
 // Actuator files (data/latex_fam.json): geometry of Table 1 and the fits of
-// MODEL.md section 3, validated on load.
+// docs/model.md section 3, validated on load.
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,6 +13,7 @@ namespace famvr {
 struct ActuatorData {
   std::string name;
   std::string source;
+  std::string description;  ///< optional: what the file is (kept on output when set)
   Actuator actuator;
   double pressure_min_pa = 0.0;  ///< valid range of the fits
   double pressure_max_pa = 0.0;

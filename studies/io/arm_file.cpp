@@ -6,11 +6,12 @@ namespace famvr {
 
 ArmData ParseArmJson(const nlohmann::json& j, const std::string& file) {
   const FieldReader top(j, file);
-  top.RejectUnknownKeys({"name", "source", "r_pulley_m", "m_pulley_kg", "m_arm_kg", "L_arm_m", "M_ext_kg",
-                         "b_damping_N_s_per_m", "g_m_per_s2", "P_sys_Pa", "units_per_bundle", "gains"});
+  top.RejectUnknownKeys({"name", "source", "description", "r_pulley_m", "m_pulley_kg", "m_arm_kg", "L_arm_m",
+                         "M_ext_kg", "b_damping_N_s_per_m", "g_m_per_s2", "P_sys_Pa", "units_per_bundle", "gains"});
   ArmData data;
   data.name = top.String("name");
   data.source = top.String("source");
+  if (top.Has("description")) data.description = top.String("description");
   ArmParameters& a = data.arm;
   a.r_pulley_m = top.PositiveNumber("r_pulley_m");
   a.m_pulley_kg = top.NonNegativeNumber("m_pulley_kg");
@@ -35,21 +36,23 @@ ArmData LoadArmFile(const std::string& path) { return ParseArmJson(ReadJsonFile(
 
 nlohmann::json ArmToJson(const ArmData& data) {
   const ArmParameters& a = data.arm;
-  return {{"name", data.name},
-          {"source", data.source},
-          {"r_pulley_m", a.r_pulley_m},
-          {"m_pulley_kg", a.m_pulley_kg},
-          {"m_arm_kg", a.m_arm_kg},
-          {"L_arm_m", a.L_arm_m},
-          {"M_ext_kg", a.M_ext_kg},
-          {"b_damping_N_s_per_m", a.b_damping_N_s_per_m},
-          {"g_m_per_s2", a.g_m_per_s2},
-          {"P_sys_Pa", a.P_sys_Pa},
-          {"units_per_bundle", a.units_per_bundle},
-          {"gains",
-           {{"KP_N_per_rad", data.gains.KP_N_per_rad},
-            {"KI_N_per_rad_s", data.gains.KI_N_per_rad_s},
-            {"KD_N_s_per_rad", data.gains.KD_N_s_per_rad}}}};
+  nlohmann::json j = {{"name", data.name},
+                      {"source", data.source},
+                      {"r_pulley_m", a.r_pulley_m},
+                      {"m_pulley_kg", a.m_pulley_kg},
+                      {"m_arm_kg", a.m_arm_kg},
+                      {"L_arm_m", a.L_arm_m},
+                      {"M_ext_kg", a.M_ext_kg},
+                      {"b_damping_N_s_per_m", a.b_damping_N_s_per_m},
+                      {"g_m_per_s2", a.g_m_per_s2},
+                      {"P_sys_Pa", a.P_sys_Pa},
+                      {"units_per_bundle", a.units_per_bundle},
+                      {"gains",
+                       {{"KP_N_per_rad", data.gains.KP_N_per_rad},
+                        {"KI_N_per_rad_s", data.gains.KI_N_per_rad_s},
+                        {"KD_N_s_per_rad", data.gains.KD_N_s_per_rad}}}};
+  if (!data.description.empty()) j["description"] = data.description;
+  return j;
 }
 
 }  // namespace famvr

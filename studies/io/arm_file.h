@@ -13,6 +13,7 @@ namespace famvr {
 struct ArmData {
   std::string name;
   std::string source;
+  std::string description;  ///< optional: what the file is (kept on output when set)
   ArmParameters arm;
   PidGains gains;
 };

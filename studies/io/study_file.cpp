@@ -8,6 +8,7 @@
 
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
+#include "studies/io/install_paths.h"
 #include "studies/io/json_fields.h"
 
 namespace famvr {
@@ -27,7 +28,7 @@ std::string ResolvePath(const std::string& reference, const std::string& study_p
   return (dir / p).lexically_normal().string();
 }
 
-std::string DefaultDataFile(const char* name) { return std::string(FAMVR_DATA_DIR) + "/" + name; }
+std::string DefaultDataFile(const char* name) { return DataDirectory() + "/" + name; }
 
 /// Resolves one "actuator" / "arm" value (see ResolveStudyReferences).
 nlohmann::json ResolveReference(const nlohmann::json& value, const std::string& study_path, const std::string& field) {

@@ -32,6 +32,7 @@ SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_st
   SimulationSweepStudy study;
   study.file = file;
   study.base = resolved_study;
+  study.resolved = resolved_study;
   study.base.erase("space");
   // The base alone must be a valid study (the values of the space replace its fields).
   try {

@@ -32,6 +32,8 @@ struct SimulationSweepStudy {
   /// provenance paths of the actuator and arm files, so the same study run
   /// from another folder (another relative path) resumes and merges.
   std::string study_id;
+  /// The resolved study with its space, as read (for the provenance of the results).
+  nlohmann::json resolved;
 };
 
 /// Reads, resolves (ResolveStudyReferences) and validates a sweep study.

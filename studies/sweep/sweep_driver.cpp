@@ -206,6 +206,7 @@ SweepResult RunSweep(const SweepOptions& options) {
     SweepTable& table = result.table;
     table.study_id = options.study_id;
     table.study_file = options.study_file;
+    table.provenance = options.provenance;
     table.kind = space.kind;
     table.shape = space.shape;
     table.total_points = total;

@@ -39,12 +39,13 @@ struct SweepOptions {
   SweepEvaluator evaluate;
   std::string steps_metric = "steps";  ///< metric summed for the control-steps rate ("" for none)
 
-  std::string out_dir;     ///< required
-  std::string study_id;    ///< StudyIdentity of the resolved study; ties partial files and shards to it
-  std::string study_file;  ///< provenance, written to results.json
-  int threads = 0;         ///< 0: OMP_NUM_THREADS or all cores (omp_get_max_threads())
-  bool resume = false;     ///< continue from out_dir/results.partial.csv
-  SweepShard shard;        ///< {0, 1}: every point
+  std::string out_dir;        ///< required
+  std::string study_id;       ///< StudyIdentity of the resolved study; ties partial files and shards to it
+  std::string study_file;     ///< provenance, written to results.json
+  nlohmann::json provenance;  ///< the command's record (studies/io/provenance.h), written to results.json
+  int threads = 0;            ///< 0: OMP_NUM_THREADS or all cores (omp_get_max_threads())
+  bool resume = false;        ///< continue from out_dir/results.partial.csv
+  SweepShard shard;           ///< {0, 1}: every point
 
   std::string progress_label = "sweep";
   bool progress = true;                  ///< progress lines (see progress.h)

@@ -171,16 +171,18 @@ json SweepTableJson(const SweepTable& table) {
     }
     rows.push_back(std::move(r));
   }
-  return {{"format", kFormat},
-          {"study", {{"id", table.study_id}, {"file", table.study_file}}},
-          {"space",
-           {{"kind", SweepSpaceKindName(table.kind)},
-            {"fields", table.fields},
-            {"shape", table.shape},
-            {"points", table.total_points}}},
-          {"shard", {{"index", table.shard.index}, {"count", table.shard.count}}},
-          {"metrics", metrics},
-          {"rows", rows}};
+  json out = {{"format", kFormat},
+              {"study", {{"id", table.study_id}, {"file", table.study_file}}},
+              {"space",
+               {{"kind", SweepSpaceKindName(table.kind)},
+                {"fields", table.fields},
+                {"shape", table.shape},
+                {"points", table.total_points}}},
+              {"shard", {{"index", table.shard.index}, {"count", table.shard.count}}},
+              {"metrics", metrics},
+              {"rows", rows}};
+  if (!table.provenance.is_null()) out["provenance"] = table.provenance;
+  return out;
 }
 
 SweepTable SweepTableFromJson(const json& j, const std::string& file) {
@@ -211,6 +213,7 @@ SweepTable SweepTableFromJson(const json& j, const std::string& file) {
     const FieldReader m(metrics[i], file, "metrics[" + std::to_string(i) + "]");
     t.metrics.push_back({m.String("name"), ParseMetricKind(m, "kind")});
   }
+  if (top.Has("provenance")) t.provenance = top.Get("provenance");
   const json& rows = top.Get("rows");
   if (!rows.is_array()) top.Fail("rows", "expected an array, got " + JsonValueText(rows));
   for (size_t i = 0; i < rows.size(); ++i) {

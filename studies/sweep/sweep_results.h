@@ -48,6 +48,9 @@ struct SweepTable {
   std::vector<std::string> fields;
   std::vector<SweepMetric> metrics;
   std::vector<SweepRow> rows;  ///< ascending point index
+  /// The command's record (studies/io/provenance.h); null: none. Not compared by merge, and the
+  /// only part of results.json that differs between threads, ranks, resumes and shards.
+  nlohmann::json provenance;
 };
 
 /// "fnv1a64:<16 hex digits>" of the compact dump of the resolved study (nlohmann

@@ -294,7 +294,7 @@ std::string SweepValueText(const json& value) {
 SweepSpace ParseSweepSpace(const json& space, const std::string& file, const SweepFieldCheck& check,
                            const std::string& prefix) {
   const FieldReader reader(space, file, prefix);
-  reader.RejectUnknownKeys({"grid", "lhs", "points"});
+  reader.RejectUnknownKeys({"description", "grid", "lhs", "points"});
   const int kinds = static_cast<int>(reader.Has("grid")) + reader.Has("lhs") + reader.Has("points");
   if (kinds != 1) {
     throw InputError(file + ": field \"" + prefix + "\": give exactly one of \"grid\", \"lhs\" or \"points\", got " +

@@ -36,7 +36,7 @@ CsfCurveOptions ParseCsfStudy(const nlohmann::json& resolved_study, const std::s
   }
   if (!top.Has("tune_csf")) top.Fail("tune_csf", "missing: a tune-csf study needs a \"tune_csf\" object");
   const FieldReader t = top.Object("tune_csf");
-  t.RejectUnknownKeys({"s_eps", "c_SF_lower", "c_SF_upper", "tolerance", "trajectories"});
+  t.RejectUnknownKeys({"description", "s_eps", "c_SF_lower", "c_SF_upper", "tolerance", "trajectories"});
   nlohmann::json study = resolved_study;
   study.erase("tune_csf");
   const SimulationConfig base = ParseSimulationConfig(study, file);

@@ -100,8 +100,9 @@ TuneOptions ParseTuneStudy(const nlohmann::json& resolved_study, const std::stri
   }
   if (!top.Has("tune")) top.Fail("tune", "missing: a tuning study needs a \"tune\" object");
   const FieldReader tune = top.Object("tune");
-  tune.RejectUnknownKeys({"variables", "objective", "algorithm", "local_algorithm", "starts", "seed", "max_evaluations",
-                          "x_tolerance_relative", "f_tolerance_relative", "global_fraction", "training", "test"});
+  tune.RejectUnknownKeys({"description", "variables", "objective", "algorithm", "local_algorithm", "starts", "seed",
+                          "max_evaluations", "x_tolerance_relative", "f_tolerance_relative", "global_fraction",
+                          "training", "test"});
   nlohmann::json study = resolved_study;
   study.erase("tune");
   const SimulationConfig base = ParseSimulationConfig(study, file);

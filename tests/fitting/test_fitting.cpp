@@ -319,7 +319,7 @@ TEST(CharacterizationCsv, EveryInputErrorNamesFileLineAndText) {
   ExpectCsvError("", {"lab.csv:0", "empty file"});
   ExpectCsvError("# only a comment\n\n", {"lab.csv:2", "empty file"});
   ExpectCsvError("50,30,0.1\n", {"lab.csv:1", "missing header", "50,30,0.1"});
-  ExpectCsvError("pressure_kPa,force\n50,30\n", {"lab.csv:1", "unknown column \"force\"", "pressure_kPa,force"});
+  ExpectCsvError("pressure_kPa,force\n50,30\n", {"lab.csv:1", "column \"force\"", "known unit", "pressure_kPa,force"});
   ExpectCsvError("# c\nblocked_force_N,free_strain\n30,0.1\n", {"lab.csv:2", "no pressure column"});
   ExpectCsvError("pressure_kPa\n50\n", {"lab.csv:1", "no measurement column"});
   ExpectCsvError("pressure_kPa,pressure_bar,free_strain\n", {"lab.csv:1", "more than one pressure column"});

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,14 @@ inline std::string ReadWholeFile(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// A famvr result JSON without its "provenance" (the command line and folders differ between
+/// runs that must otherwise be identical: threads, ranks, shards, resumes), dumped as text.
+inline std::string JsonWithoutProvenance(const std::string& path) {
+  nlohmann::json j = nlohmann::json::parse(ReadWholeFile(path));
+  j.erase("provenance");
+  return j.dump(1);
 }
 
 /// A path in the test temp folder unique to this process: TempDir/<prefix><pid>_<name>.

@@ -14,6 +14,7 @@
 namespace famvr {
 namespace {
 
+using testing::JsonWithoutProvenance;
 using testing::ReadWholeFile;
 using testing::RunResult;
 
@@ -64,7 +65,7 @@ TEST(CliMpi, SweepOnTwoAndThreeRanksEqualsOneProcessByteForByte) {
     const RunResult r = RunRanks(ranks, "sweep --study '" + study + "' --out '" + out + "' --threads 1");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(ReadWholeFile(out + "/results.csv"), ReadWholeFile(single + "/results.csv")) << ranks;
-    EXPECT_EQ(ReadWholeFile(out + "/results.json"), ReadWholeFile(single + "/results.json")) << ranks;
+    EXPECT_EQ(JsonWithoutProvenance(out + "/results.json"), JsonWithoutProvenance(single + "/results.json")) << ranks;
     // One summary, from rank 0, naming the ranks.
     EXPECT_NE(r.err.find(std::to_string(ranks) + " ranks x 1 thread"), std::string::npos) << r.err;
     size_t summaries = 0;
@@ -95,7 +96,7 @@ TEST(CliMpi, AFailingRankEndsTheRunNamingThePointAndResumeFinishesIt) {
   const RunResult resumed = RunRanks(3, "sweep --study '" + study + "' --out '" + out + "' --threads 1 --resume");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(ReadWholeFile(out + "/results.csv"), ReadWholeFile(single + "/results.csv"));
-  EXPECT_EQ(ReadWholeFile(out + "/results.json"), ReadWholeFile(single + "/results.json"));
+  EXPECT_EQ(JsonWithoutProvenance(out + "/results.json"), JsonWithoutProvenance(single + "/results.json"));
 }
 
 TEST(CliMpi, BadInputUnderMpiExitsWithOneMessage) {
@@ -110,6 +111,7 @@ TEST(CliMpi, BadInputUnderMpiExitsWithOneMessage) {
 
 nlohmann::json WithoutTimings(nlohmann::json j) {
   j.erase("wall_s");
+  j.erase("provenance");
   j.erase("threads");
   j.erase("ranks");
   return j;

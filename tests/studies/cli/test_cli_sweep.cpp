@@ -30,6 +30,7 @@ namespace {
 
 using nlohmann::json;
 using testing::ReadCsv;
+using testing::JsonWithoutProvenance;
 using testing::ReadWholeFile;
 using testing::RunFamvr;
 
@@ -125,7 +126,7 @@ TEST(CliSweep, OneAndTwoThreadsGiveByteIdenticalFiles) {
   const std::string csv = ReadWholeFile(one + "/results.csv");
   ASSERT_EQ(CountLines(csv), 19u);
   EXPECT_EQ(csv, ReadWholeFile(two + "/results.csv"));
-  EXPECT_EQ(ReadWholeFile(one + "/results.json"), ReadWholeFile(two + "/results.json"));
+  EXPECT_EQ(JsonWithoutProvenance(one + "/results.json"), JsonWithoutProvenance(two + "/results.json"));
 }
 
 /// Starts `famvr ARGS...` in the background (stdout and stderr to /dev/null).
@@ -194,7 +195,7 @@ TEST(CliSweep, KilledWithSigkillAndResumedEqualsUninterrupted) {
   counts << "(" << 120 - rows_before << " evaluated, " << rows_before << " resumed)";
   EXPECT_NE(resumed.err.find(counts.str()), std::string::npos) << resumed.err;
   EXPECT_EQ(ReadWholeFile(killed + "/results.csv"), ReadWholeFile(whole + "/results.csv"));
-  EXPECT_EQ(ReadWholeFile(killed + "/results.json"), ReadWholeFile(whole + "/results.json"));
+  EXPECT_EQ(JsonWithoutProvenance(killed + "/results.json"), JsonWithoutProvenance(whole + "/results.json"));
   EXPECT_FALSE(std::filesystem::exists(partial));
 }
 
@@ -218,7 +219,7 @@ TEST(CliSweep, MergedShardsEqualASingleRunByteForByte) {
   const auto r = RunFamvr("merge '" + s2 + "' '" + s0 + "' '" + s1 + "' --out '" + merged + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(ReadWholeFile(merged + "/results.csv"), ReadWholeFile(single + "/results.csv"));
-  EXPECT_EQ(ReadWholeFile(merged + "/results.json"), ReadWholeFile(single + "/results.json"));
+  EXPECT_EQ(JsonWithoutProvenance(merged + "/results.json"), JsonWithoutProvenance(single + "/results.json"));
 }
 
 TEST(CliSweep, MalformedStudiesAndFlagsExit2NamingTheProblem) {
