@@ -105,7 +105,10 @@ bool IgnoredKey(const std::string& key) {
          key.ends_with("_per_s") || key.ends_with("_rate");
 }
 
-bool LooksLikePath(const std::string& s) { return s.find('/') != std::string::npos; }
+/// A file path (an output of one run names its own folder and the inputs it was given).
+bool LooksLikePath(const std::string& s) {
+  return s.find('/') != std::string::npos || s.ends_with(".json") || s.ends_with(".csv");
+}
 
 /// The first difference between a and b as a JSON pointer, "" if none.
 std::string FirstDifference(const json& a, const json& b, const std::string& where) {

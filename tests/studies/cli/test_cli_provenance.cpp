@@ -23,7 +23,8 @@ std::string TempPath(const std::string& name) { return testing::UniqueTempPath("
 
 std::string GitHead() {
   const std::string file = TempPath("head.txt");
-  const std::string command = std::string("git -C '") + FAMVR_SOURCE_DIR + "' rev-parse HEAD >'" + file + "' 2>/dev/null";
+  const std::string command =
+      std::string("git -C '") + FAMVR_SOURCE_DIR + "' rev-parse HEAD >'" + file + "' 2>/dev/null";
   if (std::system(command.c_str()) != 0) return "unknown";
   std::string head = ReadWholeFile(file);
   std::remove(file.c_str());
@@ -110,8 +111,8 @@ TEST(Provenance, SweepTuneAndMapsRecordTheirInputs) {
 
   ASSERT_EQ(RunFamvr("fit --data data/latex_characterization.csv --out '" + dir + "/fit/FIT.json'").exit_code, 0);
   const json fp = json::parse(ReadWholeFile(dir + "/fit/FIT.json"))["provenance"];
-  EXPECT_EQ(fp["files"]["--data"]["bytes"], std::filesystem::file_size(std::string(FAMVR_SOURCE_DIR) +
-                                                                         "/data/latex_characterization.csv"));
+  EXPECT_EQ(fp["files"]["--data"]["bytes"],
+            std::filesystem::file_size(std::string(FAMVR_SOURCE_DIR) + "/data/latex_characterization.csv"));
   EXPECT_EQ(RunFamvr("rerun '" + dir + "/fit'").exit_code, 0);
   std::filesystem::remove_all(dir);
 }

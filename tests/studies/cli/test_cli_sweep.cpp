@@ -29,8 +29,8 @@ namespace famvr {
 namespace {
 
 using nlohmann::json;
-using testing::ReadCsv;
 using testing::JsonWithoutProvenance;
+using testing::ReadCsv;
 using testing::ReadWholeFile;
 using testing::RunFamvr;
 

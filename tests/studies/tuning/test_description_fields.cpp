@@ -22,6 +22,8 @@ namespace famvr {
 namespace {
 
 using nlohmann::json;
+using testing::ReadWholeFile;
+using testing::UniqueTempPath;
 
 const std::string kSource = FAMVR_SOURCE_DIR;
 const std::string kStudy = kSource + "/studies/described.json";
