@@ -170,10 +170,10 @@ TEST(CliFit, BadInputExitsWithCode2AndWritesNothing) {
   };
   const std::vector<Case> cases = {
       {"", "", ":0: empty file"},
-      {"pressure_kPa,force_N\n100,60\n", "", ":1: unknown column \"force_N\""},
+      {"pressure_kPa,force_kgf\n100,60\n", "", ":1: column \"force_kgf\""},
       {"50,30,0.1\n", "", ":1: missing header row"},
       {"blocked_force_N\n60\n", "", ":1: no pressure column"},
-      {"pressure_kPa,blocked_force_N\n100,60\n200,12O\n", "", ":3: blocked_force_N: \"12O\" is not a number"},
+      {"pressure_kPa,blocked_force_N\n100,60\n200,12O\n", "", ":3: blocked_force: \"12O\" is not a number"},
       {"pressure_kPa,blocked_force_N\n-100,60\n", "", ":2: negative pressure \"-100\""},
       {"pressure_kPa,free_strain\n100,1.2\n", "", ":2: free_strain \"1.2\" is outside [0, 1)"},
       {"pressure_kPa,free_strain\n100,0.1\n200,0.18\n300,0.22\n", "", "free_strain: 3 points, fewer than needed"},

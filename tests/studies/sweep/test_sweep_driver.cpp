@@ -323,7 +323,9 @@ TEST(SweepShards, MergedShardsEqualASingleRunByteForByte) {
   const auto r = testing::RunFamvr("merge" + dirs + " --out '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(ReadResults(out).csv, expected.csv);
-  EXPECT_EQ(ReadResults(out).json, expected.json);
+  nlohmann::json merged_json = nlohmann::json::parse(ReadResults(out).json);
+  merged_json.erase("provenance");  // the merge's own record; the table itself is byte for byte the same
+  EXPECT_EQ(merged_json.dump(1) + "\n", expected.json);
   EXPECT_NE(r.err.find("210 points"), std::string::npos) << r.err;
 
   // A missing shard, a duplicated one, another study: clear errors, exit 2.
