@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(famvr VERSION 0.1.0 LANGUAGES CXX)
 
 # famvr: parametric studies and sensitivity analysis of variable-recruitment
-# fluidic artificial muscle bundles. Physics contract: ../shared/docs/MODEL.md.
+# fluidic artificial muscle bundles. Physics contract: docs/model.md.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -48,14 +48,15 @@ if(FAMVR_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Version and commit for manifests (reports).
-execute_process(COMMAND git rev-parse --short HEAD
-                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE FAMVR_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT FAMVR_GIT_COMMIT)
-  set(FAMVR_GIT_COMMIT "unknown")
-endif()
+# Version and git commit of the build, for the provenance of every output
+# (studies/io/provenance.h): regenerated at every build, rewritten only when it changes.
+set(FAMVR_BUILD_INFO_HEADER ${PROJECT_BINARY_DIR}/generated/famvr_build_info.h)
+add_custom_target(famvr_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${FAMVR_BUILD_INFO_HEADER}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/FamvrBuildInfo.cmake
+  BYPRODUCTS ${FAMVR_BUILD_INFO_HEADER}
+  COMMENT "famvr: git commit of the build"
+  VERBATIM)
 
 add_subdirectory(core)
 add_subdirectory(fitting)
@@ -63,6 +64,7 @@ add_subdirectory(studies)
 if(FAMVR_PYTHON_FOUND)
   add_subdirectory(python)
 endif()
+include(FamvrInstall)
 
 if(FAMVR_FUZZ)
   add_subdirectory(fuzz)

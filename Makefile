@@ -13,7 +13,8 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 DEBIAN_PACKAGES = build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev \
   nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
   libboost-dev \
-  pkg-config libmatio-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
+  pkg-config libmatio-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy \
+  python3 python3-jsonschema
 PLOT_PACKAGES = python3-matplotlib
 
 # reproduce: output folder, and Debian's python3 (python3-matplotlib is installed for it,
@@ -33,7 +34,7 @@ SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_aft
   LSAN_OPTIONS=suppressions=$(CURDIR)/tools/sanitizers/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps build test test-sanitize fuzz reproduce plots bench figures format clean
+.PHONY: all deps build test test-sanitize fuzz install reproduce plots bench figures format clean
 
 all: build
 
@@ -67,6 +68,12 @@ fuzz:
 	cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DFAMVR_FUZZ=ON
 	cmake --build $(FUZZ_DIR) -j $(JOBS)
 	sh tools/run_fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
+
+# make install PREFIX=/opt/famvr: famvr, its data, studies, report scripts, docs, the physics headers and
+# library with a CMake package (find_package(famvr) -> famvr::core), and the Python module when built.
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 bench: build
 	$(BUILD_DIR)/bench/famvr_bench

@@ -59,7 +59,7 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
       total_steps_(SampleCount(config.trajectory, config.Ts_s)),
       switching_rule_plus_(config.switching),
       switching_rule_minus_(config.switching) {
-  state_.theta_rad = config.trajectory.AngleRad(0.0);  // theta_start, at rest (MODEL.md section 10)
+  state_.theta_rad = config.trajectory.AngleRad(0.0);  // theta_start, at rest (docs/model.md section 10)
   state_.omega_rad_per_s = 0.0;
   initial_state_ = state_;
   // Recruitment changes are rare except in chatter; reserve so a normal run

@@ -139,3 +139,9 @@ def plot_gsa(folder, fig_dir, prefix="gsa"):
         morris_scatter(j, fig_dir, prefix, captions)
     convergence(j, folder, fig_dir, prefix, captions)
     return captions
+
+
+def register(reg):
+    """reports/plot.py's hook: a famvr gsa output folder (indices.csv) is one kind of folder."""
+    reg("gsa", lambda d: os.path.exists(os.path.join(d, "indices.csv")),
+        lambda F, d: F.captions.update(plot_gsa(d, F.fig_dir, prefix=os.path.basename(os.path.normpath(d)))))

@@ -4,7 +4,6 @@
 # May use every other room.
 add_library(famvr_cli_common cli_common.cpp)
 target_link_libraries(famvr_cli_common PUBLIC famvr_io CLI11::CLI11)
-target_compile_definitions(famvr_cli_common PRIVATE FAMVR_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # A new command: add its cmd_<name>.cpp to this list.
 add_library(famvr_commands
@@ -26,6 +25,8 @@ add_library(famvr_commands
   cmd_anti_chatter.cpp
   cmd_reproduce.cpp
   cmd_export.cpp
+  cmd_rerun.cpp
+  cmd_plot.cpp
 )
 target_link_libraries(famvr_commands PUBLIC famvr_cli_common famvr_maps famvr_fitting famvr_sweep famvr_tuning
                                             famvr_gsa famvr_export famvr_distributed famvr_common)

@@ -3,18 +3,15 @@
 #include "core/recruitment.h"
 #include "studies/io/input_file.h"
 #include "studies/io/numeric_field.h"
+#include "studies/io/install_paths.h"
 
 #include <cmath>
 #include <iostream>
 #include <sstream>
 
-#ifndef FAMVR_DATA_DIR
-#define FAMVR_DATA_DIR "data"
-#endif
-
 namespace famvr::cli {
 
-std::string DataPath(const std::string& file_name) { return std::string(FAMVR_DATA_DIR) + "/" + file_name; }
+std::string DataPath(const std::string& file_name) { return DataDirectoryOrHint() + "/" + file_name; }
 
 namespace {
 CLI::Validator NumberCheck(std::string description, std::function<bool(double)> ok) {

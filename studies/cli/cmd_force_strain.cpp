@@ -1,4 +1,4 @@
-// famvr force-strain: the force-strain space of Figures 8 and 9 (MODEL.md section 9):
+// famvr force-strain: the force-strain space of Figures 8 and 9 (docs/model.md section 9):
 // per strain, the output-force interval of each recruitment state and the gaps,
 // overlaps and dwells between consecutive states.
 
@@ -12,6 +12,7 @@
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/provenance.h"
 #include "studies/maps/force_strain.h"
 
 namespace famvr::cli {
@@ -89,15 +90,17 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& o) {
   }
   nlohmann::json scenarios = nlohmann::json::array();
   for (ModelScenario s : options.scenarios) scenarios.push_back(std::string(ScenarioKey(s)));
-  const nlohmann::json out = {{"inputs",
-                               {{"psys_Pa", p_sys},
-                                {"units", o.units},
-                                {"c_SF", o.c_SF},
-                                {"strain_points", o.strain_points},
-                                {"strain_max", data.actuator.FreeStrain(p_sys)},
-                                {"scenarios", scenarios},
-                                {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
-                              {"curves", json_curves}};
+  nlohmann::json out = {{"inputs",
+                         {{"psys_Pa", p_sys},
+                          {"units", o.units},
+                          {"c_SF", o.c_SF},
+                          {"strain_points", o.strain_points},
+                          {"strain_max", data.actuator.FreeStrain(p_sys)},
+                          {"scenarios", scenarios},
+                          {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
+                        {"curves", json_curves}};
+  out["provenance"] =
+      Provenance(out["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
   nlohmann::json printed = {
       {"states_csv", WriteOutput(o.out_dir, "force_strain_states.csv", states_csv.str())},
       {"boundaries_csv", WriteOutput(o.out_dir, "force_strain_boundaries.csv", boundaries_csv.str())},
@@ -120,7 +123,7 @@ void RegisterForceStrainCommand(CLI::App& app) {
       "force-strain",
       "Figures 8-9: on a strain grid from 0 to eps_fit(P_sys), the output-force interval of each recruitment\n"
       "state and the gaps, overlaps and dwells between consecutive states, for batch and orderly bundles and\n"
-      "the corrected, uncorrected, over_both and under_both controller models (MODEL.md section 9).");
+      "the corrected, uncorrected, over_both and under_both controller models (docs/model.md section 9).");
   AddBundleMapOptions(cmd, &o->actuator_file, nullptr, &o->psys_kPa, &o->units, 2, &o->c_SF);
   cmd->add_option("--strain-points", o->strain_points, "strains from 0 to eps_fit(P_sys), both included")
       ->check(CLI::Range(2, 1000000000))

@@ -1,4 +1,4 @@
-// famvr reproduce: every figure and table of the reference study as data (MODEL.md
+// famvr reproduce: every figure and table of the reference study as data (docs/model.md
 // section 11, use 2), in-process, through the same run functions the individual
 // commands use (studies/cli/command_runs.h): the fit of the synthetic
 // characterization set, the sensitivity comparison (section 8), Figures 6-9 and
@@ -30,16 +30,11 @@
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
+#include "studies/io/install_paths.h"
 #include "studies/io/json_fields.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/simulation_sweep.h"
-
-#ifndef FAMVR_GIT_COMMIT
-#define FAMVR_GIT_COMMIT "unknown"
-#endif
-#ifndef FAMVR_STUDIES_DIR
-#define FAMVR_STUDIES_DIR "studies"
-#endif
 
 namespace famvr::cli {
 
@@ -53,10 +48,10 @@ struct ReproduceOptions {
   std::string actuator_file = DefaultActuatorFile();
   std::string arm_file = DefaultArmFile();
   std::string characterization_file = DataPath("latex_characterization.csv");
-  std::string fig10_study = std::string(FAMVR_STUDIES_DIR) + "/fig10.json";
-  std::string fig11_study = std::string(FAMVR_STUDIES_DIR) + "/fig11.json";
-  std::string csf_study = std::string(FAMVR_STUDIES_DIR) + "/tune_csf.json";
-  std::string gsa_study = std::string(FAMVR_STUDIES_DIR) + "/gsa_lift.json";
+  std::string fig10_study = StudiesDirectoryOrHint() + "/fig10.json";
+  std::string fig11_study = StudiesDirectoryOrHint() + "/fig11.json";
+  std::string csf_study = StudiesDirectoryOrHint() + "/tune_csf.json";
+  std::string gsa_study = StudiesDirectoryOrHint() + "/gsa_lift.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
@@ -96,12 +91,12 @@ std::string Relative(const std::string& path, const std::string& out_dir) {
   return std::filesystem::relative(std::filesystem::path(path), std::filesystem::path(out_dir)).generic_string();
 }
 
-/// Anchors of MODEL.md section 3 computed with the engine: blocked force at P_sys, the
+/// Anchors of docs/model.md section 3 computed with the engine: blocked force at P_sys, the
 /// no-load rotation eps_fit(P_sys) l0 / r_pulley, the fully recruited bundle force at eps = 0.15.
 PartOutput RunAnchors(const ReproduceOptions& o, const std::string& dir) {
   const ActuatorData actuator = LoadActuatorFile(o.actuator_file);
   const ArmData arm = LoadArmFile(o.arm_file);
-  // The anchors are published at P_sys = 600 kPa for a 3-MU bundle (MODEL.md sections 3, 5).
+  // The anchors are published at P_sys = 600 kPa for a 3-MU bundle (docs/model.md sections 3, 5).
   constexpr double p_sys = 600e3;
   constexpr int units = 3;
   const Actuator& a = actuator.actuator;
@@ -115,7 +110,7 @@ PartOutput RunAnchors(const ReproduceOptions& o, const std::string& dir) {
   struct Anchor {
     std::string quantity, unit;
     double study;     ///< published value
-    double model_md;  ///< MODEL.md's value with its fits ("with the fits above")
+    double model_md;  ///< docs/model.md's value with its fits ("with the fits above")
     double computed;  ///< this engine
   };
   const std::vector<Anchor> anchors = {
@@ -279,9 +274,10 @@ PartOutput RunGsaPart(const ReproduceOptions& o, const std::string& dir) {
 
 std::vector<Part> MakeParts(const ReproduceOptions& o) {
   std::vector<Part> parts;
-  parts.push_back({"anchors", "MODEL.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
-                     return RunAnchors(o, dir);
-                   }});
+  parts.push_back(
+      {"anchors", "docs/model.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
+         return RunAnchors(o, dir);
+       }});
 
   FitCommandOptions fit;
   fit.data_file = o.characterization_file;
@@ -394,8 +390,9 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"gsa_study", InputRecord(o.gsa_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
-  nlohmann::json manifest = {{"famvr_version", FAMVR_VERSION},
-                             {"git_commit", FAMVR_GIT_COMMIT},
+  nlohmann::json manifest = {{"famvr_version", FamvrVersion()},
+                             {"git_commit", FamvrGitCommit()},
+                             {"provenance", Provenance(inputs)},
                              {"quick", o.quick},
                              {"out_dir", o.out_dir},
                              {"inputs", inputs},

@@ -1,5 +1,5 @@
 // famvr sensitivity: force sensitivities E33-E38 and bundle pressure sensitivities
-// E29-E32 (MODEL.md sections 6 and 8), each by closed form, ceres::Jet automatic
+// E29-E32 (docs/model.md sections 6 and 8), each by closed form, ceres::Jet automatic
 // differentiation and central finite differences; one point or a (P, eps) grid.
 
 #include <cmath>
@@ -14,6 +14,7 @@
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/provenance.h"
 #include "studies/maps/sensitivity.h"
 
 namespace famvr::cli {
@@ -172,9 +173,13 @@ nlohmann::json RunSensitivity(const SensitivityCliOptions& o) {
                                   {"worst_pressure_Pa", result.worst_pressure_pa},
                                   {"worst_strain", result.worst_strain}};
   const std::string csv_path = WriteOutput(o.out_dir, "sensitivity_grid.csv", csv.str());
-  const std::string json_path =
-      WriteJsonOutput(o.out_dir, "sensitivity_grid.json",
-                      {{"inputs", inputs}, {"summary", summary}, {"field_units", FieldUnits()}, {"points", points}});
+  const std::string json_path = WriteJsonOutput(
+      o.out_dir, "sensitivity_grid.json",
+      {{"inputs", inputs},
+       {"provenance", Provenance(inputs, {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}})},
+       {"summary", summary},
+       {"field_units", FieldUnits()},
+       {"points", points}});
   nlohmann::json printed = summary;
   printed["csv"] = csv_path;
   printed["json"] = json_path;
@@ -185,7 +190,7 @@ void RegisterSensitivityCommand(CLI::App& app) {
   auto o = std::make_shared<SensitivityCliOptions>();
   CLI::App* cmd = app.add_subcommand(
       "sensitivity",
-      "Force sensitivities dF/dkappa_F, dF/dkappa_eps, dF/dF_fit, dF/deps_fit (MODEL.md E33-E38) and the\n"
+      "Force sensitivities dF/dkappa_F, dF/dkappa_eps, dF/dF_fit, dF/deps_fit (docs/model.md E33-E38) and the\n"
       "bundle pressure sensitivities (E29-E32), each by closed form, automatic differentiation (ceres::Jet)\n"
       "and central finite differences. One point prints JSON; --grid --out DIR writes a (P, eps) grid.");
   cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON)")->capture_default_str();

@@ -1,4 +1,4 @@
-// famvr simulate: closed-loop simulations of a study file (MODEL.md sections
+// famvr simulate: closed-loop simulations of a study file (docs/model.md sections
 // 5-7, 10): one CSV time series per run and a summary.json.
 
 #include <chrono>
@@ -18,6 +18,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/point_evaluation.h"
 
@@ -185,8 +186,10 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
   }
   // Validate every run before simulating any, so a bad run fails fast.
   std::vector<SimulationConfig> configs;
+  nlohmann::json resolved_runs = nlohmann::json::array();  // the runs after overrides, for the provenance
   for (StudyRun& run : runs) {
     ApplyOverrides(o, run.spec);
+    resolved_runs.push_back(run.spec);
     configs.push_back(ParseSimulationConfig(run.spec, o.study_file + " run " + run.name));
   }
   for (size_t i = 0; i < runs.size(); ++i) RequireModestCsv(configs[i], o.every, o.study_file + " run " + runs[i].name);
@@ -195,7 +198,10 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
   if (record != nullptr) record->traces.assign(runs.size(), {});
 
   nlohmann::ordered_json summary = {
-      {"study", o.study_file}, {"every", o.every}, {"runs", nlohmann::ordered_json::array()}};
+      {"study", o.study_file},
+      {"every", o.every},
+      {"provenance", Provenance({{"runs", resolved_runs}}, {{"--study", ProvenanceJsonFile(o.study_file, study)}})},
+      {"runs", nlohmann::ordered_json::array()}};
   for (size_t i = 0; i < runs.size(); ++i) {
     const std::string& name = runs[i].name;
     const SimulationConfig& config = configs[i];
@@ -250,7 +256,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "simulate",
-      "Closed-loop simulation of the arm (MODEL.md sections 5-7, 10) for every run of a study file:\n"
+      "Closed-loop simulation of the arm (docs/model.md sections 5-7, 10) for every run of a study file:\n"
       "writes DIR/NAME.csv (every K-th sample) and DIR/summary.json; field flags override every run.");
   cmd->add_option("--study", o->study_file, "study file (JSON)")->required();
   cmd->add_option("--out", o->out_dir, "output folder (created)")->required();
@@ -260,7 +266,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--run", o->run, "simulate only the run with this name");
   cmd->add_option("--scheme", o->scheme, "recruitment scheme: batch, orderly or semu");
   cmd->add_option("--scenario", o->scenario,
-                  "controller model scenario (MODEL.md section 7), e.g. corrected, under_eps");
+                  "controller model scenario (docs/model.md section 7), e.g. corrected, under_eps");
   cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF")->check(InRange(ranges::kModelScale));
   cmd->add_option("--s-f", o->s_F, "controller scale s_F of F_fit")->check(InRange(ranges::kModelScale));
   cmd->add_option("--s-eps", o->s_eps, "controller scale s_eps of eps_fit")->check(InRange(ranges::kModelScale));

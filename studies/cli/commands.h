@@ -21,5 +21,7 @@ void RegisterTuneCsfCommand(CLI::App& app);
 void RegisterGsaCommand(CLI::App& app);
 void RegisterExportCommand(CLI::App& app);
 void RegisterAntiChatterCommand(CLI::App& app);
+void RegisterRerunCommand(CLI::App& app);
+void RegisterPlotCommand(CLI::App& app);
 
 }  // namespace famvr::cli

@@ -145,11 +145,12 @@ void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bo
 
 ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file) {
   const FieldReader top(j, file);
-  top.RejectUnknownKeys(
-      {"name", "source", "l0_m", "r0_m", "alpha0_deg", "pressure_range_Pa", "blocked_force", "free_strain"});
+  top.RejectUnknownKeys({"name", "source", "description", "provenance", "l0_m", "r0_m", "alpha0_deg",
+                         "pressure_range_Pa", "blocked_force", "free_strain"});
   ActuatorData data;
   data.name = top.String("name");
   data.source = top.String("source");
+  if (top.Has("description")) data.description = top.String("description");
 
   ActuatorGeometry g;
   g.l0_m = top.NumberIn("l0_m", ranges::kLengthM);
@@ -183,6 +184,7 @@ nlohmann::json ActuatorToJson(const ActuatorData& data) {
   nlohmann::json j;
   j["name"] = data.name;
   j["source"] = data.source;
+  if (!data.description.empty()) j["description"] = data.description;
   j["l0_m"] = g.l0_m;
   j["r0_m"] = g.r0_m;
   j["alpha0_deg"] = g.alpha0_rad * 180.0 / std::numbers::pi;

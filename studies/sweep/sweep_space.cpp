@@ -341,7 +341,7 @@ std::string SweepValueText(const json& value) {
 SweepSpace ParseSweepSpace(const json& space, const std::string& file, const SweepFieldCheck& check,
                            const std::string& prefix) {
   const FieldReader reader(space, file, prefix);
-  reader.RejectUnknownKeys({"grid", "lhs", "points", "points_file"});
+  reader.RejectUnknownKeys({"description", "grid", "lhs", "points", "points_file"});
   const int kinds =
       static_cast<int>(reader.Has("grid")) + reader.Has("lhs") + reader.Has("points") + reader.Has("points_file");
   if (kinds != 1) {

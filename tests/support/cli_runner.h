@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,6 +28,19 @@ inline std::string ReadWholeFile(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// A famvr result JSON without its "provenance" (the command line and folders differ between
+/// runs that must otherwise be identical: threads, ranks, shards, resumes), dumped as text.
+inline std::string JsonWithoutProvenance(const std::string& path) {
+  nlohmann::json j = nlohmann::json::parse(ReadWholeFile(path));
+  j.erase("provenance");
+  return j.dump(1);
+}
+
+/// A path in the test temp folder unique to this process: TempDir/<prefix><pid>_<name>.
+inline std::string UniqueTempPath(const std::string& prefix, const std::string& name) {
+  return ::testing::TempDir() + "/" + prefix + std::to_string(::getpid()) + "_" + name;
 }
 
 /// Rows of a plain CSV file (no quoted commas), split at commas.
