@@ -38,11 +38,6 @@ inline std::string JsonWithoutProvenance(const std::string& path) {
   return j.dump(1);
 }
 
-/// A path in the test temp folder unique to this process: TempDir/<prefix><pid>_<name>.
-inline std::string UniqueTempPath(const std::string& prefix, const std::string& name) {
-  return ::testing::TempDir() + "/" + prefix + std::to_string(::getpid()) + "_" + name;
-}
-
 /// Rows of a plain CSV file (no quoted commas), split at commas.
 inline std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
   std::vector<std::vector<std::string>> rows;
