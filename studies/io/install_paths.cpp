@@ -1,5 +1,6 @@
 #include "studies/io/install_paths.h"
 
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -21,6 +22,13 @@ std::string ExecutablePath() {
 
 namespace {
 
+/// The file (executable or shared object) this function was loaded from; "" if unknown.
+std::string ThisSharedObjectPath() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&ThisSharedObjectPath), &info) == 0 || info.dli_fname == nullptr) return "";
+  return fs::weakly_canonical(info.dli_fname).string();
+}
+
 /// `what` is "data" or "studies"; `marker` a file that must be inside.
 std::string FindShareFolder(const char* environment_variable, const std::string& what, const std::string& marker,
                             bool throw_when_missing) {
@@ -31,9 +39,11 @@ std::string FindShareFolder(const char* environment_variable, const std::string&
     return fs::path(env).lexically_normal().string();
   }
   std::string searched;
-  const std::string exe = ExecutablePath();
-  if (!exe.empty()) {
-    fs::path dir = fs::path(exe).parent_path();
+  // From the executable (famvr) and from the shared object holding this code (the Python module,
+  // whose host executable is python3): each has share/famvr/ at most four folders up.
+  for (const std::string& binary : {ExecutablePath(), ThisSharedObjectPath()}) {
+    if (binary.empty()) continue;
+    fs::path dir = fs::path(binary).parent_path();
     for (int level = 0; level <= 4 && !dir.empty(); ++level) {
       const fs::path candidate = dir / "share" / "famvr" / what;
       if (fs::exists(candidate / marker)) return candidate.lexically_normal().string();

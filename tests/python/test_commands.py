@@ -15,6 +15,14 @@ def load(path):
         return json.load(f)
 
 
+def drop_provenance(py, cli):
+    """The CLI records its command line and file paths, a Python call its own: the provenance blocks
+    agree on the build, and everything else must be equal."""
+    p, c = py.pop("provenance"), cli.pop("provenance")
+    assert p["famvr_version"] == c["famvr_version"] and p["git_commit"] == c["git_commit"]
+    assert sorted(p["files"]) == sorted(c["files"])
+
+
 def test_transition_map_equals_cli(workdir):
     out = os.path.join(workdir, "cli")
     run_cli("transition-map", "--out", out, "--strain", 0.12, "--c-sf", 1.05)
@@ -22,6 +30,7 @@ def test_transition_map_equals_cli(workdir):
     cli = load(os.path.join(out, "transition_map.json"))
     py = r["transition_map.json"]
     py["actuator"].pop("file"), cli["actuator"].pop("file")
+    drop_provenance(py, cli)
     assert py == cli
     assert len(py["rows"]) == 16
     assert list(r["transition_map.csv"]["scheme"]) == [row["scheme"] for row in cli["rows"]]
@@ -72,6 +81,7 @@ def test_tuning_equals_cli(workdir, kind):
     cli, py = load(os.path.join(out, name)), r[name]
     for key in ("threads", "wall_s"):
         cli.pop(key), py.pop(key)
+    drop_provenance(py, cli)
     assert py == cli
     csv_name = "history.csv" if kind == "tune" else "csf_curve.csv"
     cli_csv = famvr.read_csv(os.path.join(out, csv_name), frame=False)
@@ -80,6 +90,7 @@ def test_tuning_equals_cli(workdir, kind):
     # The same study as a dict gives the same result.
     again = getattr(famvr, kind)(small_tuning(kind), threads=1, frame=False)
     again[name].pop("threads"), again[name].pop("wall_s"), again[name].pop("study")
+    again[name].pop("provenance")
     py.pop("study")
     assert again[name] == py
 

@@ -1,3 +1,3 @@
 famvr_add_test(test_nlopt_minimizer test_nlopt_minimizer.cpp LIBS famvr_tuning)
 famvr_add_test(test_tuning test_tuning.cpp LIBS famvr_tuning)
-famvr_add_test(test_description_fields test_description_fields.cpp LIBS famvr_tuning)
+famvr_add_test(test_description_fields test_description_fields.cpp CLI LIBS famvr_tuning)
