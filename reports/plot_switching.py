@@ -6,8 +6,6 @@
 Reads famvr's CSV/JSON only; computes nothing of the physics.
 """
 
-import csv
-import math
 import os
 
 import matplotlib
@@ -21,17 +19,9 @@ RULE_STYLES = {
     "hysteresis": ("tab:orange", "s"),
     "dwell": ("tab:green", "^"),
 }
-NEAR_FREE_STRAIN = "near_free_strain"
-
-
-def _read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(line for line in f if not line.startswith("#")))
-    return [dict(zip(rows[0], r)) for r in rows[1:]]
-
-
-def _num(x):
-    return float(x) if x not in ("", "nan", None) else math.nan
+# One reader and one aggregation for the figures and the report (reports/report_switching.py).
+from report_switching import NEAR_FREE_STRAIN, _num, _read_csv  # noqa: E402,F401
+from report_switching import _aggregate as _report_aggregate  # noqa: E402
 
 
 def _style(rule, i):
@@ -41,27 +31,9 @@ def _style(rule, i):
 
 
 def aggregate(rows, near_free_strain):
-    """(s_eps, scheme, rule) -> dict of chatter count, reversals, mean IAE, mean efficiency, max error
-    over the evaluation members that are (near_free_strain=True) or are not near the free strain."""
-    groups = {}
-    for r in rows:
-        if (NEAR_FREE_STRAIN in r["trajectory"]) != near_free_strain:
-            continue
-        groups.setdefault((_num(r["s_eps"]), r["scheme"], r["rule"]), []).append(r)
-    out = {}
-    for key, g in groups.items():
-        etas = [_num(r["efficiency"]) for r in g if not math.isnan(_num(r["efficiency"]))]
-        out[key] = {
-            "members": len(g),
-            "chatter": sum(r["chatter"] == "1" for r in g),
-            "reversals": sum(int(r["reversals_plus"]) + int(r["reversals_minus"]) for r in g),
-            "IAE": sum(_num(r["IAE_rad_s"]) for r in g) / len(g),
-            "efficiency": sum(etas) / len(etas) if etas else math.nan,
-            "max_error": max(_num(r["max_abs_error_deg"]) for r in g),
-            "value": _num(g[0]["value"]),
-            "found": g[0]["chatter_free_in_range"] == "1",
-        }
-    return out
+    """(s_eps, scheme, rule) -> chatter count, reversals, mean IAE, mean efficiency, max error over
+    the evaluation members that are (or are not) near the free strain: report_switching's table."""
+    return _report_aggregate(rows, near_free_strain)
 
 
 def plot(out_dir, fig_dir):
