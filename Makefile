@@ -12,7 +12,9 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 # python3-pytest; python3-scipy reads the MAT-files of famvr export --mat (libmatio-dev) back.
 DEBIAN_PACKAGES = build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev \
   nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
-  pkg-config libmatio-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
+  libboost-dev \
+  pkg-config libmatio-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy \
+  python3 python3-jsonschema
 PLOT_PACKAGES = python3-matplotlib
 
 # reproduce: output folder, and Debian's python3 (python3-matplotlib is installed for it,
@@ -22,7 +24,17 @@ PLOT_PYTHON ?= /usr/bin/python3
 # The three figures shown in README.md (refreshed by `make figures`).
 README_FIGURES = fig7_control_map_orderly.png fig10_batch.png fig11_surfaces.png
 
-.PHONY: all deps build test reproduce plots bench figures format clean
+# Sanitizers (make test-sanitize) and fuzzing (make fuzz): own build folders.
+SANITIZE_DIR ?= build-sanitize
+TSAN_DIR ?= build-tsan
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+# Open MPI's own leaks at exit are suppressed by name (tools/sanitizers/lsan.supp); famvr's never.
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tools/sanitizers/lsan.supp:print_suppressions=0 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+.PHONY: all deps build test test-sanitize fuzz install reproduce plots bench figures format clean
 
 all: build
 
@@ -44,6 +56,25 @@ test: build
 # empty: bench/compare_previous_main.py builds it from commit 4a1833d in a temporary worktree.
 PREV_FAMVR ?=
 
+# The whole suite built with -fsanitize=address,undefined (UBSan fails the test) in $(SANITIZE_DIR).
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release -DFAMVR_BUILD_BENCHMARKS=OFF \
+	  -DFAMVR_SANITIZE=address,undefined
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	cd $(SANITIZE_DIR) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer targets (fuzz/) built with clang++ in $(FUZZ_DIR), each run FUZZ_SECONDS.
+fuzz:
+	cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DFAMVR_FUZZ=ON
+	cmake --build $(FUZZ_DIR) -j $(JOBS)
+	sh tools/run_fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
+
+# make install PREFIX=/opt/famvr: famvr, its data, studies, report scripts, docs, the physics headers and
+# library with a CMake package (find_package(famvr) -> famvr::core), and the Python module when built.
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
+
 bench: build
 	$(BUILD_DIR)/bench/famvr_bench
 	$(BUILD_DIR)/bench/famvr_sweep_bench
@@ -55,6 +86,7 @@ reproduce: deps $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target famvr
 	$(BUILD_DIR)/famvr reproduce --out $(OUT) >/dev/null
 	$(BUILD_DIR)/famvr anti-chatter --study studies/anti_chatter.json --out $(OUT)/anti_chatter >/dev/null
+	$(BUILD_DIR)/famvr sweep --study studies/fig11_air.json --out $(OUT)/fig11_air --resume >/dev/null
 	@$(MAKE) --no-print-directory plots OUT=$(OUT)
 
 # PNGs (if matplotlib is there) and REPORT.md from the files in $(OUT).
@@ -77,4 +109,4 @@ format:
 	clang-format -i $$(git ls-files '*.h' '*.cpp')
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(TSAN_DIR) $(FUZZ_DIR)

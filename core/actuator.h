@@ -1,6 +1,6 @@
 #pragma once
 // McKibben fluidic artificial muscle (FAM): geometry, volume and force model.
-// MODEL.md sections 2 and 4, equations E7, E8, E11-E15, E22, E26.
+// docs/model.md sections 2 and 4, equations E7, E8, E11-E15, E22, E26.
 
 #include <cmath>
 #include <limits>
@@ -26,6 +26,13 @@ struct ActuatorGeometry {
     const double s = std::sin(alpha0_rad);
     return 1.0 / (s * s);
   }
+  /// The strain range the engine accepts, kMinStrain < eps < kMaxStrain (docs/input_ranges.md):
+  /// eps < 1 keeps the length l0 (1 - eps) positive; eps > -0.5 bounds the extension
+  /// (stretched to at most 1.5 l0). The inextensible braid would stop at
+  /// 1 - 1 / cos(alpha0) = -0.14, but the study's own Figure 10 lift stretches the - bundle
+  /// to -0.23 under the extension rule of docs/model.md section 2, so the bound is looser.
+  static constexpr double kMinStrain = -0.5;
+  static constexpr double kMaxStrain = 1.0;
   /// pi r0^2 [m^2]
   double area_m2() const { return std::numbers::pi * r0_m * r0_m; }
   /// eps_ideal = 1 - 1 / (sqrt(3) cos(alpha0)), where E11 vanishes.
@@ -95,7 +102,7 @@ struct PressureTerms {
   T free_strain = T(0.0);
 };
 
-/// The semi-empirical actuator of MODEL.md section 2: E15 with the tensile-only
+/// The semi-empirical actuator of docs/model.md section 2: E15 with the tensile-only
 /// (buckling) rule E26 and the extension rule (kappa_eps = 1 for eps < 0).
 /// The uncorrected model E11 is the special case F_fit = P pi r0^2 (a - b),
 /// eps_fit = eps_ideal (kappa_F = kappa_eps = 1, P_th = 0).

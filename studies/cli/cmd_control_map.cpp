@@ -1,4 +1,4 @@
-// famvr control-map: input/output maps of Figures 6 and 7 (MODEL.md section 9): the
+// famvr control-map: input/output maps of Figures 6 and 7 (docs/model.md section 9): the
 // plant's output force versus the control signal F_tot for batch and orderly bundles and
 // the eight controller-model scenarios, with the exact transition points.
 
@@ -13,6 +13,7 @@
 #include "studies/cli/switching_options.h"
 #include "studies/cli/transition_output.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/provenance.h"
 #include "studies/maps/control_map.h"
 
 namespace famvr::cli {
@@ -21,6 +22,7 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& o) {
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
+  ValidateStrainBelowFreeStrain(data, p_sys, o.strain, "--strain / --psys-kPa");
   ControlMapOptions options;
   options.strain = o.strain;
   options.units = o.units;
@@ -69,6 +71,8 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& o) {
                           {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
                         {"curves", json_curves}};
   if (branches) out["inputs"]["hysteresis"] = o.hysteresis;
+  out["provenance"] =
+      Provenance(out["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
   const std::string csv_path = WriteOutput(o.out_dir, "control_map.csv", csv.str());
   const std::string json_path = WriteJsonOutput(o.out_dir, "control_map.json", out);
   return {{"csv", csv_path}, {"json", json_path}, {"curves", curves.size()}, {"points_per_curve", o.points}};
@@ -80,7 +84,7 @@ void RegisterControlMapCommand(CLI::App& app) {
       "control-map",
       "Figures 6-7: the plant's output force versus the control signal F_tot (0 to 1.05 x the controller\n"
       "model's full-bundle force) for batch and orderly bundles and the eight controller-model scenarios\n"
-      "(MODEL.md sections 7, 9). Writes DIR/control_map.csv and DIR/control_map.json (transition points).");
+      "(docs/model.md sections 7, 9). Writes DIR/control_map.csv and DIR/control_map.json (transition points).");
   AddBundleMapOptions(cmd, &o->actuator_file, &o->strain, &o->psys_kPa, &o->units, 1, &o->c_SF);
   cmd->add_option("--points", o->points, "samples of F_tot per curve")
       ->check(CLI::Range(2, 1000000))

@@ -1,4 +1,4 @@
-// famvr simulate: closed-loop simulations of a study file (MODEL.md sections
+// famvr simulate: closed-loop simulations of a study file (docs/model.md sections
 // 5-7, 10): one CSV time series per run and a summary.json.
 
 #include <chrono>
@@ -18,6 +18,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/point_evaluation.h"
 
@@ -96,10 +97,29 @@ nlohmann::ordered_json NumberOrNull(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
 }
 
+/// The CSV of a run is built in memory: refuse one above kMaxCsvBytes, with the estimate.
+constexpr double kMaxCsvBytes = 4e9;
+
+void RequireModestCsv(const SimulationConfig& config, int every, const std::string& where) {
+  const double samples = std::ceil(config.trajectory.total_time_s() / config.Ts_s);
+  const double bytes = std::ceil(samples / every) * (6 + 2 * config.arm.units_per_bundle) * 12.0;  // ~12 per cell
+  if (bytes > kMaxCsvBytes) {
+    std::ostringstream m;
+    m << where << ": " << samples << " samples with --every " << every << " would make a CSV of about " << bytes / 1e9
+      << " GB (at most " << kMaxCsvBytes / 1e9 << " GB); write every K-th sample with a larger --every";
+    throw InputError(m.str());
+  }
+}
+
 void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
   // SetStudyField keeps the two trajectory forms exclusive: explicit ends
   // replace a range given by the study and vice versa (a range flag wins over
   // end flags, being applied last).
+  if ((o.theta_start_deg || o.theta_end_deg) && (o.range_deg || o.center_deg)) {
+    throw InputError(std::string(o.theta_start_deg ? "--theta-start-deg" : "--theta-end-deg") + " and " +
+                     (o.range_deg ? "--range-deg" : "--center-deg") +
+                     " conflict: give the lift's ends or its range (and center), not both");
+  }
   const auto set = [&spec](const char* path, const auto& value) {
     if (value) SetStudyField(spec, path, *value);
   };
@@ -142,32 +162,32 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
   }
   const ControllerModelSpec& m = config.controller_model;
   nlohmann::ordered_json summary = {{"name", name},
-          {"scheme", std::string(SchemeName(config.scheme))},
-          {"controller",
-           {{"uncorrected", m.uncorrected},
-            {"s_F", m.s_F},
-            {"s_eps", m.s_eps},
-            {"c_SF", m.c_SF},
-            {"hysteresis", config.switching.hysteresis},
-            {"min_dwell_s", config.switching.min_dwell_s}}},
-          {"efficiency", NumberOrNull(r.efficiency)},
-          {"W_out_J", r.W_out_J},
-          {"E_in_J", r.E_in_J},
-          {"mechanical_energy_change_J", r.mechanical_energy_change_J},
-          {"IAE_rad_s", r.IAE_rad_s},
-          {"max_abs_error_deg", r.max_abs_error_deg},
-          {"final_theta_deg", r.final_state.theta_rad * kRadToDeg},
-          {"switches", {{"plus", r.switches_plus}, {"minus", r.switches_minus}}},
-          {"reversals", {{"plus", r.reversals_plus}, {"minus", r.reversals_minus}}},
-          {"max_units_plus", r.max_units_plus},
-          {"chatter", r.chatter},
-          {"transitions", transitions},
-          {"unreachable_samples", r.unreachable_samples},
-          {"steps", r.steps},
-          {"Ts_s", config.Ts_s},
-          {"substeps", config.substeps},
-          {"wall_s", wall_s},
-          {"csv", csv_file}};
+                                    {"scheme", std::string(SchemeName(config.scheme))},
+                                    {"controller",
+                                     {{"uncorrected", m.uncorrected},
+                                      {"s_F", m.s_F},
+                                      {"s_eps", m.s_eps},
+                                      {"c_SF", m.c_SF},
+                                      {"hysteresis", config.switching.hysteresis},
+                                      {"min_dwell_s", config.switching.min_dwell_s}}},
+                                    {"efficiency", NumberOrNull(r.efficiency)},
+                                    {"W_out_J", r.W_out_J},
+                                    {"E_in_J", r.E_in_J},
+                                    {"mechanical_energy_change_J", r.mechanical_energy_change_J},
+                                    {"IAE_rad_s", r.IAE_rad_s},
+                                    {"max_abs_error_deg", r.max_abs_error_deg},
+                                    {"final_theta_deg", r.final_state.theta_rad * kRadToDeg},
+                                    {"switches", {{"plus", r.switches_plus}, {"minus", r.switches_minus}}},
+                                    {"reversals", {{"plus", r.reversals_plus}, {"minus", r.reversals_minus}}},
+                                    {"max_units_plus", r.max_units_plus},
+                                    {"chatter", r.chatter},
+                                    {"transitions", transitions},
+                                    {"unreachable_samples", r.unreachable_samples},
+                                    {"steps", r.steps},
+                                    {"Ts_s", config.Ts_s},
+                                    {"substeps", config.substeps},
+                                    {"wall_s", wall_s},
+                                    {"csv", csv_file}};
   const FluidValveParameters& fv = config.fluid_valve;
   if (!fv.StudyModel()) {  // docs/model.md section 13; the study's model keeps its summary as it was
     nlohmann::ordered_json fluid = {{"fluid", std::string(FluidName(fv.fluid))},
@@ -209,16 +229,22 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
   }
   // Validate every run before simulating any, so a bad run fails fast.
   std::vector<SimulationConfig> configs;
+  nlohmann::json resolved_runs = nlohmann::json::array();  // the runs after overrides, for the provenance
   for (StudyRun& run : runs) {
     ApplyOverrides(o, run.spec);
+    resolved_runs.push_back(run.spec);
     configs.push_back(ParseSimulationConfig(run.spec, o.study_file + " run " + run.name));
   }
+  for (size_t i = 0; i < runs.size(); ++i) RequireModestCsv(configs[i], o.every, o.study_file + " run " + runs[i].name);
   const bool files = !o.out_dir.empty();
   if (files) EnsureDirectory(o.out_dir);
   if (record != nullptr) record->traces.assign(runs.size(), {});
 
   nlohmann::ordered_json summary = {
-      {"study", o.study_file}, {"every", o.every}, {"runs", nlohmann::ordered_json::array()}};
+      {"study", o.study_file},
+      {"every", o.every},
+      {"provenance", Provenance({{"runs", resolved_runs}}, {{"--study", ProvenanceJsonFile(o.study_file, study)}})},
+      {"runs", nlohmann::ordered_json::array()}};
   for (size_t i = 0; i < runs.size(); ++i) {
     const std::string& name = runs[i].name;
     const SimulationConfig& config = configs[i];
@@ -235,7 +261,12 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
     CsvTrace trace(o.every, config.arm.units_per_bundle, samples, files,
                    record != nullptr ? &record->traces[i] : nullptr, config.fluid_valve.PressureStates());
     const auto start = std::chrono::steady_clock::now();
-    const SimulationResult result = Simulate(config, &trace);
+    SimulationResult result;
+    try {
+      result = Simulate(config, &trace);
+    } catch (const SimulationDomainError& e) {  // nothing of the run is written
+      throw InputError(o.study_file + " run " + name + ": " + e.what());
+    }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::string csv_file = name + ".csv";
     summary["runs"].push_back(RunSummary(name, config, result, wall_s, files ? csv_file : ""));
@@ -268,7 +299,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "simulate",
-      "Closed-loop simulation of the arm (MODEL.md sections 5-7, 10) for every run of a study file:\n"
+      "Closed-loop simulation of the arm (docs/model.md sections 5-7, 10) for every run of a study file:\n"
       "writes DIR/NAME.csv (every K-th sample) and DIR/summary.json; field flags override every run.");
   cmd->add_option("--study", o->study_file, "study file (JSON)")->required();
   cmd->add_option("--out", o->out_dir, "output folder (created)")->required();
@@ -278,14 +309,14 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--run", o->run, "simulate only the run with this name");
   cmd->add_option("--scheme", o->scheme, "recruitment scheme: batch, orderly or semu");
   cmd->add_option("--scenario", o->scenario,
-                  "controller model scenario (MODEL.md section 7), e.g. corrected, under_eps");
-  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF")->check(GreaterThan(0.0));
-  cmd->add_option("--s-f", o->s_F, "controller scale s_F of F_fit")->check(GreaterThan(0.0));
-  cmd->add_option("--s-eps", o->s_eps, "controller scale s_eps of eps_fit")->check(GreaterThan(0.0));
-  cmd->add_option("--kp", o->KP, "K_P [N/rad]")->check(AtLeast(0.0));
-  cmd->add_option("--ki", o->KI, "K_I [N/(rad s)]")->check(AtLeast(0.0));
-  cmd->add_option("--kd", o->KD, "K_D [N s/rad]")->check(AtLeast(0.0));
-  cmd->add_option("--ts-s", o->Ts_s, "controller sample time Ts [s]")->check(GreaterThan(0.0));
+                  "controller model scenario (docs/model.md section 7), e.g. corrected, under_eps");
+  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF")->check(InRange(ranges::kModelScale));
+  cmd->add_option("--s-f", o->s_F, "controller scale s_F of F_fit")->check(InRange(ranges::kModelScale));
+  cmd->add_option("--s-eps", o->s_eps, "controller scale s_eps of eps_fit")->check(InRange(ranges::kModelScale));
+  cmd->add_option("--kp", o->KP, "K_P [N/rad]")->check(InRange(ranges::kGain));
+  cmd->add_option("--ki", o->KI, "K_I [N/(rad s)]")->check(InRange(ranges::kGain));
+  cmd->add_option("--kd", o->KD, "K_D [N s/rad]")->check(InRange(ranges::kGain));
+  cmd->add_option("--ts-s", o->Ts_s, "controller sample time Ts [s]")->check(InRange(ranges::kSampleTimeS));
   cmd->add_option("--substeps", o->substeps, "RK4 steps per sample")->check(CLI::Range(1, 1000));
   cmd->add_option("--hysteresis", o->hysteresis,
                   "hysteresis band h on de-recruitment, a fraction of F_max, 0 <= h < 1 (docs/model.md, X1-X3)")
@@ -294,15 +325,16 @@ void RegisterSimulateCommand(CLI::App& app) {
                   "minimum dwell t_d [s] before a down-switch (docs/model.md, X4); up-switches never wait")
       ->check(AtLeast(0.0));
   cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(1, kMaxUnitsPerBundle));
-  cmd->add_option("--m-ext-kg", o->M_ext_kg, "tip mass M_ext [kg]")->check(AtLeast(0.0));
-  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0));
-  cmd->add_option("--duration-s", o->duration_s, "lift duration [s]")->check(GreaterThan(0.0));
-  cmd->add_option("--theta-start-deg", o->theta_start_deg, "start angle [deg]")->check(Finite());
-  cmd->add_option("--theta-end-deg", o->theta_end_deg, "end angle [deg]")->check(Finite());
-  cmd->add_option("--range-deg", o->range_deg, "lift range [deg] (start = center - range/2)")->check(Finite());
-  cmd->add_option("--center-deg", o->center_deg, "lift center [deg]")->check(Finite());
-  cmd->add_option("--hold-before-s", o->hold_before_s, "hold before the lift [s]")->check(AtLeast(0.0));
-  cmd->add_option("--hold-after-s", o->hold_after_s, "hold after the lift [s]")->check(AtLeast(0.0));
+  cmd->add_option("--m-ext-kg", o->M_ext_kg, "tip mass M_ext [kg]")->check(InRange(ranges::kMassKg));
+  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(InRange(kPressureKPa));
+  cmd->add_option("--duration-s", o->duration_s, "lift duration [s]")->check(InRange(ranges::kDurationS));
+  cmd->add_option("--theta-start-deg", o->theta_start_deg, "start angle [deg]")->check(InRange(ranges::kAngleDeg));
+  cmd->add_option("--theta-end-deg", o->theta_end_deg, "end angle [deg]")->check(InRange(ranges::kAngleDeg));
+  cmd->add_option("--range-deg", o->range_deg, "lift range [deg] (start = center - range/2)")
+      ->check(InRange(ranges::kRangeDeg));
+  cmd->add_option("--center-deg", o->center_deg, "lift center [deg]")->check(InRange(ranges::kAngleDeg));
+  cmd->add_option("--hold-before-s", o->hold_before_s, "hold before the lift [s]")->check(InRange(ranges::kHoldS));
+  cmd->add_option("--hold-after-s", o->hold_after_s, "hold after the lift [s]")->check(InRange(ranges::kHoldS));
   cmd->add_option("--fluid", o->fluid, "working fluid: incompressible (the study's) or air (X5-X7)");
   cmd->add_option("--valve", o->valve, "valve model: ideal, first_order (X8) or iso6358 (X9, X10; air)");
   cmd->add_option("--valve-tau-s", o->valve_tau_s, "first-order valve time constant tau_v [s]");

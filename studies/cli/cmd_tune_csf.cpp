@@ -13,6 +13,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/sweep_driver.h"
 #include "studies/tuning/csf_curve.h"
@@ -74,6 +75,7 @@ nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
   }
   const nlohmann::ordered_json out = {
       {"study", c.study_file},
+      {"provenance", Provenance({{"study", study}}, {{"--study", ProvenanceJsonFile(c.study_file, study)}})},
       {"variable", var},
       {"field", options.field},
       {"method", "bisection on " + var + " assuming chatter is monotone in " + var +

@@ -32,10 +32,11 @@ SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_st
   SimulationSweepStudy study;
   study.file = file;
   study.base = resolved_study;
+  study.resolved = resolved_study;
   study.base.erase("space");
   // The base alone must be a valid study (the values of the space replace its fields).
   try {
-    ParseSimulationConfig(study.base, file);
+    study.fluid_columns = !ParseSimulationConfig(study.base, file).fluid_valve.StudyModel();
   } catch (const InputError& e) {
     throw InputError(std::string(e.what()) + " (the study without its space must be a valid simulation study)");
   }
@@ -45,7 +46,12 @@ SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_st
     ParseSimulationConfig(point, "the study");
   };
   study.space = ParseSweepSpace(top.Get("space"), file, check);
-  study.study_id = StudyIdentity(WithoutProvenance(resolved_study));
+  for (const std::string& field : study.space.fields) {
+    if (field == "fluid" || field.rfind("valve.", 0) == 0 || field == "valve") study.fluid_columns = true;
+  }
+  nlohmann::json identity = WithoutProvenance(resolved_study);
+  if (!study.space.source_digest.empty()) identity["space"]["points_file_contents"] = study.space.source_digest;
+  study.study_id = StudyIdentity(identity);
   return study;
 }
 
@@ -53,26 +59,39 @@ SimulationSweepStudy LoadSimulationSweepStudy(const std::string& file) {
   return ParseSimulationSweepStudy(ResolveStudyReferences(ReadJsonFile(file), file), file);
 }
 
-const std::vector<SweepMetric>& SimulationSweepMetrics() {
+const std::vector<SweepMetric>& SimulationSweepMetrics(bool fluid_columns) {
   static const std::vector<SweepMetric> metrics = {
       {"efficiency", SweepMetricKind::kReal},       {"IAE_rad_s", SweepMetricKind::kReal},
       {"W_out_J", SweepMetricKind::kReal},          {"E_in_J", SweepMetricKind::kReal},
       {"switches_plus", SweepMetricKind::kInteger}, {"reversals_plus", SweepMetricKind::kInteger},
       {"chatter", SweepMetricKind::kBoolean},       {"max_units_plus", SweepMetricKind::kInteger},
       {"steps", SweepMetricKind::kInteger}};
-  return metrics;
+  static const std::vector<SweepMetric> with_fluid = [] {
+    std::vector<SweepMetric> m = metrics;
+    for (const char* name : {"air_mass_drawn_kg", "air_mass_vented_kg", "peak_valve_flow_kg_per_s",
+                             "pressure_error_rms_kPa", "pressure_error_max_kPa"}) {
+      m.push_back({name, SweepMetricKind::kReal});
+    }
+    return m;
+  }();
+  return fluid_columns ? with_fluid : metrics;
 }
 
-std::vector<double> SimulationSweepMetricValues(const SimulationResult& r) {
-  return {r.efficiency,
-          r.IAE_rad_s,
-          r.W_out_J,
-          r.E_in_J,
-          static_cast<double>(r.switches_plus),
-          static_cast<double>(r.reversals_plus),
-          r.chatter ? 1.0 : 0.0,
-          static_cast<double>(r.max_units_plus),
-          static_cast<double>(r.steps)};
+std::vector<double> SimulationSweepMetricValues(const SimulationResult& r, bool fluid_columns) {
+  std::vector<double> v{r.efficiency,
+                        r.IAE_rad_s,
+                        r.W_out_J,
+                        r.E_in_J,
+                        static_cast<double>(r.switches_plus),
+                        static_cast<double>(r.reversals_plus),
+                        r.chatter ? 1.0 : 0.0,
+                        static_cast<double>(r.max_units_plus),
+                        static_cast<double>(r.steps)};
+  if (fluid_columns) {
+    v.insert(v.end(), {r.air_mass_drawn_kg, r.air_mass_vented_kg, r.peak_valve_flow_kg_per_s,
+                       r.pressure_error_rms_Pa / 1e3, r.pressure_error_max_Pa / 1e3});
+  }
+  return v;
 }
 
 namespace {
@@ -116,13 +135,17 @@ SweepResult RunSimulationSweep(const SimulationSweepStudy& study, SweepOptions o
 SweepResult RunCheckedSimulationSweep(const SimulationSweepStudy& study, SweepOptions options) {
   ValidateShard(options.shard);
   options.space = study.space;
-  options.metrics = SimulationSweepMetrics();
+  options.metrics = SimulationSweepMetrics(study.fluid_columns);
   options.steps_metric = "steps";
   options.study_id = study.study_id;
   options.study_file = study.file;
   // The configuration is built when the point is evaluated and dropped after it.
   options.evaluate = [&study](size_t point, const std::vector<nlohmann::json>&) {
-    return SimulationSweepMetricValues(Simulate(PointConfig(study, point)));
+    try {
+      return SimulationSweepMetricValues(Simulate(PointConfig(study, point)), study.fluid_columns);
+    } catch (const SimulationDomainError& e) {  // a named failed point (the driver adds the point)
+      throw InputError(e.what());
+    }
   };
   return RunSweep(options);
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Sweeps of the closed-loop simulator (issue 6, `famvr sweep`): a simulation
-// study (study_file.h, MODEL.md sections 5-7, 10) plus a "space"
+// study (study_file.h, docs/model.md sections 5-7, 10) plus a "space"
 // (sweep_space.h), evaluated by the sweep driver (sweep_driver.h).
 //
 //   const SimulationSweepStudy study = LoadSimulationSweepStudy("studies/fig11.json");
@@ -38,6 +38,12 @@ struct SimulationSweepStudy {
   /// provenance paths of the actuator and arm files, so the same study run
   /// from another folder (another relative path) resumes and merges.
   std::string study_id;
+  /// The resolved study with its space, as read (for the provenance of the results).
+  nlohmann::json resolved;
+  /// True when the base uses the fluid/valve models of docs/model.md section 13 (not the
+  /// study's incompressible fluid with ideal valves) or the space sweeps "fluid" / "valve.*":
+  /// the results then carry the per-run air and valve columns (SimulationSweepMetrics).
+  bool fluid_columns = false;
 };
 
 /// Reads, resolves (ResolveStudyReferences) and validates a sweep study.
@@ -47,11 +53,14 @@ SimulationSweepStudy LoadSimulationSweepStudy(const std::string& file);
 SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_study, const std::string& file);
 
 /// The result columns after the swept fields: efficiency, IAE_rad_s, W_out_J,
-/// E_in_J, switches_plus, reversals_plus, chatter, max_units_plus, steps.
-const std::vector<SweepMetric>& SimulationSweepMetrics();
-/// A simulation's values of SimulationSweepMetrics(), in that order
+/// E_in_J, switches_plus, reversals_plus, chatter, max_units_plus, steps; with
+/// `fluid_columns` also air_mass_drawn_kg, air_mass_vented_kg, peak_valve_flow_kg_per_s
+/// (X5-X10; empty for an incompressible fluid), pressure_error_rms_kPa and
+/// pressure_error_max_kPa (commanded minus actual MU pressure; 0 for ideal valves).
+const std::vector<SweepMetric>& SimulationSweepMetrics(bool fluid_columns = false);
+/// A simulation's values of SimulationSweepMetrics(fluid_columns), in that order
 /// (efficiency E5 is NaN when E_in = 0).
-std::vector<double> SimulationSweepMetricValues(const SimulationResult& result);
+std::vector<double> SimulationSweepMetricValues(const SimulationResult& result, bool fluid_columns = false);
 
 /// The configuration of point `point` of the space. Throws InputError naming the
 /// file and the point ("fig11.json point 7 (trajectory.duration_s=0.1, ...)").

@@ -39,13 +39,14 @@ struct SweepOptions {
   SweepEvaluator evaluate;
   std::string steps_metric = "steps";  ///< metric summed for the control-steps rate ("" for none)
 
-  std::string out_dir;     ///< required, unless in_memory
-  bool in_memory = false;  ///< no files at all (out_dir, resume unused): the table is only returned
-  std::string study_id;    ///< StudyIdentity of the resolved study; ties partial files and shards to it
-  std::string study_file;  ///< provenance, written to results.json
-  int threads = 0;         ///< 0: OMP_NUM_THREADS or all cores (omp_get_max_threads())
-  bool resume = false;     ///< continue from out_dir/results.partial.csv
-  SweepShard shard;        ///< {0, 1}: every point
+  std::string out_dir;        ///< required, unless in_memory
+  bool in_memory = false;     ///< no files at all (out_dir, resume unused): the table is only returned
+  std::string study_id;       ///< StudyIdentity of the resolved study; ties partial files and shards to it
+  std::string study_file;     ///< provenance, written to results.json
+  nlohmann::json provenance;  ///< the command's record (studies/io/provenance.h), written to results.json
+  int threads = 0;            ///< 0: OMP_NUM_THREADS or all cores (omp_get_max_threads())
+  bool resume = false;        ///< continue from out_dir/results.partial.csv
+  SweepShard shard;           ///< {0, 1}: every point
 
   std::string progress_label = "sweep";
   bool progress = true;                  ///< progress lines (see progress.h)
@@ -80,7 +81,13 @@ SweepResult RunSweep(const SweepOptions& options);
 /// as a solver failure would. -1 when unset.
 long long FaultInjectionPoint();
 
-/// omp_get_max_threads(): OMP_NUM_THREADS if set, otherwise the number of cores.
+/// The most threads any command uses (the --threads flags accept 1 to this).
+inline constexpr int kMaxThreads = 4096;
+
+/// omp_get_max_threads() (OMP_NUM_THREADS if set, otherwise the number of cores),
+/// capped at kMaxThreads like the --threads flags; a larger OMP_NUM_THREADS is
+/// lowered for the whole process (with a warning on stderr) so no parallel region
+/// tries to start 100,000 threads.
 int DefaultSweepThreads();
 
 /// The point's swept fields as "field=value, ..." for messages.

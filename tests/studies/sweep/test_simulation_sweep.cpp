@@ -1,4 +1,4 @@
-// Simulation sweeps (issue 6): studies/fig11.json is Figure 11 of MODEL.md
+// Simulation sweeps (issue 6): studies/fig11.json is Figure 11 of docs/model.md
 // section 10, the metrics are the simulation's, shards partition the space.
 
 #include "studies/sweep/simulation_sweep.h"
@@ -9,6 +9,8 @@
 #include <numbers>
 
 #include "studies/io/input_error.h"
+#include "studies/io/json_fields.h"
+#include "studies/io/study_file.h"
 
 namespace famvr {
 namespace {
@@ -70,6 +72,47 @@ TEST(SimulationSweep, MetricsAreTheSimulationsInColumnOrder) {
   EXPECT_EQ(values, (std::vector<double>{0.25, 0.5, 1.5, 6.0, 4, 2, 1, 3, 1234}));
   EXPECT_EQ(metrics[6].kind, SweepMetricKind::kBoolean);
   EXPECT_EQ(metrics[8].kind, SweepMetricKind::kInteger);
+}
+
+/// Air with ISO 6358 valves (docs/model.md section 13): the sweep's rows carry the air and valve
+/// columns, each equal to the point's own simulation, and the air balance (X5) holds in them.
+TEST(SimulationSweep, AirStudiesCarryTheFluidColumns) {
+  EXPECT_FALSE(LoadSimulationSweepStudy(std::string(FAMVR_SOURCE_DIR) + "/studies/fig11.json").fluid_columns);
+  nlohmann::json resolved = ResolveStudyReferences(
+      ReadJsonFile(std::string(FAMVR_SOURCE_DIR) + "/studies/fig11_air.json"),
+      std::string(FAMVR_SOURCE_DIR) + "/studies/fig11_air.json");
+  resolved["space"] = {{"grid",
+                        {{{"field", "trajectory.duration_s"}, {"values", {0.3}}},
+                         {{"field", "scheme"}, {"values", {"batch", "orderly", "semu"}}}}}};
+  resolved["trajectory"]["hold_after_s"] = 0.2;
+  const SimulationSweepStudy study = ParseSimulationSweepStudy(resolved, "fig11_air.json");
+  ASSERT_TRUE(study.fluid_columns);
+  SweepOptions options;
+  options.in_memory = true;
+  options.progress = false;
+  options.threads = 1;
+  const SweepResult result = RunSimulationSweep(study, options);
+  const std::vector<SweepMetric>& metrics = SimulationSweepMetrics(true);
+  ASSERT_EQ(result.table.metrics.size(), metrics.size());
+  ASSERT_EQ(result.table.rows.size(), 3u);
+  const auto column = [&](const std::string& name) {
+    for (size_t m = 0; m < metrics.size(); ++m) {
+      if (metrics[m].name == name) return m;
+    }
+    ADD_FAILURE() << name;
+    return size_t{0};
+  };
+  for (const SweepRow& row : result.table.rows) {
+    const SimulationResult r = Simulate(PointConfig(study, row.point));
+    EXPECT_EQ(row.metrics, SimulationSweepMetricValues(r, true)) << row.point;
+    const double drawn = row.metrics[column("air_mass_drawn_kg")];
+    const double vented = row.metrics[column("air_mass_vented_kg")];
+    EXPECT_GT(drawn, 0.0) << row.point;
+    EXPECT_NEAR(drawn - vented, r.air_mass_change_kg, 1e-9 * drawn) << row.point;
+    EXPECT_GT(row.metrics[column("peak_valve_flow_kg_per_s")], 0.0) << row.point;
+    EXPECT_GT(row.metrics[column("pressure_error_max_kPa")], row.metrics[column("pressure_error_rms_kPa")]);
+    EXPECT_DOUBLE_EQ(row.metrics[column("pressure_error_max_kPa")], r.pressure_error_max_Pa / 1e3);
+  }
 }
 
 TEST(SimulationSweep, ShardsPartitionThePoints) {

@@ -69,7 +69,7 @@ SweepSpace ToySpace() {
 }
 
 std::string FreshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/famvr_sweep_" + std::to_string(::getpid()) + "_" + name;
+  const std::string dir = testing::UniqueTempPath("famvr_sweep_", name);
   std::filesystem::remove_all(dir);
   return dir;
 }
@@ -309,6 +309,7 @@ TEST(SweepShards, MergedShardsEqualASingleRunByteForByte) {
     o.shard = SweepShard{k, 3};
     const SweepResult r = RunSweep(o);
     EXPECT_EQ(r.shard_points, 70u);
+    ASSERT_EQ(r.table.rows.size(), 70u);
     for (const SweepRow& row : r.table.rows) EXPECT_EQ(row.point % 3, static_cast<size_t>(k));
     parts.push_back(ReadSweepTable(dir));
     names.push_back(dir);
@@ -323,7 +324,9 @@ TEST(SweepShards, MergedShardsEqualASingleRunByteForByte) {
   const auto r = testing::RunFamvr("merge" + dirs + " --out '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(ReadResults(out).csv, expected.csv);
-  EXPECT_EQ(ReadResults(out).json, expected.json);
+  nlohmann::json merged_json = nlohmann::json::parse(ReadResults(out).json);
+  merged_json.erase("provenance");  // the merge's own record; the table itself is byte for byte the same
+  EXPECT_EQ(merged_json.dump(1) + "\n", expected.json);
   EXPECT_NE(r.err.find("210 points"), std::string::npos) << r.err;
 
   // A missing shard, a duplicated one, another study: clear errors, exit 2.
@@ -333,6 +336,9 @@ TEST(SweepShards, MergedShardsEqualASingleRunByteForByte) {
   const auto twice = testing::RunFamvr("merge" + dirs + " '" + names[0] + "' --out '" + out + "'");
   EXPECT_EQ(twice.exit_code, 2);
   EXPECT_NE(twice.err.find("is in both"), std::string::npos) << twice.err;
+  std::vector<SweepTable> duplicated = parts;
+  duplicated.push_back(parts[0]);
+  EXPECT_THROW(MergeSweepTables(duplicated, {names[0], names[1], names[2], names[0]}), InputError);
   std::vector<SweepTable> foreign = parts;
   foreign[1].study_id = "fnv1a64:0000000000000000";
   EXPECT_THROW(MergeSweepTables(foreign, names), InputError);
@@ -361,6 +367,7 @@ TEST(SweepShards, ShardTextIsValidated) {
   }
   try {
     ParseSweepShard("3/3");
+    ADD_FAILURE() << "3/3 accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("K must be < M"), std::string::npos) << e.what();
   }

@@ -1,6 +1,6 @@
 // famvr tune / tune-csf engines (issue 7): the tuner's code path on a known
 // optimum, real tuning against independently recomputed objectives, the c_SF
-// curve against MODEL.md section 7 (the controller model depends on s_eps c_SF
+// curve against docs/model.md section 7 (the controller model depends on s_eps c_SF
 // only) and direct simulations, and invalid studies.
 
 #include "studies/tuning/tuning.h"
@@ -123,7 +123,6 @@ TEST(Tuning, TunedObjectiveIsBelowTheStartOnTheTrainingSetRecomputedIndependentl
                         10.0 * (at_best[0].chatter + at_best[1].chatter) / 2.0;
   EXPECT_NEAR(s.start.objective, j_start, 1e-12);
   EXPECT_NEAR(s.best.objective, j_best, 1e-12 * j_best);
-  EXPECT_LE(s.best.objective, s.start.objective);
   EXPECT_LT(s.best.objective, j_start - 1.0);  // the tuner removed the chatter (a penalty of >= 5)
   EXPECT_FALSE(at_best[0].chatter || at_best[1].chatter);
   EXPECT_GT(s.best.x[1], 1.0);  // by raising c_SF

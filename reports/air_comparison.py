@@ -1,0 +1,172 @@
+"""Incompressible fluid vs compressible air with ISO 6358 valves (issue 19; docs/model.md section 13,
+X5-X10): does the recruitment scheme matter once the fluid and the valves are real?
+
+Reads two famvr sweep folders of the same grid (Figure 11's: lift duration x range x scheme), the
+study's incompressible fluid (OUT/fig11) and air (OUT/fig11_air), and
+  - compare(out_dir) -> a dict of the batch-orderly differences per fluid (used by both below);
+  - plot(out_dir, fig_dir) draws air_vs_incompressible.png, returns {png: caption};
+  - section(out_dir, figures) returns REPORT.md lines.
+Reads famvr's files only; computes no physics (means and differences of the tables' columns).
+"""
+
+import csv
+import math
+import os
+
+FLUIDS = (("fig11", "incompressible, ideal valves"), ("fig11_air", "air, ISO 6358 valves"))
+SCHEMES = ("batch", "orderly", "semu")
+
+
+def _num(x):
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def _rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def available(out_dir):
+    return all(os.path.exists(os.path.join(out_dir, name, "results.csv")) for name, _ in FLUIDS)
+
+
+def _table(path):
+    """{(duration_s, range_deg): {scheme: row}} of a Figure 11 sweep's results.csv."""
+    table = {}
+    for r in _rows(path):
+        key = (_num(r["trajectory.duration_s"]), _num(r["trajectory.range_deg"]))
+        table.setdefault(key, {})[r["scheme"]] = r
+    return table
+
+
+def _mean(values):
+    values = [v for v in values if math.isfinite(v)]
+    return sum(values) / len(values) if values else math.nan
+
+
+def compare(out_dir):
+    """Per fluid: the grid, orderly - batch of efficiency and of IAE (relative to batch) per point,
+    and the means per scheme of efficiency, IAE, E_in and the air drawn."""
+    result = {}
+    for name, label in FLUIDS:
+        table = _table(os.path.join(out_dir, name, "results.csv"))
+        keys = sorted(k for k, v in table.items() if all(s in v for s in SCHEMES))
+        d_eff, d_iae = {}, {}
+        for k in keys:
+            b, o = table[k]["batch"], table[k]["orderly"]
+            d_eff[k] = _num(o["efficiency"]) - _num(b["efficiency"])
+            iae_b = _num(b["IAE_rad_s"])
+            d_iae[k] = (_num(o["IAE_rad_s"]) - iae_b) / iae_b if iae_b > 0 else math.nan
+        means = {}
+        for s in SCHEMES:
+            rows = [table[k][s] for k in keys]
+            means[s] = {col: _mean([_num(r.get(col)) for r in rows])
+                        for col in ("efficiency", "IAE_rad_s", "E_in_J", "air_mass_drawn_kg", "max_units_plus",
+                                    "pressure_error_rms_kPa")}
+        result[name] = {"label": label, "keys": keys, "d_eff": d_eff, "d_iae": d_iae, "means": means,
+                        "points": len(keys)}
+    return result
+
+
+def plot(out_dir, fig_dir):
+    if not available(out_dir):
+        return {}
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    c = compare(out_dir)
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8.5))
+    for col, (name, label) in enumerate(FLUIDS):
+        keys = c[name]["keys"]
+        durations = sorted({k[0] for k in keys})
+        ranges = sorted({k[1] for k in keys})
+        for row, (metric, title, unit) in enumerate(
+                (("d_eff", "efficiency: orderly - batch", "[-]"),
+                 ("d_iae", "IAE: (orderly - batch) / batch", "[-]"))):
+            grid = [[c[name][metric].get((d, r), math.nan) for d in durations] for r in ranges]
+            finite = [abs(v) for line in grid for v in line if math.isfinite(v)]
+            span = max(finite) if finite else 1.0
+            ax = axes[row][col]
+            mesh = ax.pcolormesh(durations, ranges, grid, shading="nearest", cmap="RdBu_r", vmin=-span, vmax=span)
+            ax.set_xscale("log")
+            ax.set_xlabel("lift duration [s]")
+            ax.set_ylabel("lift range [deg]")
+            ax.set_title(f"{label}\n{title}", fontsize=10)
+            fig.colorbar(mesh, ax=ax, label=unit)
+    fig.suptitle("Batch vs orderly recruitment with the study's fluid and with air (Figure 11 grid)")
+    fig.tight_layout()
+    name = "air_vs_incompressible.png"
+    fig.savefig(os.path.join(fig_dir, name), dpi=200)
+    plt.close(fig)
+    print(f"air_comparison.py: wrote {os.path.join(fig_dir, name)}")
+    return {name: "Orderly minus batch recruitment over Figure 11's grid (lift duration x range), efficiency "
+                  "(top) and relative IAE (bottom), with the study's incompressible fluid and ideal valves (left) "
+                  "and with compressible air through ISO 6358 valves (right, docs/model.md section 13). Red: "
+                  "orderly higher."}
+
+
+def register(reg):
+    """reports/plot.py's hook: a famvr reproduce folder holding fig11/ and fig11_air/."""
+    reg("air-vs-incompressible", available, lambda F, d: F.captions.update(plot(d, F.fig_dir)))
+
+
+def _fmt(x, digits=3):
+    return "n/a" if not math.isfinite(x) else f"{x:.{digits}g}"
+
+
+def section(out_dir, figures):
+    if not available(out_dir):
+        return []
+    c = compare(out_dir)
+    inc, air = c["fig11"], c["fig11_air"]
+    lines = ["## Compressible air and valves: does the recruitment scheme matter?", ""]
+    lines.append(
+        "The reference study closes by suggesting that a compressible working fluid, valve dynamics and flow "
+        "limits may separate batch and orderly recruitment, which with its incompressible fluid perform almost "
+        "the same. famvr adds those models (docs/model.md section 13): air as an ideal gas at the ambient "
+        "temperature, fluid energy as the exergy of the supply air drawn (X5-X7), and an ISO 6358 valve on each "
+        "MU (X9, X10) whose pressure becomes a state integrated together with the arm. "
+        "`studies/fig11_air.json` is Figure 11's grid with air and a valve of C = 4e-9 m^3/(s Pa), b_c = 0.3, "
+        "roughly a small fast-switching solenoid valve (see the study's description for the source).")
+    lines.append("")
+    lines.append("| fluid | scheme | mean efficiency | mean IAE [rad s] | mean E_in [J] | mean air drawn [g] |")
+    lines.append("|---|---|---|---|---|---|")
+    for fl in (inc, air):
+        for s in SCHEMES:
+            m = fl["means"][s]
+            lines.append(f"| {fl['label']} | {s} | {_fmt(m['efficiency'], 4)} | {_fmt(m['IAE_rad_s'], 4)} | "
+                         f"{_fmt(m['E_in_J'], 4)} | {_fmt(m['air_mass_drawn_kg'] * 1e3, 4)} |")
+    lines.append("")
+
+    def spread(fl, metric):
+        values = [v for v in fl[metric].values() if math.isfinite(v)]
+        return (_mean(values), max(values, key=abs) if values else math.nan)
+
+    ie, ii = spread(inc, "d_eff"), spread(inc, "d_iae")
+    ae, ai = spread(air, "d_eff"), spread(air, "d_iae")
+    lines.append(
+        f"Orderly minus batch over the {inc['points']} grid points: with the study's fluid the efficiency differs "
+        f"by {_fmt(ie[0])} on average (largest {_fmt(ie[1])}) and the IAE by {_fmt(100 * ii[0])} % "
+        f"(largest {_fmt(100 * ii[1])} %); with air and ISO 6358 valves by {_fmt(ae[0])} (largest {_fmt(ae[1])}) "
+        f"and {_fmt(100 * ai[0])} % (largest {_fmt(100 * ai[1])} %).")
+    lines.append("")
+    b_air, o_air = air["means"]["batch"], air["means"]["orderly"]
+    lines.append(
+        "Where the difference comes from: at a transition batch recruitment vents every active MU down to the "
+        "new common pressure and fills the new one from ambient, while orderly recruitment keeps the full MUs at "
+        "P_sys and fills one MU. With an incompressible fluid the vented volume is small and costs only through "
+        "E6; with air the vented mass is gas that was compressed at the supply's exergy, and the fill through a "
+        "finite valve lags the command (mean RMS pressure error "
+        f"{_fmt(b_air['pressure_error_rms_kPa'])} kPa for batch, {_fmt(o_air['pressure_error_rms_kPa'])} kPa for "
+        f"orderly). Mean air drawn per lift: batch {_fmt(b_air['air_mass_drawn_kg'] * 1e3, 4)} g, orderly "
+        f"{_fmt(o_air['air_mass_drawn_kg'] * 1e3, 4)} g.")
+    lines.append("")
+    if "air_vs_incompressible.png" in figures:
+        lines.append("![air_vs_incompressible.png](figures/air_vs_incompressible.png)")
+        lines.append("")
+    return lines
