@@ -9,7 +9,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 # Debian packages the build and the tests need, and the one the plots need (optional:
 # without it `make reproduce` still writes every JSON/CSV file and the report).
 DEBIAN_PACKAGES = build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev \
-  nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin
+  nlohmann-json3-dev libcli11-dev libboost-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin
 PLOT_PACKAGES = python3-matplotlib
 
 # reproduce: output folder, and Debian's python3 (python3-matplotlib is installed for it,

@@ -18,6 +18,8 @@ famvr_require(Ceres libceres-dev)
 famvr_require(OpenMP libgomp1)
 famvr_require(nlohmann_json nlohmann-json3-dev)
 famvr_require(CLI11 libcli11-dev)
+# Boost.Random (header-only) for the portable normal draws of the fit distribution (X11).
+famvr_require(Boost libboost-dev)
 if(FAMVR_BUILD_TESTS)
   famvr_require(GTest libgtest-dev)
 endif()

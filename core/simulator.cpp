@@ -17,7 +17,8 @@ long SampleCount(const LiftTrajectory& trajectory, double Ts_s) {
 
 ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
     : config_(config),
-      model_(BuildControllerModel(config.truth, config.controller_model)),
+      model_(BuildControllerModel(config.controller_nominal ? *config.controller_nominal : config.truth,
+                                  config.controller_model)),
       plant_(config.arm, config.truth.geometry().l0_m),
       volume_(config.truth.geometry()),
       spec_{config.scheme, config.arm.units_per_bundle, config.arm.P_sys_Pa},

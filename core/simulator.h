@@ -5,6 +5,7 @@
 // samples (sample-and-hold pressures), energetics, IAE and switching statistics.
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "core/actuator.h"
@@ -21,6 +22,9 @@ namespace famvr {
 struct SimulationConfig {
   Actuator truth;                        ///< the plant's ("true") actuator
   ControllerModelSpec controller_model;  ///< how the controller's model is built from `truth` (section 7)
+  /// The actuator the controller's model is built from instead of `truth` (MODEL.md section 14,
+  /// X11: the plant is a fit drawn from its uncertainty, the controller keeps the nominal fit).
+  std::optional<Actuator> controller_nominal;
   ArmParameters arm;                     ///< plant, P_sys, N
   PidGains gains;
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
