@@ -440,6 +440,9 @@ def main(argv):
     F = Figures(out_dir)
     for step in (fit, sensitivity, control_maps, force_strain, fig10, fig11, csf_curve):
         step(F)
+    import plot_uq  # issue 15: robust c_SF, transition risk, lab planning
+
+    F.captions.update(plot_uq.plot_uncertainty(F.out_dir, F.fig_dir))
     F.write_index()
     return 0
 

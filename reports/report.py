@@ -232,6 +232,14 @@ def main(argv):
                  for p in c["curve"]])
         R.figure("csf_design.png")
 
+    import report_uq  # issue 15: robust c_SF, transition risk, lab planning
+
+    uq_lines, uq_figures = report_uq.uncertainty_section(out_dir)
+    for line in uq_lines:
+        R.add(line)
+    for name in uq_figures:
+        R.figure(name)
+
     R.add("## Files")
     R.add("")
     R.add("Every data file, relative to this folder (see `manifest.json` for inputs and settings):")

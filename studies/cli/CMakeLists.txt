@@ -20,9 +20,13 @@ add_executable(famvr
   cmd_merge.cpp
   cmd_tune.cpp
   cmd_tune_csf.cpp
+  cmd_robust_csf.cpp
+  cmd_transition_risk.cpp
+  cmd_plan_characterization.cpp
+  uncertainty_parts.cpp
   cmd_reproduce.cpp
 )
-target_link_libraries(famvr PRIVATE famvr_cli_common famvr_maps famvr_fitting famvr_sweep famvr_tuning famvr_distributed famvr_common)
+target_link_libraries(famvr PRIVATE famvr_cli_common famvr_maps famvr_fitting famvr_sweep famvr_tuning famvr_uncertainty famvr_distributed famvr_common)
 target_compile_definitions(famvr PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 # famvr reproduce: the commit for its manifest and the study files it runs (studies/fig10.json, ...).
 set_source_files_properties(cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS

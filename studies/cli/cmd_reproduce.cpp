@@ -32,6 +32,7 @@
 #include "studies/io/json_fields.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/simulation_sweep.h"
+#include "studies/cli/uncertainty_runs.h"
 
 #ifndef FAMVR_GIT_COMMIT
 #define FAMVR_GIT_COMMIT "unknown"
@@ -55,6 +56,7 @@ struct ReproduceOptions {
   std::string fig10_study = std::string(FAMVR_STUDIES_DIR) + "/fig10.json";
   std::string fig11_study = std::string(FAMVR_STUDIES_DIR) + "/fig11.json";
   std::string csf_study = std::string(FAMVR_STUDIES_DIR) + "/tune_csf.json";
+  std::string robust_csf_study = std::string(FAMVR_STUDIES_DIR) + "/robust_csf.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
@@ -243,6 +245,17 @@ PartOutput RunCsfPart(const ReproduceOptions& o, const std::string& dir) {
   return PartOutput{{r.at("csv"), r.at("json")}, r};
 }
 
+/// The uncertainty parts (issue 15): robust_csf, transition_risk and plan on the fit part's fit.
+void AddUncertaintyParts(std::vector<Part>& parts, const std::string& fit_file, const std::string& study, bool quick,
+                         int threads) {
+  for (UncertaintyPart& u : MakeUncertaintyParts(fit_file, study, quick, threads)) {
+    parts.push_back({u.name, u.description, u.settings, [run = u.run](const std::string& dir) {
+                       const UncertaintyPartOutput r = run(dir);
+                       return PartOutput{r.files, r.summary};
+                     }});
+  }
+}
+
 std::vector<Part> MakeParts(const ReproduceOptions& o) {
   std::vector<Part> parts;
   parts.push_back({"anchors", "MODEL.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
@@ -337,6 +350,8 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
        {{"study", o.fig11_study}, {"grid", o.quick ? "4 durations x 3 ranges x 3 schemes" : "as in the study"}},
        [&o](const std::string& dir) { return RunFig11Part(o, dir); }});
 
+  AddUncertaintyParts(parts, o.out_dir + "/fit/fit.json", o.robust_csf_study, o.quick, o.threads);
+
   parts.push_back({"csf_design",
                    "c_SF design curve: smallest chatter-free c_SF vs the free-strain error s_eps",
                    {{"study", o.csf_study},
@@ -352,7 +367,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"characterization", InputRecord(o.characterization_file)},
                                  {"fig10_study", InputRecord(o.fig10_study)},
                                  {"fig11_study", InputRecord(o.fig11_study)},
-                                 {"csf_study", InputRecord(o.csf_study)}};
+                                 {"csf_study", InputRecord(o.csf_study)},
+                                 {"robust_csf_study", InputRecord(o.robust_csf_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
   nlohmann::json manifest = {{"famvr_version", FAMVR_VERSION},

@@ -18,5 +18,8 @@ void RegisterReproduceCommand(CLI::App& app);
 void RegisterSweepCommand(CLI::App& app);
 void RegisterTuneCommand(CLI::App& app);
 void RegisterTuneCsfCommand(CLI::App& app);
+void RegisterRobustCsfCommand(CLI::App& app);
+void RegisterTransitionRiskCommand(CLI::App& app);
+void RegisterPlanCharacterizationCommand(CLI::App& app);
 
 }  // namespace famvr::cli

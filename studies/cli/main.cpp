@@ -31,6 +31,9 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterMergeCommand(app);
   famvr::cli::RegisterTuneCommand(app);
   famvr::cli::RegisterTuneCsfCommand(app);
+  famvr::cli::RegisterRobustCsfCommand(app);
+  famvr::cli::RegisterTransitionRiskCommand(app);
+  famvr::cli::RegisterPlanCharacterizationCommand(app);
   famvr::cli::RegisterReproduceCommand(app);
 
   try {

@@ -12,5 +12,7 @@ target_link_libraries(famvr_fit_distribution PUBLIC famvr_io Eigen3::Eigen Boost
 
 add_library(famvr_uncertainty
   transition_risk.cpp
+  robust_csf.cpp
+  characterization_plan.cpp
 )
 target_link_libraries(famvr_uncertainty PUBLIC famvr_fit_distribution famvr_tuning famvr_fitting)

@@ -1,0 +1,150 @@
+#!/usr/bin/python3
+"""Figures of the uncertainty parts (issue 15) from a famvr output folder.
+
+plot_uncertainty(out_dir, fig_dir) draws what it finds of
+  OUT/robust_csf/      chatter probability vs c_SF with Wilson intervals, the robust c_SF and its cost
+  OUT/transition_risk/ static jump-up risk vs strain, both schemes, a few c_SF (X19)
+  OUT/plan/            static safe c_SF vs the number of characterization points and the noise
+and returns {png name: caption}. Reads famvr's files only; computes no physics.
+"""
+
+import csv
+import json
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def _rows(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return [dict(zip(rows[0], r)) for r in rows[1:]]
+
+
+def _num(x):
+    return float(x) if x not in ("", "nan", None) else math.nan
+
+
+def _save(fig, fig_dir, name, caption, captions):
+    fig.savefig(os.path.join(fig_dir, name), dpi=110)
+    plt.close(fig)
+    captions[name] = caption
+    print(f"plot_uq.py: wrote {os.path.join(fig_dir, name)}")
+
+
+def robust_csf(out_dir, fig_dir, captions):
+    folder = os.path.join(out_dir, "robust_csf")
+    if not os.path.exists(os.path.join(folder, "chatter_vs_csf.csv")):
+        return
+    rows = _rows(os.path.join(folder, "chatter_vs_csf.csv"))
+    with open(os.path.join(folder, "robust_csf.json")) as f:
+        meta = json.load(f)
+    c = [_num(r["c_SF"]) for r in rows]
+    p = [_num(r["p_chatter"]) for r in rows]
+    lo = [_num(r["p_low"]) for r in rows]
+    hi = [_num(r["p_high"]) for r in rows]
+    alpha = meta["inputs"]["alpha"]
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5))
+    ax = axes[0]
+    ax.fill_between(c, lo, hi, color="tab:blue", alpha=0.25, label="Wilson 95 % interval (X17)")
+    ax.plot(c, p, "o-", color="tab:blue", label="chatter probability over draws x lifts")
+    ax.axhline(alpha, color="tab:red", ls=":", label=f"alpha = {alpha:g}")
+    if meta.get("robust_c_SF") is not None:
+        ax.axvline(meta["robust_c_SF"], color="tab:red", label=f"robust c_SF = {meta['robust_c_SF']:.4g} (X18)")
+    det = meta["deterministic"].get("c_SF")
+    if det is not None:
+        ax.axvline(det, color="0.4", ls="--", label=f"deterministic (tune-csf) = {det:.4g}")
+    ax.set_xlabel("c_SF [-]")
+    ax.set_ylabel("P(chatter) [-]")
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_title(f"{meta['inputs']['draws']} plants drawn from the fit x {meta['inputs']['trajectories']} lifts",
+                 fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax = axes[1]
+    ax.plot(c, [_num(r["mean_efficiency"]) for r in rows], "o-", color="tab:green")
+    ax.set_xlabel("c_SF [-]")
+    ax.set_ylabel("mean efficiency [-]", color="tab:green")
+    ax2 = ax.twinx()
+    ax2.plot(c, [_num(r["mean_IAE_rad_s"]) for r in rows], "s--", color="tab:purple")
+    ax2.set_ylabel("mean IAE [rad s]", color="tab:purple")
+    if meta.get("robust_c_SF") is not None:
+        ax.axvline(meta["robust_c_SF"], color="tab:red")
+    ax.set_title("cost of the safety factor over the same draws", fontsize=10)
+    ax.grid(alpha=0.3)
+    fig.suptitle("Robust c_SF for the fit of data/latex_characterization.csv")
+    fig.tight_layout()
+    _save(fig, fig_dir, "robust_csf.png",
+          "Chatter probability versus c_SF over plants drawn from the fit's covariance (controller on the nominal "
+          "fit), its Wilson 95 % band, the robust c_SF (smallest c_SF whose upper bound is <= alpha) and the "
+          "deterministic tune-csf answer; right: mean efficiency and IAE at each c_SF.", captions)
+
+
+def transition_risk(out_dir, fig_dir, captions):
+    path = os.path.join(out_dir, "transition_risk", "transition_risk.csv")
+    if not os.path.exists(path):
+        return
+    rows = _rows(path)
+    csfs = sorted({r["c_SF"] for r in rows}, key=float)
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharey=True)
+    for ax, scheme in zip(axes, ("batch", "orderly")):
+        for i, c in enumerate(csfs):
+            for k, ls in (("1", "-"), ("2", "--")):
+                sel = [r for r in rows if r["scheme"] == scheme and r["c_SF"] == c and r["from"] == k]
+                if not sel:
+                    continue
+                ax.plot([_num(r["strain"]) for r in sel], [_num(r["p_jump_up"]) for r in sel], ls=ls,
+                        color=f"C{i}", label=f"c_SF = {float(c):g}, {k} -> {int(k) + 1}")
+        ax.set_title(scheme, fontsize=10)
+        ax.set_xlabel("strain [-]")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("P(jump up) [-]")
+    axes[1].legend(fontsize=7, ncol=2)
+    fig.suptitle("Static chatter risk of the fit's uncertainty (X19): jump-up probability at each transition")
+    fig.tight_layout()
+    _save(fig, fig_dir, "transition_risk.png",
+          "Probability that a recruitment transition jumps up (chatter risk) for plants drawn from the fit, "
+          "versus strain, batch and orderly, transitions 1 -> 2 (solid) and 2 -> 3 (dashed), for a few c_SF.",
+          captions)
+
+
+def plan(out_dir, fig_dir, captions):
+    path = os.path.join(out_dir, "plan", "plan.csv")
+    if not os.path.exists(path):
+        return
+    rows = _rows(path)
+    scales = sorted({r["noise_scale"] for r in rows}, key=float)
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    for i, s in enumerate(scales):
+        sel = [r for r in rows if r["noise_scale"] == s]
+        points = sorted({int(r["points"]) for r in sel})
+        med = []
+        for n in points:
+            vals = sorted(_num(r["static_safe_c_SF"]) for r in sel if int(r["points"]) == n)
+            ax.plot([n] * len(vals), vals, ".", color=f"C{i}", alpha=0.5)
+            med.append(vals[len(vals) // 2])
+        ax.plot(points, med, "o-", color=f"C{i}",
+                label=f"noise x {float(s):g} ({float(sel[0]['force_sigma_N']):g} N, {float(sel[0]['strain_sigma']):g})")
+    ax.set_xscale("log")
+    ax.set_xlabel("characterization points per curve")
+    ax.set_ylabel("static safe c_SF [-]")
+    ax.set_title("How much to measure: safe c_SF vs lab points (median of replicates)", fontsize=10)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    _save(fig, fig_dir, "plan_characterization.png",
+          "Planning the lab work: the smallest c_SF whose static jump-up probability (upper Wilson bound, over "
+          "schemes, transitions and strains) is at most alpha, versus the number of synthetic characterization "
+          "points, for three noise levels (dots: replicate data sets).", captions)
+
+
+def plot_uncertainty(out_dir, fig_dir):
+    captions = {}
+    os.makedirs(fig_dir, exist_ok=True)
+    for step in (robust_csf, transition_risk, plan):
+        step(out_dir, fig_dir, captions)
+    return captions

@@ -1,0 +1,3 @@
+famvr_add_test(test_fit_distribution test_fit_distribution.cpp LIBS famvr_fit_distribution)
+famvr_add_test(test_transition_risk test_transition_risk.cpp LIBS famvr_uncertainty famvr_maps)
+famvr_add_test(test_robust_csf test_robust_csf.cpp LIBS famvr_uncertainty)

@@ -1,0 +1,130 @@
+// The robust c_SF (MODEL.md section 15, X17, X18) through the sweep engine: a noise-free fit
+// gives a robust c_SF within one search step of 1; the chatter probability and the robust c_SF
+// do not decrease as the data's noise grows; the quasi-static crossings of a lift are where the
+// gravity load equals k F_max (E18, E22).
+
+#include "studies/uncertainty/robust_csf.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/pid_controller.h"
+#include "fitting/actuator_fit.h"
+#include "fitting/synthetic_characterization.h"
+#include "studies/io/study_file.h"
+#include "tests/support/cli_runner.h"
+#include "tests/support/test_fixtures.h"
+
+namespace famvr {
+namespace {
+
+ActuatorData LatexData() {
+  ActuatorData d;
+  d.name = "latex";
+  d.actuator = testing::LatexActuator();
+  d.pressure_max_pa = 700e3;
+  return d;
+}
+
+FitDistribution SyntheticFit(double noise_scale, std::uint64_t seed) {
+  SyntheticOptions synthetic;
+  synthetic.seed = seed;
+  synthetic.repeats = 1;
+  synthetic.force_sigma_n = 2.0 * noise_scale;
+  synthetic.strain_sigma = 0.002 * noise_scale;
+  CharacterizationData data = SynthesizeCharacterization(testing::LatexActuator(), synthetic);
+  data.source = "synthetic";
+  const FitSummary fit = FitCharacterization(data, FitOptions{});
+  return FitDistribution::FromCurves("synthetic", LatexData(), fit.blocked_force->curve, fit.blocked_force->covariance,
+                                     fit.free_strain->curve, fit.free_strain->covariance);
+}
+
+/// Lifts 0 -> 42 deg (two transitions), batch and orderly, 2 s, short holds.
+RobustCsfOptions SmallStudy(const std::string& out, std::vector<double> grid, long draws) {
+  nlohmann::json study = {
+      {"scheme", "batch"},
+      {"controller", {{"scenario", "corrected"}, {"c_SF", 1.0}}},
+      {"trajectory",
+       {{"theta_start_deg", 0}, {"theta_end_deg", 42}, {"duration_s", 2}, {"hold_before_s", 0.2}, {"hold_after_s", 0.3}}},
+      {"robust_csf",
+       {{"draws", draws},
+        {"seed", 4},
+        {"c_SF", {{"values", grid}}},
+        {"tolerance", 0.005},
+        {"trajectories", {{"grid", {{{"field", "scheme"}, {"values", {"batch", "orderly"}}}}}}}}}};
+  RobustCsfOptions o = ParseRobustCsfStudy(ResolveStudyReferences(study, "test_study.json"), "test_study.json");
+  o.out_dir = out;
+  o.threads = 2;
+  o.progress = false;
+  return o;
+}
+
+class RobustCsfTest : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = testing::UniqueTempPath("robust_csf_", ::testing::UnitTest::GetInstance()->current_test_info()->name()); }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string dir_;
+};
+
+TEST_F(RobustCsfTest, NoiseFreeFitIsRobustWithinOneStepOfOne) {
+  const std::vector<double> grid = {1.0, 1.02, 1.04, 1.06, 1.08, 1.1};
+  const RobustCsfSummary s = ComputeRobustCsf(SyntheticFit(0.0, 1), SmallStudy(dir_, grid, 80));
+  ASSERT_TRUE(s.found);
+  EXPECT_LE(s.robust_c_SF, grid[1]);
+  // 160 runs at every c_SF; the Wilson bound at the answer is <= alpha.
+  for (const ChatterAtCsf& p : s.points) EXPECT_EQ(p.runs, 160);
+  EXPECT_LE(s.At(s.robust_c_SF)->p_chatter.high, 0.05);
+  // Every c_SF at or above the answer is chatter-free in every run.
+  for (const ChatterAtCsf& p : s.points) {
+    if (p.c_SF >= s.robust_c_SF) EXPECT_EQ(p.chatter, 0) << p.c_SF;
+  }
+  EXPECT_EQ(s.draw_stats.rejected, 0);
+}
+
+TEST_F(RobustCsfTest, ChatterAndRobustCsfDoNotDecreaseWithNoise) {
+  const std::vector<double> grid = {1.0, 1.03, 1.06, 1.1};
+  std::vector<RobustCsfSummary> runs;
+  for (double noise : {1.0, 15.0}) {  // 0.002 and 0.03 free-strain noise
+    runs.push_back(ComputeRobustCsf(SyntheticFit(noise, 77), SmallStudy(dir_ + "/n" + std::to_string(noise), grid, 40)));
+  }
+  const RobustCsfSummary& low = runs[0];
+  const RobustCsfSummary& high = runs[1];
+  for (double c : grid) {
+    ASSERT_NE(low.At(c), nullptr);
+    ASSERT_NE(high.At(c), nullptr);
+    EXPECT_GE(high.At(c)->chatter, low.At(c)->chatter) << "c_SF " << c;
+  }
+  const double r_low = low.found ? low.robust_c_SF : INFINITY;
+  const double r_high = high.found ? high.robust_c_SF : INFINITY;
+  EXPECT_GE(r_high, r_low);
+  // The noise matters: more chatter at 15x the noise.
+  long more = 0;
+  for (double c : grid) more += high.At(c)->chatter - low.At(c)->chatter;
+  EXPECT_GT(more, 0);
+}
+
+TEST(QuasiStaticCrossings, TheLiftOfFigure10CrossesTwoTransitionsWhereGravityMeetsKFmax) {
+  nlohmann::json study = testing::ShortUnderEpsLiftStudy();
+  study["controller"]["scenario"] = "corrected";
+  const SimulationConfig config = ParseSimulationConfig(ResolveStudyReferences(study, "s.json"), "s.json");
+  const Actuator model = BuildControllerModel(config.truth, config.controller_model);
+  const std::vector<LiftCrossing> crossings = QuasiStaticCrossings(config, model);
+  ASSERT_EQ(crossings.size(), 2u);
+  EXPECT_EQ(crossings[0].from_state, 1);
+  EXPECT_EQ(crossings[1].from_state, 2);
+  for (const LiftCrossing& x : crossings) {
+    const double theta = x.theta_deg * M_PI / 180.0;
+    EXPECT_NEAR(x.strain, 0.05 * theta / 0.16, 1e-12);  // E21
+    EXPECT_NEAR(GravityCompensationForce(config.arm, theta), x.from_state * model.MaxForce(600e3, x.strain), 1e-6);
+    EXPECT_GT(x.theta_deg, 0.0);
+    EXPECT_LT(x.theta_deg, 42.0);
+  }
+  SimulationConfig semu = config;
+  semu.scheme = RecruitmentScheme::kSemu;
+  EXPECT_TRUE(QuasiStaticCrossings(semu, model).empty());
+}
+
+}  // namespace
+}  // namespace famvr
