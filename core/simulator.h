@@ -25,7 +25,7 @@ struct SimulationConfig {
   /// The actuator the controller's model is built from instead of `truth` (MODEL.md section 14,
   /// X11: the plant is a fit drawn from its uncertainty, the controller keeps the nominal fit).
   std::optional<Actuator> controller_nominal;
-  ArmParameters arm;                     ///< plant, P_sys, N
+  ArmParameters arm;  ///< plant, P_sys, N
   PidGains gains;
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
   LiftTrajectory trajectory;

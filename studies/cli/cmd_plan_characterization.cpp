@@ -42,7 +42,8 @@ nlohmann::json RunPlanCharacterization(const PlanCharacterizationCommandOptions&
   for (double s : o.noise_scales) {
     if (!(s >= 0.0) || !std::isfinite(s)) throw InputError("--noise-scales: each must be >= 0, got " + FormatNumber(s));
   }
-  if (!(o.lift_deg > 0.0 && o.lift_deg < 90.0)) throw InputError("--lift-deg must be in (0, 90), got " + FormatNumber(o.lift_deg));
+  if (!(o.lift_deg > 0.0 && o.lift_deg < 90.0))
+    throw InputError("--lift-deg must be in (0, 90), got " + FormatNumber(o.lift_deg));
   CharacterizationPlanOptions plan;
   plan.truth = LoadActuatorFile(o.actuator_file);
   plan.points = o.points;
@@ -58,11 +59,12 @@ nlohmann::json RunPlanCharacterization(const PlanCharacterizationCommandOptions&
   plan.alpha = o.alpha;
   // The reference lift: the arm file, theta 0 -> --lift-deg (Figure 10's 42 deg crosses two transitions).
   {
-    const nlohmann::json lift = {{"actuator", o.actuator_file},
-                                 {"arm", o.arm_file},
-                                 {"scheme", "batch"},
-                                 {"controller", {{"scenario", "corrected"}}},
-                                 {"trajectory", {{"theta_start_deg", 0.0}, {"theta_end_deg", o.lift_deg}, {"duration_s", 20.0}}}};
+    const nlohmann::json lift = {
+        {"actuator", o.actuator_file},
+        {"arm", o.arm_file},
+        {"scheme", "batch"},
+        {"controller", {{"scenario", "corrected"}}},
+        {"trajectory", {{"theta_start_deg", 0.0}, {"theta_end_deg", o.lift_deg}, {"duration_s", 20.0}}}};
     plan.lift = ParseSimulationConfig(ResolveStudyReferences(lift, o.out_dir + "/plan.json"), "--lift-deg");
   }
   plan.pressure_high_pa = std::min(plan.pressure_high_pa, plan.truth.pressure_max_pa);
@@ -82,18 +84,20 @@ nlohmann::json RunPlanCharacterization(const PlanCharacterizationCommandOptions&
   if (!root) return {};
 
   std::string csv =
-      "points,noise_scale,force_sigma_N,strain_sigma,replicate,data_seed,rmse_force_N,rmse_strain,rejection_rate,"
+      "points,noise_scale,force_sigma_N,strain_sigma,replicate,data_seed,fit_valid,rmse_force_N,rmse_strain,rejection_"
+      "rate,"
       "static_safe_c_SF,p_jump_up_lift_at_first_c_SF,closed_loop_robust_c_SF,closed_loop_p_chatter_at_1\n";
   std::string risk = "points,noise_scale,replicate,c_SF,draws,p_jump_up_lift,p_jump_up_lift_high\n";
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const PlanCell& c : cells) {
     const double nan = std::nan("");
     // p at c_SF = 1 when the grid has it, else at the grid's first value.
-    csv += std::to_string(c.points) + "," + Number(c.noise_scale) + "," + Number(c.noise_scale * o.force_sigma_n) + "," +
-           Number(c.noise_scale * o.strain_sigma) + "," + std::to_string(c.replicate) + "," +
-           std::to_string(c.data_seed) + "," + Number(c.rmse_force_n) + "," + Number(c.rmse_strain) + "," +
-           Number(c.draw_stats.rejection_rate()) + "," + Number(c.static_found ? c.static_robust_c_SF : nan) + "," +
-           Number(c.p_max_jump_up.front()) + "," + Number(c.closed_loop ? c.closed_loop_robust_c_SF : nan) + "," +
+    csv += std::to_string(c.points) + "," + Number(c.noise_scale) + "," + Number(c.noise_scale * o.force_sigma_n) +
+           "," + Number(c.noise_scale * o.strain_sigma) + "," + std::to_string(c.replicate) + "," +
+           std::to_string(c.data_seed) + "," + (c.fit_valid ? "1" : "0") + "," + Number(c.rmse_force_n) + "," +
+           Number(c.rmse_strain) + "," + Number(c.draw_stats.rejection_rate()) + "," +
+           Number(c.static_found ? c.static_robust_c_SF : nan) + "," + Number(c.p_max_jump_up.front()) + "," +
+           Number(c.closed_loop ? c.closed_loop_robust_c_SF : nan) + "," +
            Number(c.closed_loop ? c.closed_loop_p_chatter_at_1 : nan) + "\n";
     for (size_t i = 0; i < plan.c_SF_grid.size(); ++i) {
       risk += std::to_string(c.points) + "," + Number(c.noise_scale) + "," + std::to_string(c.replicate) + "," +
@@ -104,6 +108,7 @@ nlohmann::json RunPlanCharacterization(const PlanCharacterizationCommandOptions&
                     {"noise_scale", c.noise_scale},
                     {"replicate", c.replicate},
                     {"data_seed", c.data_seed},
+                    {"fit_valid", c.fit_valid},
                     {"rmse_force_N", c.rmse_force_n},
                     {"rmse_strain", c.rmse_strain},
                     {"draws_rejected", c.draw_stats.rejected},
@@ -117,7 +122,8 @@ nlohmann::json RunPlanCharacterization(const PlanCharacterizationCommandOptions&
        "per cell: n synthetic points (one per pressure, equally spaced over [50, 700] kPa) of the actuator with "
        "noise noise_scale x (force_sigma_N, strain_sigma), fitted with covariance; static_safe_c_SF = the smallest "
        "grid c_SF whose upper Wilson bound of the jump-up probability at the transitions the reference lift 0 -> "
-       "lift_deg crosses quasi-statically (X19; the larger of batch and orderly) is <= alpha there and above; closed_loop_robust_c_SF: famvr robust-csf (X18) with the study"},
+       "lift_deg crosses quasi-statically (X19; the larger of batch and orderly) is <= alpha there and above; "
+       "closed_loop_robust_c_SF: famvr robust-csf (X18) with the study"},
       {"inputs",
        {{"actuator", o.actuator_file},
         {"points", o.points},
@@ -168,14 +174,19 @@ void RegisterPlanCharacterizationCommand(CLI::App& app) {
   cmd->add_option("--force-sigma-N", o->force_sigma_n, "blocked-force noise at scale 1 [N]")
       ->check(AtLeast(0.0))
       ->capture_default_str();
-  cmd->add_option("--strain-sigma", o->strain_sigma, "free-strain noise at scale 1")->check(AtLeast(0.0))->capture_default_str();
-  cmd->add_option("--replicates", o->replicates, "synthetic data sets per cell")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--strain-sigma", o->strain_sigma, "free-strain noise at scale 1")
+      ->check(AtLeast(0.0))
+      ->capture_default_str();
+  cmd->add_option("--replicates", o->replicates, "synthetic data sets per cell")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the data and the draws")->capture_default_str();
   cmd->add_option("--draws", o->draws, "draws of each fit for the static risk")->capture_default_str();
   cmd->add_option("--c-sf-from", o->c_SF_from, "c_SF grid start")->check(GreaterThan(0.0))->capture_default_str();
   cmd->add_option("--c-sf-to", o->c_SF_to, "c_SF grid end")->check(GreaterThan(0.0))->capture_default_str();
   cmd->add_option("--c-sf-count", o->c_SF_count, "c_SF grid values")->capture_default_str();
-  cmd->add_option("--alpha", o->alpha, "target upper bound of the jump-up (chatter) probability")->capture_default_str();
+  cmd->add_option("--alpha", o->alpha, "target upper bound of the jump-up (chatter) probability")
+      ->capture_default_str();
   cmd->add_option("--arm", o->arm_file, "arm file of the reference lift (P_sys, N)")->capture_default_str();
   cmd->add_option("--lift-deg", o->lift_deg, "reference lift 0 -> this angle [deg]: its crossed transitions")
       ->capture_default_str();

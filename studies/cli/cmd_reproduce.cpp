@@ -25,6 +25,7 @@
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
+#include "studies/cli/uncertainty_runs.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
@@ -32,7 +33,6 @@
 #include "studies/io/json_fields.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/simulation_sweep.h"
-#include "studies/cli/uncertainty_runs.h"
 
 #ifndef FAMVR_GIT_COMMIT
 #define FAMVR_GIT_COMMIT "unknown"

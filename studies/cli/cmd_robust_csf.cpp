@@ -53,7 +53,8 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c) {
     options.draws = *c.draws;
   }
   if (c.alpha) {
-    if (!(*c.alpha > 0.0 && *c.alpha < 1.0)) throw InputError("--alpha must be in (0, 1), got " + FormatNumber(*c.alpha));
+    if (!(*c.alpha > 0.0 && *c.alpha < 1.0))
+      throw InputError("--alpha must be in (0, 1), got " + FormatNumber(*c.alpha));
     options.alpha = *c.alpha;
   }
   const std::string fit_file = c.fit_file ? *c.fit_file : options.fit_file.value_or("");
@@ -95,16 +96,16 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c) {
     nlohmann::ordered_json crossings = nlohmann::ordered_json::array();
     for (const LiftCrossing& x : t.crossings) {
       strains += (strains.empty() ? "" : ";") + FormatNumber(x.strain);
-      crossings.push_back({{"from", x.from_state}, {"to", x.from_state + 1}, {"theta_deg", x.theta_deg},
-                           {"strain", x.strain}});
+      crossings.push_back(
+          {{"from", x.from_state}, {"to", x.from_state + 1}, {"theta_deg", x.theta_deg}, {"strain", x.strain}});
     }
     const bool any = !t.crossings.empty();
-    by_trajectory += std::to_string(t.member) + ",\"" + t.member_text + "\"," + t.scheme + "," + Number(t.duration_s) +
-                     "," + Number(t.c_SF) + "," + std::to_string(t.runs) + "," + Number(t.p_chatter.p) + "," +
-                     Number(t.p_chatter.low) + "," + Number(t.p_chatter.high) + "," +
-                     std::to_string(t.crossings.size()) + "," + strains + "," +
-                     (any ? Number(t.p_static_jump_up.p) : "nan") + "," + (any ? Number(t.p_static_jump_up.low) : "nan") +
-                     "," + (any ? Number(t.p_static_jump_up.high) : "nan") + "\n";
+    by_trajectory +=
+        std::to_string(t.member) + ",\"" + t.member_text + "\"," + t.scheme + "," + Number(t.duration_s) + "," +
+        Number(t.c_SF) + "," + std::to_string(t.runs) + "," + Number(t.p_chatter.p) + "," + Number(t.p_chatter.low) +
+        "," + Number(t.p_chatter.high) + "," + std::to_string(t.crossings.size()) + "," + strains + "," +
+        (any ? Number(t.p_static_jump_up.p) : "nan") + "," + (any ? Number(t.p_static_jump_up.low) : "nan") + "," +
+        (any ? Number(t.p_static_jump_up.high) : "nan") + "\n";
     lifts.push_back({{"member", t.member},
                      {"trajectory", t.member_text},
                      {"scheme", t.scheme},
@@ -161,18 +162,20 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c) {
   WriteFileAtomically(c.out_dir + "/robust_csf.json", out.dump(2) + "\n");
   log << "famvr: " << s.BriefReport() << "\n";
   if (!s.found) {
-    log << "famvr: robust-csf: even c_SF = " << options.c_SF_grid.back() << " has an upper Wilson bound above alpha = "
-        << options.alpha << " (robust_c_SF null): widen the range or add draws\n";
+    log << "famvr: robust-csf: even c_SF = " << options.c_SF_grid.back()
+        << " has an upper Wilson bound above alpha = " << options.alpha
+        << " (robust_c_SF null): widen the range or add draws\n";
   }
-  log << "famvr: robust-csf: wrote " << c.out_dir << "/robust_csf.json, chatter_vs_csf.csv, chatter_by_trajectory.csv\n";
-  return {{"json", c.out_dir + "/robust_csf.json"},
-          {"csv", c.out_dir + "/chatter_vs_csf.csv"},
-          {"by_trajectory_csv", c.out_dir + "/chatter_by_trajectory.csv"},
-          {"robust_c_SF", s.found ? nlohmann::json(s.robust_c_SF) : nlohmann::json(nullptr)},
-          {"deterministic_c_SF",
-           det.chatter_free_in_range ? nlohmann::json(det.required_c_SF) : nlohmann::json(nullptr)},
-          {"simulations", s.simulations},
-          {"wall_s", s.wall_s}};
+  log << "famvr: robust-csf: wrote " << c.out_dir
+      << "/robust_csf.json, chatter_vs_csf.csv, chatter_by_trajectory.csv\n";
+  return {
+      {"json", c.out_dir + "/robust_csf.json"},
+      {"csv", c.out_dir + "/chatter_vs_csf.csv"},
+      {"by_trajectory_csv", c.out_dir + "/chatter_by_trajectory.csv"},
+      {"robust_c_SF", s.found ? nlohmann::json(s.robust_c_SF) : nlohmann::json(nullptr)},
+      {"deterministic_c_SF", det.chatter_free_in_range ? nlohmann::json(det.required_c_SF) : nlohmann::json(nullptr)},
+      {"simulations", s.simulations},
+      {"wall_s", s.wall_s}};
 }
 
 void RegisterRobustCsfCommand(CLI::App& app) {

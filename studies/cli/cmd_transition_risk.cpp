@@ -41,7 +41,8 @@ nlohmann::json RunTransitionRisk(const TransitionRiskCommandOptions& o) {
   options.threads = o.threads;
   const double eps_top = fit.nominal().actuator.FreeStrain(p_sys);
   if (o.strain) {
-    if (!(*o.strain >= 0.0 && *o.strain < 1.0)) throw InputError("--strain must be in [0, 1), got " + FormatNumber(*o.strain));
+    if (!(*o.strain >= 0.0 && *o.strain < 1.0))
+      throw InputError("--strain must be in [0, 1), got " + FormatNumber(*o.strain));
     options.strains = {*o.strain};
   } else {
     if (o.strain_points < 1) throw InputError("--strain-points must be >= 1");

@@ -14,7 +14,9 @@ std::vector<UncertaintyPart> MakeUncertaintyParts(const std::string& fit_file, c
   parts.push_back(
       {"robust_csf",
        "robust c_SF over plants drawn from the fit's covariance (X11, X17, X18), with its cost in IAE and efficiency",
-       {{"study", study}, {"fit", fit_file}, {"quick", quick ? "10 draws, 1 s lifts, c_SF 1 .. 1.27 in 4" : "as in the study"}},
+       {{"study", study},
+        {"fit", fit_file},
+        {"quick", quick ? "10 draws, 1 s lifts, c_SF 1 .. 1.27 in 4" : "as in the study"}},
        [=](const std::string& dir) {
          RobustCsfCommandOptions c;
          c.study_file = study;

@@ -64,8 +64,8 @@ FitCurveDistribution MakeCurveDistribution(const std::string& name, const FitCur
   for (int i = 0; i < m; ++i) d.standard_deviation(i) = std::sqrt(covariance(d.free_index[i], d.free_index[i]));
   for (int i = 0; i < m; ++i) {
     for (int k = 0; k < m; ++k) {
-      correlation(i, k) = covariance(d.free_index[i], d.free_index[k]) /
-                          (d.standard_deviation(i) * d.standard_deviation(k));
+      correlation(i, k) =
+          covariance(d.free_index[i], d.free_index[k]) / (d.standard_deviation(i) * d.standard_deviation(k));
     }
   }
   const Eigen::LLT<Eigen::MatrixXd> llt(correlation);
@@ -171,8 +171,8 @@ FitDistribution FitDistribution::Parse(const nlohmann::json& fit, const std::str
     const FieldReader curve = top.Object(names[c]);
     curves[c] = ParseFitCurve(curve);
     covariances[c] = ReadCovariance(curve);
-    ValidateFitIncreasing(curves[c], frame.pressure_max_pa,
-                          c == 0 ? std::numeric_limits<double>::infinity() : 1.0, top, names[c], symbols[c]);
+    ValidateFitIncreasing(curves[c], frame.pressure_max_pa, c == 0 ? std::numeric_limits<double>::infinity() : 1.0, top,
+                          names[c], symbols[c]);
   }
   FitDistribution d = FromCurves(fit_file, frame, curves[0], covariances[0], curves[1], covariances[1]);
   if (top.Has("name") && fit.at("name").is_string()) d.nominal_.name = fit.at("name").get<std::string>();

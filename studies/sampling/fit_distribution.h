@@ -31,11 +31,11 @@ namespace famvr {
 
 /// One fitted curve as a normal distribution of its coefficients.
 struct FitCurveDistribution {
-  std::string name;               ///< "blocked_force" or "free_strain"
-  FitCurve mean;                  ///< the fit (coefficients mu, Pa units)
-  std::vector<int> free_index;    ///< coefficients with positive variance (a fixed c_0 = 0 has none)
+  std::string name;                    ///< "blocked_force" or "free_strain"
+  FitCurve mean;                       ///< the fit (coefficients mu, Pa units)
+  std::vector<int> free_index;         ///< coefficients with positive variance (a fixed c_0 = 0 has none)
   Eigen::VectorXd standard_deviation;  ///< of the free coefficients
-  Eigen::MatrixXd cholesky;       ///< lower L with L L^T = their correlation matrix
+  Eigen::MatrixXd cholesky;            ///< lower L with L L^T = their correlation matrix
 };
 
 /// Accepted and rejected draws of a run.

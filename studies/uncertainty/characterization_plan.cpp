@@ -41,14 +41,15 @@ double SmallestSafeValue(const std::vector<double>& grid, const std::vector<doub
 }
 
 std::vector<PlanCell> ComputeCharacterizationPlan(const CharacterizationPlanOptions& o) {
-  if (o.points.empty() || o.noise_scales.empty()) throw InputError("plan-characterization: no point counts or noise levels");
+  if (o.points.empty() || o.noise_scales.empty())
+    throw InputError("plan-characterization: no point counts or noise levels");
   if (o.c_SF_grid.size() < 2) throw InputError("plan-characterization: the c_SF grid needs at least two values");
   const int needed = std::max(o.fit.force_order, o.fit.strain_order) + 1;  // through the origin: p + 1 points
   for (int n : o.points) {
     if (n < needed) {
       throw InputError("plan-characterization: --points " + std::to_string(n) + " is too few for the fits (orders " +
-                       std::to_string(o.fit.force_order) + ", " + std::to_string(o.fit.strain_order) + " need >= " +
-                       std::to_string(needed) + ")");
+                       std::to_string(o.fit.force_order) + ", " + std::to_string(o.fit.strain_order) +
+                       " need >= " + std::to_string(needed) + ")");
     }
   }
   std::vector<PlanCell> cells;
@@ -60,7 +61,8 @@ std::vector<PlanCell> ComputeCharacterizationPlan(const CharacterizationPlanOpti
         cell.points = n;
         cell.noise_scale = scale;
         cell.replicate = r;
-        cell.data_seed = Mix(Mix(o.seed ^ 0x5eedull) ^ (static_cast<std::uint64_t>(n) << 20) ^ static_cast<std::uint64_t>(r));
+        cell.data_seed =
+            Mix(Mix(o.seed ^ 0x5eedull) ^ (static_cast<std::uint64_t>(n) << 20) ^ static_cast<std::uint64_t>(r));
         SyntheticOptions synthetic;
         synthetic.seed = cell.data_seed;
         synthetic.repeats = 1;
@@ -77,19 +79,26 @@ std::vector<PlanCell> ComputeCharacterizationPlan(const CharacterizationPlanOpti
         cell.rmse_strain = fit.free_strain->rmse;
         ActuatorData frame = o.truth;
         frame.name = "fit of " + data.source;
-        FitDistribution distribution;
-        try {
-          const FitCurve& force = fit.blocked_force->curve;
-          const FitCurve& strain = fit.free_strain->curve;
-          if (!FitIncreasingOnRange(force, frame.pressure_max_pa, std::numeric_limits<double>::infinity()) ||
-              !FitIncreasingOnRange(strain, frame.pressure_max_pa, 1.0)) {
-            throw InputError("the fit is not positive and increasing over the actuator's pressure range");
-          }
-          distribution = FitDistribution::FromCurves(data.source, frame, force, fit.blocked_force->covariance, strain,
-                                                     fit.free_strain->covariance);
-        } catch (const InputError& e) {
-          throw InputError("plan-characterization: cell " + CellName(n, scale, r) + ": " + e.what());
+        // The fits are used (and their draws checked) up to P_sys: a cubic free-strain fit of noisy data
+        // often turns down between 600 and 700 kPa, where the Latex eps_fit is nearly flat.
+        frame.pressure_max_pa = std::min(frame.pressure_max_pa, o.lift.arm.P_sys_Pa);
+        const FitCurve& force = fit.blocked_force->curve;
+        const FitCurve& strain = fit.free_strain->curve;
+        if (!FitIncreasingOnRange(force, frame.pressure_max_pa, std::numeric_limits<double>::infinity()) ||
+            !FitIncreasingOnRange(strain, frame.pressure_max_pa, 1.0)) {
+          // famvr fit would refuse this data set's fit: the cell has no safe c_SF (a lab must measure again).
+          cell.fit_valid = false;
+          cell.static_robust_c_SF = std::numeric_limits<double>::quiet_NaN();
+          cell.closed_loop_robust_c_SF = std::numeric_limits<double>::quiet_NaN();
+          cell.closed_loop_p_chatter_at_1 = std::numeric_limits<double>::quiet_NaN();
+          cell.max_jump_up.assign(o.c_SF_grid.size(), 0);
+          cell.p_max_jump_up.assign(o.c_SF_grid.size(), std::numeric_limits<double>::quiet_NaN());
+          cell.p_max_jump_up_high.assign(o.c_SF_grid.size(), std::numeric_limits<double>::quiet_NaN());
+          cells.push_back(cell);
+          continue;
         }
+        const FitDistribution distribution = FitDistribution::FromCurves(
+            data.source, frame, force, fit.blocked_force->covariance, strain, fit.free_strain->covariance);
         const std::vector<Actuator> draws = distribution.DrawMany(o.seed, o.draws, o.threads, &cell.draw_stats);
         const Actuator& nominal = distribution.nominal().actuator;
         for (double c : o.c_SF_grid) {
@@ -106,7 +115,8 @@ std::vector<PlanCell> ComputeCharacterizationPlan(const CharacterizationPlanOpti
             long up = 0;
             for (const Actuator& truth : draws) {
               bool any = false;
-              for (const TransitionClassifier& t : classifiers) any = any || t.Classify(truth) == TransitionOutcome::kJumpUp;
+              for (const TransitionClassifier& t : classifiers)
+                any = any || t.Classify(truth) == TransitionOutcome::kJumpUp;
               up += any;
             }
             worst = std::max(worst, up);
@@ -128,7 +138,8 @@ std::vector<PlanCell> ComputeCharacterizationPlan(const CharacterizationPlanOpti
           cell.closed_loop_found = s.found;
           cell.closed_loop_robust_c_SF = s.found ? s.robust_c_SF : std::numeric_limits<double>::quiet_NaN();
           const ChatterAtCsf* at1 = s.At(1.0);
-          cell.closed_loop_p_chatter_at_1 = at1 != nullptr ? at1->p_chatter.p : std::numeric_limits<double>::quiet_NaN();
+          cell.closed_loop_p_chatter_at_1 =
+              at1 != nullptr ? at1->p_chatter.p : std::numeric_limits<double>::quiet_NaN();
         }
         cells.push_back(cell);
         if (o.progress && MpiSession::is_root()) {

@@ -29,18 +29,18 @@
 namespace famvr {
 
 struct CharacterizationPlanOptions {
-  ActuatorData truth;                  ///< the actuator the synthetic lab measures
+  ActuatorData truth;  ///< the actuator the synthetic lab measures
   std::vector<int> points = {6, 10, 14, 28, 56};
   std::vector<double> noise_scales = {0.5, 1.0, 2.0};
-  double force_sigma_n = 2.0;          ///< noise at scale 1 (data/latex_characterization.csv)
+  double force_sigma_n = 2.0;  ///< noise at scale 1 (data/latex_characterization.csv)
   double strain_sigma = 0.002;
   double pressure_low_pa = 50e3;
   double pressure_high_pa = 700e3;
   int replicates = 1;
   std::uint64_t seed = 1;
-  FitOptions fit;                      ///< orders and loss of famvr fit (defaults 2, 3)
+  FitOptions fit;  ///< orders and loss of famvr fit (defaults 2, 3)
   long draws = 1000;
-  std::vector<double> c_SF_grid;       ///< ascending
+  std::vector<double> c_SF_grid;  ///< ascending
   double alpha = 0.05;
   /// The reference lift (arm, N, P_sys, trajectory; scheme set per row), e.g. 0 -> 42 deg.
   SimulationConfig lift;
@@ -56,19 +56,20 @@ struct PlanCell {
   double noise_scale = 1.0;
   int replicate = 0;
   std::uint64_t data_seed = 0;
+  bool fit_valid = true;  ///< false: the fit is not positive and increasing on [0, P_sys]
   double rmse_force_n = 0.0;
   double rmse_strain = 0.0;
   FitDrawStats draw_stats;
-  std::vector<long> max_jump_up;     ///< per c_SF of the grid: draws with a jump up on the lift (larger scheme)
+  std::vector<long> max_jump_up;  ///< per c_SF of the grid: draws with a jump up on the lift (larger scheme)
   std::vector<double> p_max_jump_up;
   std::vector<double> p_max_jump_up_high;
   bool static_found = false;
-  double static_robust_c_SF = 0.0;   ///< NaN when none
+  double static_robust_c_SF = 0.0;  ///< NaN when none
   bool closed_loop = false;
   bool closed_loop_found = false;
   double closed_loop_robust_c_SF = 0.0;
   double closed_loop_p_chatter_at_1 = 0.0;
-  std::string cell_dir;              ///< closed-loop files (empty without)
+  std::string cell_dir;  ///< closed-loop files (empty without)
 };
 
 /// The smallest grid value whose upper bound is <= alpha there and at every larger value (NaN if none).

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -30,7 +30,8 @@ constexpr int kCrossingGrid = 2001;
 constexpr size_t kEfficiency = 0, kIae = 1, kEnergyIn = 3, kChatter = 6;
 
 std::vector<double> ParseCsfGrid(const FieldReader& r) {
-  if (!r.Has("c_SF")) r.Fail("c_SF", "missing: the c_SF search values, {\"from\": a, \"to\": b, \"count\": n} or {\"values\": [...]}");
+  if (!r.Has("c_SF"))
+    r.Fail("c_SF", "missing: the c_SF search values, {\"from\": a, \"to\": b, \"count\": n} or {\"values\": [...]}");
   const FieldReader g = r.Object("c_SF");
   g.RejectUnknownKeys({"from", "to", "count", "values"});
   std::vector<double> values;
@@ -59,7 +60,8 @@ std::vector<double> ParseCsfGrid(const FieldReader& r) {
 
 RobustCsfOptions ParseRobustCsfStudy(const nlohmann::json& resolved_study, const std::string& file) {
   const FieldReader top(resolved_study, file);
-  if (top.Has("runs")) top.Fail("runs", "a robust-csf study has no runs (list its trajectories in robust_csf.trajectories)");
+  if (top.Has("runs"))
+    top.Fail("runs", "a robust-csf study has no runs (list its trajectories in robust_csf.trajectories)");
   if (!top.Has("robust_csf")) top.Fail("robust_csf", "missing: a robust-csf study needs a \"robust_csf\" object");
   const FieldReader r = top.Object("robust_csf");
   r.RejectUnknownKeys({"fit", "draws", "seed", "alpha", "c_SF", "tolerance", "trajectories"});
@@ -82,7 +84,9 @@ RobustCsfOptions ParseRobustCsfStudy(const nlohmann::json& resolved_study, const
   if (r.Has("draws")) o.draws = r.Integer("draws", 1, 100'000'000);
   if (r.Has("seed")) {
     const nlohmann::json& s = r.Get("seed");
-    if (!s.is_number_unsigned()) r.Fail("seed", "expected a non-negative integer, got " + JsonValueText(s));
+    if (!s.is_number_integer() || (s.is_number_integer() && !s.is_number_unsigned() && s.get<long long>() < 0)) {
+      r.Fail("seed", "expected a non-negative integer, got " + JsonValueText(s));
+    }
     o.seed = s.get<std::uint64_t>();
   }
   if (r.Has("alpha")) o.alpha = r.NumberInRange("alpha", 0.0, 1.0);
@@ -231,9 +235,10 @@ RobustCsfSummary ComputeRobustCsf(const FitDistribution& fit, const RobustCsfOpt
   };
   sweep.out_dir = o.out_dir + "/runs";
   nlohmann::json identity = {{"study", o.study},
-                             {"fit", {{"blocked_force", FitCurveToJson(nominal.blocked_force_fit())},
-                                      {"free_strain", FitCurveToJson(nominal.free_strain_fit())},
-                                      {"dimension", fit.dimension()}}},
+                             {"fit",
+                              {{"blocked_force", FitCurveToJson(nominal.blocked_force_fit())},
+                               {"free_strain", FitCurveToJson(nominal.free_strain_fit())},
+                               {"dimension", fit.dimension()}}},
                              {"draws", o.draws},
                              {"seed", o.seed},
                              {"c_SF", values}};

@@ -34,18 +34,18 @@
 namespace famvr {
 
 struct RobustCsfOptions {
-  std::string where;                ///< study file, for messages
-  nlohmann::json study;             ///< resolved simulation study (without "robust_csf")
-  ActuatorData study_actuator;      ///< the study's actuator (geometry and range when the fit file has none)
+  std::string where;                    ///< study file, for messages
+  nlohmann::json study;                 ///< resolved simulation study (without "robust_csf")
+  ActuatorData study_actuator;          ///< the study's actuator (geometry and range when the fit file has none)
   std::optional<std::string> fit_file;  ///< robust_csf.fit resolved against the study's folder
-  TrajectorySet set;                ///< the trajectories (may not set controller.c_SF)
-  std::vector<double> c_SF_grid;    ///< ascending, the search values
-  double alpha = 0.05;              ///< target: upper Wilson bound of P(chatter) <= alpha
+  TrajectorySet set;                    ///< the trajectories (may not set controller.c_SF)
+  std::vector<double> c_SF_grid;        ///< ascending, the search values
+  double alpha = 0.05;                  ///< target: upper Wilson bound of P(chatter) <= alpha
   long draws = 200;
   std::uint64_t seed = 1;
-  double tolerance = 1e-3;          ///< of the deterministic (tune-csf) bisection
+  double tolerance = 1e-3;  ///< of the deterministic (tune-csf) bisection
   // Running.
-  std::string out_dir;              ///< the sweep's files go to out_dir/runs
+  std::string out_dir;  ///< the sweep's files go to out_dir/runs
   int threads = 0;
   bool resume = false;
   bool progress = true;

@@ -40,8 +40,8 @@ double ThresholdPressureByBisection(const Actuator& actuator, double strain, dou
   return hi;
 }
 
-TransitionClassifier::TransitionClassifier(const Actuator& model, const BundleSpec& spec, double strain,
-                                           int from_state, double relative_tolerance)
+TransitionClassifier::TransitionClassifier(const Actuator& model, const BundleSpec& spec, double strain, int from_state,
+                                           double relative_tolerance)
     : model_(model), spec_(spec), strain_(strain), k_(from_state), relative_tolerance_(relative_tolerance) {
   if (spec.scheme == RecruitmentScheme::kSemu) throw std::invalid_argument("SEMU has no recruitment transitions");
   if (from_state < 1 || from_state >= spec.units) throw std::invalid_argument("transition k -> k+1 needs 1 <= k < N");
@@ -122,8 +122,7 @@ std::vector<TransitionRiskRow> ComputeTransitionRisk(const Actuator& nominal, co
   for (long r = 0; r < n; ++r) {
     TransitionRiskRow& row = rows[r];
     // The controller's model: nominal fit with c_SF on the free strain (section 7, s_F = s_eps = 1).
-    const Actuator model(nominal.geometry(), nominal.blocked_force_fit(),
-                         nominal.free_strain_fit().Scaled(row.c_SF));
+    const Actuator model(nominal.geometry(), nominal.blocked_force_fit(), nominal.free_strain_fit().Scaled(row.c_SF));
     const TransitionClassifier classifier(model, BundleSpec{row.scheme, o.units, o.supply_pressure_pa}, row.strain,
                                           row.from_state, o.relative_tolerance);
     row.exists = classifier.exists();

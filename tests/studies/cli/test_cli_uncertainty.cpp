@@ -38,7 +38,10 @@ class UncertaintyCli : public ::testing::Test {
             {"scheme", "batch"},
             {"controller", {{"scenario", "corrected"}, {"c_SF", 1.0}}},
             {"trajectory",
-             {{"theta_start_deg", 0}, {"theta_end_deg", 42}, {"duration_s", 1}, {"hold_before_s", 0.2},
+             {{"theta_start_deg", 0},
+              {"theta_end_deg", 42},
+              {"duration_s", 1},
+              {"hold_before_s", 0.2},
               {"hold_after_s", 0.3}}},
             {"robust_csf",
              {{"draws", 10},
@@ -65,8 +68,9 @@ TEST_F(UncertaintyCli, TransitionRiskWritesTheTableAndRejectsBadInput) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = ReadCsv(dir_ + "/tr/transition_risk.csv");
   ASSERT_EQ(rows.size(), 1u + 2 * 2 * 2 * 5);  // header + c_SF x scheme x transition x strain
-  const std::vector<std::string> header = {"scheme", "from", "to", "strain", "c_SF", "draws", "p_jump_up",
-                                           "p_jump_down", "p_dwell", "p_none", "p_jump_up_low", "p_jump_up_high"};
+  const std::vector<std::string> header = {"scheme",        "from",          "to",          "strain",  "c_SF",
+                                           "draws",         "p_jump_up",     "p_jump_down", "p_dwell", "p_none",
+                                           "p_jump_up_low", "p_jump_up_high"};
   EXPECT_EQ(rows[0], header);
   for (size_t i = 1; i < rows.size(); ++i) {
     const double sum = std::stod(rows[i][6]) + std::stod(rows[i][7]) + std::stod(rows[i][8]) + std::stod(rows[i][9]);
@@ -108,11 +112,13 @@ TEST_F(UncertaintyCli, MoreThanHalfRejectedIsAWarningNamingTheFit) {
 TEST_F(UncertaintyCli, RobustCsfWritesItsFilesAndRejectsBadInput) {
   const std::string fit = Fit();
   const std::string study = Write("study.json", SmallStudy());
-  const RunResult r = RunFamvr("robust-csf --study '" + study + "' --fit '" + fit + "' --out '" + dir_ + "/rc' --threads 2");
+  const RunResult r =
+      RunFamvr("robust-csf --study '" + study + "' --fit '" + fit + "' --out '" + dir_ + "/rc' --threads 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = ReadCsv(dir_ + "/rc/chatter_vs_csf.csv");
   ASSERT_GE(rows.size(), 4u);  // header + 3 grid values (+ the deterministic answer)
-  const std::vector<std::string> first = {"c_SF", "p_chatter", "p_low", "p_high", "mean_IAE_rad_s", "mean_efficiency", "runs"};
+  const std::vector<std::string> first = {"c_SF",           "p_chatter",       "p_low", "p_high",
+                                          "mean_IAE_rad_s", "mean_efficiency", "runs"};
   EXPECT_EQ(std::vector<std::string>(rows[0].begin(), rows[0].begin() + 7), first);
   for (size_t i = 1; i < rows.size(); ++i) EXPECT_EQ(rows[i][6], "20");  // 10 draws x 2 trajectories
   const nlohmann::json j = nlohmann::json::parse(ReadWholeFile(dir_ + "/rc/robust_csf.json"));
@@ -164,8 +170,9 @@ TEST_F(UncertaintyCli, RobustCsfWritesItsFilesAndRejectsBadInput) {
 }
 
 TEST_F(UncertaintyCli, PlanCharacterizationIsDeterministicUnderItsSeed) {
-  const std::string args = "plan-characterization --points 6,14 --noise-scales 0.5,2 --draws 200 "
-                           "--c-sf-count 7 --seed 5 --threads 2 --out '";
+  const std::string args =
+      "plan-characterization --points 6,14 --noise-scales 0.5,2 --draws 200 "
+      "--c-sf-count 7 --seed 5 --threads 2 --out '";
   const RunResult a = RunFamvr(args + dir_ + "/p1'");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const RunResult b = RunFamvr(args + dir_ + "/p2'");

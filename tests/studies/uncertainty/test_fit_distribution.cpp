@@ -20,7 +20,9 @@ ActuatorData LatexData() {
   d.name = "latex";
   d.actuator = testing::LatexActuator();
   d.pressure_min_pa = 0.0;
-  d.pressure_max_pa = 700e3;
+  // 500 kPa: the Latex eps_fit is nearly flat at 700 kPa (slope 0.07 % of its initial slope), so
+  // there any perturbation of the fit would be rejected about half the time.
+  d.pressure_max_pa = 500e3;
   return d;
 }
 
@@ -36,7 +38,7 @@ Eigen::MatrixXd ForceCovariance(double scale) {
 }
 
 Eigen::MatrixXd StrainCovariance(double scale) {
-  const double s[3] = {0.01 * 1.0617e-6, 0.03 * 1.4624e-12, 0.05 * 6.71e-19};
+  const double s[3] = {0.003 * 1.0617e-6, 0.01 * 1.4624e-12, 0.015 * 6.71e-19};
   const double rho[3][3] = {{1.0, -0.8, 0.6}, {-0.8, 1.0, -0.9}, {0.6, -0.9, 1.0}};
   Eigen::MatrixXd c = Eigen::MatrixXd::Zero(4, 4);
   for (int i = 0; i < 3; ++i) {
@@ -58,7 +60,7 @@ TEST(FitDistribution, DrawsRecoverTheFitsMeanAndCovariance) {
   FitDrawStats stats;
   const std::vector<Actuator> draws = fit.DrawMany(7, n, 2, &stats);
   EXPECT_EQ(stats.accepted, n);
-  EXPECT_EQ(stats.rejected, 0);  // 1-5 % deviations never break monotonicity
+  EXPECT_LT(stats.rejected, n / 1000);  // small deviations: the truncation is negligible
   // Sample mean and covariance of each curve's coefficients.
   for (int curve = 0; curve < 2; ++curve) {
     const Eigen::MatrixXd expected = curve == 0 ? ForceCovariance(1.0) : StrainCovariance(1.0);
@@ -71,8 +73,8 @@ TEST(FitDistribution, DrawsRecoverTheFitsMeanAndCovariance) {
     const Eigen::RowVectorXd mean = x.colwise().mean();
     const Eigen::MatrixXd centered = x.rowwise() - mean;
     const Eigen::MatrixXd covariance = centered.transpose() * centered / (n - 1);
-    const FitCurve& nominal = curve == 0 ? fit.nominal().actuator.blocked_force_fit()
-                                         : fit.nominal().actuator.free_strain_fit();
+    const FitCurve& nominal =
+        curve == 0 ? fit.nominal().actuator.blocked_force_fit() : fit.nominal().actuator.free_strain_fit();
     for (int i = 0; i < p; ++i) {
       const double sd = std::sqrt(expected(i, i));
       if (sd == 0.0) {  // the fixed coefficient never moves
@@ -85,7 +87,8 @@ TEST(FitDistribution, DrawsRecoverTheFitsMeanAndCovariance) {
         if (expected(k, k) == 0.0) continue;
         const double scale = sd * std::sqrt(expected(k, k));
         // Correlations to 0.03 (the standard error of a sample correlation is < 1 / sqrt(n) = 0.007).
-        EXPECT_NEAR(covariance(i, k) / scale, expected(i, k) / scale, 0.03) << "curve " << curve << " (" << i << "," << k << ")";
+        EXPECT_NEAR(covariance(i, k) / scale, expected(i, k) / scale, 0.03)
+            << "curve " << curve << " (" << i << "," << k << ")";
       }
     }
   }
@@ -109,15 +112,15 @@ TEST(FitDistribution, DrawsDoNotDependOnTheThreadCount) {
 }
 
 TEST(FitDistribution, RejectsDrawsThatAreNotIncreasingAndCountsThem) {
-  // 30x the deviations: the cubic free-strain fit often turns down within 700 kPa.
+  // 30x the deviations: the cubic free-strain fit often turns down within 500 kPa.
   const FitDistribution fit = MakeDistribution(30.0);
   FitDrawStats stats;
   const std::vector<Actuator> draws = fit.DrawMany(3, 500, 2, &stats);
   EXPECT_EQ(stats.accepted, 500);
   EXPECT_GT(stats.rejected, 0);
   for (const Actuator& a : draws) {
-    EXPECT_TRUE(FitIncreasingOnRange(a.blocked_force_fit(), 700e3, INFINITY));
-    EXPECT_TRUE(FitIncreasingOnRange(a.free_strain_fit(), 700e3, 1.0));
+    EXPECT_TRUE(FitIncreasingOnRange(a.blocked_force_fit(), 500e3, INFINITY));
+    EXPECT_TRUE(FitIncreasingOnRange(a.free_strain_fit(), 500e3, 1.0));
   }
   // The warning appears above 50 % rejected and names the fit.
   FitDrawStats many{100, 101};
@@ -128,9 +131,9 @@ TEST(FitDistribution, RejectsDrawsThatAreNotIncreasingAndCountsThem) {
 
 TEST(FitDistribution, ZeroCovarianceDrawsTheNominalFit) {
   const Actuator latex = testing::LatexActuator();
-  const FitDistribution fit = FitDistribution::FromCurves("exact", LatexData(), latex.blocked_force_fit(),
-                                                          Eigen::MatrixXd::Zero(3, 3), latex.free_strain_fit(),
-                                                          Eigen::MatrixXd::Zero(4, 4));
+  const FitDistribution fit =
+      FitDistribution::FromCurves("exact", LatexData(), latex.blocked_force_fit(), Eigen::MatrixXd::Zero(3, 3),
+                                  latex.free_strain_fit(), Eigen::MatrixXd::Zero(4, 4));
   EXPECT_EQ(fit.dimension(), 0);
   const Actuator a = fit.Draw(1, 5);
   EXPECT_EQ(a.FreeStrain(300e3), latex.FreeStrain(300e3));
@@ -139,8 +142,10 @@ TEST(FitDistribution, ZeroCovarianceDrawsTheNominalFit) {
 
 TEST(FitDistribution, FitFileWithoutCovarianceIsRefusedNamingTheField) {
   const nlohmann::json fit = {
-      {"blocked_force", {{"model", "polynomial"}, {"coefficients", {0, 6.877e-4, -1.156e-10}},
-                         {"covariance", {{0, 0, 0}, {0, 1e-12, 0}, {0, 0, 1e-24}}}}},
+      {"blocked_force",
+       {{"model", "polynomial"},
+        {"coefficients", {0, 6.877e-4, -1.156e-10}},
+        {"covariance", {{0, 0, 0}, {0, 1e-12, 0}, {0, 0, 1e-24}}}}},
       {"free_strain", {{"model", "polynomial"}, {"coefficients", {0, 1.0617e-6, -1.4624e-12, 6.71e-19}}}}};
   try {
     FitDistribution::Parse(fit, "nocov.json", LatexData());

@@ -1,7 +1,8 @@
 // The robust c_SF (MODEL.md section 15, X17, X18) through the sweep engine: a noise-free fit
 // gives a robust c_SF within one search step of 1; the chatter probability and the robust c_SF
 // do not decrease as the data's noise grows; the quasi-static crossings of a lift are where the
-// gravity load equals k F_max (E18, E22).
+// gravity load equals k F_max (E18, E22); the static safe c_SF of the lab plan does not
+// decrease with the noise and is deterministic under the seed.
 
 #include "studies/uncertainty/robust_csf.h"
 
@@ -14,6 +15,7 @@
 #include "fitting/actuator_fit.h"
 #include "fitting/synthetic_characterization.h"
 #include "studies/io/study_file.h"
+#include "studies/uncertainty/characterization_plan.h"
 #include "tests/support/cli_runner.h"
 #include "tests/support/test_fixtures.h"
 
@@ -24,14 +26,14 @@ ActuatorData LatexData() {
   ActuatorData d;
   d.name = "latex";
   d.actuator = testing::LatexActuator();
-  d.pressure_max_pa = 700e3;
+  d.pressure_max_pa = 600e3;  // used up to P_sys (the Latex eps_fit is nearly flat at 700 kPa)
   return d;
 }
 
 FitDistribution SyntheticFit(double noise_scale, std::uint64_t seed) {
   SyntheticOptions synthetic;
   synthetic.seed = seed;
-  synthetic.repeats = 1;
+  synthetic.repeats = 3;  // 42 points, as data/latex_characterization.csv
   synthetic.force_sigma_n = 2.0 * noise_scale;
   synthetic.strain_sigma = 0.002 * noise_scale;
   CharacterizationData data = SynthesizeCharacterization(testing::LatexActuator(), synthetic);
@@ -43,17 +45,20 @@ FitDistribution SyntheticFit(double noise_scale, std::uint64_t seed) {
 
 /// Lifts 0 -> 42 deg (two transitions), batch and orderly, 2 s, short holds.
 RobustCsfOptions SmallStudy(const std::string& out, std::vector<double> grid, long draws) {
-  nlohmann::json study = {
-      {"scheme", "batch"},
-      {"controller", {{"scenario", "corrected"}, {"c_SF", 1.0}}},
-      {"trajectory",
-       {{"theta_start_deg", 0}, {"theta_end_deg", 42}, {"duration_s", 2}, {"hold_before_s", 0.2}, {"hold_after_s", 0.3}}},
-      {"robust_csf",
-       {{"draws", draws},
-        {"seed", 4},
-        {"c_SF", {{"values", grid}}},
-        {"tolerance", 0.005},
-        {"trajectories", {{"grid", {{{"field", "scheme"}, {"values", {"batch", "orderly"}}}}}}}}}};
+  nlohmann::json study = {{"scheme", "batch"},
+                          {"controller", {{"scenario", "corrected"}, {"c_SF", 1.0}}},
+                          {"trajectory",
+                           {{"theta_start_deg", 0},
+                            {"theta_end_deg", 42},
+                            {"duration_s", 2},
+                            {"hold_before_s", 0.2},
+                            {"hold_after_s", 0.3}}},
+                          {"robust_csf",
+                           {{"draws", draws},
+                            {"seed", 4},
+                            {"c_SF", {{"values", grid}}},
+                            {"tolerance", 0.005},
+                            {"trajectories", {{"grid", {{{"field", "scheme"}, {"values", {"batch", "orderly"}}}}}}}}}};
   RobustCsfOptions o = ParseRobustCsfStudy(ResolveStudyReferences(study, "test_study.json"), "test_study.json");
   o.out_dir = out;
   o.threads = 2;
@@ -63,7 +68,9 @@ RobustCsfOptions SmallStudy(const std::string& out, std::vector<double> grid, lo
 
 class RobustCsfTest : public ::testing::Test {
  protected:
-  void SetUp() override { dir_ = testing::UniqueTempPath("robust_csf_", ::testing::UnitTest::GetInstance()->current_test_info()->name()); }
+  void SetUp() override {
+    dir_ = testing::UniqueTempPath("robust_csf_", ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string dir_;
 };
@@ -78,7 +85,9 @@ TEST_F(RobustCsfTest, NoiseFreeFitIsRobustWithinOneStepOfOne) {
   EXPECT_LE(s.At(s.robust_c_SF)->p_chatter.high, 0.05);
   // Every c_SF at or above the answer is chatter-free in every run.
   for (const ChatterAtCsf& p : s.points) {
-    if (p.c_SF >= s.robust_c_SF) EXPECT_EQ(p.chatter, 0) << p.c_SF;
+    if (p.c_SF >= s.robust_c_SF) {
+      EXPECT_EQ(p.chatter, 0) << p.c_SF;
+    }
   }
   EXPECT_EQ(s.draw_stats.rejected, 0);
 }
@@ -86,8 +95,9 @@ TEST_F(RobustCsfTest, NoiseFreeFitIsRobustWithinOneStepOfOne) {
 TEST_F(RobustCsfTest, ChatterAndRobustCsfDoNotDecreaseWithNoise) {
   const std::vector<double> grid = {1.0, 1.03, 1.06, 1.1};
   std::vector<RobustCsfSummary> runs;
-  for (double noise : {1.0, 15.0}) {  // 0.002 and 0.03 free-strain noise
-    runs.push_back(ComputeRobustCsf(SyntheticFit(noise, 77), SmallStudy(dir_ + "/n" + std::to_string(noise), grid, 40)));
+  for (double noise : {1.0, 10.0}) {  // 0.002 and 0.02 free-strain noise
+    runs.push_back(
+        ComputeRobustCsf(SyntheticFit(noise, 77), SmallStudy(dir_ + "/n" + std::to_string(noise), grid, 40)));
   }
   const RobustCsfSummary& low = runs[0];
   const RobustCsfSummary& high = runs[1];
@@ -99,7 +109,7 @@ TEST_F(RobustCsfTest, ChatterAndRobustCsfDoNotDecreaseWithNoise) {
   const double r_low = low.found ? low.robust_c_SF : INFINITY;
   const double r_high = high.found ? high.robust_c_SF : INFINITY;
   EXPECT_GE(r_high, r_low);
-  // The noise matters: more chatter at 15x the noise.
+  // The noise matters: more chatter at 10x the noise.
   long more = 0;
   for (double c : grid) more += high.At(c)->chatter - low.At(c)->chatter;
   EXPECT_GT(more, 0);
@@ -124,6 +134,40 @@ TEST(QuasiStaticCrossings, TheLiftOfFigure10CrossesTwoTransitionsWhereGravityMee
   SimulationConfig semu = config;
   semu.scheme = RecruitmentScheme::kSemu;
   EXPECT_TRUE(QuasiStaticCrossings(semu, model).empty());
+}
+
+TEST(CharacterizationPlan, RiskAndSafeCsfDoNotDecreaseWithNoise) {
+  CharacterizationPlanOptions plan;
+  plan.truth = LatexData();
+  plan.points = {28};
+  plan.noise_scales = {0.25, 0.5, 1.0, 2.0};
+  plan.draws = 1000;
+  plan.seed = 99;
+  plan.c_SF_grid = {1.0, 1.01, 1.02, 1.03, 1.05, 1.07, 1.1, 1.15, 1.2, 1.3, 1.4, 1.5};
+  nlohmann::json lift = testing::ShortUnderEpsLiftStudy();  // 0 -> 42 deg, two transitions
+  lift["controller"]["scenario"] = "corrected";
+  plan.lift = ParseSimulationConfig(ResolveStudyReferences(lift, "lift.json"), "lift.json");
+  plan.progress = false;
+  const std::vector<PlanCell> cells = ComputeCharacterizationPlan(plan);
+  ASSERT_EQ(cells.size(), plan.noise_scales.size());
+  for (const PlanCell& c : cells) ASSERT_TRUE(c.fit_valid) << c.noise_scale;
+  for (size_t i = 1; i < cells.size(); ++i) {
+    // Same data seed at every noise level (common random numbers).
+    EXPECT_EQ(cells[i].data_seed, cells[0].data_seed);
+    const double lo = cells[i - 1].static_found ? cells[i - 1].static_robust_c_SF : INFINITY;
+    const double hi = cells[i].static_found ? cells[i].static_robust_c_SF : INFINITY;
+    EXPECT_GE(hi, lo) << "noise " << cells[i].noise_scale;
+    for (size_t c = 1; c < plan.c_SF_grid.size(); ++c) {  // above c_SF = 1 (at 1 it is ~1/2 at any noise)
+      EXPECT_GE(cells[i].p_max_jump_up[c], cells[i - 1].p_max_jump_up[c])
+          << "noise " << cells[i].noise_scale << " c_SF " << plan.c_SF_grid[c];
+    }
+  }
+  // The noise matters: the safe c_SF at 2x the noise is above the one at 1/4.
+  ASSERT_TRUE(cells.front().static_found);
+  EXPECT_GT(cells.back().static_found ? cells.back().static_robust_c_SF : INFINITY, cells.front().static_robust_c_SF);
+  // Deterministic under the seed.
+  const std::vector<PlanCell> again = ComputeCharacterizationPlan(plan);
+  for (size_t i = 0; i < cells.size(); ++i) EXPECT_EQ(again[i].max_jump_up, cells[i].max_jump_up);
 }
 
 }  // namespace

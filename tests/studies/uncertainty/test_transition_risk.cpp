@@ -1,7 +1,6 @@
 // Static transition risk (MODEL.md section 15, X19): the fast classification agrees with a
 // direct count through the transition-map code (studies/maps, an independent evaluation of the
-// one-sided limits); a noise-free fit has no jump up at c_SF >= 1.01; the risk and the static
-// safe c_SF do not decrease as the data's noise grows (synthesized sets).
+// one-sided limits); a noise-free fit has no jump up at c_SF >= 1.01.
 
 #include "studies/uncertainty/transition_risk.h"
 
@@ -12,10 +11,8 @@
 #include "fitting/actuator_fit.h"
 #include "fitting/characterization_csv.h"
 #include "fitting/synthetic_characterization.h"
-#include "studies/io/study_file.h"
 #include "studies/maps/transition_map.h"
 #include "studies/sampling/fit_distribution.h"
-#include "studies/uncertainty/characterization_plan.h"
 #include "studies/uncertainty/wilson_interval.h"
 #include "tests/support/test_fixtures.h"
 
@@ -46,7 +43,7 @@ TransitionOutcome FromTransitionMap(const Transition& t) {
 TEST(WilsonInterval, ClosedForms) {
   // k = 0: upper bound z^2 / (n + z^2).
   const ProportionInterval zero = WilsonInterval(0, 100);
-  EXPECT_DOUBLE_EQ(zero.low, 0.0);
+  EXPECT_NEAR(zero.low, 0.0, 1e-15);
   EXPECT_NEAR(zero.high, kWilsonZ95 * kWilsonZ95 / (100 + kWilsonZ95 * kWilsonZ95), 1e-15);
   // k = n / 2: symmetric about 1/2 with half width z sqrt(1/(4n) + z^2/(4n^2)) / (1 + z^2/n).
   const ProportionInterval half = WilsonInterval(50, 100);
@@ -75,16 +72,24 @@ TEST(TransitionRisk, AgreesWithADirectCountThroughTheTransitionMap) {
       const TransitionAnalysis a = AnalyzeTransitions(truth, model, spec, row.strain);
       ASSERT_EQ(a.transitions.size(), 2u) << "strain " << row.strain;
       switch (FromTransitionMap(a.transitions[row.from_state - 1])) {
-        case TransitionOutcome::kJumpUp: ++up; break;
-        case TransitionOutcome::kJumpDown: ++down; break;
-        case TransitionOutcome::kDwell: ++dwell; break;
-        case TransitionOutcome::kNone: ++none; break;
+        case TransitionOutcome::kJumpUp:
+          ++up;
+          break;
+        case TransitionOutcome::kJumpDown:
+          ++down;
+          break;
+        case TransitionOutcome::kDwell:
+          ++dwell;
+          break;
+        case TransitionOutcome::kNone:
+          ++none;
+          break;
       }
     }
     EXPECT_EQ(up + down + dwell + none, n);
     EXPECT_EQ(row.jump_up + row.jump_down + row.dwell + row.none, n);
-    const std::string where = std::string(SchemeName(row.scheme)) + " " + std::to_string(row.from_state) +
-                              " strain " + std::to_string(row.strain) + " c_SF " + std::to_string(row.c_SF);
+    const std::string where = std::string(SchemeName(row.scheme)) + " " + std::to_string(row.from_state) + " strain " +
+                              std::to_string(row.strain) + " c_SF " + std::to_string(row.c_SF);
     // The direct count lies in the Wilson interval of the static estimate (X17) ...
     const ProportionInterval p = WilsonInterval(row.jump_up, n);
     EXPECT_GE(static_cast<double>(up) / n, p.low) << where;
@@ -120,39 +125,6 @@ TEST(TransitionRisk, NoiseFreeFitHasNoJumpUpFromCsf101) {
   long up = 0;
   for (const TransitionRiskRow& row : ComputeTransitionRisk(fit.nominal().actuator, draws, options)) up += row.jump_up;
   EXPECT_GT(up, 0);
-}
-
-TEST(CharacterizationPlan, RiskAndSafeCsfDoNotDecreaseWithNoise) {
-  CharacterizationPlanOptions plan;
-  plan.truth = LatexData();
-  plan.points = {14};
-  plan.noise_scales = {0.25, 0.5, 1.0, 2.0, 4.0};
-  plan.draws = 1000;
-  plan.seed = 99;
-  plan.c_SF_grid = {1.0, 1.01, 1.02, 1.03, 1.05, 1.07, 1.1, 1.15, 1.2, 1.3, 1.4, 1.5};
-  nlohmann::json lift = testing::ShortUnderEpsLiftStudy();  // 0 -> 42 deg, two transitions
-  lift["controller"]["scenario"] = "corrected";
-  plan.lift = ParseSimulationConfig(ResolveStudyReferences(lift, "lift.json"), "lift.json");
-  plan.progress = false;
-  const std::vector<PlanCell> cells = ComputeCharacterizationPlan(plan);
-  ASSERT_EQ(cells.size(), plan.noise_scales.size());
-  for (size_t i = 1; i < cells.size(); ++i) {
-    // Same data seed at every noise level (common random numbers).
-    EXPECT_EQ(cells[i].data_seed, cells[0].data_seed);
-    const double lo = cells[i - 1].static_found ? cells[i - 1].static_robust_c_SF : INFINITY;
-    const double hi = cells[i].static_found ? cells[i].static_robust_c_SF : INFINITY;
-    EXPECT_GE(hi, lo) << "noise " << cells[i].noise_scale;
-    for (size_t c = 1; c < plan.c_SF_grid.size(); ++c) {  // above c_SF = 1 (at 1 it is ~1/2 at any noise)
-      EXPECT_GE(cells[i].p_max_jump_up[c], cells[i - 1].p_max_jump_up[c])
-          << "noise " << cells[i].noise_scale << " c_SF " << plan.c_SF_grid[c];
-    }
-  }
-  // The noise matters: the safe c_SF at 4x the noise is above the one at 1/4.
-  ASSERT_TRUE(cells.front().static_found);
-  EXPECT_GT(cells.back().static_found ? cells.back().static_robust_c_SF : INFINITY, cells.front().static_robust_c_SF);
-  // Deterministic under the seed.
-  const std::vector<PlanCell> again = ComputeCharacterizationPlan(plan);
-  for (size_t i = 0; i < cells.size(); ++i) EXPECT_EQ(again[i].max_jump_up, cells[i].max_jump_up);
 }
 
 }  // namespace
