@@ -1,11 +1,13 @@
 #pragma once
-// Closed-loop simulation of the arm (MODEL.md sections 5, 6, 7, 10): discrete
+// Closed-loop simulation of the arm (docs/model.md sections 5, 6, 7, 10): discrete
 // PID with gravity compensation, recruitment of both bundles with the
 // controller's model, the arm with the true actuator integrated by RK4 between
 // samples (sample-and-hold pressures), energetics, IAE and switching statistics.
 
 #include <array>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/actuator.h"
@@ -14,6 +16,7 @@
 #include "core/energetics.h"
 #include "core/pid_controller.h"
 #include "core/recruitment.h"
+#include "core/switching_rule.h"
 #include "core/switching_stats.h"
 #include "core/trajectory.h"
 
@@ -22,15 +25,16 @@ namespace famvr {
 struct SimulationConfig {
   Actuator truth;                        ///< the plant's ("true") actuator
   ControllerModelSpec controller_model;  ///< how the controller's model is built from `truth` (section 7)
-  /// The actuator the controller's model is built from instead of `truth` (MODEL.md section 14,
+  /// The actuator the controller's model is built from instead of `truth` (docs/model.md section 14,
   /// X11: the plant is a fit drawn from its uncertainty, the controller keeps the nominal fit).
   std::optional<Actuator> controller_nominal;
   ArmParameters arm;  ///< plant, P_sys, N
   PidGains gains;
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
   LiftTrajectory trajectory;
-  double Ts_s = 1e-3;  ///< controller sample time
-  int substeps = 1;    ///< RK4 steps per sample
+  double Ts_s = 1e-3;       ///< controller sample time
+  int substeps = 1;         ///< RK4 steps per sample
+  SwitchingRule switching;  ///< hysteresis and minimum dwell (X1-X4); defaults: E23 exactly
 };
 
 /// What the simulator reports of one sample t_k (the state at t_k and the
@@ -79,6 +83,19 @@ struct SimulationResult {
   long pressure_solves = 0;                 ///< CommandBundle calls with a positive desired force
 };
 
+/// Thrown by ClosedLoopSimulation::Step when the state leaves the physical domain:
+/// |theta| >= 90 deg, a bundle strain outside ActuatorGeometry's strain range, or a
+/// non-finite angle, rate, energy or IAE. what() names the time and the quantity; the
+/// caller adds the run's name. A run never continues (or reports results) past it.
+class SimulationDomainError : public std::runtime_error {
+ public:
+  SimulationDomainError(const std::string& message, double t_s) : std::runtime_error(message), t_s_(t_s) {}
+  double t_s() const { return t_s_; }  ///< simulated time at which the state left the domain
+
+ private:
+  double t_s_;
+};
+
 /// One simulation, advanced sample by sample (Simulate runs it to the end).
 /// The constructor builds the controller model and everything that allocates;
 /// Step() does not allocate except when a recruitment state changes (the
@@ -90,7 +107,8 @@ class ClosedLoopSimulation {
   bool done() const { return k_ >= total_steps_; }
   long total_steps() const { return total_steps_; }
   /// Samples theta, runs the controller, holds the pressures and integrates
-  /// the arm to the next sample time.
+  /// the arm to the next sample time. Throws SimulationDomainError when the new
+  /// state leaves the physical domain (one comparison chain per sample, no allocation).
   void Step(TraceSink* trace = nullptr);
   /// The result so far (complete once done()).
   SimulationResult Result() const;
@@ -101,13 +119,15 @@ class ClosedLoopSimulation {
   struct OdeState {
     double theta, omega, work_out, energy_in, iae;
   };
-  OdeState Derivative(double t_s, const OdeState& y) const;
+  /// The right-hand side at (t, y); cos_theta = cos(y.theta) (E3), which the first
+  /// RK4 stage shares with the gravity compensation of the same sample (E18).
+  OdeState Derivative(double t_s, const OdeState& y, double cos_theta) const;
 
   SimulationConfig config_;
-  Actuator model_;
+  BundleModel controller_;                 ///< the controller's model F_c with its terms at P_sys (E22)
+  PressureTerms<double> truth_at_supply_;  ///< the true actuator's terms at P_sys (orderly's n-1 MUs)
   ArmPlant plant_;
   FamVolumeRate volume_;
-  BundleSpec spec_;
   PidController pid_;
   double p_sys_;
   long total_steps_;
@@ -117,7 +137,9 @@ class ClosedLoopSimulation {
   double work_out_ = 0.0, energy_in_ = 0.0, iae_ = 0.0, max_abs_error_ = 0.0;
   // Held over the current sample.
   BundleCommand command_plus_, command_minus_;
+  PressureWarmStart warm_plus_, warm_minus_;  ///< each bundle's previous solved pressures
   BundleForceTerms terms_plus_, terms_minus_;
+  BundleSwitching switching_rule_plus_, switching_rule_minus_;  // X1-X4 state per bundle
   double connected_plus_ = 0.0, connected_minus_ = 0.0;
   SwitchingStats switching_;
   long unreachable_ = 0, solves_ = 0;

@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 """Figures of the uncertainty parts (issue 15) from a famvr output folder.
 
-plot_uncertainty(out_dir, fig_dir) draws what it finds of
-  OUT/robust_csf/      chatter probability vs c_SF with Wilson intervals, the robust c_SF and its cost
-  OUT/transition_risk/ static jump-up risk vs strain, both schemes, a few c_SF (X19)
-  OUT/plan/            static safe c_SF vs the number of characterization points and the noise
-and returns {png name: caption}. Reads famvr's files only; computes no physics.
+Three kinds of folders, registered with reports/plot.py (register() below):
+  famvr robust-csf            chatter probability vs c_SF with Wilson intervals, the robust c_SF and its cost
+  famvr transition-risk       static jump-up risk vs strain, both schemes, a few c_SF (X19)
+  famvr plan-characterization static safe c_SF vs the number of characterization points and the noise
+plot_uncertainty(out_dir, fig_dir) draws those found in out_dir's robust_csf/, transition_risk/ and
+plan/ (a famvr reproduce folder) and returns {png name: caption}. Reads famvr's files only; computes
+no physics.
 """
 
 import csv
@@ -30,14 +32,13 @@ def _num(x):
 
 
 def _save(fig, fig_dir, name, caption, captions):
-    fig.savefig(os.path.join(fig_dir, name), dpi=110)
+    fig.savefig(os.path.join(fig_dir, name), dpi=200)
     plt.close(fig)
     captions[name] = caption
     print(f"plot_uq.py: wrote {os.path.join(fig_dir, name)}")
 
 
-def robust_csf(out_dir, fig_dir, captions):
-    folder = os.path.join(out_dir, "robust_csf")
+def robust_csf(folder, fig_dir, captions):
     if not os.path.exists(os.path.join(folder, "chatter_vs_csf.csv")):
         return
     rows = _rows(os.path.join(folder, "chatter_vs_csf.csv"))
@@ -84,8 +85,8 @@ def robust_csf(out_dir, fig_dir, captions):
           "deterministic tune-csf answer; right: mean efficiency and IAE at each c_SF.", captions)
 
 
-def transition_risk(out_dir, fig_dir, captions):
-    path = os.path.join(out_dir, "transition_risk", "transition_risk.csv")
+def transition_risk(folder, fig_dir, captions):
+    path = os.path.join(folder, "transition_risk.csv")
     if not os.path.exists(path):
         return
     rows = _rows(path)
@@ -112,8 +113,8 @@ def transition_risk(out_dir, fig_dir, captions):
           captions)
 
 
-def plan(out_dir, fig_dir, captions):
-    path = os.path.join(out_dir, "plan", "plan.csv")
+def plan(folder, fig_dir, captions):
+    path = os.path.join(folder, "plan.csv")
     if not os.path.exists(path):
         return
     rows = _rows(path)
@@ -145,6 +146,15 @@ def plan(out_dir, fig_dir, captions):
 def plot_uncertainty(out_dir, fig_dir):
     captions = {}
     os.makedirs(fig_dir, exist_ok=True)
-    for step in (robust_csf, transition_risk, plan):
-        step(out_dir, fig_dir, captions)
+    for step, sub in ((robust_csf, "robust_csf"), (transition_risk, "transition_risk"), (plan, "plan")):
+        step(os.path.join(out_dir, sub), fig_dir, captions)
     return captions
+
+
+def register(reg):
+    """reports/plot.py's hook: the folders of famvr robust-csf, transition-risk and plan-characterization."""
+    for name, marker, step in (("robust-csf", "chatter_vs_csf.csv", robust_csf),
+                               ("transition-risk", "transition_risk.csv", transition_risk),
+                               ("plan-characterization", "plan.csv", plan)):
+        reg(name, lambda d, m=marker: os.path.exists(os.path.join(d, m)),
+            lambda F, d, f=step: f(d, F.fig_dir, F.captions))

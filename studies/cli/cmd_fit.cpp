@@ -1,4 +1,4 @@
-// famvr fit: F_fit(P) and eps_fit(P) from characterization data (MODEL.md section 11,
+// famvr fit: F_fit(P) and eps_fit(P) from characterization data (docs/model.md section 11,
 // use 1), with covariance and 95 % bands of the curves and of kappa_F (E13), kappa_eps (E14).
 
 #include <cmath>
@@ -14,7 +14,9 @@
 #include "studies/cli/commands.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/atomic_file.h"
+#include "studies/io/input_file.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 
 namespace famvr::cli {
 
@@ -111,7 +113,9 @@ nlohmann::json RunFit(const FitCommandOptions& o) {
     options.loss_scale = *o.loss_scale;
   }
 
+  RequireRegularFile(o.data_file, "--data");
   const CharacterizationData data = ReadCharacterizationCsv(o.data_file);
+  for (const std::string& w : data.warnings) std::cerr << "famvr: warning: " << w << "\n";
   std::optional<ActuatorData> base;
   if (o.actuator_file) base = LoadActuatorFile(*o.actuator_file);
   const ActuatorGeometry geometry =
@@ -169,6 +173,17 @@ nlohmann::json RunFit(const FitCommandOptions& o) {
     out["pressure_range_Pa"] = {lo, hi};
   }
 
+  out["provenance"] = Provenance(
+      {{"force_order", o.force_order},
+       {"strain_order", o.strain_order},
+       {"strain_model", o.strain_model},
+       {"loss", o.loss},
+       {"loss_scale", o.loss_scale ? nlohmann::json(*o.loss_scale) : nlohmann::json()},
+       {"with_constant", o.with_constant},
+       {"base_actuator", base ? ActuatorToJson(*base) : nlohmann::json()}},
+      o.actuator_file ? nlohmann::json{{"--data", ProvenanceTextFile(o.data_file)},
+                                       {"--actuator", ProvenanceJsonFile(*o.actuator_file, ActuatorToJson(*base))}}
+                      : nlohmann::json{{"--data", ProvenanceTextFile(o.data_file)}});
   const std::string curves_file = SiblingPath(o.out_file, "curves.csv");
   const std::string residuals_file = SiblingPath(o.out_file, "residuals.csv");
   const std::string curves = CurvesCsv(summary, geometry);
@@ -189,7 +204,7 @@ void RegisterFitCommand(CLI::App& app) {
   auto o = std::make_shared<FitCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "fit",
-      "Fit the blocked force F_fit(P) and free strain eps_fit(P) (MODEL.md section 3) to lab data with\n"
+      "Fit the blocked force F_fit(P) and free strain eps_fit(P) (docs/model.md section 3) to lab data with\n"
       "Ceres; writes FIT.json (fits, covariance, RMSE, R^2), FIT.curves.csv (curves, kappa_F, kappa_eps\n"
       "and their 95 % bands) and FIT.residuals.csv; a brief report goes to stderr.");
   cmd->add_option("--data", o->data_file,

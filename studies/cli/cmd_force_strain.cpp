@@ -1,4 +1,4 @@
-// famvr force-strain: the force-strain space of Figures 8 and 9 (MODEL.md section 9):
+// famvr force-strain: the force-strain space of Figures 8 and 9 (docs/model.md section 9):
 // per strain, the output-force interval of each recruitment state and the gaps,
 // overlaps and dwells between consecutive states.
 
@@ -12,15 +12,29 @@
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/provenance.h"
 #include "studies/maps/force_strain.h"
 
 namespace famvr::cli {
+
+namespace {
+/// Strain points of force-strain at most (about 12 s and 0.7 GB).
+constexpr int kMaxForceStrainPoints = 10000;
+}  // namespace
 
 nlohmann::json RunForceStrain(const ForceStrainCliOptions& o) {
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
   if (o.units < 2) throw InputError("--units " + std::to_string(o.units) + ": a bundle needs 2 or more MUs to recruit");
+  if (o.strain_points > kMaxForceStrainPoints) {
+    // Measured (issue 13): 100,000 points took 117 s and 6.6 GB, i.e. about 1.2 ms and 66 kB per point.
+    std::ostringstream m;
+    m << "--strain-points " << o.strain_points << ": would take about " << o.strain_points * 1.2e-3 << " s and "
+      << o.strain_points * 66e3 / 1e9 << " GB (about 1.2 ms and 66 kB per strain point); at most "
+      << kMaxForceStrainPoints;
+    throw InputError(m.str());
+  }
   ForceStrainOptions options;
   options.units = o.units;
   options.supply_pressure_pa = p_sys;
@@ -76,15 +90,17 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& o) {
   }
   nlohmann::json scenarios = nlohmann::json::array();
   for (ModelScenario s : options.scenarios) scenarios.push_back(std::string(ScenarioKey(s)));
-  const nlohmann::json out = {{"inputs",
-                               {{"psys_Pa", p_sys},
-                                {"units", o.units},
-                                {"c_SF", o.c_SF},
-                                {"strain_points", o.strain_points},
-                                {"strain_max", data.actuator.FreeStrain(p_sys)},
-                                {"scenarios", scenarios},
-                                {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
-                              {"curves", json_curves}};
+  nlohmann::json out = {{"inputs",
+                         {{"psys_Pa", p_sys},
+                          {"units", o.units},
+                          {"c_SF", o.c_SF},
+                          {"strain_points", o.strain_points},
+                          {"strain_max", data.actuator.FreeStrain(p_sys)},
+                          {"scenarios", scenarios},
+                          {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
+                        {"curves", json_curves}};
+  out["provenance"] =
+      Provenance(out["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
   nlohmann::json printed = {
       {"states_csv", WriteOutput(o.out_dir, "force_strain_states.csv", states_csv.str())},
       {"boundaries_csv", WriteOutput(o.out_dir, "force_strain_boundaries.csv", boundaries_csv.str())},
@@ -107,10 +123,10 @@ void RegisterForceStrainCommand(CLI::App& app) {
       "force-strain",
       "Figures 8-9: on a strain grid from 0 to eps_fit(P_sys), the output-force interval of each recruitment\n"
       "state and the gaps, overlaps and dwells between consecutive states, for batch and orderly bundles and\n"
-      "the corrected, uncorrected, over_both and under_both controller models (MODEL.md section 9).");
+      "the corrected, uncorrected, over_both and under_both controller models (docs/model.md section 9).");
   AddBundleMapOptions(cmd, &o->actuator_file, nullptr, &o->psys_kPa, &o->units, 2, &o->c_SF);
   cmd->add_option("--strain-points", o->strain_points, "strains from 0 to eps_fit(P_sys), both included")
-      ->check(CLI::Range(2, 100000))
+      ->check(CLI::Range(2, 1000000000))
       ->capture_default_str();
   cmd->add_option("--out", o->out_dir, "output folder")->required();
   cmd->callback([o] { PrintJson(RunForceStrain(*o)); });

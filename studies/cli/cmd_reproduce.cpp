@@ -1,4 +1,4 @@
-// famvr reproduce: every figure and table of the reference study as data (MODEL.md
+// famvr reproduce: every figure and table of the reference study as data (docs/model.md
 // section 11, use 2), in-process, through the same run functions the individual
 // commands use (studies/cli/command_runs.h): the fit of the synthetic
 // characterization set, the sensitivity comparison (section 8), Figures 6-9 and
@@ -26,20 +26,16 @@
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/cli/uncertainty_runs.h"
+#include "studies/gsa/gsa_run.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
+#include "studies/io/install_paths.h"
 #include "studies/io/json_fields.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/simulation_sweep.h"
-
-#ifndef FAMVR_GIT_COMMIT
-#define FAMVR_GIT_COMMIT "unknown"
-#endif
-#ifndef FAMVR_STUDIES_DIR
-#define FAMVR_STUDIES_DIR "studies"
-#endif
 
 namespace famvr::cli {
 
@@ -53,10 +49,11 @@ struct ReproduceOptions {
   std::string actuator_file = DefaultActuatorFile();
   std::string arm_file = DefaultArmFile();
   std::string characterization_file = DataPath("latex_characterization.csv");
-  std::string fig10_study = std::string(FAMVR_STUDIES_DIR) + "/fig10.json";
-  std::string fig11_study = std::string(FAMVR_STUDIES_DIR) + "/fig11.json";
-  std::string csf_study = std::string(FAMVR_STUDIES_DIR) + "/tune_csf.json";
-  std::string robust_csf_study = std::string(FAMVR_STUDIES_DIR) + "/robust_csf.json";
+  std::string fig10_study = StudiesDirectoryOrHint() + "/fig10.json";
+  std::string fig11_study = StudiesDirectoryOrHint() + "/fig11.json";
+  std::string csf_study = StudiesDirectoryOrHint() + "/tune_csf.json";
+  std::string gsa_study = StudiesDirectoryOrHint() + "/gsa_lift.json";
+  std::string robust_csf_study = StudiesDirectoryOrHint() + "/robust_csf.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
@@ -96,12 +93,12 @@ std::string Relative(const std::string& path, const std::string& out_dir) {
   return std::filesystem::relative(std::filesystem::path(path), std::filesystem::path(out_dir)).generic_string();
 }
 
-/// Anchors of MODEL.md section 3 computed with the engine: blocked force at P_sys, the
+/// Anchors of docs/model.md section 3 computed with the engine: blocked force at P_sys, the
 /// no-load rotation eps_fit(P_sys) l0 / r_pulley, the fully recruited bundle force at eps = 0.15.
 PartOutput RunAnchors(const ReproduceOptions& o, const std::string& dir) {
   const ActuatorData actuator = LoadActuatorFile(o.actuator_file);
   const ArmData arm = LoadArmFile(o.arm_file);
-  // The anchors are published at P_sys = 600 kPa for a 3-MU bundle (MODEL.md sections 3, 5).
+  // The anchors are published at P_sys = 600 kPa for a 3-MU bundle (docs/model.md sections 3, 5).
   constexpr double p_sys = 600e3;
   constexpr int units = 3;
   const Actuator& a = actuator.actuator;
@@ -115,7 +112,7 @@ PartOutput RunAnchors(const ReproduceOptions& o, const std::string& dir) {
   struct Anchor {
     std::string quantity, unit;
     double study;     ///< published value
-    double model_md;  ///< MODEL.md's value with its fits ("with the fits above")
+    double model_md;  ///< docs/model.md's value with its fits ("with the fits above")
     double computed;  ///< this engine
   };
   const std::vector<Anchor> anchors = {
@@ -256,11 +253,44 @@ void AddUncertaintyParts(std::vector<Part>& parts, const std::string& fit_file, 
   }
 }
 
+/// Global sensitivity of a lift (issue 14): studies/gsa_lift.json through famvr gsa's run
+/// function. --quick: N = 8, 200 bootstrap resamples, a 1 s lift.
+PartOutput RunGsaPart(const ReproduceOptions& o, const std::string& dir) {
+  nlohmann::json resolved = ResolveStudyReferences(ReadJsonFile(o.gsa_study), o.gsa_study);
+  if (o.quick) {
+    resolved["gsa"]["N"] = 8;
+    resolved["gsa"]["bootstrap"] = 200;
+    resolved["trajectory"]["duration_s"] = 1.0;
+    resolved["trajectory"]["hold_after_s"] = 0.3;
+  }
+  const GsaStudy study = ParseGsaStudy(resolved, o.gsa_study);
+  GsaRunOptions options;
+  options.out_dir = dir;
+  options.threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
+  options.resume = true;  // continues an interrupted run; starts fresh without a partial file
+  options.famvr_version = FAMVR_VERSION;
+  std::cerr << "famvr: reproduce: gsa_lift: " << study.design_rows() * study.runs.size() << " lifts on "
+            << options.threads << " thread" << (options.threads == 1 ? "" : "s") << "\n";
+  const GsaRunSummary r = RunGsa(study, options);
+  std::cerr << "famvr: reproduce: gsa_lift: " << r.sweep.BriefReport() << "\n" << r.analysis.summary;
+  PartOutput out;
+  for (const char* f :
+       {"study.json", "design.csv", "results.csv", "results.json", "indices.csv", "convergence.csv", "indices.json"}) {
+    out.files.push_back(dir + "/" + f);
+  }
+  out.summary = {{"lifts", r.sweep.table.rows.size()},
+                 {"threads", r.sweep.threads},
+                 {"wall_s", r.sweep.wall_s},
+                 {"simulations_per_s", r.sweep.simulations_per_s()}};
+  return out;
+}
+
 std::vector<Part> MakeParts(const ReproduceOptions& o) {
   std::vector<Part> parts;
-  parts.push_back({"anchors", "MODEL.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
-                     return RunAnchors(o, dir);
-                   }});
+  parts.push_back(
+      {"anchors", "docs/model.md section 3 anchors computed by the engine", {}, [&o](const std::string& dir) {
+         return RunAnchors(o, dir);
+       }});
 
   FitCommandOptions fit;
   fit.data_file = o.characterization_file;
@@ -357,6 +387,10 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
                    {{"study", o.csf_study},
                     {"grid", o.quick ? "s_eps 0.8, 0.9, 1.0; tolerance 0.01; 2 s lifts" : "as in the study"}},
                    [&o](const std::string& dir) { return RunCsfPart(o, dir); }});
+  parts.push_back({"gsa_lift",
+                   "Global sensitivity (Sobol' indices) of efficiency, IAE and chatter of a lift, batch and orderly",
+                   {{"study", o.gsa_study}, {"N", o.quick ? "8 (quick)" : "as in the study"}},
+                   [&o](const std::string& dir) { return RunGsaPart(o, dir); }});
   return parts;
 }
 
@@ -368,11 +402,13 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"fig10_study", InputRecord(o.fig10_study)},
                                  {"fig11_study", InputRecord(o.fig11_study)},
                                  {"csf_study", InputRecord(o.csf_study)},
+                                 {"gsa_study", InputRecord(o.gsa_study)},
                                  {"robust_csf_study", InputRecord(o.robust_csf_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
-  nlohmann::json manifest = {{"famvr_version", FAMVR_VERSION},
-                             {"git_commit", FAMVR_GIT_COMMIT},
+  nlohmann::json manifest = {{"famvr_version", FamvrVersion()},
+                             {"git_commit", FamvrGitCommit()},
+                             {"provenance", Provenance(inputs)},
                              {"quick", o.quick},
                              {"out_dir", o.out_dir},
                              {"inputs", inputs},
@@ -433,7 +469,8 @@ void RegisterReproduceCommand(CLI::App& app) {
       "reproduce",
       "Every figure and table of the study as JSON and CSV, one folder per part (anchors, fit, sensitivity,\n"
       "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10, fig11,\n"
-      "csf_design = the c_SF design curve) and OUT/manifest.json (inputs, version, git commit, wall time and files per "
+      "csf_design = the c_SF design curve, gsa_lift = Sobol' indices of a lift) and OUT/manifest.json (inputs, "
+      "version, git commit, wall time and files per "
       "part). Plots: reports/plot.py.");
   cmd->add_option("--out", o->out_dir, "output folder (created), e.g. reports/out")->required();
   cmd->add_flag("--quick", o->quick, "coarse grids and short runs (seconds; for tests)");

@@ -1,5 +1,5 @@
 // famvr robust-csf: the chatter probability versus c_SF over plants drawn from a fit's
-// uncertainty and the robust c_SF (MODEL.md sections 14-15, X11, X17, X18;
+// uncertainty and the robust c_SF (docs/model.md sections 14-15, X11, X17, X18;
 // studies/uncertainty/robust_csf.h), with the cost in IAE and efficiency next to c_SF = 1
 // and the deterministic tune-csf answer.
 
@@ -172,6 +172,8 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c) {
       {"json", c.out_dir + "/robust_csf.json"},
       {"csv", c.out_dir + "/chatter_vs_csf.csv"},
       {"by_trajectory_csv", c.out_dir + "/chatter_by_trajectory.csv"},
+      {"runs_csv", c.out_dir + "/runs/results.csv"},
+      {"runs_json", c.out_dir + "/runs/results.json"},
       {"robust_c_SF", s.found ? nlohmann::json(s.robust_c_SF) : nlohmann::json(nullptr)},
       {"deterministic_c_SF", det.chatter_free_in_range ? nlohmann::json(det.required_c_SF) : nlohmann::json(nullptr)},
       {"simulations", s.simulations},

@@ -1,7 +1,8 @@
 // famvr sensitivity: force sensitivities E33-E38 and bundle pressure sensitivities
-// E29-E32 (MODEL.md sections 6 and 8), each by closed form, ceres::Jet automatic
+// E29-E32 (docs/model.md sections 6 and 8), each by closed form, ceres::Jet automatic
 // differentiation and central finite differences; one point or a (P, eps) grid.
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -13,11 +14,15 @@
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/provenance.h"
 #include "studies/maps/sensitivity.h"
 
 namespace famvr::cli {
 
 namespace {
+
+/// Points of a sensitivity grid at most (about 1.5 GB of results and output).
+constexpr double kMaxSensitivityGridPoints = 1e6;
 
 nlohmann::json Estimates(const DerivativeEstimates& d) {
   return {{"analytic", d.analytic}, {"autodiff", d.autodiff}, {"finite_difference", d.finite_difference}};
@@ -90,7 +95,15 @@ nlohmann::json RunSensitivity(const SensitivityCliOptions& o) {
         << " kPa), 0 <= eps < eps_fit(P) = " << data.actuator.FreeStrain(p) << " (the FAM is buckled or extended)";
       throw InputError(m.str());
     }
-    nlohmann::json j = SummaryJson(ComputeSensitivities(data.actuator, p, *o.strain, point));
+    const SensitivitySummary summary = ComputeSensitivities(data.actuator, p, *o.strain, point);
+    if (std::isnan(summary.max_relative_disagreement)) {
+      std::ostringstream m;
+      m << "--pressure-kPa " << *o.pressure_kPa << " --strain " << *o.strain
+        << ": the derivatives are not finite there (the pressure is too close to 0 for the force model's "
+           "kappa_F, kappa_eps); choose a larger pressure";
+      throw InputError(m.str());
+    }
+    nlohmann::json j = SummaryJson(summary);
     j["field_units"] = FieldUnits();
     j["inputs"] = inputs;
     return j;
@@ -105,9 +118,24 @@ nlohmann::json RunSensitivity(const SensitivityCliOptions& o) {
   grid.pressure_max_pa = o.p_max_kPa ? *o.p_max_kPa * 1e3 : p_sys;
   if (!(grid.pressure_max_pa <= p_sys)) throw InputError("--p-max-kPa must not exceed --psys-kPa");
   if (!(grid.pressure_max_pa >= grid.pressure_min_pa)) throw InputError("--p-max-kPa must be >= --p-min-kPa");
+  const double grid_points = static_cast<double>(o.pressure_points) * o.strain_points;
+  if (grid_points > kMaxSensitivityGridPoints) {
+    // Each point is kept (SensitivitySummary) and written as a CSV row (~600 bytes) and JSON.
+    std::ostringstream m;
+    m << "--pressure-points " << o.pressure_points << " x --strain-points " << o.strain_points << " = " << grid_points
+      << " grid points would need about " << grid_points * (sizeof(SensitivitySummary) + 1200.0) / 1e9
+      << " GB; at most " << kMaxSensitivityGridPoints << " points";
+    throw InputError(m.str());
+  }
   grid.pressure_points = o.pressure_points;
   grid.strain_points = o.strain_points;
   const SensitivityGridResult result = ComputeSensitivityGrid(data.actuator, grid);
+  if (std::isnan(result.max_relative_disagreement)) {
+    std::ostringstream m;
+    m << "--p-min-kPa " << o.p_min_kPa << ": the derivatives are not finite at P = " << result.worst_pressure_pa / 1e3
+      << " kPa, eps = " << result.worst_strain << " (the pressure is too close to 0); choose a larger --p-min-kPa";
+    throw InputError(m.str());
+  }
 
   inputs["pressure_min_Pa"] = grid.pressure_min_pa;
   inputs["pressure_max_Pa"] = grid.pressure_max_pa;
@@ -145,9 +173,13 @@ nlohmann::json RunSensitivity(const SensitivityCliOptions& o) {
                                   {"worst_pressure_Pa", result.worst_pressure_pa},
                                   {"worst_strain", result.worst_strain}};
   const std::string csv_path = WriteOutput(o.out_dir, "sensitivity_grid.csv", csv.str());
-  const std::string json_path =
-      WriteJsonOutput(o.out_dir, "sensitivity_grid.json",
-                      {{"inputs", inputs}, {"summary", summary}, {"field_units", FieldUnits()}, {"points", points}});
+  const std::string json_path = WriteJsonOutput(
+      o.out_dir, "sensitivity_grid.json",
+      {{"inputs", inputs},
+       {"provenance", Provenance(inputs, {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}})},
+       {"summary", summary},
+       {"field_units", FieldUnits()},
+       {"points", points}});
   nlohmann::json printed = summary;
   printed["csv"] = csv_path;
   printed["json"] = json_path;
@@ -158,7 +190,7 @@ void RegisterSensitivityCommand(CLI::App& app) {
   auto o = std::make_shared<SensitivityCliOptions>();
   CLI::App* cmd = app.add_subcommand(
       "sensitivity",
-      "Force sensitivities dF/dkappa_F, dF/dkappa_eps, dF/dF_fit, dF/deps_fit (MODEL.md E33-E38) and the\n"
+      "Force sensitivities dF/dkappa_F, dF/dkappa_eps, dF/dF_fit, dF/deps_fit (docs/model.md E33-E38) and the\n"
       "bundle pressure sensitivities (E29-E32), each by closed form, automatic differentiation (ceres::Jet)\n"
       "and central finite differences. One point prints JSON; --grid --out DIR writes a (P, eps) grid.");
   cmd->add_option("--actuator", o->actuator_file, "actuator file (JSON)")->capture_default_str();

@@ -1,4 +1,4 @@
-// famvr simulate: closed-loop simulations of a study file (MODEL.md sections
+// famvr simulate: closed-loop simulations of a study file (docs/model.md sections
 // 5-7, 10): one CSV time series per run and a summary.json.
 
 #include <chrono>
@@ -14,9 +14,11 @@
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
+#include "studies/cli/switching_options.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/point_evaluation.h"
 
@@ -26,28 +28,54 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-/// Writes every K-th sample as a CSV row (units in the column names).
+/// Every K-th sample as a CSV row (units in the column names) and, when `columns` is
+/// given, the same values in memory (the Python module).
 class CsvTrace : public TraceSink {
  public:
-  CsvTrace(int every, int units) : every_(every) {
-    text_ = "t_s,theta_des_deg,theta_deg,F_tot_N,n_plus,n_minus";
-    for (int i = 1; i <= units; ++i) text_ += ",P_plus_" + std::to_string(i) + "_kPa";
-    for (int i = 1; i <= units; ++i) text_ += ",P_minus_" + std::to_string(i) + "_kPa";
-    text_ += '\n';
+  /// `samples`: the run's sample count, to reserve the columns (no allocation while simulating).
+  CsvTrace(int every, int units, size_t samples, bool text, SimulateTrace* columns)
+      : every_(every), text_on_(text), columns_(columns) {
+    std::vector<std::string> names = {"t_s", "theta_des_deg", "theta_deg", "F_tot_N", "n_plus", "n_minus"};
+    for (int i = 1; i <= units; ++i) names.push_back("P_plus_" + std::to_string(i) + "_kPa");
+    for (int i = 1; i <= units; ++i) names.push_back("P_minus_" + std::to_string(i) + "_kPa");
+    if (text_on_) {
+      for (size_t c = 0; c < names.size(); ++c) (text_ += c ? "," : "") += names[c];
+      text_ += '\n';
+    }
+    if (columns_ != nullptr) {
+      columns_->columns = names;
+      columns_->values.assign(names.size(), {});
+      for (std::vector<double>& v : columns_->values) v.reserve(samples / static_cast<size_t>(every) + 2);
+    }
   }
   void Record(const TraceSample& s) override {
     if (s.k % every_ != 0) return;
-    text_ += FormatNumber(s.t_s) + ',' + FormatNumber(s.theta_des_rad * kRadToDeg) + ',' +
-             FormatNumber(s.theta_rad * kRadToDeg) + ',' + FormatNumber(s.F_tot_n) + ',' + std::to_string(s.n_plus) +
-             ',' + std::to_string(s.n_minus);
-    for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_pa[i] / 1e3);
-    for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_pa[i] / 1e3);
-    text_ += '\n';
+    if (text_on_) {
+      text_ += FormatNumber(s.t_s) + ',' + FormatNumber(s.theta_des_rad * kRadToDeg) + ',' +
+               FormatNumber(s.theta_rad * kRadToDeg) + ',' + FormatNumber(s.F_tot_n) + ',' + std::to_string(s.n_plus) +
+               ',' + std::to_string(s.n_minus);
+      for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_pa[i] / 1e3);
+      for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_pa[i] / 1e3);
+      text_ += '\n';
+    }
+    if (columns_ != nullptr) {
+      std::vector<std::vector<double>>& v = columns_->values;
+      v[0].push_back(s.t_s);
+      v[1].push_back(s.theta_des_rad * kRadToDeg);
+      v[2].push_back(s.theta_rad * kRadToDeg);
+      v[3].push_back(s.F_tot_n);
+      v[4].push_back(s.n_plus);
+      v[5].push_back(s.n_minus);
+      for (int i = 0; i < s.units; ++i) v[6 + i].push_back(s.P_plus_pa[i] / 1e3);
+      for (int i = 0; i < s.units; ++i) v[6 + s.units + i].push_back(s.P_minus_pa[i] / 1e3);
+    }
   }
   const std::string& text() const { return text_; }
 
  private:
   int every_;
+  bool text_on_;
+  SimulateTrace* columns_;
   std::string text_;
 };
 
@@ -55,10 +83,29 @@ nlohmann::ordered_json NumberOrNull(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
 }
 
+/// The CSV of a run is built in memory: refuse one above kMaxCsvBytes, with the estimate.
+constexpr double kMaxCsvBytes = 4e9;
+
+void RequireModestCsv(const SimulationConfig& config, int every, const std::string& where) {
+  const double samples = std::ceil(config.trajectory.total_time_s() / config.Ts_s);
+  const double bytes = std::ceil(samples / every) * (6 + 2 * config.arm.units_per_bundle) * 12.0;  // ~12 per cell
+  if (bytes > kMaxCsvBytes) {
+    std::ostringstream m;
+    m << where << ": " << samples << " samples with --every " << every << " would make a CSV of about " << bytes / 1e9
+      << " GB (at most " << kMaxCsvBytes / 1e9 << " GB); write every K-th sample with a larger --every";
+    throw InputError(m.str());
+  }
+}
+
 void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
   // SetStudyField keeps the two trajectory forms exclusive: explicit ends
   // replace a range given by the study and vice versa (a range flag wins over
   // end flags, being applied last).
+  if ((o.theta_start_deg || o.theta_end_deg) && (o.range_deg || o.center_deg)) {
+    throw InputError(std::string(o.theta_start_deg ? "--theta-start-deg" : "--theta-end-deg") + " and " +
+                     (o.range_deg ? "--range-deg" : "--center-deg") +
+                     " conflict: give the lift's ends or its range (and center), not both");
+  }
   const auto set = [&spec](const char* path, const auto& value) {
     if (value) SetStudyField(spec, path, *value);
   };
@@ -72,6 +119,8 @@ void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
   set("controller.KD", o.KD);
   set("controller.Ts_s", o.Ts_s);
   set("controller.substeps", o.substeps);
+  set("controller.hysteresis", o.hysteresis);
+  set("controller.min_dwell_s", o.min_dwell_s);
   set("arm.units_per_bundle", o.units);
   set("arm.M_ext_kg", o.M_ext_kg);
   if (o.psys_kPa) SetStudyField(spec, "arm.P_sys_Pa", *o.psys_kPa * 1e3);
@@ -94,7 +143,13 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
   const ControllerModelSpec& m = config.controller_model;
   return {{"name", name},
           {"scheme", std::string(SchemeName(config.scheme))},
-          {"controller", {{"uncorrected", m.uncorrected}, {"s_F", m.s_F}, {"s_eps", m.s_eps}, {"c_SF", m.c_SF}}},
+          {"controller",
+           {{"uncorrected", m.uncorrected},
+            {"s_F", m.s_F},
+            {"s_eps", m.s_eps},
+            {"c_SF", m.c_SF},
+            {"hysteresis", config.switching.hysteresis},
+            {"min_dwell_s", config.switching.min_dwell_s}}},
           {"efficiency", NumberOrNull(r.efficiency)},
           {"W_out_J", r.W_out_J},
           {"E_in_J", r.E_in_J},
@@ -117,8 +172,10 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
 
 }  // namespace
 
-nlohmann::json RunSimulate(const SimulateOptions& o) {
-  const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(o.study_file), o.study_file);
+nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
+  if (o.out_dir.empty() && record == nullptr) throw InputError("simulate: an output folder is required (--out DIR)");
+  if (o.every < 1) throw InputError("simulate: every must be >= 1, got " + std::to_string(o.every));
+  const nlohmann::json study = ResolveStudyReferences(o.study ? *o.study : ReadJsonFile(o.study_file), o.study_file);
   std::vector<StudyRun> runs = ExpandRuns(study, o.study_file);
   if (!o.run.empty()) {
     std::string names;
@@ -129,14 +186,22 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
   }
   // Validate every run before simulating any, so a bad run fails fast.
   std::vector<SimulationConfig> configs;
+  nlohmann::json resolved_runs = nlohmann::json::array();  // the runs after overrides, for the provenance
   for (StudyRun& run : runs) {
     ApplyOverrides(o, run.spec);
+    resolved_runs.push_back(run.spec);
     configs.push_back(ParseSimulationConfig(run.spec, o.study_file + " run " + run.name));
   }
-  EnsureDirectory(o.out_dir);
+  for (size_t i = 0; i < runs.size(); ++i) RequireModestCsv(configs[i], o.every, o.study_file + " run " + runs[i].name);
+  const bool files = !o.out_dir.empty();
+  if (files) EnsureDirectory(o.out_dir);
+  if (record != nullptr) record->traces.assign(runs.size(), {});
 
   nlohmann::ordered_json summary = {
-      {"study", o.study_file}, {"every", o.every}, {"runs", nlohmann::ordered_json::array()}};
+      {"study", o.study_file},
+      {"every", o.every},
+      {"provenance", Provenance({{"runs", resolved_runs}}, {{"--study", ProvenanceJsonFile(o.study_file, study)}})},
+      {"runs", nlohmann::ordered_json::array()}};
   for (size_t i = 0; i < runs.size(); ++i) {
     const std::string& name = runs[i].name;
     const SimulationConfig& config = configs[i];
@@ -149,14 +214,23 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
     }
     std::cerr << "famvr: simulate: run " << (i + 1) << "/" << runs.size() << " " << name << " ("
               << SchemeName(config.scheme) << ", " << config.trajectory.total_time_s() << " s)...\n";
-    CsvTrace trace(o.every, config.arm.units_per_bundle);
+    const auto samples = static_cast<size_t>(config.trajectory.total_time_s() / config.Ts_s) + 1;
+    CsvTrace trace(o.every, config.arm.units_per_bundle, samples, files,
+                   record != nullptr ? &record->traces[i] : nullptr);
     const auto start = std::chrono::steady_clock::now();
-    const SimulationResult result = Simulate(config, &trace);
+    SimulationResult result;
+    try {
+      result = Simulate(config, &trace);
+    } catch (const SimulationDomainError& e) {  // nothing of the run is written
+      throw InputError(o.study_file + " run " + name + ": " + e.what());
+    }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::string csv_file = name + ".csv";
-    WriteFileAtomically(o.out_dir + "/" + csv_file, trace.text());
-    summary["runs"].push_back(RunSummary(name, config, result, wall_s, csv_file));
-    WriteFileAtomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");  // after every run
+    summary["runs"].push_back(RunSummary(name, config, result, wall_s, files ? csv_file : ""));
+    if (files) {
+      WriteFileAtomically(o.out_dir + "/" + csv_file, trace.text());
+      WriteFileAtomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");  // after every run
+    }
     std::ostringstream line;
     line << "famvr: simulate: " << name << ": " << SchemeName(config.scheme) << ", efficiency " << result.efficiency
          << ", IAE " << result.IAE_rad_s << " rad s, max error " << result.max_abs_error_deg << " deg, switches +"
@@ -165,10 +239,11 @@ nlohmann::json RunSimulate(const SimulateOptions& o) {
          << " steps in " << wall_s << " s\n";
     std::cerr << line.str();
   }
-  nlohmann::json printed = {{"summary", o.out_dir + "/summary.json"}, {"runs", nlohmann::json::array()}};
+  if (record != nullptr) record->summary = summary;
+  nlohmann::json printed = {{"summary", files ? o.out_dir + "/summary.json" : ""}, {"runs", nlohmann::json::array()}};
   for (const auto& run : summary["runs"]) {
     printed["runs"].push_back({{"name", run["name"]},
-                               {"csv", o.out_dir + "/" + run["csv"].get<std::string>()},
+                               {"csv", files ? o.out_dir + "/" + run["csv"].get<std::string>() : ""},
                                {"scheme", run["scheme"]},
                                {"efficiency", run["efficiency"]},
                                {"IAE_rad_s", run["IAE_rad_s"]},
@@ -181,7 +256,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "simulate",
-      "Closed-loop simulation of the arm (MODEL.md sections 5-7, 10) for every run of a study file:\n"
+      "Closed-loop simulation of the arm (docs/model.md sections 5-7, 10) for every run of a study file:\n"
       "writes DIR/NAME.csv (every K-th sample) and DIR/summary.json; field flags override every run.");
   cmd->add_option("--study", o->study_file, "study file (JSON)")->required();
   cmd->add_option("--out", o->out_dir, "output folder (created)")->required();
@@ -191,25 +266,32 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--run", o->run, "simulate only the run with this name");
   cmd->add_option("--scheme", o->scheme, "recruitment scheme: batch, orderly or semu");
   cmd->add_option("--scenario", o->scenario,
-                  "controller model scenario (MODEL.md section 7), e.g. corrected, under_eps");
-  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF")->check(GreaterThan(0.0));
-  cmd->add_option("--s-f", o->s_F, "controller scale s_F of F_fit")->check(GreaterThan(0.0));
-  cmd->add_option("--s-eps", o->s_eps, "controller scale s_eps of eps_fit")->check(GreaterThan(0.0));
-  cmd->add_option("--kp", o->KP, "K_P [N/rad]")->check(AtLeast(0.0));
-  cmd->add_option("--ki", o->KI, "K_I [N/(rad s)]")->check(AtLeast(0.0));
-  cmd->add_option("--kd", o->KD, "K_D [N s/rad]")->check(AtLeast(0.0));
-  cmd->add_option("--ts-s", o->Ts_s, "controller sample time Ts [s]")->check(GreaterThan(0.0));
+                  "controller model scenario (docs/model.md section 7), e.g. corrected, under_eps");
+  cmd->add_option("--c-sf", o->c_SF, "chatter safety factor c_SF")->check(InRange(ranges::kModelScale));
+  cmd->add_option("--s-f", o->s_F, "controller scale s_F of F_fit")->check(InRange(ranges::kModelScale));
+  cmd->add_option("--s-eps", o->s_eps, "controller scale s_eps of eps_fit")->check(InRange(ranges::kModelScale));
+  cmd->add_option("--kp", o->KP, "K_P [N/rad]")->check(InRange(ranges::kGain));
+  cmd->add_option("--ki", o->KI, "K_I [N/(rad s)]")->check(InRange(ranges::kGain));
+  cmd->add_option("--kd", o->KD, "K_D [N s/rad]")->check(InRange(ranges::kGain));
+  cmd->add_option("--ts-s", o->Ts_s, "controller sample time Ts [s]")->check(InRange(ranges::kSampleTimeS));
   cmd->add_option("--substeps", o->substeps, "RK4 steps per sample")->check(CLI::Range(1, 1000));
+  cmd->add_option("--hysteresis", o->hysteresis,
+                  "hysteresis band h on de-recruitment, a fraction of F_max, 0 <= h < 1 (docs/model.md, X1-X3)")
+      ->check(HysteresisRange());
+  cmd->add_option("--min-dwell-s", o->min_dwell_s,
+                  "minimum dwell t_d [s] before a down-switch (docs/model.md, X4); up-switches never wait")
+      ->check(AtLeast(0.0));
   cmd->add_option("--units", o->units, "MUs per bundle N")->check(CLI::Range(1, kMaxUnitsPerBundle));
-  cmd->add_option("--m-ext-kg", o->M_ext_kg, "tip mass M_ext [kg]")->check(AtLeast(0.0));
-  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(GreaterThan(0.0));
-  cmd->add_option("--duration-s", o->duration_s, "lift duration [s]")->check(GreaterThan(0.0));
-  cmd->add_option("--theta-start-deg", o->theta_start_deg, "start angle [deg]")->check(Finite());
-  cmd->add_option("--theta-end-deg", o->theta_end_deg, "end angle [deg]")->check(Finite());
-  cmd->add_option("--range-deg", o->range_deg, "lift range [deg] (start = center - range/2)")->check(Finite());
-  cmd->add_option("--center-deg", o->center_deg, "lift center [deg]")->check(Finite());
-  cmd->add_option("--hold-before-s", o->hold_before_s, "hold before the lift [s]")->check(AtLeast(0.0));
-  cmd->add_option("--hold-after-s", o->hold_after_s, "hold after the lift [s]")->check(AtLeast(0.0));
+  cmd->add_option("--m-ext-kg", o->M_ext_kg, "tip mass M_ext [kg]")->check(InRange(ranges::kMassKg));
+  cmd->add_option("--psys-kPa", o->psys_kPa, "supply pressure P_sys [kPa]")->check(InRange(kPressureKPa));
+  cmd->add_option("--duration-s", o->duration_s, "lift duration [s]")->check(InRange(ranges::kDurationS));
+  cmd->add_option("--theta-start-deg", o->theta_start_deg, "start angle [deg]")->check(InRange(ranges::kAngleDeg));
+  cmd->add_option("--theta-end-deg", o->theta_end_deg, "end angle [deg]")->check(InRange(ranges::kAngleDeg));
+  cmd->add_option("--range-deg", o->range_deg, "lift range [deg] (start = center - range/2)")
+      ->check(InRange(ranges::kRangeDeg));
+  cmd->add_option("--center-deg", o->center_deg, "lift center [deg]")->check(InRange(ranges::kAngleDeg));
+  cmd->add_option("--hold-before-s", o->hold_before_s, "hold before the lift [s]")->check(InRange(ranges::kHoldS));
+  cmd->add_option("--hold-after-s", o->hold_after_s, "hold after the lift [s]")->check(InRange(ranges::kHoldS));
   cmd->callback([o] { RunSimulate(*o); });
 }
 

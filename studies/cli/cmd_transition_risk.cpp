@@ -1,4 +1,4 @@
-// famvr transition-risk: the static transition risk of a fit's uncertainty (MODEL.md
+// famvr transition-risk: the static transition risk of a fit's uncertainty (docs/model.md
 // section 15, X19; studies/uncertainty/transition_risk.h): for draws of the plant's fit (X11)
 // and the nominal controller x c_SF, the probabilities of jump up, jump down, dwell and none
 // per scheme, transition and strain. No simulation.

@@ -7,12 +7,14 @@
 #include <memory>
 
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/sweep_driver.h"
 #include "studies/tuning/tuning.h"
@@ -20,12 +22,6 @@
 namespace famvr::cli {
 
 namespace {
-
-struct TuneCommandOptions {
-  std::string study_file;
-  std::string out_dir;
-  int threads = 0;
-};
 
 nlohmann::ordered_json NumberOrNull(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
@@ -43,6 +39,20 @@ nlohmann::ordered_json EvaluationJson(const TuneSummary& s, const TuneEvaluation
   nlohmann::ordered_json point = nlohmann::ordered_json::object();
   for (size_t i = 0; i < s.variables.size(); ++i) point[s.variables[i].name] = e.x[i];
   return {{"point", point}, {"objective", e.objective}, {"training", MetricsJson(e.training)}};
+}
+
+/// The variables of the best point that lie on a bound of their range (within 1e-6 of the range's
+/// width): [{"name", "bound": "lower"|"upper", "value"}].
+nlohmann::ordered_json BestOnBoundJson(const TuneSummary& s) {
+  nlohmann::ordered_json on_bound = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < s.variables.size(); ++i) {
+    const TuneVariable& v = s.variables[i];
+    const double x = s.best.x[i], tolerance = 1e-6 * (v.upper - v.lower);
+    if (x <= v.lower + tolerance || x >= v.upper - tolerance) {
+      on_bound.push_back({{"name", v.name}, {"bound", x <= v.lower + tolerance ? "lower" : "upper"}, {"value", x}});
+    }
+  }
+  return on_bound;
 }
 
 std::string Number(double x) { return std::isfinite(x) ? FormatNumber(x) : "nan"; }
@@ -63,12 +73,15 @@ std::string HistoryCsv(const TuneSummary& s) {
   return text;
 }
 
-void RunTune(const TuneCommandOptions& c) {
+}  // namespace
+
+nlohmann::json RunTune(const TuneCommandOptions& c) {
   // Under MPI every rank runs the same optimization in lockstep (SimulateAll
   // across ranks); rank 0 alone reports and writes (issue 9).
   const bool root = MpiSession::is_root();
   std::ostream& log = RootLog();
-  const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
+  const nlohmann::json study =
+      c.resolved_study ? *c.resolved_study : ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
   TuneOptions options = ParseTuneStudy(study, c.study_file);
   options.threads = c.threads > 0 ? c.threads : DefaultSweepThreads();
   options.progress_terminal = ProgressReporter::StderrIsTerminal();
@@ -87,6 +100,7 @@ void RunTune(const TuneCommandOptions& c) {
   const MinimizerOptions& m = options.minimizer;
   nlohmann::ordered_json out = {
       {"study", c.study_file},
+      {"provenance", Provenance({{"study", study}}, {{"--study", ProvenanceJsonFile(c.study_file, study)}})},
       {"algorithm", s.algorithm},
       {"local_algorithm", m.local_algorithm},
       {"starts", m.starts},
@@ -104,6 +118,7 @@ void RunTune(const TuneCommandOptions& c) {
       {"variables", variables},
       {"start", EvaluationJson(s, s.start)},
       {"best", EvaluationJson(s, s.best)},
+      {"best_on_bound", BestOnBoundJson(s)},
       {"evaluations", s.evaluations},
       {"simulations", s.simulations},
       {"stop_reason", s.stop_reason},
@@ -118,17 +133,22 @@ void RunTune(const TuneCommandOptions& c) {
       {"history", "history.csv"}};
   if (root) WriteFileAtomically(c.out_dir + "/history.csv", HistoryCsv(s));
   if (root) WriteFileAtomically(c.out_dir + "/tune.json", out.dump(2) + "\n");
+  for (const auto& b : out["best_on_bound"]) {
+    log << "famvr: warning: tune: the best point lies on the " << b["bound"].get<std::string>() << " bound of "
+        << b["name"].get<std::string>() << " (" << b["name"].get<std::string>() << " = " << b["value"].dump()
+        << "): the optimum may lie beyond it; widen that bound and tune again\n";
+  }
   log << "famvr: " << s.BriefReport() << "\n";
   log << "famvr: tune: wrote " << c.out_dir << "/tune.json and " << c.out_dir << "/history.csv\n";
+  return out;
 }
-
-}  // namespace
 
 void RegisterTuneCommand(CLI::App& app) {
   auto o = std::make_shared<TuneCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "tune",
-      "Tune PID gains and c_SF (any of KP, KI, KD, c_SF) with NLopt: minimize the weighted sum of IAE and fluid\n"
+      "Tune PID gains, c_SF and the switching rules (any of KP, KI, KD, c_SF, hysteresis, min_dwell_s) with NLopt: "
+      "minimize the weighted sum of IAE and fluid\n"
       "energy over the study's training trajectories, each normalized by its start-point value, plus a chatter\n"
       "penalty; validate start and best on the test trajectories. Writes DIR/tune.json and DIR/history.csv.");
   cmd->add_option("--study", o->study_file, "tuning study file (JSON with a \"tune\" object; see README)")->required();

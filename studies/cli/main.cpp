@@ -1,16 +1,20 @@
 // famvr: parametric studies and sensitivity analysis of variable-recruitment
-// fluidic artificial muscle bundles (physics: MODEL.md).
+// fluidic artificial muscle bundles (physics: docs/model.md).
 
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
 
+#include "core/simulator.h"
+#include "studies/cli/cli_common.h"
 #include "studies/cli/commands.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
+#include "studies/io/provenance.h"
 
 int main(int argc, char** argv) {
   // MPI only when started by mpirun / srun; a plain run is one process (issue 9).
+  famvr::SetCommandLine(argc, argv);  // before MPI may rewrite argv: every output records it
   const famvr::MpiSessionGuard mpi(&argc, &argv);
   CLI::App app{
       "famvr: parametric studies and sensitivity analysis of variable-recruitment\n"
@@ -31,18 +35,30 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterMergeCommand(app);
   famvr::cli::RegisterTuneCommand(app);
   famvr::cli::RegisterTuneCsfCommand(app);
+  famvr::cli::RegisterGsaCommand(app);
+  famvr::cli::RegisterAntiChatterCommand(app);
   famvr::cli::RegisterRobustCsfCommand(app);
   famvr::cli::RegisterTransitionRiskCommand(app);
   famvr::cli::RegisterPlanCharacterizationCommand(app);
   famvr::cli::RegisterReproduceCommand(app);
+  famvr::cli::RegisterExportCommand(app);
+  famvr::cli::RegisterRerunCommand(app);
+  famvr::cli::RegisterPlotCommand(app);
+
+  famvr::cli::ApplyPlainNumberChecks(app);
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own exit code (famvr rerun: 3 = does not match)
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     famvr::RootLog() << "famvr: error: " << e.what() << "\n(run 'famvr --help' for usage)\n";
     return 2;
   } catch (const famvr::InputError& e) {
+    famvr::RootLog() << "famvr: error: " << e.what() << "\n";
+    return 2;
+  } catch (const famvr::SimulationDomainError& e) {  // a run left the physical domain (issue 13)
     famvr::RootLog() << "famvr: error: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {

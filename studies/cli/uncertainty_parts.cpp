@@ -36,7 +36,8 @@ std::vector<UncertaintyPart> MakeUncertaintyParts(const std::string& fit_file, c
            c.resolved_study = resolved;
          }
          const nlohmann::json r = RunRobustCsf(c);
-         return UncertaintyPartOutput{{r.at("json"), r.at("csv"), r.at("by_trajectory_csv")}, r};
+         return UncertaintyPartOutput{
+             {r.at("json"), r.at("csv"), r.at("by_trajectory_csv"), r.at("runs_csv"), r.at("runs_json")}, r};
        }});
   parts.push_back({"transition_risk",
                    "static transition risk of the fit's uncertainty (X19) over strain for c_SF 1, 1.02, 1.05, 1.1",

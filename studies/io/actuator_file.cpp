@@ -1,5 +1,6 @@
 #include "studies/io/actuator_file.h"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -61,7 +62,8 @@ FitCurve ParseFitCurve(const FieldReader& fit) {
     return FitCurve::Polynomial(c);
   }
   if (model == "log") {
-    if (c.size() != 2) fit.Fail("coefficients", "the log model needs [c1, c2], got " + std::to_string(c.size()) + " values");
+    if (c.size() != 2)
+      fit.Fail("coefficients", "the log model needs [c1, c2], got " + std::to_string(c.size()) + " values");
     if (!(c[1] > 0.0)) fit.Fail("coefficients", "the log model needs c2 > 0, got " + JsonValueText(c[1]));
     return FitCurve::Logarithmic(c[0], c[1]);
   }
@@ -75,8 +77,46 @@ nlohmann::json FitCurveToJson(const FitCurve& fit) {
   return j;
 }
 
+namespace {
+
+/// The fits that passed ValidateFitIncreasing lately, per thread. The check is a
+/// pure function of (fit, p_max, upper bound), and a sweep parses the same actuator
+/// at every point: a repeated check is then one comparison instead of 4096
+/// evaluations. Only passes are remembered (a failure throws each time, with its message).
+class PassedFitChecks {
+ public:
+  bool Contains(const FitCurve& fit, double p_max_pa, double upper_bound) const {
+    for (int i = 0; i < count_; ++i) {
+      const Entry& e = entries_[i];
+      if (e.fit == fit && e.p_max_pa == p_max_pa && e.upper_bound == upper_bound) return true;
+    }
+    return false;
+  }
+  void Insert(const FitCurve& fit, double p_max_pa, double upper_bound) {
+    entries_[next_] = {fit, p_max_pa, upper_bound};
+    next_ = (next_ + 1) % kEntries;
+    if (count_ < kEntries) ++count_;
+  }
+
+ private:
+  struct Entry {
+    FitCurve fit;
+    double p_max_pa = 0.0;
+    double upper_bound = 0.0;
+  };
+  static constexpr int kEntries = 8;  // an actuator has two fits; a few actuators per study
+  std::array<Entry, kEntries> entries_{};
+  int count_ = 0;
+  int next_ = 0;
+};
+
+thread_local PassedFitChecks passed_fit_checks;
+
+}  // namespace
+
 void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bound, const FieldReader& where,
                            std::string_view key, std::string_view symbol) {
+  if (passed_fit_checks.Contains(fit, p_max_pa, upper_bound)) return;
   constexpr int kGrid = 4096;
   double previous = fit(0.0);
   for (int i = 1; i <= kGrid; ++i) {
@@ -100,25 +140,30 @@ void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bo
     }
     previous = y;
   }
+  passed_fit_checks.Insert(fit, p_max_pa, upper_bound);
 }
 
 ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file) {
   const FieldReader top(j, file);
-  top.RejectUnknownKeys(
-      {"name", "source", "l0_m", "r0_m", "alpha0_deg", "pressure_range_Pa", "blocked_force", "free_strain"});
+  top.RejectUnknownKeys({"name", "source", "description", "provenance", "l0_m", "r0_m", "alpha0_deg",
+                         "pressure_range_Pa", "blocked_force", "free_strain"});
   ActuatorData data;
   data.name = top.String("name");
   data.source = top.String("source");
+  if (top.Has("description")) data.description = top.String("description");
 
   ActuatorGeometry g;
-  g.l0_m = top.PositiveNumber("l0_m");
-  g.r0_m = top.PositiveNumber("r0_m");
+  g.l0_m = top.NumberIn("l0_m", ranges::kLengthM);
+  g.r0_m = top.NumberIn("r0_m", ranges::kLengthM);
   g.alpha0_rad = top.NumberInRange("alpha0_deg", 0.0, kMagicAngleDeg) * std::numbers::pi / 180.0;
 
   const std::vector<double> range = top.NumberArray("pressure_range_Pa");
-  if (range.size() != 2) top.Fail("pressure_range_Pa", "expected [lo, hi], got " + JsonValueText(top.Get("pressure_range_Pa")));
-  if (!(range[0] >= 0.0 && range[1] > range[0])) {
-    top.Fail("pressure_range_Pa", "expected 0 <= lo < hi, got " + JsonValueText(top.Get("pressure_range_Pa")));
+  if (range.size() != 2)
+    top.Fail("pressure_range_Pa", "expected [lo, hi], got " + JsonValueText(top.Get("pressure_range_Pa")));
+  if (!(range[0] >= 0.0 && range[1] > range[0] && range[1] <= ranges::kPressurePa.hi)) {
+    top.Fail("pressure_range_Pa",
+             "expected 0 <= lo < hi <= " + std::to_string(static_cast<long long>(ranges::kPressurePa.hi)) +
+                 " Pa, got " + JsonValueText(top.Get("pressure_range_Pa")));
   }
   data.pressure_min_pa = range[0];
   data.pressure_max_pa = range[1];
@@ -139,6 +184,7 @@ nlohmann::json ActuatorToJson(const ActuatorData& data) {
   nlohmann::json j;
   j["name"] = data.name;
   j["source"] = data.source;
+  if (!data.description.empty()) j["description"] = data.description;
   j["l0_m"] = g.l0_m;
   j["r0_m"] = g.r0_m;
   j["alpha0_deg"] = g.alpha0_rad * 180.0 / std::numbers::pi;
@@ -155,6 +201,24 @@ void ValidateSupplyPressure(const ActuatorData& actuator, double p_sys_pa, const
             << Kpa(actuator.pressure_max_pa) << "] of " << actuator.name;
     throw InputError(message.str());
   }
+}
+
+void ValidateStrainBelowFreeStrain(const ActuatorData& actuator, double p_sys_pa, double strain,
+                                   const std::string& where) {
+  const double free_strain = actuator.actuator.FreeStrain(p_sys_pa);
+  if (strain < free_strain) return;
+  std::ostringstream message;
+  message << where << ": at strain " << strain
+          << " the FAM is buckled at every pressure up to P_sys = " << Kpa(p_sys_pa)
+          << " (eps_fit(P_sys) = " << free_strain << " <= strain), so every output force is 0";
+  const double threshold = actuator.actuator.ThresholdPressure(strain, actuator.pressure_max_pa);
+  if (std::isfinite(threshold)) {
+    message << "; the threshold pressure P_th(" << strain << ") is " << Kpa(threshold) << ": raise P_sys above it";
+  } else {
+    message << "; eps_fit stays below it over the actuator's whole range (up to " << Kpa(actuator.pressure_max_pa)
+            << "): lower the strain";
+  }
+  throw InputError(message.str());
 }
 
 }  // namespace famvr

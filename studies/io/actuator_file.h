@@ -1,6 +1,6 @@
 #pragma once
 // Actuator files (data/latex_fam.json): geometry of Table 1 and the fits of
-// MODEL.md section 3, validated on load.
+// docs/model.md section 3, validated on load.
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,6 +13,7 @@ namespace famvr {
 struct ActuatorData {
   std::string name;
   std::string source;
+  std::string description;  ///< optional: what the file is (kept on output when set)
   Actuator actuator;
   double pressure_min_pa = 0.0;  ///< valid range of the fits
   double pressure_max_pa = 0.0;
@@ -34,11 +35,19 @@ ActuatorData LoadActuatorFile(const std::string& path);
 nlohmann::json ActuatorToJson(const ActuatorData& data);
 
 /// Throws unless `fit` is positive and strictly increasing on (0, p_max_pa]
-/// (checked on a fine grid), and below `upper_bound` there.
+/// (checked on a grid of 4096 pressures), and below `upper_bound` there. A check that
+/// passed is remembered per thread (it is a pure function of its arguments), so the
+/// same fit validated again, as a sweep does at every point, costs a comparison.
 void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bound, const FieldReader& where,
                            std::string_view key, std::string_view symbol);
 
 /// Throws unless 0 < P_sys <= the actuator's maximum valid pressure.
 void ValidateSupplyPressure(const ActuatorData& actuator, double p_sys_pa, const std::string& where);
+
+/// Throws InputError starting with `where` unless the true FAM produces force at `strain`
+/// for some pressure up to P_sys, i.e. strain < eps_fit(P_sys) (E26): below the threshold
+/// pressure every map would be all zeros. The message gives P_th(strain) when it exists.
+void ValidateStrainBelowFreeStrain(const ActuatorData& actuator, double p_sys_pa, double strain,
+                                   const std::string& where);
 
 }  // namespace famvr

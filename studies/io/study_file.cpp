@@ -8,6 +8,7 @@
 
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
+#include "studies/io/install_paths.h"
 #include "studies/io/json_fields.h"
 
 namespace famvr {
@@ -27,7 +28,7 @@ std::string ResolvePath(const std::string& reference, const std::string& study_p
   return (dir / p).lexically_normal().string();
 }
 
-std::string DefaultDataFile(const char* name) { return std::string(FAMVR_DATA_DIR) + "/" + name; }
+std::string DefaultDataFile(const char* name) { return DataDirectory() + "/" + name; }
 
 /// Resolves one "actuator" / "arm" value (see ResolveStudyReferences).
 nlohmann::json ResolveReference(const nlohmann::json& value, const std::string& study_path, const std::string& field) {
@@ -190,7 +191,8 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
 
   if (top.Has("controller")) {
     const FieldReader c = top.Object("controller");
-    c.RejectUnknownKeys({"scenario", "s_F", "s_eps", "c_SF", "KP", "KI", "KD", "Ts_s", "substeps"});
+    c.RejectUnknownKeys(
+        {"scenario", "s_F", "s_eps", "c_SF", "KP", "KI", "KD", "Ts_s", "substeps", "hysteresis", "min_dwell_s"});
     ModelScenario scenario = ModelScenario::kCorrected;
     if (c.Has("scenario")) {
       const std::string key = c.String("scenario");
@@ -202,14 +204,23 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
       }
       scenario = *parsed;
     }
-    config.controller_model = SpecForScenario(scenario, c.Has("c_SF") ? c.PositiveNumber("c_SF") : 1.0);
-    if (c.Has("s_F")) config.controller_model.s_F = c.PositiveNumber("s_F");
-    if (c.Has("s_eps")) config.controller_model.s_eps = c.PositiveNumber("s_eps");
-    if (c.Has("KP")) config.gains.KP_N_per_rad = c.NonNegativeNumber("KP");
-    if (c.Has("KI")) config.gains.KI_N_per_rad_s = c.NonNegativeNumber("KI");
-    if (c.Has("KD")) config.gains.KD_N_s_per_rad = c.NonNegativeNumber("KD");
-    if (c.Has("Ts_s")) config.Ts_s = c.PositiveNumber("Ts_s");
+    config.controller_model = SpecForScenario(scenario, c.Has("c_SF") ? c.NumberIn("c_SF", ranges::kModelScale) : 1.0);
+    if (c.Has("s_F")) config.controller_model.s_F = c.NumberIn("s_F", ranges::kModelScale);
+    if (c.Has("s_eps")) config.controller_model.s_eps = c.NumberIn("s_eps", ranges::kModelScale);
+    if (c.Has("KP")) config.gains.KP_N_per_rad = c.NumberIn("KP", ranges::kGain);
+    if (c.Has("KI")) config.gains.KI_N_per_rad_s = c.NumberIn("KI", ranges::kGain);
+    if (c.Has("KD")) config.gains.KD_N_s_per_rad = c.NumberIn("KD", ranges::kGain);
+    if (c.Has("Ts_s")) config.Ts_s = c.NumberIn("Ts_s", ranges::kSampleTimeS);
     if (c.Has("substeps")) config.substeps = c.Integer("substeps", 1, 1000);
+    // Switching rules (docs/model.md section 12, X1-X4).
+    if (c.Has("hysteresis")) {
+      const double h = c.Number("hysteresis");
+      if (!(h >= 0.0 && h < 1.0)) {
+        c.Fail("hysteresis", "the band is a fraction of F_max, 0 <= h < 1, got " + JsonValueText(c.Get("hysteresis")));
+      }
+      config.switching.hysteresis = h;
+    }
+    if (c.Has("min_dwell_s")) config.switching.min_dwell_s = c.NonNegativeNumber("min_dwell_s");
   }
 
   const FieldReader t = top.Object("trajectory");
@@ -223,7 +234,7 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
            "give either theta_start_deg and theta_end_deg, or range_deg (and center_deg), not both");
   }
   if (ranged) {
-    const double range = t.Number("range_deg");
+    const double range = t.NumberIn("range_deg", ranges::kRangeDeg);
     const double center = t.Has("center_deg") ? t.Number("center_deg") : 0.0;
     const double start = center - 0.5 * range, end = center + 0.5 * range;
     for (double angle : {start, end}) {
@@ -239,10 +250,17 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
     traj.theta_start_rad = t.NumberInRange("theta_start_deg", -kMaxAngleDeg, kMaxAngleDeg) * kDegToRad;
     traj.theta_end_rad = t.NumberInRange("theta_end_deg", -kMaxAngleDeg, kMaxAngleDeg) * kDegToRad;
   }
-  traj.duration_s = t.PositiveNumber("duration_s");
-  if (t.Has("hold_before_s")) traj.hold_before_s = t.NonNegativeNumber("hold_before_s");
-  if (t.Has("hold_after_s")) traj.hold_after_s = t.NonNegativeNumber("hold_after_s");
+  traj.duration_s = t.NumberIn("duration_s", ranges::kDurationS);
+  if (t.Has("hold_before_s")) traj.hold_before_s = t.NumberIn("hold_before_s", ranges::kHoldS);
+  if (t.Has("hold_after_s")) traj.hold_after_s = t.NumberIn("hold_after_s", ranges::kHoldS);
 
+  if (!(traj.duration_s >= kMinSamplesPerLift * config.Ts_s)) {
+    std::ostringstream m;
+    m << "the lift of " << traj.duration_s << " s needs at least " << kMinSamplesPerLift
+      << " controller samples, but Ts = " << config.Ts_s << " s (Ts must be <= duration_s / " << kMinSamplesPerLift
+      << ")";
+    throw InputError(where + ": field \"controller.Ts_s\": " + m.str());
+  }
   const double samples = traj.total_time_s() / config.Ts_s;
   if (!(samples <= kMaxSamples)) {
     std::ostringstream m;

@@ -1,5 +1,5 @@
 #pragma once
-// The `fit` distribution of MODEL.md section 14 (X11): the coefficients of an actuator's
+// The `fit` distribution of docs/model.md section 14 (X11): the coefficients of an actuator's
 // F_fit(P) and eps_fit(P), from a `famvr fit` file with covariance, are jointly normal with
 // the fit's mean and covariance,
 //

@@ -25,7 +25,7 @@ namespace famvr {
 namespace {
 
 void ValidateOptions(const SweepOptions& o) {
-  if (o.out_dir.empty()) throw InputError("sweep: an output folder is required (--out DIR)");
+  if (o.out_dir.empty() && !o.in_memory) throw InputError("sweep: an output folder is required (--out DIR)");
   if (!o.evaluate) throw std::logic_error("sweep: no evaluator");
   if (o.metrics.empty()) throw std::logic_error("sweep: no metrics");
   if (o.space.size() == 0) throw std::logic_error("sweep: empty space");
@@ -44,7 +44,17 @@ void ValidateOptions(const SweepOptions& o) {
 
 }  // namespace
 
-int DefaultSweepThreads() { return omp_get_max_threads(); }
+int DefaultSweepThreads() {
+  const int threads = omp_get_max_threads();
+  if (threads <= kMaxThreads) return threads;
+#pragma omp critical(famvr_default_threads)
+  if (omp_get_max_threads() > kMaxThreads) {
+    std::cerr << "famvr: warning: OMP_NUM_THREADS = " << threads << " is above the limit; using " << kMaxThreads
+              << " threads\n";
+    omp_set_num_threads(kMaxThreads);
+  }
+  return kMaxThreads;
+}
 
 long long FaultInjectionPoint() {
   const char* text = std::getenv("FAMVR_FAULT_INJECT_POINT");
@@ -100,6 +110,10 @@ SweepResult RunSweep(const SweepOptions& options) {
   size_t resumed = 0;
   std::vector<size_t> pending;  // slots
   MpiSession::OnRoot([&] {
+    if (options.in_memory) {
+      for (size_t s = 0; s < points.size(); ++s) pending.push_back(s);
+      return;
+    }
     EnsureDirectory(options.out_dir);
     partial_exists = std::filesystem::exists(partial_path);
     if (partial_exists && !options.resume) {
@@ -110,6 +124,14 @@ SweepResult RunSweep(const SweepOptions& options) {
     if (partial_exists) {
       const auto done = ReadPartialResults(partial_path, header, options.shard, total, metric_count);
       for (auto& [point, values] : done) {
+        for (size_t m = 0; m < metric_count; ++m) {  // an edited row is not trusted (issue 13)
+          const std::string problem = MetricValueProblem(options.metrics[m], values[m]);
+          if (!problem.empty()) {
+            throw InputError(partial_path + ": point " + std::to_string(point) + ": column \"" +
+                             options.metrics[m].name + "\": " + problem +
+                             "; delete the file (or the row) to recompute it");
+          }
+        }
         const size_t slot =
             (point - static_cast<size_t>(options.shard.index)) / static_cast<size_t>(options.shard.count);
         metrics[slot] = values;
@@ -133,7 +155,7 @@ SweepResult RunSweep(const SweepOptions& options) {
     std::optional<PartialResultsWriter> writer;
     std::optional<ProgressReporter> progress;
     if (root) {
-      writer.emplace(partial_path, header, /*fresh=*/!partial_exists);
+      if (!options.in_memory) writer.emplace(partial_path, header, /*fresh=*/!partial_exists);
       ProgressReporter::Options progress_options;
       progress_options.label = options.progress_label;
       progress_options.terminal = options.progress_terminal;
@@ -164,7 +186,7 @@ SweepResult RunSweep(const SweepOptions& options) {
       metrics[slot].assign(values, values + metric_count);
       if (!write_error.empty()) return;
       try {
-        writer->Append(PartialResultsRow(points[slot], metrics[slot]));
+        if (writer) writer->Append(PartialResultsRow(points[slot], metrics[slot]));
       } catch (const std::exception& e) {
         write_error = e.what();
         return;
@@ -183,9 +205,11 @@ SweepResult RunSweep(const SweepOptions& options) {
     if (progress) progress->Finish();
     if (outcome.failed) {
       const size_t point = points[pending[outcome.failed_item]];
-      const std::string message = "point " + std::to_string(point) + " (" +
-                                  SweepPointText(space.fields, space.points[point]) + "): " + outcome.message +
-                                  "; finished points are kept in " + partial_path + " (rerun with --resume)";
+      const std::string message =
+          "point " + std::to_string(point) + " (" + SweepPointText(space.fields, space.points[point]) +
+          "): " + outcome.message +
+          (options.in_memory ? std::string()
+                             : "; finished points are kept in " + partial_path + " (rerun with --resume)");
       if (outcome.input_error) throw InputError(message);
       throw std::runtime_error(message);
     }
@@ -206,6 +230,7 @@ SweepResult RunSweep(const SweepOptions& options) {
     SweepTable& table = result.table;
     table.study_id = options.study_id;
     table.study_file = options.study_file;
+    table.provenance = options.provenance;
     table.kind = space.kind;
     table.shape = space.shape;
     table.total_points = total;
@@ -216,6 +241,7 @@ SweepResult RunSweep(const SweepOptions& options) {
     for (size_t s = 0; s < points.size(); ++s) {
       table.rows.push_back({points[s], space.points[points[s]], std::move(metrics[s])});
     }
+    if (options.in_memory) return;
     WriteSweepTable(table, options.out_dir);
     std::error_code ec;
     std::filesystem::remove(partial_path, ec);

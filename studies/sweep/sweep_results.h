@@ -29,6 +29,11 @@ struct SweepShard {
   std::string Text() const { return std::to_string(index) + "/" + std::to_string(count); }
 };
 
+/// Empty when `x` is a value a sweep can produce for metric `m` (NaN: not defined;
+/// an integer metric: a whole number >= 0; a boolean: 0 or 1), else the reason.
+/// merge and --resume check every row they read with it (issue 13).
+std::string MetricValueProblem(const SweepMetric& m, double x);
+
 /// Parses "K/M" (integers, M >= 1, 0 <= K < M); throws InputError naming `flag` and the text.
 SweepShard ParseSweepShard(const std::string& text, const std::string& flag = "--shard");
 
@@ -48,6 +53,9 @@ struct SweepTable {
   std::vector<std::string> fields;
   std::vector<SweepMetric> metrics;
   std::vector<SweepRow> rows;  ///< ascending point index
+  /// The command's record (studies/io/provenance.h); null: none. Not compared by merge, and the
+  /// only part of results.json that differs between threads, ranks, resumes and shards.
+  nlohmann::json provenance;
 };
 
 /// "fnv1a64:<16 hex digits>" of the compact dump of the resolved study (nlohmann

@@ -22,6 +22,8 @@ double StudyValue(const SimulationConfig& config, const std::string& name) {
   if (name == "KP") return config.gains.KP_N_per_rad;
   if (name == "KI") return config.gains.KI_N_per_rad_s;
   if (name == "KD") return config.gains.KD_N_s_per_rad;
+  if (name == "hysteresis") return config.switching.hysteresis;
+  if (name == "min_dwell_s") return config.switching.min_dwell_s;
   return config.controller_model.c_SF;
 }
 
@@ -53,10 +55,16 @@ std::vector<TuneVariable> ParseVariables(const FieldReader& tune, const Simulati
     for (const TuneVariable& other : variables) {
       if (other.name == var.name) v.Fail("name", "variable \"" + var.name + "\" is listed twice");
     }
-    var.lower = v.Number("lower");
-    var.upper = v.Number("upper");
+    const NumericRange& range = var.name == "c_SF" ? ranges::kModelScale : ranges::kGain;
+    var.lower = v.NumberIn("lower", range);
+    var.upper = v.NumberIn("upper", range);
     if (var.name == "c_SF") {
       if (!(var.lower > 0.0)) v.Fail("lower", "c_SF must be > 0, got " + JsonValueText(v.Get("lower")));
+    } else if (var.name == "hysteresis") {  // X2: 0 <= h < 1
+      if (!(var.lower >= 0.0)) v.Fail("lower", "hysteresis must be >= 0, got " + JsonValueText(v.Get("lower")));
+      if (!(var.upper < 1.0)) v.Fail("upper", "hysteresis must be < 1, got " + JsonValueText(v.Get("upper")));
+    } else if (var.name == "min_dwell_s") {  // X4: t_d >= 0
+      if (!(var.lower >= 0.0)) v.Fail("lower", "min_dwell_s must be >= 0, got " + JsonValueText(v.Get("lower")));
     } else if (!(var.lower >= 0.0)) {
       v.Fail("lower", "a gain must be >= 0, got " + JsonValueText(v.Get("lower")));
     }
@@ -80,7 +88,12 @@ std::vector<TuneVariable> ParseVariables(const FieldReader& tune, const Simulati
 
 const std::vector<std::pair<std::string, std::string>>& TunableVariables() {
   static const std::vector<std::pair<std::string, std::string>> kVariables = {
-      {"KP", "controller.KP"}, {"KI", "controller.KI"}, {"KD", "controller.KD"}, {"c_SF", "controller.c_SF"}};
+      {"KP", "controller.KP"},
+      {"KI", "controller.KI"},
+      {"KD", "controller.KD"},
+      {"c_SF", "controller.c_SF"},
+      {"hysteresis", "controller.hysteresis"},
+      {"min_dwell_s", "controller.min_dwell_s"}};
   return kVariables;
 }
 
@@ -100,8 +113,9 @@ TuneOptions ParseTuneStudy(const nlohmann::json& resolved_study, const std::stri
   }
   if (!top.Has("tune")) top.Fail("tune", "missing: a tuning study needs a \"tune\" object");
   const FieldReader tune = top.Object("tune");
-  tune.RejectUnknownKeys({"variables", "objective", "algorithm", "local_algorithm", "starts", "seed", "max_evaluations",
-                          "x_tolerance_relative", "f_tolerance_relative", "global_fraction", "training", "test"});
+  tune.RejectUnknownKeys({"description", "variables", "objective", "algorithm", "local_algorithm", "starts", "seed",
+                          "max_evaluations", "x_tolerance_relative", "f_tolerance_relative", "global_fraction",
+                          "training", "test"});
   nlohmann::json study = resolved_study;
   study.erase("tune");
   const SimulationConfig base = ParseSimulationConfig(study, file);
@@ -113,9 +127,9 @@ TuneOptions ParseTuneStudy(const nlohmann::json& resolved_study, const std::stri
   if (tune.Has("objective")) {
     const FieldReader w = tune.Object("objective");
     w.RejectUnknownKeys({"IAE_weight", "energy_weight", "chatter_penalty"});
-    if (w.Has("IAE_weight")) o.objective.IAE_weight = w.NonNegativeNumber("IAE_weight");
-    if (w.Has("energy_weight")) o.objective.energy_weight = w.NonNegativeNumber("energy_weight");
-    if (w.Has("chatter_penalty")) o.objective.chatter_penalty = w.NonNegativeNumber("chatter_penalty");
+    if (w.Has("IAE_weight")) o.objective.IAE_weight = w.NumberIn("IAE_weight", ranges::kObjectiveWeight);
+    if (w.Has("energy_weight")) o.objective.energy_weight = w.NumberIn("energy_weight", ranges::kObjectiveWeight);
+    if (w.Has("chatter_penalty")) o.objective.chatter_penalty = w.NumberIn("chatter_penalty", ranges::kObjectiveWeight);
     if (!(o.objective.IAE_weight > 0.0 || o.objective.energy_weight > 0.0)) {
       w.Fail("IAE_weight", "IAE_weight and energy_weight are both 0: nothing to minimize");
     }

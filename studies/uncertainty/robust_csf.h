@@ -1,5 +1,5 @@
 #pragma once
-// The robust chatter safety factor (issue 15, MODEL.md sections 14-15, X11, X17, X18):
+// The robust chatter safety factor (issue 15, docs/model.md sections 14-15, X11, X17, X18):
 // plants drawn from a fit's uncertainty (X11), the controller on the nominal fit x c_SF;
 // over a trajectory set (as in tune-csf) and a grid of c_SF values, the chatter probability
 // (the fraction of (draw, trajectory) pairs that chatter, section 10) with its Wilson 95 %

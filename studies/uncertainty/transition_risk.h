@@ -1,5 +1,5 @@
 #pragma once
-// Static transition risk (MODEL.md section 15, X19): for each draw of the plant's fit (X11)
+// Static transition risk (docs/model.md section 15, X19): for each draw of the plant's fit (X11)
 // and the controller's nominal model (nominal fit x c_SF, section 7), each recruitment
 // transition k -> k+1 of batch and orderly recruitment is classified by the rules of section 9
 // as a jump up, a jump down, a dwell or none; over the draws these are probabilities. A jump

@@ -1,5 +1,5 @@
 #pragma once
-// Wilson score interval of a binomial proportion (MODEL.md section 15, X17): k successes
+// Wilson score interval of a binomial proportion (docs/model.md section 15, X17): k successes
 // in n trials, z = 1.959963984540054 for 95 %:
 //
 //     center = (p + z^2 / (2 n)) / (1 + z^2 / n),   half = z sqrt(p (1 - p) / n + z^2 / (4 n^2)) / (1 + z^2 / n)

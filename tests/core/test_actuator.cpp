@@ -1,4 +1,4 @@
-// Actuator model: MODEL.md section 2-4 anchors and invariants.
+// Actuator model: docs/model.md section 2-4 anchors and invariants.
 
 #include "core/actuator.h"
 
@@ -149,6 +149,26 @@ TEST(PressureDerivative, AutodiffMatchesFiniteDifferences) {
       EXPECT_NEAR(dfdp, fd, 1e-7 * std::abs(fd) + 1e-12) << p << " " << eps;
     }
   }
+}
+
+TEST(PressureDerivative, ClosedFormMatchesAutodiff) {
+  // Two independent methods for dF/dP of E15: the hand-derived closed form (used by
+  // the pressure solve) against forward-mode autodiff through the same force model,
+  // over extension (kappa_eps = 1), contraction and pressures near the threshold.
+  const Actuator actuator = LatexActuator();
+  int compared = 0;
+  for (double p = 10e3; p <= 700e3; p += 10e3) {
+    for (double eps : {-0.15, -0.01, 0.0, 0.02, 0.1, 0.2, 0.3}) {
+      double closed = -1.0, autodiff = -1.0;
+      const double f = actuator.ForceAndPressureDerivative(p, eps, &closed);
+      EXPECT_EQ(f, actuator.Force(p, eps)) << p << " " << eps;  // the same arithmetic as Force
+      actuator.ForceWithPressureDerivative(p, eps, &autodiff);
+      EXPECT_NEAR(closed, autodiff, 1e-12 * std::abs(autodiff) + 1e-18) << p << " " << eps;
+      if (actuator.Buckled(p, eps)) EXPECT_EQ(closed, 0.0);
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 70 * 7);
 }
 
 TEST(PressureInversion, RoundTripOverExtensionContractionAndBuckledRegion) {

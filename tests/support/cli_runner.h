@@ -6,11 +6,14 @@
 
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "tests/support/temp_path.h"
 
 namespace famvr::testing {
 
@@ -27,9 +30,12 @@ inline std::string ReadWholeFile(const std::string& path) {
   return s.str();
 }
 
-/// A path in the test temp folder unique to this process: TempDir/<prefix><pid>_<name>.
-inline std::string UniqueTempPath(const std::string& prefix, const std::string& name) {
-  return ::testing::TempDir() + "/" + prefix + std::to_string(::getpid()) + "_" + name;
+/// A famvr result JSON without its "provenance" (the command line and folders differ between
+/// runs that must otherwise be identical: threads, ranks, shards, resumes), dumped as text.
+inline std::string JsonWithoutProvenance(const std::string& path) {
+  nlohmann::json j = nlohmann::json::parse(ReadWholeFile(path));
+  j.erase("provenance");
+  return j.dump(1);
 }
 
 /// Rows of a plain CSV file (no quoted commas), split at commas.
@@ -48,8 +54,7 @@ inline std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
 /// Runs `famvr ARGS` (a shell-quoted argument string) from the source folder.
 inline RunResult RunFamvr(const std::string& args) {
   static int counter = 0;
-  const std::string base =
-      ::testing::TempDir() + "/famvr_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string base = UniqueTempPath("famvr_cli_", std::to_string(counter++));
   const std::string command = std::string("cd '") + FAMVR_SOURCE_DIR + "' && '" + FAMVR_BINARY + "' " + args + " >'" +
                               base + ".out' 2>'" + base + ".err' </dev/null";
   const int status = std::system(command.c_str());

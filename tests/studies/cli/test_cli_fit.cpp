@@ -23,7 +23,7 @@ using testing::ReadCsv;
 using testing::ReadWholeFile;
 using testing::RunFamvr;
 
-std::string TempPath(const std::string& name) { return ::testing::TempDir() + "/famvr_fit_" + name; }
+std::string TempPath(const std::string& name) { return testing::UniqueTempPath("famvr_fit_", name); }
 
 bool Exists(const std::string& path) { return std::ifstream(path).good(); }
 
@@ -170,10 +170,10 @@ TEST(CliFit, BadInputExitsWithCode2AndWritesNothing) {
   };
   const std::vector<Case> cases = {
       {"", "", ":0: empty file"},
-      {"pressure_kPa,force_N\n100,60\n", "", ":1: unknown column \"force_N\""},
+      {"pressure_kPa,force_kgf\n100,60\n", "", ":1: column \"force_kgf\""},
       {"50,30,0.1\n", "", ":1: missing header row"},
       {"blocked_force_N\n60\n", "", ":1: no pressure column"},
-      {"pressure_kPa,blocked_force_N\n100,60\n200,12O\n", "", ":3: blocked_force_N: \"12O\" is not a number"},
+      {"pressure_kPa,blocked_force_N\n100,60\n200,12O\n", "", ":3: blocked_force: \"12O\" is not a number"},
       {"pressure_kPa,blocked_force_N\n-100,60\n", "", ":2: negative pressure \"-100\""},
       {"pressure_kPa,free_strain\n100,1.2\n", "", ":2: free_strain \"1.2\" is outside [0, 1)"},
       {"pressure_kPa,free_strain\n100,0.1\n200,0.18\n300,0.22\n", "", "free_strain: 3 points, fewer than needed"},
@@ -183,7 +183,7 @@ TEST(CliFit, BadInputExitsWithCode2AndWritesNothing) {
       {good, "--loss huber --loss-scale -1", "--loss-scale"},
       {good, "--loss huber --loss-scale nan", "--loss-scale"},
       {good, "--loss-scale 2", "--loss-scale needs --loss huber or --loss cauchy"},
-      {good, "--actuator /nonexistent/base.json", "/nonexistent/base.json: cannot open file"},
+      {good, "--actuator /nonexistent/base.json", "/nonexistent/base.json: cannot open"},
       // A falling free strain cannot make a valid actuator file.
       {"pressure_kPa,free_strain\n100,0.3\n200,0.25\n300,0.2\n400,0.15\n500,0.1\n", "--actuator data/latex_fam.json",
        "strictly increasing"},
@@ -200,7 +200,7 @@ TEST(CliFit, BadInputExitsWithCode2AndWritesNothing) {
   }
   const auto missing = RunFamvr("fit --data /nonexistent/lab.csv --out '" + TempPath("missing.json") + "'");
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_NE(missing.err.find("/nonexistent/lab.csv: cannot open file"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("/nonexistent/lab.csv: cannot open"), std::string::npos) << missing.err;
   EXPECT_EQ(RunFamvr("fit --data data/latex_characterization.csv").exit_code, 2);  // no --out
   EXPECT_EQ(RunFamvr("synthesize-characterization --repeats 0 --out '" + TempPath("s.csv") + "'").exit_code, 2);
   EXPECT_FALSE(Exists(TempPath("s.csv")));

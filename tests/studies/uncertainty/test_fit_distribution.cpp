@@ -1,4 +1,4 @@
-// The fit distribution (MODEL.md section 14, X11): draws through the Cholesky factor recover
+// The fit distribution (docs/model.md section 14, X11): draws through the Cholesky factor recover
 // the fit's mean and covariance, rejection keeps only increasing positive fits, draws do not
 // depend on the thread count, and a fit file without covariance is refused naming the field.
 

@@ -1,4 +1,4 @@
-// The robust c_SF (MODEL.md section 15, X17, X18) through the sweep engine: a noise-free fit
+// The robust c_SF (docs/model.md section 15, X17, X18) through the sweep engine: a noise-free fit
 // gives a robust c_SF within one search step of 1; the chatter probability and the robust c_SF
 // do not decrease as the data's noise grows; the quasi-static crossings of a lift are where the
 // gravity load equals k F_max (E18, E22); the static safe c_SF of the lab plan does not

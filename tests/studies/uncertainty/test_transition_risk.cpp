@@ -1,4 +1,4 @@
-// Static transition risk (MODEL.md section 15, X19): the fast classification agrees with a
+// Static transition risk (docs/model.md section 15, X19): the fast classification agrees with a
 // direct count through the transition-map code (studies/maps, an independent evaluation of the
 // one-sided limits); a noise-free fit has no jump up at c_SF >= 1.01.
 
