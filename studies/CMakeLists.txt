@@ -11,5 +11,6 @@ if(NOT FAMVR_FUZZ)  # the fuzz build needs only the readers (io, sampling, sweep
   add_subdirectory(tuning)
   add_subdirectory(gsa)
   add_subdirectory(export)
+  add_subdirectory(uncertainty)
   add_subdirectory(cli)
 endif()

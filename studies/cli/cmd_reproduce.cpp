@@ -25,6 +25,7 @@
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/study_output.h"
+#include "studies/cli/uncertainty_runs.h"
 #include "studies/gsa/gsa_run.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
@@ -52,6 +53,7 @@ struct ReproduceOptions {
   std::string fig11_study = StudiesDirectoryOrHint() + "/fig11.json";
   std::string csf_study = StudiesDirectoryOrHint() + "/tune_csf.json";
   std::string gsa_study = StudiesDirectoryOrHint() + "/gsa_lift.json";
+  std::string robust_csf_study = StudiesDirectoryOrHint() + "/robust_csf.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
@@ -240,6 +242,17 @@ PartOutput RunCsfPart(const ReproduceOptions& o, const std::string& dir) {
   return PartOutput{{r.at("csv"), r.at("json")}, r};
 }
 
+/// The uncertainty parts (issue 15): robust_csf, transition_risk and plan on the fit part's fit.
+void AddUncertaintyParts(std::vector<Part>& parts, const std::string& fit_file, const std::string& study, bool quick,
+                         int threads) {
+  for (UncertaintyPart& u : MakeUncertaintyParts(fit_file, study, quick, threads)) {
+    parts.push_back({u.name, u.description, u.settings, [run = u.run](const std::string& dir) {
+                       const UncertaintyPartOutput r = run(dir);
+                       return PartOutput{r.files, r.summary};
+                     }});
+  }
+}
+
 /// Global sensitivity of a lift (issue 14): studies/gsa_lift.json through famvr gsa's run
 /// function. --quick: N = 8, 200 bootstrap resamples, a 1 s lift.
 PartOutput RunGsaPart(const ReproduceOptions& o, const std::string& dir) {
@@ -367,6 +380,8 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
        {{"study", o.fig11_study}, {"grid", o.quick ? "4 durations x 3 ranges x 3 schemes" : "as in the study"}},
        [&o](const std::string& dir) { return RunFig11Part(o, dir); }});
 
+  AddUncertaintyParts(parts, o.out_dir + "/fit/fit.json", o.robust_csf_study, o.quick, o.threads);
+
   parts.push_back({"csf_design",
                    "c_SF design curve: smallest chatter-free c_SF vs the free-strain error s_eps",
                    {{"study", o.csf_study},
@@ -387,7 +402,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"fig10_study", InputRecord(o.fig10_study)},
                                  {"fig11_study", InputRecord(o.fig11_study)},
                                  {"csf_study", InputRecord(o.csf_study)},
-                                 {"gsa_study", InputRecord(o.gsa_study)}};
+                                 {"gsa_study", InputRecord(o.gsa_study)},
+                                 {"robust_csf_study", InputRecord(o.robust_csf_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
   nlohmann::json manifest = {{"famvr_version", FamvrVersion()},

@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   famvr::cli::RegisterTuneCsfCommand(app);
   famvr::cli::RegisterGsaCommand(app);
   famvr::cli::RegisterAntiChatterCommand(app);
+  famvr::cli::RegisterRobustCsfCommand(app);
+  famvr::cli::RegisterTransitionRiskCommand(app);
+  famvr::cli::RegisterPlanCharacterizationCommand(app);
   famvr::cli::RegisterReproduceCommand(app);
   famvr::cli::RegisterExportCommand(app);
   famvr::cli::RegisterRerunCommand(app);

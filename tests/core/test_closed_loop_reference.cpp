@@ -1,4 +1,4 @@
-// The closed loop against an independent implementation of MODEL.md (issue 13):
+// The closed loop against an independent implementation of docs/model.md (issue 13):
 // 14 lifts and lowerings (Figure 10 lifts, fast lifts and lowerings for batch,
 // orderly and SEMU, N = 2 and 4, another load, an over-estimated F_fit, other
 // gains) whose efficiency (E5), E_in (E6), W_out (E9, E10) and IAE must agree
@@ -42,7 +42,7 @@ const nlohmann::json& Reference() {
 
 const nlohmann::json& Cases() { return Reference().at("cases"); }
 
-/// The configuration a case describes: the MODEL.md section 3 actuator, the
+/// The configuration a case describes: the docs/model.md section 3 actuator, the
 /// section 5 arm and the study's gains, then the case's scheme, controller
 /// (scenario, s_F, s_eps, c_SF), trajectory and overrides (N, M, KP, KI, KD).
 SimulationConfig CaseConfig(const nlohmann::json& c) {

@@ -66,7 +66,7 @@ TEST(CliSensitivity, BadInputExitsTwo) {
   }
 }
 
-/// The plant's output force at control signal F_tot (MODEL.md section 9), sampled
+/// The plant's output force at control signal F_tot (docs/model.md section 9), sampled
 /// through E23 (CommandBundle) on the true actuator: an independent route to the
 /// one-sided limits the transition map computes exactly.
 double SampledOutput(const Actuator& truth, const Actuator& model, const BundleSpec& spec, double strain,
