@@ -107,7 +107,7 @@ def plot(out_dir, fig_dir):
     return {name: "Orderly minus batch recruitment over Figure 11's grid (lift duration x range), efficiency "
                   "(top) and relative IAE (bottom), with the study's incompressible fluid and ideal valves (left) "
                   "and with compressible air through ISO 6358 valves (right, docs/model.md section 13). Red: "
-                  "orderly higher."}
+                  "orderly higher; the colour scales differ by about three orders of magnitude."}
 
 
 def register(reg):
@@ -155,16 +155,48 @@ def section(out_dir, figures):
         f"(largest {_fmt(100 * ii[1])} %); with air and ISO 6358 valves by {_fmt(ae[0])} (largest {_fmt(ae[1])}) "
         f"and {_fmt(100 * ai[0])} % (largest {_fmt(100 * ai[1])} %).")
     lines.append("")
-    b_air, o_air = air["means"]["batch"], air["means"]["orderly"]
     lines.append(
-        "Where the difference comes from: at a transition batch recruitment vents every active MU down to the "
-        "new common pressure and fills the new one from ambient, while orderly recruitment keeps the full MUs at "
-        "P_sys and fills one MU. With an incompressible fluid the vented volume is small and costs only through "
-        "E6; with air the vented mass is gas that was compressed at the supply's exergy, and the fill through a "
-        "finite valve lags the command (mean RMS pressure error "
-        f"{_fmt(b_air['pressure_error_rms_kPa'])} kPa for batch, {_fmt(o_air['pressure_error_rms_kPa'])} kPa for "
-        f"orderly). Mean air drawn per lift: batch {_fmt(b_air['air_mass_drawn_kg'] * 1e3, 4)} g, orderly "
-        f"{_fmt(o_air['air_mass_drawn_kg'] * 1e3, 4)} g.")
+        "Most of the grid's lifts need one MU, and there batch and orderly are the same controller; the schemes "
+        "differ only on the lifts that recruit more (largest state of the + bundle above 1 under batch). On those:")
+    lines.append("")
+    lines.append("| fluid | lifts | scheme | mean efficiency | mean IAE [rad s] | mean E_in [J] | air drawn [g] | "
+                 "air vented [g] | RMS pressure error [kPa] |")
+    lines.append("|---|---|---|---|---|---|---|---|---|")
+    multi = {}
+    for name, _ in FLUIDS:
+        fl = c[name]
+        table = _table(os.path.join(out_dir, name, "results.csv"))
+        keys = [k for k in fl["keys"] if _num(table[k]["batch"]["max_units_plus"]) > 1]
+        multi[name] = {}
+        for s in ("batch", "orderly"):
+            m = {col: _mean([_num(table[k][s].get(col)) for k in keys])
+                 for col in ("efficiency", "IAE_rad_s", "E_in_J", "air_mass_drawn_kg", "air_mass_vented_kg",
+                             "pressure_error_rms_kPa")}
+            multi[name][s] = m
+            lines.append(f"| {fl['label']} | {len(keys)} | {s} | {_fmt(m['efficiency'], 4)} | {_fmt(m['IAE_rad_s'], 4)} | "
+                         f"{_fmt(m['E_in_J'], 4)} | {_fmt(m['air_mass_drawn_kg'] * 1e3, 3)} | "
+                         f"{_fmt(m['air_mass_vented_kg'] * 1e3, 3)} | {_fmt(m['pressure_error_rms_kPa'], 3)} |")
+    lines.append("")
+    b, o = multi["fig11_air"]["batch"], multi["fig11_air"]["orderly"]
+    bi, oi = multi["fig11"]["batch"], multi["fig11"]["orderly"]
+
+    def rel(x, y):
+        return 100.0 * (x - y) / y if math.isfinite(x) and math.isfinite(y) and y != 0 else math.nan
+
+    winner = "orderly" if o["E_in_J"] < b["E_in_J"] else "batch"
+    lines.append(
+        f"So the answer is yes: with the study's fluid the two schemes stay within {_fmt(abs(rel(bi['E_in_J'], oi['E_in_J'])), 2)} % "
+        f"in E_in on these lifts, while with air batch draws {_fmt(rel(b['E_in_J'], o['E_in_J']), 3)} % more exergy "
+        f"than orderly ({_fmt(b['E_in_J'], 4)} vs {_fmt(o['E_in_J'], 4)} J), its efficiency is "
+        f"{_fmt(-rel(b['efficiency'], o['efficiency']), 3)} % lower and its IAE {_fmt(rel(b['IAE_rad_s'], o['IAE_rad_s']), 3)} % "
+        f"higher; {winner} wins. Where it comes from: at each transition batch recruitment drops every active MU to "
+        "the new, lower common pressure and fills the new MU, while orderly keeps the full MUs at P_sys and fills "
+        "one. With an incompressible fluid an MU's volume is set by its strain, not its pressure, so the supply "
+        "(E6: P_sys per volume that enters) pays the same for both; with air the mass in an MU grows with its "
+        "pressure (X5), so every gram vented to re-pressurise was drawn at the supply's exergy (X6): batch vents "
+        f"{_fmt(b['air_mass_vented_kg'] * 1e3, 3)} g per lift against orderly's {_fmt(o['air_mass_vented_kg'] * 1e3, 3)} g, "
+        "and its MUs lag their commands more through the finite valves (RMS pressure error "
+        f"{_fmt(b['pressure_error_rms_kPa'], 3)} vs {_fmt(o['pressure_error_rms_kPa'], 3)} kPa).")
     lines.append("")
     if "air_vs_incompressible.png" in figures:
         lines.append("![air_vs_incompressible.png](figures/air_vs_incompressible.png)")

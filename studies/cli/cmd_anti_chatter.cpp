@@ -14,6 +14,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/sweep_driver.h"
 #include "studies/tuning/anti_chatter.h"
@@ -89,17 +90,18 @@ nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c) {
                      {"tolerance", r.tolerance},
                      {"fixed", fixed}});
   }
-  const nlohmann::ordered_json out = {{"study", c.study_file},
-                                      {"s_eps", options.s_eps},
-                                      {"schemes", options.schemes},
-                                      {"rules", rules},
-                                      {"design_set", options.design_set},
-                                      {"evaluation_set", options.evaluation_set},
-                                      {"evaluation_labels", options.evaluation_labels},
-                                      {"design_curves", curves},
-                                      {"simulations", summary.simulations},
-                                      {"threads", options.threads},
-                                      {"wall_s", summary.wall_s}};
+  nlohmann::ordered_json out = {{"study", c.study_file},
+                                {"s_eps", options.s_eps},
+                                {"schemes", options.schemes},
+                                {"rules", rules},
+                                {"design_set", options.design_set},
+                                {"evaluation_set", options.evaluation_set},
+                                {"evaluation_labels", options.evaluation_labels},
+                                {"design_curves", curves},
+                                {"simulations", summary.simulations},
+                                {"threads", options.threads},
+                                {"wall_s", summary.wall_s}};
+  out["provenance"] = Provenance({{"study", study}}, {{"--study", ProvenanceJsonFile(c.study_file, study)}});
   if (root) {
     WriteFileAtomically(c.out_dir + "/design_curves.csv", curves_csv);
     WriteFileAtomically(c.out_dir + "/anti_chatter.csv", rows_csv);

@@ -15,6 +15,7 @@
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/sweep_driver.h"
 #include "studies/sweep/sweep_space.h"
@@ -117,7 +118,7 @@ nlohmann::json RunPlanCharacterization(const PlanCharacterizationCommandOptions&
                      c.closed_loop && c.closed_loop_found ? NumberOrNull(c.closed_loop_robust_c_SF) : nullptr},
                     {"closed_loop_dir", c.cell_dir}});
   }
-  const nlohmann::ordered_json out = {
+  nlohmann::ordered_json out = {
       {"definition",
        "per cell: n synthetic points (one per pressure, equally spaced over [50, 700] kPa) of the actuator with "
        "noise noise_scale x (force_sigma_N, strain_sigma), fitted with covariance; static_safe_c_SF = the smallest "
@@ -142,6 +143,7 @@ nlohmann::json RunPlanCharacterization(const PlanCharacterizationCommandOptions&
         {"study", o.study_file ? nlohmann::ordered_json(*o.study_file) : nullptr}}},
       {"cells", rows},
       {"wall_s", wall_s}};
+  out["provenance"] = Provenance(nlohmann::json(out["inputs"]));
   WriteFileAtomically(o.out_dir + "/plan.csv", csv);
   WriteFileAtomically(o.out_dir + "/plan_risk.csv", risk);
   WriteFileAtomically(o.out_dir + "/plan.json", out.dump(2) + "\n");

@@ -15,6 +15,7 @@
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/uncertainty/robust_csf.h"
 
@@ -138,6 +139,9 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c) {
         {"tolerance", options.tolerance}}},
       {"robust_c_SF", s.found ? NumberOrNull(s.robust_c_SF) : nullptr},
       {"found", s.found},
+      {"provenance",
+       Provenance({{"study", study}, {"fit", fit_file}},
+                  {{"--study", ProvenanceJsonFile(c.study_file, study)}, {"--fit", ProvenanceTextFile(fit_file)}})},
       {"monotone", s.monotone},
       {"at_robust_c_SF", s.found ? PointJson(s.At(s.robust_c_SF)) : nullptr},
       {"at_c_SF_1", PointJson(s.At(1.0))},

@@ -13,6 +13,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/sampling/fit_distribution.h"
 #include "studies/uncertainty/transition_risk.h"
 #include "studies/uncertainty/wilson_interval.h"
@@ -88,7 +89,7 @@ nlohmann::json RunTransitionRisk(const TransitionRiskCommandOptions& o) {
     }
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  const nlohmann::ordered_json out = {
+  nlohmann::ordered_json out = {
       {"definition",
        "X19: for each draw of the plant's fit (X11) and the nominal controller x c_SF, each transition k -> k+1 "
        "classified by docs/model.md section 9 from exact one-sided limits; p_* are fractions of the draws; "
@@ -111,6 +112,7 @@ nlohmann::json RunTransitionRisk(const TransitionRiskCommandOptions& o) {
       {"max_jump_up", worst},
       {"rows", rows.size()},
       {"wall_s", wall_s}};
+  out["provenance"] = Provenance(nlohmann::json(out["inputs"]), {{"--fit", ProvenanceTextFile(o.fit_file)}});
   EnsureDirectory(o.out_dir);
   WriteFileAtomically(o.out_dir + "/transition_risk.csv", csv);
   WriteFileAtomically(o.out_dir + "/transition_risk.json", out.dump(2) + "\n");

@@ -80,6 +80,10 @@ TEST_F(UncertaintyCli, TransitionRiskWritesTheTableAndRejectsBadInput) {
   const nlohmann::json j = nlohmann::json::parse(ReadWholeFile(dir_ + "/tr/transition_risk.json"));
   EXPECT_EQ(j["inputs"]["draws"], 300);
   EXPECT_EQ(j["inputs"]["fit"], fit);
+  // Provenance (issue 17): the build, the command line and the fit file's content hash.
+  EXPECT_EQ(j["provenance"]["inputs"]["draws"], 300);
+  EXPECT_EQ(j["provenance"]["command_line"][1], "transition-risk");
+  EXPECT_EQ(j["provenance"]["files"]["--fit"]["fnv1a64"].get<std::string>().size(), 16u);
 
   // Bad input: exit 2 naming the field.
   RunResult bad = RunFamvr("transition-risk --fit '" + fit + "' --out '" + dir_ + "/x' --draws 0");
@@ -125,6 +129,8 @@ TEST_F(UncertaintyCli, RobustCsfWritesItsFilesAndRejectsBadInput) {
   EXPECT_TRUE(j.contains("robust_c_SF"));
   EXPECT_TRUE(j["deterministic"].contains("c_SF"));
   EXPECT_EQ(j["inputs"]["draws"], 10);
+  EXPECT_EQ(j["provenance"]["command_line"][1], "robust-csf");
+  EXPECT_TRUE(j["provenance"]["inputs"]["study"].contains("robust_csf"));
   EXPECT_TRUE(std::filesystem::exists(dir_ + "/rc/runs/results.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/rc/runs/results.partial.csv"));
   // Interrupted (a failing point) and resumed on one thread: the same files as the run in one go.
