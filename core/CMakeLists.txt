@@ -7,6 +7,8 @@ add_library(famvr_core
   switching_rule.cpp
   controller_model.cpp
   simulator.cpp
+  simulator_fluid.cpp
+  fluid_valve.cpp
   static_hold.cpp
 )
 target_include_directories(famvr_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

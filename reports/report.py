@@ -12,6 +12,7 @@ import math
 import os
 import sys
 
+import air_comparison  # reports/air_comparison.py (issue 19)
 import report_switching
 
 
@@ -322,6 +323,7 @@ def main(argv):
 
     report_gsa.gsa_section(R, "gsa_lift")
     R.lines += report_switching.section(out_dir, R.figures)
+    R.lines += air_comparison.section(out_dir, R.figures)
 
     R.add("## Files")
     R.add("")

@@ -91,6 +91,8 @@ struct SimulateOptions {
   std::optional<int> substeps, units;
   std::optional<double> duration_s, theta_start_deg, theta_end_deg, range_deg, center_deg, hold_before_s, hold_after_s,
       M_ext_kg, psys_kPa;
+  std::optional<std::string> fluid, valve;  // docs/model.md section 13
+  std::optional<double> valve_tau_s, valve_C, valve_b_c, valve_dP_band_Pa;
 };
 /// One run's samples in memory: the CSV's columns (t_s, theta_des_deg, theta_deg, F_tot_N, n_plus,
 /// n_minus, P_plus_1_kPa ... P_minus_N_kPa), every K-th sample, the doubles the CSV prints.

@@ -151,6 +151,28 @@ TEST(CliSimulate, BadStudiesExitWithCode2) {
       {"missing_file", R"({"actuator": "no_such_actuator.json", "scheme": "batch", "trajectory": )" + traj + "}",
        "no_such_actuator.json"},
       {"not_json", "{ oops", "invalid JSON"},
+      // The fluid and valve fields (docs/model.md section 13, X5-X10).
+      {"fluid",
+       StudyBody("\"batch\"", "{}", traj).substr(0, 1) + R"("fluid": "water", )" +
+           StudyBody("\"batch\"", "{}", traj).substr(1),
+       "unknown fluid \"water\""},
+      {"valve_model",
+       StudyBody("\"batch\"", "{}", traj).substr(0, 1) + R"("valve": {"model": "ball"}, )" +
+           StudyBody("\"batch\"", "{}", traj).substr(1),
+       "valve.model"},
+      {"valve_tau",
+       StudyBody("\"batch\"", "{}", traj).substr(0, 1) + R"("valve": {"model": "first_order", "tau_s": 0}, )" +
+           StudyBody("\"batch\"", "{}", traj).substr(1),
+       "valve.tau_s"},
+      {"valve_bc",
+       StudyBody("\"batch\"", "{}", traj).substr(0, 1) +
+           R"("fluid": "air", "valve": {"model": "iso6358", "b_c": 1}, )" +
+           StudyBody("\"batch\"", "{}", traj).substr(1),
+       "valve.b_c"},
+      {"iso6358_liquid",
+       StudyBody("\"batch\"", "{}", traj).substr(0, 1) + R"("valve": {"model": "iso6358"}, )" +
+           StudyBody("\"batch\"", "{}", traj).substr(1),
+       "needs \"fluid\": \"air\""},
   };
   for (const Case& c : cases) {
     const std::string study = WriteStudy("bad_" + c.name, c.body);
@@ -168,6 +190,10 @@ TEST(CliSimulate, BadStudiesExitWithCode2) {
   EXPECT_EQ(RunFamvr("simulate --study studies/fig10.json --out " + TempPath("z") + " --ts-s -1").exit_code, 2);
   EXPECT_EQ(RunFamvr("simulate --study studies/fig10.json --out " + TempPath("z") + " --every 0").exit_code, 2);
   EXPECT_EQ(RunFamvr("simulate --study studies/fig10.json --out " + TempPath("z") + " --scheme lazy").exit_code, 2);
+  const auto bad_c = RunFamvr("simulate --study studies/fig10.json --out " + TempPath("z") +
+                              " --fluid air --valve iso6358 --valve-c -1e-8");
+  EXPECT_EQ(bad_c.exit_code, 2);
+  EXPECT_NE(bad_c.err.find("valve.C_m3_per_s_Pa"), std::string::npos) << bad_c.err;
 }
 
 TEST(CliSimulate, HelpListsTheFlags) {
