@@ -75,6 +75,12 @@ void EnsureDirectory(const std::string& dir) {
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& contents) {
+  WriteFileAtomicallyWith(path, [&contents](std::ostream& out) {
+    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+  });
+}
+
+void WriteFileAtomicallyWith(const std::string& path, const std::function<void(std::ostream&)>& write) {
   InstallTemporaryFileCleanup();
   const std::filesystem::path target(path);
   if (target.has_parent_path()) EnsureDirectory(target.parent_path().string());
@@ -85,9 +91,16 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(path + ": cannot write file");
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    try {
+      write(out);
+    } catch (...) {
+      out.close();
+      std::remove(temporary.c_str());
+      throw;
+    }
     out.flush();
     if (!out) {
+      out.close();
       std::remove(temporary.c_str());
       throw InputError(path + ": write failed");
     }

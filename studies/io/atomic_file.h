@@ -1,6 +1,8 @@
 #pragma once
 // Files written so that an interrupted run never leaves a half-written result.
 
+#include <functional>
+#include <iosfwd>
 #include <string>
 
 namespace famvr {
@@ -11,6 +13,11 @@ namespace famvr {
 /// is removed on error and, through the handlers of InstallTemporaryFileCleanup,
 /// when SIGINT, SIGTERM or SIGHUP ends the process while it is written.
 void WriteFileAtomically(const std::string& path, const std::string& contents);
+
+/// The same, with the contents streamed by `write` into the temporary file (a large
+/// table is written row by row, never held as one string). An exception thrown by
+/// `write` removes the temporary and propagates; the old file stays in place.
+void WriteFileAtomicallyWith(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 /// Creates `dir` and its parents; throws InputError naming it on failure.
 void EnsureDirectory(const std::string& dir);

@@ -1,6 +1,8 @@
 #include "studies/io/study_file.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <numbers>
 #include <set>
@@ -96,6 +98,54 @@ std::pair<nlohmann::json, std::string> Inline(const FieldReader& top, std::strin
   return {std::move(data), where};
 }
 
+/// Exact equality of two JSON values: the same types (1 and 1.0 differ) and numbers
+/// bit for bit (0.0 and -0.0 differ), so equal values parse to equal results.
+bool SameJson(const nlohmann::json& a, const nlohmann::json& b) {
+  if (a.type() != b.type()) return false;
+  switch (a.type()) {
+    case nlohmann::json::value_t::object: {
+      if (a.size() != b.size()) return false;
+      for (auto it = a.begin(); it != a.end(); ++it) {
+        const auto other = b.find(it.key());
+        if (other == b.end() || !SameJson(*it, *other)) return false;
+      }
+      return true;
+    }
+    case nlohmann::json::value_t::array:
+      if (a.size() != b.size()) return false;
+      for (size_t i = 0; i < a.size(); ++i) {
+        if (!SameJson(a[i], b[i])) return false;
+      }
+      return true;
+    case nlohmann::json::value_t::number_float:
+      return std::bit_cast<uint64_t>(a.get<double>()) == std::bit_cast<uint64_t>(b.get<double>());
+    default:
+      return a == b;
+  }
+}
+
+/// parse(data, where), remembering per thread the last content that parsed: the
+/// points of a sweep share their actuator and arm, so these are parsed and validated
+/// once per distinct content and thread, not at every point (issue 12). The result
+/// does not depend on `where` (it only names the place in messages), and a failing
+/// parse is never remembered, so every bad point still reports its own error.
+template <class Data, Data (*Parse)(const nlohmann::json&, const std::string&)>
+const Data& ParseRemembered(const nlohmann::json& data, const std::string& where) {
+  struct Memo {
+    bool valid = false;
+    nlohmann::json content;
+    Data parsed;
+  };
+  thread_local Memo memo;
+  if (!memo.valid || !SameJson(memo.content, data)) {
+    memo.valid = false;
+    memo.parsed = Parse(data, where);
+    memo.content = data;
+    memo.valid = true;
+  }
+  return memo.parsed;
+}
+
 }  // namespace
 
 nlohmann::json DeepMerge(nlohmann::json base, const nlohmann::json& overrides) {
@@ -176,10 +226,10 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
 
   SimulationConfig config;
   const auto [actuator_json, actuator_where] = Inline(top, "actuator");
-  const ActuatorData actuator = ParseActuatorJson(actuator_json, actuator_where);
+  const ActuatorData& actuator = ParseRemembered<ActuatorData, ParseActuatorJson>(actuator_json, actuator_where);
   config.truth = actuator.actuator;
   const auto [arm_json, arm_where] = Inline(top, "arm");
-  const ArmData arm = ParseArmJson(arm_json, arm_where);
+  const ArmData& arm = ParseRemembered<ArmData, ParseArmJson>(arm_json, arm_where);
   config.arm = arm.arm;
   config.gains = arm.gains;
   ValidateSupplyPressure(actuator, config.arm.P_sys_Pa, arm_where + ": field \"P_sys_Pa\"");

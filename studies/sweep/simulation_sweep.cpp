@@ -118,7 +118,7 @@ SweepResult RunSimulationSweep(const SimulationSweepStudy& study, SweepOptions o
 
 SweepResult RunCheckedSimulationSweep(const SimulationSweepStudy& study, SweepOptions options) {
   ValidateShard(options.shard);
-  options.space = study.space;
+  options.space_view = &study.space;
   options.metrics = SimulationSweepMetrics();
   options.steps_metric = "steps";
   options.study_id = study.study_id;

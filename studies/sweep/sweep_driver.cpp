@@ -28,12 +28,12 @@ void ValidateOptions(const SweepOptions& o) {
   if (o.out_dir.empty() && !o.in_memory) throw InputError("sweep: an output folder is required (--out DIR)");
   if (!o.evaluate) throw std::logic_error("sweep: no evaluator");
   if (o.metrics.empty()) throw std::logic_error("sweep: no metrics");
-  if (o.space.size() == 0) throw std::logic_error("sweep: empty space");
+  if (o.Space().size() == 0) throw std::logic_error("sweep: empty space");
   if (o.shard.count < 1 || o.shard.index < 0 || o.shard.index >= o.shard.count) {
     throw InputError("sweep: invalid shard " + o.shard.Text());
   }
   if (o.threads < 0) throw InputError("sweep: --threads must be >= 1, got " + std::to_string(o.threads));
-  std::set<std::string> names(o.space.fields.begin(), o.space.fields.end());
+  std::set<std::string> names(o.Space().fields.begin(), o.Space().fields.end());
   names.insert("point");
   for (const SweepMetric& m : o.metrics) {
     if (!names.insert(m.name).second) {
@@ -89,7 +89,7 @@ std::string SweepResult::BriefReport() const {
 
 SweepResult RunSweep(const SweepOptions& options) {
   ValidateOptions(options);
-  const SweepSpace& space = options.space;
+  const SweepSpace& space = options.Space();
   const size_t total = space.size();
   const size_t metric_count = options.metrics.size();
   const std::string partial_path = options.out_dir + "/results.partial.csv";

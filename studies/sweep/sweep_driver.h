@@ -35,6 +35,10 @@ using SweepEvaluator = std::function<std::vector<double>(size_t point, const std
 
 struct SweepOptions {
   SweepSpace space;
+  /// When set, the space used instead of `space`, not copied (a 10^6-point space the
+  /// caller holds already); it must outlive RunSweep.
+  const SweepSpace* space_view = nullptr;
+  const SweepSpace& Space() const { return space_view != nullptr ? *space_view : space; }
   std::vector<SweepMetric> metrics;
   SweepEvaluator evaluate;
   std::string steps_metric = "steps";  ///< metric summed for the control-steps rate ("" for none)

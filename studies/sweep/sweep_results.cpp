@@ -5,7 +5,10 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <ostream>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
@@ -178,42 +181,41 @@ std::string StudyIdentity(const json& resolved_study) {
   return std::string("fnv1a64:") + hex;
 }
 
-std::string SweepTableCsv(const SweepTable& table) {
-  std::string out;
-  std::vector<std::string> header = table.fields;
-  for (const SweepMetric& m : table.metrics) header.push_back(m.name);
-  for (size_t i = 0; i < header.size(); ++i) {
-    if (i) out += ',';
-    out += CsvCell(header[i]);
+void WriteSweepTableCsv(const SweepTable& table, std::ostream& out) {
+  std::string line;
+  for (size_t i = 0; i < table.fields.size() + table.metrics.size(); ++i) {
+    if (i) line += ',';
+    line += CsvCell(i < table.fields.size() ? table.fields[i] : table.metrics[i - table.fields.size()].name);
   }
-  out += '\n';
+  line += '\n';
+  out << line;
   for (const SweepRow& row : table.rows) {
+    line.clear();
     for (size_t j = 0; j < row.values.size(); ++j) {
-      if (j) out += ',';
-      out += CsvCell(SweepValueText(row.values[j]));
+      if (j) line += ',';
+      line += CsvCell(SweepValueText(row.values[j]));
     }
     for (double x : row.metrics) {
-      out += ',';
-      out += FormatNumber(x);
+      line += ',';
+      line += FormatNumber(x);
     }
-    out += '\n';
+    line += '\n';
+    out << line;
   }
-  return out;
 }
 
-json SweepTableJson(const SweepTable& table) {
+std::string SweepTableCsv(const SweepTable& table) {
+  std::ostringstream out;
+  WriteSweepTableCsv(table, out);
+  return std::move(out).str();
+}
+
+namespace {
+
+/// results.json without its rows ("rows" is an empty array).
+json SweepTableHeadJson(const SweepTable& table) {
   json metrics = json::array();
   for (const SweepMetric& m : table.metrics) metrics.push_back({{"name", m.name}, {"kind", MetricKindName(m.kind)}});
-  json rows = json::array();
-  for (const SweepRow& row : table.rows) {
-    json r = json::object();
-    r["point"] = row.point;
-    for (size_t j = 0; j < table.fields.size(); ++j) r[table.fields[j]] = row.values[j];
-    for (size_t j = 0; j < table.metrics.size(); ++j) {
-      r[table.metrics[j].name] = MetricJson(row.metrics[j], table.metrics[j].kind);
-    }
-    rows.push_back(std::move(r));
-  }
   json out = {{"format", kFormat},
               {"study", {{"id", table.study_id}, {"file", table.study_file}}},
               {"space",
@@ -223,9 +225,61 @@ json SweepTableJson(const SweepTable& table) {
                 {"points", table.total_points}}},
               {"shard", {{"index", table.shard.index}, {"count", table.shard.count}}},
               {"metrics", metrics},
-              {"rows", rows}};
+              {"rows", json::array()}};
   if (!table.provenance.is_null()) out["provenance"] = table.provenance;
   return out;
+}
+
+json SweepRowJson(const SweepTable& table, const SweepRow& row) {
+  json r = json::object();
+  r["point"] = row.point;
+  for (size_t j = 0; j < table.fields.size(); ++j) r[table.fields[j]] = row.values[j];
+  for (size_t j = 0; j < table.metrics.size(); ++j) {
+    r[table.metrics[j].name] = MetricJson(row.metrics[j], table.metrics[j].kind);
+  }
+  return r;
+}
+
+}  // namespace
+
+json SweepTableJson(const SweepTable& table) {
+  json out = SweepTableHeadJson(table);
+  json& rows = out["rows"];
+  for (const SweepRow& row : table.rows) rows.push_back(SweepRowJson(table, row));
+  return out;
+}
+
+void WriteSweepTableJson(const SweepTable& table, std::ostream& out) {
+  // dump(1) of the head, with the rows spliced in where nlohmann prints the empty
+  // "rows" array. Structural newlines are the only raw '\n' of a dump (strings
+  // escape theirs), and only top-level keys follow a newline and one space.
+  const std::string head = SweepTableHeadJson(table).dump(1);
+  const std::string marker = "\n \"rows\": []";
+  const size_t at = head.find(marker);
+  if (at == std::string::npos) throw std::logic_error("results.json: no rows array in the head");
+  const size_t rows_at = at + marker.size() - 2;  // the "[]"
+  out.write(head.data(), static_cast<std::streamsize>(rows_at));
+  if (table.rows.empty()) {
+    out << "[]";
+  } else {
+    // Pretty printing with indent 1: each row is an array element at depth 2.
+    out << "[\n";
+    for (size_t i = 0; i < table.rows.size(); ++i) {
+      if (i) out << ",\n";
+      const std::string text = SweepRowJson(table, table.rows[i]).dump(1);
+      out << "  ";
+      size_t from = 0;
+      for (size_t nl = text.find('\n'); nl != std::string::npos; nl = text.find('\n', from)) {
+        out.write(text.data() + from, static_cast<std::streamsize>(nl + 1 - from));
+        out << "  ";
+        from = nl + 1;
+      }
+      out.write(text.data() + from, static_cast<std::streamsize>(text.size() - from));
+    }
+    out << "\n ]";
+  }
+  out.write(head.data() + rows_at + 2, static_cast<std::streamsize>(head.size() - rows_at - 2));
+  out << '\n';
 }
 
 SweepTable SweepTableFromJson(const json& j, const std::string& file) {
@@ -279,8 +333,8 @@ SweepTable SweepTableFromJson(const json& j, const std::string& file) {
 }
 
 void WriteSweepTable(const SweepTable& table, const std::string& dir) {
-  WriteFileAtomically(dir + "/results.csv", SweepTableCsv(table));
-  WriteFileAtomically(dir + "/results.json", SweepTableJson(table).dump(1) + "\n");
+  WriteFileAtomicallyWith(dir + "/results.csv", [&table](std::ostream& out) { WriteSweepTableCsv(table, out); });
+  WriteFileAtomicallyWith(dir + "/results.json", [&table](std::ostream& out) { WriteSweepTableJson(table, out); });
 }
 
 SweepTable ReadSweepTable(const std::string& dir) {

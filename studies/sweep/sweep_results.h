@@ -5,6 +5,7 @@
 // tables of shards into the table of a single run, byte for byte.
 
 #include <cstdint>
+#include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -64,11 +65,18 @@ std::string StudyIdentity(const nlohmann::json& resolved_study);
 
 /// CSV: header `fields..., metrics...`, one line per row; numbers by FormatNumber.
 std::string SweepTableCsv(const SweepTable& table);
+/// The same, streamed row by row to `out`.
+void WriteSweepTableCsv(const SweepTable& table, std::ostream& out);
+/// results.json as one tree (its dump(1) plus a newline is the file).
 nlohmann::json SweepTableJson(const SweepTable& table);
+/// The file text of SweepTableJson(table).dump(1) + "\n", byte for byte, streamed
+/// row by row to `out`: only one row's tree exists at a time, so writing the table
+/// of a 10^6-point sweep needs no more memory than one row (issue 12).
+void WriteSweepTableJson(const SweepTable& table, std::ostream& out);
 /// Reads results.json back; `file` names it in messages.
 SweepTable SweepTableFromJson(const nlohmann::json& j, const std::string& file);
 
-/// DIR/results.csv and DIR/results.json, each written atomically.
+/// DIR/results.csv and DIR/results.json, each streamed to its temporary and moved into place atomically.
 void WriteSweepTable(const SweepTable& table, const std::string& dir);
 /// Reads DIR/results.json.
 SweepTable ReadSweepTable(const std::string& dir);

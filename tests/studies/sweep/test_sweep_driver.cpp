@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -399,6 +400,66 @@ TEST(SweepDriver, CsvQuotesTextWithSeparators) {
   const std::string csv = ReadWholeFile(dir + "/results.csv");
   EXPECT_NE(csv.find("\n\"a,b\",0.5,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\n\"say \"\"hi\"\"\",1.5,"), std::string::npos) << csv;
+}
+
+/// A table exercising every kind of cell: fields sorting before and after "point",
+/// text needing JSON escapes, NaN, booleans, integers, and a provenance with its own "rows".
+SweepTable StreamingTable(size_t rows) {
+  SweepTable t;
+  t.study_id = "fnv1a64:0123456789abcdef";
+  t.study_file = "dir/\"quoted\" \u00e9tude.json";
+  t.kind = SweepSpaceKind::kPoints;
+  t.shape = {rows};
+  t.total_points = 2 * rows + 1;
+  t.shard = {1, 2};
+  t.fields = {"A.upper", "label", "zeta.z"};
+  t.metrics = {{"efficiency", SweepMetricKind::kReal},
+               {"chatter", SweepMetricKind::kBoolean},
+               {"steps", SweepMetricKind::kInteger},
+               {"IAE_rad_s", SweepMetricKind::kReal}};
+  t.provenance = {{"command", "famvr sweep --out \"x\"\n"},
+                  {"nested", {{"rows", json::array()}, {"list", {1, 2.5, "t"}}, {"empty", json::object()}}}};
+  for (size_t i = 0; i < rows; ++i) {
+    SweepRow row;
+    row.point = 2 * i + 1;
+    row.values = {json(0.1 * static_cast<double>(i) + 1e-300), json(i % 2 ? "a,b \"c\"\ttab" : "\u00fcml\u00e4ut"),
+                  json(static_cast<int64_t>(i) - 3)};
+    row.metrics = {i % 3 == 0 ? std::numeric_limits<double>::quiet_NaN() : 1.0 / (3.0 + static_cast<double>(i)),
+                   static_cast<double>(i % 2), static_cast<double>(1000 * i), std::ldexp(1.0, -40) * i};
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+TEST(SweepResults, StreamedJsonIsTheTreeDumpByteForByte) {
+  for (size_t rows : {0u, 1u, 7u}) {
+    for (bool with_provenance : {false, true}) {
+      SweepTable table = StreamingTable(rows);
+      if (!with_provenance) table.provenance = nullptr;
+      const std::string tree = SweepTableJson(table).dump(1) + "\n";  // the serialization before issue 12
+      std::ostringstream streamed;
+      WriteSweepTableJson(table, streamed);
+      EXPECT_EQ(streamed.str(), tree) << rows << " rows, provenance " << with_provenance;
+      const std::string dir = FreshDir("stream_" + std::to_string(rows) + "_" + std::to_string(with_provenance));
+      WriteSweepTable(table, dir);
+      EXPECT_EQ(ReadWholeFile(dir + "/results.json"), tree);
+      EXPECT_EQ(ReadWholeFile(dir + "/results.csv"), SweepTableCsv(table));
+      const SweepTable back = ReadSweepTable(dir);  // and it reads back
+      ASSERT_EQ(back.rows.size(), rows);
+      for (size_t i = 0; i < rows; ++i) EXPECT_EQ(back.rows[i].values, table.rows[i].values);
+      std::filesystem::remove_all(dir);
+    }
+  }
+}
+
+TEST(SweepResults, StreamedCsvHasOneLinePerRow) {
+  SweepTable table = StreamingTable(2);
+  std::ostringstream csv;
+  WriteSweepTableCsv(table, csv);
+  EXPECT_EQ(csv.str(),
+            "A.upper,label,zeta.z,efficiency,chatter,steps,IAE_rad_s\n"
+            "1e-300,\u00fcml\u00e4ut,-3,nan,0,0,0\n"
+            "0.1,\"a,b \"\"c\"\"\ttab\",-2,0.25,1,1000,9.094947017729282e-13\n");
 }
 
 TEST(Progress, PrintsDoneTotalRateAndEta) {
