@@ -98,6 +98,17 @@ BundleCommand CommandBundle(const BundleModel& bundle, double desired_force_n, d
   return command;
 }
 
+BundleCommand CommandBundleInState(const BundleModel& bundle, double desired_force_n, double strain, int active_units,
+                                   double max_unit_force_n, PressureWarmStart& warm_start) {
+  const BundleSpec& spec = bundle.spec;
+  const int n = spec.scheme == RecruitmentScheme::kSemu ? spec.units : std::clamp(active_units, 1, spec.units);
+  int iterations = 0;
+  const BundleCommand command =
+      CommandInState(bundle, desired_force_n, strain, n, max_unit_force_n, warm_start.Guess(n), &iterations);
+  warm_start.Record(n, iterations > 0, command.controlled_pressure_pa);
+  return command;
+}
+
 BundleCommand CommandBundle(const Actuator& model, const BundleSpec& spec, double desired_force_n, double strain,
                             const BundleCommand* previous) {
   if (!(desired_force_n > 0.0)) {  // vent every MU

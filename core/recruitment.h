@@ -75,6 +75,12 @@ struct BundleModel {
 BundleCommand CommandBundle(const BundleModel& bundle, double desired_force_n, double strain,
                             PressureWarmStart& warm_start);
 
+/// CommandBundleInState of the simulation step: state n (1..N; SEMU: N) given, F_max =
+/// F_c(P_sys, eps) at this strain (E22) given, the pressure solve warm-started from
+/// `warm_start`, which is updated with this sample's outcome (the switching rules' path, X3, X4).
+BundleCommand CommandBundleInState(const BundleModel& bundle, double desired_force_n, double strain, int active_units,
+                                   double max_unit_force_n, PressureWarmStart& warm_start);
+
 /// Turns a desired bundle force into MU pressures with the controller's model
 /// (E20, E22-E25). desired_force_n <= 0 (or NaN) vents every MU. The pressure
 /// solve is warm-started from `previous` when it had the same state n.

@@ -67,7 +67,8 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
   switching_.transitions.reserve(256);
 }
 
-ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double t_s, const OdeState& y, double cos_theta) const {
+ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double theta_des_rad, const OdeState& y,
+                                                                double cos_theta) const {
   const BundleStrains strains = plant_.Strains(y.theta);
   const double force_plus = BundleForce(config_.truth, terms_plus_, strains.plus);     // E27, E28
   const double force_minus = BundleForce(config_.truth, terms_minus_, strains.minus);  // E27, E28
@@ -77,9 +78,13 @@ ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double t_s, cons
   dy.theta = y.omega;
   dy.omega = plant_.AngularAccelerationFromCos(cos_theta, y.omega, torque);            // E1, E3
   dy.work_out = MechanicalPowerW(torque, plant_.rotational_damping_N_m_s(), y.omega);  // E9, E10
-  dy.energy_in = SupplyPowerW(volume_, p_sys_, connected_plus_, strains.plus, strain_rate_plus) +
-                 SupplyPowerW(volume_, p_sys_, connected_minus_, strains.minus, -strain_rate_plus);  // E6
-  dy.iae = std::abs(config_.trajectory.AngleRad(t_s) - y.theta);
+  // E6; a vented bundle draws nothing (SupplyPowerW is +0 with no connected MU).
+  const double power_plus =
+      connected_plus_ > 0.0 ? SupplyPowerW(volume_, p_sys_, connected_plus_, strains.plus, strain_rate_plus) : 0.0;
+  const double power_minus =
+      connected_minus_ > 0.0 ? SupplyPowerW(volume_, p_sys_, connected_minus_, strains.minus, -strain_rate_plus) : 0.0;
+  dy.energy_in = power_plus + power_minus;
+  dy.iae = std::abs(theta_des_rad - y.theta);
   return dy;
 }
 
@@ -96,11 +101,11 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
   const double total_force = pid_.Update(error) + plant_.GravityCompensationForceFromCos(cos_theta_k);
   const BundleDemand demand = SplitBundleForce(total_force, plant_.Strains(state_.theta_rad));
   if (config_.switching.active()) {
-    // The switching rule (X1-X4); with its defaults it is CommandBundle, taken below.
-    command_plus_ = switching_rule_plus_.Command(controller_.model, controller_.spec, demand.force_plus_n,
-                                                 demand.strains.plus, t_k, &command_plus_);
-    command_minus_ = switching_rule_minus_.Command(controller_.model, controller_.spec, demand.force_minus_n,
-                                                   demand.strains.minus, t_k, &command_minus_);
+    // The switching rule (X1-X4), warm-started like CommandBundle below (which it is with its defaults).
+    command_plus_ =
+        switching_rule_plus_.Command(controller_, demand.force_plus_n, demand.strains.plus, t_k, warm_plus_);
+    command_minus_ =
+        switching_rule_minus_.Command(controller_, demand.force_minus_n, demand.strains.minus, t_k, warm_minus_);
   } else {
     // Pressure solves warm-started from each bundle's previous samples.
     command_plus_ = CommandBundle(controller_, demand.force_plus_n, demand.strains.plus, warm_plus_);
@@ -144,11 +149,16 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
       return OdeState{y.theta + a * d.theta, y.omega + a * d.omega, y.work_out + a * d.work_out,
                       y.energy_in + a * d.energy_in, y.iae + a * d.iae};
     };
-    const auto at = [this](double t_s, const OdeState& y_s) { return Derivative(t_s, y_s, std::cos(y_s.theta)); };
-    const OdeState k1 = s == 0 ? Derivative(t, y, cos_theta_k) : at(t, y);  // y = theta_k at s = 0
-    const OdeState k2 = at(t + 0.5 * h, axpy(k1, 0.5 * h));
-    const OdeState k3 = at(t + 0.5 * h, axpy(k2, 0.5 * h));
-    const OdeState k4 = at(t + h, axpy(k3, h));
+    const auto at = [this](double theta_des_rad, const OdeState& y_s) {
+      return Derivative(theta_des_rad, y_s, std::cos(y_s.theta));
+    };
+    const LiftTrajectory& trajectory = config_.trajectory;
+    // At s = 0: t = t_k and y = theta_k, the controller's sample (theta_des, cos_theta_k).
+    const OdeState k1 = s == 0 ? Derivative(theta_des, y, cos_theta_k) : at(trajectory.AngleRad(t), y);
+    const double theta_des_mid = trajectory.AngleRad(t + 0.5 * h);
+    const OdeState k2 = at(theta_des_mid, axpy(k1, 0.5 * h));
+    const OdeState k3 = at(theta_des_mid, axpy(k2, 0.5 * h));
+    const OdeState k4 = at(trajectory.AngleRad(t + h), axpy(k3, h));
     const double w = h / 6.0;
     y.theta += w * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta);
     y.omega += w * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega);

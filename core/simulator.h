@@ -115,9 +115,10 @@ class ClosedLoopSimulation {
   struct OdeState {
     double theta, omega, work_out, energy_in, iae;
   };
-  /// The right-hand side at (t, y); cos_theta = cos(y.theta) (E3), which the first
-  /// RK4 stage shares with the gravity compensation of the same sample (E18).
-  OdeState Derivative(double t_s, const OdeState& y, double cos_theta) const;
+  /// The right-hand side at (t, y) with theta_des(t) and cos_theta = cos(y.theta) (E3)
+  /// given: the first RK4 stage shares both with the controller's sample (E17, E18),
+  /// and the two midpoint stages share theta_des(t + h/2).
+  OdeState Derivative(double theta_des_rad, const OdeState& y, double cos_theta) const;
 
   SimulationConfig config_;
   BundleModel controller_;                 ///< the controller's model F_c with its terms at P_sys (E22)

@@ -32,22 +32,60 @@ BundleCommand CommandBundleInBand(const Actuator& model, const BundleSpec& spec,
   return command;
 }
 
+BundleCommand CommandBundleInBand(const BundleModel& bundle, double desired_force_n, double strain, int active_units,
+                                  double max_unit_force_n, PressureWarmStart& warm_start) {
+  BundleCommand command =
+      CommandBundleInState(bundle, desired_force_n, strain, active_units, max_unit_force_n, warm_start);
+  if (bundle.spec.scheme != RecruitmentScheme::kOrderly || command.active_units == 0) return command;
+  if (!(desired_force_n - command.supply_units * max_unit_force_n > 0.0)) {
+    // Inside the band the remainder is <= 0: clamp at 0, the model's P_th(eps) (section 12).
+    const double p_sys = bundle.spec.supply_pressure_pa;
+    const double p_th = bundle.model.ThresholdPressure(strain, p_sys);
+    command.controlled_pressure_pa = std::isfinite(p_th) ? p_th : p_sys;
+    command.reachable = true;
+  }
+  return command;
+}
+
+int BundleSwitching::SelectState(const BundleSpec& spec, double desired_force_n, double max_unit_force_n,
+                                 double t_s) const {
+  int n = HysteresisState(desired_force_n, max_unit_force_n, spec.units, state_, rule_.hysteresis);
+  // X4: a down-switch waits until t_d has passed since the last change.
+  if (started_ && n > 0 && n < state_ && t_s - last_change_s_ + kDwellSlackS < rule_.min_dwell_s) n = state_;
+  return n;
+}
+
+void BundleSwitching::Remember(const BundleCommand& command, double t_s) {
+  if (started_ && command.active_units != state_) last_change_s_ = t_s;
+  started_ = true;
+  state_ = command.active_units;
+}
+
 BundleCommand BundleSwitching::Command(const Actuator& model, const BundleSpec& spec, double desired_force_n,
                                        double strain, double t_s, const BundleCommand* previous) {
   BundleCommand command;
   if (!rule_.active() || spec.scheme == RecruitmentScheme::kSemu || !(desired_force_n > 0.0)) {
     command = CommandBundle(model, spec, desired_force_n, strain, previous);  // E23 (vents at F_des <= 0)
   } else {
-    const double p_sys = spec.supply_pressure_pa;
-    const double max_unit_force = model.MaxForce(p_sys, strain);  // E22
-    int n = HysteresisState(desired_force_n, max_unit_force, spec.units, state_, rule_.hysteresis);
-    // X4: a down-switch waits until t_d has passed since the last change.
-    if (started_ && n > 0 && n < state_ && t_s - last_change_s_ + kDwellSlackS < rule_.min_dwell_s) n = state_;
+    const double max_unit_force = model.MaxForce(spec.supply_pressure_pa, strain);  // E22
+    const int n = SelectState(spec, desired_force_n, max_unit_force, t_s);
     command = CommandBundleInBand(model, spec, desired_force_n, strain, n, previous);
   }
-  if (started_ && command.active_units != state_) last_change_s_ = t_s;
-  started_ = true;
-  state_ = command.active_units;
+  Remember(command, t_s);
+  return command;
+}
+
+BundleCommand BundleSwitching::Command(const BundleModel& bundle, double desired_force_n, double strain, double t_s,
+                                       PressureWarmStart& warm_start) {
+  BundleCommand command;
+  if (!rule_.active() || bundle.spec.scheme == RecruitmentScheme::kSemu || !(desired_force_n > 0.0)) {
+    command = CommandBundle(bundle, desired_force_n, strain, warm_start);  // E23 (vents at F_des <= 0)
+  } else {
+    const double max_unit_force = bundle.MaxUnitForce(strain);  // E22, once per sample
+    const int n = SelectState(bundle.spec, desired_force_n, max_unit_force, t_s);
+    command = CommandBundleInBand(bundle, desired_force_n, strain, n, max_unit_force, warm_start);
+  }
+  Remember(command, t_s);
   return command;
 }
 

@@ -34,6 +34,12 @@ int HysteresisState(double desired_force_n, double max_unit_force_n, int units, 
 BundleCommand CommandBundleInBand(const Actuator& controller_model, const BundleSpec& spec, double desired_force_n,
                                   double strain, int active_units, const BundleCommand* previous = nullptr);
 
+/// CommandBundleInBand of the simulation step: the controller model's terms at P_sys
+/// cached (BundleModel), F_max = F_c(P_sys, eps) (E22) given, the pressure solve
+/// warm-started from `warm_start` (updated with this sample's outcome).
+BundleCommand CommandBundleInBand(const BundleModel& bundle, double desired_force_n, double strain, int active_units,
+                                  double max_unit_force_n, PressureWarmStart& warm_start);
+
 /// The switching rule's state of one bundle and the command it gives each sample.
 /// Fixed size: a step never allocates.
 class BundleSwitching {
@@ -52,12 +58,22 @@ class BundleSwitching {
   /// first down-switch is not postponed.
   BundleCommand Command(const Actuator& controller_model, const BundleSpec& spec, double desired_force_n, double strain,
                         double t_s, const BundleCommand* previous);
+  /// The same command for the simulation step: E22 once per sample from the bundle's
+  /// cached terms at P_sys, every pressure solve warm-started from `warm_start` (the
+  /// extrapolated start of the bundle's previous samples), which it updates.
+  BundleCommand Command(const BundleModel& bundle, double desired_force_n, double strain, double t_s,
+                        PressureWarmStart& warm_start);
 
   const SwitchingRule& rule() const { return rule_; }
   int state() const { return state_; }                     ///< n of the last command
   double last_change_s() const { return last_change_s_; }  ///< -infinity before the first change
 
  private:
+  /// n from X1-X3, held by X4 (F_des > 0, rule active, batch or orderly).
+  int SelectState(const BundleSpec& spec, double desired_force_n, double max_unit_force_n, double t_s) const;
+  /// Records the state of the sample's command (and the time of a change).
+  void Remember(const BundleCommand& command, double t_s);
+
   SwitchingRule rule_;
   bool started_ = false;
   int state_ = 0;

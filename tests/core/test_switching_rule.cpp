@@ -115,6 +115,45 @@ TEST(BundleSwitching, DefaultsAreCommandBundleBitForBit) {
   }
 }
 
+TEST(BundleSwitching, SimulationPathGivesTheStudiesCommands) {
+  // The simulator's form (BundleModel's cached terms at P_sys, extrapolated warm start)
+  // against the studies' form (terms rebuilt, start from the previous command) over a
+  // demand that rises and falls through every state, with a band and a dwell: the same
+  // states, and the pressures to the solver's tolerance (1e-10 relative in P).
+  const Actuator model = UnderEpsModel();
+  for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly, RecruitmentScheme::kSemu}) {
+    const BundleSpec spec{scheme, 3, 600e3};
+    const BundleModel bundle(model, spec);
+    const double f_max = model.MaxForce(spec.supply_pressure_pa, kStrain);
+    BundleSwitching studies(SwitchingRule{0.2, 0.05}), simulation(SwitchingRule{0.2, 0.05});
+    PressureWarmStart warm;
+    BundleCommand previous;
+    int changes = 0, in_band = 0, solved = 0;
+    for (int k = 0; k < 4000; ++k) {
+      const double t = 1e-3 * k;
+      const double f = f_max * (1.4 + 1.7 * std::sin(2.0 * std::numbers::pi * t / 1.3));  // -0.3 .. 3.1 F_max
+      const double eps = kStrain + 0.02 * std::sin(2.0 * std::numbers::pi * t / 0.9);
+      const BundleCommand a = studies.Command(model, spec, f, eps, t, &previous);
+      const BundleCommand b = simulation.Command(bundle, f, eps, t, warm);
+      ASSERT_EQ(a.active_units, b.active_units) << SchemeName(scheme) << " t " << t;
+      EXPECT_EQ(a.controlled_units, b.controlled_units);
+      EXPECT_EQ(a.supply_units, b.supply_units);
+      EXPECT_EQ(a.reachable, b.reachable);
+      EXPECT_NEAR(b.controlled_pressure_pa, a.controlled_pressure_pa, 1e-9 * a.controlled_pressure_pa)
+          << SchemeName(scheme) << " t " << t;
+      changes += k > 0 && a.active_units != previous.active_units;
+      in_band += f > 0.0 && a.active_units > RecruitmentState(f, model.MaxForce(spec.supply_pressure_pa, eps), 3);
+      solved += a.controlled_pressure_pa > 0.0 && a.controlled_pressure_pa < spec.supply_pressure_pa;
+      previous = a;
+    }
+    EXPECT_GT(solved, 1000) << SchemeName(scheme);
+    if (scheme != RecruitmentScheme::kSemu) {
+      EXPECT_GT(changes, 10) << SchemeName(scheme);
+      EXPECT_GT(in_band, 100) << SchemeName(scheme);
+    }
+  }
+}
+
 TEST(BundleSwitching, OrderlyInsideTheBandClampsAtTheModelThreshold) {
   const Actuator model = UnderEpsModel();
   const BundleSpec spec{RecruitmentScheme::kOrderly, 3, 600e3};
@@ -208,9 +247,8 @@ TEST(SwitchingClosedLoop, ZeroBandThroughTheRulePathIsE23) {
     const SimulationResult e23 = Simulate(UnderEpsLift36(scheme, {}));
     const SimulationResult rule = Simulate(UnderEpsLift36(scheme, SwitchingRule{0.0, 1e-12}));
     ASSERT_TRUE(SwitchingRule({0.0, 1e-12}).active());
-    // The rule path solves each pressure warm-started from the previous command, the
-    // default path from the extrapolation of the last two (issue 12): the same answers to
-    // the solver's 1e-10 tolerance, so the same switching and the results to 1e-9.
+    // Both paths solve each pressure from the same extrapolated warm start with the same
+    // cached terms (issue 12), so the results are the same bit for bit.
     EXPECT_EQ(e23.switches_plus, rule.switches_plus);
     EXPECT_EQ(e23.reversals_plus, rule.reversals_plus);
     EXPECT_EQ(e23.chatter, rule.chatter);
@@ -218,7 +256,7 @@ TEST(SwitchingClosedLoop, ZeroBandThroughTheRulePathIsE23) {
     for (size_t i = 0; i < e23.transitions.size(); ++i) EXPECT_EQ(e23.transitions[i].t_s, rule.transitions[i].t_s);
     for (const auto& [a, b] : {std::pair{e23.efficiency, rule.efficiency}, std::pair{e23.IAE_rad_s, rule.IAE_rad_s},
                                std::pair{e23.E_in_J, rule.E_in_J}, std::pair{e23.W_out_J, rule.W_out_J}}) {
-      EXPECT_NEAR(a, b, 1e-9 * std::abs(a)) << SchemeName(scheme);
+      EXPECT_EQ(a, b) << SchemeName(scheme);
     }
     EXPECT_GT(e23.switches_plus, 0);
   }
