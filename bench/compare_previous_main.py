@@ -8,7 +8,11 @@ otherwise idle machine). Each binary runs --rounds times, alternating; the best 
   bench/compare_previous_main.py --famvr build/famvr [--previous PATH | --commit 4a1833d]
 
 Without --previous, the previous main is built once from --commit in a temporary git worktree
-(its build is kept in BUILD_DIR/previous_main_<commit>/ for the next run). Standard library only.
+(its build is kept in BUILD_DIR/previous_main_<commit>/ for the next run, with a copy of that
+commit's studies/ and data/). The previous main runs its own Figure 11 study (--previous-study;
+default that copy, or the source tree above a --previous binary's build folder): it rejects today's
+data files, which gained fields ("description") since.
+Standard library only.
 """
 import argparse
 import csv
@@ -37,6 +41,8 @@ def build_previous(commit, build_root):
         subprocess.run(["cmake", "-S", tree, "-B", build, "-DCMAKE_BUILD_TYPE=Release"], check=True,
                        stdout=subprocess.DEVNULL)
         subprocess.run(["cmake", "--build", build, "-j", str(os.cpu_count() or 2), "--target", "famvr"], check=True)
+        for folder in ("studies", "data"):  # its own study and data files, for --previous-study
+            shutil.copytree(os.path.join(tree, folder), os.path.join(build, "source", folder), dirs_exist_ok=True)
     finally:
         subprocess.run(["git", "-C", SOURCE, "worktree", "remove", "--force", tree], check=False)
     return binary
@@ -67,11 +73,21 @@ def main():
     parser.add_argument("--commit", default="4a1833d", help="the previous main's commit (default 4a1833d)")
     parser.add_argument("--build-dir", default=os.path.join(SOURCE, "build"), help="where to keep its build")
     parser.add_argument("--study", default=os.path.join(SOURCE, "studies", "fig11.json"))
+    parser.add_argument("--previous-study",
+                        help="the previous main's own copy of the study (default: the copy kept with its build, "
+                             "else ../studies/ next to the previous famvr's folder, else --study)")
     parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args()
     if args.rounds < 1:
         parser.error("--rounds must be >= 1")
     previous = args.previous or build_previous(args.commit, args.build_dir)
+    previous_study = args.previous_study
+    if previous_study is None:  # the copy kept with its build, or the source tree above an in-tree build folder
+        name = os.path.basename(args.study)
+        here = os.path.dirname(os.path.abspath(previous))
+        candidates = [os.path.join(here, "source", "studies", name), os.path.join(here, "..", "studies", name)]
+        previous_study = next((c for c in candidates if os.path.exists(c)), args.study)
+    print(f"bench: the previous build runs {previous_study}", file=sys.stderr)
     for path in (args.famvr, previous):
         if not os.access(path, os.X_OK):
             parser.error(f"not an executable: {path}")
@@ -80,8 +96,8 @@ def main():
     best = {"new": None, "previous": None}
     steps = {}
     for r in range(args.rounds):
-        for key, binary in (("previous", previous), ("new", args.famvr)):
-            cpu, wall, n = run_sweep(binary, args.study, 1)
+        for key, binary, study in (("previous", previous, previous_study), ("new", args.famvr, args.study)):
+            cpu, wall, n = run_sweep(binary, study, 1)
             steps[key] = n
             print(f"bench: round {r + 1} {key}: {cpu:.3f} CPU s, {wall:.3f} wall s, {n} steps", file=sys.stderr)
             if best[key] is None or cpu < best[key][0]:
