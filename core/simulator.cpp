@@ -49,7 +49,8 @@ bool InDomain(double theta, double omega, double work_out, double energy_in, dou
 
 ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
     : config_(config),
-      controller_(BuildControllerModel(config.truth, config.controller_model),
+      controller_(BuildControllerModel(config.controller_nominal ? *config.controller_nominal : config.truth,
+                                       config.controller_model),
                   BundleSpec{config.scheme, config.arm.units_per_bundle, config.arm.P_sys_Pa}),
       truth_at_supply_(config.truth.AtPressure(config.arm.P_sys_Pa)),
       plant_(config.arm, config.truth.geometry().l0_m),
