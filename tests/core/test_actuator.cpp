@@ -164,7 +164,9 @@ TEST(PressureDerivative, ClosedFormMatchesAutodiff) {
       EXPECT_EQ(f, actuator.Force(p, eps)) << p << " " << eps;  // the same arithmetic as Force
       actuator.ForceWithPressureDerivative(p, eps, &autodiff);
       EXPECT_NEAR(closed, autodiff, 1e-12 * std::abs(autodiff) + 1e-18) << p << " " << eps;
-      if (actuator.Buckled(p, eps)) EXPECT_EQ(closed, 0.0);
+      if (actuator.Buckled(p, eps)) {
+        EXPECT_EQ(closed, 0.0);
+      }
       ++compared;
     }
   }
