@@ -9,5 +9,6 @@ add_library(famvr_gsa
   morris_indices.cpp
   gsa_study.cpp
   gsa_run.cpp
+  flat_tables.cpp
 )
 target_link_libraries(famvr_gsa PUBLIC famvr_sampling famvr_sweep OpenMP::OpenMP_CXX)

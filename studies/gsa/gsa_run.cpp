@@ -8,9 +8,12 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <span>
+#include <stdexcept>
 
 #include "core/simulator.h"
 #include "studies/distributed/mpi_session.h"
+#include "studies/gsa/flat_tables.h"
 #include "studies/gsa/morris_indices.h"
 #include "studies/gsa/sobol_indices.h"
 #include "studies/gsa/test_functions.h"
@@ -18,6 +21,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
+#include "studies/sampling/fit_distribution.h"
 #include "studies/sampling/morris_design.h"
 #include "studies/sweep/point_evaluation.h"
 
@@ -79,6 +83,42 @@ std::string Interval(double x, double lo, double hi) {
   char text[96];
   std::snprintf(text, sizeof text, "%.3g [%.3g, %.3g]", x, lo, hi);
   return text;
+}
+
+/// Accepted and rejected `fit` draws of a Saltelli design: its 2N independent draws (the A and B
+/// rows; AB_i repeat them), per fit factor.
+json FitDrawReport(const GsaStudy& study, std::vector<std::string>* warnings, std::string* summary) {
+  const GsaSettings& s = study.gsa;
+  json report = json::array();
+  bool any = false;
+  for (const Factor& f : s.factors.factors) any = any || f.distribution.fit != nullptr;
+  if (!any || s.method != GsaMethod::kSobol) return report;
+  const UnitDesign unit = GsaUnitDesign(study);
+  const size_t block = SaltelliBlockSize(s.factors.size());
+  for (const Factor& f : s.factors.factors) {
+    if (!f.distribution.fit) continue;
+    FitDrawStats stats;
+    for (size_t r = 0; r < unit.rows; ++r) {
+      if (r % block != 0 && r % block != block - 1) continue;
+      const std::span<const double> u(unit.row(r) + f.first_column, static_cast<size_t>(f.distribution.dimension));
+      stats.rejected += f.distribution.fit->FromUnit(u).rejected;
+      ++stats.accepted;
+    }
+    const std::string& file = f.distribution.fit->file();
+    report.push_back({{"factor", f.field},
+                      {"fit_file", file},
+                      {"draws", stats.accepted},
+                      {"rejected", stats.rejected},
+                      {"rejection_rate", stats.rejection_rate()},
+                      {"redraw", "deterministic, seeded by the draw's own unit coordinates"}});
+    *summary += "famvr: gsa: fit " + f.field + " (" + file + "): " + std::to_string(stats.rejected) +
+                " rejected draws for " + std::to_string(stats.accepted) + " accepted (rejection rate " +
+                FormatNumber(stats.rejection_rate()) + ")\n";
+    std::string warning = stats.Warning(file);
+    if (warning.rfind("warning: ", 0) == 0) warning.erase(0, 9);  // the CLI prefixes "famvr: warning: "
+    if (!warning.empty()) warnings->push_back(warning);
+  }
+  return report;
 }
 
 }  // namespace
@@ -325,6 +365,8 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
     }
   }
 
+  const json fit_draws = FitDrawReport(study, &analysis.warnings, &analysis.summary);
+
   json& j = analysis.indices_json;
   j["famvr_version"] = famvr_version;
   j["study_file"] = study.file;
@@ -354,6 +396,7 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
   j["indices"] = indices;
   j["convergence"] = convergence;
   if (!chatter.empty()) j["chatter_probability"] = chatter;
+  if (!fit_draws.empty()) j["fit_draws"] = fit_draws;
   j["warnings"] = analysis.warnings;
   j["study"] = study.resolved;
   return analysis;
@@ -374,12 +417,125 @@ GsaAnalysis AnalyzeGsaDirectory(const GsaStudy& study, const std::string& dir, c
   return analysis;
 }
 
+SimulationConfig GsaDesignRowConfig(const StudyRun& run, const FactorSet& factors, const json* cells,
+                                    const std::string& where) {
+  std::vector<std::string> fields;
+  std::vector<json> values;
+  std::optional<Actuator> plant;
+  size_t c = 0;
+  for (const Factor& f : factors.factors) {
+    if (f.distribution.fit) {
+      const size_t d = static_cast<size_t>(f.distribution.dimension);
+      std::vector<double> z(d);
+      for (size_t i = 0; i < d; ++i) z[i] = cells[c + i].get<double>();
+      plant = f.distribution.fit->FromStandardNormals(z);
+      if (!plant) throw InputError(where + ": the fit draw " + f.field + " is rejected (not an accepted z)");
+      c += d;
+    } else {
+      fields.push_back(f.field);
+      values.push_back(cells[c++]);
+    }
+  }
+  SimulationConfig config = ParseSimulationConfig(StudyAtPoint(run.spec, fields, values), where);
+  if (plant) {
+    if (!config.controller_nominal) config.controller_nominal = config.truth;
+    config.truth = *plant;
+  }
+  return config;
+}
+
+namespace {
+
+/// A test-function study (Ishigami, G): the design as flat doubles, the function evaluated in
+/// process (a point costs nanoseconds: no partial file or work queue, whose per-point cost would
+/// dominate), the tables written by flat_tables.h with the bytes the sweep writer would give.
+GsaRunSummary RunTestFunctionGsa(const GsaStudy& study, const GsaRunOptions& options, const UnitDesign& unit) {
+  const GsaSettings& s = study.gsa;
+  const int threads = options.threads > 0 ? options.threads : DefaultSweepThreads();
+  const size_t rows = unit.rows, d = s.factors.size();
+  FlatColumns x;
+  x.fields = s.factors.columns();
+  x.values.resize(rows * d);
+  for (const Factor& f : s.factors.factors) {
+    if (!f.distribution.quantile || f.distribution.dimension != 1) {
+      throw std::logic_error("gsa: a test function's factors are one-coordinate numeric distributions");
+    }
+  }
+  const long count = static_cast<long>(rows);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (long r = 0; r < count; ++r) {
+    const double* u = unit.row(static_cast<size_t>(r));
+    double* v = x.values.data() + static_cast<size_t>(r) * d;
+    for (size_t i = 0; i < d; ++i)
+      v[i] = s.factors.factors[i].distribution.quantile(u[s.factors.factors[i].first_column]);
+  }
+  GsaRunSummary summary;
+  summary.design_rows = rows;
+  MpiSession::OnRoot([&] {
+    EnsureDirectory(options.out_dir);
+    WriteFileAtomically(options.out_dir + "/study.json", study.resolved.dump(2) + "\n");
+    WriteFileAtomically(options.out_dir + "/design.csv", FlatDesignCsv(x, threads));
+  });
+  if (options.design_only) return summary;
+  if (options.shard.count > 1) {
+    throw InputError("gsa: " + study.file + ": a test-function study runs in one piece; --shard is for simulations");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  FlatColumns y;
+  y.fields = {"y"};
+  y.values.resize(rows);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (long r = 0; r < count; ++r) {
+    const double* v = x.values.data() + static_cast<size_t>(r) * d;
+    y.values[r] = s.model == GsaModel::kIshigami ? Ishigami(v[0], v[1], v[2]) : SobolG(v, s.g_a);
+  }
+  SweepResult& result = summary.sweep;
+  result.threads = threads;
+  result.shard_points = result.evaluated_points = rows;
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.ran = true;
+  if (!MpiSession::is_root()) return summary;
+  SweepTable t;
+  t.study_id = study.study_id;
+  t.study_file = study.file;
+  t.kind = SweepSpaceKind::kPoints;
+  t.shape = {rows};
+  t.total_points = rows;
+  t.fields = x.fields;
+  t.metrics = GsaMetrics(study);
+  WriteFileAtomically(options.out_dir + "/results.csv", FlatResultsCsv(x, y, threads));
+  WriteFileAtomically(options.out_dir + "/results.json", FlatResultsJson(t, x, y, threads));
+
+  // The analysis reads the table as --analyze reads results.csv: its y column (Sobol'), and
+  // the factor values as well for Morris (the moves are checked against the study's design).
+  DesignTable table;
+  const bool with_factors = s.method == GsaMethod::kMorris;
+  if (with_factors) table.fields = x.fields;
+  table.fields.push_back("y");
+  table.rows.resize(rows);
+  for (size_t r = 0; r < rows; ++r) {
+    std::vector<json>& cells = table.rows[r];
+    cells.reserve(table.fields.size());
+    if (with_factors) {
+      for (size_t i = 0; i < d; ++i) cells.emplace_back(x.values[r * d + i]);
+    }
+    cells.emplace_back(y.values[r]);
+  }
+  summary.analysis = AnalyzeGsaTable(study, table, "results.csv", threads, options.famvr_version);
+  WriteGsaAnalysis(summary.analysis, options.out_dir);
+  summary.analyzed = true;
+  return summary;
+}
+
+}  // namespace
+
 GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options) {
   if (options.out_dir.empty()) throw InputError("gsa: an output folder is required (--out DIR)");
   const GsaSettings& s = study.gsa;
   const UnitDesign unit = GsaUnitDesign(study);
+  if (s.model != GsaModel::kSimulation) return RunTestFunctionGsa(study, options, unit);
   std::vector<std::vector<json>> values = GsaDesignValues(study, unit);
-  const std::vector<std::string> factor_fields = s.factors.fields();
+  const std::vector<std::string> factor_fields = s.factors.columns();  // a group: one column per coordinate
   GsaRunSummary summary;
   summary.design_rows = values.size();
   MpiSession::OnRoot([&] {
@@ -416,7 +572,7 @@ GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options) {
   SweepOptions sweep;
   sweep.space = std::move(space);
   sweep.metrics = GsaMetrics(study);
-  sweep.steps_metric = s.model == GsaModel::kSimulation ? "steps" : "";
+  sweep.steps_metric = "steps";
   sweep.out_dir = options.out_dir;
   sweep.study_id = study.study_id;
   sweep.study_file = study.file;
@@ -428,62 +584,13 @@ GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options) {
   sweep.progress_terminal = options.progress_terminal;
   const size_t offset = study.named_runs ? 1 : 0;
   const size_t rows = summary.design_rows;
-  if (s.model != GsaModel::kSimulation) {
-    // A test function costs nanoseconds per point: evaluated in process (no partial
-    // file or work queue, whose per-point cost would dominate), written as the
-    // sweep writes its table.
-    if (options.shard.count > 1) {
-      throw InputError("gsa: " + study.file + ": a test-function study runs in one piece; --shard is for simulations");
-    }
-    const auto start = std::chrono::steady_clock::now();
-    const SweepSpace& sp = sweep.space;
-    std::vector<double> y(sp.size());
-    const long count = static_cast<long>(sp.size());
-#pragma omp parallel for num_threads(sweep.threads) schedule(static)
-    for (long p = 0; p < count; ++p) {
-      const std::vector<json>& v = sp.points[static_cast<size_t>(p)];
-      if (s.model == GsaModel::kIshigami) {
-        y[p] = Ishigami(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
-      } else {
-        double x[64];
-        std::vector<double> heap;
-        double* xs = x;
-        if (v.size() > 64) {
-          heap.resize(v.size());
-          xs = heap.data();
-        }
-        for (size_t i = 0; i < v.size(); ++i) xs[i] = v[i].get<double>();
-        y[p] = SobolG(xs, s.g_a);
-      }
-    }
-    SweepResult& r = summary.sweep;
-    r.threads = sweep.threads;
-    r.shard_points = r.evaluated_points = sp.size();
-    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    MpiSession::OnRoot([&] {
-      SweepTable& t = r.table;
-      t.study_id = study.study_id;
-      t.study_file = study.file;
-      t.kind = sp.kind;
-      t.shape = sp.shape;
-      t.total_points = sp.size();
-      t.fields = sp.fields;
-      t.metrics = sweep.metrics;
-      t.rows.reserve(sp.size());
-      for (size_t p = 0; p < sp.size(); ++p) t.rows.push_back({p, sp.points[p], {y[p]}});
-      WriteSweepTable(t, options.out_dir);
-    });
-  } else {
-    sweep.evaluate = [&study, &factor_fields, offset, rows](size_t point, const std::vector<json>& v) {
-      const StudyRun& run = study.runs[point / rows];
-      const std::vector<json> factor_values(v.begin() + static_cast<long>(offset), v.end());
-      const std::string where = study.file + (study.named_runs ? " run " + run.name : std::string()) +
-                                " design row " + std::to_string(point % rows);
-      const SimulationConfig config = ParseSimulationConfig(StudyAtPoint(run.spec, factor_fields, factor_values), where);
-      return SimulationOutputs(Simulate(config));
-    };
-    summary.sweep = RunSweep(sweep);
-  }
+  sweep.evaluate = [&study, offset, rows](size_t point, const std::vector<json>& v) {
+    const StudyRun& run = study.runs[point / rows];
+    const std::string where = study.file + (study.named_runs ? " run " + run.name : std::string()) + " design row " +
+                              std::to_string(point % rows);
+    return SimulationOutputs(Simulate(GsaDesignRowConfig(run, study.gsa.factors, v.data() + offset, where)));
+  };
+  summary.sweep = RunSweep(sweep);
   summary.ran = true;
   if (options.shard.count > 1 || !MpiSession::is_root()) return summary;
 

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "core/simulator.h"
 #include "studies/gsa/gsa_study.h"
 #include "studies/sampling/design_csv.h"
 #include "studies/sweep/sweep_driver.h"
@@ -58,6 +59,14 @@ struct GsaRunSummary {
 /// Writes study.json and design.csv, runs the design (unless design_only) and,
 /// for an unsharded run on rank 0, writes the analysis files.
 GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options);
+
+/// One design row's simulation: the scalar factors set in the run's study by path (StudyAtPoint),
+/// a `fit` factor's accepted z (its columns in `cells`) mapped to the plant's actuator mu + D L z
+/// (docs/model.md X11), while the controller's model is built from the study's
+/// "controller_actuator" or else its unsampled "actuator" (SimulationConfig::controller_nominal,
+/// as robust-csf keeps the nominal fit). `cells`: the row's FactorSet::columns() values.
+SimulationConfig GsaDesignRowConfig(const StudyRun& run, const FactorSet& factors, const nlohmann::json* cells,
+                                    const std::string& where);
 
 /// The metric columns a study's runs produce (the outputs plus "steps" for a simulation).
 std::vector<SweepMetric> GsaMetrics(const GsaStudy& study);

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
+#include <optional>
 
+#include "studies/io/actuator_file.h"
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
@@ -56,12 +59,19 @@ void CheckFactorFields(const GsaStudy& study, const FieldReader& factors_reader)
 }
 
 json WithoutProvenance(json study) {
-  for (const char* key : {"actuator", "arm"}) {
+  for (const char* key : {"actuator", "arm", "controller_actuator"}) {
     if (study.contains(key) && study[key].is_object()) study[key].erase("file");
+  }
+  if (study.contains("gsa") && study["gsa"].is_object() && study["gsa"].contains("factors") &&
+      study["gsa"]["factors"].is_object()) {
+    for (auto& item : study["gsa"]["factors"].items()) {  // a fit factor: its contents are in "fit"
+      json& f = item.value();
+      if (f.is_object() && f.value("dist", json()) == "fit" && f.contains("fit")) f.erase("file");
+    }
   }
   if (study.contains("runs") && study["runs"].is_array()) {
     for (json& run : study["runs"]) {
-      for (const char* key : {"actuator", "arm"}) {
+      for (const char* key : {"actuator", "arm", "controller_actuator"}) {
         if (run.is_object() && run.contains(key) && run[key].is_object()) run[key].erase("file");
       }
     }
@@ -123,7 +133,37 @@ GsaStudy ParseGsaStudy(const json& resolved, const std::string& file) {
     s.factors = MakeFactorSet(s.model == GsaModel::kIshigami ? UniformFactors(3, -std::numbers::pi, std::numbers::pi)
                                                              : UniformFactors(s.g_a.size(), 0.0, 1.0));
   } else {
-    s.factors = ParseFactorSet(g.Get("factors"), file, g.FieldPath("factors"));
+    // The study's actuator is the frame of a `fit` factor's draws (geometry, pressure range).
+    std::optional<ActuatorData> actuator;
+    if (resolved.contains("actuator") && resolved["actuator"].is_object()) {
+      json data = resolved["actuator"];
+      data.erase("file");
+      actuator = ParseActuatorJson(data, file + ": actuator");
+    }
+    DistributionContext context;
+    if (actuator) context.actuator = &*actuator;
+    s.factors = ParseFactorSet(g.Get("factors"), file, g.FieldPath("factors"), context);
+    const FieldReader factors_reader(g.Get("factors"), file, g.FieldPath("factors"));
+    for (const Factor& f : s.factors.factors) {
+      if (!f.distribution.fit) continue;
+      // X11: the draw is the plant's actuator; the controller keeps the study's actuator
+      // (or "controller_actuator"), as robust-csf keeps the nominal fit.
+      if (f.field != "actuator") {
+        factors_reader.Fail(f.field,
+                            "a \"fit\" distribution draws the plant's actuator: its field must be "
+                            "\"actuator\", got \"" +
+                                f.field + "\"");
+      }
+      if (resolved.contains("runs") && resolved["runs"].is_array()) {
+        for (const json& run : resolved["runs"]) {
+          if (run.is_object() && run.contains("actuator")) {
+            factors_reader.Fail(f.field, "the \"fit\" factor draws the actuator of every run; run " +
+                                             JsonValueText(run.value("name", json())) +
+                                             " sets its own \"actuator\" (set it at the top of the study)");
+          }
+        }
+      }
+    }
   }
 
   // Outputs.
@@ -232,7 +272,30 @@ GsaStudy LoadGsaStudy(const std::string& file) {
   if (!top.Has("gsa")) throw InputError(file + ": field \"gsa\" is missing (a gsa study is a study plus \"gsa\")");
   const json& g = raw["gsa"];
   const bool test_model = g.is_object() && g.contains("model") && g["model"] != "simulation";
-  return ParseGsaStudy(test_model ? raw : ResolveStudyReferences(raw, file), file);
+  if (test_model) return ParseGsaStudy(raw, file);
+  json resolved = ResolveStudyReferences(raw, file);
+  // A `fit` factor's file (relative to the study) is read here and its contents kept in the
+  // factor ("fit"), so DIR/study.json is self-contained and the study identity covers them.
+  if (resolved["gsa"].is_object() && resolved["gsa"].contains("factors") && resolved["gsa"]["factors"].is_object()) {
+    for (auto& item : resolved["gsa"]["factors"].items()) {
+      json& f = item.value();
+      if (!f.is_object() || f.value("dist", json()) != "fit" || f.contains("fit") || !f.contains("file") ||
+          !f["file"].is_string()) {
+        continue;
+      }
+      const std::string field = "gsa.factors." + item.key() + ".file";
+      const std::filesystem::path p(f["file"].get<std::string>());
+      const std::string path =
+          p.is_absolute() ? p.string() : (std::filesystem::path(file).parent_path() / p).lexically_normal().string();
+      try {
+        f["fit"] = ReadJsonFile(path);
+      } catch (const InputError& e) {
+        throw InputError(file + ": field \"" + field + "\": " + e.what());
+      }
+      f["file"] = path;
+    }
+  }
+  return ParseGsaStudy(resolved, file);
 }
 
 UnitDesign GsaUnitDesign(const GsaStudy& study) {

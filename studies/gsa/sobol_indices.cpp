@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
 #include <cmath>
@@ -88,6 +89,14 @@ double SortedPercentile(const std::vector<double>& sorted, double q) {
 
 void BootstrapRows(uint64_t seed, int b, size_t n, size_t* rows) {
   boost::random::mt19937_64 rng(MixSeed(seed, static_cast<uint64_t>(b)));
+  if (n >= 2 && (n & (n - 1)) == 0) {
+    // n = 2^k (every Sobol' design and its convergence subsets): Boost's uniform_int_distribution
+    // divides the engine's 2^64 - 1 range into buckets of (2^64 - 1) / n + 1 = 2^(64-k) values
+    // (the remainder is n - 1), i.e. x / 2^(64-k) = x >> (64 - k): the same rows, no division.
+    const int shift = 64 - std::countr_zero(n);
+    for (size_t k = 0; k < n; ++k) rows[k] = static_cast<size_t>(rng() >> shift);
+    return;
+  }
   boost::random::uniform_int_distribution<size_t> pick(0, n - 1);
   for (size_t k = 0; k < n; ++k) rows[k] = pick(rng);
 }
@@ -104,18 +113,52 @@ std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& o, const Sob
   }
   if (options.resamples <= 0 || !std::isfinite(point.variance) || !(point.variance > 0.0)) return result;
 
+  // The resamples sum per-row terms computed once: f(A)_j + f(B)_j, and per factor the summands
+  // of X13 and X14, f(B)_j (f(AB_i)_j - f(A)_j) and (f(A)_j - f(AB_i)_j)^2, each the same double
+  // SobolPointEstimates forms and summed in the same order, so the bits are its bits.
+  const size_t stride = 2 + 2 * d;
+  std::vector<double> sums(n), terms(n * stride);
+  for (size_t j = 0; j < n; ++j) {
+    const double a = o.f_A[j], b = o.f_B[j];
+    sums[j] = a + b;
+    double* t = terms.data() + j * stride;
+    t[0] = a;
+    t[1] = b;
+    for (size_t i = 0; i < d; ++i) {
+      const double abij = o.f_AB[i][j];
+      t[2 + 2 * i] = b * (abij - a);
+      t[3 + 2 * i] = (a - abij) * (a - abij);
+    }
+  }
   const int resamples = options.resamples;
   std::vector<double> s1(static_cast<size_t>(resamples) * d), st(static_cast<size_t>(resamples) * d);
 #pragma omp parallel num_threads(std::max(1, options.threads))
   {
     std::vector<size_t> rows(n);
+    std::vector<double> first(d), total(d);
 #pragma omp for schedule(static)
     for (int b = 0; b < resamples; ++b) {
       BootstrapRows(options.seed, b, n, rows.data());
-      const SobolPointEstimate e = SobolPointEstimates(o, rows.data(), n);
+      double sum = 0.0;
+      for (size_t k = 0; k < n; ++k) sum += sums[rows[k]];
+      const double mean = sum / (2.0 * n);
+      double squares = 0.0;
+      std::fill(first.begin(), first.end(), 0.0);
+      std::fill(total.begin(), total.end(), 0.0);
+      for (size_t k = 0; k < n; ++k) {
+        const double* t = terms.data() + rows[k] * stride;
+        const double a = t[0] - mean, bb = t[1] - mean;
+        squares += a * a + bb * bb;
+        for (size_t i = 0; i < d; ++i) {
+          first[i] += t[2 + 2 * i];
+          total[i] += t[3 + 2 * i];
+        }
+      }
+      const double variance = squares / (2.0 * n);
+      const bool usable = variance > 0.0 && std::isfinite(variance);
       for (size_t i = 0; i < d; ++i) {
-        s1[i * resamples + b] = e.S1[i];
-        st[i * resamples + b] = e.ST[i];
+        s1[i * resamples + b] = usable ? first[i] / n / variance : kNaN;
+        st[i * resamples + b] = usable ? total[i] / n / (2.0 * variance) : kNaN;
       }
     }
   }

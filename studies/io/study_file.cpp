@@ -65,7 +65,7 @@ nlohmann::json ResolveReference(const nlohmann::json& value, const std::string& 
 }
 
 void ResolveIn(nlohmann::json& object, const std::string& study_path, const std::string& prefix) {
-  for (const char* key : {"actuator", "arm"}) {
+  for (const char* key : {"actuator", "arm", "controller_actuator"}) {
     if (object.contains(key)) object[key] = ResolveReference(object[key], study_path, prefix + key);
   }
 }
@@ -161,12 +161,13 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
   const FieldReader top(resolved_run, where);
   for (const auto& item : resolved_run.items()) {
     bool known = false;
-    for (std::string_view k : {"name", "description", "actuator", "arm", "scheme", "controller", "trajectory"}) {
+    for (std::string_view k :
+         {"name", "description", "actuator", "controller_actuator", "arm", "scheme", "controller", "trajectory"}) {
       known = known || k == item.key();
     }
     for (std::string_view k : extra_top_level_keys) known = known || k == item.key();
     if (!known) {
-      std::string list = "name, description, actuator, arm, scheme, controller, trajectory";
+      std::string list = "name, description, actuator, controller_actuator, arm, scheme, controller, trajectory";
       for (std::string_view k : extra_top_level_keys) list += ", " + std::string(k);
       top.Fail(item.key(), "unknown field (known: " + list + ")");
     }
@@ -183,6 +184,14 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
   config.arm = arm.arm;
   config.gains = arm.gains;
   ValidateSupplyPressure(actuator, config.arm.P_sys_Pa, arm_where + ": field \"P_sys_Pa\"");
+  // The actuator the controller's model is built from when it is not the plant's (docs/model.md
+  // section 7 builds it from the true actuator; section 14, X11: a fitted model of a drawn plant).
+  if (top.Has("controller_actuator")) {
+    const auto [model_json, model_where] = Inline(top, "controller_actuator");
+    const ActuatorData model = ParseActuatorJson(model_json, model_where);
+    ValidateSupplyPressure(model, config.arm.P_sys_Pa, arm_where + ": field \"P_sys_Pa\"");
+    config.controller_nominal = model.actuator;
+  }
 
   const std::string scheme = top.String("scheme");
   const auto parsed_scheme = ParseScheme(scheme);

@@ -21,7 +21,7 @@ namespace famvr {
 /// replaces the base value.
 nlohmann::json DeepMerge(nlohmann::json base, const nlohmann::json& overrides);
 
-/// Replaces "actuator" and "arm" (at the top and in every run) by inline
+/// Replaces "actuator", "controller_actuator" and "arm" (at the top and in every run) by inline
 /// objects: a string is a file path relative to the study file; an object
 /// {"file": path, ...} is that file's contents deep-merged with the other
 /// fields; an object without "file" is kept as given (inline data, or overrides

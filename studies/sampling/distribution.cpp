@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <boost/math/distributions/normal.hpp>
 #include <cmath>
+#include <filesystem>
+#include <span>
 #include <utility>
 
 #include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
+#include "studies/sampling/fit_distribution.h"
 
 namespace famvr {
 
@@ -48,13 +51,14 @@ FactorDistribution Make(const FieldReader& r, bool bounded, std::function<double
   d.spec = r.json();
   d.bounded = bounded;
   d.value = [quantile](const double* unit) { return json(quantile(unit[0])); };
+  d.quantile = quantile;
   const double lo = bounded ? 0.0 : 1e-6;
   for (double u : {lo, 0.5, 1.0 - lo}) d.check_values.push_back(quantile(u));
   return d;
 }
 
 /// uniform [a, b]: a + u (b - a).
-FactorDistribution ParseUniform(const FieldReader& r) {
+FactorDistribution ParseUniform(const FieldReader& r, const DistributionContext&) {
   AllowKeys(r, {"a", "b"});
   const double a = r.Number("a");
   const double b = UpperBound(r, a);
@@ -62,7 +66,7 @@ FactorDistribution ParseUniform(const FieldReader& r) {
 }
 
 /// loguniform [a, b], a > 0: exp(ln a + u (ln b - ln a)).
-FactorDistribution ParseLogUniform(const FieldReader& r) {
+FactorDistribution ParseLogUniform(const FieldReader& r, const DistributionContext&) {
   AllowKeys(r, {"a", "b"});
   const double a = r.PositiveNumber("a");
   const double b = UpperBound(r, a);
@@ -75,7 +79,7 @@ FactorDistribution ParseLogUniform(const FieldReader& r) {
 }
 
 /// normal (mu, sigma): mu + sigma Phi^-1(u).
-FactorDistribution ParseNormal(const FieldReader& r) {
+FactorDistribution ParseNormal(const FieldReader& r, const DistributionContext&) {
   AllowKeys(r, {"mu", "sigma"});
   const double mu = r.Number("mu");
   const double sigma = Sigma(r);
@@ -84,7 +88,7 @@ FactorDistribution ParseNormal(const FieldReader& r) {
 
 /// truncnormal (mu, sigma) on [a, b]: mu + sigma Phi^-1(Phi(alpha) + u (Phi(beta) - Phi(alpha))),
 /// alpha = (a - mu) / sigma, beta = (b - mu) / sigma; clamped into [a, b] against rounding.
-FactorDistribution ParseTruncNormal(const FieldReader& r) {
+FactorDistribution ParseTruncNormal(const FieldReader& r, const DistributionContext&) {
   AllowKeys(r, {"mu", "sigma", "a", "b"});
   const double mu = r.Number("mu");
   const double sigma = Sigma(r);
@@ -105,7 +109,7 @@ FactorDistribution ParseTruncNormal(const FieldReader& r) {
 }
 
 /// lognormal: mu, sigma of ln x; exp(mu + sigma Phi^-1(u)).
-FactorDistribution ParseLogNormal(const FieldReader& r) {
+FactorDistribution ParseLogNormal(const FieldReader& r, const DistributionContext&) {
   AllowKeys(r, {"mu", "sigma"});
   const double mu = r.Number("mu");
   const double sigma = Sigma(r);
@@ -114,7 +118,7 @@ FactorDistribution ParseLogNormal(const FieldReader& r) {
 
 /// discrete values (numbers or strings) with optional weights: the first value
 /// whose cumulative probability exceeds u.
-FactorDistribution ParseDiscrete(const FieldReader& r) {
+FactorDistribution ParseDiscrete(const FieldReader& r, const DistributionContext&) {
   AllowKeys(r, {"values", "weights"});
   const json& values = r.Get("values");
   if (!values.is_array() || values.empty()) {
@@ -158,9 +162,54 @@ FactorDistribution ParseDiscrete(const FieldReader& r) {
   return d;
 }
 
-/// X11 (docs/model.md section 14): owned by the uncertainty commands (issue 15).
-FactorDistribution ParseFitNotYet(const FieldReader& r) {
-  r.Fail("dist", "\"fit\" (coefficient draws from famvr fit's covariance, docs/model.md X11) is not available yet");
+/// fit (docs/model.md section 14, X11): the plant's actuator drawn from famvr fit's coefficient
+/// covariance, one group factor of d = FitDistribution::dimension() unit coordinates mapped by
+/// Phi^-1 to z and by FitDistribution::FromUnit to mu + D L z (rejected draws redrawn from the
+/// coordinates' bits). The value is the accepted z (columns z1 ... zd). "fit" holds the file's
+/// contents (LoadGsaStudy puts them there, so DIR/study.json is self-contained); without it,
+/// "file" is read relative to the study file.
+FactorDistribution ParseFit(const FieldReader& r, const DistributionContext& context) {
+  AllowKeys(r, {"file", "fit"});
+  if (context.actuator == nullptr) {
+    r.Fail("dist", "\"fit\" draws the plant's actuator: only the factor \"actuator\" of a gsa study can have it");
+  }
+  nlohmann::json contents;
+  std::string name;
+  if (r.Has("fit")) {
+    contents = r.Get("fit");
+    if (!contents.is_object()) r.Fail("fit", "expected the fit file's object, got " + JsonValueText(contents));
+    name = r.Has("file") ? r.String("file") : r.FieldPath("fit");
+  } else if (r.Has("file")) {
+    const std::filesystem::path file(r.String("file"));
+    name = file.is_absolute() ? file.string()
+                              : (std::filesystem::path(r.file()).parent_path() / file).lexically_normal().string();
+    try {
+      contents = ReadJsonFile(name);
+    } catch (const InputError& e) {
+      r.Fail("file", e.what());
+    }
+  } else {
+    r.Fail("file", "missing: the famvr fit file (with covariance) to draw from, relative to the study file");
+  }
+  auto fit = std::make_shared<const FitDistribution>(FitDistribution::Parse(contents, name, *context.actuator));
+  FactorDistribution d;
+  d.type = "fit";
+  d.spec = r.json();
+  d.bounded = false;
+  d.dimension = fit->dimension();
+  if (d.dimension < 1) r.Fail("fit", "the fit " + name + " has no coefficient with positive variance: nothing to draw");
+  for (int i = 1; i <= d.dimension; ++i) {
+    std::string column = "z";  // (two steps: GCC 12 warns falsely on "z" + to_string)
+    column += std::to_string(i);
+    d.columns.push_back(column);
+  }
+  d.value = [fit](const double* unit) {
+    const FitDistribution::UnitDraw draw =
+        fit->FromUnit(std::span<const double>(unit, static_cast<size_t>(fit->dimension())));
+    return json(draw.z);
+  };
+  d.fit = std::move(fit);
+  return d;
 }
 
 struct DistributionType {
@@ -170,9 +219,13 @@ struct DistributionType {
 
 /// The one table of distribution types.
 constexpr DistributionType kTypes[] = {
-    {"uniform", ParseUniform},         {"loguniform", ParseLogUniform}, {"normal", ParseNormal},
-    {"truncnormal", ParseTruncNormal}, {"lognormal", ParseLogNormal},   {"discrete", ParseDiscrete},
-    {"fit", ParseFitNotYet},
+    {"uniform", ParseUniform},
+    {"loguniform", ParseLogUniform},
+    {"normal", ParseNormal},
+    {"truncnormal", ParseTruncNormal},
+    {"lognormal", ParseLogNormal},
+    {"discrete", ParseDiscrete},
+    {"fit", ParseFit},
 };
 
 }  // namespace
@@ -188,14 +241,15 @@ std::vector<std::string> DistributionTypeNames() {
   return names;
 }
 
-FactorDistribution ParseDistribution(const json& spec, const std::string& file, const std::string& path) {
+FactorDistribution ParseDistribution(const json& spec, const std::string& file, const std::string& path,
+                                     const DistributionContext& context) {
   const FieldReader r(spec, file, path);
   const json& type = r.Get("dist");
   std::string names;
   for (const std::string& n : DistributionTypeNames()) names += (names.empty() ? "" : ", ") + n;
   if (!type.is_string()) r.Fail("dist", "expected a distribution name (" + names + "), got " + JsonValueText(type));
   for (const DistributionType& t : kTypes) {
-    if (type.get<std::string>() == t.name) return t.parse(r);
+    if (type.get<std::string>() == t.name) return t.parse(r, context);
   }
   r.Fail("dist", "unknown distribution " + JsonValueText(type) + " (expected one of " + names + ")");
 }

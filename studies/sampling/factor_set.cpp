@@ -12,10 +12,26 @@ std::vector<std::string> FactorSet::fields() const {
   return names;
 }
 
+std::vector<std::string> FactorSet::columns() const {
+  std::vector<std::string> names;
+  for (const Factor& f : factors) {
+    if (f.distribution.columns.empty()) names.push_back(f.field);
+    for (const std::string& c : f.distribution.columns) names.push_back(f.field + "." + c);
+  }
+  return names;
+}
+
 std::vector<nlohmann::json> FactorSet::Values(const std::vector<double>& unit_row) const {
   std::vector<nlohmann::json> values;
   values.reserve(factors.size());
-  for (const Factor& f : factors) values.push_back(f.distribution.value(unit_row.data() + f.first_column));
+  for (const Factor& f : factors) {
+    nlohmann::json v = f.distribution.value(unit_row.data() + f.first_column);
+    if (f.distribution.columns.empty()) {
+      values.push_back(std::move(v));
+    } else {
+      for (nlohmann::json& x : v) values.push_back(std::move(x));
+    }
+  }
   return values;
 }
 
@@ -42,7 +58,8 @@ FactorSet MakeFactorSet(std::vector<Factor> factors) {
   return set;
 }
 
-FactorSet ParseFactorSet(const nlohmann::json& factors, const std::string& file, const std::string& path) {
+FactorSet ParseFactorSet(const nlohmann::json& factors, const std::string& file, const std::string& path,
+                         const DistributionContext& context) {
   const FieldReader reader(factors, file, path);
   if (factors.empty()) throw InputError(file + ": field \"" + path + "\": expected at least one factor, got {}");
   std::vector<Factor> list;
@@ -58,7 +75,7 @@ FactorSet ParseFactorSet(const nlohmann::json& factors, const std::string& file,
                   "expected a distribution object such as {\"dist\": \"uniform\", \"a\": 0, \"b\": 1}, got " +
                       JsonValueText(item.value()));
     }
-    list.push_back({item.key(), ParseDistribution(item.value(), file, where), 0});
+    list.push_back({item.key(), ParseDistribution(item.value(), file, where, context), 0});
   }
   return MakeFactorSet(std::move(list));
 }

@@ -29,7 +29,10 @@ struct FactorSet {
 
   size_t size() const { return factors.size(); }
   std::vector<std::string> fields() const;
-  /// The factors' values at one unit row (unit_dimension coordinates in [0, 1]).
+  /// The table columns: a factor's field, or field.name for each of its `columns`.
+  std::vector<std::string> columns() const;
+  /// The factors' values at one unit row (unit_dimension coordinates in [0, 1]), one per
+  /// column (an array value spread over its factor's columns).
   std::vector<nlohmann::json> Values(const std::vector<double>& unit_row) const;
   /// True when every factor has a bounded support.
   bool AllBounded() const;
@@ -38,7 +41,8 @@ struct FactorSet {
 };
 
 /// Parses a "factors" object (at least one factor); `path` is its dotted path in messages.
-FactorSet ParseFactorSet(const nlohmann::json& factors, const std::string& file, const std::string& path);
+FactorSet ParseFactorSet(const nlohmann::json& factors, const std::string& file, const std::string& path,
+                         const DistributionContext& context = {});
 /// The factors in the given order (columns assigned in that order).
 FactorSet MakeFactorSet(std::vector<Factor> factors);
 

@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <array>
+#include <bit>
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
 #include <cmath>
@@ -14,6 +15,7 @@
 
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
+#include "studies/sampling/distribution.h"
 
 namespace famvr {
 
@@ -216,6 +218,34 @@ Actuator FitDistribution::Draw(std::uint64_t seed, std::uint64_t index, long* re
                    std::to_string(index) +
                    ") were rejected (not positive and increasing on the pressure range); the fit's covariance is too "
                    "large for its model");
+}
+
+FitDistribution::UnitDraw FitDistribution::FromUnit(std::span<const double> unit) const {
+  const int d = dimension();
+  if (static_cast<int>(unit.size()) != d) {
+    throw std::invalid_argument("FitDistribution: expected " + std::to_string(d) + " unit coordinates");
+  }
+  UnitDraw draw;
+  draw.z.resize(static_cast<size_t>(d));
+  for (int i = 0; i < d; ++i) draw.z[i] = StandardNormalQuantile(unit[i]);
+  std::optional<Actuator> a = FromStandardNormals(draw.z);
+  if (!a) {
+    std::uint64_t key = 0x6A09E667F3BCC909ull;  // the redraw's seed: the coordinates' bits
+    for (double u : unit) key = Mix(key ^ std::bit_cast<std::uint64_t>(u));
+    boost::random::mt19937_64 engine(key);
+    boost::random::normal_distribution<double> normal(0.0, 1.0);
+    while (!a) {
+      if (++draw.rejected >= kMaxConsecutiveRejections) {
+        throw InputError(file_ + ": " + std::to_string(kMaxConsecutiveRejections) +
+                         " consecutive draws of the fit were rejected (not positive and increasing on the pressure "
+                         "range); the fit's covariance is too large for its model");
+      }
+      for (int i = 0; i < d; ++i) draw.z[i] = normal(engine);
+      a = FromStandardNormals(draw.z);
+    }
+  }
+  draw.actuator = *a;
+  return draw;
 }
 
 std::vector<Actuator> FitDistribution::DrawMany(std::uint64_t seed, long count, int threads,

@@ -77,6 +77,18 @@ class FitDistribution {
   /// Draw `index` under `seed`, redrawn until accepted; `rejected` counts the redraws.
   /// Throws InputError naming the file after 10^4 consecutive rejections.
   Actuator Draw(std::uint64_t seed, std::uint64_t index, long* rejected = nullptr) const;
+  /// The draw at unit coordinates `unit` (dimension() of them, a design's group columns):
+  /// z = Phi^-1(unit) when mu + D L z is accepted (X11); otherwise a deterministic redraw, z from
+  /// boost mt19937_64 seeded by the bits of `unit`, until accepted. The result is a pure function
+  /// of the group's own coordinates (so Saltelli's A, B and AB_i rows that share them share the
+  /// draw); `rejected` counts the rejected attempts. Throws InputError after 10^4 rejections.
+  struct UnitDraw {
+    std::vector<double> z;  ///< the accepted standard normals
+    long rejected = 0;
+    Actuator actuator;
+  };
+  UnitDraw FromUnit(std::span<const double> unit) const;
+
   /// Draws 0 .. count-1 (in parallel over `threads`, identical for any thread count).
   std::vector<Actuator> DrawMany(std::uint64_t seed, long count, int threads, FitDrawStats* stats) const;
 

@@ -97,7 +97,27 @@ TEST(CliGsa, BadInputExitsTwoNamingTheField) {
   expect("n_not_power", Lift(Sobol(1000)), "\"gsa.N\": a Sobol' design needs N a power of 2");
   f = kFactors;
   f["actuator"] = {{"dist", "fit"}, {"file", "nope.json"}};
-  expect("fit", Lift(Sobol(16, f)), "\"gsa.factors.actuator");
+  expect("fit", Lift(Sobol(16, f)), "\"gsa.factors.actuator.file\"");
+  // A fit file without covariance (famvr fit writes it; a hand-made file may lack it): the
+  // fit factor cannot be drawn; the message names the fit file and the field. The file is
+  // given relative to the study file.
+  const std::string fit_dir = t.Dir("fit_dir");
+  std::filesystem::create_directories(fit_dir);
+  std::ofstream(fit_dir + "/nocov.json")
+      << json{{"blocked_force",
+               {{"model", "polynomial"},
+                {"coefficients", {0, 6.877e-4, -1.156e-10}},
+                {"covariance", {{0, 0, 0}, {0, 4.7e-17, 0}, {0, 0, 3.3e-23}}}}},
+              {"free_strain", {{"model", "polynomial"}, {"coefficients", {0, 1.0617e-6, -1.4624e-12, 6.71e-19}}}}}
+             .dump();
+  f["actuator"] = {{"dist", "fit"}, {"file", "nocov.json"}};
+  const std::string study = fit_dir + "/study.json";
+  std::ofstream(study) << Lift(Sobol(16, f)).dump(2);
+  const RunResult nocov = RunFamvr("gsa --study '" + study + "' --out '" + t.Dir("nocov_out") + "'");
+  EXPECT_EQ(nocov.exit_code, 2) << nocov.err;
+  EXPECT_NE(nocov.err.find("famvr: error: "), std::string::npos) << nocov.err;
+  EXPECT_NE(nocov.err.find("nocov.json"), std::string::npos) << nocov.err;
+  EXPECT_NE(nocov.err.find("free_strain.covariance"), std::string::npos) << nocov.err;
   const RunResult none = RunFamvr("gsa --out '" + t.Dir("x") + "'");
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("--study"), std::string::npos);
