@@ -43,25 +43,27 @@ std::string CsvCell(const std::string& text) {
   return out + "\"";
 }
 
-/// Formats rows [0, n) chunk by chunk (in parallel) with `row(out, r)` and joins them in order.
+/// Formats rows [0, n) chunk by chunk (in parallel) with `row(part, r)` and appends the chunks
+/// to `out` in order.
 template <typename RowFunction>
-std::string JoinRows(size_t n, int threads, const RowFunction& row) {
+void AppendRows(std::string& out, size_t n, int threads, const RowFunction& row) {
   const size_t chunks = (n + kChunkRows - 1) / kChunkRows;
   std::vector<std::string> parts(chunks);
   const long count = static_cast<long>(chunks);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads))
   for (long c = 0; c < count; ++c) {
-    std::string& out = parts[static_cast<size_t>(c)];
+    std::string& part = parts[static_cast<size_t>(c)];
     const size_t begin = static_cast<size_t>(c) * kChunkRows, end = std::min(n, begin + kChunkRows);
-    out.reserve((end - begin) * 96);
-    for (size_t r = begin; r < end; ++r) row(out, r);
+    part.reserve((end - begin) * 160);
+    for (size_t r = begin; r < end; ++r) row(part, r);
   }
-  size_t total = 0;
+  size_t total = out.size();
   for (const std::string& p : parts) total += p.size();
-  std::string text;
-  text.reserve(total);
-  for (const std::string& p : parts) text += p;
-  return text;
+  out.reserve(total + 64);
+  for (std::string& p : parts) {
+    out += p;
+    std::string().swap(p);
+  }
 }
 
 }  // namespace
@@ -74,13 +76,14 @@ std::string FlatDesignCsv(const FlatColumns& design, int threads) {
   }
   text += "\n";
   const size_t k = design.fields.size();
-  return text + JoinRows(design.rows(), threads, [&](std::string& out, size_t r) {
-           for (size_t j = 0; j < k; ++j) {
-             if (j) out += ',';
-             AppendNumber(out, design.values[r * k + j]);
-           }
-           out += '\n';
-         });
+  AppendRows(text, design.rows(), threads, [&](std::string& out, size_t r) {
+    for (size_t j = 0; j < k; ++j) {
+      if (j) out += ',';
+      AppendNumber(out, design.values[r * k + j]);
+    }
+    out += '\n';
+  });
+  return text;
 }
 
 std::string FlatResultsCsv(const FlatColumns& factors, const FlatColumns& metrics, int threads) {
@@ -94,17 +97,18 @@ std::string FlatResultsCsv(const FlatColumns& factors, const FlatColumns& metric
   }
   text += '\n';
   const size_t k = factors.fields.size(), m = metrics.fields.size();
-  return text + JoinRows(factors.rows(), threads, [&](std::string& out, size_t r) {
-           for (size_t j = 0; j < k; ++j) {
-             if (j) out += ',';
-             AppendNumber(out, factors.values[r * k + j]);
-           }
-           for (size_t j = 0; j < m; ++j) {
-             out += ',';
-             AppendNumber(out, metrics.values[r * m + j]);
-           }
-           out += '\n';
-         });
+  AppendRows(text, factors.rows(), threads, [&](std::string& out, size_t r) {
+    for (size_t j = 0; j < k; ++j) {
+      if (j) out += ',';
+      AppendNumber(out, factors.values[r * k + j]);
+    }
+    for (size_t j = 0; j < m; ++j) {
+      out += ',';
+      AppendNumber(out, metrics.values[r * m + j]);
+    }
+    out += '\n';
+  });
+  return text;
 }
 
 std::string FlatResultsJson(const SweepTable& table_without_rows, const FlatColumns& factors,
@@ -136,12 +140,13 @@ std::string FlatResultsJson(const SweepTable& table_without_rows, const FlatColu
     prefixes.push_back("   " + nlohmann::json(key.name).dump() + ": ");
   }
   const size_t n = factors.rows(), k = factors.fields.size(), m = metrics.fields.size();
-  std::string rows = "\n \"rows\": [";
+  std::string text = frame.substr(0, at);
+  text += "\n \"rows\": [";
   if (n == 0) {
-    rows += "],";
+    text += "],";
   } else {
-    rows += '\n';
-    rows += JoinRows(n, threads, [&](std::string& out, size_t r) {
+    text += '\n';
+    AppendRows(text, n, threads, [&](std::string& out, size_t r) {
       out += "  {\n";
       for (size_t i = 0; i < keys.size(); ++i) {
         out += prefixes[i];
@@ -157,9 +162,10 @@ std::string FlatResultsJson(const SweepTable& table_without_rows, const FlatColu
       }
       out += r + 1 < n ? "  },\n" : "  }\n";
     });
-    rows += " ],";
+    text += " ],";
   }
-  return frame.substr(0, at) + rows + frame.substr(at + empty_rows.size());
+  text.append(frame, at + empty_rows.size(), std::string::npos);
+  return text;
 }
 
 }  // namespace famvr

@@ -7,6 +7,7 @@
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -116,12 +117,15 @@ std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& o, const Sob
   // The resamples sum per-row terms computed once: f(A)_j + f(B)_j, and per factor the summands
   // of X13 and X14, f(B)_j (f(AB_i)_j - f(A)_j) and (f(A)_j - f(AB_i)_j)^2, each the same double
   // SobolPointEstimates forms and summed in the same order, so the bits are its bits.
-  const size_t stride = 2 + 2 * d;
-  std::vector<double> sums(n), terms(n * stride);
+  // A row's terms on as few cache lines as possible (stride a multiple of 8 doubles when d <= 3,
+  // 64-byte aligned): the resamples gather rows at random.
+  const size_t stride = 2 + 2 * d <= 8 ? 8 : 2 + 2 * d;
+  std::vector<double> sums(n), storage(n * stride + 8);
+  double* const terms = storage.data() + ((64 - reinterpret_cast<std::uintptr_t>(storage.data()) % 64) % 64) / 8;
   for (size_t j = 0; j < n; ++j) {
     const double a = o.f_A[j], b = o.f_B[j];
     sums[j] = a + b;
-    double* t = terms.data() + j * stride;
+    double* t = terms + j * stride;
     t[0] = a;
     t[1] = b;
     for (size_t i = 0; i < d; ++i) {
@@ -139,14 +143,19 @@ std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& o, const Sob
 #pragma omp for schedule(static)
     for (int b = 0; b < resamples; ++b) {
       BootstrapRows(options.seed, b, n, rows.data());
+      constexpr size_t kAhead = 16;  // prefetch distance (rows are known in advance)
       double sum = 0.0;
-      for (size_t k = 0; k < n; ++k) sum += sums[rows[k]];
+      for (size_t k = 0; k < n; ++k) {
+        if (k + kAhead < n) __builtin_prefetch(sums.data() + rows[k + kAhead]);
+        sum += sums[rows[k]];
+      }
       const double mean = sum / (2.0 * n);
       double squares = 0.0;
       std::fill(first.begin(), first.end(), 0.0);
       std::fill(total.begin(), total.end(), 0.0);
       for (size_t k = 0; k < n; ++k) {
-        const double* t = terms.data() + rows[k] * stride;
+        if (k + kAhead < n) __builtin_prefetch(terms + rows[k + kAhead] * stride);
+        const double* t = terms + rows[k] * stride;
         const double a = t[0] - mean, bb = t[1] - mean;
         squares += a * a + bb * bb;
         for (size_t i = 0; i < d; ++i) {
