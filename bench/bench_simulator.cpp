@@ -46,4 +46,39 @@ BENCHMARK_CAPTURE(BM_Simulate, batch_10deg_10s, famvr::RecruitmentScheme::kBatch
 BENCHMARK_CAPTURE(BM_Simulate, orderly_40deg_0 .1s, famvr::RecruitmentScheme::kOrderly, 40.0, 0.1)
     ->Unit(benchmark::kMillisecond);
 
+/// The same 30 deg, 1 s lift with the fluid and valve models of docs/model.md section 13 (X5-X10),
+/// the parameters of studies/fig11_air.json (tau_v 5 ms; C = 4e-9 m^3/(s Pa), b_c = 0.3).
+void BM_SimulateFluid(benchmark::State& state, famvr::RecruitmentScheme scheme, famvr::FluidModel fluid,
+                      famvr::ValveModel valve) {
+  famvr::SimulationConfig config = Fig11Lift(scheme, 30.0, 1.0);
+  config.fluid_valve.fluid = fluid;
+  config.fluid_valve.valve = valve;
+  long steps = 0;
+  for (auto _ : state) {
+    const famvr::SimulationResult r = famvr::Simulate(config);
+    benchmark::DoNotOptimize(r.IAE_rad_s);
+    steps += r.steps;
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+
+BENCHMARK_CAPTURE(BM_SimulateFluid, batch_incompressible_first_order, famvr::RecruitmentScheme::kBatch,
+                  famvr::FluidModel::kIncompressible, famvr::ValveModel::kFirstOrder)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateFluid, batch_air_ideal, famvr::RecruitmentScheme::kBatch, famvr::FluidModel::kAir,
+                  famvr::ValveModel::kIdeal)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateFluid, batch_air_first_order, famvr::RecruitmentScheme::kBatch, famvr::FluidModel::kAir,
+                  famvr::ValveModel::kFirstOrder)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateFluid, batch_air_iso6358, famvr::RecruitmentScheme::kBatch, famvr::FluidModel::kAir,
+                  famvr::ValveModel::kIso6358)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateFluid, orderly_air_iso6358, famvr::RecruitmentScheme::kOrderly, famvr::FluidModel::kAir,
+                  famvr::ValveModel::kIso6358)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateFluid, semu_air_iso6358, famvr::RecruitmentScheme::kSemu, famvr::FluidModel::kAir,
+                  famvr::ValveModel::kIso6358)
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace

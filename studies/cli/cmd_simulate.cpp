@@ -33,11 +33,16 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 class CsvTrace : public TraceSink {
  public:
   /// `samples`: the run's sample count, to reserve the columns (no allocation while simulating).
-  CsvTrace(int every, int units, size_t samples, bool text, SimulateTrace* columns)
-      : every_(every), text_on_(text), columns_(columns) {
+  /// `actual`: valve models (X8-X10) add the MUs' actual pressures next to the commands.
+  CsvTrace(int every, int units, size_t samples, bool text, SimulateTrace* columns, bool actual = false)
+      : every_(every), text_on_(text), actual_(actual), columns_(columns) {
     std::vector<std::string> names = {"t_s", "theta_des_deg", "theta_deg", "F_tot_N", "n_plus", "n_minus"};
     for (int i = 1; i <= units; ++i) names.push_back("P_plus_" + std::to_string(i) + "_kPa");
     for (int i = 1; i <= units; ++i) names.push_back("P_minus_" + std::to_string(i) + "_kPa");
+    if (actual_) {
+      for (int i = 1; i <= units; ++i) names.push_back("P_plus_" + std::to_string(i) + "_actual_kPa");
+      for (int i = 1; i <= units; ++i) names.push_back("P_minus_" + std::to_string(i) + "_actual_kPa");
+    }
     if (text_on_) {
       for (size_t c = 0; c < names.size(); ++c) (text_ += c ? "," : "") += names[c];
       text_ += '\n';
@@ -56,6 +61,10 @@ class CsvTrace : public TraceSink {
                ',' + std::to_string(s.n_minus);
       for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_pa[i] / 1e3);
       for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_pa[i] / 1e3);
+      if (actual_) {
+        for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_actual_pa[i] / 1e3);
+        for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_actual_pa[i] / 1e3);
+      }
       text_ += '\n';
     }
     if (columns_ != nullptr) {
@@ -68,6 +77,10 @@ class CsvTrace : public TraceSink {
       v[5].push_back(s.n_minus);
       for (int i = 0; i < s.units; ++i) v[6 + i].push_back(s.P_plus_pa[i] / 1e3);
       for (int i = 0; i < s.units; ++i) v[6 + s.units + i].push_back(s.P_minus_pa[i] / 1e3);
+      if (actual_) {
+        for (int i = 0; i < s.units; ++i) v[6 + 2 * s.units + i].push_back(s.P_plus_actual_pa[i] / 1e3);
+        for (int i = 0; i < s.units; ++i) v[6 + 3 * s.units + i].push_back(s.P_minus_actual_pa[i] / 1e3);
+      }
     }
   }
   const std::string& text() const { return text_; }
@@ -75,6 +88,7 @@ class CsvTrace : public TraceSink {
  private:
   int every_;
   bool text_on_;
+  bool actual_;
   SimulateTrace* columns_;
   std::string text_;
 };
@@ -131,6 +145,12 @@ void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
   set("trajectory.theta_end_deg", o.theta_end_deg);
   set("trajectory.range_deg", o.range_deg);
   set("trajectory.center_deg", o.center_deg);
+  set("fluid", o.fluid);
+  set("valve.model", o.valve);
+  set("valve.tau_s", o.valve_tau_s);
+  set("valve.C_m3_per_s_Pa", o.valve_C);
+  set("valve.b_c", o.valve_b_c);
+  set("valve.dP_band_Pa", o.valve_dP_band_Pa);
 }
 
 nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfig& config, const SimulationResult& r,
@@ -141,33 +161,56 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
         {{"bundle", std::string(BundleSideName(t.bundle))}, {"t_s", t.t_s}, {"from", t.from}, {"to", t.to}});
   }
   const ControllerModelSpec& m = config.controller_model;
-  return {{"name", name},
-          {"scheme", std::string(SchemeName(config.scheme))},
-          {"controller",
-           {{"uncorrected", m.uncorrected},
-            {"s_F", m.s_F},
-            {"s_eps", m.s_eps},
-            {"c_SF", m.c_SF},
-            {"hysteresis", config.switching.hysteresis},
-            {"min_dwell_s", config.switching.min_dwell_s}}},
-          {"efficiency", NumberOrNull(r.efficiency)},
-          {"W_out_J", r.W_out_J},
-          {"E_in_J", r.E_in_J},
-          {"mechanical_energy_change_J", r.mechanical_energy_change_J},
-          {"IAE_rad_s", r.IAE_rad_s},
-          {"max_abs_error_deg", r.max_abs_error_deg},
-          {"final_theta_deg", r.final_state.theta_rad * kRadToDeg},
-          {"switches", {{"plus", r.switches_plus}, {"minus", r.switches_minus}}},
-          {"reversals", {{"plus", r.reversals_plus}, {"minus", r.reversals_minus}}},
-          {"max_units_plus", r.max_units_plus},
-          {"chatter", r.chatter},
-          {"transitions", transitions},
-          {"unreachable_samples", r.unreachable_samples},
-          {"steps", r.steps},
-          {"Ts_s", config.Ts_s},
-          {"substeps", config.substeps},
-          {"wall_s", wall_s},
-          {"csv", csv_file}};
+  nlohmann::ordered_json summary = {{"name", name},
+                                    {"scheme", std::string(SchemeName(config.scheme))},
+                                    {"controller",
+                                     {{"uncorrected", m.uncorrected},
+                                      {"s_F", m.s_F},
+                                      {"s_eps", m.s_eps},
+                                      {"c_SF", m.c_SF},
+                                      {"hysteresis", config.switching.hysteresis},
+                                      {"min_dwell_s", config.switching.min_dwell_s}}},
+                                    {"efficiency", NumberOrNull(r.efficiency)},
+                                    {"W_out_J", r.W_out_J},
+                                    {"E_in_J", r.E_in_J},
+                                    {"mechanical_energy_change_J", r.mechanical_energy_change_J},
+                                    {"IAE_rad_s", r.IAE_rad_s},
+                                    {"max_abs_error_deg", r.max_abs_error_deg},
+                                    {"final_theta_deg", r.final_state.theta_rad * kRadToDeg},
+                                    {"switches", {{"plus", r.switches_plus}, {"minus", r.switches_minus}}},
+                                    {"reversals", {{"plus", r.reversals_plus}, {"minus", r.reversals_minus}}},
+                                    {"max_units_plus", r.max_units_plus},
+                                    {"chatter", r.chatter},
+                                    {"transitions", transitions},
+                                    {"unreachable_samples", r.unreachable_samples},
+                                    {"steps", r.steps},
+                                    {"Ts_s", config.Ts_s},
+                                    {"substeps", config.substeps},
+                                    {"wall_s", wall_s},
+                                    {"csv", csv_file}};
+  const FluidValveParameters& fv = config.fluid_valve;
+  if (!fv.StudyModel()) {  // docs/model.md section 13; the study's model keeps its summary as it was
+    nlohmann::ordered_json fluid = {{"fluid", std::string(FluidName(fv.fluid))},
+                                    {"valve", std::string(ValveName(fv.valve))},
+                                    {"pressure_error_rms_kPa", r.pressure_error_rms_Pa / 1e3},
+                                    {"pressure_error_max_kPa", r.pressure_error_max_Pa / 1e3},
+                                    {"max_substeps_per_sample", r.max_substeps_per_sample}};
+    if (fv.valve == ValveModel::kFirstOrder) fluid["tau_s"] = fv.tau_s;
+    if (fv.valve == ValveModel::kIso6358) {
+      fluid["C_m3_per_s_Pa"] = fv.C_m3_per_s_Pa;
+      fluid["b_c"] = fv.b_c;
+      fluid["dP_band_Pa"] = fv.dP_band_Pa;
+    }
+    if (fv.fluid == FluidModel::kAir) {
+      fluid["air_mass_drawn_kg"] = r.air_mass_drawn_kg;
+      fluid["air_mass_vented_kg"] = r.air_mass_vented_kg;
+      fluid["air_mass_change_kg"] = r.air_mass_change_kg;
+      fluid["peak_valve_flow_kg_per_s"] = r.peak_valve_flow_kg_per_s;
+      fluid["supply_exergy_J_per_kg"] = SupplyAirExergyJ_per_kg(config.arm.P_sys_Pa);
+    }
+    summary["fluid_valve"] = fluid;
+  }
+  return summary;
 }
 
 }  // namespace
@@ -216,7 +259,7 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
               << SchemeName(config.scheme) << ", " << config.trajectory.total_time_s() << " s)...\n";
     const auto samples = static_cast<size_t>(config.trajectory.total_time_s() / config.Ts_s) + 1;
     CsvTrace trace(o.every, config.arm.units_per_bundle, samples, files,
-                   record != nullptr ? &record->traces[i] : nullptr);
+                   record != nullptr ? &record->traces[i] : nullptr, config.fluid_valve.PressureStates());
     const auto start = std::chrono::steady_clock::now();
     SimulationResult result;
     try {
@@ -292,6 +335,12 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--center-deg", o->center_deg, "lift center [deg]")->check(InRange(ranges::kAngleDeg));
   cmd->add_option("--hold-before-s", o->hold_before_s, "hold before the lift [s]")->check(InRange(ranges::kHoldS));
   cmd->add_option("--hold-after-s", o->hold_after_s, "hold after the lift [s]")->check(InRange(ranges::kHoldS));
+  cmd->add_option("--fluid", o->fluid, "working fluid: incompressible (the study's) or air (X5-X7)");
+  cmd->add_option("--valve", o->valve, "valve model: ideal, first_order (X8) or iso6358 (X9, X10; air)");
+  cmd->add_option("--valve-tau-s", o->valve_tau_s, "first-order valve time constant tau_v [s]");
+  cmd->add_option("--valve-c", o->valve_C, "ISO 6358 sonic conductance C [m^3/(s Pa)]");
+  cmd->add_option("--valve-b-c", o->valve_b_c, "ISO 6358 critical pressure ratio b_c, in (0, 1)");
+  cmd->add_option("--valve-dp-band-pa", o->valve_dP_band_Pa, "ISO 6358 closing band dP_band [Pa]");
   cmd->callback([o] { RunSimulate(*o); });
 }
 

@@ -23,20 +23,24 @@ struct NumericRange {
 
 /// Physical ranges shared by files and flags (docs/input_ranges.md).
 namespace ranges {
-inline constexpr NumericRange kMassKg{0.0, 1e4};                   ///< m_arm, M_ext, m_pulley [kg]
-inline constexpr NumericRange kLengthM{0.0, 100.0, true};          ///< L_arm, r_pulley, l0, r0 [m]
-inline constexpr NumericRange kDampingNsPerM{0.0, 1e6};            ///< b [N s/m]
-inline constexpr NumericRange kGravity{0.0, 100.0};                ///< g [m/s^2]
-inline constexpr NumericRange kPressurePa{0.0, 1e8, true};         ///< P_sys, pressures [Pa] (0, 100 MPa]
-inline constexpr NumericRange kGain{0.0, 1e7};                     ///< K_P [N/rad], K_I [N/(rad s)], K_D [N s/rad]
-inline constexpr NumericRange kModelScale{0.0, 10.0, true};        ///< s_F, s_eps, c_SF [-]
-inline constexpr NumericRange kSampleTimeS{0.0, 1.0, true};        ///< Ts [s]
-inline constexpr NumericRange kDurationS{0.0, 1e5, true};          ///< lift duration [s]
-inline constexpr NumericRange kHoldS{0.0, 1e5};                    ///< hold before / after [s]
-inline constexpr NumericRange kAngleDeg{-90.0, 90.0, true, true};  ///< arm angles [deg]
-inline constexpr NumericRange kRangeDeg{0.0, 180.0, true, true};   ///< lift range [deg]
-inline constexpr NumericRange kForceN{0.0, 1e7};                   ///< a force to invert [N]
-inline constexpr NumericRange kObjectiveWeight{0.0, 1e6};          ///< tuning objective weights [-]
+inline constexpr NumericRange kMassKg{0.0, 1e4};                     ///< m_arm, M_ext, m_pulley [kg]
+inline constexpr NumericRange kLengthM{0.0, 100.0, true};            ///< L_arm, r_pulley, l0, r0 [m]
+inline constexpr NumericRange kDampingNsPerM{0.0, 1e6};              ///< b [N s/m]
+inline constexpr NumericRange kGravity{0.0, 100.0};                  ///< g [m/s^2]
+inline constexpr NumericRange kPressurePa{0.0, 1e8, true};           ///< P_sys, pressures [Pa] (0, 100 MPa]
+inline constexpr NumericRange kGain{0.0, 1e7};                       ///< K_P [N/rad], K_I [N/(rad s)], K_D [N s/rad]
+inline constexpr NumericRange kModelScale{0.0, 10.0, true};          ///< s_F, s_eps, c_SF [-]
+inline constexpr NumericRange kSampleTimeS{0.0, 1.0, true};          ///< Ts [s]
+inline constexpr NumericRange kDurationS{0.0, 1e5, true};            ///< lift duration [s]
+inline constexpr NumericRange kHoldS{0.0, 1e5};                      ///< hold before / after [s]
+inline constexpr NumericRange kAngleDeg{-90.0, 90.0, true, true};    ///< arm angles [deg]
+inline constexpr NumericRange kRangeDeg{0.0, 180.0, true, true};     ///< lift range [deg]
+inline constexpr NumericRange kForceN{0.0, 1e7};                     ///< a force to invert [N]
+inline constexpr NumericRange kObjectiveWeight{0.0, 1e6};            ///< tuning objective weights [-]
+inline constexpr NumericRange kValveTimeS{0.0, 10.0, true};          ///< valve time constant tau_v [s] (X8)
+inline constexpr NumericRange kSonicConductance{0.0, 1e-4, true};    ///< ISO 6358 C [m^3/(s Pa)] (X9)
+inline constexpr NumericRange kCriticalRatio{0.0, 1.0, true, true};  ///< ISO 6358 b_c [-] (X9)
+inline constexpr NumericRange kClosingBandPa{0.0, 1e6, true};        ///< ISO 6358 dP_band [Pa] (X10)
 }  // namespace ranges
 
 /// The lift needs at least this many controller samples (Ts <= duration / this).
