@@ -28,6 +28,7 @@ if(FAMVR_FUZZ)
   set(FAMVR_BUILD_TESTS OFF CACHE BOOL "" FORCE)
   set(FAMVR_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
   set(FAMVR_WITH_MPI OFF CACHE BOOL "" FORCE)
+  set(FAMVR_WITH_PYTHON OFF CACHE BOOL "" FORCE)
 endif()
 
 # Every famvr library is linked into the Python module (python/), a shared object.
@@ -64,7 +65,9 @@ add_subdirectory(studies)
 if(FAMVR_PYTHON_FOUND)
   add_subdirectory(python)
 endif()
-include(FamvrInstall)
+if(NOT FAMVR_FUZZ)  # no famvr program to install
+  include(FamvrInstall)
+endif()
 
 if(FAMVR_FUZZ)
   add_subdirectory(fuzz)

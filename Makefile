@@ -56,10 +56,12 @@ test: build
 # empty: bench/compare_previous_main.py builds it from commit 4a1833d in a temporary worktree.
 PREV_FAMVR ?=
 
-# The whole suite built with -fsanitize=address,undefined (UBSan fails the test) in $(SANITIZE_DIR).
+# The whole C++ suite built with -fsanitize=address,undefined (UBSan fails the test) in
+# $(SANITIZE_DIR): lean for CI (-O1, no benchmarks, no Python module: see docs/decisions.md).
+SANITIZE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" \
+  -DFAMVR_BUILD_BENCHMARKS=OFF -DFAMVR_WITH_PYTHON=OFF
 test-sanitize: deps
-	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release -DFAMVR_BUILD_BENCHMARKS=OFF \
-	  -DFAMVR_SANITIZE=address,undefined
+	cmake -S . -B $(SANITIZE_DIR) $(SANITIZE_FLAGS) -DFAMVR_SANITIZE=address,undefined
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	cd $(SANITIZE_DIR) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
 
