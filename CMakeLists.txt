@@ -62,6 +62,10 @@ add_custom_target(famvr_build_info
 add_subdirectory(core)
 add_subdirectory(fitting)
 add_subdirectory(studies)
+if(FAMVR_SANITIZE AND TARGET famvr_commands)
+  # The commands' argument handling and output: -O0 compiles faster; the physics they call stays -O1.
+  target_compile_options(famvr_commands PRIVATE -O0)
+endif()
 if(FAMVR_PYTHON_FOUND)
   add_subdirectory(python)
 endif()
