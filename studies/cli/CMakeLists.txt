@@ -21,6 +21,10 @@ add_library(famvr_commands
   cmd_merge.cpp
   cmd_tune.cpp
   cmd_tune_csf.cpp
+  cmd_robust_csf.cpp
+  cmd_transition_risk.cpp
+  cmd_plan_characterization.cpp
+  uncertainty_parts.cpp
   cmd_gsa.cpp
   cmd_anti_chatter.cpp
   cmd_reproduce.cpp
@@ -29,7 +33,7 @@ add_library(famvr_commands
   cmd_plot.cpp
 )
 target_link_libraries(famvr_commands PUBLIC famvr_cli_common famvr_maps famvr_fitting famvr_sweep famvr_tuning
-                                            famvr_gsa famvr_export famvr_distributed famvr_common)
+                                            famvr_gsa famvr_uncertainty famvr_export famvr_distributed famvr_common)
 target_compile_definitions(famvr_commands PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
 # famvr reproduce: the commit for its manifest and the study files it runs (studies/fig10.json, ...).
 set_source_files_properties(cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS

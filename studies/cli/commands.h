@@ -23,5 +23,8 @@ void RegisterExportCommand(CLI::App& app);
 void RegisterAntiChatterCommand(CLI::App& app);
 void RegisterRerunCommand(CLI::App& app);
 void RegisterPlotCommand(CLI::App& app);
+void RegisterRobustCsfCommand(CLI::App& app);
+void RegisterTransitionRiskCommand(CLI::App& app);
+void RegisterPlanCharacterizationCommand(CLI::App& app);
 
 }  // namespace famvr::cli

@@ -77,6 +77,15 @@ testing::RunResult* ReproduceQuick::result_ = nullptr;
 const std::vector<std::string> kExpectedFiles = {
     "anchors/anchors.json",
     "anchors/anchors.csv",
+    "robust_csf/robust_csf.json",
+    "robust_csf/chatter_vs_csf.csv",
+    "robust_csf/chatter_by_trajectory.csv",
+    "robust_csf/runs/results.csv",
+    "transition_risk/transition_risk.csv",
+    "transition_risk/transition_risk.json",
+    "plan/plan.csv",
+    "plan/plan_risk.csv",
+    "plan/plan.json",
     "fit/fit.json",
     "fit/fit.curves.csv",
     "fit/fit.residuals.csv",
@@ -140,8 +149,8 @@ TEST_F(ReproduceQuick, ManifestListsExactlyTheFilesWritten) {
   EXPECT_EQ(m["quick"], true);
   EXPECT_FALSE(m["famvr_version"].get<std::string>().empty());
   EXPECT_FALSE(m["git_commit"].get<std::string>().empty());
-  for (const char* input :
-       {"actuator", "arm", "characterization", "fig10_study", "fig11_study", "csf_study", "gsa_study"}) {
+  for (const char* input : {"actuator", "arm", "characterization", "fig10_study", "fig11_study", "csf_study",
+                            "gsa_study", "robust_csf_study"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(m["inputs"][input]["file"].get<std::string>())) << input;
     EXPECT_EQ(m["inputs"][input]["fnv1a64"].get<std::string>().size(), 16u) << input;
   }

@@ -1,6 +1,6 @@
 // Issue 12 (hot path): the simulation step was made leaner, and the pressure
 // solve now starts from an extrapolated pressure with a closed-form dF/dP, which
-// moves the last bits of the results. Every Figure 11 point (MODEL.md section 10)
+// moves the last bits of the results. Every Figure 11 point (docs/model.md section 10)
 // must still agree with the previous main (commit 4a1833d, before those changes):
 // efficiency (E5) and IAE within 1e-9 relative, the switch counts, chatter flag,
 // recruitment and step count exactly. The reference is that commit's own output
