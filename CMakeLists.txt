@@ -28,6 +28,7 @@ if(FAMVR_FUZZ)
   set(FAMVR_BUILD_TESTS OFF CACHE BOOL "" FORCE)
   set(FAMVR_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
   set(FAMVR_WITH_MPI OFF CACHE BOOL "" FORCE)
+  set(FAMVR_WITH_PYTHON OFF CACHE BOOL "" FORCE)
 endif()
 
 # Every famvr library is linked into the Python module (python/), a shared object.
@@ -61,10 +62,16 @@ add_custom_target(famvr_build_info
 add_subdirectory(core)
 add_subdirectory(fitting)
 add_subdirectory(studies)
+if(FAMVR_SANITIZE AND TARGET famvr_commands)
+  # The commands' argument handling and output: -O0 compiles faster; the physics they call stays -O1.
+  target_compile_options(famvr_commands PRIVATE -O0)
+endif()
 if(FAMVR_PYTHON_FOUND)
   add_subdirectory(python)
 endif()
-include(FamvrInstall)
+if(NOT FAMVR_FUZZ)  # no famvr program to install
+  include(FamvrInstall)
+endif()
 
 if(FAMVR_FUZZ)
   add_subdirectory(fuzz)
