@@ -16,7 +16,7 @@
 #include "studies/io/provenance.h"
 #include "studies/sampling/fit_distribution.h"
 #include "studies/uncertainty/transition_risk.h"
-#include "studies/uncertainty/wilson_interval.h"
+#include "studies/sampling/wilson_interval.h"
 
 namespace famvr::cli {
 

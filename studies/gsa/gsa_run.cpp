@@ -17,7 +17,7 @@
 #include "studies/gsa/morris_indices.h"
 #include "studies/gsa/sobol_indices.h"
 #include "studies/gsa/test_functions.h"
-#include "studies/gsa/wilson_interval.h"
+#include "studies/sampling/wilson_interval.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
 #include "studies/io/number_format.h"

@@ -10,7 +10,7 @@
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
 #include "studies/uncertainty/transition_risk.h"
-#include "studies/uncertainty/wilson_interval.h"
+#include "studies/sampling/wilson_interval.h"
 
 namespace famvr {
 

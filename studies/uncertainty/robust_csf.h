@@ -29,7 +29,7 @@
 #include "studies/sweep/sweep_driver.h"
 #include "studies/tuning/csf_curve.h"
 #include "studies/tuning/trajectory_set.h"
-#include "studies/uncertainty/wilson_interval.h"
+#include "studies/sampling/wilson_interval.h"
 
 namespace famvr {
 

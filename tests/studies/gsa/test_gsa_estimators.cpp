@@ -11,7 +11,7 @@
 #include "studies/gsa/morris_indices.h"
 #include "studies/gsa/sobol_indices.h"
 #include "studies/gsa/test_functions.h"
-#include "studies/gsa/wilson_interval.h"
+#include "studies/sampling/wilson_interval.h"
 #include "studies/sampling/morris_design.h"
 #include "studies/sampling/saltelli_design.h"
 

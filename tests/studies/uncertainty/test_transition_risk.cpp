@@ -13,7 +13,7 @@
 #include "fitting/synthetic_characterization.h"
 #include "studies/maps/transition_map.h"
 #include "studies/sampling/fit_distribution.h"
-#include "studies/uncertainty/wilson_interval.h"
+#include "studies/sampling/wilson_interval.h"
 #include "tests/support/test_fixtures.h"
 
 namespace famvr {

@@ -1,0 +1,45 @@
+#pragma once
+// The Wilson score interval of a binomial proportion (docs/model.md section 15, X17): k
+// successes in n trials (a chatter probability over runs, a jump-up probability over draws),
+// z = 1.959963984540054 for 95 %:
+//
+//     center = (p + z^2 / (2 n)) / (1 + z^2 / n),   half = z sqrt(p (1 - p) / n + z^2 / (4 n^2)) / (1 + z^2 / n)
+//
+// with p = k / n, [center - half, center + half]; exactly 0 at k = 0 and 1 at k = n (where the
+// upper bound at k = 0 is z^2 / (n + z^2)). No trials: p, low and high are NaN (written null).
+// The one interval of the sampling layer, used by famvr gsa and the uncertainty commands.
+
+#include <cmath>
+
+namespace famvr {
+
+inline constexpr double kWilsonZ95 = 1.959963984540054;
+
+struct ProportionInterval {
+  double p = 0.0;     ///< k / n
+  double low = 0.0;   ///< lower Wilson bound
+  double high = 0.0;  ///< upper Wilson bound
+  long successes = 0;
+  long trials = 0;
+};
+
+inline ProportionInterval WilsonInterval(long successes, long trials, double z = kWilsonZ95) {
+  ProportionInterval r;
+  r.successes = successes;
+  r.trials = trials;
+  if (trials <= 0) {
+    r.p = r.low = r.high = std::nan("");
+    return r;
+  }
+  const double n = static_cast<double>(trials);
+  r.p = static_cast<double>(successes) / n;
+  const double z2 = z * z;
+  const double denominator = 1.0 + z2 / n;
+  const double center = (r.p + z2 / (2.0 * n)) / denominator;
+  const double half = z * std::sqrt(r.p * (1.0 - r.p) / n + z2 / (4.0 * n * n)) / denominator;
+  r.low = successes == 0 ? 0.0 : std::fmax(0.0, center - half);
+  r.high = successes == trials ? 1.0 : std::fmin(1.0, center + half);
+  return r;
+}
+
+}  // namespace famvr
