@@ -46,7 +46,7 @@ class Mutation:
 
 
 MUTATIONS = [
-    # ---- energetics and the closed loop (MODEL.md sections 4-6, 10)
+    # ---- energetics and the closed loop (docs/model.md sections 4-6, 10)
     Mutation("e6_minus_inflow_sign", "core/simulator.cpp",
              "connected_minus_, strains.minus, -strain_rate_plus)",
              "connected_minus_, strains.minus, strain_rate_plus)",
