@@ -1,5 +1,7 @@
 #include "studies/gsa/flat_tables.h"
 
+#include "studies/sweep/csv_cell.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -28,19 +30,6 @@ void AppendJsonNumber(std::string& out, double x) {
   char buffer[64];
   char* end = nlohmann::detail::to_chars(buffer, buffer + sizeof buffer, x);
   out.append(buffer, end);
-}
-
-/// SweepTableCsv's header cell (quoted when it holds a separator, a quote, a line break or edge spaces).
-std::string CsvCell(const std::string& text) {
-  const bool quote = text.find_first_of(",\"\r\n") != std::string::npos ||
-                     (!text.empty() && (text.front() == ' ' || text.back() == ' '));
-  if (!quote) return text;
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
 }
 
 /// Formats rows [0, n) chunk by chunk (in parallel) with `row(part, r)` and appends the chunks

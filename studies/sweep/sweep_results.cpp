@@ -1,4 +1,5 @@
 #include "studies/sweep/sweep_results.h"
+#include "studies/sweep/csv_cell.h"
 
 #include <charconv>
 #include <cmath>
@@ -51,19 +52,6 @@ SweepSpaceKind ParseSpaceKind(const FieldReader& r, std::string_view key) {
   r.Fail(key, "expected grid, lhs or points, got " + JsonValueText(r.Get(key)));
 }
 
-/// A CSV cell, quoted when it holds a separator, a quote, a line break or edge spaces.
-std::string CsvCell(const std::string& text) {
-  const bool quote = text.find_first_of(",\"\r\n") != std::string::npos ||
-                     (!text.empty() && (text.front() == ' ' || text.back() == ' '));
-  if (!quote) return text;
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
 json MetricJson(double x, SweepMetricKind kind) {
   if (!std::isfinite(x)) return nullptr;
   switch (kind) {
@@ -91,6 +79,19 @@ std::string JoinNames(const std::vector<std::string>& names) {
 }
 
 }  // namespace
+
+/// A CSV cell, quoted when it holds a separator, a quote, a line break or edge spaces.
+std::string CsvCell(const std::string& text) {
+  const bool quote = text.find_first_of(",\"\r\n") != std::string::npos ||
+                     (!text.empty() && (text.front() == ' ' || text.back() == ' '));
+  if (!quote) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
 
 std::string SweepSpaceKindName(SweepSpaceKind kind) {
   switch (kind) {
