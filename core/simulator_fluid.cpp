@@ -74,7 +74,8 @@ double ClosedLoopSimulation::TotalAirMassKg(const std::array<double, kMaxUnits>&
   const double volume[2] = {mu.Volume(strains.plus), mu.Volume(strains.minus)};
   double mass = 0.0;
   for (int side = 0; side < 2; ++side) {
-    for (int i = 0; i < controller_.spec.units; ++i) mass += AirMassKg(pressure_pa[side * kMaxUnitsPerBundle + i], volume[side]);
+    for (int i = 0; i < controller_.spec.units; ++i)
+      mass += AirMassKg(pressure_pa[side * kMaxUnitsPerBundle + i], volume[side]);
   }
   return mass;
 }
@@ -153,7 +154,13 @@ void ClosedLoopSimulation::StepFluid(double t_k) {
     command_pa_[kMaxUnitsPerBundle + i] = command_minus_.UnitPressure(i);
   }
   if (v.PressureStates()) {
-    for (int u = 0; u < kMaxUnits; ++u) error_max_ = std::max(error_max_, std::abs(command_pa_[u] - pressure_pa_[u]));
+    // Over the bundles' MUs only: the unused slots of the fixed arrays hold no valve.
+    for (int side = 0; side < 2; ++side) {
+      for (int i = 0; i < units; ++i) {
+        const int u = side * kMaxUnitsPerBundle + i;
+        error_max_ = std::max(error_max_, std::abs(command_pa_[u] - pressure_pa_[u]));
+      }
+    }
   } else if (v.fluid == FluidModel::kAir) {
     // Ideal valves and air: a pressure step at the sample moves the air at once (X5):
     // filling from the supply, venting to the atmosphere.

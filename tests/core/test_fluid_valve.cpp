@@ -85,6 +85,11 @@ TEST(AirMass, IsConservedForEveryValveModelAndScheme) {
           << ValveName(valve) << " " << SchemeName(scheme) << ": drawn " << r.air_mass_drawn_kg << " vented "
           << r.air_mass_vented_kg << " change " << r.air_mass_change_kg;
       EXPECT_NEAR(r.E_in_J, SupplyAirExergyJ_per_kg(600e3) * r.air_mass_drawn_kg, 1e-12 * r.E_in_J);  // X7
+      // Commands and MU pressures lie in [0, P_sys] (a vented MU slightly below ambient at most),
+      // so no tracking error can exceed P_sys.
+      EXPECT_LE(r.pressure_error_max_Pa, 600e3 + kAtmosphericPressurePa)
+          << ValveName(valve) << " " << SchemeName(scheme);
+      EXPECT_LE(r.pressure_error_rms_Pa, r.pressure_error_max_Pa);
       ++checked;
     }
   }
