@@ -17,12 +17,12 @@
 #include "studies/gsa/morris_indices.h"
 #include "studies/gsa/sobol_indices.h"
 #include "studies/gsa/test_functions.h"
-#include "studies/sampling/wilson_interval.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
 #include "studies/sampling/fit_distribution.h"
 #include "studies/sampling/morris_design.h"
+#include "studies/sampling/wilson_interval.h"
 #include "studies/sweep/point_evaluation.h"
 
 namespace famvr {
@@ -253,6 +253,28 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
         e["factor"] = factor;
         return e;
       };
+      // One factor's estimates at one design size: a row of convergence.csv/json, and at the full
+      // size also of indices.csv/json (without the size). The columns are the JSON keys, in order.
+      const auto add_row = [&](const std::string& factor, const char* size_key, size_t size, bool full,
+                               std::initializer_list<std::pair<const char*, double>> named) {
+        std::vector<std::string> cells = prefix(factor);
+        std::vector<std::string> conv = cells;
+        conv.push_back(std::to_string(size));
+        json c = entry(factor);
+        c[size_key] = size;
+        for (const auto& [key, value] : named) {
+          conv.push_back(FormatNumber(value));
+          c[key] = Num(value);
+        }
+        analysis.convergence_csv += Csv(conv);
+        convergence.push_back(c);
+        if (full) {
+          for (const auto& [key, value] : named) cells.push_back(FormatNumber(value));
+          analysis.indices_csv += Csv(cells);
+          c.erase(size_key);
+          indices.push_back(c);
+        }
+      };
       if (sobol) {
         const SaltelliOutputs split = SplitSaltelliOutputs(y, d);
         for (size_t n : ConvergenceSizes(units)) {
@@ -264,27 +286,13 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
           const std::vector<SobolIndex> est = EstimateSobolIndices(split, options);
           for (size_t i = 0; i < d; ++i) {
             const SobolIndex& x = est[i];
-            std::vector<std::string> cells = prefix(factor_names[i]);
-            const std::vector<double> numbers = {x.S1, x.S1_low, x.S1_high, x.ST, x.ST_low, x.ST_high};
-            std::vector<std::string> conv = cells;
-            conv.push_back(std::to_string(n));
-            for (double v : numbers) conv.push_back(FormatNumber(v));
-            analysis.convergence_csv += Csv(conv);
-            json c = entry(factor_names[i]);
-            c["N"] = n;
-            c["S1"] = Num(x.S1);
-            c["S1_low"] = Num(x.S1_low);
-            c["S1_high"] = Num(x.S1_high);
-            c["ST"] = Num(x.ST);
-            c["ST_low"] = Num(x.ST_low);
-            c["ST_high"] = Num(x.ST_high);
-            convergence.push_back(c);
-            if (n == units) {
-              for (double v : numbers) cells.push_back(FormatNumber(v));
-              analysis.indices_csv += Csv(cells);
-              c.erase("N");
-              indices.push_back(c);
-            }
+            add_row(factor_names[i], "N", n, n == units,
+                    {{"S1", x.S1},
+                     {"S1_low", x.S1_low},
+                     {"S1_high", x.S1_high},
+                     {"ST", x.ST},
+                     {"ST_low", x.ST_low},
+                     {"ST_high", x.ST_high}});
           }
           if (n == units) {
             size_t best = 0;
@@ -306,26 +314,12 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
           const std::vector<MorrisIndex> est = EstimateMorrisIndices(y, steps, d, options);
           for (size_t i = 0; i < d; ++i) {
             const MorrisIndex& x = est[i];
-            std::vector<std::string> cells = prefix(factor_names[i]);
-            const std::vector<double> numbers = {x.mu, x.mu_star, x.sigma, x.mu_star_low, x.mu_star_high};
-            std::vector<std::string> conv = cells;
-            conv.push_back(std::to_string(r));
-            for (double v : numbers) conv.push_back(FormatNumber(v));
-            analysis.convergence_csv += Csv(conv);
-            json c = entry(factor_names[i]);
-            c["trajectories"] = r;
-            c["mu"] = Num(x.mu);
-            c["mu_star"] = Num(x.mu_star);
-            c["sigma"] = Num(x.sigma);
-            c["mu_star_low"] = Num(x.mu_star_low);
-            c["mu_star_high"] = Num(x.mu_star_high);
-            convergence.push_back(c);
-            if (r == units) {
-              for (double v : numbers) cells.push_back(FormatNumber(v));
-              analysis.indices_csv += Csv(cells);
-              c.erase("trajectories");
-              indices.push_back(c);
-            }
+            add_row(factor_names[i], "trajectories", r, r == units,
+                    {{"mu", x.mu},
+                     {"mu_star", x.mu_star},
+                     {"sigma", x.sigma},
+                     {"mu_star_low", x.mu_star_low},
+                     {"mu_star_high", x.mu_star_high}});
           }
           if (r == units) {
             size_t best = 0;
