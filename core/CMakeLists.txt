@@ -1,6 +1,7 @@
 # libfamvr_core: the physics of docs/model.md. No file or console I/O here.
 add_library(famvr_core
   fit_curve.cpp
+  bundle_units.cpp
   actuator.cpp
   pressure_inversion.cpp
   recruitment.cpp

@@ -14,7 +14,7 @@ namespace famvr {
 enum class ModelScenario { kCorrected, kUncorrected, kOverBoth, kOverEps, kOverF, kUnderBoth, kUnderEps, kUnderF };
 
 inline constexpr std::array<ModelScenario, 8> kAllScenarios = {
-    ModelScenario::kCorrected, ModelScenario::kUncorrected, ModelScenario::kOverBoth,  ModelScenario::kOverEps,
+    ModelScenario::kCorrected, ModelScenario::kUncorrected, ModelScenario::kOverBoth, ModelScenario::kOverEps,
     ModelScenario::kOverF,     ModelScenario::kUnderBoth,   ModelScenario::kUnderEps, ModelScenario::kUnderF};
 
 std::string_view ScenarioKey(ModelScenario scenario);  ///< "corrected", "over_eps", ...

@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "core/actuator.h"
+#include "core/bundle_units.h"
+#include "core/recruitment.h"
 
 namespace famvr {
 
@@ -12,6 +14,7 @@ namespace famvr {
 /// (ActuatorGeometry::VolumeStrainDerivative evaluates tan and sin per call).
 class FamVolumeRate {
  public:
+  FamVolumeRate() = default;
   explicit FamVolumeRate(const ActuatorGeometry& geometry)
       : scale_m3_(geometry.area_m2() * geometry.l0_m), a_(geometry.a()), b_(geometry.b()) {}
   template <typename T>
@@ -20,9 +23,9 @@ class FamVolumeRate {
   }
 
  private:
-  double scale_m3_;
-  double a_;
-  double b_;
+  double scale_m3_ = 0.0;
+  double a_ = 0.0;
+  double b_ = 0.0;
 };
 
 /// Supply power of one bundle (the integrand of E6):
@@ -35,6 +38,29 @@ T SupplyPowerW(const FamVolumeRate& volume, double p_sys_pa, double connected_un
                const T& strain_rate_per_s) {
   const T volume_rate = volume.VolumeStrainDerivative(strain) * strain_rate_per_s;  // E7, E8
   return volume_rate > 0.0 ? T(p_sys_pa * connected_units * volume_rate) : T(0.0);
+}
+
+/// dV/deps (E8) of each MU group of a bundle, with its own r0 and alpha0 (docs/model.md
+/// section 16), built once per run.
+struct BundleVolumes {
+  BundleVolumes() = default;
+  explicit BundleVolumes(const BundleUnits& units) : group_count(units.group_count()) {
+    for (int g = 0; g < group_count; ++g) group[g] = FamVolumeRate(units.group(g).actuator.geometry());
+  }
+  std::array<FamVolumeRate, kMaxUnitsPerBundle> group{};
+  int group_count = 0;
+};
+
+/// Supply power of a bundle of MU groups (E6 with each MU's own volume, section 16): the sum
+/// over the groups of SupplyPowerW with the group's connected MUs of `terms`. For one group
+/// it is SupplyPowerW(volume, P_sys, n_connected, ...).
+inline double BundleSupplyPowerW(const BundleVolumes& volumes, double p_sys_pa, const BundleForceTerms& terms,
+                                 double strain, double strain_rate_per_s) {
+  double power = 0.0;
+  for (int g = 0; g < volumes.group_count; ++g) {
+    power += SupplyPowerW(volumes.group[g], p_sys_pa, terms.groups[g].connected_units, strain, strain_rate_per_s);
+  }
+  return power;
 }
 
 /// Mechanical power delivered to the arm without the damping loss (E9, E10):

@@ -1,5 +1,7 @@
 #include "core/pressure_inversion.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/root_finding.h"
@@ -44,6 +46,53 @@ PressureSolution SolvePressureBelowMaxForce(const Actuator& actuator, double for
   const RootResult root = SafeguardedNewton(
       [&](double p, double* dfdp) { return actuator.ForceAndPressureDerivative(p, strain, dfdp) - target; }, 0.0,
       p_sys_pa, p_guess_pa, options);
+  solution.pressure_pa = root.x;
+  solution.iterations = root.iterations;
+  return solution;
+}
+
+PressureSolution SolvePressureForForceSum(const BundleUnits& units, int active_units, double force_n, double strain,
+                                          double p_sys_pa, const UnitCapacities& capacities, double p_guess_pa) {
+  if (active_units <= units.group(0).count) {  // one group: n identical MUs
+    return SolvePressureBelowMaxForce(units.group(0).actuator, force_n, strain, active_units, p_sys_pa,
+                                      capacities.max_unit_force_n[0], p_guess_pa);
+  }
+  PressureSolution solution;
+  if (!std::isfinite(force_n) || !std::isfinite(strain) || active_units < 1) {
+    solution.reachable = false;
+    return solution;
+  }
+  if (force_n <= 0.0) return solution;
+  // MUs per group among the first n, and their force at P_sys.
+  std::array<double, kMaxUnitsPerBundle> count{};
+  int groups = 0;
+  double max_force_n = 0.0;
+  for (; groups < units.group_count() && units.GroupStart(groups) < active_units; ++groups) {
+    count[groups] =
+        std::min(units.GroupStart(groups) + units.group(groups).count, active_units) - units.GroupStart(groups);
+    max_force_n += count[groups] * capacities.max_unit_force_n[groups];
+  }
+  if (!(max_force_n > force_n)) {
+    solution.pressure_pa = p_sys_pa;
+    solution.reachable = max_force_n == force_n;
+    return solution;
+  }
+  if (!(p_guess_pa > 0.0 && p_guess_pa < p_sys_pa)) p_guess_pa = p_sys_pa * (force_n / max_force_n);
+  RootOptions options;
+  options.x_relative_tolerance = 1e-10;
+  options.f_absolute_tolerance = 1e-13 * force_n / active_units;
+  const RootResult root = SafeguardedNewton(
+      [&](double p, double* dfdp) {
+        double force = 0.0, slope = 0.0;
+        for (int g = 0; g < groups; ++g) {
+          double dg = 0.0;
+          force += count[g] * units.group(g).actuator.ForceAndPressureDerivative(p, strain, &dg);
+          slope += count[g] * dg;
+        }
+        *dfdp = slope;
+        return force - force_n;
+      },
+      0.0, p_sys_pa, p_guess_pa, options);
   solution.pressure_pa = root.x;
   solution.iterations = root.iterations;
   return solution;

@@ -3,6 +3,7 @@
 // E24 and E25).
 
 #include "core/actuator.h"
+#include "core/bundle_units.h"
 
 namespace famvr {
 
@@ -26,6 +27,16 @@ PressureSolution SolvePressureForForce(const Actuator& actuator, double force_n,
 /// strain, so it is not evaluated twice (the recruitment step has it already).
 PressureSolution SolvePressureBelowMaxForce(const Actuator& actuator, double force_n, double strain, double units,
                                             double p_sys_pa, double unit_max_force_n, double p_guess_pa = -1.0);
+
+/// X21, X23: the smallest P in [0, P_sys] with sum_{i<=n} F_i(P, eps) = force_n over the first
+/// n = active_units MUs of `units` (each group with its own model, E26 included), given
+/// each group's F_g(P_sys, eps) in `capacities`. The sum is -F below the lowest threshold and
+/// non-decreasing above it, so its one root is the smallest P giving the force; P = P_sys
+/// (reachable = false) when sum_{i<=n} F_i(P_sys, eps) < force_n. When the n MUs are of one group (N
+/// identical MUs) this is SolvePressureBelowMaxForce(actuator, force_n, strain, n, ...)
+/// exactly; otherwise safeguarded Newton on the sum to 1e-10 relative in P.
+PressureSolution SolvePressureForForceSum(const BundleUnits& units, int active_units, double force_n, double strain,
+                                          double p_sys_pa, const UnitCapacities& capacities, double p_guess_pa = -1.0);
 
 /// Warm start of a bundle's pressure solve from its previous samples in the same
 /// recruitment state n: the pressure varies smoothly from sample to sample, so the

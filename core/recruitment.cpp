@@ -32,13 +32,55 @@ int RecruitmentState(double desired_force_n, double max_unit_force_n, int units)
   return static_cast<int>(std::clamp(ratio, 1.0, static_cast<double>(units)));
 }
 
+BundleModel::BundleModel(const Actuator& controller_model, const BundleSpec& bundle_spec)
+    : BundleModel(BundleUnits(controller_model, bundle_spec.units), bundle_spec) {}
+
+BundleModel::BundleModel(const BundleUnits& controller_units, const BundleSpec& bundle_spec)
+    : units(controller_units), spec(bundle_spec) {
+  if (units.empty()) throw std::invalid_argument("a bundle needs at least one MU");
+  spec.units = units.units();
+  for (int g = 0; g < units.group_count(); ++g) {
+    at_supply[g] = units.group(g).actuator.AtPressure(spec.supply_pressure_pa);
+  }
+}
+
+UnitCapacities BundleModel::Capacities(double strain) const {
+  UnitCapacities capacities;
+  for (int g = 0; g < units.group_count(); ++g) capacities.max_unit_force_n[g] = MaxUnitForce(g, strain);  // E22
+  return capacities;
+}
+
+double BundleModel::CapacityOfFirst(int m, const UnitCapacities& capacities) const {
+  double total = 0.0;
+  for (int g = 0; g < units.group_count(); ++g) {
+    const int in_group = std::min(units.group(g).count, m - units.GroupStart(g));
+    if (in_group <= 0) break;
+    total += in_group * capacities.max_unit_force_n[g];
+  }
+  return total;
+}
+
+int BundleModel::StateForDemand(double desired_force_n, const UnitCapacities& capacities, double scale) const {
+  double remaining = desired_force_n;
+  for (int g = 0; g < units.group_count(); ++g) {
+    const double f = scale * capacities.max_unit_force_n[g];
+    if (!(f > 0.0)) continue;  // a MU buckled at P_sys adds no capacity
+    const int count = units.group(g).count;
+    const double needed = std::ceil(remaining / f);  // MUs of this group still needed
+    if (needed <= count) return units.GroupStart(g) + static_cast<int>(std::max(needed, 1.0));
+    remaining -= count * f;
+    if (!(remaining > 0.0)) return units.GroupStart(g) + count;
+  }
+  return spec.units;  // X20: N if even the full bundle falls short (E23: also F_max <= 0)
+}
+
 namespace {
 
-/// E24 / E25 in state n (SEMU: E20 with N) with F_max = F_c(P_sys, eps) (E22) at
-/// this strain given; p_guess_pa < 0: no warm start. The one implementation behind
-/// every CommandBundle form.
+/// X21 / X22 in state n (SEMU: X23 with N), E24 / E25 / E20 for identical MUs, with the
+/// capacities F_max,i (E22) at this strain given; p_guess_pa < 0: no warm start. The one
+/// implementation behind every CommandBundle form.
 BundleCommand CommandInState(const BundleModel& bundle, double desired_force_n, double strain, int active_units,
-                             double max_unit_force_n, double p_guess_pa, int* iterations) {
+                             const UnitCapacities& capacities, double p_guess_pa, int* iterations) {
   const BundleSpec& spec = bundle.spec;
   BundleCommand command;
   command.supply_pressure_pa = spec.supply_pressure_pa;
@@ -50,18 +92,20 @@ BundleCommand CommandInState(const BundleModel& bundle, double desired_force_n, 
 
   PressureSolution solution;
   switch (spec.scheme) {
-    case RecruitmentScheme::kSemu:   // E20: N F_c(P) = F_des
-    case RecruitmentScheme::kBatch:  // E24: n F_c(P) = F_des
+    case RecruitmentScheme::kSemu:   // X23 / E20: sum_i F_c,i(P) = F_des (N F_c(P))
+    case RecruitmentScheme::kBatch:  // X21 / E24: sum_{i<=n} F_c,i(P) = F_des (n F_c(P))
       command.controlled_units = n;
-      solution =
-          SolvePressureBelowMaxForce(bundle.model, desired_force_n, strain, n, p_sys, max_unit_force_n, p_guess_pa);
+      solution = SolvePressureForForceSum(bundle.units, n, desired_force_n, strain, p_sys, capacities, p_guess_pa);
       break;
-    case RecruitmentScheme::kOrderly:  // E25: F_c(P) = F_des - (n-1) F_max
+    case RecruitmentScheme::kOrderly: {  // X22 / E25: F_c,n(P) = F_des - sum_{i<n} F_max,i
       command.controlled_units = 1;
       command.supply_units = n - 1;
-      solution = SolvePressureBelowMaxForce(bundle.model, desired_force_n - (n - 1) * max_unit_force_n, strain, 1.0,
-                                            p_sys, max_unit_force_n, p_guess_pa);
+      const int g = bundle.units.GroupOfUnit(n - 1);
+      solution = SolvePressureBelowMaxForce(bundle.units.group(g).actuator,
+                                            desired_force_n - bundle.CapacityOfFirst(n - 1, capacities), strain, 1.0,
+                                            p_sys, capacities.max_unit_force_n[g], p_guess_pa);
       break;
+    }
   }
   command.controlled_pressure_pa = solution.pressure_pa;
   command.reachable = solution.reachable;
@@ -69,14 +113,19 @@ BundleCommand CommandInState(const BundleModel& bundle, double desired_force_n, 
   return command;
 }
 
-int StateForDemand(const BundleModel& bundle, double desired_force_n, double max_unit_force_n) {
-  const BundleSpec& spec = bundle.spec;
-  return spec.scheme == RecruitmentScheme::kSemu ? spec.units
-                                                 : RecruitmentState(desired_force_n, max_unit_force_n, spec.units);
+int StateForDemand(const BundleModel& bundle, double desired_force_n, const UnitCapacities& capacities) {
+  return bundle.spec.scheme == RecruitmentScheme::kSemu ? bundle.spec.units
+                                                        : bundle.StateForDemand(desired_force_n, capacities);
 }
 
 double GuessFrom(const BundleCommand* previous, int n) {
   return previous != nullptr && previous->active_units == n ? previous->controlled_pressure_pa : -1.0;
+}
+
+BundleCommand Vented(const BundleSpec& spec) {
+  BundleCommand vented;
+  vented.supply_pressure_pa = spec.supply_pressure_pa;
+  return vented;
 }
 
 }  // namespace
@@ -85,56 +134,62 @@ BundleCommand CommandBundle(const BundleModel& bundle, double desired_force_n, d
                             PressureWarmStart& warm_start) {
   if (!(desired_force_n > 0.0)) {  // vent every MU
     warm_start.Record(0, false, 0.0);
-    BundleCommand vented;
-    vented.supply_pressure_pa = bundle.spec.supply_pressure_pa;
-    return vented;
+    return Vented(bundle.spec);
   }
-  const double max_unit_force = bundle.MaxUnitForce(strain);  // E22, once per sample
-  const int n = StateForDemand(bundle, desired_force_n, max_unit_force);
+  const UnitCapacities capacities = bundle.Capacities(strain);  // E22, once per sample
+  const int n = StateForDemand(bundle, desired_force_n, capacities);
   int iterations = 0;
   const BundleCommand command =
-      CommandInState(bundle, desired_force_n, strain, n, max_unit_force, warm_start.Guess(n), &iterations);
+      CommandInState(bundle, desired_force_n, strain, n, capacities, warm_start.Guess(n), &iterations);
   warm_start.Record(n, iterations > 0, command.controlled_pressure_pa);
   return command;
 }
 
+BundleCommand CommandBundle(const BundleModel& bundle, double desired_force_n, double strain,
+                            const BundleCommand* previous) {
+  if (!(desired_force_n > 0.0)) return Vented(bundle.spec);     // vent every MU
+  const UnitCapacities capacities = bundle.Capacities(strain);  // E22
+  const int n = StateForDemand(bundle, desired_force_n, capacities);
+  return CommandInState(bundle, desired_force_n, strain, n, capacities, GuessFrom(previous, n), nullptr);
+}
+
 BundleCommand CommandBundle(const Actuator& model, const BundleSpec& spec, double desired_force_n, double strain,
                             const BundleCommand* previous) {
-  if (!(desired_force_n > 0.0)) {  // vent every MU
-    BundleCommand vented;
-    vented.supply_pressure_pa = spec.supply_pressure_pa;
-    return vented;
-  }
-  const BundleModel bundle(model, spec);
-  const double max_unit_force = bundle.MaxUnitForce(strain);  // E22
-  const int n = StateForDemand(bundle, desired_force_n, max_unit_force);
-  return CommandInState(bundle, desired_force_n, strain, n, max_unit_force, GuessFrom(previous, n), nullptr);
+  if (!(desired_force_n > 0.0)) return Vented(spec);  // vent every MU
+  return CommandBundle(BundleModel(model, spec), desired_force_n, strain, previous);
+}
+
+BundleCommand CommandBundleInState(const BundleModel& bundle, double desired_force_n, double strain, int active_units,
+                                   const BundleCommand* previous) {
+  const BundleSpec& spec = bundle.spec;
+  const int n = spec.scheme == RecruitmentScheme::kSemu ? spec.units : std::clamp(active_units, 1, spec.units);
+  return CommandInState(bundle, desired_force_n, strain, n, bundle.Capacities(strain), GuessFrom(previous, n), nullptr);
 }
 
 BundleCommand CommandBundleInState(const Actuator& model, const BundleSpec& spec, double desired_force_n, double strain,
                                    int active_units, const BundleCommand* previous) {
-  const BundleModel bundle(model, spec);
-  const int n = spec.scheme == RecruitmentScheme::kSemu ? spec.units : std::clamp(active_units, 1, spec.units);
-  return CommandInState(bundle, desired_force_n, strain, n, bundle.MaxUnitForce(strain), GuessFrom(previous, n),
-                        nullptr);
+  return CommandBundleInState(BundleModel(model, spec), desired_force_n, strain, active_units, previous);
 }
 
-TransitionCommands CommandsAtTransition(const Actuator& model, const BundleSpec& spec, double strain, int from_state) {
+TransitionCommands CommandsAtTransition(const BundleModel& bundle, double strain, int from_state) {
+  const BundleSpec& spec = bundle.spec;
   if (spec.scheme == RecruitmentScheme::kSemu) throw std::invalid_argument("SEMU has no recruitment transitions");
   if (from_state < 1 || from_state >= spec.units) {
     throw std::invalid_argument("transition from state " + std::to_string(from_state) + " of a bundle of " +
                                 std::to_string(spec.units) + " MUs");
   }
   const double p_sys = spec.supply_pressure_pa;
-  const double max_unit_force = model.MaxForce(p_sys, strain);  // E22
-  if (!(max_unit_force > 0.0)) throw std::invalid_argument("F_max <= 0: no recruitment transition");
+  const UnitCapacities capacities = bundle.Capacities(strain);  // E22
+  for (int g = 0; g < bundle.units.group_count(); ++g) {
+    if (!(capacities.max_unit_force_n[g] > 0.0)) throw std::invalid_argument("F_max <= 0: no recruitment transition");
+  }
   const int k = from_state;
   TransitionCommands t;
   t.from_state = k;
   t.to_state = k + 1;
-  t.control_signal_n = k * max_unit_force;
+  t.control_signal_n = bundle.CapacityOfFirst(k, capacities);  // C_k (k F_max)
 
-  // Before: state k at F_des = k F_max, the controlled pressure reaches P_sys.
+  // Before: state k at F_des = C_k, the controlled pressure reaches P_sys.
   t.before.active_units = k;
   t.before.supply_pressure_pa = p_sys;
   t.before.controlled_pressure_pa = p_sys;
@@ -142,35 +197,60 @@ TransitionCommands CommandsAtTransition(const Actuator& model, const BundleSpec&
   t.before.supply_units = spec.scheme == RecruitmentScheme::kBatch ? 0 : k - 1;
 
   if (spec.scheme == RecruitmentScheme::kBatch) {
-    // After: (k+1) F_c(P) = k F_max, P > P_th (the force is positive), a continuous inverse.
-    t.after = CommandBundleInState(model, spec, t.control_signal_n, strain, k + 1);
+    // After: sum_{i<=k+1} F_c,i(P) = C_k, P above the thresholds (the force is positive).
+    t.after = CommandInState(bundle, t.control_signal_n, strain, k + 1, capacities, -1.0, nullptr);
   } else {
-    // After: F_c(P) = F_des - k F_max -> 0+, so P -> P_th(eps) of the controller model.
+    // After: F_c,k+1(P) = F_des - C_k -> 0+, so P -> P_th(eps) of MU k+1's controller model.
     t.after.active_units = k + 1;
     t.after.supply_pressure_pa = p_sys;
     t.after.supply_units = k;
     t.after.controlled_units = 1;
-    t.after.controlled_pressure_pa = model.ThresholdPressure(strain, p_sys);
+    t.after.controlled_pressure_pa = bundle.UnitModel(k).ThresholdPressure(strain, p_sys);
   }
   return t;
 }
 
-BundleForceTerms MakeBundleForceTerms(const Actuator& actuator, const BundleCommand& command) {
-  return MakeBundleForceTerms(actuator, command, actuator.AtPressure(command.supply_pressure_pa));
+TransitionCommands CommandsAtTransition(const Actuator& model, const BundleSpec& spec, double strain, int from_state) {
+  return CommandsAtTransition(BundleModel(model, spec), strain, from_state);
 }
 
-BundleForceTerms MakeBundleForceTerms(const Actuator& actuator, const BundleCommand& command,
-                                      const PressureTerms<double>& at_supply) {
-  BundleForceTerms terms;
-  terms.controlled_units = command.controlled_units;
-  terms.supply_units = command.supply_units;
-  if (command.controlled_units > 0) {
-    terms.controlled = command.controlled_pressure_pa == at_supply.pressure_pa
-                           ? at_supply
-                           : actuator.AtPressure(command.controlled_pressure_pa);
+BundleTruth::BundleTruth(const BundleUnits& true_units, double supply_pressure_pa) : units(true_units) {
+  for (int g = 0; g < units.group_count(); ++g) at_supply[g] = units.group(g).actuator.AtPressure(supply_pressure_pa);
+}
+
+void SetBundleForceTerms(const BundleTruth& truth, const BundleCommand& command, BundleForceTerms& terms) {
+  const int supply_end = command.supply_units;
+  const int controlled_end = command.supply_units + command.controlled_units;
+  const bool controlled_connected = command.controlled_pressure_pa > 0.0;
+  terms.group_count = truth.units.group_count();
+  for (int g = 0; g < terms.group_count; ++g) {
+    const int begin = truth.units.GroupStart(g);
+    const int end = begin + truth.units.group(g).count;
+    const int supply = std::max(0, std::min(supply_end, end) - begin);
+    const int controlled = std::max(0, std::min(controlled_end, end) - std::max(supply_end, begin));
+    BundleForceTerms::Group& t = terms.groups[g];
+    t.controlled_units = controlled;
+    t.supply_units = supply;
+    t.connected_units = supply + (controlled_connected ? controlled : 0);
+    const PressureTerms<double>& at_supply = truth.at_supply[g];
+    if (controlled > 0) {
+      t.controlled = command.controlled_pressure_pa == at_supply.pressure_pa
+                         ? at_supply
+                         : truth.units.group(g).actuator.AtPressure(command.controlled_pressure_pa);
+    }
+    if (supply > 0) t.supply = at_supply;
   }
-  if (command.supply_units > 0) terms.supply = at_supply;
-  return terms;
+}
+
+double BundleForce(const BundleUnits& truth, const BundleCommand& command, double strain) {
+  BundleForceTerms terms;
+  SetBundleForceTerms(BundleTruth(truth, command.supply_pressure_pa), command, terms);
+  return BundleForce(truth, terms, strain);
+}
+
+double BundleForce(const Actuator& actuator, const BundleCommand& command, double strain) {
+  const int used = std::max(1, command.supply_units + command.controlled_units);
+  return BundleForce(BundleUnits(actuator, std::min(used, kMaxUnitsPerBundle)), command, strain);
 }
 
 }  // namespace famvr

@@ -1,12 +1,16 @@
 #pragma once
 // Recruitment of motor units in a bundle: SEMU, batch and orderly schemes
-// (docs/model.md section 6, E20, E22-E25) and the bundle force they produce (E27, E28).
+// (docs/model.md section 6, E20, E22-E25) and the bundle force they produce (E27, E28),
+// for a bundle that lists its MUs (section 16, X20-X23): N identical MUs are the bundle
+// of one MU group, for which X20-X23 are E20, E23-E25 exactly (the same arithmetic).
 // This is the one implementation used by the simulator and the studies.
 
+#include <array>
 #include <optional>
 #include <string_view>
 
 #include "core/actuator.h"
+#include "core/bundle_units.h"
 #include "core/pressure_inversion.h"
 
 namespace famvr {
@@ -19,9 +23,6 @@ enum class RecruitmentScheme {
 
 std::string_view SchemeName(RecruitmentScheme scheme);  ///< "semu", "batch", "orderly"
 std::optional<RecruitmentScheme> ParseScheme(std::string_view name);
-
-/// Largest number of MUs per bundle the engine supports.
-constexpr int kMaxUnitsPerBundle = 16;
 
 /// What one bundle is commanded to do during one sample.
 struct BundleCommand {
@@ -53,20 +54,37 @@ struct BundleSpec {
 /// n = min(N, max(1, ceil(F_des / F_max))), n = N if F_max <= 0   (E23)
 int RecruitmentState(double desired_force_n, double max_unit_force_n, int units);
 
-/// The controller's model of one bundle with its pressure-only terms at P_sys
-/// computed once: P_sys is constant for a run, so F_max = F_c(P_sys, eps) (E22)
-/// at any strain costs a few multiplications. Built once per simulation.
+/// The controller's model of one bundle, its MUs in recruitment order, with each group's
+/// pressure-only terms at P_sys computed once: P_sys is constant for a run, so
+/// F_max,i = F_c,i(P_sys, eps) (E22) at any strain costs a few multiplications. Built once
+/// per simulation; fixed size (no allocation).
 struct BundleModel {
-  BundleModel(const Actuator& controller_model, const BundleSpec& bundle_spec)
-      : model(controller_model),
-        spec(bundle_spec),
-        at_supply(controller_model.AtPressure(bundle_spec.supply_pressure_pa)) {}
-  /// F_max = F_c(P_sys, eps)   (E22)
-  double MaxUnitForce(double strain) const { return model.Force(at_supply, strain); }
+  /// N = spec.units identical MUs of `controller_model` (E20-E25).
+  BundleModel(const Actuator& controller_model, const BundleSpec& bundle_spec);
+  /// The listed MUs (section 16); spec.units is taken from the list.
+  BundleModel(const BundleUnits& controller_units, const BundleSpec& bundle_spec);
 
-  Actuator model;                   ///< F_c
-  BundleSpec spec;                  ///< scheme, N, P_sys
-  PressureTerms<double> at_supply;  ///< F_c's pressure-only terms at P_sys
+  /// F_max of the first group (every MU's for N identical MUs)   (E22)
+  double MaxUnitForce(double strain) const { return MaxUnitForce(0, strain); }
+  /// F_max,g = F_c,g(P_sys, eps) of group g   (E22)
+  double MaxUnitForce(int group, double strain) const {
+    return units.group(group).actuator.Force(at_supply[group], strain);
+  }
+  UnitCapacities Capacities(double strain) const;
+  /// sum_{i<m} F_max,i: the capacity of the first m MUs (X20, X22). For one group (m MUs of
+  /// F_max) it is m F_max, one product.
+  double CapacityOfFirst(int m, const UnitCapacities& capacities) const;
+  /// X20 with every capacity scaled by `scale` (1; 1 - h for the hysteresis band X2): the
+  /// smallest n with scale sum_{i<=n} F_max,i >= F_des, at least 1; N if none. Walks the
+  /// groups; within a group of capacity f the MUs needed are ceil(remainder / f), so for one
+  /// group it is E23, min(N, max(1, ceil(F_des / F_max))), n = N if F_max <= 0. F_des > 0.
+  int StateForDemand(double desired_force_n, const UnitCapacities& capacities, double scale = 1.0) const;
+  /// The controller's model of MU i (0-based, recruitment order).
+  const Actuator& UnitModel(int i) const { return units.UnitActuator(i); }
+
+  BundleUnits units;                                                  ///< F_c,i per MU group, recruitment order
+  BundleSpec spec;                                                    ///< scheme, N, P_sys
+  std::array<PressureTerms<double>, kMaxUnitsPerBundle> at_supply{};  ///< each group's terms at P_sys
 };
 
 /// CommandBundle of the simulation step: E22 once, the pressure solve
@@ -76,65 +94,94 @@ BundleCommand CommandBundle(const BundleModel& bundle, double desired_force_n, d
                             PressureWarmStart& warm_start);
 
 /// Turns a desired bundle force into MU pressures with the controller's model
-/// (E20, E22-E25). desired_force_n <= 0 (or NaN) vents every MU. The pressure
-/// solve is warm-started from `previous` when it had the same state n.
+/// (E20, E22-E25; X20-X23 for listed MUs). desired_force_n <= 0 (or NaN) vents every MU.
+/// The pressure solve is warm-started from `previous` when it had the same state n.
+BundleCommand CommandBundle(const BundleModel& bundle, double desired_force_n, double strain,
+                            const BundleCommand* previous = nullptr);
+/// The same for N = spec.units identical MUs of `controller_model`.
 BundleCommand CommandBundle(const Actuator& controller_model, const BundleSpec& spec, double desired_force_n,
                             double strain, const BundleCommand* previous = nullptr);
 
-/// CommandBundle with the recruitment state n (1..N) given instead of taken from E23
-/// (batch E24, orderly E25; SEMU ignores n and uses N). CommandBundle is this with
-/// n = RecruitmentState(...). Used for the one-sided limits at a transition.
+/// CommandBundle with the recruitment state n (1..N) given instead of taken from X20 (E23)
+/// (batch X21/E24, orderly X22/E25; SEMU ignores n and uses N). CommandBundle is this with
+/// n = StateForDemand(...). Used for the one-sided limits at a transition. Orderly's n-th
+/// MU gets F_des - sum_{i<n} F_max,i, which may be <= 0 for an n above X20's (it is vented
+/// then; CommandBundleInBand clamps it at the threshold instead).
+BundleCommand CommandBundleInState(const BundleModel& bundle, double desired_force_n, double strain, int active_units,
+                                   const BundleCommand* previous = nullptr);
 BundleCommand CommandBundleInState(const Actuator& controller_model, const BundleSpec& spec, double desired_force_n,
                                    double strain, int active_units, const BundleCommand* previous = nullptr);
 
 /// The commands on both sides of the recruitment transition k -> k+1 of batch or
-/// orderly recruitment, at the control signal F_des = k F_max (E22, E23), as exact
-/// one-sided limits of CommandBundle (docs/model.md section 9):
-/// - before (F_des -> k F_max from below, state k): batch k MUs at P_sys; orderly k-1 at
-///   P_sys and the k-th at P_sys (E24, E25 with F_c(P) = F_max).
-/// - after (F_des -> k F_max from above, state k+1): batch k+1 MUs at the P with
-///   (k+1) F_c(P) = k F_max; orderly k MUs at P_sys and the new one at the limit of
-///   F_c(P) = 0+, the controller model's threshold pressure P_th(eps).
+/// orderly recruitment, at the control signal F_des = C_k = sum_{i<=k} F_max,i (X20;
+/// k F_max for identical MUs, E22, E23), as exact one-sided limits of CommandBundle
+/// (docs/model.md sections 9, 16):
+/// - before (F_des -> C_k from below, state k): batch k MUs at P_sys; orderly k-1 at
+///   P_sys and the k-th at P_sys (X21, X22 with the controlled force at its F_max).
+/// - after (F_des -> C_k from above, state k+1): batch k+1 MUs at the P with
+///   sum_{i<=k+1} F_c,i(P) = C_k; orderly k MUs at P_sys and MU k+1 at the limit of
+///   F_c,k+1(P) = 0+, its controller model's threshold pressure P_th(eps).
 struct TransitionCommands {
   int from_state = 0;
   int to_state = 0;
-  double control_signal_n = 0.0;  ///< k F_max [N]
+  double control_signal_n = 0.0;  ///< C_k [N]
   BundleCommand before;
   BundleCommand after;
 };
 
-/// Limits at k -> k+1 (1 <= k < N) for batch or orderly; requires F_max = F_c(P_sys, eps) > 0
-/// (otherwise E23 gives n = N for every signal and there is no transition). Throws
-/// std::invalid_argument for SEMU, k out of range or F_max <= 0.
+/// Limits at k -> k+1 (1 <= k < N) for batch or orderly; requires every MU's
+/// F_max,i = F_c,i(P_sys, eps) > 0 (otherwise the signal C_k does not separate the states;
+/// for identical MUs E23 gives n = N for every signal and there is no transition). Throws
+/// std::invalid_argument for SEMU, k out of range or a capacity <= 0.
+TransitionCommands CommandsAtTransition(const BundleModel& bundle, double strain, int from_state);
 TransitionCommands CommandsAtTransition(const Actuator& controller_model, const BundleSpec& spec, double strain,
                                         int from_state);
 
-/// The per-sample part of the bundle force on the true actuator (E27, E28),
-/// hoisted out of the integrator: pressures are held over the sample.
-struct BundleForceTerms {
-  PressureTerms<double> controlled;
-  PressureTerms<double> supply;
-  double controlled_units = 0.0;
-  double supply_units = 0.0;
+/// The plant's side of a bundle: the true MUs (recruitment order) with each group's
+/// terms at P_sys computed once per run.
+struct BundleTruth {
+  BundleTruth() = default;
+  BundleTruth(const BundleUnits& true_units, double supply_pressure_pa);
+  BundleUnits units;
+  std::array<PressureTerms<double>, kMaxUnitsPerBundle> at_supply{};
 };
 
-BundleForceTerms MakeBundleForceTerms(const Actuator& actuator, const BundleCommand& command);
-/// The same with the actuator's terms at P_sys given (computed once per run):
-/// a MU at P_sys (orderly's n-1, or a saturated command) takes them as they are.
-BundleForceTerms MakeBundleForceTerms(const Actuator& actuator, const BundleCommand& command,
-                                      const PressureTerms<double>& at_supply);
+/// The per-sample part of the bundle force on the true actuators (E27, E28; X21-X23),
+/// hoisted out of the integrator: pressures are held over the sample. Per MU group, the
+/// MUs at the controlled pressure and at P_sys, and those connected to the supply (E6).
+struct BundleForceTerms {
+  struct Group {
+    PressureTerms<double> controlled;
+    PressureTerms<double> supply;
+    double controlled_units = 0.0;
+    double supply_units = 0.0;
+    double connected_units = 0.0;  ///< commanded pressure > 0 (E6)
+  };
+  std::array<Group, kMaxUnitsPerBundle> groups{};
+  int group_count = 0;
+};
 
-/// F_bundle = n_c F(P_act, eps) + n_s F(P_sys, eps)   (E27 batch/SEMU, E28 orderly)
-inline double BundleForce(const Actuator& actuator, const BundleForceTerms& terms, double strain) {
+/// Fills `terms` (only its first truth.units.group_count() groups) for `command`; a MU at
+/// P_sys (orderly's n-1, or a saturated command) takes the cached terms as they are.
+/// Writes in place: the simulation step calls it once per sample and bundle.
+void SetBundleForceTerms(const BundleTruth& truth, const BundleCommand& command, BundleForceTerms& terms);
+
+/// F_bundle = sum_g (n_c,g F_g(P_act, eps) + n_s,g F_g(P_sys, eps))   (E27 batch/SEMU, E28
+/// orderly; X21-X23). For one group: n_c F(P_act, eps) + n_s F(P_sys, eps).
+inline double BundleForce(const BundleUnits& truth, const BundleForceTerms& terms, double strain) {
   double force = 0.0;
-  if (terms.controlled_units > 0.0) force += terms.controlled_units * actuator.Force(terms.controlled, strain);
-  if (terms.supply_units > 0.0) force += terms.supply_units * actuator.Force(terms.supply, strain);
+  for (int g = 0; g < terms.group_count; ++g) {
+    const BundleForceTerms::Group& t = terms.groups[g];
+    const Actuator& actuator = truth.group(g).actuator;
+    if (t.controlled_units > 0.0) force += t.controlled_units * actuator.Force(t.controlled, strain);
+    if (t.supply_units > 0.0) force += t.supply_units * actuator.Force(t.supply, strain);
+  }
   return force;
 }
 
-/// Convenience: force of a commanded bundle on `actuator` at a strain.
-inline double BundleForce(const Actuator& actuator, const BundleCommand& command, double strain) {
-  return BundleForce(actuator, MakeBundleForceTerms(actuator, command), strain);
-}
+/// Convenience: force of a commanded bundle on its true MUs at a strain.
+double BundleForce(const BundleUnits& truth, const BundleCommand& command, double strain);
+/// Convenience for identical MUs of `actuator` (as many as the command uses).
+double BundleForce(const Actuator& actuator, const BundleCommand& command, double strain);
 
 }  // namespace famvr

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace famvr {
 
@@ -47,18 +49,36 @@ bool InDomain(double theta, double omega, double work_out, double energy_in, dou
 }
 }  // namespace
 
+OrderedBundle SimulationBundle(const SimulationConfig& config, BundleSide side) {
+  const BundleList& list = side == BundleSide::kPlus ? config.bundle_plus : config.bundle_minus;
+  return OrderBundle(list.listed() ? list.units : BundleUnits(config.truth, config.arm.units_per_bundle),
+                     config.controller_model, list.order, config.arm.P_sys_Pa);
+}
+
 ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
+    : ClosedLoopSimulation(config, SimulationBundle(config, BundleSide::kPlus),
+                           SimulationBundle(config, BundleSide::kMinus)) {}
+
+ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config, const OrderedBundle& plus,
+                                           const OrderedBundle& minus)
     : config_(config),
-      controller_(BuildControllerModel(config.truth, config.controller_model),
-                  BundleSpec{config.scheme, config.arm.units_per_bundle, config.arm.P_sys_Pa}),
-      truth_at_supply_(config.truth.AtPressure(config.arm.P_sys_Pa)),
+      controller_plus_(plus.model, BundleSpec{config.scheme, plus.model.units(), config.arm.P_sys_Pa}),
+      controller_minus_(minus.model, BundleSpec{config.scheme, minus.model.units(), config.arm.P_sys_Pa}),
+      truth_plus_(plus.truth, config.arm.P_sys_Pa),
+      truth_minus_(minus.truth, config.arm.P_sys_Pa),
       plant_(config.arm, config.truth.geometry().l0_m),
-      volume_(config.truth.geometry()),
+      volumes_plus_(plus.truth),
+      volumes_minus_(minus.truth),
       pid_(config.gains, config.Ts_s),
       p_sys_(config.arm.P_sys_Pa),
       total_steps_(SampleCount(config.trajectory, config.Ts_s)),
       switching_rule_plus_(config.switching),
       switching_rule_minus_(config.switching) {
+  if (plus.truth.units() != minus.truth.units()) {
+    throw std::invalid_argument("the + and - bundles must have the same number of MUs (" +
+                                std::to_string(plus.truth.units()) + " and " + std::to_string(minus.truth.units()) +
+                                ")");
+  }
   state_.theta_rad = config.trajectory.AngleRad(0.0);  // theta_start, at rest (docs/model.md section 10)
   state_.omega_rad_per_s = 0.0;
   initial_state_ = state_;
@@ -69,16 +89,16 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
 
 ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double t_s, const OdeState& y, double cos_theta) const {
   const BundleStrains strains = plant_.Strains(y.theta);
-  const double force_plus = BundleForce(config_.truth, terms_plus_, strains.plus);     // E27, E28
-  const double force_minus = BundleForce(config_.truth, terms_minus_, strains.minus);  // E27, E28
-  const double torque = plant_.ActuatorTorque(force_plus, force_minus);                // E2
+  const double force_plus = BundleForce(truth_plus_.units, terms_plus_, strains.plus);      // E27, E28
+  const double force_minus = BundleForce(truth_minus_.units, terms_minus_, strains.minus);  // E27, E28
+  const double torque = plant_.ActuatorTorque(force_plus, force_minus);                     // E2
   const double strain_rate_plus = plant_.StrainRatePlus(y.omega);
   OdeState dy;
   dy.theta = y.omega;
   dy.omega = plant_.AngularAccelerationFromCos(cos_theta, y.omega, torque);            // E1, E3
   dy.work_out = MechanicalPowerW(torque, plant_.rotational_damping_N_m_s(), y.omega);  // E9, E10
-  dy.energy_in = SupplyPowerW(volume_, p_sys_, connected_plus_, strains.plus, strain_rate_plus) +
-                 SupplyPowerW(volume_, p_sys_, connected_minus_, strains.minus, -strain_rate_plus);  // E6
+  dy.energy_in = BundleSupplyPowerW(volumes_plus_, p_sys_, terms_plus_, strains.plus, strain_rate_plus) +
+                 BundleSupplyPowerW(volumes_minus_, p_sys_, terms_minus_, strains.minus, -strain_rate_plus);  // E6
   dy.iae = std::abs(config_.trajectory.AngleRad(t_s) - y.theta);
   return dy;
 }
@@ -97,24 +117,22 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
   const BundleDemand demand = SplitBundleForce(total_force, plant_.Strains(state_.theta_rad));
   if (config_.switching.active()) {
     // The switching rule (X1-X4); with its defaults it is CommandBundle, taken below.
-    command_plus_ = switching_rule_plus_.Command(controller_.model, controller_.spec, demand.force_plus_n,
-                                                 demand.strains.plus, t_k, &command_plus_);
-    command_minus_ = switching_rule_minus_.Command(controller_.model, controller_.spec, demand.force_minus_n,
-                                                   demand.strains.minus, t_k, &command_minus_);
+    command_plus_ =
+        switching_rule_plus_.Command(controller_plus_, demand.force_plus_n, demand.strains.plus, t_k, &command_plus_);
+    command_minus_ = switching_rule_minus_.Command(controller_minus_, demand.force_minus_n, demand.strains.minus, t_k,
+                                                   &command_minus_);
   } else {
     // Pressure solves warm-started from each bundle's previous samples.
-    command_plus_ = CommandBundle(controller_, demand.force_plus_n, demand.strains.plus, warm_plus_);
-    command_minus_ = CommandBundle(controller_, demand.force_minus_n, demand.strains.minus, warm_minus_);
+    command_plus_ = CommandBundle(controller_plus_, demand.force_plus_n, demand.strains.plus, warm_plus_);
+    command_minus_ = CommandBundle(controller_minus_, demand.force_minus_n, demand.strains.minus, warm_minus_);
   }
   solves_ += (demand.force_plus_n > 0.0) + (demand.force_minus_n > 0.0);
   unreachable_ += !command_plus_.reachable || !command_minus_.reachable;
 
   // Sample-and-hold: the pressure-only factors of the true actuator's force are
   // computed once per sample, outside the RK4 stages.
-  terms_plus_ = MakeBundleForceTerms(config_.truth, command_plus_, truth_at_supply_);
-  terms_minus_ = MakeBundleForceTerms(config_.truth, command_minus_, truth_at_supply_);
-  connected_plus_ = command_plus_.ConnectedUnits();
-  connected_minus_ = command_minus_.ConnectedUnits();
+  SetBundleForceTerms(truth_plus_, command_plus_, terms_plus_);
+  SetBundleForceTerms(truth_minus_, command_minus_, terms_minus_);
   switching_.Observe(t_k, command_plus_.active_units, command_minus_.active_units);
 
   if (trace != nullptr) {
@@ -125,10 +143,10 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
     sample.theta_rad = state_.theta_rad;
     sample.omega_rad_per_s = state_.omega_rad_per_s;
     sample.F_tot_n = total_force;
-    sample.units = controller_.spec.units;
+    sample.units = controller_plus_.spec.units;
     sample.n_plus = command_plus_.active_units;
     sample.n_minus = command_minus_.active_units;
-    for (int i = 0; i < controller_.spec.units; ++i) {
+    for (int i = 0; i < sample.units; ++i) {
       sample.P_plus_pa[i] = command_plus_.UnitPressure(i);
       sample.P_minus_pa[i] = command_minus_.UnitPressure(i);
     }

@@ -31,7 +31,15 @@ struct SimulationConfig {
   double Ts_s = 1e-3;       ///< controller sample time
   int substeps = 1;         ///< RK4 steps per sample
   SwitchingRule switching;  ///< hysteresis and minimum dwell (X1-X4); defaults: E23 exactly
+  /// The MUs of each bundle (docs/model.md section 16, X20-X23); not listed: arm.units_per_bundle
+  /// identical MUs of `truth`. Every MU shares truth's l0 (the plant's strains, E4) and both
+  /// bundles have the same N (the constructor throws std::invalid_argument otherwise).
+  BundleList bundle_plus, bundle_minus;
 };
+
+/// The true MUs of one bundle of `config` and the controller's models of them, in
+/// recruitment order (listed or by size, docs/model.md section 16).
+OrderedBundle SimulationBundle(const SimulationConfig& config, BundleSide side);
 
 /// What the simulator reports of one sample t_k (the state at t_k and the
 /// command held until t_k + Ts).
@@ -42,7 +50,7 @@ struct TraceSample {
   double theta_rad = 0.0;
   double omega_rad_per_s = 0.0;
   double F_tot_n = 0.0;  ///< U_c + U_g (E19)
-  int units = 0;         ///< N
+  int units = 0;         ///< N (both bundles)
   int n_plus = 0;
   int n_minus = 0;
   std::array<double, kMaxUnitsPerBundle> P_plus_pa{};   ///< MU pressures of the + bundle (first `units`)
@@ -119,11 +127,13 @@ class ClosedLoopSimulation {
   /// RK4 stage shares with the gravity compensation of the same sample (E18).
   OdeState Derivative(double t_s, const OdeState& y, double cos_theta) const;
 
+  ClosedLoopSimulation(const SimulationConfig& config, const OrderedBundle& plus, const OrderedBundle& minus);
+
   SimulationConfig config_;
-  BundleModel controller_;                 ///< the controller's model F_c with its terms at P_sys (E22)
-  PressureTerms<double> truth_at_supply_;  ///< the true actuator's terms at P_sys (orderly's n-1 MUs)
+  BundleModel controller_plus_, controller_minus_;  ///< the controller's models F_c,i with their terms at P_sys (E22)
+  BundleTruth truth_plus_, truth_minus_;            ///< the true MUs with their terms at P_sys (orderly's n-1 MUs)
   ArmPlant plant_;
-  FamVolumeRate volume_;
+  BundleVolumes volumes_plus_, volumes_minus_;  ///< each MU group's dV/deps (E8)
   PidController pid_;
   double p_sys_;
   long total_steps_;
@@ -136,7 +146,6 @@ class ClosedLoopSimulation {
   PressureWarmStart warm_plus_, warm_minus_;  ///< each bundle's previous solved pressures
   BundleForceTerms terms_plus_, terms_minus_;
   BundleSwitching switching_rule_plus_, switching_rule_minus_;  // X1-X4 state per bundle
-  double connected_plus_ = 0.0, connected_minus_ = 0.0;
   SwitchingStats switching_;
   long unreachable_ = 0, solves_ = 0;
 };

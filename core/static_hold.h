@@ -15,7 +15,7 @@ struct StaticHoldShortfall {
   double theta_rad = 0.0;                 ///< first such angle along the trajectory
   BundleSide bundle = BundleSide::kPlus;  ///< the bundle that must pull there
   double required_force_n = 0.0;          ///< |U_g| (E18)
-  double available_force_n = 0.0;         ///< N F_true(P_sys, eps) of the pulling bundle
+  double available_force_n = 0.0;  ///< sum_i F_true,i(P_sys, eps) of the pulling bundle (N F for N identical MUs)
 };
 
 /// Checks the angles theta_start .. theta_end (a fine grid and both ends):

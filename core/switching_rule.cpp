@@ -18,37 +18,54 @@ int HysteresisState(double desired_force_n, double max_unit_force_n, int units, 
   return std::min(previous_state, static_cast<int>(std::clamp(ratio, 1.0, static_cast<double>(units))));
 }
 
-BundleCommand CommandBundleInBand(const Actuator& model, const BundleSpec& spec, double desired_force_n, double strain,
-                                  int active_units, const BundleCommand* previous) {
-  BundleCommand command = CommandBundleInState(model, spec, desired_force_n, strain, active_units, previous);
-  if (spec.scheme != RecruitmentScheme::kOrderly || command.active_units == 0) return command;
-  const double p_sys = spec.supply_pressure_pa;
-  if (!(desired_force_n - command.supply_units * model.MaxForce(p_sys, strain) > 0.0)) {
+int HysteresisState(const BundleModel& bundle, double desired_force_n, const UnitCapacities& capacities,
+                    int previous_state, double hysteresis) {
+  const int n_up = bundle.StateForDemand(desired_force_n, capacities);  // X1 (X20)
+  if (n_up >= previous_state) return n_up;                              // X3
+  // X2: the band (1 - h) F_max,i per MU.
+  return std::min(previous_state, bundle.StateForDemand(desired_force_n, capacities, 1.0 - hysteresis));
+}
+
+BundleCommand CommandBundleInBand(const BundleModel& bundle, double desired_force_n, double strain, int active_units,
+                                  const BundleCommand* previous) {
+  BundleCommand command = CommandBundleInState(bundle, desired_force_n, strain, active_units, previous);
+  if (bundle.spec.scheme != RecruitmentScheme::kOrderly || command.active_units == 0) return command;
+  const double p_sys = bundle.spec.supply_pressure_pa;
+  if (!(desired_force_n - bundle.CapacityOfFirst(command.supply_units, bundle.Capacities(strain)) > 0.0)) {
     // Inside the band the remainder is <= 0: clamp at 0, the model's P_th(eps) (section 12).
-    const double p_th = model.ThresholdPressure(strain, p_sys);
+    const double p_th = bundle.UnitModel(command.supply_units).ThresholdPressure(strain, p_sys);
     command.controlled_pressure_pa = std::isfinite(p_th) ? p_th : p_sys;
     command.reachable = true;
   }
   return command;
 }
 
-BundleCommand BundleSwitching::Command(const Actuator& model, const BundleSpec& spec, double desired_force_n,
-                                       double strain, double t_s, const BundleCommand* previous) {
+BundleCommand CommandBundleInBand(const Actuator& model, const BundleSpec& spec, double desired_force_n, double strain,
+                                  int active_units, const BundleCommand* previous) {
+  return CommandBundleInBand(BundleModel(model, spec), desired_force_n, strain, active_units, previous);
+}
+
+BundleCommand BundleSwitching::Command(const BundleModel& bundle, double desired_force_n, double strain, double t_s,
+                                       const BundleCommand* previous) {
   BundleCommand command;
-  if (!rule_.active() || spec.scheme == RecruitmentScheme::kSemu || !(desired_force_n > 0.0)) {
-    command = CommandBundle(model, spec, desired_force_n, strain, previous);  // E23 (vents at F_des <= 0)
+  if (!rule_.active() || bundle.spec.scheme == RecruitmentScheme::kSemu || !(desired_force_n > 0.0)) {
+    command = CommandBundle(bundle, desired_force_n, strain, previous);  // X20 / E23 (vents at F_des <= 0)
   } else {
-    const double p_sys = spec.supply_pressure_pa;
-    const double max_unit_force = model.MaxForce(p_sys, strain);  // E22
-    int n = HysteresisState(desired_force_n, max_unit_force, spec.units, state_, rule_.hysteresis);
+    const UnitCapacities capacities = bundle.Capacities(strain);  // E22
+    int n = HysteresisState(bundle, desired_force_n, capacities, state_, rule_.hysteresis);
     // X4: a down-switch waits until t_d has passed since the last change.
     if (started_ && n > 0 && n < state_ && t_s - last_change_s_ + kDwellSlackS < rule_.min_dwell_s) n = state_;
-    command = CommandBundleInBand(model, spec, desired_force_n, strain, n, previous);
+    command = CommandBundleInBand(bundle, desired_force_n, strain, n, previous);
   }
   if (started_ && command.active_units != state_) last_change_s_ = t_s;
   started_ = true;
   state_ = command.active_units;
   return command;
+}
+
+BundleCommand BundleSwitching::Command(const Actuator& model, const BundleSpec& spec, double desired_force_n,
+                                       double strain, double t_s, const BundleCommand* previous) {
+  return Command(BundleModel(model, spec), desired_force_n, strain, t_s, previous);
 }
 
 }  // namespace famvr

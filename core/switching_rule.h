@@ -25,12 +25,19 @@ struct SwitchingRule {
 ///   n      = n_up if n_up >= n_prev, else n_down                           (X3)
 /// F_max <= 0 gives n = N (E23). With h = 0 this is E23 for every n_prev.
 int HysteresisState(double desired_force_n, double max_unit_force_n, int units, int previous_state, double hysteresis);
+/// X1-X3 for a bundle of listed MUs (section 16): n_up = X20, n_down = X20 with every
+/// capacity scaled by (1 - h), capped at n_prev. For one group it is HysteresisState.
+int HysteresisState(const BundleModel& bundle, double desired_force_n, const UnitCapacities& capacities,
+                    int previous_state, double hysteresis);
 
 /// CommandBundleInState (E24, E25) for a state n that may lie above E23's (inside the
 /// hysteresis band or held by the dwell): orderly's n-th MU gets the remainder
 /// F_des - (n-1) F_max clamped at 0, i.e. the controller model's threshold pressure
 /// P_th(eps) (section 12); batch is E24 unchanged. For n = E23(F_des) this is
 /// CommandBundleInState exactly (the remainder is then positive).
+/// For listed MUs (section 16) the remainder is F_des - sum_{i<n} F_max,i and the threshold MU n's.
+BundleCommand CommandBundleInBand(const BundleModel& bundle, double desired_force_n, double strain, int active_units,
+                                  const BundleCommand* previous = nullptr);
 BundleCommand CommandBundleInBand(const Actuator& controller_model, const BundleSpec& spec, double desired_force_n,
                                   double strain, int active_units, const BundleCommand* previous = nullptr);
 
@@ -50,6 +57,9 @@ class BundleSwitching {
   ///   controller model's threshold pressure P_th(eps) (E25 with the clamp of section 12).
   /// The state at the first sample is the initial state, not a change (section 10), so the
   /// first down-switch is not postponed.
+  BundleCommand Command(const BundleModel& bundle, double desired_force_n, double strain, double t_s,
+                        const BundleCommand* previous);
+  /// The same for N = spec.units identical MUs of `controller_model`.
   BundleCommand Command(const Actuator& controller_model, const BundleSpec& spec, double desired_force_n, double strain,
                         double t_s, const BundleCommand* previous);
 

@@ -1,9 +1,22 @@
 #include "studies/io/json_path.h"
 
+#include <string>
+
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 
 namespace famvr {
+
+namespace {
+/// A segment that indexes an array ("bundle.units.1.count"): decimal digits only.
+bool IsIndex(const std::string& segment) {
+  if (segment.empty() || segment.size() > 9) return false;
+  for (char c : segment) {
+    if (c < '0' || c > '9') return false;
+  }
+  return true;
+}
+}  // namespace
 
 std::vector<std::string> SplitJsonPath(std::string_view path) {
   if (path.empty()) throw InputError("empty field path");
@@ -25,6 +38,12 @@ std::vector<std::string> SplitJsonPath(std::string_view path) {
 const nlohmann::json* FindJsonPath(const nlohmann::json& root, std::string_view path) {
   const nlohmann::json* node = &root;
   for (const std::string& segment : SplitJsonPath(path)) {
+    if (node->is_array() && IsIndex(segment)) {
+      const size_t index = std::stoul(segment);
+      if (index >= node->size()) return nullptr;
+      node = &(*node)[index];
+      continue;
+    }
     if (!node->is_object()) return nullptr;
     const auto it = node->find(segment);
     if (it == node->end()) return nullptr;
@@ -37,6 +56,16 @@ const nlohmann::json& GetJsonPath(const nlohmann::json& root, std::string_view p
   const nlohmann::json* node = &root;
   std::string walked;
   for (const std::string& segment : SplitJsonPath(path)) {
+    if (node->is_array() && IsIndex(segment)) {
+      const size_t index = std::stoul(segment);
+      walked += "." + segment;
+      if (index >= node->size()) {
+        throw InputError("field \"" + std::string(path) + "\": \"" + walked + "\" is missing (the array has " +
+                         std::to_string(node->size()) + " entries)");
+      }
+      node = &(*node)[index];
+      continue;
+    }
     if (!node->is_object()) {
       throw InputError("field \"" + std::string(path) + "\": \"" + walked + "\" is not an object (it is " +
                        JsonValueText(*node) + ")");
@@ -54,6 +83,21 @@ void SetJsonPath(nlohmann::json& root, std::string_view path, nlohmann::json val
   nlohmann::json* node = &root;
   std::string walked;
   for (size_t i = 0; i < segments.size(); ++i) {
+    if (node->is_array() && IsIndex(segments[i])) {  // an existing entry of an array (a listed MU)
+      const size_t index = std::stoul(segments[i]);
+      walked += (walked.empty() ? "" : ".") + segments[i];
+      if (index >= node->size()) {
+        throw InputError("field \"" + std::string(path) + "\": cannot set it, \"" + walked +
+                         "\" is missing (the array has " + std::to_string(node->size()) + " entries)");
+      }
+      nlohmann::json& entry = (*node)[index];
+      if (i + 1 == segments.size()) {
+        entry = std::move(value);
+        return;
+      }
+      node = &entry;
+      continue;
+    }
     if (node->is_null()) *node = nlohmann::json::object();
     if (!node->is_object()) {
       throw InputError("field \"" + std::string(path) + "\": cannot set it, \"" +

@@ -1,6 +1,8 @@
 #pragma once
 // Fields of a JSON study addressed by a dotted path ("trajectory.duration_s",
-// "controller.c_SF", "scheme"), as the sweep space names them (issue 6).
+// "controller.c_SF", "scheme"), as the sweep space names them (issue 6). A decimal segment
+// indexes an existing array entry ("bundle.units.0.count", "bundle.units.1.actuator.r0_m":
+// the listed MUs of docs/model.md section 16).
 
 #include <nlohmann/json.hpp>
 #include <string>

@@ -1,5 +1,6 @@
 #include "studies/io/study_file.h"
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -10,6 +11,7 @@
 #include "studies/io/arm_file.h"
 #include "studies/io/install_paths.h"
 #include "studies/io/json_fields.h"
+#include "studies/io/number_format.h"
 
 namespace famvr {
 
@@ -64,9 +66,24 @@ nlohmann::json ResolveReference(const nlohmann::json& value, const std::string& 
   return resolved;
 }
 
+/// The bundle fields of docs/model.md section 16 (a study gives "bundle" or one or both sides).
+constexpr std::array<const char*, 3> kBundleKeys = {"bundle", "bundle_plus", "bundle_minus"};
+
 void ResolveIn(nlohmann::json& object, const std::string& study_path, const std::string& prefix) {
   for (const char* key : {"actuator", "arm"}) {
     if (object.contains(key)) object[key] = ResolveReference(object[key], study_path, prefix + key);
+  }
+  // Each listed MU's "actuator" is a reference like the study's own.
+  for (const char* key : kBundleKeys) {
+    if (!object.contains(key) || !object[key].is_object() || !object[key].contains("units")) continue;
+    nlohmann::json& units = object[key]["units"];
+    if (!units.is_array()) continue;  // ParseSimulationConfig names the field
+    for (size_t i = 0; i < units.size(); ++i) {
+      if (units[i].is_object() && units[i].contains("actuator")) {
+        units[i]["actuator"] = ResolveReference(units[i]["actuator"], study_path,
+                                                prefix + key + ".units[" + std::to_string(i) + "].actuator");
+      }
+    }
   }
 }
 
@@ -88,12 +105,61 @@ std::pair<nlohmann::json, std::string> Inline(const FieldReader& top, std::strin
     top.Fail(key, "expected an object (references must be resolved first), got " + JsonValueText(value));
   }
   nlohmann::json data = value;
-  std::string where = top.file() + ": " + std::string(key);
+  std::string where = top.file() + ": " + top.FieldPath(key);
   if (data.contains("file")) {
     if (data["file"].is_string()) where += " (" + data["file"].get<std::string>() + ")";
     data.erase("file");
   }
   return {std::move(data), where};
+}
+
+/// A listed bundle (docs/model.md section 16): {"units": [{"actuator": ..., "count": c}, ...],
+/// "order": "listed" | "size"}. Every MU shares the study actuator's l0 (the plant's strains,
+/// E4); P_sys must lie in each MU's fit range.
+BundleList ParseBundle(const FieldReader& top, std::string_view key, double l0_m, double p_sys_pa) {
+  const FieldReader b = top.Object(key);
+  b.RejectUnknownKeys({"units", "order"});
+  BundleList list;
+  if (b.Has("order")) {
+    const std::string order = b.String("order");
+    const auto parsed = ParseRecruitmentOrder(order);
+    if (!parsed) b.Fail("order", "unknown order \"" + order + "\" (known: listed, size)");
+    list.order = *parsed;
+  }
+  const nlohmann::json& units = b.Get("units");
+  if (!units.is_array() || units.empty()) {
+    b.Fail("units",
+           "expected a non-empty array of {\"actuator\": ..., \"count\": ...} objects, got " + JsonValueText(units));
+  }
+  const std::string units_path = std::string(key) + ".units";
+  double first_l0 = 0.0;
+  for (size_t i = 0; i < units.size(); ++i) {
+    const FieldReader u(units[i], top.file(), units_path + "[" + std::to_string(i) + "]");
+    if (!units[i].is_object()) {
+      b.Fail("units", "entry " + std::to_string(i) + " is not an object: " + JsonValueText(units[i]));
+    }
+    u.RejectUnknownKeys({"actuator", "count"});
+    const int count = u.Integer("count", 1, kMaxUnitsPerBundle);
+    const auto [actuator_json, actuator_where] = Inline(u, "actuator");
+    const ActuatorData data = ParseActuatorJson(actuator_json, actuator_where);
+    const double l0 = data.actuator.geometry().l0_m;
+    if (i == 0) first_l0 = l0;
+    if (l0 != first_l0) {
+      u.Fail("actuator", "l0_m = " + FormatNumber(l0) + " m differs from " + units_path + "[0]'s l0_m = " +
+                             FormatNumber(first_l0) + " m: the MUs of a bundle share their length and strain");
+    }
+    if (l0 != l0_m) {
+      u.Fail("actuator", "l0_m = " + FormatNumber(l0) + " m differs from the study actuator's l0_m = " +
+                             FormatNumber(l0_m) + " m: both bundles and the arm's strains (E4) share l0");
+    }
+    if (list.units.units() + count > kMaxUnitsPerBundle) {
+      u.Fail("count", "the bundle would hold " + std::to_string(list.units.units() + count) + " MUs (at most " +
+                          std::to_string(kMaxUnitsPerBundle) + ")");
+    }
+    ValidateSupplyPressure(data, p_sys_pa, actuator_where + ": P_sys (arm field \"P_sys_Pa\")");
+    list.units.Add(data.actuator, count);
+  }
+  return list;
 }
 
 }  // namespace
@@ -161,12 +227,14 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
   const FieldReader top(resolved_run, where);
   for (const auto& item : resolved_run.items()) {
     bool known = false;
-    for (std::string_view k : {"name", "description", "actuator", "arm", "scheme", "controller", "trajectory"}) {
+    for (std::string_view k : {"name", "description", "actuator", "arm", "scheme", "controller", "trajectory", "bundle",
+                               "bundle_plus", "bundle_minus"}) {
       known = known || k == item.key();
     }
     for (std::string_view k : extra_top_level_keys) known = known || k == item.key();
     if (!known) {
-      std::string list = "name, description, actuator, arm, scheme, controller, trajectory";
+      std::string list =
+          "name, description, actuator, arm, scheme, controller, trajectory, bundle, bundle_plus, bundle_minus";
       for (std::string_view k : extra_top_level_keys) list += ", " + std::string(k);
       top.Fail(item.key(), "unknown field (known: " + list + ")");
     }
@@ -183,6 +251,28 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
   config.arm = arm.arm;
   config.gains = arm.gains;
   ValidateSupplyPressure(actuator, config.arm.P_sys_Pa, arm_where + ": field \"P_sys_Pa\"");
+
+  // Listed bundles (docs/model.md section 16): "bundle" for both, or either side alone.
+  if (top.Has("bundle") && (top.Has("bundle_plus") || top.Has("bundle_minus"))) {
+    top.Fail(top.Has("bundle_plus") ? "bundle_plus" : "bundle_minus",
+             "give either \"bundle\" (both bundles) or \"bundle_plus\" / \"bundle_minus\", not both");
+  }
+  const double l0 = config.truth.geometry().l0_m;
+  if (top.Has("bundle")) {
+    config.bundle_plus = ParseBundle(top, "bundle", l0, config.arm.P_sys_Pa);
+    config.bundle_minus = config.bundle_plus;
+  }
+  if (top.Has("bundle_plus")) config.bundle_plus = ParseBundle(top, "bundle_plus", l0, config.arm.P_sys_Pa);
+  if (top.Has("bundle_minus")) config.bundle_minus = ParseBundle(top, "bundle_minus", l0, config.arm.P_sys_Pa);
+  // N of the listed bundle(s); an unlisted side gets N MUs of the study actuator.
+  if (config.bundle_plus.listed() && config.bundle_minus.listed() &&
+      config.bundle_plus.units.units() != config.bundle_minus.units.units()) {
+    top.Fail("bundle_minus", "lists " + std::to_string(config.bundle_minus.units.units()) +
+                                 " MUs but bundle_plus lists " + std::to_string(config.bundle_plus.units.units()) +
+                                 ": both bundles have the same N");
+  }
+  if (config.bundle_plus.listed()) config.arm.units_per_bundle = config.bundle_plus.units.units();
+  if (config.bundle_minus.listed()) config.arm.units_per_bundle = config.bundle_minus.units.units();
 
   const std::string scheme = top.String("scheme");
   const auto parsed_scheme = ParseScheme(scheme);
