@@ -50,12 +50,12 @@ UnitCapacities BundleModel::Capacities(double strain) const {
   return capacities;
 }
 
-double BundleModel::CapacityOfFirst(int m, const UnitCapacities& capacities) const {
+double BundleModel::CapacityOfFirst(int m, const UnitCapacities& capacities, double scale) const {
   double total = 0.0;
   for (int g = 0; g < units.group_count(); ++g) {
     const int in_group = std::min(units.group(g).count, m - units.GroupStart(g));
     if (in_group <= 0) break;
-    total += in_group * capacities.max_unit_force_n[g];
+    total += in_group * scale * capacities.max_unit_force_n[g];
   }
   return total;
 }

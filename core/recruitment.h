@@ -73,7 +73,8 @@ struct BundleModel {
   UnitCapacities Capacities(double strain) const;
   /// sum_{i<m} F_max,i: the capacity of the first m MUs (X20, X22). For one group (m MUs of
   /// F_max) it is m F_max, one product.
-  double CapacityOfFirst(int m, const UnitCapacities& capacities) const;
+  /// With `scale` (1 - h of X2): sum_g (m_g scale) F_max,g, so one group gives (m scale) F_max.
+  double CapacityOfFirst(int m, const UnitCapacities& capacities, double scale = 1.0) const;
   /// X20 with every capacity scaled by `scale` (1; 1 - h for the hysteresis band X2): the
   /// smallest n with scale sum_{i<=n} F_max,i >= F_des, at least 1; N if none. Walks the
   /// groups; within a group of capacity f the MUs needed are ceil(remainder / f), so for one

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/bundle_units.h"
+
 #include "studies/io/numeric_field.h"
 
 namespace famvr::cli {
@@ -33,6 +35,17 @@ void ApplyPlainNumberChecks(CLI::App& app);
 /// The flags shared by the recruitment-map commands (control-map, transition-map,
 /// force-strain): --actuator (the true plant), --strain (when `strain` is not
 /// null), --psys-kPa, --units (min_units .. kMaxUnitsPerBundle) and --c-sf.
+/// --bundle FILE of the map commands (docs/model.md section 16).
+void AddBundleFileOption(CLI::App* cmd, std::string* bundle_file);
+
+/// The listed MUs of `--bundle FILE` for a map (none when `bundle_file` is empty); sets *units
+/// to the list's N. Throws InputError (naming --bundle) when no MU produces force at `strain`
+/// (NaN: not checked) up to P_sys, or the list has fewer than `min_units` MUs.
+BundleList LoadMapBundle(const std::string& bundle_file, double p_sys_pa, double strain, int min_units, int* units);
+
+/// What the map outputs record of the bundle: the file and its resolved contents.
+nlohmann::json MapBundleJson(const std::string& bundle_file);
+
 void AddBundleMapOptions(CLI::App* cmd, std::string* actuator_file, double* strain, double* psys_kPa, int* units,
                          int min_units, double* c_SF);
 

@@ -3,6 +3,7 @@
 // the eight controller-model scenarios, with the exact transition points.
 
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -18,14 +19,18 @@
 
 namespace famvr::cli {
 
-nlohmann::json RunControlMap(const ControlMapCliOptions& o) {
+nlohmann::json RunControlMap(const ControlMapCliOptions& cli) {
+  ControlMapCliOptions o = cli;
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
+  const BundleList bundle = LoadMapBundle(o.bundle_file, p_sys, o.strain, 1, &o.units);
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
-  ValidateStrainBelowFreeStrain(data, p_sys, o.strain, "--strain / --psys-kPa");
+  if (!bundle.listed()) ValidateStrainBelowFreeStrain(data, p_sys, o.strain, "--strain / --psys-kPa");
   ControlMapOptions options;
   options.strain = o.strain;
   options.units = o.units;
+  options.bundle = bundle;
+  if (bundle.listed()) o.actuator_file = o.bundle_file;  // the CSV column names the MUs' file
   options.supply_pressure_pa = p_sys;
   options.c_SF = o.c_SF;
   options.hysteresis = o.hysteresis;
@@ -71,6 +76,7 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& o) {
                           {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
                         {"curves", json_curves}};
   if (branches) out["inputs"]["hysteresis"] = o.hysteresis;
+  if (bundle.listed()) out["inputs"]["bundle"] = MapBundleJson(o.bundle_file);
   out["provenance"] =
       Provenance(out["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
   const std::string csv_path = WriteOutput(o.out_dir, "control_map.csv", csv.str());
@@ -85,6 +91,7 @@ void RegisterControlMapCommand(CLI::App& app) {
       "Figures 6-7: the plant's output force versus the control signal F_tot (0 to 1.05 x the controller\n"
       "model's full-bundle force) for batch and orderly bundles and the eight controller-model scenarios\n"
       "(docs/model.md sections 7, 9). Writes DIR/control_map.csv and DIR/control_map.json (transition points).");
+  AddBundleFileOption(cmd, &o->bundle_file);
   AddBundleMapOptions(cmd, &o->actuator_file, &o->strain, &o->psys_kPa, &o->units, 1, &o->c_SF);
   cmd->add_option("--points", o->points, "samples of F_tot per curve")
       ->check(CLI::Range(2, 1000000))

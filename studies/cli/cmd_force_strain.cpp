@@ -3,6 +3,7 @@
 // overlaps and dwells between consecutive states.
 
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -22,9 +23,11 @@ namespace {
 constexpr int kMaxForceStrainPoints = 10000;
 }  // namespace
 
-nlohmann::json RunForceStrain(const ForceStrainCliOptions& o) {
+nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli) {
+  ForceStrainCliOptions o = cli;
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
+  const BundleList bundle = LoadMapBundle(o.bundle_file, p_sys, std::numeric_limits<double>::quiet_NaN(), 2, &o.units);
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
   if (o.units < 2) throw InputError("--units " + std::to_string(o.units) + ": a bundle needs 2 or more MUs to recruit");
   if (o.strain_points > kMaxForceStrainPoints) {
@@ -37,6 +40,8 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& o) {
   }
   ForceStrainOptions options;
   options.units = o.units;
+  options.bundle = bundle;
+  if (bundle.listed()) o.actuator_file = o.bundle_file;  // the CSV column names the MUs' file
   options.supply_pressure_pa = p_sys;
   options.c_SF = o.c_SF;
   options.strain_points = o.strain_points;
@@ -99,6 +104,7 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& o) {
                           {"scenarios", scenarios},
                           {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
                         {"curves", json_curves}};
+  if (bundle.listed()) out["inputs"]["bundle"] = MapBundleJson(o.bundle_file);
   out["provenance"] =
       Provenance(out["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
   nlohmann::json printed = {
@@ -124,6 +130,7 @@ void RegisterForceStrainCommand(CLI::App& app) {
       "Figures 8-9: on a strain grid from 0 to eps_fit(P_sys), the output-force interval of each recruitment\n"
       "state and the gaps, overlaps and dwells between consecutive states, for batch and orderly bundles and\n"
       "the corrected, uncorrected, over_both and under_both controller models (docs/model.md section 9).");
+  AddBundleFileOption(cmd, &o->bundle_file);
   AddBundleMapOptions(cmd, &o->actuator_file, nullptr, &o->psys_kPa, &o->units, 2, &o->c_SF);
   cmd->add_option("--strain-points", o->strain_points, "strains from 0 to eps_fit(P_sys), both included")
       ->check(CLI::Range(2, 1000000000))

@@ -12,8 +12,8 @@
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
-#include "studies/io/study_file.h"
 #include "studies/io/provenance.h"
+#include "studies/io/study_file.h"
 #include "studies/sweep/simulation_sweep.h"
 
 namespace famvr::cli {

@@ -3,6 +3,7 @@
 // controller-model scenarios (docs/model.md sections 7 and 9), from exact one-sided limits.
 
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -19,16 +20,20 @@
 
 namespace famvr::cli {
 
-nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
+nlohmann::json RunTransitionMap(const TransitionMapCliOptions& cli) {
+  TransitionMapCliOptions o = cli;
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const double p_sys = o.psys_kPa * 1e3;
+  const BundleList bundle = LoadMapBundle(o.bundle_file, p_sys, o.strain, 2, &o.units);
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
-  ValidateStrainBelowFreeStrain(data, p_sys, o.strain, "--strain / --psys-kPa");
+  if (!bundle.listed()) ValidateStrainBelowFreeStrain(data, p_sys, o.strain, "--strain / --psys-kPa");
   if (o.units < 2) throw InputError("--units " + std::to_string(o.units) + ": a bundle needs 2 or more MUs to recruit");
   if (!(o.scale_max > o.scale_min)) throw InputError("--scale-max must exceed --scale-min");
   TransitionMapOptions options;
   options.strain = o.strain;
   options.units = o.units;
+  options.bundle = bundle;
+  if (bundle.listed()) o.actuator_file = o.bundle_file;  // the CSV column names the MUs' file
   options.supply_pressure_pa = p_sys;
   options.c_SF = o.c_SF;
   options.hysteresis = o.hysteresis;
@@ -90,6 +95,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
                         {"actuator", actuator},
                         {"rows", json_rows}};
   if (branches) out["hysteresis"] = o.hysteresis;
+  if (bundle.listed()) out["bundle"] = MapBundleJson(o.bundle_file);
   out["provenance"] = Provenance(
       {{"strain", o.strain}, {"psys_Pa", p_sys}, {"units", o.units}, {"c_SF", o.c_SF}, {"actuator", actuator}},
       {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
@@ -133,6 +139,7 @@ void RegisterTransitionMapCommand(CLI::App& app) {
       "Table 2: classify each recruitment transition (none, jump up/down, dwell; docs/model.md section 9) of batch\n"
       "and orderly bundles for the eight controller-model scenarios, from exact one-sided limits of the output\n"
       "force. Writes DIR/transition_map.json and DIR/transition_map.csv.");
+  AddBundleFileOption(cmd, &o->bundle_file);
   AddBundleMapOptions(cmd, &o->actuator_file, &o->strain, &o->psys_kPa, &o->units, 2, &o->c_SF);
   cmd->add_option("--hysteresis", o->hysteresis,
                   "hysteresis h (0 <= h < 1, docs/model.md X2): h > 0 adds the falling branch, transitions k+1 -> k "

@@ -38,6 +38,7 @@ nlohmann::json RunSensitivity(const SensitivityCliOptions& o);
 /// famvr control-map (Figures 6, 7): DIR/control_map.csv, DIR/control_map.json.
 struct ControlMapCliOptions {
   std::string actuator_file = DefaultActuatorFile();
+  std::string bundle_file;  ///< --bundle: listed MUs (docs/model.md section 16) instead of --actuator/--units
   double strain = 0.15;
   double psys_kPa = 600.0;
   int units = 3;
@@ -52,6 +53,7 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& o);
 /// famvr transition-map (Table 2): DIR/transition_map.json, .csv [, transition_map_model_error.csv].
 struct TransitionMapCliOptions {
   std::string actuator_file = DefaultActuatorFile();
+  std::string bundle_file;  ///< --bundle: listed MUs (docs/model.md section 16) instead of --actuator/--units
   double strain = 0.15;
   double psys_kPa = 600.0;
   int units = 3;
@@ -68,6 +70,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o);
 /// famvr force-strain (Figures 8, 9): DIR/force_strain_states.csv, force_strain_boundaries.csv, force_strain.json.
 struct ForceStrainCliOptions {
   std::string actuator_file = DefaultActuatorFile();
+  std::string bundle_file;  ///< --bundle: listed MUs (docs/model.md section 16) instead of --actuator/--units
   double psys_kPa = 600.0;
   int units = 3;
   double c_SF = 1.0;

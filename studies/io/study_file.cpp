@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -69,21 +70,24 @@ nlohmann::json ResolveReference(const nlohmann::json& value, const std::string& 
 /// The bundle fields of docs/model.md section 16 (a study gives "bundle" or one or both sides).
 constexpr std::array<const char*, 3> kBundleKeys = {"bundle", "bundle_plus", "bundle_minus"};
 
+/// Each listed MU's "actuator" of a bundle object is a reference like the study's own.
+void ResolveBundleUnits(nlohmann::json& bundle, const std::string& study_path, const std::string& prefix) {
+  if (!bundle.is_object() || !bundle.contains("units") || !bundle["units"].is_array()) return;  // named when parsed
+  nlohmann::json& units = bundle["units"];
+  for (size_t i = 0; i < units.size(); ++i) {
+    if (units[i].is_object() && units[i].contains("actuator")) {
+      units[i]["actuator"] =
+          ResolveReference(units[i]["actuator"], study_path, prefix + "units[" + std::to_string(i) + "].actuator");
+    }
+  }
+}
+
 void ResolveIn(nlohmann::json& object, const std::string& study_path, const std::string& prefix) {
   for (const char* key : {"actuator", "arm"}) {
     if (object.contains(key)) object[key] = ResolveReference(object[key], study_path, prefix + key);
   }
-  // Each listed MU's "actuator" is a reference like the study's own.
   for (const char* key : kBundleKeys) {
-    if (!object.contains(key) || !object[key].is_object() || !object[key].contains("units")) continue;
-    nlohmann::json& units = object[key]["units"];
-    if (!units.is_array()) continue;  // ParseSimulationConfig names the field
-    for (size_t i = 0; i < units.size(); ++i) {
-      if (units[i].is_object() && units[i].contains("actuator")) {
-        units[i]["actuator"] = ResolveReference(units[i]["actuator"], study_path,
-                                                prefix + key + ".units[" + std::to_string(i) + "].actuator");
-      }
-    }
+    if (object.contains(key)) ResolveBundleUnits(object[key], study_path, prefix + key + ".");
   }
 }
 
@@ -116,8 +120,7 @@ std::pair<nlohmann::json, std::string> Inline(const FieldReader& top, std::strin
 /// A listed bundle (docs/model.md section 16): {"units": [{"actuator": ..., "count": c}, ...],
 /// "order": "listed" | "size"}. Every MU shares the study actuator's l0 (the plant's strains,
 /// E4); P_sys must lie in each MU's fit range.
-BundleList ParseBundle(const FieldReader& top, std::string_view key, double l0_m, double p_sys_pa) {
-  const FieldReader b = top.Object(key);
+BundleList ParseBundleObject(const FieldReader& b, double l0_m, double p_sys_pa) {
   b.RejectUnknownKeys({"units", "order"});
   BundleList list;
   if (b.Has("order")) {
@@ -131,10 +134,10 @@ BundleList ParseBundle(const FieldReader& top, std::string_view key, double l0_m
     b.Fail("units",
            "expected a non-empty array of {\"actuator\": ..., \"count\": ...} objects, got " + JsonValueText(units));
   }
-  const std::string units_path = std::string(key) + ".units";
+  const std::string units_path = b.FieldPath("units");
   double first_l0 = 0.0;
   for (size_t i = 0; i < units.size(); ++i) {
-    const FieldReader u(units[i], top.file(), units_path + "[" + std::to_string(i) + "]");
+    const FieldReader u(units[i], b.file(), units_path + "[" + std::to_string(i) + "]");
     if (!units[i].is_object()) {
       b.Fail("units", "entry " + std::to_string(i) + " is not an object: " + JsonValueText(units[i]));
     }
@@ -148,7 +151,7 @@ BundleList ParseBundle(const FieldReader& top, std::string_view key, double l0_m
       u.Fail("actuator", "l0_m = " + FormatNumber(l0) + " m differs from " + units_path + "[0]'s l0_m = " +
                              FormatNumber(first_l0) + " m: the MUs of a bundle share their length and strain");
     }
-    if (l0 != l0_m) {
+    if (std::isfinite(l0_m) && l0 != l0_m) {
       u.Fail("actuator", "l0_m = " + FormatNumber(l0) + " m differs from the study actuator's l0_m = " +
                              FormatNumber(l0_m) + " m: both bundles and the arm's strains (E4) share l0");
     }
@@ -162,7 +165,21 @@ BundleList ParseBundle(const FieldReader& top, std::string_view key, double l0_m
   return list;
 }
 
+BundleList ParseBundle(const FieldReader& top, std::string_view key, double l0_m, double p_sys_pa) {
+  return ParseBundleObject(top.Object(key), l0_m, p_sys_pa);
+}
+
 }  // namespace
+
+BundleList LoadBundleFile(const std::string& path, double p_sys_pa) {
+  nlohmann::json bundle = ReadJsonFile(path);
+  if (!bundle.is_object()) {
+    throw InputError(path + ": expected a JSON object {\"units\": [...], \"order\": ...}, got " +
+                     JsonValueText(bundle));
+  }
+  ResolveBundleUnits(bundle, path, "");
+  return ParseBundleObject(FieldReader(bundle, path), std::numeric_limits<double>::quiet_NaN(), p_sys_pa);
+}
 
 nlohmann::json DeepMerge(nlohmann::json base, const nlohmann::json& overrides) {
   if (!base.is_object() || !overrides.is_object()) return overrides;

@@ -31,6 +31,13 @@ nlohmann::json DeepMerge(nlohmann::json base, const nlohmann::json& overrides);
 /// file and field for a missing or invalid file.
 nlohmann::json ResolveStudyReferences(const nlohmann::json& study, const std::string& study_path);
 
+/// A bundle file for the maps (`--bundle FILE`, docs/model.md section 16): the object of a
+/// study's "bundle" field, {"units": [{"actuator": ..., "count": c}, ...], "order": "listed" |
+/// "size"}, actuator references relative to the file. Validated as the study field is (every
+/// MU the same l0, a non-empty list, count >= 1, at most kMaxUnitsPerBundle MUs, P_sys in
+/// each MU's fit range); throws InputError naming the file and field.
+BundleList LoadBundleFile(const std::string& path, double p_sys_pa);
+
 struct StudyRun {
   std::string name;
   nlohmann::json spec;  ///< the base deep-merged with the run's overrides (no "runs")
@@ -41,6 +48,9 @@ struct StudyRun {
 /// stem. Run names must be unique and usable as file names ([A-Za-z0-9_.-]).
 std::vector<StudyRun> ExpandRuns(const nlohmann::json& resolved_study, const std::string& study_path);
 
+/// A run may list the MUs of its bundles ("bundle" for both, or "bundle_plus" /
+/// "bundle_minus", docs/model.md section 16): every MU shares the study actuator's l0, and a
+/// listed bundle's MU count is N for both bundles (arm.units_per_bundle is replaced).
 /// Validates a resolved run and builds its configuration; every message names
 /// `where` (e.g. "studies/fig10.json run batch_csf") and the dotted field.
 /// Unknown keys are errors, except `extra_top_level_keys` (a sweep's "space").

@@ -21,13 +21,14 @@ struct ControlMapOptions {
   int points = 2001;           ///< samples of F_tot, evenly spaced, both ends included
   double range_factor = 1.05;  ///< F_tot from 0 to range_factor x the controller model's N F_max
   double relative_tolerance = 1e-6;
+  BundleList bundle;  ///< listed MUs (docs/model.md section 16); when listed, `units` and the actuator are not used
 };
 
 struct ControlMapCurve {
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
   MapBranch branch = MapBranch::kRising;  ///< rising: E23; falling: X2 with the options' h
   ModelScenario scenario = ModelScenario::kCorrected;
-  double controller_full_bundle_force_n = 0.0;  ///< N F_c(P_sys, eps)
+  double controller_full_bundle_force_n = 0.0;  ///< sum_i F_c,i(P_sys, eps) (N F_c for identical MUs)
   std::vector<double> control_signal_n;         ///< F_tot
   std::vector<double> output_force_n;           ///< plant force for the commanded pressures
   std::vector<int> state;                       ///< recruitment state n (E23 rising, X2 falling)

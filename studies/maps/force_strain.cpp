@@ -9,15 +9,20 @@ namespace famvr {
 
 ForceStrainPoint ForceStrainAt(const Actuator& truth, const Actuator& model, const BundleSpec& spec, double strain,
                                double relative_tolerance) {
-  const TransitionAnalysis a = AnalyzeTransitions(truth, model, spec, strain, relative_tolerance);
+  return ForceStrainAt(BundleUnits(truth, spec.units), BundleModel(model, spec), strain, relative_tolerance);
+}
+
+ForceStrainPoint ForceStrainAt(const BundleUnits& truth, const BundleModel& model, double strain,
+                               double relative_tolerance) {
+  const TransitionAnalysis a = AnalyzeTransitions(truth, model, strain, relative_tolerance);
   ForceStrainPoint point;
   point.strain = strain;
-  const int n_units = spec.units;
+  const int n_units = model.spec.units;
   point.states.resize(n_units);
   for (int n = 1; n <= n_units; ++n) {
     StateForceInterval& s = point.states[n - 1];
     s.state = n;
-    s.highest_force_n = n * a.true_unit_force_n;  // state n ends with its MUs at P_sys
+    s.highest_force_n = a.state_end_force_n[n - 1];  // state n ends with its MUs at P_sys
   }
   if (a.transitions.empty()) {  // F_max <= 0: only state N, every MU at P_sys
     StateForceInterval& last = point.states.back();
@@ -46,18 +51,23 @@ ForceStrainPoint ForceStrainAt(const Actuator& truth, const Actuator& model, con
 
 std::vector<ForceStrainCurve> ComputeForceStrainSpace(const Actuator& truth, const ForceStrainOptions& o) {
   if (o.strain_points < 2) throw std::invalid_argument("force-strain: need strain_points >= 2");
-  const double strain_max = truth.FreeStrain(o.supply_pressure_pa);
+  const BundleUnits units = o.bundle.listed() ? o.bundle.units : BundleUnits(truth, o.units);
+  double strain_max = units.group(0).actuator.FreeStrain(o.supply_pressure_pa);
+  for (int g = 1; g < units.group_count(); ++g) {
+    strain_max = std::max(strain_max, units.group(g).actuator.FreeStrain(o.supply_pressure_pa));
+  }
   std::vector<ForceStrainCurve> curves;
   for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
-    const BundleSpec spec{scheme, o.units, o.supply_pressure_pa};
     for (ModelScenario scenario : o.scenarios) {
-      const Actuator model = BuildControllerModel(truth, SpecForScenario(scenario, o.c_SF));
+      const OrderedBundle b =
+          MapBundle(truth, o.units, o.bundle, SpecForScenario(scenario, o.c_SF), o.supply_pressure_pa);
+      const BundleModel model(b.model, BundleSpec{scheme, b.model.units(), o.supply_pressure_pa});
       ForceStrainCurve curve;
       curve.scheme = scheme;
       curve.scenario = scenario;
       for (int i = 0; i < o.strain_points; ++i) {
         const double strain = strain_max * i / (o.strain_points - 1);
-        ForceStrainPoint point = ForceStrainAt(truth, model, spec, strain, o.relative_tolerance);
+        ForceStrainPoint point = ForceStrainAt(b.truth, model, strain, o.relative_tolerance);
         for (const StateBoundary& b : point.boundaries) {
           curve.max_gap_n = std::max(curve.max_gap_n, b.gap_n);
           curve.max_overlap_n = std::max(curve.max_overlap_n, b.overlap_n);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/actuator.h"
+#include "core/bundle_units.h"
 #include "core/controller_model.h"
 #include "core/recruitment.h"
 
@@ -19,6 +20,9 @@ struct ForceStrainOptions {
   double c_SF = 1.0;
   int strain_points = 61;  ///< eps from 0 to eps_fit(P_sys) of the plant, both included
   double relative_tolerance = 1e-6;
+  /// Listed MUs (docs/model.md section 16); when listed, `units` and the actuator are not used and
+  /// the strain grid ends at the largest eps_fit(P_sys) of the MUs.
+  BundleList bundle;
   std::vector<ModelScenario> scenarios = {ModelScenario::kCorrected, ModelScenario::kUncorrected,
                                           ModelScenario::kOverBoth, ModelScenario::kUnderBoth};
 };
@@ -60,6 +64,9 @@ std::vector<ForceStrainCurve> ComputeForceStrainSpace(const Actuator& truth, con
 
 /// One strain of one scheme and controller model.
 ForceStrainPoint ForceStrainAt(const Actuator& truth, const Actuator& model, const BundleSpec& spec, double strain,
+                               double relative_tolerance);
+/// The same for listed MUs: state n ends at sum_{i<=n} F_i(P_sys, eps).
+ForceStrainPoint ForceStrainAt(const BundleUnits& truth, const BundleModel& model, double strain,
                                double relative_tolerance);
 
 }  // namespace famvr

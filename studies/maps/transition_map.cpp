@@ -117,35 +117,84 @@ double OutputForce(const Actuator& truth, const Actuator& model, const BundleSpe
   return BundleForce(truth, CommandBundle(model, spec, control_signal_n, strain), strain);
 }
 
+double OutputForce(const BundleUnits& truth, const BundleModel& model, double control_signal_n, double strain) {
+  return BundleForce(truth, CommandBundle(model, control_signal_n, strain), strain);
+}
+
+OrderedBundle MapBundle(const Actuator& truth, int units, const BundleList& bundle, const ControllerModelSpec& spec,
+                        double supply_pressure_pa) {
+  return OrderBundle(bundle.listed() ? bundle.units : BundleUnits(truth, units), spec, bundle.order,
+                     supply_pressure_pa);
+}
+
+namespace {
+/// The plant's capacities F_i(P_sys, eps) per group (the same arithmetic as the controller's).
+UnitCapacities TrueCapacities(const BundleUnits& truth, double p_sys, double strain) {
+  UnitCapacities c;
+  for (int g = 0; g < truth.group_count(); ++g) c.max_unit_force_n[g] = truth.group(g).actuator.MaxForce(p_sys, strain);
+  return c;
+}
+
+/// The lowest true threshold pressure P_th(eps) among MUs [first, last] (E26).
+double LowestTrueThreshold(const BundleUnits& truth, int first, int last, double strain, double p_sys) {
+  double p = std::numeric_limits<double>::infinity();
+  for (int g = truth.GroupOfUnit(first); g <= truth.GroupOfUnit(last); ++g) {
+    p = std::min(p, truth.group(g).actuator.ThresholdPressure(strain, p_sys));
+  }
+  return p;
+}
+
+/// sum over MUs [0, n) of F_c,i(P, eps) (one group: n F_c(P)).
+double ModelForceOfFirst(const BundleModel& model, int n, double pressure_pa, double strain) {
+  double total = 0.0;
+  for (int g = 0; g < model.units.group_count(); ++g) {
+    const int in_group = std::min(model.units.group(g).count, n - model.units.GroupStart(g));
+    if (in_group <= 0) break;
+    total += in_group * model.units.group(g).actuator.Force(pressure_pa, strain);
+  }
+  return total;
+}
+}  // namespace
+
 TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& model, const BundleSpec& spec,
                                       double strain, double relative_tolerance) {
+  return AnalyzeTransitions(BundleUnits(truth, spec.units), BundleModel(model, spec), strain, relative_tolerance);
+}
+
+TransitionAnalysis AnalyzeTransitions(const BundleUnits& truth, const BundleModel& model, double strain,
+                                      double relative_tolerance) {
+  const BundleSpec& spec = model.spec;
   if (spec.scheme == RecruitmentScheme::kSemu) throw std::invalid_argument("SEMU has no recruitment transitions");
+  if (truth.units() != spec.units) throw std::invalid_argument("the plant and the controller list different MUs");
   const double p_sys = spec.supply_pressure_pa;
+  const UnitCapacities capacities = model.Capacities(strain);  // E22
+  const BundleModel plant(truth, spec);                        // for the plant's sums of F(P_sys)
+  const UnitCapacities true_capacities = TrueCapacities(truth, p_sys, strain);
   TransitionAnalysis a;
   a.scheme = spec.scheme;
   a.strain = strain;
-  a.controller_unit_force_n = model.MaxForce(p_sys, strain);  // E22
-  a.true_unit_force_n = truth.MaxForce(p_sys, strain);
-  a.full_bundle_force_n = spec.units * a.true_unit_force_n;
-  const double scale = std::max(a.full_bundle_force_n, spec.units * a.controller_unit_force_n);
+  a.controller_unit_force_n = capacities.max_unit_force_n[0];
+  a.true_unit_force_n = true_capacities.max_unit_force_n[0];
+  a.full_bundle_force_n = plant.CapacityOfFirst(spec.units, true_capacities);
+  for (int n = 1; n <= spec.units; ++n) a.state_end_force_n.push_back(plant.CapacityOfFirst(n, true_capacities));
+  const double scale = std::max(a.full_bundle_force_n, model.CapacityOfFirst(spec.units, capacities));
   const double tolerance = relative_tolerance * (scale > 0.0 ? scale : 1.0);
 
-  if (!(a.controller_unit_force_n > 0.0)) {
-    // E23: n = N for every signal, every MU at P_sys: the output is N F(P_sys) for any F_tot > 0.
+  bool every_capacity_positive = true;
+  for (int g = 0; g < model.units.group_count(); ++g) {
+    every_capacity_positive = every_capacity_positive && capacities.max_unit_force_n[g] > 0.0;
+  }
+  if (!every_capacity_positive) {
+    // Identical MUs, E23: n = N for every signal, every MU at P_sys: the output is the full bundle.
     a.onset_force_n = a.full_bundle_force_n;
     a.effect = JoinEffects({});
     return a;
   }
-  // State 1 as F_tot -> 0+: one MU at the controller model's threshold pressure.
-  a.onset_force_n = truth.Force(model.ThresholdPressure(strain, p_sys), strain);
-
-  // The plant's threshold pressure: below it a commanded MU adds no force (E26).
-  const double true_threshold = truth.ThresholdPressure(strain, p_sys);
-  const double model_force_at_true_threshold =
-      std::isfinite(true_threshold) ? model.Force(true_threshold, strain) : std::numeric_limits<double>::infinity();
+  // State 1 as F_tot -> 0+: MU 1 at its controller model's threshold pressure.
+  a.onset_force_n = truth.UnitActuator(0).Force(model.UnitModel(0).ThresholdPressure(strain, p_sys), strain);
 
   for (int k = 1; k < spec.units; ++k) {
-    const TransitionCommands limits = CommandsAtTransition(model, spec, strain, k);
+    const TransitionCommands limits = CommandsAtTransition(model, strain, k);
     Transition t;
     t.from_state = limits.from_state;
     t.to_state = limits.to_state;
@@ -155,13 +204,18 @@ TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& mod
     t.jump_n = t.force_after_n - t.force_before_n;
     t.pressure_after_pa = limits.after.controlled_pressure_pa;
     // Dwell: in state k+1 the controlled pressure rises with F_tot from pressure_after; the
-    // output is constant until it reaches the plant's threshold, i.e. until
-    // F_tot = n_c F_c(P_th) + n_s F_max (capped at the end of the state, (k+1) F_max).
-    const double state_end = (k + 1) * a.controller_unit_force_n;
-    const double dwell_end = std::isfinite(model_force_at_true_threshold)
-                                 ? limits.after.controlled_units * model_force_at_true_threshold +
-                                       limits.after.supply_units * a.controller_unit_force_n
-                                 : state_end;
+    // output is constant until it reaches the plant's threshold of the controlled MUs (batch:
+    // the lowest of MUs 1..k+1; orderly: MU k+1's), i.e. until F_tot = the controller's force
+    // of the controlled MUs there plus the capacity of the MUs at P_sys (capped at the end
+    // of the state, C_{k+1}).
+    const double state_end = model.CapacityOfFirst(k + 1, capacities);
+    const bool batch = spec.scheme == RecruitmentScheme::kBatch;
+    const double true_threshold = LowestTrueThreshold(truth, batch ? 0 : k, k, strain, p_sys);
+    double dwell_end = state_end;
+    if (std::isfinite(true_threshold)) {
+      dwell_end = batch ? ModelForceOfFirst(model, k + 1, true_threshold, strain)
+                        : 1 * model.UnitModel(k).Force(true_threshold, strain) + model.CapacityOfFirst(k, capacities);
+    }
     const double width = std::min(dwell_end, state_end) - t.control_signal_n;
     ClassifyTransition(t, width, tolerance);
     a.transitions.push_back(t);
@@ -172,43 +226,59 @@ TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& mod
 
 TransitionAnalysis AnalyzeFallingTransitions(const Actuator& truth, const Actuator& model, const BundleSpec& spec,
                                              double strain, double hysteresis, double relative_tolerance) {
+  return AnalyzeFallingTransitions(BundleUnits(truth, spec.units), BundleModel(model, spec), strain, hysteresis,
+                                   relative_tolerance);
+}
+
+TransitionAnalysis AnalyzeFallingTransitions(const BundleUnits& truth, const BundleModel& model, double strain,
+                                             double hysteresis, double relative_tolerance) {
   if (!(hysteresis >= 0.0 && hysteresis < 1.0)) throw std::invalid_argument("hysteresis must be in [0, 1)");
   // The rising analysis gives the scales, the onset and F_max <= 0 (no transition on either branch).
-  TransitionAnalysis a = AnalyzeTransitions(truth, model, spec, strain, relative_tolerance);
+  TransitionAnalysis a = AnalyzeTransitions(truth, model, strain, relative_tolerance);
   a.branch = MapBranch::kFalling;
   a.hysteresis = hysteresis;
   a.transitions.clear();
-  if (!(a.controller_unit_force_n > 0.0)) {
+  const BundleSpec& spec = model.spec;
+  const double p_sys = spec.supply_pressure_pa;
+  const UnitCapacities capacities = model.Capacities(strain);
+  bool every_capacity_positive = true;
+  for (int g = 0; g < model.units.group_count(); ++g) {
+    every_capacity_positive = every_capacity_positive && capacities.max_unit_force_n[g] > 0.0;
+  }
+  if (!every_capacity_positive) {
     CombineTransitions(a);
     return a;
   }
-  const double p_sys = spec.supply_pressure_pa;
-  const double f_max = a.controller_unit_force_n;
-  const double scale = std::max(a.full_bundle_force_n, spec.units * f_max);
+  const double scale = std::max(a.full_bundle_force_n, model.CapacityOfFirst(spec.units, capacities));
   const double tolerance = relative_tolerance * (scale > 0.0 ? scale : 1.0);
-  const double true_threshold = truth.ThresholdPressure(strain, p_sys);
-  // The controller force per MU below which a controlled MU adds no plant force (E26).
-  const double flat_force =
-      std::isfinite(true_threshold) ? model.Force(true_threshold, strain) : std::numeric_limits<double>::infinity();
+  const double band = 1.0 - hysteresis;
   for (int k = spec.units - 1; k >= 1; --k) {
     Transition t;
     t.from_state = k + 1;
     t.to_state = k;
-    t.control_signal_n = k * (1.0 - hysteresis) * f_max;  // X2
-    const BundleCommand before = CommandBundleInBand(model, spec, t.control_signal_n, strain, k + 1);
-    const BundleCommand after = CommandBundleInBand(model, spec, t.control_signal_n, strain, k);
+    t.control_signal_n = model.CapacityOfFirst(k, capacities, band);  // X2: k (1 - h) F_max
+    const BundleCommand before = CommandBundleInBand(model, t.control_signal_n, strain, k + 1);
+    const BundleCommand after = CommandBundleInBand(model, t.control_signal_n, strain, k);
     t.force_before_n = BundleForce(truth, before, strain);
     t.force_after_n = BundleForce(truth, after, strain);
     t.jump_n = t.force_after_n - t.force_before_n;
     t.pressure_after_pa = after.controlled_pressure_pa;
-    // State k holds on [(k-1)(1-h) F_max, k (1-h) F_max) (down to 0 for k = 1); its output is
-    // constant right below the transition when the controlled MU(s) get at most flat_force there
-    // (batch: F / k; orderly: the remainder F - (k-1) F_max, clamped at 0), and then down to the
-    // state's lower end, as the demand per controlled MU only falls.
-    const double per_unit =
-        spec.scheme == RecruitmentScheme::kBatch ? t.control_signal_n / k : t.control_signal_n - (k - 1) * f_max;
-    const bool flat = per_unit <= std::max(flat_force, 0.0);
-    const double lower_end = (k - 1) * (1.0 - hysteresis) * f_max;
+    // State k holds on [(1-h) C_{k-1}, (1-h) C_k) (down to 0 for k = 1); its output is
+    // constant right below the transition when the controlled MU(s) get at most the
+    // controller's force at their true threshold there (batch: the k MUs' sum at the lowest
+    // threshold; orderly: the remainder F - C_{k-1}, clamped at 0, against MU k's), and then
+    // down to the state's lower end, as the demand on the controlled MUs only falls.
+    bool flat = false;
+    if (spec.scheme == RecruitmentScheme::kBatch) {
+      const double p_th = LowestTrueThreshold(truth, 0, k - 1, strain, p_sys);
+      flat = !std::isfinite(p_th) || t.control_signal_n <= std::max(ModelForceOfFirst(model, k, p_th, strain), 0.0);
+    } else {
+      const double p_th = truth.UnitActuator(k - 1).ThresholdPressure(strain, p_sys);
+      const double flat_force =
+          std::isfinite(p_th) ? model.UnitModel(k - 1).Force(p_th, strain) : std::numeric_limits<double>::infinity();
+      flat = t.control_signal_n - model.CapacityOfFirst(k - 1, capacities) <= std::max(flat_force, 0.0);
+    }
+    const double lower_end = model.CapacityOfFirst(k - 1, capacities, band);
     ClassifyTransition(t, flat ? t.control_signal_n - lower_end : 0.0, tolerance);
     a.transitions.push_back(t);
   }
@@ -218,27 +288,29 @@ TransitionAnalysis AnalyzeFallingTransitions(const Actuator& truth, const Actuat
 
 double FallingOutputForce(const Actuator& truth, const Actuator& model, const BundleSpec& spec, double control_signal_n,
                           double strain, double hysteresis, int* state) {
-  const double f_max = model.MaxForce(spec.supply_pressure_pa, strain);
+  return FallingOutputForce(BundleUnits(truth, spec.units), BundleModel(model, spec), control_signal_n, strain,
+                            hysteresis, state);
+}
+
+double FallingOutputForce(const BundleUnits& truth, const BundleModel& model, double control_signal_n, double strain,
+                          double hysteresis, int* state) {
   int n = 0;
-  if (control_signal_n > 0.0) {
-    n = f_max > 0.0 ? static_cast<int>(std::clamp(std::ceil(control_signal_n / ((1.0 - hysteresis) * f_max)), 1.0,
-                                                  static_cast<double>(spec.units)))
-                    : spec.units;  // X2, E23
-  }
-  if (state != nullptr) *state = n;
-  return BundleForce(truth, CommandBundleInBand(model, spec, control_signal_n, strain, n), strain);
+  if (control_signal_n > 0.0) n = model.StateForDemand(control_signal_n, model.Capacities(strain), 1.0 - hysteresis);
+  if (state != nullptr) *state = n;  // X2, E23
+  return BundleForce(truth, CommandBundleInBand(model, control_signal_n, strain, n), strain);
 }
 
 std::vector<TransitionMapRow> ComputeTransitionMap(const Actuator& truth, const TransitionMapOptions& o) {
   std::vector<TransitionMapRow> rows;
   for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
-    const BundleSpec spec{scheme, o.units, o.supply_pressure_pa};
     for (ModelScenario scenario : kAllScenarios) {
-      const Actuator model = BuildControllerModel(truth, SpecForScenario(scenario, o.c_SF));
-      rows.push_back({scheme, scenario, AnalyzeTransitions(truth, model, spec, o.strain, o.relative_tolerance)});
+      const OrderedBundle b =
+          MapBundle(truth, o.units, o.bundle, SpecForScenario(scenario, o.c_SF), o.supply_pressure_pa);
+      const BundleModel model(b.model, BundleSpec{scheme, b.model.units(), o.supply_pressure_pa});
+      rows.push_back({scheme, scenario, AnalyzeTransitions(b.truth, model, o.strain, o.relative_tolerance)});
       if (o.hysteresis > 0.0) {
         rows.push_back({scheme, scenario,
-                        AnalyzeFallingTransitions(truth, model, spec, o.strain, o.hysteresis, o.relative_tolerance)});
+                        AnalyzeFallingTransitions(b.truth, model, o.strain, o.hysteresis, o.relative_tolerance)});
       }
     }
   }
@@ -252,13 +324,14 @@ std::vector<ModelErrorPoint> ComputeModelErrorGrid(const Actuator& truth, const 
   }
   std::vector<ModelErrorPoint> points;
   for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
-    const BundleSpec spec{scheme, o.units, o.supply_pressure_pa};
     for (int i = 0; i < points_per_axis; ++i) {
       const double s_eps = scale_min + (scale_max - scale_min) * i / (points_per_axis - 1);
       for (int j = 0; j < points_per_axis; ++j) {
         const double s_F = scale_min + (scale_max - scale_min) * j / (points_per_axis - 1);
-        const Actuator model = BuildControllerModel(truth, ControllerModelSpec{false, s_F, s_eps, o.c_SF});
-        points.push_back({scheme, s_eps, s_F, AnalyzeTransitions(truth, model, spec, o.strain, o.relative_tolerance)});
+        const OrderedBundle b =
+            MapBundle(truth, o.units, o.bundle, ControllerModelSpec{false, s_F, s_eps, o.c_SF}, o.supply_pressure_pa);
+        const BundleModel model(b.model, BundleSpec{scheme, b.model.units(), o.supply_pressure_pa});
+        points.push_back({scheme, s_eps, s_F, AnalyzeTransitions(b.truth, model, o.strain, o.relative_tolerance)});
       }
     }
   }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/actuator.h"
+#include "core/bundle_units.h"
 #include "core/controller_model.h"
 #include "core/recruitment.h"
 
@@ -30,6 +31,9 @@ std::string_view TransitionEffect(DiscontinuityType type, JumpDirection directio
 /// the controller model's command (E22-E25) applied to the plant (E27, E28).
 double OutputForce(const Actuator& truth, const Actuator& model, const BundleSpec& spec, double control_signal_n,
                    double strain);
+/// The same for a bundle of listed MUs (docs/model.md section 16): `truth` and `model` in
+/// the same recruitment order.
+double OutputForce(const BundleUnits& truth, const BundleModel& model, double control_signal_n, double strain);
 
 /// One recruitment transition k -> k+1 with the exact one-sided limits of the output force.
 struct Transition {
@@ -57,9 +61,11 @@ struct TransitionAnalysis {
   MapBranch branch = MapBranch::kRising;
   double hysteresis = 0.0;  ///< h of the falling branch (0 on the rising branch)
   double strain = 0.0;
-  double controller_unit_force_n = 0.0;               ///< F_max = F_c(P_sys, eps)  (E22)
-  double true_unit_force_n = 0.0;                     ///< F(P_sys, eps) of the plant
-  double full_bundle_force_n = 0.0;                   ///< N F(P_sys, eps) of the plant, the jump scale
+  double controller_unit_force_n = 0.0;  ///< F_max = F_c(P_sys, eps)  (E22)
+  double true_unit_force_n = 0.0;        ///< F(P_sys, eps) of the plant
+  double full_bundle_force_n = 0.0;      ///< N F(P_sys, eps) of the plant, the jump scale
+  /// sum_{i<=n} F_i(P_sys, eps) of the plant, n = 1 .. N: where state n ends (n F for identical MUs)
+  std::vector<double> state_end_force_n;
   double onset_force_n = 0.0;                         ///< lim F_out as F_tot -> 0+ (state 1, lowest output)
   std::vector<Transition> transitions;                ///< k = 1 .. N-1 (none when F_max <= 0)
   DiscontinuityType type = DiscontinuityType::kNone;  ///< combined over the transitions
@@ -73,6 +79,12 @@ struct TransitionAnalysis {
 /// direction likewise over the jumps.
 TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& model, const BundleSpec& spec,
                                       double strain, double relative_tolerance = 1e-6);
+/// The same for listed MUs (section 16): transition k -> k+1 at C_k = sum_{i<=k} F_max,i
+/// (X20), the limits from CommandsAtTransition; a dwell while the newly controlled MUs are
+/// commanded below their true thresholds (batch: the lowest threshold of the n MUs). Every
+/// MU's controller capacity must be positive for transitions (otherwise none are listed).
+TransitionAnalysis AnalyzeTransitions(const BundleUnits& truth, const BundleModel& model, double strain,
+                                      double relative_tolerance = 1e-6);
 
 /// The falling branch with hysteresis h (X2): transitions k+1 -> k (k = N-1 .. 1) at the
 /// control signal k (1 - h) F_max, with exact one-sided limits: before = state k+1 as the
@@ -84,11 +96,21 @@ TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& mod
 /// onset_force_n is the rising branch's. Requires 0 <= h < 1.
 TransitionAnalysis AnalyzeFallingTransitions(const Actuator& truth, const Actuator& model, const BundleSpec& spec,
                                              double strain, double hysteresis, double relative_tolerance = 1e-6);
+/// The same for listed MUs: k+1 -> k at (1 - h) C_k (X2 with the capacities of X20).
+TransitionAnalysis AnalyzeFallingTransitions(const BundleUnits& truth, const BundleModel& model, double strain,
+                                             double hysteresis, double relative_tolerance = 1e-6);
 
 /// The output force on the falling branch (X2 with the state coming down from N):
 /// n = min(N, max(1, ceil(F / ((1 - h) F_max)))), the command by CommandBundleInBand.
 double FallingOutputForce(const Actuator& truth, const Actuator& model, const BundleSpec& spec, double control_signal_n,
                           double strain, double hysteresis, int* state = nullptr);
+double FallingOutputForce(const BundleUnits& truth, const BundleModel& model, double control_signal_n, double strain,
+                          double hysteresis, int* state = nullptr);
+
+/// The MUs a map analyses: `bundle`'s list when it lists MUs, else `units` identical MUs of
+/// `truth`; with the controller's models of `spec`, both in the list's recruitment order.
+OrderedBundle MapBundle(const Actuator& truth, int units, const BundleList& bundle, const ControllerModelSpec& spec,
+                        double supply_pressure_pa);
 
 /// Inputs of the transition map (Table 2).
 struct TransitionMapOptions {
@@ -98,6 +120,7 @@ struct TransitionMapOptions {
   double c_SF = 1.0;
   double hysteresis = 0.0;  ///< h > 0 adds the falling branch (X2) after each rising row
   double relative_tolerance = 1e-6;
+  BundleList bundle;  ///< listed MUs (section 16); when listed, `units` and the actuator argument are not used
 };
 
 struct TransitionMapRow {
