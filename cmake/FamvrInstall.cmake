@@ -20,6 +20,7 @@ install(TARGETS famvr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${FAMVR_INSTALL_SHARE}/data)
 install(FILES ${PROJECT_SOURCE_DIR}/studies/fig10.json ${PROJECT_SOURCE_DIR}/studies/fig11.json
               ${PROJECT_SOURCE_DIR}/studies/tune_csf.json ${PROJECT_SOURCE_DIR}/studies/tune_gains.json
+              ${PROJECT_SOURCE_DIR}/studies/unequal_units.json
         DESTINATION ${FAMVR_INSTALL_SHARE}/studies)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/reports/ DESTINATION ${FAMVR_INSTALL_SHARE}/reports
         FILES_MATCHING PATTERN "*.py" PATTERN "out" EXCLUDE PATTERN "figures" EXCLUDE PATTERN "__pycache__" EXCLUDE)

@@ -52,6 +52,7 @@ struct ReproduceOptions {
   std::string fig11_study = StudiesDirectoryOrHint() + "/fig11.json";
   std::string csf_study = StudiesDirectoryOrHint() + "/tune_csf.json";
   std::string gsa_study = StudiesDirectoryOrHint() + "/gsa_lift.json";
+  std::string unequal_study = StudiesDirectoryOrHint() + "/unequal_units.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
@@ -219,6 +220,41 @@ PartOutput RunFig11Part(const ReproduceOptions& o, const std::string& dir) {
   return out;
 }
 
+/// Bundles of unequal MUs (docs/model.md section 16): every variant of
+/// studies/unequal_units.json (small first, large first, equal MUs) through the sweep engine
+/// into DIR/NAME/, coarsened by --quick as Figure 11 is. Resumes like the fig11 part.
+PartOutput RunUnequalPart(const ReproduceOptions& o, const std::string& dir) {
+  const nlohmann::json raw = ReadJsonFile(o.unequal_study);
+  const std::vector<SweepStudyVariant> variants = SweepStudyVariants(raw, o.unequal_study);
+  if (variants.empty()) throw InputError(o.unequal_study + ": field \"variants\" is missing");
+  PartOutput out;
+  out.summary = nlohmann::json::array();
+  for (const SweepStudyVariant& variant : variants) {
+    nlohmann::json resolved = ResolveStudyReferences(variant.study, o.unequal_study);
+    if (o.quick) {
+      for (nlohmann::json& dim : resolved.at("space").at("grid")) {
+        if (!dim.contains("count")) continue;
+        dim["count"] = dim.at("field").get<std::string>() == "trajectory.duration_s" ? 4 : 3;
+      }
+    }
+    const SimulationSweepStudy study = ParseSimulationSweepStudy(resolved, o.unequal_study);
+    SweepOptions options;
+    options.out_dir = dir + "/" + variant.name;
+    options.threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
+    options.resume = true;
+    options.progress_label = "unequal_units " + variant.name;
+    std::cerr << "famvr: reproduce: unequal_units: " << variant.name << ": " << study.space.size() << " simulations\n";
+    const SweepResult result = RunSimulationSweep(study, options);
+    out.files.push_back(options.out_dir + "/results.csv");
+    out.files.push_back(options.out_dir + "/results.json");
+    out.summary.push_back({{"variant", variant.name},
+                           {"description", variant.description},
+                           {"points", result.table.rows.size()},
+                           {"simulations_per_s", result.simulations_per_s()}});
+  }
+  return out;
+}
+
 /// The c_SF design curve (section 7): studies/tune_csf.json through famvr tune-csf's run function.
 /// --quick: s_eps 0.8, 0.9, 1.0, tolerance 0.01, lifts of 2 s only.
 PartOutput RunCsfPart(const ReproduceOptions& o, const std::string& dir) {
@@ -367,6 +403,11 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
        {{"study", o.fig11_study}, {"grid", o.quick ? "4 durations x 3 ranges x 3 schemes" : "as in the study"}},
        [&o](const std::string& dir) { return RunFig11Part(o, dir); }});
 
+  parts.push_back(
+      {"unequal_units",
+       "Bundles of unequal MUs: small first, large first and equal MUs on the Figure 11 grid",
+       {{"study", o.unequal_study}, {"grid", o.quick ? "4 durations x 3 ranges x 3 schemes" : "as in the study"}},
+       [&o](const std::string& dir) { return RunUnequalPart(o, dir); }});
   parts.push_back({"csf_design",
                    "c_SF design curve: smallest chatter-free c_SF vs the free-strain error s_eps",
                    {{"study", o.csf_study},
@@ -387,7 +428,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"fig10_study", InputRecord(o.fig10_study)},
                                  {"fig11_study", InputRecord(o.fig11_study)},
                                  {"csf_study", InputRecord(o.csf_study)},
-                                 {"gsa_study", InputRecord(o.gsa_study)}};
+                                 {"gsa_study", InputRecord(o.gsa_study)},
+                                 {"unequal_study", InputRecord(o.unequal_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
   nlohmann::json manifest = {{"famvr_version", FamvrVersion()},
@@ -453,6 +495,7 @@ void RegisterReproduceCommand(CLI::App& app) {
       "reproduce",
       "Every figure and table of the study as JSON and CSV, one folder per part (anchors, fit, sensitivity,\n"
       "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10, fig11,\n"
+      "unequal_units = bundles of unequal MUs (docs/model.md section 16), "
       "csf_design = the c_SF design curve, gsa_lift = Sobol' indices of a lift) and OUT/manifest.json (inputs, "
       "version, git commit, wall time and files per "
       "part). Plots: reports/plot.py.");

@@ -1,5 +1,7 @@
 #include "studies/sweep/simulation_sweep.h"
 
+#include <set>
+
 #include <stdexcept>
 
 #include "studies/io/input_error.h"
@@ -16,7 +18,23 @@ nlohmann::json WithoutProvenance(nlohmann::json study) {
   for (const char* key : {"actuator", "arm"}) {
     if (study.contains(key) && study[key].is_object()) study[key].erase("file");
   }
+  for (const char* key : {"bundle", "bundle_plus", "bundle_minus"}) {  // listed MUs (docs/model.md section 16)
+    if (!study.contains(key) || !study[key].is_object() || !study[key].contains("units")) continue;
+    for (nlohmann::json& unit : study[key]["units"]) {
+      if (unit.is_object() && unit.contains("actuator") && unit["actuator"].is_object()) unit["actuator"].erase("file");
+    }
+  }
   return study;
+}
+
+bool ValidVariantName(const std::string& name) {
+  if (name.empty() || name == "." || name == "..") return false;
+  for (char c : name) {
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -29,11 +47,13 @@ SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_st
   if (!top.Has("space")) {
     throw InputError(file + ": field \"space\" is missing (a sweep study is a simulation study plus a space)");
   }
+  if (top.Has("variants")) SweepStudyVariants(resolved_study, file);  // validates their names
   SimulationSweepStudy study;
   study.file = file;
   study.base = resolved_study;
   study.resolved = resolved_study;
   study.base.erase("space");
+  study.base.erase("variants");
   // The base alone must be a valid study (the values of the space replace its fields).
   try {
     ParseSimulationConfig(study.base, file);
@@ -50,6 +70,40 @@ SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_st
   if (!study.space.source_digest.empty()) identity["space"]["points_file_contents"] = study.space.source_digest;
   study.study_id = StudyIdentity(identity);
   return study;
+}
+
+std::vector<SweepStudyVariant> SweepStudyVariants(const nlohmann::json& study, const std::string& file) {
+  const FieldReader top(study, file);
+  std::vector<SweepStudyVariant> variants;
+  if (!top.Has("variants")) return variants;
+  const nlohmann::json& list = top.Get("variants");
+  if (!list.is_array() || list.empty()) {
+    top.Fail("variants",
+             "expected a non-empty array of {\"name\": ..., fields to override} objects, got " + JsonValueText(list));
+  }
+  nlohmann::json base = study;
+  base.erase("variants");
+  std::set<std::string> names;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const FieldReader v(list[i], file, "variants[" + std::to_string(i) + "]");
+    const std::string name = v.String("name");
+    if (!ValidVariantName(name)) {
+      v.Fail("name", "a variant name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
+    }
+    if (!names.insert(name).second) v.Fail("name", "duplicate variant name \"" + name + "\"");
+    if (v.Has("space")) v.Fail("space", "a variant overrides the study's fields, not its space");
+    nlohmann::json overrides = list[i];
+    overrides.erase("name");
+    SweepStudyVariant variant;
+    variant.name = name;
+    if (overrides.contains("description")) {
+      variant.description = v.String("description");
+      overrides.erase("description");
+    }
+    variant.study = DeepMerge(base, overrides);
+    variants.push_back(std::move(variant));
+  }
+  return variants;
 }
 
 SimulationSweepStudy LoadSimulationSweepStudy(const std::string& file) {

@@ -46,6 +46,19 @@ struct SimulationSweepStudy {
 /// Throws InputError naming the file and field.
 SimulationSweepStudy LoadSimulationSweepStudy(const std::string& file);
 /// The same for a study already resolved (no file I/O).
+/// A named variant of a sweep study ("variants": [{"name": ..., "description": ..., fields}]):
+/// the study (without "variants") with the variant's fields deep-merged over it (arrays
+/// replace), e.g. another bundle (docs/model.md section 16). `famvr sweep` runs the study
+/// itself; `famvr reproduce` runs each variant into its own folder.
+struct SweepStudyVariant {
+  std::string name;
+  std::string description;
+  nlohmann::json study;  ///< as the variant's fields make it (resolve it like a study read from `file`)
+};
+/// The variants of `study` (resolved or not); empty without "variants". Throws InputError
+/// naming the field for a bad list, name or a variant that sets "space".
+std::vector<SweepStudyVariant> SweepStudyVariants(const nlohmann::json& study, const std::string& file);
+
 SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_study, const std::string& file);
 
 /// The result columns after the swept fields: efficiency, IAE_rad_s, W_out_J,
