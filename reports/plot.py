@@ -36,6 +36,7 @@ except ImportError:  # pragma: no cover - message for the user
     sys.exit(3)
 
 import plot_switching  # noqa: E402  (after the matplotlib check)
+import plot_unequal  # noqa: E402
 
 SCENARIOS = ["corrected", "uncorrected", "over_both", "over_eps", "over_F", "under_both", "under_eps", "under_F"]
 STATE_COLORS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
@@ -615,6 +616,9 @@ KINDS = [
     # famvr anti-chatter (reports/plot_switching.py, issue 18)
     ("anti-chatter", lambda d: have(d, "anti_chatter.csv"),
      lambda F, d: F.captions.update(plot_switching.plot(os.path.dirname(os.path.normpath(d)), F.fig_dir))),
+    # bundles of unequal MUs (reports/plot_unequal.py, issue 20): a folder of variant folders
+    ("unequal-units", lambda d: bool(plot_unequal.report_unequal.variants(d)),
+     lambda F, d: F.captions.update(plot_unequal.plot(d, F.fig_dir))),
 ]
 
 

@@ -13,6 +13,7 @@ import os
 import sys
 
 import report_switching
+import report_unequal
 
 
 def read_json(path):
@@ -314,6 +315,7 @@ def main(argv):
 
     report_gsa.gsa_section(R, "gsa_lift")
     R.lines += report_switching.section(out_dir, R.figures)
+    R.lines += report_unequal.section(out_dir, R.figures)
 
     R.add("## Files")
     R.add("")

@@ -222,7 +222,9 @@ PartOutput RunFig11Part(const ReproduceOptions& o, const std::string& dir) {
 
 /// Bundles of unequal MUs (docs/model.md section 16): every variant of
 /// studies/unequal_units.json (small first, large first, equal MUs) through the sweep engine
-/// into DIR/NAME/, coarsened by --quick as Figure 11 is. Resumes like the fig11 part.
+/// into DIR/NAME/ (results.csv, results.json), coarsened by --quick as Figure 11 is, and each
+/// variant's transition map (DIR/NAME/transition_map/, its bundle in DIR/NAME/bundle.json).
+/// Resumes like the fig11 part.
 PartOutput RunUnequalPart(const ReproduceOptions& o, const std::string& dir) {
   const nlohmann::json raw = ReadJsonFile(o.unequal_study);
   const std::vector<SweepStudyVariant> variants = SweepStudyVariants(raw, o.unequal_study);
@@ -247,6 +249,16 @@ PartOutput RunUnequalPart(const ReproduceOptions& o, const std::string& dir) {
     const SweepResult result = RunSimulationSweep(study, options);
     out.files.push_back(options.out_dir + "/results.csv");
     out.files.push_back(options.out_dir + "/results.json");
+    // The variant's transition map (Table 2 for its MUs, section 9): the bundle as a --bundle file.
+    const std::string bundle_file = options.out_dir + "/bundle.json";
+    WriteFileAtomically(bundle_file, resolved.at("bundle").dump(2) + "\n");
+    TransitionMapCliOptions tm;
+    tm.bundle_file = bundle_file;
+    tm.out_dir = options.out_dir + "/transition_map";
+    RunTransitionMap(tm);
+    out.files.push_back(bundle_file);
+    out.files.push_back(tm.out_dir + "/transition_map.csv");
+    out.files.push_back(tm.out_dir + "/transition_map.json");
     out.summary.push_back({{"variant", variant.name},
                            {"description", variant.description},
                            {"points", result.table.rows.size()},
