@@ -51,8 +51,12 @@ bool InDomain(double theta, double omega, double work_out, double energy_in, dou
 
 OrderedBundle SimulationBundle(const SimulationConfig& config, BundleSide side) {
   const BundleList& list = side == BundleSide::kPlus ? config.bundle_plus : config.bundle_minus;
-  return OrderBundle(list.listed() ? list.units : BundleUnits(config.truth, config.arm.units_per_bundle),
-                     config.controller_model, list.order, config.arm.P_sys_Pa);
+  if (list.listed()) return OrderBundle(list.units, config.controller_model, list.order, config.arm.P_sys_Pa);
+  // N identical MUs of `truth`; the controller's model from the nominal actuator when given.
+  const int units = config.arm.units_per_bundle;
+  const Actuator& nominal = config.controller_nominal ? *config.controller_nominal : config.truth;
+  return OrderedBundle{BundleUnits(config.truth, units),
+                       ControllerModels(BundleUnits(nominal, units), config.controller_model)};
 }
 
 ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)

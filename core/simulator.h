@@ -5,6 +5,7 @@
 // samples (sample-and-hold pressures), energetics, IAE and switching statistics.
 
 #include <array>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,7 +25,11 @@ namespace famvr {
 struct SimulationConfig {
   Actuator truth;                        ///< the plant's ("true") actuator
   ControllerModelSpec controller_model;  ///< how the controller's model is built from `truth` (section 7)
-  ArmParameters arm;                     ///< plant, P_sys, N
+  /// The actuator the controller's model is built from instead of `truth` (docs/model.md section 14,
+  /// X11: the plant is a fit drawn from its uncertainty, the controller keeps the nominal fit).
+  /// It applies to the bundles that do not list their MUs (listed MUs keep their own models).
+  std::optional<Actuator> controller_nominal;
+  ArmParameters arm;  ///< plant, P_sys, N
   PidGains gains;
   RecruitmentScheme scheme = RecruitmentScheme::kBatch;
   LiftTrajectory trajectory;
