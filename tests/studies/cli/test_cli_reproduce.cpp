@@ -119,6 +119,21 @@ const std::vector<std::string> kExpectedFiles = {
     "gsa_lift/indices.csv",
     "gsa_lift/convergence.csv",
     "gsa_lift/indices.json",
+    "unequal_units/small_first/results.csv",
+    "unequal_units/small_first/results.json",
+    "unequal_units/small_first/bundle.json",
+    "unequal_units/small_first/transition_map/transition_map.csv",
+    "unequal_units/small_first/transition_map/transition_map.json",
+    "unequal_units/large_first/results.csv",
+    "unequal_units/large_first/results.json",
+    "unequal_units/large_first/bundle.json",
+    "unequal_units/large_first/transition_map/transition_map.csv",
+    "unequal_units/large_first/transition_map/transition_map.json",
+    "unequal_units/equal/results.csv",
+    "unequal_units/equal/results.json",
+    "unequal_units/equal/bundle.json",
+    "unequal_units/equal/transition_map/transition_map.csv",
+    "unequal_units/equal/transition_map/transition_map.json",
 };
 
 TEST_F(ReproduceQuick, ExitsZeroWithProgressAndSummary) {
@@ -150,7 +165,7 @@ TEST_F(ReproduceQuick, ManifestListsExactlyTheFilesWritten) {
   EXPECT_FALSE(m["famvr_version"].get<std::string>().empty());
   EXPECT_FALSE(m["git_commit"].get<std::string>().empty());
   for (const char* input : {"actuator", "arm", "characterization", "fig10_study", "fig11_study", "csf_study",
-                            "gsa_study", "robust_csf_study"}) {
+                            "gsa_study", "robust_csf_study", "unequal_study"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(m["inputs"][input]["file"].get<std::string>())) << input;
     EXPECT_EQ(m["inputs"][input]["fnv1a64"].get<std::string>().size(), 16u) << input;
   }
@@ -202,6 +217,41 @@ TEST_F(ReproduceQuick, PartsAreByteIdenticalToTheCommands) {
   same("force_strain/force_strain_states.csv", "fs/force_strain_states.csv");
   same("transition_map/transition_map_model_error.csv", "tm/transition_map_model_error.csv");
   std::filesystem::remove_all(dir);
+}
+
+// Bundles of unequal MUs (docs/model.md section 16): three variants on the quick grid. The
+// equal MUs have the same total blocked-force fit, area and volume as one small + two large
+// MUs, so the SEMU baseline (X23) is the same for all three (to the rounding of the equal MU's
+// coefficients in the study file), while recruitment differs: small first is the most efficient.
+TEST_F(ReproduceQuick, UnequalUnitsVariantsShareTheSemuAndSmallFirstWins) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  std::map<std::string, std::vector<std::vector<std::string>>> rows;
+  for (const char* v : {"small_first", "large_first", "equal"}) {
+    rows[v] = testing::ReadCsv(*out_ + "/unequal_units/" + v + "/results.csv");
+    ASSERT_EQ(rows[v].size(), 37u) << v;  // 4 x 3 x 3 schemes + header
+  }
+  const auto& header = rows["equal"][0];
+  const auto column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const size_t scheme = column("scheme"), eta = column("efficiency");
+  ASSERT_LT(eta, header.size());
+  int semu = 0, small_first_best = 0, batch = 0;
+  for (size_t i = 1; i < rows["equal"].size(); ++i) {
+    const double e = std::stod(rows["equal"][i][eta]);
+    const double s = std::stod(rows["small_first"][i][eta]);
+    const double l = std::stod(rows["large_first"][i][eta]);
+    if (rows["equal"][i][scheme] == "semu") {
+      EXPECT_NEAR(s, e, 1e-6 * e);
+      EXPECT_NEAR(l, e, 1e-6 * e);
+      ++semu;
+    } else if (rows["equal"][i][scheme] == "batch") {
+      small_first_best += s > e && s > l;
+      ++batch;
+    }
+  }
+  EXPECT_EQ(semu, 12);
+  EXPECT_GE(small_first_best, batch / 2);
 }
 
 // Figure 11 goes through the sweep engine: the quick grid (4 durations x 3 ranges x 3 schemes),
