@@ -16,6 +16,7 @@
 #include "core/controller_model.h"
 #include "core/energetics.h"
 #include "core/fluid_valve.h"
+#include "core/mu_volume.h"
 #include "core/pid_controller.h"
 #include "core/recruitment.h"
 #include "core/switching_rule.h"
@@ -29,6 +30,7 @@ struct SimulationConfig {
   ControllerModelSpec controller_model;  ///< how the controller's model is built from `truth` (section 7)
   /// The actuator the controller's model is built from instead of `truth` (docs/model.md section 14,
   /// X11: the plant is a fit drawn from its uncertainty, the controller keeps the nominal fit).
+  /// It applies to the bundles that do not list their MUs (listed MUs keep their own models).
   std::optional<Actuator> controller_nominal;
   ArmParameters arm;  ///< plant, P_sys, N
   PidGains gains;
@@ -39,7 +41,15 @@ struct SimulationConfig {
   SwitchingRule switching;  ///< hysteresis and minimum dwell (X1-X4); defaults: E23 exactly
   /// Working fluid and valves (docs/model.md section 13); the defaults are the study's model.
   FluidValveParameters fluid_valve;
+  /// The MUs of each bundle (docs/model.md section 16, X20-X23); not listed: arm.units_per_bundle
+  /// identical MUs of `truth`. Every MU shares truth's l0 (the plant's strains, E4) and both
+  /// bundles have the same N (the constructor throws std::invalid_argument otherwise).
+  BundleList bundle_plus, bundle_minus;
 };
+
+/// The true MUs of one bundle of `config` and the controller's models of them, in
+/// recruitment order (listed or by size, docs/model.md section 16).
+OrderedBundle SimulationBundle(const SimulationConfig& config, BundleSide side);
 
 /// RK4 steps for one sample of a fluid/valve model (X8-X10): at least `substeps`,
 /// and enough that a step is at most half the fastest pressure time constant
@@ -47,6 +57,11 @@ struct SimulationConfig {
 /// volume of the two bundles' strains for X9-X10).
 int FluidSubstepsFor(const FluidValveParameters& fluid_valve, const ActuatorGeometry& geometry, double p_sys_pa,
                      double Ts_s, int substeps, double strain_plus, double strain_minus);
+/// The same with the smallest volume V_min of the MUs connected to the supply given
+/// (NaN: none is connected; a venting MU is not stiff). For listed MUs (section 16) each
+/// MU's own volume counts.
+int FluidSubstepsForVolume(const FluidValveParameters& fluid_valve, double p_sys_pa, double Ts_s, int substeps,
+                           double min_connected_volume_m3);
 
 /// What the simulator reports of one sample t_k (the state at t_k and the
 /// command held until t_k + Ts).
@@ -57,7 +72,7 @@ struct TraceSample {
   double theta_rad = 0.0;
   double omega_rad_per_s = 0.0;
   double F_tot_n = 0.0;  ///< U_c + U_g (E19)
-  int units = 0;         ///< N
+  int units = 0;         ///< N (both bundles)
   int n_plus = 0;
   int n_minus = 0;
   std::array<double, kMaxUnitsPerBundle> P_plus_pa{};   ///< MU pressures of the + bundle (first `units`)
@@ -148,11 +163,13 @@ class ClosedLoopSimulation {
   /// and the two midpoint stages share theta_des(t + h/2).
   OdeState Derivative(double theta_des_rad, const OdeState& y, double cos_theta) const;
 
+  ClosedLoopSimulation(const SimulationConfig& config, const OrderedBundle& plus, const OrderedBundle& minus);
+
   SimulationConfig config_;
-  BundleModel controller_;                 ///< the controller's model F_c with its terms at P_sys (E22)
-  PressureTerms<double> truth_at_supply_;  ///< the true actuator's terms at P_sys (orderly's n-1 MUs)
+  BundleModel controller_plus_, controller_minus_;  ///< the controller's models F_c,i with their terms at P_sys (E22)
+  BundleTruth truth_plus_, truth_minus_;            ///< the true MUs with their terms at P_sys (orderly's n-1 MUs)
   ArmPlant plant_;
-  FamVolumeRate volume_;
+  BundleVolumes volumes_plus_, volumes_minus_;  ///< each MU group's dV/deps (E8)
   PidController pid_;
   double p_sys_;
   long total_steps_;
@@ -165,7 +182,6 @@ class ClosedLoopSimulation {
   PressureWarmStart warm_plus_, warm_minus_;  ///< each bundle's previous solved pressures
   BundleForceTerms terms_plus_, terms_minus_;
   BundleSwitching switching_rule_plus_, switching_rule_minus_;  // X1-X4 state per bundle
-  double connected_plus_ = 0.0, connected_minus_ = 0.0;
   SwitchingStats switching_;
   long unreachable_ = 0, solves_ = 0;
   int max_substeps_ = 0;
@@ -181,11 +197,20 @@ class ClosedLoopSimulation {
   FluidState FluidDerivative(double t_s, const FluidState& y, double* peak_flow) const;
   int FluidSubsteps() const;
   double TotalAirMassKg(const std::array<double, kMaxUnits>& pressure_pa, double theta_rad) const;
-  std::array<double, kMaxUnits> command_pa_{};   ///< P_cmd,i held over the sample
-  std::array<double, kMaxUnits> pressure_pa_{};  ///< P_i (valve models) at t_k
-  double supply_ = 0.0;                          ///< air: kg drawn from the supply; incompressible: E_in [J]
-  double vented_kg_ = 0.0;                       ///< air: net kg to the atmosphere
-  double error_sq_ = 0.0;                        ///< integral of the mean squared pressure error [Pa^2 s]
+  /// Each MU's volume at the arm angle (E7 with its own geometry, section 16).
+  std::array<double, kMaxUnits> UnitVolumes(double theta_rad) const;
+  /// The true actuator of MU u (+ bundle's MUs 0 .. N-1, then the - bundle's from kMaxUnitsPerBundle).
+  const Actuator& UnitTruth(int u) const {
+    const BundleTruth& truth = u < kMaxUnitsPerBundle ? truth_plus_ : truth_minus_;
+    return truth.units.group(unit_group_[u]).actuator;
+  }
+  std::array<MuVolume, kMaxUnits> unit_volume_{};  ///< each MU's V(eps), built once (E7)
+  std::array<int, kMaxUnits> unit_group_{};        ///< each MU's group in its bundle's truth
+  std::array<double, kMaxUnits> command_pa_{};     ///< P_cmd,i held over the sample
+  std::array<double, kMaxUnits> pressure_pa_{};    ///< P_i (valve models) at t_k
+  double supply_ = 0.0;                            ///< air: kg drawn from the supply; incompressible: E_in [J]
+  double vented_kg_ = 0.0;                         ///< air: net kg to the atmosphere
+  double error_sq_ = 0.0;                          ///< integral of the mean squared pressure error [Pa^2 s]
   double error_max_ = 0.0;
   double peak_flow_ = 0.0;
   double initial_air_kg_ = 0.0;

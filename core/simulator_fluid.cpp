@@ -21,61 +21,66 @@ namespace famvr {
 namespace {
 constexpr int kMaxFluidSubsteps = 200000;  ///< per sample; ParseSimulationConfig refuses runs that need more
 
-/// The MU volume V(eps) of E7 with the constants of E12 evaluated once, held at a
-/// floor of 1 % of V(0) where a stretched MU passes its braid's geometric limit
-/// (eps -> 1 - 1/cos(alpha0), where E7 reaches 0; a vented - bundle gets there on
-/// Figure 10's lift). Below the floor the volume is constant (dV/dt = 0), so the
-/// air masses stay consistent.
-struct MuVolume {
-  explicit MuVolume(const ActuatorGeometry& g)
-      : scale_m3(g.area_m2() * g.l0_m), a(g.a()), b(g.b()), floor_m3(0.01 * scale_m3 * (b - a / 3.0)) {}
-  double Raw(double strain) const {
-    const double s = 1.0 - strain;
-    return scale_m3 * (s * b - s * s * s * (a / 3.0));  // E7
-  }
-  double Volume(double strain) const { return std::max(Raw(strain), floor_m3); }
-  /// dV/dt = dV/deps (E8) deps/dt, 0 on the floor.
-  double Rate(double strain, double strain_rate) const {
-    if (Raw(strain) <= floor_m3) return 0.0;
-    return VolumeStrainDerivative(scale_m3, a, b, strain) * strain_rate;
-  }
-  double scale_m3, a, b, floor_m3;
-};
 }  // namespace
 
-int FluidSubstepsFor(const FluidValveParameters& v, const ActuatorGeometry& geometry, double p_sys_pa, double Ts_s,
-                     int substeps, double strain_plus, double strain_minus) {
+int FluidSubstepsForVolume(const FluidValveParameters& v, double p_sys_pa, double Ts_s, int substeps,
+                           double min_connected_volume_m3) {
   double h_max = Ts_s;
   if (v.valve == ValveModel::kFirstOrder) h_max = 0.5 * v.tau_s;
-  // NaN strain: that bundle has no MU connected to the supply (a venting MU is not stiff).
-  if (v.valve == ValveModel::kIso6358 && !(std::isnan(strain_plus) && std::isnan(strain_minus))) {
-    const MuVolume mu(geometry);
-    const double volume = std::min(std::isnan(strain_plus) ? INFINITY : mu.Volume(strain_plus),
-                                   std::isnan(strain_minus) ? INFINITY : mu.Volume(strain_minus));
+  // NaN volume: no MU is connected to the supply (a venting MU is not stiff).
+  if (v.valve == ValveModel::kIso6358 && !std::isnan(min_connected_volume_m3)) {
     const double rate = kAirRT_J_per_kg * v.C_m3_per_s_Pa * kAirReferenceDensityKg_per_m3 *
-                        (p_sys_pa + kAtmosphericPressurePa) / (v.dP_band_Pa * volume);  // 1 / tau of X10 near P_cmd
+                        (p_sys_pa + kAtmosphericPressurePa) /
+                        (v.dP_band_Pa * min_connected_volume_m3);  // 1 / tau of X10 near P_cmd
     h_max = 0.5 / rate;
   }
   const double needed = std::ceil(Ts_s / h_max - 1e-9);
   return static_cast<int>(std::clamp(needed, static_cast<double>(substeps), static_cast<double>(kMaxFluidSubsteps)));
 }
 
+int FluidSubstepsFor(const FluidValveParameters& v, const ActuatorGeometry& geometry, double p_sys_pa, double Ts_s,
+                     int substeps, double strain_plus, double strain_minus) {
+  // NaN strain: that bundle has no MU connected to the supply.
+  const MuVolume mu(geometry);
+  const double volume = std::min(std::isnan(strain_plus) ? INFINITY : mu.Volume(strain_plus),
+                                 std::isnan(strain_minus) ? INFINITY : mu.Volume(strain_minus));
+  return FluidSubstepsForVolume(v, p_sys_pa, Ts_s, substeps, std::isinf(volume) ? NAN : volume);
+}
+
 int ClosedLoopSimulation::FluidSubsteps() const {
-  // The filling valves set the stiffness: only bundles with a MU connected to the supply count.
-  const BundleStrains strains = plant_.Strains(state_.theta_rad);
-  const bool plus = command_plus_.ConnectedUnits() > 0, minus = command_minus_.ConnectedUnits() > 0;
-  return FluidSubstepsFor(config_.fluid_valve, config_.truth.geometry(), p_sys_, config_.Ts_s, config_.substeps,
-                          plus ? strains.plus : NAN, minus ? strains.minus : NAN);
+  // The filling valves set the stiffness: only MUs connected to the supply count, each
+  // with its own volume (section 16).
+  const std::array<double, kMaxUnits> volume = UnitVolumes(state_.theta_rad);
+  const int units = controller_plus_.spec.units;
+  double min_volume = INFINITY;
+  for (int side = 0; side < 2; ++side) {
+    const BundleCommand& command = side == 0 ? command_plus_ : command_minus_;
+    for (int i = 0; i < units; ++i) {
+      if (command.UnitPressure(i) > 0.0) min_volume = std::min(min_volume, volume[side * kMaxUnitsPerBundle + i]);
+    }
+  }
+  return FluidSubstepsForVolume(config_.fluid_valve, p_sys_, config_.Ts_s, config_.substeps,
+                                std::isinf(min_volume) ? NAN : min_volume);
+}
+
+std::array<double, ClosedLoopSimulation::kMaxUnits> ClosedLoopSimulation::UnitVolumes(double theta_rad) const {
+  const BundleStrains strains = plant_.Strains(theta_rad);
+  std::array<double, kMaxUnits> volume{};
+  for (int i = 0; i < controller_plus_.spec.units; ++i) {
+    volume[i] = unit_volume_[i].Volume(strains.plus);                                             // E7
+    volume[kMaxUnitsPerBundle + i] = unit_volume_[kMaxUnitsPerBundle + i].Volume(strains.minus);  // E7
+  }
+  return volume;
 }
 
 double ClosedLoopSimulation::TotalAirMassKg(const std::array<double, kMaxUnits>& pressure_pa, double theta_rad) const {
-  const MuVolume mu(config_.truth.geometry());
-  const BundleStrains strains = plant_.Strains(theta_rad);
-  const double volume[2] = {mu.Volume(strains.plus), mu.Volume(strains.minus)};
+  const std::array<double, kMaxUnits> volume = UnitVolumes(theta_rad);
   double mass = 0.0;
   for (int side = 0; side < 2; ++side) {
-    for (int i = 0; i < controller_.spec.units; ++i)
-      mass += AirMassKg(pressure_pa[side * kMaxUnitsPerBundle + i], volume[side]);
+    for (int i = 0; i < controller_plus_.spec.units; ++i) {
+      const int u = side * kMaxUnitsPerBundle + i;
+      mass += AirMassKg(pressure_pa[u], volume[u]);
+    }
   }
   return mass;
 }
@@ -88,23 +93,23 @@ ClosedLoopSimulation::FluidState ClosedLoopSimulation::FluidDerivative(double t_
   const double strain_rate_plus = plant_.StrainRatePlus(y.omega);
   const double strain[2] = {strains.plus, strains.minus};
   const double strain_rate[2] = {strain_rate_plus, -strain_rate_plus};
-  const MuVolume mu(config_.truth.geometry());
 
   FluidState dy{};
   double force[2] = {0.0, 0.0};
   double error_sq = 0.0;
   for (int side = 0; side < 2; ++side) {
-    const double volume = mu.Volume(strain[side]);                        // E7
-    const double volume_rate = mu.Rate(strain[side], strain_rate[side]);  // E8
-    for (int i = 0; i < controller_.spec.units; ++i) {
+    for (int i = 0; i < controller_plus_.spec.units; ++i) {
       const int u = side * kMaxUnitsPerBundle + i;
+      // Each MU's own volume (section 16; one value for identical MUs).
+      const double volume = unit_volume_[u].Volume(strain[side]);                        // E7
+      const double volume_rate = unit_volume_[u].Rate(strain[side], strain_rate[side]);  // E8
       const double p_cmd = command_pa_[u];
       // Ideal valves: the MU is at its command. Otherwise the state is its pressure
       // (incompressible) or its air mass (air: P = m R T / V - P_atm, X5).
       const double p = !v.PressureStates() ? p_cmd
                        : air               ? y.unit[u] * kAirRT_J_per_kg / volume - kAtmosphericPressurePa
                                            : y.unit[u];
-      force[side] += config_.truth.Force(p, strain[side]);  // E15, E26 at the MU's own pressure
+      force[side] += UnitTruth(u).Force(p, strain[side]);  // E15, E26 at the MU's own pressure
       error_sq += (p_cmd - p) * (p_cmd - p);
       const bool connected = p_cmd > 0.0;  // to the supply (E6)
       double dp = 0.0;
@@ -140,13 +145,13 @@ ClosedLoopSimulation::FluidState ClosedLoopSimulation::FluidDerivative(double t_
   dy.omega = plant_.AngularAcceleration(y.theta, y.omega, torque);                     // E1, E3
   dy.work_out = MechanicalPowerW(torque, plant_.rotational_damping_N_m_s(), y.omega);  // E9, E10
   dy.iae = std::abs(config_.trajectory.AngleRad(t_s) - y.theta);
-  dy.error_sq = error_sq / (2.0 * controller_.spec.units);
+  dy.error_sq = error_sq / (2.0 * controller_plus_.spec.units);
   return dy;
 }
 
 void ClosedLoopSimulation::StepFluid(double t_k) {
   const FluidValveParameters& v = config_.fluid_valve;
-  const int units = controller_.spec.units;
+  const int units = controller_plus_.spec.units;
   // The commands held over this sample, MU by MU (+ bundle first).
   std::array<double, kMaxUnits> previous_command = command_pa_;
   for (int i = 0; i < units; ++i) {
@@ -164,13 +169,11 @@ void ClosedLoopSimulation::StepFluid(double t_k) {
   } else if (v.fluid == FluidModel::kAir) {
     // Ideal valves and air: a pressure step at the sample moves the air at once (X5):
     // filling from the supply, venting to the atmosphere.
-    const MuVolume mu(config_.truth.geometry());
-    const BundleStrains strains = plant_.Strains(state_.theta_rad);
+    const std::array<double, kMaxUnits> volume = UnitVolumes(state_.theta_rad);
     for (int side = 0; side < 2; ++side) {
-      const double volume = mu.Volume(side == 0 ? strains.plus : strains.minus);
       for (int i = 0; i < units; ++i) {
         const int u = side * kMaxUnitsPerBundle + i;
-        const double step = (command_pa_[u] - previous_command[u]) * volume / kAirRT_J_per_kg;
+        const double step = (command_pa_[u] - previous_command[u]) * volume[u] / kAirRT_J_per_kg;
         if (step > 0.0)
           supply_ += step;
         else
@@ -185,15 +188,12 @@ void ClosedLoopSimulation::StepFluid(double t_k) {
   // Air with valve dynamics integrates the MU masses (a linear invariant RK4 keeps:
   // drawn - vented - sum of the masses is constant to rounding); P_i = m_i R T / V_i - P_atm.
   const bool mass_states = v.PressureStates() && v.fluid == FluidModel::kAir;
-  const MuVolume mu(config_.truth.geometry());
-  const auto volumes = [&](double theta_rad) {
-    const BundleStrains e = plant_.Strains(theta_rad);
-    return std::array<double, 2>{mu.Volume(e.plus), mu.Volume(e.minus)};
-  };
   FluidState y{state_.theta_rad, state_.omega_rad_per_s, work_out_, iae_, supply_, vented_kg_, error_sq_, pressure_pa_};
   if (mass_states) {
-    const std::array<double, 2> volume = volumes(state_.theta_rad);
-    for (int u = 0; u < kMaxUnits; ++u) y.unit[u] = AirMassKg(pressure_pa_[u], volume[u / kMaxUnitsPerBundle]);
+    const std::array<double, kMaxUnits> volume = UnitVolumes(state_.theta_rad);
+    for (int u = 0; u < kMaxUnits; ++u) {
+      if (u % kMaxUnitsPerBundle < units) y.unit[u] = AirMassKg(pressure_pa_[u], volume[u]);  // X5
+    }
   }
   const int n = v.PressureStates() ? kMaxUnits : 0;
   const double h = config_.Ts_s / substeps;
@@ -217,11 +217,10 @@ void ClosedLoopSimulation::StepFluid(double t_k) {
     // Air with ideal valves: each MU holds P_cmd over the sample, so the air it takes
     // in is exactly (P + P_atm) (V(t_k+1) - V(t_k)) / RT (X5): from the supply when a
     // connected MU grows, to the atmosphere otherwise.
-    const std::array<double, 2> v0 = volumes(state_.theta_rad), v1 = volumes(y.theta);
+    const std::array<double, kMaxUnits> v0 = UnitVolumes(state_.theta_rad), v1 = UnitVolumes(y.theta);
     for (int u = 0; u < kMaxUnits; ++u) {
-      const int side = u / kMaxUnitsPerBundle;
       if (u % kMaxUnitsPerBundle >= units) continue;
-      const double dm = AirMassKg(command_pa_[u], v1[side]) - AirMassKg(command_pa_[u], v0[side]);
+      const double dm = AirMassKg(command_pa_[u], v1[u]) - AirMassKg(command_pa_[u], v0[u]);
       if (command_pa_[u] > 0.0 && dm > 0.0)
         y.supply += dm;
       else
@@ -235,9 +234,10 @@ void ClosedLoopSimulation::StepFluid(double t_k) {
   vented_kg_ = y.vented;
   error_sq_ = y.error_sq;
   if (mass_states) {
-    const std::array<double, 2> volume = volumes(state_.theta_rad);
+    const std::array<double, kMaxUnits> volume = UnitVolumes(state_.theta_rad);
     for (int u = 0; u < kMaxUnits; ++u) {
-      pressure_pa_[u] = y.unit[u] * kAirRT_J_per_kg / volume[u / kMaxUnitsPerBundle] - kAtmosphericPressurePa;
+      if (u % kMaxUnitsPerBundle < units)
+        pressure_pa_[u] = y.unit[u] * kAirRT_J_per_kg / volume[u] - kAtmosphericPressurePa;
     }
   } else if (v.PressureStates()) {
     pressure_pa_ = y.unit;

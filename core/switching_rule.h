@@ -25,20 +25,27 @@ struct SwitchingRule {
 ///   n      = n_up if n_up >= n_prev, else n_down                           (X3)
 /// F_max <= 0 gives n = N (E23). With h = 0 this is E23 for every n_prev.
 int HysteresisState(double desired_force_n, double max_unit_force_n, int units, int previous_state, double hysteresis);
+/// X1-X3 for a bundle of listed MUs (section 16): n_up = X20, n_down = X20 with every
+/// capacity scaled by (1 - h), capped at n_prev. For one group it is HysteresisState.
+int HysteresisState(const BundleModel& bundle, double desired_force_n, const UnitCapacities& capacities,
+                    int previous_state, double hysteresis);
 
 /// CommandBundleInState (E24, E25) for a state n that may lie above E23's (inside the
 /// hysteresis band or held by the dwell): orderly's n-th MU gets the remainder
 /// F_des - (n-1) F_max clamped at 0, i.e. the controller model's threshold pressure
 /// P_th(eps) (section 12); batch is E24 unchanged. For n = E23(F_des) this is
 /// CommandBundleInState exactly (the remainder is then positive).
+/// For listed MUs (section 16) the remainder is F_des - sum_{i<n} F_max,i and the threshold MU n's.
+BundleCommand CommandBundleInBand(const BundleModel& bundle, double desired_force_n, double strain, int active_units,
+                                  const BundleCommand* previous = nullptr);
 BundleCommand CommandBundleInBand(const Actuator& controller_model, const BundleSpec& spec, double desired_force_n,
                                   double strain, int active_units, const BundleCommand* previous = nullptr);
 
 /// CommandBundleInBand of the simulation step: the controller model's terms at P_sys
-/// cached (BundleModel), F_max = F_c(P_sys, eps) (E22) given, the pressure solve
-/// warm-started from `warm_start` (updated with this sample's outcome).
+/// cached (BundleModel), the capacities F_max,i = F_c,i(P_sys, eps) (E22) given, the
+/// pressure solve warm-started from `warm_start` (updated with this sample's outcome).
 BundleCommand CommandBundleInBand(const BundleModel& bundle, double desired_force_n, double strain, int active_units,
-                                  double max_unit_force_n, PressureWarmStart& warm_start);
+                                  const UnitCapacities& capacities, PressureWarmStart& warm_start);
 
 /// The switching rule's state of one bundle and the command it gives each sample.
 /// Fixed size: a step never allocates.
@@ -56,6 +63,9 @@ class BundleSwitching {
   ///   controller model's threshold pressure P_th(eps) (E25 with the clamp of section 12).
   /// The state at the first sample is the initial state, not a change (section 10), so the
   /// first down-switch is not postponed.
+  BundleCommand Command(const BundleModel& bundle, double desired_force_n, double strain, double t_s,
+                        const BundleCommand* previous);
+  /// The same for N = spec.units identical MUs of `controller_model`.
   BundleCommand Command(const Actuator& controller_model, const BundleSpec& spec, double desired_force_n, double strain,
                         double t_s, const BundleCommand* previous);
   /// The same command for the simulation step: E22 once per sample from the bundle's
@@ -70,7 +80,8 @@ class BundleSwitching {
 
  private:
   /// n from X1-X3, held by X4 (F_des > 0, rule active, batch or orderly).
-  int SelectState(const BundleSpec& spec, double desired_force_n, double max_unit_force_n, double t_s) const;
+  int SelectState(const BundleModel& bundle, double desired_force_n, const UnitCapacities& capacities,
+                  double t_s) const;
   /// Records the state of the sample's command (and the time of a change).
   void Remember(const BundleCommand& command, double t_s);
 

@@ -14,6 +14,7 @@ import sys
 
 import air_comparison  # reports/air_comparison.py (issue 19)
 import report_switching
+import report_unequal
 
 
 def read_json(path):
@@ -324,6 +325,7 @@ def main(argv):
     report_gsa.gsa_section(R, "gsa_lift")
     R.lines += report_switching.section(out_dir, R.figures)
     R.lines += air_comparison.section(out_dir, R.figures)
+    R.lines += report_unequal.section(out_dir, R.figures)
 
     R.add("## Files")
     R.add("")

@@ -53,6 +53,7 @@ struct ReproduceOptions {
   std::string fig11_study = StudiesDirectoryOrHint() + "/fig11.json";
   std::string csf_study = StudiesDirectoryOrHint() + "/tune_csf.json";
   std::string gsa_study = StudiesDirectoryOrHint() + "/gsa_lift.json";
+  std::string unequal_study = StudiesDirectoryOrHint() + "/unequal_units.json";
   std::string robust_csf_study = StudiesDirectoryOrHint() + "/robust_csf.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
@@ -221,6 +222,53 @@ PartOutput RunFig11Part(const ReproduceOptions& o, const std::string& dir) {
   return out;
 }
 
+/// Bundles of unequal MUs (docs/model.md section 16): every variant of
+/// studies/unequal_units.json (small first, large first, equal MUs) through the sweep engine
+/// into DIR/NAME/ (results.csv, results.json), coarsened by --quick as Figure 11 is, and each
+/// variant's transition map (DIR/NAME/transition_map/, its bundle in DIR/NAME/bundle.json).
+/// Resumes like the fig11 part.
+PartOutput RunUnequalPart(const ReproduceOptions& o, const std::string& dir) {
+  const nlohmann::json raw = ReadJsonFile(o.unequal_study);
+  const std::vector<SweepStudyVariant> variants = SweepStudyVariants(raw, o.unequal_study);
+  if (variants.empty()) throw InputError(o.unequal_study + ": field \"variants\" is missing");
+  PartOutput out;
+  out.summary = nlohmann::json::array();
+  for (const SweepStudyVariant& variant : variants) {
+    nlohmann::json resolved = ResolveStudyReferences(variant.study, o.unequal_study);
+    if (o.quick) {
+      for (nlohmann::json& dim : resolved.at("space").at("grid")) {
+        if (!dim.contains("count")) continue;
+        dim["count"] = dim.at("field").get<std::string>() == "trajectory.duration_s" ? 4 : 3;
+      }
+    }
+    const SimulationSweepStudy study = ParseSimulationSweepStudy(resolved, o.unequal_study);
+    SweepOptions options;
+    options.out_dir = dir + "/" + variant.name;
+    options.threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
+    options.resume = true;
+    options.progress_label = "unequal_units " + variant.name;
+    std::cerr << "famvr: reproduce: unequal_units: " << variant.name << ": " << study.space.size() << " simulations\n";
+    const SweepResult result = RunSimulationSweep(study, options);
+    out.files.push_back(options.out_dir + "/results.csv");
+    out.files.push_back(options.out_dir + "/results.json");
+    // The variant's transition map (Table 2 for its MUs, section 9): the bundle as a --bundle file.
+    const std::string bundle_file = options.out_dir + "/bundle.json";
+    WriteFileAtomically(bundle_file, resolved.at("bundle").dump(2) + "\n");
+    TransitionMapCliOptions tm;
+    tm.bundle_file = bundle_file;
+    tm.out_dir = options.out_dir + "/transition_map";
+    RunTransitionMap(tm);
+    out.files.push_back(bundle_file);
+    out.files.push_back(tm.out_dir + "/transition_map.csv");
+    out.files.push_back(tm.out_dir + "/transition_map.json");
+    out.summary.push_back({{"variant", variant.name},
+                           {"description", variant.description},
+                           {"points", result.table.rows.size()},
+                           {"simulations_per_s", result.simulations_per_s()}});
+  }
+  return out;
+}
+
 /// The c_SF design curve (section 7): studies/tune_csf.json through famvr tune-csf's run function.
 /// --quick: s_eps 0.8, 0.9, 1.0, tolerance 0.01, lifts of 2 s only.
 PartOutput RunCsfPart(const ReproduceOptions& o, const std::string& dir) {
@@ -380,6 +428,11 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
        {{"study", o.fig11_study}, {"grid", o.quick ? "4 durations x 3 ranges x 3 schemes" : "as in the study"}},
        [&o](const std::string& dir) { return RunFig11Part(o, dir); }});
 
+  parts.push_back(
+      {"unequal_units",
+       "Bundles of unequal MUs: small first, large first and equal MUs on the Figure 11 grid",
+       {{"study", o.unequal_study}, {"grid", o.quick ? "4 durations x 3 ranges x 3 schemes" : "as in the study"}},
+       [&o](const std::string& dir) { return RunUnequalPart(o, dir); }});
   AddUncertaintyParts(parts, o.out_dir + "/fit/fit.json", o.robust_csf_study, o.quick, o.threads);
 
   parts.push_back({"csf_design",
@@ -403,6 +456,7 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"fig11_study", InputRecord(o.fig11_study)},
                                  {"csf_study", InputRecord(o.csf_study)},
                                  {"gsa_study", InputRecord(o.gsa_study)},
+                                 {"unequal_study", InputRecord(o.unequal_study)},
                                  {"robust_csf_study", InputRecord(o.robust_csf_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
@@ -469,6 +523,7 @@ void RegisterReproduceCommand(CLI::App& app) {
       "reproduce",
       "Every figure and table of the study as JSON and CSV, one folder per part (anchors, fit, sensitivity,\n"
       "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10, fig11,\n"
+      "unequal_units = bundles of unequal MUs (docs/model.md section 16), "
       "csf_design = the c_SF design curve, gsa_lift = Sobol' indices of a lift) and OUT/manifest.json (inputs, "
       "version, git commit, wall time and files per "
       "part). Plots: reports/plot.py.");

@@ -87,5 +87,40 @@ TEST(SimulatorAllocation, SwitchingRulesNeverAllocate) {
   }
 }
 
+TEST(SimulatorAllocation, UnequalBundlesNeverAllocate) {
+  // A two-size bundle (X20-X23: one smaller MU, then two default ones; per-group force
+  // terms and volumes in fixed arrays), on the study's integration and on the air path
+  // with ISO 6358 valves (X5-X10, each MU's own volume).
+  ActuatorGeometry small_geometry;
+  small_geometry.r0_m = 0.0045;
+  const Actuator small(small_geometry, FitCurve::Polynomial(std::array<double, 3>{0.0, 3.4536363e-4, -5.8054436e-11}),
+                       FitCurve::Polynomial(std::array<double, 4>{0.0, 1.0617e-6, -1.4624e-12, 6.71e-19}));
+  for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly, RecruitmentScheme::kSemu}) {
+    for (const bool air : {false, true}) {
+      SimulationConfig c;
+      c.truth = testing::LatexActuator();
+      c.controller_model = SpecForScenario(ModelScenario::kCorrected, 1.1);
+      c.scheme = scheme;
+      c.trajectory = LiftTrajectory{-10.0 * std::numbers::pi / 180, 40.0 * std::numbers::pi / 180, 2.0};
+      c.bundle_plus.units.Add(small, 1);
+      c.bundle_plus.units.Add(testing::LatexActuator(), 2);
+      c.bundle_minus = c.bundle_plus;
+      if (air) {
+        c.fluid_valve.fluid = FluidModel::kAir;
+        c.fluid_valve.valve = ValveModel::kIso6358;
+      }
+      ClosedLoopSimulation simulation(c);
+      CountingTrace trace;
+      const long before = g_allocations.load();
+      while (!simulation.done()) simulation.Step(&trace);
+      EXPECT_EQ(g_allocations.load() - before, 0) << SchemeName(scheme) << (air ? " air" : "");
+      EXPECT_EQ(trace.count, simulation.total_steps());
+      if (scheme != RecruitmentScheme::kSemu) {
+        EXPECT_GT(simulation.Result().switches_plus, 0);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace famvr
