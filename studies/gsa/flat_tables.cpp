@@ -3,9 +3,11 @@
 #include "studies/sweep/csv_cell.h"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <stdexcept>
 
 namespace famvr {
@@ -32,86 +34,101 @@ void AppendJsonNumber(std::string& out, double x) {
   out.append(buffer, end);
 }
 
-/// Formats rows [0, n) chunk by chunk (in parallel) with `row(part, r)` and appends the chunks
-/// to `out` in order.
-template <typename RowFunction>
-void AppendRows(std::string& out, size_t n, int threads, const RowFunction& row) {
+/// Formats rows [0, n) chunk by chunk with `row(parts, r)`, which appends row r's text for each of
+/// the K outputs to parts[0 ... K-1] (a null output is not written), and writes the chunks in row
+/// order. Chunks are formatted in parallel a batch at a time into buffers that are kept (two sets:
+/// one thread writes batch i - 1 while the others format batch i).
+template <size_t K, typename RowFunction>
+void StreamRows(const std::array<std::ostream*, K>& outs, size_t n, int threads, const RowFunction& row) {
+  threads = std::max(1, threads);
   const size_t chunks = (n + kChunkRows - 1) / kChunkRows;
-  std::vector<std::string> parts(chunks);
-  const long count = static_cast<long>(chunks);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads))
-  for (long c = 0; c < count; ++c) {
-    std::string& part = parts[static_cast<size_t>(c)];
-    const size_t begin = static_cast<size_t>(c) * kChunkRows, end = std::min(n, begin + kChunkRows);
-    part.reserve((end - begin) * 160);
-    for (size_t r = begin; r < end; ++r) row(part, r);
-  }
-  size_t total = out.size();
-  for (const std::string& p : parts) total += p.size();
-  out.reserve(total + 64);
-  for (std::string& p : parts) {
-    out += p;
-    std::string().swap(p);
+  const size_t batch = 4 * static_cast<size_t>(threads);
+  const size_t batches = (chunks + batch - 1) / batch;
+  std::vector<std::array<std::string, K>> parts[2];
+  parts[0].resize(std::min(batch, chunks));
+  parts[1].resize(std::min(batch, chunks));
+  const auto size_of = [&](size_t i) { return std::min(batch, chunks - i * batch); };
+  for (size_t i = 0; i <= batches; ++i) {
+    const bool format = i<batches, write = i> 0;
+    const long count = format ? static_cast<long>(size_of(i)) : 0;
+#pragma omp parallel num_threads(threads)
+    {
+#pragma omp single nowait
+      if (write) {
+        const std::vector<std::array<std::string, K>>& done = parts[(i - 1) % 2];
+        for (size_t c = 0; c < size_of(i - 1); ++c) {
+          for (size_t k = 0; k < K; ++k) {
+            if (outs[k]) outs[k]->write(done[c][k].data(), static_cast<std::streamsize>(done[c][k].size()));
+          }
+        }
+      }
+#pragma omp for schedule(dynamic, 1) nowait
+      for (long c = 0; c < count; ++c) {
+        std::array<std::string, K>& part = parts[i % 2][static_cast<size_t>(c)];
+        const size_t begin = (i * batch + static_cast<size_t>(c)) * kChunkRows, end = std::min(n, begin + kChunkRows);
+        for (std::string& p : part) p.clear();
+        for (size_t r = begin; r < end; ++r) row(part, r);
+      }
+    }
   }
 }
 
 }  // namespace
 
-std::string FlatDesignCsv(const FlatColumns& design, int threads) {
-  std::string text;
-  for (size_t j = 0; j < design.fields.size(); ++j) {
-    if (j) text += ',';
-    text += design.fields[j];
+void WriteFlatCsvs(std::ostream& design, const FlatColumns& factors, std::ostream* results, const FlatColumns* metrics,
+                   int threads) {
+  if (metrics && factors.rows() != metrics->rows()) throw std::invalid_argument("WriteFlatCsvs: row counts differ");
+  std::string head;
+  for (size_t j = 0; j < factors.fields.size(); ++j) {
+    if (j) head += ',';
+    head += factors.fields[j];
   }
-  text += "\n";
-  const size_t k = design.fields.size();
-  AppendRows(text, design.rows(), threads, [&](std::string& out, size_t r) {
-    for (size_t j = 0; j < k; ++j) {
-      if (j) out += ',';
-      AppendNumber(out, design.values[r * k + j]);
+  head += '\n';
+  design << head;
+  if (metrics) {
+    head.clear();
+    std::vector<std::string> header = factors.fields;
+    header.insert(header.end(), metrics->fields.begin(), metrics->fields.end());
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (i) head += ',';
+      head += CsvCell(header[i]);
     }
-    out += '\n';
-  });
-  return text;
+    head += '\n';
+    *results << head;
+  }
+  const size_t k = factors.fields.size(), m = metrics ? metrics->fields.size() : 0;
+  StreamRows<2>({&design, metrics ? results : nullptr}, factors.rows(), threads,
+                [&](std::array<std::string, 2>& out, size_t r) {
+                  std::string& d = out[0];
+                  const size_t begin = d.size();
+                  for (size_t j = 0; j < k; ++j) {
+                    if (j) d += ',';
+                    AppendNumber(d, factors.values[r * k + j]);
+                  }
+                  if (metrics) {
+                    out[1].append(d, begin, std::string::npos);
+                    for (size_t j = 0; j < m; ++j) {
+                      out[1] += ',';
+                      AppendNumber(out[1], metrics->values[r * m + j]);
+                    }
+                    out[1] += '\n';
+                  }
+                  d += '\n';
+                });
 }
 
-std::string FlatResultsCsv(const FlatColumns& factors, const FlatColumns& metrics, int threads) {
-  if (factors.rows() != metrics.rows()) throw std::invalid_argument("FlatResultsCsv: row counts differ");
-  std::string text;
-  std::vector<std::string> header = factors.fields;
-  header.insert(header.end(), metrics.fields.begin(), metrics.fields.end());
-  for (size_t i = 0; i < header.size(); ++i) {
-    if (i) text += ',';
-    text += CsvCell(header[i]);
-  }
-  text += '\n';
-  const size_t k = factors.fields.size(), m = metrics.fields.size();
-  AppendRows(text, factors.rows(), threads, [&](std::string& out, size_t r) {
-    for (size_t j = 0; j < k; ++j) {
-      if (j) out += ',';
-      AppendNumber(out, factors.values[r * k + j]);
-    }
-    for (size_t j = 0; j < m; ++j) {
-      out += ',';
-      AppendNumber(out, metrics.values[r * m + j]);
-    }
-    out += '\n';
-  });
-  return text;
-}
-
-std::string FlatResultsJson(const SweepTable& table_without_rows, const FlatColumns& factors,
-                            const FlatColumns& metrics, int threads) {
-  if (factors.rows() != metrics.rows()) throw std::invalid_argument("FlatResultsJson: row counts differ");
+void WriteFlatResultsJson(std::ostream& out, const SweepTable& table_without_rows, const FlatColumns& factors,
+                          const FlatColumns& metrics, int threads) {
+  if (factors.rows() != metrics.rows()) throw std::invalid_argument("WriteFlatResultsJson: row counts differ");
   SweepTable head = table_without_rows;
   head.rows.clear();
   for (const SweepMetric& metric : head.metrics) {
-    if (metric.kind != SweepMetricKind::kReal) throw std::invalid_argument("FlatResultsJson: real metrics only");
+    if (metric.kind != SweepMetricKind::kReal) throw std::invalid_argument("WriteFlatResultsJson: real metrics only");
   }
   const std::string frame = SweepTableJson(head).dump(1) + "\n";
   const std::string empty_rows = "\n \"rows\": [],";
   const size_t at = frame.find(empty_rows);
-  if (at == std::string::npos) throw std::logic_error("FlatResultsJson: no rows in the frame");
+  if (at == std::string::npos) throw std::logic_error("WriteFlatResultsJson: no rows in the frame");
 
   // A row object's keys in nlohmann's (sorted) order: "point", the fields and the metrics.
   struct Key {
@@ -125,36 +142,37 @@ std::string FlatResultsJson(const SweepTable& table_without_rows, const FlatColu
   std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) { return a.name < b.name; });
   std::vector<std::string> prefixes;  // "   \"key\": " (nlohmann escapes nothing in these names)
   for (const Key& key : keys) {
-    if (key.name.find_first_of("\"\\") != std::string::npos) throw std::invalid_argument("FlatResultsJson: key");
+    if (key.name.find_first_of("\"\\") != std::string::npos) throw std::invalid_argument("WriteFlatResultsJson: key");
     prefixes.push_back("   " + nlohmann::json(key.name).dump() + ": ");
   }
   const size_t n = factors.rows(), k = factors.fields.size(), m = metrics.fields.size();
-  std::string text = frame.substr(0, at);
-  text += "\n \"rows\": [";
+  out.write(frame.data(), static_cast<std::streamsize>(at));
+  out << "\n \"rows\": [";
   if (n == 0) {
-    text += "],";
+    out << "],";
   } else {
-    text += '\n';
-    AppendRows(text, n, threads, [&](std::string& out, size_t r) {
-      out += "  {\n";
+    out << '\n';
+    StreamRows<1>({&out}, n, threads, [&](std::array<std::string, 1>& parts, size_t r) {
+      std::string& o = parts[0];
+      o += "  {\n";
       for (size_t i = 0; i < keys.size(); ++i) {
-        out += prefixes[i];
+        o += prefixes[i];
         const Key& key = keys[i];
         if (key.source < 0) {
-          out += std::to_string(r);
+          char digits[24];
+          o.append(digits, std::to_chars(digits, digits + sizeof digits, r).ptr);
         } else if (key.source == 0) {
-          AppendJsonNumber(out, factors.values[r * k + key.column]);
+          AppendJsonNumber(o, factors.values[r * k + key.column]);
         } else {
-          AppendJsonNumber(out, metrics.values[r * m + key.column]);
+          AppendJsonNumber(o, metrics.values[r * m + key.column]);
         }
-        out += i + 1 < keys.size() ? ",\n" : "\n";
+        o += i + 1 < keys.size() ? ",\n" : "\n";
       }
-      out += r + 1 < n ? "  },\n" : "  }\n";
+      o += r + 1 < n ? "  },\n" : "  }\n";
     });
-    text += " ],";
+    out << " ],";
   }
-  text.append(frame, at + empty_rows.size(), std::string::npos);
-  return text;
+  out.write(frame.data() + at + empty_rows.size(), static_cast<std::streamsize>(frame.size() - at - empty_rows.size()));
 }
 
 }  // namespace famvr

@@ -6,8 +6,10 @@
 // (studies/sweep/sweep_results.h) for the same values: numbers by std::to_chars
 // (FormatNumber) in the CSV files, by nlohmann's own shortest round-trip form in the
 // JSON, object keys sorted as nlohmann sorts them. Rows are formatted in parallel in
-// fixed chunks and joined in order, so the text does not depend on the thread count.
+// fixed chunks (a few per thread at a time, into buffers that are reused) and written in
+// order, so the text does not depend on the thread count and no file is held in memory.
 
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -22,15 +24,15 @@ struct FlatColumns {
   size_t rows() const { return fields.empty() ? 0 : values.size() / fields.size(); }
 };
 
-/// design.csv: as DesignCsv of the same (double) values.
-std::string FlatDesignCsv(const FlatColumns& design, int threads);
-
-/// results.csv: as SweepTableCsv of rows 0 ... n-1 with the factor values and the (real) metrics.
-std::string FlatResultsCsv(const FlatColumns& factors, const FlatColumns& metrics, int threads);
+/// design.csv (as DesignCsv of the same double values) to `design` and, when `metrics` is given,
+/// results.csv (as SweepTableCsv of rows 0 ... n-1 with the factor values and the real metrics) to
+/// `results`, in one pass: a row's factor values are formatted once for both files.
+void WriteFlatCsvs(std::ostream& design, const FlatColumns& factors, std::ostream* results, const FlatColumns* metrics,
+                   int threads);
 
 /// results.json: as SweepTableJson(table).dump(1) + "\n" where `table` has everything but its
 /// rows (all metrics real) and the rows are points 0 ... n-1 with these values.
-std::string FlatResultsJson(const SweepTable& table_without_rows, const FlatColumns& factors,
-                            const FlatColumns& metrics, int threads);
+void WriteFlatResultsJson(std::ostream& out, const SweepTable& table_without_rows, const FlatColumns& factors,
+                          const FlatColumns& metrics, int threads);
 
 }  // namespace famvr

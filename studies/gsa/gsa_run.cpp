@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <ostream>
 #include <set>
 #include <span>
 #include <stdexcept>
@@ -465,13 +466,16 @@ GsaRunSummary RunTestFunctionGsa(const GsaStudy& study, const GsaRunOptions& opt
   }
   GsaRunSummary summary;
   summary.design_rows = rows;
+  const std::string design_csv = options.out_dir + "/design.csv", results_csv = options.out_dir + "/results.csv";
   MpiSession::OnRoot([&] {
     EnsureDirectory(options.out_dir);
     WriteFileAtomically(options.out_dir + "/study.json", study.resolved.dump(2) + "\n");
-    WriteFileAtomically(options.out_dir + "/design.csv", FlatDesignCsv(x, threads));
   });
-  if (options.design_only) return summary;
-  if (options.shard.count > 1) {
+  if (options.design_only || options.shard.count > 1) {
+    MpiSession::OnRoot([&] {
+      WriteFileAtomicallyWith(design_csv, [&](std::ostream& out) { WriteFlatCsvs(out, x, nullptr, nullptr, threads); });
+    });
+    if (options.design_only) return summary;
     throw InputError("gsa: " + study.file + ": a test-function study runs in one piece; --shard is for simulations");
   }
   const auto start = std::chrono::steady_clock::now();
@@ -497,8 +501,12 @@ GsaRunSummary RunTestFunctionGsa(const GsaStudy& study, const GsaRunOptions& opt
   t.total_points = rows;
   t.fields = x.fields;
   t.metrics = GsaMetrics(study);
-  WriteFileAtomically(options.out_dir + "/results.csv", FlatResultsCsv(x, y, threads));
-  WriteFileAtomically(options.out_dir + "/results.json", FlatResultsJson(t, x, y, threads));
+  // design.csv and results.csv in one pass (a row's values formatted once), results.json after.
+  WriteFileAtomicallyWith(design_csv, [&](std::ostream& design) {
+    WriteFileAtomicallyWith(results_csv, [&](std::ostream& out) { WriteFlatCsvs(design, x, &out, &y, threads); });
+  });
+  WriteFileAtomicallyWith(options.out_dir + "/results.json",
+                          [&](std::ostream& out) { WriteFlatResultsJson(out, t, x, y, threads); });
 
   // The analysis reads the table as --analyze reads results.csv: its y column (Sobol'), and
   // the factor values as well for Morris (the moves are checked against the study's design).

@@ -8,6 +8,7 @@
 #include <boost/random/uniform_int_distribution.hpp>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -88,19 +89,85 @@ double SortedPercentile(const std::vector<double>& sorted, double q) {
   return sorted[lo] + t * (sorted[hi] - sorted[lo]);
 }
 
-void BootstrapRows(uint64_t seed, int b, size_t n, size_t* rows) {
+namespace {
+
+/// Calls row(r) for the n rows of bootstrap resample b, drawn with replacement from 0 ... n-1 by
+/// boost::random::mt19937_64 seeded with splitmix64(seed, b).
+template <typename RowFunction>
+void ForEachBootstrapRow(uint64_t seed, int b, size_t n, const RowFunction& row) {
   boost::random::mt19937_64 rng(MixSeed(seed, static_cast<uint64_t>(b)));
   if (n >= 2 && (n & (n - 1)) == 0) {
-    // n = 2^k (every Sobol' design and its convergence subsets): Boost's uniform_int_distribution
-    // divides the engine's 2^64 - 1 range into buckets of (2^64 - 1) / n + 1 = 2^(64-k) values
-    // (the remainder is n - 1), i.e. x / 2^(64-k) = x >> (64 - k): the same rows, no division.
-    const int shift = 64 - std::countr_zero(n);
-    for (size_t k = 0; k < n; ++k) rows[k] = static_cast<size_t>(rng() >> shift);
+    // n = 2^k (every Sobol' design and its convergence subsets): the bits of a 64-bit draw are
+    // independent fair coins, so any k of them make a uniform row. k <= 16: four rows per draw,
+    // the top k bits of each 16-bit quarter (from the top); k > 16: floor(64 / k) k-bit fields.
+    const int bits = std::countr_zero(n);
+    size_t k = 0;
+    if (bits <= 16) {
+      const int shift = 16 - bits;
+      for (; k + 4 <= n; k += 4) {
+        const uint64_t x = rng();
+        row(static_cast<size_t>(x >> 48) >> shift);
+        row(static_cast<size_t>((x >> 32) & 0xFFFF) >> shift);
+        row(static_cast<size_t>((x >> 16) & 0xFFFF) >> shift);
+        row(static_cast<size_t>(x & 0xFFFF) >> shift);
+      }
+      if (k < n) {  // n = 2
+        const uint64_t x = rng();
+        for (; k < n; ++k) row(static_cast<size_t>((x >> (48 - 16 * (k % 4))) & 0xFFFF) >> shift);
+      }
+      return;
+    }
+    const int per_draw = 64 / bits;
+    const uint64_t mask = n - 1;
+    while (k < n) {
+      const uint64_t x = rng();
+      for (int f = 1; f <= per_draw && k < n; ++f, ++k) row(static_cast<size_t>((x >> (64 - f * bits)) & mask));
+    }
     return;
   }
   boost::random::uniform_int_distribution<size_t> pick(0, n - 1);
-  for (size_t k = 0; k < n; ++k) rows[k] = pick(rng);
+  for (size_t k = 0; k < n; ++k) row(pick(rng));
 }
+
+}  // namespace
+
+void BootstrapRows(uint64_t seed, int b, size_t n, size_t* rows) {
+  size_t k = 0;
+  ForEachBootstrapRow(seed, b, n, [&](size_t r) { rows[k++] = r; });
+}
+
+namespace {
+
+constexpr size_t kLanes = 8;  ///< terms per row in one block (a multiple of the vector width)
+
+/// out[c] = sum_j w[j] x[j * kLanes + c], c < kLanes: one pass over a block of row terms, rows in
+/// order, lanes in pairs (GCC/Clang vector extension: SSE2 or NEON); the same order whatever the thread.
+void WeightedSums(const double* __restrict w, const double* __restrict x, size_t n, double* __restrict out) {
+  typedef double Pair __attribute__((vector_size(16)));
+  static_assert(kLanes == 8);
+  Pair s0 = {0.0, 0.0}, s1 = s0, s2 = s0, s3 = s0;
+  for (size_t j = 0; j < n; ++j) {
+    const Pair wj = {w[j], w[j]};
+    Pair x0, x1, x2, x3;
+    std::memcpy(&x0, x + j * kLanes, sizeof x0);
+    std::memcpy(&x1, x + j * kLanes + 2, sizeof x1);
+    std::memcpy(&x2, x + j * kLanes + 4, sizeof x2);
+    std::memcpy(&x3, x + j * kLanes + 6, sizeof x3);
+    s0 += wj * x0;
+    s1 += wj * x1;
+    s2 += wj * x2;
+    s3 += wj * x3;
+  }
+  const Pair all[4] = {s0, s1, s2, s3};
+  for (size_t c = 0; c < kLanes; ++c) out[c] = all[c / 2][c % 2];
+}
+
+/// Adds 1 to w[row] for each of the n rows of bootstrap resample b (BootstrapRows' rows).
+void AddBootstrapRows(uint64_t seed, int b, size_t n, double* w) {
+  ForEachBootstrapRow(seed, b, n, [w](size_t row) { w[row] += 1.0; });
+}
+
+}  // namespace
 
 std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& o, const SobolOptions& options) {
   const size_t n = options.rows == 0 ? o.rows() : std::min(options.rows, o.rows());
@@ -114,60 +181,47 @@ std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& o, const Sob
   }
   if (options.resamples <= 0 || !std::isfinite(point.variance) || !(point.variance > 0.0)) return result;
 
-  // The resamples sum per-row terms computed once: f(A)_j + f(B)_j, and per factor the summands
-  // of X13 and X14, f(B)_j (f(AB_i)_j - f(A)_j) and (f(A)_j - f(AB_i)_j)^2, each the same double
-  // SobolPointEstimates forms and summed in the same order, so the bits are its bits.
-  // A row's terms on as few cache lines as possible (stride a multiple of 8 doubles when d <= 3,
-  // 64-byte aligned): the resamples gather rows at random.
-  const size_t stride = 2 + 2 * d <= 8 ? 8 : 2 + 2 * d;
-  std::vector<double> sums(n), storage(n * stride + 8);
-  double* const terms = storage.data() + ((64 - reinterpret_cast<std::uintptr_t>(storage.data()) % 64) % 64) / 8;
+  // A resample is the multiset of its rows: w_j = how often row j is drawn, and every sum over
+  // the resample is sum_j w_j x_j over per-row terms computed once, read in order (no gathers):
+  //   p_j = (f(A)_j - m) + (f(B)_j - m),  q_j = (f(A)_j - m)^2 + (f(B)_j - m)^2
+  //   (m the mean of all 2n outputs, so the resample's V = Q/(2n) - (P/(2n))^2 cancels nothing),
+  //   per factor the summands of X13 and X14, f(B)_j (f(AB_i)_j - f(A)_j) and (f(A)_j - f(AB_i)_j)^2.
+  // Each resample is summed by one thread in a fixed order: the same bits for any thread count.
+  double mean = 0.0;
+  for (size_t j = 0; j < n; ++j) mean += o.f_A[j] + o.f_B[j];
+  mean /= 2.0 * n;
+  const size_t columns = 2 + 2 * d, blocks = (columns + kLanes - 1) / kLanes;
+  // Column c of row j at terms[(c / kLanes) n kLanes + j kLanes + c % kLanes] (unused lanes 0).
+  std::vector<double> terms(blocks * n * kLanes, 0.0);
+  const auto term = [&](size_t c, size_t j) -> double& { return terms[((c / kLanes) * n + j) * kLanes + c % kLanes]; };
   for (size_t j = 0; j < n; ++j) {
-    const double a = o.f_A[j], b = o.f_B[j];
-    sums[j] = a + b;
-    double* t = terms + j * stride;
-    t[0] = a;
-    t[1] = b;
+    const double a = o.f_A[j], b = o.f_B[j], ca = a - mean, cb = b - mean;
+    term(0, j) = ca + cb;
+    term(1, j) = ca * ca + cb * cb;
     for (size_t i = 0; i < d; ++i) {
       const double abij = o.f_AB[i][j];
-      t[2 + 2 * i] = b * (abij - a);
-      t[3 + 2 * i] = (a - abij) * (a - abij);
+      term(2 + i, j) = b * (abij - a);               // X13
+      term(2 + d + i, j) = (a - abij) * (a - abij);  // X14
     }
   }
   const int resamples = options.resamples;
   std::vector<double> s1(static_cast<size_t>(resamples) * d), st(static_cast<size_t>(resamples) * d);
 #pragma omp parallel num_threads(std::max(1, options.threads))
   {
-    std::vector<size_t> rows(n);
-    std::vector<double> first(d), total(d);
+    std::vector<double> weight(n), sums(blocks * kLanes);
 #pragma omp for schedule(static)
     for (int b = 0; b < resamples; ++b) {
-      BootstrapRows(options.seed, b, n, rows.data());
-      constexpr size_t kAhead = 16;  // prefetch distance (rows are known in advance)
-      double sum = 0.0;
-      for (size_t k = 0; k < n; ++k) {
-        if (k + kAhead < n) __builtin_prefetch(sums.data() + rows[k + kAhead]);
-        sum += sums[rows[k]];
+      std::fill(weight.begin(), weight.end(), 0.0);
+      AddBootstrapRows(options.seed, b, n, weight.data());
+      for (size_t k = 0; k < blocks; ++k) {
+        WeightedSums(weight.data(), terms.data() + k * n * kLanes, n, sums.data() + k * kLanes);
       }
-      const double mean = sum / (2.0 * n);
-      double squares = 0.0;
-      std::fill(first.begin(), first.end(), 0.0);
-      std::fill(total.begin(), total.end(), 0.0);
-      for (size_t k = 0; k < n; ++k) {
-        if (k + kAhead < n) __builtin_prefetch(terms + rows[k + kAhead] * stride);
-        const double* t = terms + rows[k] * stride;
-        const double a = t[0] - mean, bb = t[1] - mean;
-        squares += a * a + bb * bb;
-        for (size_t i = 0; i < d; ++i) {
-          first[i] += t[2 + 2 * i];
-          total[i] += t[3 + 2 * i];
-        }
-      }
-      const double variance = squares / (2.0 * n);
+      const double shift = sums[0] / (2.0 * n);
+      const double variance = sums[1] / (2.0 * n) - shift * shift;
       const bool usable = variance > 0.0 && std::isfinite(variance);
       for (size_t i = 0; i < d; ++i) {
-        s1[i * resamples + b] = usable ? first[i] / n / variance : kNaN;
-        st[i * resamples + b] = usable ? total[i] / n / (2.0 * variance) : kNaN;
+        s1[i * resamples + b] = usable ? sums[2 + i] / n / variance : kNaN;
+        st[i * resamples + b] = usable ? sums[2 + d + i] / n / (2.0 * variance) : kNaN;
       }
     }
   }

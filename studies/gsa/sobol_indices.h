@@ -9,8 +9,9 @@
 // with 95 % bootstrap intervals: B resamples of the rows j with replacement
 // (the same rows for A, B and every AB_i), percentiles 2.5 and 97.5 (linear
 // interpolation between order statistics, numpy's default). The resamples are
-// drawn by boost::random::mt19937_64 seeded per resample, so the intervals are the
-// same for any thread count.
+// drawn by boost::random::mt19937_64 seeded per resample (BootstrapRows), and each
+// is summed by one thread as sum_j w_j t_j over per-row terms t_j (w_j: how often
+// row j is drawn), so the intervals are the same for any thread count.
 
 #include <cstddef>
 #include <cstdint>
@@ -59,7 +60,10 @@ std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& outputs, con
 /// Percentile q in [0, 1] of sorted values, linear interpolation (numpy "linear").
 double SortedPercentile(const std::vector<double>& sorted, double q);
 
-/// The rows of bootstrap resample b of n rows (seeded by seed and b).
+/// The rows of bootstrap resample b of n rows: boost::random::mt19937_64 seeded by
+/// splitmix64(seed, b); for n = 2^k (k <= 16) each 64-bit draw gives four rows (the top k bits
+/// of its 16-bit quarters), for larger 2^k floor(64 / k) k-bit fields, otherwise
+/// uniform_int_distribution(0, n - 1).
 void BootstrapRows(uint64_t seed, int b, size_t n, size_t* rows);
 
 }  // namespace famvr

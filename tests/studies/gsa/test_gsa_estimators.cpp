@@ -5,15 +5,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "studies/gsa/morris_indices.h"
 #include "studies/gsa/sobol_indices.h"
 #include "studies/gsa/test_functions.h"
-#include "studies/sampling/wilson_interval.h"
 #include "studies/sampling/morris_design.h"
 #include "studies/sampling/saltelli_design.h"
+#include "studies/sampling/wilson_interval.h"
 
 namespace famvr {
 namespace {
@@ -62,7 +63,11 @@ std::vector<double> IshigamiOutputs(const UnitDesign& d) {
 
 FactorSet UnitFactors(size_t d) {
   json spec = json::object();
-  for (size_t i = 0; i < d; ++i) spec["x" + std::to_string(i + 1)] = {{"dist", "uniform"}, {"a", 0}, {"b", 1}};
+  for (size_t i = 0; i < d; ++i) {
+    std::string name = "x";  // (two steps: GCC 12 warns falsely on "x" + to_string)
+    name += std::to_string(i + 1);
+    spec[name] = {{"dist", "uniform"}, {"a", 0}, {"b", 1}};
+  }
   FactorSet set = ParseFactorSet(spec, "test", "factors");
   std::sort(set.factors.begin(), set.factors.end(), [](const Factor& a, const Factor& b) {
     return std::stoi(a.field.substr(1)) < std::stoi(b.field.substr(1));
@@ -176,6 +181,67 @@ TEST(SobolEstimators, BootstrapIsTheSameForOneAndTwoThreads) {
     EXPECT_EQ(a[i].S1_low, b[i].S1_low);
     EXPECT_EQ(a[i].ST_high, b[i].ST_high);
     EXPECT_LT(a[i].S1_low, a[i].S1_high);
+  }
+}
+
+TEST(SobolEstimators, BootstrapIntervalsArePercentilesOfDirectlyComputedResamples) {
+  // The estimator sums per-row terms weighted by how often each row is drawn; here every
+  // resample is recomputed from its drawn rows by SobolPointEstimates (gathered, two-pass V).
+  const FactorSet f = UnitFactors(3);
+  for (size_t n : {size_t{256}, size_t{300}}) {  // a power of 2 (fields of one draw) and not
+    const UnitDesign d = SaltelliDesign(f, n, BaseSampler::kRandom, 7);
+    const SaltelliOutputs split = SplitSaltelliOutputs(IshigamiOutputs(d), 3);
+    SobolOptions options;
+    options.resamples = 200;
+    options.seed = 11;
+    const auto est = EstimateSobolIndices(split, options);
+    std::vector<std::vector<double>> s1(3), st(3);
+    std::vector<size_t> rows(n);
+    for (int b = 0; b < options.resamples; ++b) {
+      BootstrapRows(options.seed, b, n, rows.data());
+      const SobolPointEstimate e = SobolPointEstimates(split, rows.data(), n);
+      for (int i = 0; i < 3; ++i) {
+        s1[i].push_back(e.S1[i]);
+        st[i].push_back(e.ST[i]);
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      std::sort(s1[i].begin(), s1[i].end());
+      std::sort(st[i].begin(), st[i].end());
+      EXPECT_NEAR(est[i].S1_low, SortedPercentile(s1[i], 0.025), 1e-12) << n;
+      EXPECT_NEAR(est[i].S1_high, SortedPercentile(s1[i], 0.975), 1e-12) << n;
+      EXPECT_NEAR(est[i].ST_low, SortedPercentile(st[i], 0.025), 1e-12) << n;
+      EXPECT_NEAR(est[i].ST_high, SortedPercentile(st[i], 0.975), 1e-12) << n;
+    }
+  }
+}
+
+TEST(SobolEstimators, BootstrapRowsAreUniform) {
+  // n = 2^k rows come from bit fields of the draws, other n from uniform_int_distribution:
+  // each row's share over 4000 resamples is 1/n within 5 standard errors.
+  for (size_t n : {size_t{2}, size_t{8}, size_t{1} << 17, size_t{12}}) {
+    const size_t resamples = n > 1000 ? 4 : 4000;
+    std::vector<double> count(n, 0.0);
+    std::vector<size_t> rows(n);
+    for (size_t b = 0; b < resamples; ++b) {
+      BootstrapRows(3, static_cast<int>(b), n, rows.data());
+      for (size_t r : rows) count[r] += 1.0;
+    }
+    const double draws = static_cast<double>(resamples * n), p = 1.0 / n;
+    const double se = std::sqrt(p * (1 - p) / draws);
+    double worst = 0.0;
+    if (n > 1000) {  // many rows: the mean and variance of the counts (Poisson(1) per draw of n)
+      double mean = 0.0, var = 0.0;
+      for (double c : count) mean += c / resamples;
+      mean /= n;
+      for (double c : count) var += (c / resamples - mean) * (c / resamples - mean);
+      var /= n;
+      EXPECT_NEAR(mean, 1.0, 1e-12) << n;
+      EXPECT_NEAR(var, (1.0 - p) / resamples, 0.05 / resamples) << n;
+      continue;
+    }
+    for (double c : count) worst = std::max(worst, std::fabs(c / draws - p) / se);
+    EXPECT_LT(worst, 5.0) << n;
   }
 }
 
