@@ -30,8 +30,9 @@ struct GsaCommandOptions {
 
 void PrintAnalysis(const GsaAnalysis& analysis, const std::string& dir) {
   for (const std::string& w : analysis.warnings) std::cerr << "famvr: warning: " << w << "\n";
-  std::cerr << analysis.summary << "famvr: gsa: wrote " << dir << "/indices.csv, " << dir << "/convergence.csv and "
-            << dir << "/indices.json\n";
+  std::cerr << analysis.summary << "famvr: gsa: wrote " << dir << "/indices.csv, " << dir << "/convergence.csv"
+            << (analysis.indices2_csv.empty() ? std::string() : ", " + dir + "/indices2.csv") << " and " << dir
+            << "/indices.json\n";
 }
 
 void RunGsaCommand(const GsaCommandOptions& o) {
@@ -93,7 +94,8 @@ void RegisterGsaCommand(CLI::App& app) {
       "intervals (Saltelli design) or Morris screening (mu, mu*, sigma) of efficiency, IAE_rad_s,\n"
       "max_abs_error_deg, switches, reversals and chatter over the study's \"gsa\".\"factors\" (distributions), or of\n"
       "the Ishigami / G test functions. Writes DIR/study.json, design.csv, results.csv/.json (every run),\n"
-      "indices.csv, convergence.csv and indices.json; resumable (--resume) and shardable like famvr sweep.");
+      "indices.csv, convergence.csv and indices.json (\"second_order\": true adds S_ij in indices2.csv);\n"
+      "resumable (--resume) and shardable like famvr sweep.");
   cmd->add_option("--study", o->study_file, "gsa study file (JSON): a simulation study plus \"gsa\"")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out_dir, "output folder (created)");

@@ -95,7 +95,7 @@ json FitDrawReport(const GsaStudy& study, std::vector<std::string>* warnings, st
   for (const Factor& f : s.factors.factors) any = any || f.distribution.fit != nullptr;
   if (!any || s.method != GsaMethod::kSobol) return report;
   const UnitDesign unit = GsaUnitDesign(study);
-  const size_t block = SaltelliBlockSize(s.factors.size());
+  const size_t block = SaltelliBlockSize(s.factors.size(), s.second_order);
   for (const Factor& f : s.factors.factors) {
     if (!f.distribution.fit) continue;
     FitDrawStats stats;
@@ -138,6 +138,7 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
   const size_t d = s.factors.size();
   const std::vector<std::string> factor_names = s.factors.fields();
   const bool sobol = s.method == GsaMethod::kSobol;
+  const bool second_order = sobol && s.second_order;
 
   // Group the rows by run.
   std::vector<RunRows> groups;
@@ -172,12 +173,19 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
       factor_columns.push_back(c);
     }
   }
-  const size_t block = sobol ? d + 2 : d + 1;
+  const size_t block = sobol ? SaltelliBlockSize(d, second_order) : d + 1;
   for (const RunRows& g : groups) {
-    if (g.rows.empty() || g.rows.size() % block != 0) {
+    // Exactly the study's design: its N (or r) is recorded in indices.json, and a second-order
+    // study would otherwise read a first-order table's blocks of d + 2 rows as blocks of 2d + 2.
+    if (g.rows.size() != study.design_rows()) {
       throw InputError(where + ": " + std::to_string(g.rows.size()) + " rows" +
                        (g.name.empty() ? std::string() : " of run " + g.name) + " is not " +
-                       (sobol ? "N (d + 2)" : "r (d + 1)") + " for d = " + std::to_string(d) + " factors");
+                       (!sobol         ? "r (d + 1)"
+                        : second_order ? "N (2d + 2) (second_order)"
+                                       : "N (d + 2)") +
+                       " = " + std::to_string(study.design_rows()) + " for " +
+                       (sobol ? "N = " + std::to_string(s.N) : "r = " + std::to_string(s.trajectories)) +
+                       ", d = " + std::to_string(d) + " factors");
     }
   }
 
@@ -204,7 +212,13 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
   convergence_header.insert(convergence_header.begin() + (with_run ? 3 : 2), sobol ? "N" : "trajectories");
   analysis.indices_csv = Csv(header);
   analysis.convergence_csv = Csv(convergence_header);
-  json indices = json::array(), convergence = json::array(), chatter = json::array();
+  if (second_order) {
+    std::vector<std::string> header2;
+    if (with_run) header2.push_back("run");
+    header2.insert(header2.end(), {"output", "factor_i", "factor_j", "S2", "S2_low", "S2_high"});
+    analysis.indices2_csv = Csv(header2);
+  }
+  json indices = json::array(), convergence = json::array(), chatter = json::array(), indices2 = json::array();
 
   for (const RunRows& g : groups) {
     const size_t units = g.rows.size() / block;  // N or r
@@ -277,14 +291,34 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
         }
       };
       if (sobol) {
-        const SaltelliOutputs split = SplitSaltelliOutputs(y, d);
+        SaltelliOutputs split = SplitSaltelliOutputs(y, d, second_order);
+        const std::vector<std::vector<double>> f_BA = std::move(split.f_BA);
         for (size_t n : ConvergenceSizes(units)) {
           SobolOptions options;
           options.rows = n;
           options.resamples = s.bootstrap;
           options.seed = s.seed;
           options.threads = threads;
-          const std::vector<SobolIndex> est = EstimateSobolIndices(split, options);
+          // S_ij at the full N only (indices2.csv): the convergence sizes estimate first order.
+          if (n == units) split.f_BA = f_BA;
+          const SobolEstimates all = EstimateSobol(split, options);
+          const std::vector<SobolIndex>& est = all.first;
+          for (const SobolIndex2& x : all.second) {
+            std::vector<std::string> cells;
+            if (with_run) cells.push_back(g.name);
+            cells.insert(cells.end(), {output, factor_names[x.i], factor_names[x.k], FormatNumber(x.S2),
+                                       FormatNumber(x.S2_low), FormatNumber(x.S2_high)});
+            analysis.indices2_csv += Csv(cells);
+            json e;
+            if (with_run) e["run"] = g.name;
+            e["output"] = output;
+            e["factor_i"] = factor_names[x.i];
+            e["factor_j"] = factor_names[x.k];
+            e["S2"] = Num(x.S2);
+            e["S2_low"] = Num(x.S2_low);
+            e["S2_high"] = Num(x.S2_high);
+            indices2.push_back(e);
+          }
           for (size_t i = 0; i < d; ++i) {
             const SobolIndex& x = est[i];
             add_row(factor_names[i], "N", n, n == units,
@@ -303,6 +337,13 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
             analysis.summary += "famvr: gsa: " + label + ": largest ST " + factor_names[best] + " " +
                                 Interval(est[best].ST, est[best].ST_low, est[best].ST_high) + ", its S1 " +
                                 Interval(est[best].S1, est[best].S1_low, est[best].S1_high) + "\n";
+          }
+          if (!all.second.empty()) {
+            const auto top = std::max_element(all.second.begin(), all.second.end(), [](const auto& a, const auto& b) {
+              return !(a.S2 >= b.S2);  // a NaN is never the largest
+            });
+            analysis.summary += "famvr: gsa: " + label + ": largest S2 " + factor_names[top->i] + " x " +
+                                factor_names[top->k] + " " + Interval(top->S2, top->S2_low, top->S2_high) + "\n";
           }
         }
       } else {
@@ -371,6 +412,8 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
     j["N"] = s.N;
     j["design"] = BaseSamplerName(s.design);
     j["estimators"] = {{"S1", "Saltelli et al. 2010 (docs/model.md X13)"}, {"ST", "Jansen 1999 (X14)"}};
+    j["second_order"] = second_order;
+    if (second_order) j["estimators"]["S2"] = "Saltelli 2002 as SALib's calc_second_order (docs/model.md section 15)";
   } else {
     j["trajectories"] = s.trajectories;
     j["levels"] = s.levels;
@@ -390,6 +433,7 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
   if (with_run) j["runs"] = runs;
   j["indices"] = indices;
   j["convergence"] = convergence;
+  if (second_order) j["indices2"] = indices2;
   if (!chatter.empty()) j["chatter_probability"] = chatter;
   if (!fit_draws.empty()) j["fit_draws"] = fit_draws;
   j["warnings"] = analysis.warnings;
@@ -400,6 +444,7 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
 void WriteGsaAnalysis(const GsaAnalysis& analysis, const std::string& dir) {
   WriteFileAtomically(dir + "/indices.csv", analysis.indices_csv);
   WriteFileAtomically(dir + "/convergence.csv", analysis.convergence_csv);
+  if (!analysis.indices2_csv.empty()) WriteFileAtomically(dir + "/indices2.csv", analysis.indices2_csv);
   WriteFileAtomically(dir + "/indices.json", analysis.indices_json.dump(2) + "\n");
 }
 

@@ -14,6 +14,8 @@
 //   indices.csv        [run,] output, factor, S1, S1_low, S1_high, ST, ST_low, ST_high   (Sobol)
 //                      [run,] output, factor, mu, mu_star, sigma, mu_star_low, mu_star_high (Morris)
 //   convergence.csv    the same indices at N/8, N/4, N/2, N (Morris: r/8 ... r trajectories)
+//   indices2.csv       [run,] output, factor_i, factor_j, S2, S2_low, S2_high  (Sobol with
+//                      "second_order": true: the design has BA_i blocks, N (2d + 2) rows)
 //   indices.json       all of the above plus the resolved study, seed, N, method, famvr
 //                      version and the chatter probability with its Wilson interval (X17)
 // The "run" column appears when the study lists "runs" (e.g. batch and orderly).
@@ -43,6 +45,7 @@ struct GsaRunOptions {
 struct GsaAnalysis {
   std::string indices_csv;
   std::string convergence_csv;
+  std::string indices2_csv;  ///< second-order S_ij (empty unless gsa.second_order)
   nlohmann::json indices_json;
   std::vector<std::string> warnings;  ///< e.g. outputs that are not finite in some runs
   std::string summary;                ///< a few lines for the console
@@ -84,7 +87,7 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
 GsaAnalysis AnalyzeGsaDirectory(const GsaStudy& study, const std::string& dir, const std::string& out_dir, int threads,
                                 const std::string& famvr_version);
 
-/// indices.csv, convergence.csv, indices.json in `dir`, each atomically.
+/// indices.csv, convergence.csv, indices.json (and indices2.csv) in `dir`, each atomically.
 void WriteGsaAnalysis(const GsaAnalysis& analysis, const std::string& dir);
 
 }  // namespace famvr

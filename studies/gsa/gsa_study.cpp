@@ -89,7 +89,8 @@ const std::vector<std::string>& GsaSimulationOutputs() {
 
 size_t GsaStudy::design_rows() const {
   const size_t d = gsa.factors.size();
-  return gsa.method == GsaMethod::kSobol ? gsa.N * (d + 2) : static_cast<size_t>(gsa.trajectories) * (d + 1);
+  return gsa.method == GsaMethod::kSobol ? gsa.N * SaltelliBlockSize(d, gsa.second_order)
+                                         : static_cast<size_t>(gsa.trajectories) * (d + 1);
 }
 
 GsaStudy ParseGsaStudy(const json& resolved, const std::string& file) {
@@ -98,8 +99,8 @@ GsaStudy ParseGsaStudy(const json& resolved, const std::string& file) {
   study.file = file;
   study.resolved = resolved;
   const FieldReader g = top.Object("gsa");
-  g.RejectUnknownKeys(
-      {"method", "N", "seed", "design", "bootstrap", "outputs", "factors", "levels", "trajectories", "model"});
+  g.RejectUnknownKeys({"method", "N", "seed", "design", "bootstrap", "outputs", "factors", "levels", "trajectories",
+                       "model", "second_order"});
   GsaSettings& s = study.gsa;
 
   // Model.
@@ -196,6 +197,7 @@ GsaStudy ParseGsaStudy(const json& resolved, const std::string& file) {
     s.method = GsaMethod::kSobol;
     if (g.Has("levels")) g.Fail("levels", "only for \"method\": \"morris\"");
     if (g.Has("trajectories")) g.Fail("trajectories", "only for \"method\": \"morris\"");
+    s.second_order = g.Has("second_order") && g.Boolean("second_order");
     s.design = g.Has("design")
                    ? ParseBaseSampler(g.String("design"), file + ": field \"" + g.FieldPath("design") + "\"")
                    : BaseSampler::kSobol;
@@ -224,6 +226,12 @@ GsaStudy ParseGsaStudy(const json& resolved, const std::string& file) {
     s.method = GsaMethod::kMorris;
     if (g.Has("N")) g.Fail("N", "Morris screening uses \"trajectories\" (r) and \"levels\" (p), not N");
     if (g.Has("design")) g.Fail("design", "only for \"method\": \"sobol\" (Morris has its own trajectories)");
+    if (g.Has("second_order")) {
+      g.Fail("second_order",
+             "only for \"method\": \"sobol\" (second-order indices S_ij need Saltelli's BA_i "
+             "blocks; Morris screening has none), got " +
+                 JsonValueText(g.Get("second_order")));
+    }
     s.trajectories = g.Integer("trajectories", 2, 1'000'000);
     s.levels = g.Has("levels") ? g.Integer("levels", 2, 1000) : 4;
     if (s.levels % 2 != 0) {
@@ -300,7 +308,7 @@ GsaStudy LoadGsaStudy(const std::string& file) {
 
 UnitDesign GsaUnitDesign(const GsaStudy& study) {
   const GsaSettings& s = study.gsa;
-  if (s.method == GsaMethod::kSobol) return SaltelliDesign(s.factors, s.N, s.design, s.seed);
+  if (s.method == GsaMethod::kSobol) return SaltelliDesign(s.factors, s.N, s.design, s.seed, s.second_order);
   return MorrisDesign(s.factors, s.trajectories, s.levels, s.seed);
 }
 

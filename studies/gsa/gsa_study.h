@@ -8,6 +8,7 @@
 //           "factors": {"controller.s_eps": {"dist": "uniform", "a": 0.85, "b": 1.15}, ...}}
 //   "gsa": {"method": "morris", "trajectories": 40, "levels": 4, "seed": 1, ...}
 //   "gsa": {"method": "sobol", "N": 8192, "seed": 3, "model": "ishigami"}
+//   "gsa": {"method": "sobol", "N": 8192, "seed": 3, "model": "ishigami", "second_order": true}
 //   "gsa": {"method": "sobol", "N": 8192, "seed": 3, "model": {"sobol_g": [0, 1, 4.5, 9, 99]}}
 //
 // With a test-function model the factors are x1 ... xd (Ishigami on [-pi, pi]^3,
@@ -36,7 +37,8 @@ struct GsaSettings {
   int levels = 4;        ///< Morris: p (even)
   uint64_t seed = 1;     ///< design and bootstrap
   BaseSampler design = BaseSampler::kSobol;
-  int bootstrap = 1000;  ///< resamples for the 95 % intervals
+  int bootstrap = 1000;       ///< resamples for the 95 % intervals
+  bool second_order = false;  ///< Sobol: also S_ij (BA_i blocks: N (2d + 2) runs)
   std::vector<std::string> outputs;
   FactorSet factors;
   GsaModel model = GsaModel::kSimulation;
@@ -51,7 +53,7 @@ struct GsaStudy {
   bool named_runs = false;     ///< the study lists "runs": the tables get a "run" column
   std::string study_id;        ///< StudyIdentity without provenance paths (resume, merge)
 
-  size_t design_rows() const;  ///< N (d + 2) or r (d + 1)
+  size_t design_rows() const;  ///< N (d + 2), N (2d + 2) with second_order, or r (d + 1)
 };
 
 /// The outputs a simulation study may analyze, with their units in the name:

@@ -12,6 +12,7 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 namespace famvr {
 
@@ -29,8 +30,8 @@ uint64_t MixSeed(uint64_t seed, uint64_t b) {
 
 }  // namespace
 
-SaltelliOutputs SplitSaltelliOutputs(const std::vector<double>& outputs, size_t factors) {
-  const size_t block = factors + 2;
+SaltelliOutputs SplitSaltelliOutputs(const std::vector<double>& outputs, size_t factors, bool second_order) {
+  const size_t block = second_order ? 2 * factors + 2 : factors + 2;
   if (outputs.size() % block != 0) {
     throw std::invalid_argument("Saltelli outputs: " + std::to_string(outputs.size()) + " values, not a multiple of " +
                                 std::to_string(block));
@@ -40,10 +41,12 @@ SaltelliOutputs SplitSaltelliOutputs(const std::vector<double>& outputs, size_t 
   s.f_A.resize(n);
   s.f_B.resize(n);
   s.f_AB.assign(factors, std::vector<double>(n));
+  if (second_order) s.f_BA.assign(factors, std::vector<double>(n));
   for (size_t j = 0; j < n; ++j) {
     const double* y = outputs.data() + j * block;
     s.f_A[j] = y[0];
     for (size_t i = 0; i < factors; ++i) s.f_AB[i][j] = y[1 + i];
+    for (size_t i = 0; second_order && i < factors; ++i) s.f_BA[i][j] = y[1 + factors + i];
     s.f_B[j] = y[block - 1];
   }
   return s;
@@ -170,27 +173,47 @@ void AddBootstrapRows(uint64_t seed, int b, size_t n, double* w) {
 }  // namespace
 
 std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& o, const SobolOptions& options) {
+  return EstimateSobol(o, options).first;
+}
+
+SobolEstimates EstimateSobol(const SaltelliOutputs& o, const SobolOptions& options) {
   const size_t n = options.rows == 0 ? o.rows() : std::min(options.rows, o.rows());
   const size_t d = o.factors();
+  const bool second = !o.f_BA.empty();
   std::vector<size_t> all(n);
   std::iota(all.begin(), all.end(), size_t{0});
   const SobolPointEstimate point = SobolPointEstimates(o, all.data(), n);
-  std::vector<SobolIndex> result(d);
+  SobolEstimates result;
+  result.first.resize(d);
   for (size_t i = 0; i < d; ++i) {
-    result[i] = {point.S1[i], point.S1[i], point.S1[i], point.ST[i], point.ST[i], point.ST[i]};
+    result.first[i] = {point.S1[i], point.S1[i], point.S1[i], point.ST[i], point.ST[i], point.ST[i]};
   }
-  if (options.resamples <= 0 || !std::isfinite(point.variance) || !(point.variance > 0.0)) return result;
+  const bool usable_point = std::isfinite(point.variance) && point.variance > 0.0;
+  // Pairs (i, k), i < k: the point estimate mean_j (f(BA_i) f(AB_k) - f(A) f(B)) / V - S_i - S_k.
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t i = 0; second && i < d; ++i) {
+    for (size_t k = i + 1; k < d; ++k) pairs.emplace_back(i, k);
+  }
+  for (const auto& [i, k] : pairs) {
+    double sum = 0.0;
+    for (size_t j = 0; j < n; ++j) sum += o.f_BA[i][j] * o.f_AB[k][j] - o.f_A[j] * o.f_B[j];
+    const double s2 = usable_point ? sum / n / point.variance - point.S1[i] - point.S1[k] : kNaN;
+    result.second.push_back({i, k, s2, s2, s2});
+  }
+  if (options.resamples <= 0 || !usable_point) return result;
 
   // A resample is the multiset of its rows: w_j = how often row j is drawn, and every sum over
-  // the resample is sum_j w_j x_j over per-row terms computed once, read in order (no gathers):
+  // the resample is sum_j w_j t_j over per-row terms computed once, read in order (no gathers):
   //   p_j = (f(A)_j - m) + (f(B)_j - m),  q_j = (f(A)_j - m)^2 + (f(B)_j - m)^2
   //   (m the mean of all 2n outputs, so the resample's V = Q/(2n) - (P/(2n))^2 cancels nothing),
-  //   per factor the summands of X13 and X14, f(B)_j (f(AB_i)_j - f(A)_j) and (f(A)_j - f(AB_i)_j)^2.
+  //   per factor the summands of X13 and X14, f(B)_j (f(AB_i)_j - f(A)_j) and (f(A)_j - f(AB_i)_j)^2,
+  //   per pair f(BA_i)_j f(AB_k)_j - f(A)_j f(B)_j.
   // Each resample is summed by one thread in a fixed order: the same bits for any thread count.
   double mean = 0.0;
   for (size_t j = 0; j < n; ++j) mean += o.f_A[j] + o.f_B[j];
   mean /= 2.0 * n;
-  const size_t columns = 2 + 2 * d, blocks = (columns + kLanes - 1) / kLanes;
+  const size_t p = pairs.size();
+  const size_t columns = 2 + 2 * d + p, blocks = (columns + kLanes - 1) / kLanes;
   // Column c of row j at terms[(c / kLanes) n kLanes + j kLanes + c % kLanes] (unused lanes 0).
   std::vector<double> terms(blocks * n * kLanes, 0.0);
   const auto term = [&](size_t c, size_t j) -> double& { return terms[((c / kLanes) * n + j) * kLanes + c % kLanes]; };
@@ -203,9 +226,12 @@ std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& o, const Sob
       term(2 + i, j) = b * (abij - a);               // X13
       term(2 + d + i, j) = (a - abij) * (a - abij);  // X14
     }
+    for (size_t q = 0; q < p; ++q)
+      term(2 + 2 * d + q, j) = o.f_BA[pairs[q].first][j] * o.f_AB[pairs[q].second][j] - a * b;
   }
   const int resamples = options.resamples;
-  std::vector<double> s1(static_cast<size_t>(resamples) * d), st(static_cast<size_t>(resamples) * d);
+  const size_t per = d + d + p;  // S1, ST, S2 of one resample
+  std::vector<double> boot(static_cast<size_t>(resamples) * per);
 #pragma omp parallel num_threads(std::max(1, options.threads))
   {
     std::vector<double> weight(n), sums(blocks * kLanes);
@@ -219,25 +245,35 @@ std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& o, const Sob
       const double shift = sums[0] / (2.0 * n);
       const double variance = sums[1] / (2.0 * n) - shift * shift;
       const bool usable = variance > 0.0 && std::isfinite(variance);
+      double* out = boot.data() + static_cast<size_t>(b) * per;
       for (size_t i = 0; i < d; ++i) {
-        s1[i * resamples + b] = usable ? sums[2 + i] / n / variance : kNaN;
-        st[i * resamples + b] = usable ? sums[2 + d + i] / n / (2.0 * variance) : kNaN;
+        out[i] = usable ? sums[2 + i] / n / variance : kNaN;
+        out[d + i] = usable ? sums[2 + d + i] / n / (2.0 * variance) : kNaN;
+      }
+      for (size_t q = 0; q < p; ++q) {
+        out[2 * d + q] =
+            usable ? sums[2 + 2 * d + q] / n / variance - out[pairs[q].first] - out[pairs[q].second] : kNaN;
       }
     }
   }
+  // Percentile interval of column c of the resamples; a resample whose variance is 0 gives NaN
+  // and is dropped (rare: few distinct rows).
+  const auto interval = [&](size_t c, double* low, double* high) {
+    std::vector<double> v;
+    v.reserve(static_cast<size_t>(resamples));
+    for (int b = 0; b < resamples; ++b) {
+      const double x = boot[static_cast<size_t>(b) * per + c];
+      if (std::isfinite(x)) v.push_back(x);
+    }
+    std::sort(v.begin(), v.end());
+    *low = SortedPercentile(v, 0.025);
+    *high = SortedPercentile(v, 0.975);
+  };
   for (size_t i = 0; i < d; ++i) {
-    std::vector<double> a(s1.begin() + i * resamples, s1.begin() + (i + 1) * resamples);
-    std::vector<double> t(st.begin() + i * resamples, st.begin() + (i + 1) * resamples);
-    // A resample whose variance is 0 gives NaN; drop such resamples (rare: few distinct rows).
-    a.erase(std::remove_if(a.begin(), a.end(), [](double x) { return !std::isfinite(x); }), a.end());
-    t.erase(std::remove_if(t.begin(), t.end(), [](double x) { return !std::isfinite(x); }), t.end());
-    std::sort(a.begin(), a.end());
-    std::sort(t.begin(), t.end());
-    result[i].S1_low = SortedPercentile(a, 0.025);
-    result[i].S1_high = SortedPercentile(a, 0.975);
-    result[i].ST_low = SortedPercentile(t, 0.025);
-    result[i].ST_high = SortedPercentile(t, 0.975);
+    interval(i, &result.first[i].S1_low, &result.first[i].S1_high);
+    interval(d + i, &result.first[i].ST_low, &result.first[i].ST_high);
   }
+  for (size_t q = 0; q < p; ++q) interval(2 * d + q, &result.second[q].S2_low, &result.second[q].S2_high);
   return result;
 }
 

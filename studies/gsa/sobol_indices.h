@@ -5,6 +5,8 @@
 //   S_i  = mean_j f(B)_j (f(AB_i)_j - f(A)_j) / V          (X13, Saltelli et al. 2010)
 //   ST_i = mean_j (f(A)_j - f(AB_i)_j)^2 / (2 V)           (X14, Jansen 1999)
 //   V    = variance (1/(2N) sum, not 1/(2N - 1)) of the 2N outputs of A and B,
+//   S_ik = mean_j (f(BA_i)_j f(AB_k)_j - f(A)_j f(B)_j) / V - S_i - S_k   (i < k; Saltelli 2002,
+//          as SALib's calc_second_order=True: BA_i and AB_k share x_i from A and x_k from B),
 //
 // with 95 % bootstrap intervals: B resamples of the rows j with replacement
 // (the same rows for A, B and every AB_i), percentiles 2.5 and 97.5 (linear
@@ -24,14 +26,15 @@ struct SaltelliOutputs {
   std::vector<double> f_A;                ///< f(A)_j, j = 0 ... N-1
   std::vector<double> f_B;                ///< f(B)_j
   std::vector<std::vector<double>> f_AB;  ///< f_AB[i][j] = f(AB_i)_j
+  std::vector<std::vector<double>> f_BA;  ///< f_BA[i][j] = f(BA_i)_j (empty: a first-order design)
 
   size_t rows() const { return f_A.size(); }
   size_t factors() const { return f_AB.size(); }
 };
 
-/// Splits the outputs of a design in block order (A_j, AB_1,j ... AB_d,j, B_j per j).
-/// outputs.size() must be a multiple of d + 2.
-SaltelliOutputs SplitSaltelliOutputs(const std::vector<double>& outputs, size_t factors);
+/// Splits the outputs of a design in block order (A_j, AB_1,j ... AB_d,j, [BA_1,j ... BA_d,j,] B_j
+/// per j). outputs.size() must be a multiple of d + 2 (second_order: 2d + 2).
+SaltelliOutputs SplitSaltelliOutputs(const std::vector<double>& outputs, size_t factors, bool second_order = false);
 
 /// Point estimates on the rows rows[0 .. n-1] (indices into the design's j; may repeat).
 struct SobolPointEstimate {
@@ -56,6 +59,20 @@ struct SobolOptions {
 /// S_i, ST_i and their intervals for every factor. A non-finite output or a
 /// zero variance gives NaN indices (the caller reports it).
 std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& outputs, const SobolOptions& options);
+
+/// A second-order index S_ik (i < k) with its bootstrap interval.
+struct SobolIndex2 {
+  size_t i = 0, k = 0;
+  double S2 = 0.0, S2_low = 0.0, S2_high = 0.0;
+};
+
+struct SobolEstimates {
+  std::vector<SobolIndex> first;    ///< per factor
+  std::vector<SobolIndex2> second;  ///< pairs (0,1), (0,2) ... (d-2,d-1); empty without f_BA
+};
+
+/// EstimateSobolIndices plus, for a design with BA_i blocks, every S_ik on the same resamples.
+SobolEstimates EstimateSobol(const SaltelliOutputs& outputs, const SobolOptions& options);
 
 /// Percentile q in [0, 1] of sorted values, linear interpolation (numpy "linear").
 double SortedPercentile(const std::vector<double>& sorted, double q);

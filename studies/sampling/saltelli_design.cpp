@@ -35,12 +35,12 @@ UnitDesign SaltelliBase(size_t n, int unit_dimension, BaseSampler sampler, uint6
   return {};
 }
 
-UnitDesign SaltelliDesign(const FactorSet& factors, size_t n, BaseSampler sampler, uint64_t seed) {
+UnitDesign SaltelliDesign(const FactorSet& factors, size_t n, BaseSampler sampler, uint64_t seed, bool second_order) {
   const int k = factors.unit_dimension;
   const size_t d = factors.size();
   const UnitDesign base = SaltelliBase(n, k, sampler, seed);
   UnitDesign design;
-  design.rows = n * SaltelliBlockSize(d);
+  design.rows = n * SaltelliBlockSize(d, second_order);
   design.columns = k;
   design.values.reserve(design.rows * static_cast<size_t>(k));
   for (size_t j = 0; j < n; ++j) {
@@ -52,6 +52,13 @@ UnitDesign SaltelliDesign(const FactorSet& factors, size_t n, BaseSampler sample
       for (int c = 0; c < k; ++c) {
         const bool from_b = c >= f.first_column && c < f.first_column + f.distribution.dimension;
         design.values.push_back(from_b ? b[c] : a[c]);
+      }
+    }
+    for (size_t i = 0; second_order && i < d; ++i) {  // BA_i,j
+      const Factor& f = factors.factors[i];
+      for (int c = 0; c < k; ++c) {
+        const bool from_a = c >= f.first_column && c < f.first_column + f.distribution.dimension;
+        design.values.push_back(from_a ? a[c] : b[c]);
       }
     }
     design.values.insert(design.values.end(), b, b + k);  // B_j

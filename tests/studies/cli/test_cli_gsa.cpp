@@ -95,6 +95,10 @@ TEST(CliGsa, BadInputExitsTwoNamingTheField) {
   f["arm.M_ext"] = {{"dist", "uniform"}, {"a", 0.1}, {"b", 0.5}};
   expect("no_such_field", Lift(Sobol(16, f)), "\"gsa.factors.arm.M_ext\": setting");
   expect("n_not_power", Lift(Sobol(1000)), "\"gsa.N\": a Sobol' design needs N a power of 2");
+  expect("second_order_morris",
+         {{"gsa",
+           {{"method", "morris"}, {"trajectories", 10}, {"seed", 1}, {"model", "ishigami"}, {"second_order", true}}}},
+         "\"gsa.second_order\": only for \"method\": \"sobol\"");
   f = kFactors;
   f["actuator"] = {{"dist", "fit"}, {"file", "nope.json"}};
   expect("fit", Lift(Sobol(16, f)), "\"gsa.factors.actuator.file\"");

@@ -1,6 +1,7 @@
 // Sobol' (X13, X14) and Morris (X15) estimators and the Wilson interval (X17):
 // a hand-made table computed directly, the Ishigami and G functions against their
-// closed forms (X16) with interval coverage over the fixed seeds 1 ... 20, Morris
+// closed forms (X16) with interval coverage over the fixed seeds 1 ... 20 (second-order
+// S_ij against Ishigami's closed form, itself checked by quadrature, and the G function's), Morris
 // on a linear function and its ranking of the G function's factors.
 
 #include <gtest/gtest.h>
@@ -242,6 +243,155 @@ TEST(SobolEstimators, BootstrapRowsAreUniform) {
     }
     for (double c : count) worst = std::max(worst, std::fabs(c / draws - p) / se);
     EXPECT_LT(worst, 5.0) << n;
+  }
+}
+
+// Ishigami (a = 7, b = 0.1) second order: f_13 = b (x3^4 - E x3^4) sin x1, so
+// V_13 = b^2 Var(x3^4) E sin^2 x1 = b^2 (pi^8/9 - pi^8/25) / 2 = b^2 pi^8 (1/18 - 1/50), V_12 = V_23 = 0,
+// with V = a^2/8 + b pi^4/5 + b^2 pi^8/18 + 1/2.
+double IshigamiS13() {
+  const double a = 7.0, b = 0.1, p4 = std::pow(std::numbers::pi, 4), p8 = p4 * p4;
+  return b * b * p8 * (1.0 / 18 - 1.0 / 50) / (a * a / 8 + b * p4 / 5 + b * b * p8 / 18 + 0.5);
+}
+
+TEST(ClosedForms, IshigamiSecondOrderMatchesBruteForceQuadrature) {
+  // Composite Simpson on m + 1 nodes per axis over [-pi, pi]^3: the conditional means
+  // E[f | x_i, x_k] and E[f | x_i] by integrating f itself, V_ik = Var E[f | x_i, x_k] - V_i - V_k.
+  const int m = 120;
+  const double pi = std::numbers::pi, h = 2 * pi / m;
+  std::vector<double> x(m + 1), w(m + 1);
+  for (int i = 0; i <= m; ++i) {
+    x[i] = -pi + i * h;
+    w[i] = (i == 0 || i == m ? 1.0 : i % 2 ? 4.0 : 2.0) / (3.0 * m);  // weights of the mean (sum 1)
+  }
+  std::vector<double> f((m + 1) * (m + 1) * (m + 1));
+  const auto at = [&](int i, int j, int k) -> double& {
+    return f[(static_cast<size_t>(i) * (m + 1) + j) * (m + 1) + k];
+  };
+  for (int i = 0; i <= m; ++i) {
+    for (int j = 0; j <= m; ++j) {
+      for (int k = 0; k <= m; ++k) {
+        at(i, j, k) = std::sin(x[i]) + 7.0 * std::sin(x[j]) * std::sin(x[j]) + 0.1 * std::pow(x[k], 4) * std::sin(x[i]);
+      }
+    }
+  }
+  double f0 = 0.0, f2 = 0.0;
+  for (int i = 0; i <= m; ++i) {
+    for (int j = 0; j <= m; ++j) {
+      for (int k = 0; k <= m; ++k) {
+        f0 += w[i] * w[j] * w[k] * at(i, j, k);
+        f2 += w[i] * w[j] * w[k] * at(i, j, k) * at(i, j, k);
+      }
+    }
+  }
+  const double V = f2 - f0 * f0;
+  // Variance of the conditional mean given the axes in `keep` (0, 1, 2).
+  const auto closed = [&](std::vector<int> keep) {
+    std::vector<double> g((m + 1) * (m + 1), 0.0);  // indexed by the kept coordinates
+    for (int i = 0; i <= m; ++i) {
+      for (int j = 0; j <= m; ++j) {
+        for (int k = 0; k <= m; ++k) {
+          const int idx[3] = {i, j, k};
+          double weight = 1.0;
+          for (int axis = 0; axis < 3; ++axis) {
+            if (std::find(keep.begin(), keep.end(), axis) == keep.end()) weight *= w[idx[axis]];
+          }
+          const size_t cell =
+              keep.size() == 1 ? idx[keep[0]] : static_cast<size_t>(idx[keep[0]]) * (m + 1) + idx[keep[1]];
+          g[cell] += weight * at(i, j, k);
+        }
+      }
+    }
+    double v = 0.0;
+    for (int p = 0; p <= m; ++p) {
+      if (keep.size() == 1) {
+        v += w[p] * (g[p] - f0) * (g[p] - f0);
+        continue;
+      }
+      for (int q = 0; q <= m; ++q) v += w[p] * w[q] * (g[p * (m + 1) + q] - f0) * (g[p * (m + 1) + q] - f0);
+    }
+    return v;
+  };
+  const double V1 = closed({0}), V2 = closed({1}), V3 = closed({2});
+  EXPECT_NEAR(V1 / V, kIshigamiS1[0], 1e-4);
+  EXPECT_NEAR((closed({0, 2}) - V1 - V3) / V, IshigamiS13(), 1e-4);
+  EXPECT_NEAR((closed({0, 1}) - V1 - V2) / V, 0.0, 1e-6);
+  EXPECT_NEAR((closed({1, 2}) - V2 - V3) / V, 0.0, 1e-6);
+  EXPECT_NEAR(IshigamiS13(), kIshigamiST[2] - kIshigamiS1[2], 1e-4);  // S_3 = 0: ST_3 is all interaction with x1
+}
+
+TEST(SobolEstimators, SecondOrderIshigamiAndGMatchTheClosedForms) {
+  // Ishigami at N = 2^13 and 2^14: S_13 by the closed form above, S_12 = S_23 = 0.
+  const FactorSet f3 = UnitFactors(3);
+  for (size_t n : {size_t{8192}, size_t{16384}}) {
+    const UnitDesign d = SaltelliDesign(f3, n, BaseSampler::kSobol, 1, /*second_order=*/true);
+    ASSERT_EQ(d.rows, n * 8);
+    SobolOptions options;
+    options.resamples = 200;
+    const SobolEstimates est = EstimateSobol(SplitSaltelliOutputs(IshigamiOutputs(d), 3, true), options);
+    ASSERT_EQ(est.second.size(), 3u);
+    const double truth[3] = {0.0, IshigamiS13(), 0.0};  // pairs (1,2), (1,3), (2,3)
+    for (int q = 0; q < 3; ++q) {
+      EXPECT_NEAR(est.second[q].S2, truth[q], 0.02) << "pair " << q << " N " << n;
+      EXPECT_LE(est.second[q].S2_low, est.second[q].S2);
+      EXPECT_GE(est.second[q].S2_high, est.second[q].S2);
+    }
+    EXPECT_EQ(est.second[1].i, 0u);
+    EXPECT_EQ(est.second[1].k, 2u);
+    // The first-order indices are those of the plain design's estimator on the same rows.
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(est.first[i].S1, kIshigamiS1[i], 0.02);
+  }
+  // G: f_ik = prod-terms, V_ik = V_i V_k, S_ik = V_i V_k / V (X16).
+  const std::vector<double> a = {0, 1, 4.5, 9};
+  const FactorSet f4 = UnitFactors(a.size());
+  const UnitDesign d = SaltelliDesign(f4, 8192, BaseSampler::kSobol, 3, true);
+  SobolOptions options;
+  options.resamples = 0;
+  const SobolEstimates est = EstimateSobol(SplitSaltelliOutputs(GOutputs(a)(d), a.size(), true), options);
+  std::vector<double> Vi;
+  double V = 1.0;
+  for (double ai : a) {
+    Vi.push_back(1.0 / (3.0 * (1 + ai) * (1 + ai)));
+    V *= 1 + Vi.back();
+  }
+  V -= 1.0;
+  ASSERT_EQ(est.second.size(), 6u);
+  for (const SobolIndex2& x : est.second) {
+    EXPECT_NEAR(x.S2, Vi[x.i] * Vi[x.k] / V, 0.02) << x.i << "," << x.k;
+  }
+}
+
+TEST(SobolEstimators, SecondOrderIntervalsCoverTheTruthOverSeeds1To20) {
+  const FactorSet f = UnitFactors(3);
+  const double truth[3] = {0.0, IshigamiS13(), 0.0};
+  int inside = 0, pairs = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const UnitDesign d = SaltelliDesign(f, 1024, BaseSampler::kRandom, seed, true);
+    SobolOptions options;
+    options.resamples = 1000;
+    options.seed = seed;
+    options.threads = 2;
+    const SobolEstimates est = EstimateSobol(SplitSaltelliOutputs(IshigamiOutputs(d), 3, true), options);
+    for (int q = 0; q < 3; ++q) {
+      inside += est.second[q].S2_low <= truth[q] && truth[q] <= est.second[q].S2_high;
+      ++pairs;
+    }
+  }
+  EXPECT_GE(static_cast<double>(inside) / pairs, 0.85);
+}
+
+TEST(SobolEstimators, SecondOrderBootstrapIsTheSameForOneAndTwoThreads) {
+  const UnitDesign d = SaltelliDesign(UnitFactors(3), 512, BaseSampler::kSobol, 4, true);
+  const SaltelliOutputs split = SplitSaltelliOutputs(IshigamiOutputs(d), 3, true);
+  SobolOptions one;
+  one.threads = 1;
+  SobolOptions two = one;
+  two.threads = 2;
+  const SobolEstimates a = EstimateSobol(split, one), b = EstimateSobol(split, two);
+  for (int q = 0; q < 3; ++q) {
+    EXPECT_EQ(a.second[q].S2_low, b.second[q].S2_low);
+    EXPECT_EQ(a.second[q].S2_high, b.second[q].S2_high);
+    EXPECT_LT(a.second[q].S2_low, a.second[q].S2_high);
   }
 }
 

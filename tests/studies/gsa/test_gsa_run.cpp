@@ -90,6 +90,13 @@ TEST(GsaStudy, BadInputNamesTheField) {
   morris["levels"] = 4;
   morris["factors"] = {{"controller.s_eps", {{"dist", "normal"}, {"mu", 1}, {"sigma", 0.05}}}};
   EXPECT_NE(ErrorOf(LiftStudy(morris)).find("needs a bounded distribution"), std::string::npos);
+  morris["factors"] = {{"controller.s_eps", kSEps}};
+  morris["second_order"] = true;  // S_ij need Saltelli's BA_i blocks
+  EXPECT_NE(ErrorOf(LiftStudy(morris)).find("\"gsa.second_order\": only for \"method\": \"sobol\""), std::string::npos)
+      << ErrorOf(LiftStudy(morris));
+  json second = SobolGsa({{"controller.s_eps", kSEps}});
+  second["second_order"] = "yes";
+  EXPECT_NE(ErrorOf(LiftStudy(second)).find("\"gsa.second_order\""), std::string::npos) << ErrorOf(LiftStudy(second));
   json out = SobolGsa({{"controller.s_eps", kSEps}});
   out["outputs"] = {"IAE"};
   EXPECT_NE(ErrorOf(LiftStudy(out)).find("\"gsa.outputs[0]\": unknown output \"IAE\""), std::string::npos);
@@ -165,6 +172,59 @@ TEST(GsaRun, IshigamiRunAgreesAndIsThreadIndependent) {
   EXPECT_EQ(j["seed"], 2);
   EXPECT_EQ(j["indices"].size(), 3u);
   EXPECT_EQ(j["study"]["gsa"]["model"], "ishigami");
+}
+
+TEST(GsaRun, SecondOrderIshigamiWritesIndices2AndAnalyzesAgain) {
+  TempDirs temp;
+  const GsaStudy study = ParseGsaStudy(
+      {{"gsa", {{"N", 8192}, {"seed", 3}, {"model", "ishigami"}, {"second_order", true}}}}, "ishigami2.json");
+  EXPECT_EQ(study.design_rows(), 8192u * 8);
+  const std::string one = temp.Make("ish2_1"), two = temp.Make("ish2_2");
+  const GsaRunSummary a = RunGsa(study, Options(one, 1));
+  RunGsa(study, Options(two, 2));
+  ASSERT_TRUE(a.analyzed);
+  for (const char* f : {"design.csv", "results.csv", "indices.csv", "indices2.csv", "indices.json"}) {
+    EXPECT_EQ(ReadWholeFile(one + "/" + f), ReadWholeFile(two + "/" + f)) << f;
+  }
+  // indices2.csv: output, factor_i, factor_j, S2, S2_low, S2_high for (x1,x2), (x1,x3), (x2,x3).
+  const auto rows = ReadCsv(one + "/indices2.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"output", "factor_i", "factor_j", "S2", "S2_low", "S2_high"}));
+  const double pi = std::numbers::pi, p8 = std::pow(pi, 8);
+  const double s13 = 0.01 * p8 * (1.0 / 18 - 1.0 / 50) / (49.0 / 8 + 0.1 * std::pow(pi, 4) / 5 + 0.01 * p8 / 18 + 0.5);
+  const double truth[3] = {0.0, s13, 0.0};
+  for (int q = 0; q < 3; ++q) {
+    EXPECT_NEAR(std::stod(rows[q + 1][3]), truth[q], 0.03) << rows[q + 1][1] << "," << rows[q + 1][2];
+    EXPECT_LE(std::stod(rows[q + 1][4]), truth[q]);
+    EXPECT_GE(std::stod(rows[q + 1][5]), truth[q]);
+  }
+  EXPECT_EQ(rows[2][1], "x1");
+  EXPECT_EQ(rows[2][2], "x3");
+  // The first-order indices keep their meaning on the larger design.
+  const auto first = ReadCsv(one + "/indices.csv");
+  const ClosedFormIndices c = IshigamiIndices();
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(std::stod(first[i + 1][5]), c.ST[i], 0.03);
+  const json j = json::parse(ReadWholeFile(one + "/indices.json"));
+  EXPECT_EQ(j["second_order"], true);
+  ASSERT_EQ(j["indices2"].size(), 3u);
+  EXPECT_EQ(j["indices2"][1]["factor_j"], "x3");
+  EXPECT_EQ(j["indices2"][1]["S2"].get<double>(), std::stod(rows[2][3]));
+  // --analyze DIR gives the same files.
+  const std::string again = temp.Make("ish2_again");
+  std::filesystem::create_directories(again);
+  AnalyzeGsaDirectory(study, one, again, 2, "test");
+  EXPECT_EQ(ReadWholeFile(again + "/indices2.csv"), ReadWholeFile(one + "/indices2.csv"));
+  EXPECT_EQ(ReadWholeFile(again + "/indices.csv"), ReadWholeFile(one + "/indices.csv"));
+  // A first-order table is refused by the second-order study, naming the block size.
+  const GsaStudy plain = ParseGsaStudy({{"gsa", {{"N", 8}, {"seed", 3}, {"model", "ishigami"}}}}, "plain.json");
+  const std::string small = temp.Make("ish2_plain");
+  RunGsa(plain, Options(small, 1));
+  try {
+    AnalyzeGsaDirectory(study, small, small, 1, "test");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("40 rows is not N (2d + 2) (second_order)"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GsaRun, AnalyzesATableComputedOutsideFamvr) {

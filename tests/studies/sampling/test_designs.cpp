@@ -91,6 +91,29 @@ TEST(SaltelliDesign, BlocksAreAThenEachABiThenB) {
   }
 }
 
+TEST(SaltelliDesign, SecondOrderBlocksAddEachBAiBeforeB) {
+  // SALib's calc_second_order=True order: A_j, AB_1 ... AB_d, BA_1 ... BA_d, B_j (BA_i = B with
+  // factor i from A); the first-order rows are those of the plain design.
+  const FactorSet f = ThreeFactors();
+  const size_t n = 16;
+  const UnitDesign base = SaltelliBase(n, 3, BaseSampler::kSobol, 7);
+  const UnitDesign d = SaltelliDesign(f, n, BaseSampler::kSobol, 7, /*second_order=*/true);
+  ASSERT_EQ(d.rows, n * 8);
+  EXPECT_EQ(SaltelliBlockSize(3, true), 8u);
+  for (size_t j = 0; j < n; ++j) {
+    const double* a = base.row(j);
+    const double* b = a + 3;
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(d.at(j * 8, c), a[c]);
+      EXPECT_EQ(d.at(j * 8 + 7, c), b[c]);
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(d.at(j * 8 + 1 + i, c), c == i ? b[c] : a[c]) << j << " AB_" << i;
+        EXPECT_EQ(d.at(j * 8 + 4 + i, c), c == i ? a[c] : b[c]) << j << " BA_" << i;
+      }
+    }
+  }
+}
+
 TEST(MorrisDesign, EachMoveChangesOneFactorByDeltaOnTheGrid) {
   const FactorSet f = ThreeFactors();
   const int levels = 6, r = 30;
