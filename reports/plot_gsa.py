@@ -1,5 +1,6 @@
 """Figures of a `famvr gsa` output folder (issue 14): S1 and ST bars with their 95 % intervals per
-output, Morris mu*-sigma, and the convergence of the indices with N.
+output, Morris mu*-sigma, the convergence of the indices with N, and (a "second_order" study) a heat
+map of the pair indices S_ij.
 
     import plot_gsa
     captions = plot_gsa.plot_gsa("reports/out/gsa_lift", "reports/out/figures", prefix="gsa_lift")
@@ -123,6 +124,42 @@ def convergence(j, folder, fig_dir, prefix, captions):
           f"Convergence of {key} at {size}/8, {size}/4, {size}/2 and {size}: the estimates settle as the design grows.")
 
 
+def second_order_map(j, fig_dir, prefix, captions):
+    entries = j.get("indices2") or []
+    if not entries:
+        return
+    runs, outputs = _runs(j), j["outputs"]
+    factors = [e["factor"] for e in _select(j["indices"], runs[0], outputs[0])]
+    where = {f: i for i, f in enumerate(factors)}
+    fig, axes = plt.subplots(len(runs), len(outputs), figsize=(2.9 * len(outputs) + 1, 2.8 * len(runs) + 0.6),
+                             squeeze=False)
+    for r, run in enumerate(runs):
+        for o, output in enumerate(outputs):
+            ax = axes[r][o]
+            grid = [[math.nan] * len(factors) for _ in factors]
+            for e in _select(entries, run, output):
+                i, k = where[e["factor_i"]], where[e["factor_j"]]
+                grid[i][k] = grid[k][i] = _num(e["S2"])
+            image = ax.imshow(grid, cmap="viridis", vmin=0.0)
+            top = max([v for row in grid for v in row if not math.isnan(v)] + [0.0])
+            for i in range(len(factors)):
+                for k in range(len(factors)):
+                    if not math.isnan(grid[i][k]):
+                        ax.text(k, i, f"{grid[i][k]:.2f}", ha="center", va="center", fontsize=6,
+                                color="k" if grid[i][k] > 0.6 * top else "w")
+            ax.set_xticks(range(len(factors)))
+            ax.set_yticks(range(len(factors)))
+            ax.set_xticklabels([_short(f) for f in factors], rotation=60, fontsize=7)
+            ax.set_yticklabels([_short(f) for f in factors], fontsize=7)
+            ax.set_title(f"{output}" + (f" [{run}]" if run else ""), fontsize=8)
+            fig.colorbar(image, ax=ax, shrink=0.8)
+    fig.suptitle(f"second-order Sobol' indices S_ij, N = {j['N']}", fontsize=10)
+    fig.tight_layout()
+    _save(fig, fig_dir, f"{prefix}_second_order.png", captions,
+          "Second-order Sobol' indices S_ij (Saltelli 2002, as SALib's calc_second_order): the share of the "
+          "variance due to the interaction of factors i and j alone; intervals in indices2.csv.")
+
+
 def plot_gsa(folder, fig_dir, prefix="gsa"):
     """Draws the figures of one famvr gsa output folder into fig_dir; returns {name: caption}."""
     captions = {}
@@ -135,6 +172,7 @@ def plot_gsa(folder, fig_dir, prefix="gsa"):
     os.makedirs(fig_dir, exist_ok=True)
     if j["method"] == "sobol":
         sobol_bars(j, fig_dir, prefix, captions)
+        second_order_map(j, fig_dir, prefix, captions)
     else:
         morris_scatter(j, fig_dir, prefix, captions)
     convergence(j, folder, fig_dir, prefix, captions)
