@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
@@ -23,20 +24,17 @@ namespace famvr::cli {
 
 namespace {
 
-struct AntiChatterCommandOptions {
-  std::string study_file;
-  std::string out_dir;
-  int threads = 0;
-};
-
 std::string Number(double x) { return std::isfinite(x) ? FormatNumber(x) : "nan"; }
 nlohmann::ordered_json NumberOrNull(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
 }
 
+}  // namespace
+
 nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c) {
   const bool root = MpiSession::is_root();
-  const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
+  const nlohmann::json study =
+      c.resolved_study ? *c.resolved_study : ResolveStudyReferences(ReadJsonFile(c.study_file), c.study_file);
   AntiChatterOptions options = ParseAntiChatterStudy(study, c.study_file);
   options.threads = c.threads > 0 ? c.threads : DefaultSweepThreads();
   options.progress = root;
@@ -115,8 +113,6 @@ nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c) {
           {"simulations", summary.simulations},
           {"wall_s", summary.wall_s}};
 }
-
-}  // namespace
 
 void RegisterAntiChatterCommand(CLI::App& app) {
   auto o = std::make_shared<AntiChatterCommandOptions>();

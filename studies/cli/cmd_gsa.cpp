@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
@@ -18,23 +19,21 @@ namespace famvr::cli {
 
 namespace {
 
-struct GsaCommandOptions {
-  std::string study_file;
-  std::string out_dir;
-  std::string analyze_dir;
-  int threads = 0;
-  bool resume = false;
-  bool design_only = false;
-  std::string shard = "0/1";
-};
-
 void PrintAnalysis(const GsaAnalysis& analysis, const std::string& dir) {
   for (const std::string& w : analysis.warnings) std::cerr << "famvr: warning: " << w << "\n";
   std::cerr << analysis.summary << "famvr: gsa: wrote " << dir << "/indices.csv, " << dir << "/convergence.csv and "
             << dir << "/indices.json\n";
 }
 
-void RunGsaCommand(const GsaCommandOptions& o) {
+nlohmann::json Written(const std::string& dir, std::initializer_list<const char*> names) {
+  nlohmann::json files = nlohmann::json::array();
+  for (const char* name : names) files.push_back(dir + "/" + name);
+  return files;
+}
+
+}  // namespace
+
+nlohmann::json RunGsaCommand(const GsaCommandOptions& o) {
   const bool root = MpiSession::is_root();
   if (!o.analyze_dir.empty()) {
     if (o.resume || o.design_only || o.shard != "0/1") {
@@ -44,11 +43,12 @@ void RunGsaCommand(const GsaCommandOptions& o) {
         o.study_file.empty() ? ParseGsaStudy(ReadJsonFile(o.analyze_dir + "/study.json"), o.analyze_dir + "/study.json")
                              : LoadGsaStudy(o.study_file);
     const std::string out = o.out_dir.empty() ? o.analyze_dir : o.out_dir;
-    if (!root) return;
+    if (!root) return {};
     const GsaAnalysis analysis = AnalyzeGsaDirectory(study, o.analyze_dir, out,
                                                      o.threads > 0 ? o.threads : DefaultSweepThreads(), FAMVR_VERSION);
     PrintAnalysis(analysis, out);
-    return;
+    return {
+        {"out", out}, {"analyzed", true}, {"files", Written(out, {"indices.csv", "convergence.csv", "indices.json"})}};
   }
   if (o.study_file.empty()) throw InputError("gsa: --study FILE is required (or --analyze DIR)");
   if (o.out_dir.empty()) throw InputError("gsa: --out DIR is required");
@@ -68,22 +68,26 @@ void RunGsaCommand(const GsaCommandOptions& o) {
               << (runs > 1 ? " x " + std::to_string(runs) + " runs" : std::string()) << " -> " << o.out_dir << "\n";
   }
   const GsaRunSummary summary = RunGsa(study, options);
-  if (!root) return;
+  if (!root) return {};
+  nlohmann::json out = {{"out", o.out_dir}, {"design_rows", summary.design_rows}, {"analyzed", summary.analyzed}};
   if (o.design_only) {
     std::cerr << "famvr: gsa: wrote " << o.out_dir << "/design.csv (" << summary.design_rows << " rows) and "
               << o.out_dir << "/study.json\n";
-    return;
+    out["files"] = Written(o.out_dir, {"study.json", "design.csv"});
+    return out;
   }
   std::cerr << "famvr: " << summary.sweep.BriefReport() << "\n";
   if (!summary.analyzed) {
     std::cerr << "famvr: gsa: shard " << options.shard.Text() << " written to " << o.out_dir
               << "; join the shards with famvr merge, then run famvr gsa --analyze DIR\n";
-    return;
+    out["files"] = Written(o.out_dir, {"study.json", "design.csv", "results.csv", "results.json"});
+    return out;
   }
   PrintAnalysis(summary.analysis, o.out_dir);
+  out["files"] = Written(o.out_dir, {"study.json", "design.csv", "results.csv", "results.json", "indices.csv",
+                                     "convergence.csv", "indices.json"});
+  return out;
 }
-
-}  // namespace
 
 void RegisterGsaCommand(CLI::App& app) {
   auto o = std::make_shared<GsaCommandOptions>();
@@ -107,7 +111,7 @@ void RegisterGsaCommand(CLI::App& app) {
   cmd->add_option("--analyze", o->analyze_dir,
                   "recompute the indices from DIR/results.csv (famvr's or another tool's; the study from --study or "
                   "DIR/study.json)");
-  cmd->callback([o] { RunGsaCommand(*o); });
+  cmd->callback([o] { RunGsaCommand(*o); });  // reports on stderr; stdout stays empty
 }
 
 }  // namespace famvr::cli

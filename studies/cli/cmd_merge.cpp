@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/io/input_error.h"
 #include "studies/io/provenance.h"
@@ -12,14 +13,7 @@
 
 namespace famvr::cli {
 
-namespace {
-
-struct MergeOptions {
-  std::vector<std::string> inputs;
-  std::string out_dir;
-};
-
-void RunMerge(const MergeOptions& o) {
+nlohmann::json RunMerge(const MergeCommandOptions& o) {
   if (o.inputs.empty()) throw InputError("merge: give the result folders of the shards");
   std::vector<SweepTable> parts;
   for (const std::string& dir : o.inputs) {
@@ -38,12 +32,14 @@ void RunMerge(const MergeOptions& o) {
   WriteSweepTable(merged, o.out_dir);
   std::cerr << "merge: " << parts.size() << " parts, " << merged.rows.size() << " points of study " << merged.study_id
             << " -> " << o.out_dir << "/results.csv, " << o.out_dir << "/results.json\n";
+  return {{"csv", o.out_dir + "/results.csv"},
+          {"json", o.out_dir + "/results.json"},
+          {"parts", parts.size()},
+          {"points", merged.rows.size()}};
 }
 
-}  // namespace
-
 void RegisterMergeCommand(CLI::App& app) {
-  auto options = std::make_shared<MergeOptions>();
+  auto options = std::make_shared<MergeCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "merge",
       "Join the result folders of sharded sweeps (famvr sweep --shard K/M) into the table of a single run.\n"

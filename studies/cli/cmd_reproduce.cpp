@@ -463,6 +463,14 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
 
 }  // namespace
 
+nlohmann::json RunReproduceCommand(const std::string& out_dir, bool quick, int threads) {
+  ReproduceOptions o;
+  o.out_dir = out_dir;
+  o.quick = quick;
+  o.threads = threads;
+  return RunReproduce(o);
+}
+
 void RegisterReproduceCommand(CLI::App& app) {
   auto o = std::make_shared<ReproduceOptions>();
   CLI::App* cmd = app.add_subcommand(

@@ -6,6 +6,7 @@
 
 #include "fitting/synthetic_characterization.h"
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/atomic_file.h"
@@ -13,18 +14,7 @@
 
 namespace famvr::cli {
 
-namespace {
-
-struct SynthesizeOptions {
-  std::string actuator_file = DefaultActuatorFile();
-  std::string out_file;
-  std::uint64_t seed = SyntheticOptions{}.seed;
-  int repeats = SyntheticOptions{}.repeats;
-  double force_sigma_n = SyntheticOptions{}.force_sigma_n;
-  double strain_sigma = SyntheticOptions{}.strain_sigma;
-};
-
-void RunSynthesize(const SynthesizeOptions& o) {
+nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o) {
   const ActuatorData truth = LoadActuatorFile(o.actuator_file);
   SyntheticOptions options;
   options.seed = o.seed;
@@ -51,12 +41,11 @@ void RunSynthesize(const SynthesizeOptions& o) {
   WriteFileAtomically(o.out_file, CharacterizationCsvText(data, comment));
   std::cerr << "famvr synthesize-characterization: wrote " << data.blocked_force.size() << " rows (seed " << o.seed
             << ") to " << o.out_file << "\n";
+  return {{"csv", o.out_file}, {"rows", data.blocked_force.size()}, {"seed", o.seed}};
 }
 
-}  // namespace
-
 void RegisterSynthesizeCharacterizationCommand(CLI::App& app) {
-  auto o = std::make_shared<SynthesizeOptions>();
+  auto o = std::make_shared<SynthesizeCommandOptions>();
   CLI::App* cmd =
       app.add_subcommand("synthesize-characterization",
                          "Write synthetic characterization data (blocked force and free strain at 50 ... 700 kPa with\n"

@@ -8,11 +8,13 @@
 // atomically and returns the JSON the command prints on stdout (paths of the files
 // written and a summary).
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "fitting/synthetic_characterization.h"
 #include "studies/cli/cli_common.h"
 #include "studies/sweep/sweep_driver.h"
 
@@ -168,5 +170,54 @@ struct TuneCsfCommandOptions {
 };
 /// Returns {"csv", "json", "points", "simulations", "wall_s"}.
 nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c);
+
+/// famvr gsa (studies/gsa/gsa_run.h): DIR/study.json, design.csv, results.csv/.json, indices.csv,
+/// convergence.csv, indices.json; or, with analyze_dir, the indices of an existing results table.
+struct GsaCommandOptions {
+  std::string study_file;
+  std::string out_dir;
+  std::string analyze_dir;
+  int threads = 0;
+  bool resume = false;
+  bool design_only = false;
+  std::string shard = "0/1";
+};
+/// Returns {"out", "design_rows", "analyzed", "files": [...]} (famvr gsa prints it on stderr only).
+nlohmann::json RunGsaCommand(const GsaCommandOptions& o);
+
+/// famvr anti-chatter: DIR/design_curves.csv, DIR/anti_chatter.csv, DIR/anti_chatter.json.
+struct AntiChatterCommandOptions {
+  std::string study_file;
+  std::string out_dir;
+  int threads = 0;
+  /// The resolved study to use instead of reading study_file (which then only names it).
+  std::optional<nlohmann::json> resolved_study;
+};
+/// Returns {"design_curves_csv", "csv", "json", "simulations", "wall_s"}.
+nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c);
+
+/// famvr synthesize-characterization: the CSV of synthetic lab data (fitting/synthetic_characterization.h).
+struct SynthesizeCommandOptions {
+  std::string actuator_file = DefaultActuatorFile();
+  std::string out_file;
+  std::uint64_t seed = SyntheticOptions{}.seed;
+  int repeats = SyntheticOptions{}.repeats;
+  double force_sigma_n = SyntheticOptions{}.force_sigma_n;
+  double strain_sigma = SyntheticOptions{}.strain_sigma;
+};
+/// Returns {"csv", "rows", "seed"}.
+nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o);
+
+/// famvr merge: the shards' result folders joined into OUT/results.csv and OUT/results.json.
+struct MergeCommandOptions {
+  std::vector<std::string> inputs;
+  std::string out_dir;
+};
+/// Returns {"csv", "json", "parts", "points"}.
+nlohmann::json RunMerge(const MergeCommandOptions& o);
+
+/// famvr reproduce --out DIR [--quick] [--threads N] (the parts' files and OUT/manifest.json);
+/// threads 0: OMP_NUM_THREADS or all cores. Returns the summary the command prints.
+nlohmann::json RunReproduceCommand(const std::string& out_dir, bool quick, int threads);
 
 }  // namespace famvr::cli
