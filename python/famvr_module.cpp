@@ -1,9 +1,11 @@
 // famvr._famvr: the pybind11 extension under the `famvr` Python package (issue 16).
 //
 // A thin layer: the actuator model of core/ evaluated over flat float64 arrays, and the
-// command run functions of the famvr program (studies/cli/command_runs.h) called with
-// their options filled from keyword arguments. One implementation, two front ends: the
-// package famvr/__init__.py does the argument checking, broadcasting and conversions.
+// command run functions of the famvr program (studies/cli/command_runs.h, uncertainty_runs.h)
+// called with their options structs filled from a dict of keyword arguments (one OptionTable
+// per command: Python name -> struct member; the struct's defaults are the CLI's and are
+// exported as _famvr.defaults). One implementation, two front ends: the package
+// famvr/__init__.py does the argument checking, broadcasting and conversions.
 //
 // The GIL is released around every computation (the simulations run on OpenMP threads);
 // famvr::InputError becomes famvr.InputError (a ValueError) with the CLI's message.
@@ -13,6 +15,8 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -22,6 +26,7 @@
 #include "core/pressure_inversion.h"
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
+#include "studies/cli/uncertainty_runs.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/input_error.h"
 #include "studies/io/study_file.h"
@@ -80,10 +85,141 @@ std::optional<nlohmann::json> ParseStudyText(const std::optional<std::string>& t
 }
 
 template <typename T>
-std::optional<T> Get(const py::dict& d, const char* key) {
-  if (!d.contains(key) || d[key].is_none()) return std::nullopt;
-  return d[key].cast<T>();
+struct TypeName {
+  static constexpr const char* text = "a number";
+};
+template <>
+struct TypeName<int> {
+  static constexpr const char* text = "an int";
+};
+template <>
+struct TypeName<long> {
+  static constexpr const char* text = "an int";
+};
+template <>
+struct TypeName<std::uint64_t> {
+  static constexpr const char* text = "an int >= 0";
+};
+template <>
+struct TypeName<bool> {
+  static constexpr const char* text = "a bool";
+};
+template <>
+struct TypeName<std::string> {
+  static constexpr const char* text = "a str";
+};
+template <typename T>
+struct TypeName<std::optional<T>> : TypeName<T> {};
+template <typename T>
+struct TypeName<std::vector<T>> {
+  static constexpr const char* text = "a list";
+};
+
+/// The keyword arguments of one command -> its C++ options struct (the struct the CLI's flags
+/// fill), one table per command instead of one assignment per field and binding. Keys are the
+/// Python names (the CLI's flags in snake_case); a value None keeps the struct's default (the
+/// CLI's default), an unknown key or a value of the wrong type raises TypeError naming it.
+template <typename O>
+class OptionTable {
+ public:
+  explicit OptionTable(std::string command) : command_(std::move(command)) {}
+
+  template <typename T>
+  OptionTable& Add(const char* name, T O::*member) {
+    fields_.push_back({name, TypeName<T>::text, [member](O& o, py::handle v) { o.*member = v.cast<T>(); },
+                       [member](const O& o) { return py::cast(o.*member); }});
+    return *this;
+  }
+
+  /// "study" (the file, or the label of a study given as JSON text) and "study_text" (the study,
+  /// unresolved or resolved against the label as the command's struct expects).
+  OptionTable& Study(std::string O::*file, std::optional<nlohmann::json> O::*json, bool resolve) {
+    Add("study", file);
+    fields_.push_back({"study_text", "a str", [](O&, py::handle) {}, [](const O&) { return py::object(py::none()); }});
+    finish_ = [file, json, resolve](O& o, const py::dict& kw) {
+      if (!kw.contains("study_text") || kw["study_text"].is_none()) return;
+      const auto study = ParseStudyText(kw["study_text"].cast<std::string>(), o.*file);
+      o.*json = resolve ? ResolveStudyReferences(*study, o.*file) : *study;
+    };
+    return *this;
+  }
+
+  O Make(const py::dict& kw) const {
+    O o;
+    for (const auto& item : kw) {
+      const std::string key = py::str(item.first);
+      const Field* f = Find(key);
+      if (f == nullptr) throw py::type_error(command_ + ": unexpected keyword argument '" + key + "'");
+      if (item.second.is_none()) continue;
+      try {
+        f->set(o, item.second);
+      } catch (const py::cast_error&) {
+        throw py::type_error(command_ + ": " + key + " must be " + f->type + ", got " +
+                             std::string(py::str(py::type::of(item.second).attr("__name__"))));
+      }
+    }
+    if (finish_) finish_(o, kw);
+    return o;
+  }
+
+  /// {name: the struct's default}: the CLI's defaults, for the docs and the tests.
+  py::dict Defaults() const {
+    const O o;
+    py::dict d;
+    for (const Field& f : fields_) d[f.name.c_str()] = f.get(o);
+    return d;
+  }
+
+ private:
+  struct Field {
+    std::string name;
+    const char* type;
+    std::function<void(O&, py::handle)> set;
+    std::function<py::object(const O&)> get;
+  };
+  const Field* Find(const std::string& key) const {
+    for (const Field& f : fields_) {
+      if (f.name == key) return &f;
+    }
+    return nullptr;
+  }
+  std::string command_;
+  std::vector<Field> fields_;
+  std::function<void(O&, const py::dict&)> finish_;
+};
+
+/// Calls run() with the GIL released (the runs use OpenMP threads); the JSON it returns as text.
+template <typename F>
+std::string Released(F&& run) {
+  nlohmann::json out;
+  {
+    py::gil_scoped_release release;
+    out = run();
+  }
+  return out.dump();
 }
+
+/// Binds `name(options: dict)`: the table's struct filled from the dict, handed to run; the
+/// table's defaults go to _famvr.defaults[name].
+template <typename O, typename Run>
+void DefCommand(py::module_& m, const OptionTable<O>& table, const char* name, Run run) {
+  m.attr("defaults")[name] = table.Defaults();
+  m.def(
+      name, [table, run](const py::dict& kw) { return run(table.Make(kw)); }, py::arg("options"));
+}
+
+/// DefCommand for a run function returning the JSON the command prints (returned as text).
+template <typename O>
+void DefJsonCommand(py::module_& m, const OptionTable<O>& table, const char* name, nlohmann::json (*run)(const O&)) {
+  DefCommand(m, table, name, [run](const O& o) { return Released([&] { return run(o); }); });
+}
+
+/// famvr reproduce's flags (the command builds its own options from them).
+struct ReproduceArgs {
+  std::string out_dir;
+  bool quick = false;
+  int threads = 0;
+};
 
 py::dict SweepTableDict(const SweepResult& r) {
   const SweepTable& t = r.table;
@@ -197,181 +333,251 @@ PYBIND11_MODULE(_famvr, m) {
              return py::make_tuple(pressure, reachable);
            });
 
+  m.attr("defaults") = py::dict();
+
   // simulate: returns (summary.json text, [(columns, [arrays])] per run).
-  m.def(
-      "simulate",
-      [](const std::string& study_file, const std::optional<std::string>& study_text, const std::string& out_dir,
-         int every, const std::string& run, const py::dict& ov) {
-        cli::SimulateOptions o;
-        o.study_file = study_file;
-        o.study = ParseStudyText(study_text, study_file);
-        o.out_dir = out_dir;
-        o.every = every;
-        o.run = run;
-        o.scheme = Get<std::string>(ov, "scheme");
-        o.scenario = Get<std::string>(ov, "scenario");
-        o.c_SF = Get<double>(ov, "c_SF");
-        o.s_F = Get<double>(ov, "s_F");
-        o.s_eps = Get<double>(ov, "s_eps");
-        o.KP = Get<double>(ov, "KP");
-        o.KI = Get<double>(ov, "KI");
-        o.KD = Get<double>(ov, "KD");
-        o.Ts_s = Get<double>(ov, "Ts_s");
-        o.substeps = Get<int>(ov, "substeps");
-        o.units = Get<int>(ov, "units");
-        o.M_ext_kg = Get<double>(ov, "M_ext_kg");
-        o.psys_kPa = Get<double>(ov, "psys_kPa");
-        o.duration_s = Get<double>(ov, "duration_s");
-        o.theta_start_deg = Get<double>(ov, "theta_start_deg");
-        o.theta_end_deg = Get<double>(ov, "theta_end_deg");
-        o.range_deg = Get<double>(ov, "range_deg");
-        o.center_deg = Get<double>(ov, "center_deg");
-        o.hold_before_s = Get<double>(ov, "hold_before_s");
-        o.hold_after_s = Get<double>(ov, "hold_after_s");
-        cli::SimulateRecord record;
-        {
-          py::gil_scoped_release release;
-          cli::RunSimulate(o, &record);
-        }
-        py::list traces;
-        for (cli::SimulateTrace& t : record.traces) {
-          py::list columns;
-          for (std::vector<double>& v : t.values) columns.append(ToArray(std::move(v)));
-          traces.append(py::make_tuple(t.columns, columns));
-        }
-        return py::make_tuple(record.summary.dump(), traces);
-      },
-      py::arg("study_file"), py::arg("study_text"), py::arg("out_dir"), py::arg("every"), py::arg("run"),
-      py::arg("overrides"));
+  using cli::SimulateOptions;
+  OptionTable<SimulateOptions> simulate("simulate");
+  simulate.Study(&SimulateOptions::study_file, &SimulateOptions::study, false)
+      .Add("out", &SimulateOptions::out_dir)
+      .Add("every", &SimulateOptions::every)
+      .Add("run", &SimulateOptions::run)
+      .Add("scheme", &SimulateOptions::scheme)
+      .Add("scenario", &SimulateOptions::scenario)
+      .Add("c_SF", &SimulateOptions::c_SF)
+      .Add("s_F", &SimulateOptions::s_F)
+      .Add("s_eps", &SimulateOptions::s_eps)
+      .Add("KP", &SimulateOptions::KP)
+      .Add("KI", &SimulateOptions::KI)
+      .Add("KD", &SimulateOptions::KD)
+      .Add("Ts_s", &SimulateOptions::Ts_s)
+      .Add("substeps", &SimulateOptions::substeps)
+      .Add("hysteresis", &SimulateOptions::hysteresis)
+      .Add("min_dwell_s", &SimulateOptions::min_dwell_s)
+      .Add("units", &SimulateOptions::units)
+      .Add("M_ext_kg", &SimulateOptions::M_ext_kg)
+      .Add("psys_kPa", &SimulateOptions::psys_kPa)
+      .Add("duration_s", &SimulateOptions::duration_s)
+      .Add("theta_start_deg", &SimulateOptions::theta_start_deg)
+      .Add("theta_end_deg", &SimulateOptions::theta_end_deg)
+      .Add("range_deg", &SimulateOptions::range_deg)
+      .Add("center_deg", &SimulateOptions::center_deg)
+      .Add("hold_before_s", &SimulateOptions::hold_before_s)
+      .Add("hold_after_s", &SimulateOptions::hold_after_s)
+      .Add("fluid", &SimulateOptions::fluid)
+      .Add("valve", &SimulateOptions::valve)
+      .Add("valve_tau_s", &SimulateOptions::valve_tau_s)
+      .Add("valve_C", &SimulateOptions::valve_C)
+      .Add("valve_b_c", &SimulateOptions::valve_b_c)
+      .Add("valve_dP_band_Pa", &SimulateOptions::valve_dP_band_Pa);
+  DefCommand(m, simulate, "simulate", [](const SimulateOptions& o) {
+    cli::SimulateRecord record;
+    {
+      py::gil_scoped_release release;
+      cli::RunSimulate(o, &record);
+    }
+    py::list traces;
+    for (cli::SimulateTrace& t : record.traces) {
+      py::list columns;
+      for (std::vector<double>& v : t.values) columns.append(ToArray(std::move(v)));
+      traces.append(py::make_tuple(t.columns, columns));
+    }
+    return py::make_tuple(record.summary.dump(), traces);
+  });
 
-  m.def(
-      "sweep",
-      [](const std::string& study_file, const std::optional<std::string>& study_text, const std::string& out_dir,
-         int threads, bool resume, const std::string& shard, bool progress) {
-        cli::SweepCommandOptions o;
-        o.study_file = study_file;
-        o.study = ParseStudyText(study_text, study_file);
-        o.out_dir = out_dir;
-        o.threads = threads;
-        o.resume = resume;
-        o.shard = shard;
-        o.progress = progress;
-        SweepResult result;
-        {
-          py::gil_scoped_release release;
-          result = cli::RunSweepCommand(o);
-        }
-        return SweepTableDict(result);
-      },
-      py::arg("study_file"), py::arg("study_text"), py::arg("out_dir"), py::arg("threads"), py::arg("resume"),
-      py::arg("shard"), py::arg("progress"));
+  using cli::SweepCommandOptions;
+  OptionTable<SweepCommandOptions> sweep("sweep");
+  sweep.Study(&SweepCommandOptions::study_file, &SweepCommandOptions::study, false)
+      .Add("out", &SweepCommandOptions::out_dir)
+      .Add("threads", &SweepCommandOptions::threads)
+      .Add("resume", &SweepCommandOptions::resume)
+      .Add("shard", &SweepCommandOptions::shard)
+      .Add("progress", &SweepCommandOptions::progress);
+  DefCommand(m, sweep, "sweep", [](const SweepCommandOptions& o) {
+    SweepResult result;
+    {
+      py::gil_scoped_release release;
+      result = cli::RunSweepCommand(o);
+    }
+    return SweepTableDict(result);
+  });
 
-  m.def(
-      "fit",
-      [](const std::string& data_file, const std::string& out_file, const std::optional<std::string>& actuator_file,
-         int force_order, int strain_order, const std::string& strain_model, const std::string& loss,
-         std::optional<double> loss_scale, bool with_constant) {
-        cli::FitCommandOptions o;
-        o.data_file = data_file;
-        o.out_file = out_file;
-        o.actuator_file = actuator_file;
-        o.force_order = force_order;
-        o.strain_order = strain_order;
-        o.strain_model = strain_model;
-        o.loss = loss;
-        o.loss_scale = loss_scale;
-        o.with_constant = with_constant;
-        nlohmann::json printed;
-        {
-          py::gil_scoped_release release;
-          printed = cli::RunFit(o);
-        }
-        return printed.dump();
-      },
-      py::arg("data_file"), py::arg("out_file"), py::arg("actuator_file"), py::arg("force_order"),
-      py::arg("strain_order"), py::arg("strain_model"), py::arg("loss"), py::arg("loss_scale"),
-      py::arg("with_constant"));
+  using cli::FitCommandOptions;
+  OptionTable<FitCommandOptions> fit("fit");
+  fit.Add("data", &FitCommandOptions::data_file)
+      .Add("out", &FitCommandOptions::out_file)
+      .Add("actuator", &FitCommandOptions::actuator_file)
+      .Add("force_order", &FitCommandOptions::force_order)
+      .Add("strain_order", &FitCommandOptions::strain_order)
+      .Add("strain_model", &FitCommandOptions::strain_model)
+      .Add("loss", &FitCommandOptions::loss)
+      .Add("loss_scale", &FitCommandOptions::loss_scale)
+      .Add("with_constant", &FitCommandOptions::with_constant);
+  DefJsonCommand(m, fit, "fit", &cli::RunFit);
 
-  m.def(
-      "transition_map",
-      [](const std::string& actuator_file, double strain, double psys_kPa, int units, double c_SF,
-         const std::string& out_dir, bool model_error_grid, int grid_points, double scale_min, double scale_max) {
-        cli::TransitionMapCliOptions o;
-        o.actuator_file = actuator_file.empty() ? cli::DefaultActuatorFile() : actuator_file;
-        o.strain = strain;
-        o.psys_kPa = psys_kPa;
-        o.units = units;
-        o.c_SF = c_SF;
-        o.out_dir = out_dir;
-        o.model_error_grid = model_error_grid;
-        o.grid_points = grid_points;
-        o.scale_min = scale_min;
-        o.scale_max = scale_max;
-        nlohmann::json printed;
-        {
-          py::gil_scoped_release release;
-          printed = cli::RunTransitionMap(o);
-        }
-        return printed.dump();
-      },
-      py::arg("actuator_file"), py::arg("strain"), py::arg("psys_kPa"), py::arg("units"), py::arg("c_SF"),
-      py::arg("out_dir"), py::arg("model_error_grid"), py::arg("grid_points"), py::arg("scale_min"),
-      py::arg("scale_max"));
+  using cli::SensitivityCliOptions;
+  OptionTable<SensitivityCliOptions> sensitivity("sensitivity");
+  sensitivity.Add("actuator", &SensitivityCliOptions::actuator_file)
+      .Add("pressure_kPa", &SensitivityCliOptions::pressure_kPa)
+      .Add("strain", &SensitivityCliOptions::strain)
+      .Add("units", &SensitivityCliOptions::units)
+      .Add("psys_kPa", &SensitivityCliOptions::psys_kPa)
+      .Add("fd_step", &SensitivityCliOptions::fd_step)
+      .Add("grid", &SensitivityCliOptions::grid)
+      .Add("out", &SensitivityCliOptions::out_dir)
+      .Add("p_min_kPa", &SensitivityCliOptions::p_min_kPa)
+      .Add("p_max_kPa", &SensitivityCliOptions::p_max_kPa)
+      .Add("pressure_points", &SensitivityCliOptions::pressure_points)
+      .Add("strain_points", &SensitivityCliOptions::strain_points);
+  DefJsonCommand(m, sensitivity, "sensitivity", &cli::RunSensitivity);
 
-  m.def(
-      "tune",
-      [](const std::string& study_file, const std::optional<std::string>& study_text, const std::string& out_dir,
-         int threads) {
-        cli::TuneCommandOptions o;
-        o.study_file = study_file;
-        o.out_dir = out_dir;
-        o.threads = threads;
-        if (const auto study = ParseStudyText(study_text, study_file)) {
-          o.resolved_study = ResolveStudyReferences(*study, study_file);
-        }
-        nlohmann::json out;
-        {
-          py::gil_scoped_release release;
-          out = cli::RunTune(o);
-        }
-        return out.dump();
-      },
-      py::arg("study_file"), py::arg("study_text"), py::arg("out_dir"), py::arg("threads"));
+  using cli::ControlMapCliOptions;
+  OptionTable<ControlMapCliOptions> control_map("control_map");
+  control_map.Add("actuator", &ControlMapCliOptions::actuator_file)
+      .Add("strain", &ControlMapCliOptions::strain)
+      .Add("psys_kPa", &ControlMapCliOptions::psys_kPa)
+      .Add("units", &ControlMapCliOptions::units)
+      .Add("c_SF", &ControlMapCliOptions::c_SF)
+      .Add("hysteresis", &ControlMapCliOptions::hysteresis)
+      .Add("points", &ControlMapCliOptions::points)
+      .Add("range_factor", &ControlMapCliOptions::range_factor)
+      .Add("out", &ControlMapCliOptions::out_dir);
+  DefJsonCommand(m, control_map, "control_map", &cli::RunControlMap);
 
-  m.def(
-      "tune_csf",
-      [](const std::string& study_file, const std::optional<std::string>& study_text, const std::string& out_dir,
-         int threads) {
-        cli::TuneCsfCommandOptions o;
-        o.study_file = study_file;
-        o.out_dir = out_dir;
-        o.threads = threads;
-        if (const auto study = ParseStudyText(study_text, study_file)) {
-          o.resolved_study = ResolveStudyReferences(*study, study_file);
-        }
-        nlohmann::json out;
-        {
-          py::gil_scoped_release release;
-          out = cli::RunTuneCsf(o);
-        }
-        return out.dump();
-      },
-      py::arg("study_file"), py::arg("study_text"), py::arg("out_dir"), py::arg("threads"));
+  using cli::TransitionMapCliOptions;
+  OptionTable<TransitionMapCliOptions> transition_map("transition_map");
+  transition_map.Add("actuator", &TransitionMapCliOptions::actuator_file)
+      .Add("strain", &TransitionMapCliOptions::strain)
+      .Add("psys_kPa", &TransitionMapCliOptions::psys_kPa)
+      .Add("units", &TransitionMapCliOptions::units)
+      .Add("c_SF", &TransitionMapCliOptions::c_SF)
+      .Add("hysteresis", &TransitionMapCliOptions::hysteresis)
+      .Add("out", &TransitionMapCliOptions::out_dir)
+      .Add("model_error_grid", &TransitionMapCliOptions::model_error_grid)
+      .Add("grid_points", &TransitionMapCliOptions::grid_points)
+      .Add("scale_min", &TransitionMapCliOptions::scale_min)
+      .Add("scale_max", &TransitionMapCliOptions::scale_max);
+  DefJsonCommand(m, transition_map, "transition_map", &cli::RunTransitionMap);
 
-  m.def(
-      "export_mat",
-      [](const std::string& dir, const std::string& mat_file) {
-        cli::ExportCommandOptions o;
-        o.dir = dir;
-        o.mat_file = mat_file;
-        nlohmann::json out;
-        {
-          py::gil_scoped_release release;
-          out = cli::RunExport(o);
-        }
-        return out.dump();
-      },
-      py::arg("dir"), py::arg("mat_file"));
+  using cli::ForceStrainCliOptions;
+  OptionTable<ForceStrainCliOptions> force_strain("force_strain");
+  force_strain.Add("actuator", &ForceStrainCliOptions::actuator_file)
+      .Add("psys_kPa", &ForceStrainCliOptions::psys_kPa)
+      .Add("units", &ForceStrainCliOptions::units)
+      .Add("c_SF", &ForceStrainCliOptions::c_SF)
+      .Add("strain_points", &ForceStrainCliOptions::strain_points)
+      .Add("out", &ForceStrainCliOptions::out_dir);
+  DefJsonCommand(m, force_strain, "force_strain", &cli::RunForceStrain);
+
+  using cli::TuneCommandOptions;
+  OptionTable<TuneCommandOptions> tune("tune");
+  tune.Study(&TuneCommandOptions::study_file, &TuneCommandOptions::resolved_study, true)
+      .Add("out", &TuneCommandOptions::out_dir)
+      .Add("threads", &TuneCommandOptions::threads);
+  DefJsonCommand(m, tune, "tune", &cli::RunTune);
+
+  using cli::TuneCsfCommandOptions;
+  OptionTable<TuneCsfCommandOptions> tune_csf("tune_csf");
+  tune_csf.Study(&TuneCsfCommandOptions::study_file, &TuneCsfCommandOptions::resolved_study, true)
+      .Add("out", &TuneCsfCommandOptions::out_dir)
+      .Add("threads", &TuneCsfCommandOptions::threads);
+  DefJsonCommand(m, tune_csf, "tune_csf", &cli::RunTuneCsf);
+
+  using cli::AntiChatterCommandOptions;
+  OptionTable<AntiChatterCommandOptions> anti_chatter("anti_chatter");
+  anti_chatter.Study(&AntiChatterCommandOptions::study_file, &AntiChatterCommandOptions::resolved_study, true)
+      .Add("out", &AntiChatterCommandOptions::out_dir)
+      .Add("threads", &AntiChatterCommandOptions::threads);
+  DefJsonCommand(m, anti_chatter, "anti_chatter", &cli::RunAntiChatterCommand);
+
+  using cli::GsaCommandOptions;
+  OptionTable<GsaCommandOptions> gsa("gsa");
+  gsa.Add("study", &GsaCommandOptions::study_file)
+      .Add("out", &GsaCommandOptions::out_dir)
+      .Add("analyze", &GsaCommandOptions::analyze_dir)
+      .Add("threads", &GsaCommandOptions::threads)
+      .Add("resume", &GsaCommandOptions::resume)
+      .Add("design_only", &GsaCommandOptions::design_only)
+      .Add("shard", &GsaCommandOptions::shard);
+  DefJsonCommand(m, gsa, "gsa", &cli::RunGsaCommand);
+
+  using cli::RobustCsfCommandOptions;
+  OptionTable<RobustCsfCommandOptions> robust_csf("robust_csf");
+  robust_csf.Study(&RobustCsfCommandOptions::study_file, &RobustCsfCommandOptions::resolved_study, true)
+      .Add("fit", &RobustCsfCommandOptions::fit_file)
+      .Add("out", &RobustCsfCommandOptions::out_dir)
+      .Add("threads", &RobustCsfCommandOptions::threads)
+      .Add("resume", &RobustCsfCommandOptions::resume)
+      .Add("draws", &RobustCsfCommandOptions::draws)
+      .Add("alpha", &RobustCsfCommandOptions::alpha);
+  DefJsonCommand(m, robust_csf, "robust_csf", &cli::RunRobustCsf);
+
+  using cli::TransitionRiskCommandOptions;
+  OptionTable<TransitionRiskCommandOptions> transition_risk("transition_risk");
+  transition_risk.Add("fit", &TransitionRiskCommandOptions::fit_file)
+      .Add("out", &TransitionRiskCommandOptions::out_dir)
+      .Add("actuator", &TransitionRiskCommandOptions::actuator_file)
+      .Add("draws", &TransitionRiskCommandOptions::draws)
+      .Add("seed", &TransitionRiskCommandOptions::seed)
+      .Add("c_SF", &TransitionRiskCommandOptions::c_SF)
+      .Add("strain", &TransitionRiskCommandOptions::strain)
+      .Add("strain_points", &TransitionRiskCommandOptions::strain_points)
+      .Add("units", &TransitionRiskCommandOptions::units)
+      .Add("psys_kPa", &TransitionRiskCommandOptions::psys_kPa)
+      .Add("threads", &TransitionRiskCommandOptions::threads);
+  DefJsonCommand(m, transition_risk, "transition_risk", &cli::RunTransitionRisk);
+
+  using cli::PlanCharacterizationCommandOptions;
+  OptionTable<PlanCharacterizationCommandOptions> plan("plan_characterization");
+  plan.Add("out", &PlanCharacterizationCommandOptions::out_dir)
+      .Add("actuator", &PlanCharacterizationCommandOptions::actuator_file)
+      .Add("points", &PlanCharacterizationCommandOptions::points)
+      .Add("noise_scales", &PlanCharacterizationCommandOptions::noise_scales)
+      .Add("force_sigma_N", &PlanCharacterizationCommandOptions::force_sigma_n)
+      .Add("strain_sigma", &PlanCharacterizationCommandOptions::strain_sigma)
+      .Add("replicates", &PlanCharacterizationCommandOptions::replicates)
+      .Add("seed", &PlanCharacterizationCommandOptions::seed)
+      .Add("draws", &PlanCharacterizationCommandOptions::draws)
+      .Add("c_SF_from", &PlanCharacterizationCommandOptions::c_SF_from)
+      .Add("c_SF_to", &PlanCharacterizationCommandOptions::c_SF_to)
+      .Add("c_SF_count", &PlanCharacterizationCommandOptions::c_SF_count)
+      .Add("alpha", &PlanCharacterizationCommandOptions::alpha)
+      .Add("arm", &PlanCharacterizationCommandOptions::arm_file)
+      .Add("lift_deg", &PlanCharacterizationCommandOptions::lift_deg)
+      .Add("force_order", &PlanCharacterizationCommandOptions::force_order)
+      .Add("strain_order", &PlanCharacterizationCommandOptions::strain_order)
+      .Add("study", &PlanCharacterizationCommandOptions::study_file)
+      .Add("closed_loop_draws", &PlanCharacterizationCommandOptions::closed_loop_draws)
+      .Add("threads", &PlanCharacterizationCommandOptions::threads);
+  DefJsonCommand(m, plan, "plan_characterization", &cli::RunPlanCharacterization);
+
+  using cli::SynthesizeCommandOptions;
+  OptionTable<SynthesizeCommandOptions> synthesize("synthesize_characterization");
+  synthesize.Add("actuator", &SynthesizeCommandOptions::actuator_file)
+      .Add("out", &SynthesizeCommandOptions::out_file)
+      .Add("seed", &SynthesizeCommandOptions::seed)
+      .Add("repeats", &SynthesizeCommandOptions::repeats)
+      .Add("force_sigma_N", &SynthesizeCommandOptions::force_sigma_n)
+      .Add("strain_sigma", &SynthesizeCommandOptions::strain_sigma);
+  DefJsonCommand(m, synthesize, "synthesize_characterization", &cli::RunSynthesize);
+
+  using cli::MergeCommandOptions;
+  OptionTable<MergeCommandOptions> merge("merge");
+  merge.Add("dirs", &MergeCommandOptions::inputs).Add("out", &MergeCommandOptions::out_dir);
+  DefJsonCommand(m, merge, "merge", &cli::RunMerge);
+
+  OptionTable<ReproduceArgs> reproduce("reproduce");
+  reproduce.Add("out", &ReproduceArgs::out_dir)
+      .Add("quick", &ReproduceArgs::quick)
+      .Add("threads", &ReproduceArgs::threads);
+  DefCommand(m, reproduce, "reproduce", [](const ReproduceArgs& o) {
+    return Released([&] { return cli::RunReproduceCommand(o.out_dir, o.quick, o.threads); });
+  });
+
+  using cli::ExportCommandOptions;
+  OptionTable<ExportCommandOptions> export_mat("export_mat");
+  export_mat.Add("dir", &ExportCommandOptions::dir).Add("mat_file", &ExportCommandOptions::mat_file);
+  DefJsonCommand(m, export_mat, "export_mat", &cli::RunExport);
 }
 
 }  // namespace famvr::python
