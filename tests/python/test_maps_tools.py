@@ -146,3 +146,20 @@ def test_reproduce_bad_input():
         famvr.reproduce("/tmp/never", threads=0)
     with pytest.raises(TypeError, match="out"):
         famvr.reproduce(3)
+
+
+def test_reproduce_quick_equals_cli(workdir):
+    cli_out, py_out = os.path.join(workdir, "cli"), os.path.join(workdir, "py")
+    run_cli("reproduce", "--quick", "--out", cli_out, "--threads", 1)
+    summary = famvr.reproduce(py_out, quick=True, threads=2)
+    manifest = load(os.path.join(cli_out, "manifest.json"))
+    assert [p["name"] for p in summary["parts"]] == [p["name"] for p in manifest["parts"]]
+    # The study's anchors (docs/model.md section 3), computed in-process: 371 N, 46.84 deg, 403.7 N.
+    for anchor in summary["anchors"]:
+        assert abs(anchor["relative_difference"]) < 1e-3, anchor
+    py_manifest = load(os.path.join(py_out, "manifest.json"))
+    assert py_manifest["files"] == manifest["files"]
+    csv_files = [f for f in manifest["files"] if f.endswith(".csv")]
+    assert len(csv_files) >= 20
+    for f in csv_files:
+        assert text(os.path.join(py_out, f)) == text(os.path.join(cli_out, f)), f
