@@ -415,6 +415,16 @@ PYBIND11_MODULE(_famvr, m) {
       .Add("with_constant", &FitCommandOptions::with_constant);
   DefJsonCommand(m, fit, "fit", &cli::RunFit);
 
+  using cli::ActuatorCommandOptions;
+  OptionTable<ActuatorCommandOptions> actuator("actuator");
+  actuator.Add("actuator", &ActuatorCommandOptions::actuator_file)
+      .Add("pressure_kPa", &ActuatorCommandOptions::pressure_kPa)
+      .Add("strain", &ActuatorCommandOptions::strain)
+      .Add("invert_force_N", &ActuatorCommandOptions::invert_force_N)
+      .Add("units", &ActuatorCommandOptions::units)
+      .Add("psys_kPa", &ActuatorCommandOptions::psys_kPa);
+  DefJsonCommand(m, actuator, "actuator", &cli::RunActuator);
+
   using cli::SensitivityCliOptions;
   OptionTable<SensitivityCliOptions> sensitivity("sensitivity");
   sensitivity.Add("actuator", &SensitivityCliOptions::actuator_file)

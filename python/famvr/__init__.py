@@ -16,7 +16,7 @@ A Python call for every command of the CLI, keyword arguments named as its flags
 defaults (``defaults(name)`` gives them, from the C++ options struct):
 
     ========================================  =============================================
-    famvr actuator                            Actuator (load, force, free_strain, invert, ...)
+    famvr actuator                            actuator; Actuator (numpy arrays: force, invert, ...)
     famvr simulate / sweep / merge            simulate, sweep, merge
     famvr fit / synthesize-characterization   fit, synthesize_characterization
     famvr sensitivity / control-map           sensitivity, control_map
@@ -55,7 +55,7 @@ from ._famvr import InputError
 
 __version__ = _famvr.__version__
 
-__all__ = ["Actuator", "InputError", "simulate", "sweep", "fit", "synthesize_characterization", "sensitivity",
+__all__ = ["Actuator", "actuator", "InputError", "simulate", "sweep", "fit", "synthesize_characterization", "sensitivity",
            "control_map", "transition_map", "force_strain", "tune", "tune_csf", "anti_chatter", "gsa", "robust_csf",
            "transition_risk", "plan_characterization", "merge", "reproduce", "read", "read_csv", "export_mat",
            "data_path", "defaults"]
@@ -498,6 +498,20 @@ def force_strain(*, actuator=None, psys_kPa=600.0, units=3, c_SF=1.0, strain_poi
                    c_SF=_number(fn, "c_SF", c_SF, 0.0, True),
                    strain_points=_integer(fn, "strain_points", strain_points, 2))
     return _run_in_folder(fn, options, out, frame)
+
+
+def actuator(*, actuator=None, pressure_kPa=None, strain=None, invert_force_N=None, units=3, psys_kPa=600.0):
+    """famvr actuator: the force model at one point (pressure_kPa, strain), or with invert_force_N
+    the smallest pressure giving that bundle force at strain (docs/model.md sections 2, 6). Returns
+    the dict the command prints (force_N, kappa_F, free_strain, buckled, ..., or pressure_Pa,
+    reachable, ...). For arrays use :class:`Actuator`."""
+    fn = "actuator"
+    options = dict(actuator=_path_or_none(fn, "actuator", actuator),
+                   pressure_kPa=None if pressure_kPa is None else _number(fn, "pressure_kPa", pressure_kPa, 0.0),
+                   strain=None if strain is None else _number(fn, "strain", strain),
+                   invert_force_N=None if invert_force_N is None else _number(fn, "invert_force_N", invert_force_N),
+                   units=_integer(fn, "units", units, 1), psys_kPa=_number(fn, "psys_kPa", psys_kPa, 0.0, True))
+    return _json.loads(_famvr.actuator(options))
 
 
 def sensitivity(*, actuator=None, pressure_kPa=None, strain=None, units=3, psys_kPa=600.0, fd_step=1e-5, grid=False,

@@ -9,6 +9,7 @@
 #include "core/pressure_inversion.h"
 #include "core/recruitment.h"
 #include "studies/cli/cli_common.h"
+#include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/io/actuator_file.h"
 
@@ -16,18 +17,11 @@ namespace famvr::cli {
 
 namespace {
 
-struct ActuatorOptions {
-  std::string actuator_file = DefaultActuatorFile();
-  std::optional<double> pressure_kPa;
-  std::optional<double> strain;
-  std::optional<double> invert_force_N;
-  int units = 3;
-  double psys_kPa = 600.0;
-};
-
 nlohmann::json NumberOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
-void RunActuator(const ActuatorOptions& o) {
+}  // namespace
+
+nlohmann::json RunActuator(const ActuatorCommandOptions& o) {
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
   const Actuator& actuator = data.actuator;
   const double p_sys = o.psys_kPa * 1e3;
@@ -38,15 +32,14 @@ void RunActuator(const ActuatorOptions& o) {
   if (o.invert_force_N) {
     if (o.pressure_kPa) throw InputError("--pressure-kPa and --invert-force-N exclude each other");
     const PressureSolution solution = SolvePressureForForce(actuator, *o.invert_force_N, strain, o.units, p_sys);
-    PrintJson({{"force_N", *o.invert_force_N},
-               {"strain", strain},
-               {"units", o.units},
-               {"psys_Pa", p_sys},
-               {"pressure_Pa", solution.pressure_pa},
-               {"reachable", solution.reachable},
-               {"achieved_force_N", o.units * actuator.Force(solution.pressure_pa, strain)},
-               {"iterations", solution.iterations}});
-    return;
+    return {{"force_N", *o.invert_force_N},
+            {"strain", strain},
+            {"units", o.units},
+            {"psys_Pa", p_sys},
+            {"pressure_Pa", solution.pressure_pa},
+            {"reachable", solution.reachable},
+            {"achieved_force_N", o.units * actuator.Force(solution.pressure_pa, strain)},
+            {"iterations", solution.iterations}};
   }
   if (!o.pressure_kPa) throw InputError("give --pressure-kPa (evaluate) or --invert-force-N (invert)");
   const double p = *o.pressure_kPa * 1e3;
@@ -56,28 +49,26 @@ void RunActuator(const ActuatorOptions& o) {
   }
   const ActuatorGeometry& g = actuator.geometry();
   const bool buckled = actuator.Buckled(p, strain);
-  PrintJson({{"actuator", data.name},
-             {"pressure_Pa", p},
-             {"strain", strain},
-             {"force_ideal_N", IdealForce(g, p, strain)},
-             {"force_N", actuator.Force(p, strain)},
-             {"kappa_F", NumberOrNull(actuator.KappaF(p))},
-             {"kappa_eps", NumberOrNull(actuator.KappaEps(p))},
-             {"free_strain", actuator.FreeStrain(p)},
-             {"buckled", buckled},
-             {"threshold_pressure_Pa", NumberOrNull(actuator.ThresholdPressure(strain, data.pressure_max_pa))},
-             {"volume_m3", g.Volume(strain)},
-             {"dV_dstrain_m3", g.VolumeStrainDerivative(strain)},
-             {"psys_Pa", p_sys},
-             {"max_force_N", actuator.MaxForce(p_sys, strain)},
-             {"units", o.units},
-             {"bundle_force_N", o.units * actuator.Force(p, strain)}});
+  return {{"actuator", data.name},
+          {"pressure_Pa", p},
+          {"strain", strain},
+          {"force_ideal_N", IdealForce(g, p, strain)},
+          {"force_N", actuator.Force(p, strain)},
+          {"kappa_F", NumberOrNull(actuator.KappaF(p))},
+          {"kappa_eps", NumberOrNull(actuator.KappaEps(p))},
+          {"free_strain", actuator.FreeStrain(p)},
+          {"buckled", buckled},
+          {"threshold_pressure_Pa", NumberOrNull(actuator.ThresholdPressure(strain, data.pressure_max_pa))},
+          {"volume_m3", g.Volume(strain)},
+          {"dV_dstrain_m3", g.VolumeStrainDerivative(strain)},
+          {"psys_Pa", p_sys},
+          {"max_force_N", actuator.MaxForce(p_sys, strain)},
+          {"units", o.units},
+          {"bundle_force_N", o.units * actuator.Force(p, strain)}};
 }
 
-}  // namespace
-
 void RegisterActuatorCommand(CLI::App& app) {
-  auto options = std::make_shared<ActuatorOptions>();
+  auto options = std::make_shared<ActuatorCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "actuator",
       "Evaluate the FAM force model (docs/model.md E11-E15, E26) at a pressure and strain, or invert it\n"
@@ -96,7 +87,7 @@ void RegisterActuatorCommand(CLI::App& app) {
   cmd->add_option("--psys-kPa", options->psys_kPa, "supply pressure P_sys [kPa]")
       ->check(InRange(kPressureKPa))
       ->capture_default_str();
-  cmd->callback([options] { RunActuator(*options); });
+  cmd->callback([options] { PrintJson(RunActuator(*options)); });
 }
 
 }  // namespace famvr::cli

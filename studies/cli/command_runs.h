@@ -20,6 +20,18 @@
 
 namespace famvr::cli {
 
+/// famvr actuator: the force model at one point, or the pressure of a force (--invert-force-N).
+struct ActuatorCommandOptions {
+  std::string actuator_file = DefaultActuatorFile();
+  std::optional<double> pressure_kPa;
+  std::optional<double> strain;
+  std::optional<double> invert_force_N;
+  int units = 3;
+  double psys_kPa = 600.0;
+};
+/// Returns the JSON the command prints (writes nothing).
+nlohmann::json RunActuator(const ActuatorCommandOptions& o);
+
 /// famvr sensitivity (E29-E38): one point (returns its JSON, writes nothing) or a grid (--grid --out).
 struct SensitivityCliOptions {
   std::string actuator_file = DefaultActuatorFile();

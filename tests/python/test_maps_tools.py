@@ -29,7 +29,7 @@ def without(d, *keys):
 
 def test_defaults_are_the_cli_structs():
     """Every keyword default of the Python calls is the C++ options struct's (the CLI's) default."""
-    functions = ["simulate", "sweep", "fit", "sensitivity", "control_map", "transition_map", "force_strain", "tune",
+    functions = ["actuator", "simulate", "sweep", "fit", "sensitivity", "control_map", "transition_map", "force_strain", "tune",
                  "tune_csf", "anti_chatter", "gsa", "robust_csf", "transition_risk", "plan_characterization",
                  "synthesize_characterization", "merge", "reproduce"]
     compared = 0
@@ -44,6 +44,19 @@ def test_defaults_are_the_cli_structs():
             compared += 1
     assert compared >= 50
     assert famvr.defaults("transition_risk")["actuator"] == famvr.data_path("latex_fam.json")
+
+
+def test_actuator_command_equals_cli():
+    point = famvr.actuator(pressure_kPa=450, strain=0.12, units=2)
+    assert point == cli_json("actuator", "--pressure-kPa", 450, "--strain", 0.12, "--units", 2)
+    assert point["force_N"] == famvr.Actuator.load().force(450e3, 0.12)
+    assert point["bundle_force_N"] == 2 * point["force_N"]
+    inverse = famvr.actuator(invert_force_N=point["bundle_force_N"], strain=0.12, units=2)
+    assert inverse == cli_json("actuator", "--invert-force-N", point["bundle_force_N"], "--strain", 0.12, "--units", 2)
+    assert inverse["reachable"] and inverse["pressure_Pa"] == pytest.approx(450e3, rel=1e-9)
+    with pytest.raises(famvr.InputError) as e:
+        famvr.actuator(pressure_kPa=450)
+    assert str(e.value) == cli_error("actuator", "--pressure-kPa", 450)
 
 
 def test_sensitivity_point_and_grid_equal_cli(workdir):
