@@ -176,3 +176,12 @@ def test_reproduce_quick_equals_cli(workdir):
     assert len(csv_files) >= 20
     for f in csv_files:
         assert text(os.path.join(py_out, f)) == text(os.path.join(cli_out, f)), f
+
+
+def test_a_run_leaving_the_physical_domain_is_the_clis_error(workdir):
+    fig10 = source("studies", "fig10.json")
+    with pytest.raises(ValueError) as e:
+        famvr.simulate(fig10, run="batch_csf", M_ext_kg=50, duration_s=2)
+    message = cli_error("simulate", "--study", fig10, "--run", "batch_csf", "--out", os.path.join(workdir, "o"),
+                        "--m-ext-kg", 50, "--duration-s", 2)
+    assert str(e.value) == message and "left the physical domain" in message
