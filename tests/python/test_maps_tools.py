@@ -175,7 +175,10 @@ def test_reproduce_quick_equals_cli(workdir):
     csv_files = [f for f in manifest["files"] if f.endswith(".csv")]
     assert len(csv_files) >= 20
     for f in csv_files:
-        assert text(os.path.join(py_out, f)) == text(os.path.join(cli_out, f)), f
+        # Input files are recorded by path (the unequal-units variants' bundle files lie in the
+        # output folder): the two folders' names are the only difference allowed.
+        ours = text(os.path.join(py_out, f)).replace(py_out.encode(), cli_out.encode())
+        assert ours == text(os.path.join(cli_out, f)), f
 
 
 def test_a_run_leaving_the_physical_domain_is_the_clis_error(workdir):
