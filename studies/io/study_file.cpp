@@ -13,6 +13,7 @@
 
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
+#include "studies/io/folder_name.h"
 #include "studies/io/install_paths.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
@@ -92,16 +93,6 @@ void ResolveIn(nlohmann::json& object, const std::string& study_path, const std:
   for (const char* key : kBundleKeys) {
     if (object.contains(key)) ResolveBundleUnits(object[key], study_path, prefix + key + ".");
   }
-}
-
-bool ValidRunName(const std::string& name) {
-  if (name.empty() || name == "." || name == "..") return false;
-  for (char c : name) {
-    const bool ok =
-        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
-    if (!ok) return false;
-  }
-  return true;
 }
 
 /// A resolved "actuator" / "arm" object without its provenance field, and the
@@ -267,7 +258,7 @@ std::vector<StudyRun> ExpandRuns(const nlohmann::json& resolved_study, const std
   std::vector<StudyRun> runs;
   if (!top.Has("runs")) {
     std::string name = top.Has("name") ? top.String("name") : std::filesystem::path(study_path).stem().string();
-    if (!ValidRunName(name))
+    if (!IsSafeFolderName(name))
       top.Fail("name", "a run name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
     base["name"] = name;
     runs.push_back({name, std::move(base)});
@@ -281,7 +272,7 @@ std::vector<StudyRun> ExpandRuns(const nlohmann::json& resolved_study, const std
     const std::string key = "runs[" + std::to_string(i) + "]";
     const FieldReader run(list[i], study_path, key);
     const std::string name = run.String("name");
-    if (!ValidRunName(name))
+    if (!IsSafeFolderName(name))
       run.Fail("name", "a run name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
     if (!names.insert(name).second) run.Fail("name", "duplicate run name \"" + name + "\"");
     nlohmann::json spec = DeepMerge(base, list[i]);

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "studies/io/folder_name.h"
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/study_file.h"
@@ -25,16 +26,6 @@ nlohmann::json WithoutProvenance(nlohmann::json study) {
     }
   }
   return study;
-}
-
-bool ValidVariantName(const std::string& name) {
-  if (name.empty() || name == "." || name == "..") return false;
-  for (char c : name) {
-    const bool ok =
-        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
-    if (!ok) return false;
-  }
-  return true;
 }
 
 }  // namespace
@@ -90,7 +81,7 @@ std::vector<SweepStudyVariant> SweepStudyVariants(const nlohmann::json& study, c
   for (size_t i = 0; i < list.size(); ++i) {
     const FieldReader v(list[i], file, "variants[" + std::to_string(i) + "]");
     const std::string name = v.String("name");
-    if (!ValidVariantName(name)) {
+    if (!IsSafeFolderName(name)) {
       v.Fail("name", "a variant name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
     }
     if (!names.insert(name).second) v.Fail("name", "duplicate variant name \"" + name + "\"");
