@@ -7,9 +7,19 @@ include(GoogleTest)
 # unmodified repository, so the tests' compile commands, and ccache, are unchanged.
 set(FAMVR_TEST_SOURCE_DIR "${PROJECT_SOURCE_DIR}" CACHE PATH "Source folder the tests read data files from")
 
-# famvr_add_test(name sources... LIBS libs... [CLI]): one suite; CLI suites run the famvr binary.
+# Under ASan, a test that starts Open MPI unwinds every allocation in full: its leaks at exit
+# come from MPI_Init through plugins Open MPI has unloaded by then, so the fast unwinder's one
+# frame names no library, and only the whole stack reaches the libmpi.so / libopen-rte.so that
+# tools/sanitizers/lsan.supp suppresses (slow: only these tests pay it).
+set(FAMVR_MPI_TEST_ENV_MOD "")
+if(FAMVR_SANITIZE MATCHES "address")
+  set(FAMVR_MPI_TEST_ENV_MOD "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
+endif()
+
+# famvr_add_test(name sources... LIBS libs... [CLI] [MPI]): one suite; CLI suites run the famvr
+# binary, MPI suites start Open MPI (mpirun).
 function(famvr_add_test name)
-  cmake_parse_arguments(T "CLI" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "CLI;MPI" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE FAMVR_SOURCE_DIR="${FAMVR_TEST_SOURCE_DIR}")
@@ -20,7 +30,11 @@ function(famvr_add_test name)
       target_compile_options(${name} PRIVATE -O0)
     endif()
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  set(env_mod "")
+  if(T_MPI AND FAMVR_MPI_TEST_ENV_MOD)
+    set(env_mod ENVIRONMENT_MODIFICATION "${FAMVR_MPI_TEST_ENV_MOD}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${env_mod})
 endfunction()
 
 if(FAMVR_WITH_MPI AND FAMVR_MPIEXEC)
