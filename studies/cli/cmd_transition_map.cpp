@@ -71,7 +71,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
     for (int k = 1; k < o.units; ++k) {
       if (static_cast<size_t>(k) <= a.transitions.size()) {
         // Falling transitions are listed k = N-1 .. 1: the one between k and k+1 is at N-1-k.
-        const Transition& t =
+        const MapTransition& t =
             a.branch == MapBranch::kRising ? a.transitions[k - 1] : a.transitions[a.transitions.size() - k];
         csv << "," << CsvNumber(t.control_signal_n) << "," << CsvNumber(t.force_before_n) << ","
             << CsvNumber(t.force_after_n) << "," << CsvNumber(t.jump_n) << "," << CsvNumber(t.dwell_width_n);
@@ -106,7 +106,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
     int chatter_points = 0;
     for (const ModelErrorPoint& p : grid) {
       double up = 0.0, down = 0.0, dwell = 0.0;
-      for (const Transition& t : p.analysis.transitions) {
+      for (const MapTransition& t : p.analysis.transitions) {
         if (t.direction == JumpDirection::kIncrease) up = std::max(up, t.jump_n);
         if (t.direction == JumpDirection::kDecrease) down = std::max(down, -t.jump_n);
         dwell = std::max(dwell, t.dwell_width_n);

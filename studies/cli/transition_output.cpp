@@ -4,7 +4,7 @@
 
 namespace famvr::cli {
 
-nlohmann::json TransitionJson(const Transition& t) {
+nlohmann::json TransitionJson(const MapTransition& t) {
   return {{"from", t.from_state},
           {"to", t.to_state},
           {"control_signal_N", t.control_signal_n},
@@ -19,7 +19,7 @@ nlohmann::json TransitionJson(const Transition& t) {
 
 nlohmann::json TransitionAnalysisJson(const TransitionAnalysis& a) {
   nlohmann::json transitions = nlohmann::json::array();
-  for (const Transition& t : a.transitions) transitions.push_back(TransitionJson(t));
+  for (const MapTransition& t : a.transitions) transitions.push_back(TransitionJson(t));
   return {{"discontinuity_type", std::string(DiscontinuityTypeName(a.type))},
           {"direction", std::string(JumpDirectionName(a.direction))},
           {"effect", a.effect},

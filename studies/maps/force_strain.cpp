@@ -28,7 +28,7 @@ ForceStrainPoint ForceStrainAt(const Actuator& truth, const Actuator& model, con
   }
   point.states[0].produced = true;
   point.states[0].lowest_force_n = a.onset_force_n;
-  for (const Transition& t : a.transitions) {
+  for (const MapTransition& t : a.transitions) {
     StateForceInterval& s = point.states[t.to_state - 1];
     s.produced = true;
     s.lowest_force_n = t.force_after_n;

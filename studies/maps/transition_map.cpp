@@ -50,7 +50,7 @@ void AddEffect(std::vector<std::string_view>& effects, std::string_view effect) 
 }
 
 // The effects of one transition: its jump part, then its dwell part (docs/model.md section 9).
-void AddTransitionEffects(std::vector<std::string_view>& effects, const Transition& t) {
+void AddTransitionEffects(std::vector<std::string_view>& effects, const MapTransition& t) {
   if (t.direction == JumpDirection::kIncrease) AddEffect(effects, kJerkUp);
   if (t.direction == JumpDirection::kDecrease) AddEffect(effects, kJerkDown);
   if (t.dwell_width_n > 0.0) AddEffect(effects, kDwell);
@@ -69,7 +69,7 @@ std::string JoinEffects(const std::vector<std::string_view>& effects) {
 
 namespace {
 /// Sets the dwell width (kept when above the tolerance), the jump direction and the type.
-void ClassifyTransition(Transition& t, double dwell_width_n, double tolerance) {
+void ClassifyTransition(MapTransition& t, double dwell_width_n, double tolerance) {
   t.dwell_width_n = dwell_width_n > tolerance ? dwell_width_n : 0.0;
   const bool jump = std::abs(t.jump_n) > tolerance;
   if (jump) t.direction = t.jump_n > 0.0 ? JumpDirection::kIncrease : JumpDirection::kDecrease;
@@ -86,7 +86,7 @@ void CombineTransitions(TransitionAnalysis& a) {
   std::vector<DiscontinuityType> types;
   std::vector<JumpDirection> directions;
   std::vector<std::string_view> effects;
-  for (const Transition& t : a.transitions) {
+  for (const MapTransition& t : a.transitions) {
     if (t.type != DiscontinuityType::kNone && std::find(types.begin(), types.end(), t.type) == types.end()) {
       types.push_back(t.type);
     }
@@ -146,7 +146,7 @@ TransitionAnalysis AnalyzeTransitions(const Actuator& truth, const Actuator& mod
 
   for (int k = 1; k < spec.units; ++k) {
     const TransitionCommands limits = CommandsAtTransition(model, spec, strain, k);
-    Transition t;
+    MapTransition t;
     t.from_state = limits.from_state;
     t.to_state = limits.to_state;
     t.control_signal_n = limits.control_signal_n;
@@ -191,7 +191,7 @@ TransitionAnalysis AnalyzeFallingTransitions(const Actuator& truth, const Actuat
   const double flat_force =
       std::isfinite(true_threshold) ? model.Force(true_threshold, strain) : std::numeric_limits<double>::infinity();
   for (int k = spec.units - 1; k >= 1; --k) {
-    Transition t;
+    MapTransition t;
     t.from_state = k + 1;
     t.to_state = k;
     t.control_signal_n = k * (1.0 - hysteresis) * f_max;  // X2

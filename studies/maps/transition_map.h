@@ -32,7 +32,7 @@ double OutputForce(const Actuator& truth, const Actuator& model, const BundleSpe
                    double strain);
 
 /// One recruitment transition k -> k+1 with the exact one-sided limits of the output force.
-struct Transition {
+struct MapTransition {
   int from_state = 0;
   int to_state = 0;
   double control_signal_n = 0.0;  ///< k F_max of the controller model
@@ -61,7 +61,7 @@ struct TransitionAnalysis {
   double true_unit_force_n = 0.0;                     ///< F(P_sys, eps) of the plant
   double full_bundle_force_n = 0.0;                   ///< N F(P_sys, eps) of the plant, the jump scale
   double onset_force_n = 0.0;                         ///< lim F_out as F_tot -> 0+ (state 1, lowest output)
-  std::vector<Transition> transitions;                ///< k = 1 .. N-1 (none when F_max <= 0)
+  std::vector<MapTransition> transitions;             ///< k = 1 .. N-1 (none when F_max <= 0)
   DiscontinuityType type = DiscontinuityType::kNone;  ///< combined over the transitions
   JumpDirection direction = JumpDirection::kNone;
   std::string effect;

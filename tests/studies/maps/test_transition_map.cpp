@@ -9,8 +9,10 @@
 
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "core/controller_model.h"
+#include "core/switching_stats.h"
 #include "studies/maps/control_map.h"
 #include "studies/maps/force_strain.h"
 #include "tests/support/test_fixtures.h"
@@ -20,6 +22,15 @@ namespace {
 
 using testing::kSupplyPressurePa;
 using testing::LatexActuator;
+
+// The map's transition (static, with force limits) and the simulator's state change
+// (core/switching_stats.h) are two types that one translation unit can see together: both were
+// famvr::Transition, an ODR violation the ASan build caught (a vector of one freed with the
+// other's size, reads past the end of famvr simulate's transitions).
+static_assert(!std::is_same_v<MapTransition, Transition>);
+TEST(TransitionMap, ItsTransitionTypeIsNotTheSimulatorsStateChange) {
+  EXPECT_NE(sizeof(MapTransition), sizeof(Transition));
+}
 
 constexpr std::array<RecruitmentScheme, 2> kSchemes = {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly};
 
@@ -42,7 +53,7 @@ TEST(Transitions, ControllerIdenticalToThePlantHasNoDiscontinuity) {
         ASSERT_EQ(a.transitions.size(), static_cast<size_t>(units - 1));
         EXPECT_EQ(a.type, DiscontinuityType::kNone) << SchemeName(scheme) << " " << eps;
         EXPECT_EQ(a.effect, "Smooth transition");
-        for (const Transition& t : a.transitions) {
+        for (const MapTransition& t : a.transitions) {
           EXPECT_NEAR(t.jump_n, 0.0, 1e-9 * a.full_bundle_force_n);
           EXPECT_EQ(t.dwell_width_n, 0.0);
           EXPECT_NEAR(t.force_before_n, t.control_signal_n, 1e-9 * a.full_bundle_force_n);  // matched: output = input
@@ -66,7 +77,7 @@ TEST(Transitions, HandBuiltBatchJumpUpAndDown) {
 
   const TransitionAnalysis up = AnalyzeTransitions(linear, quadratic, spec, eps);
   ASSERT_EQ(up.transitions.size(), 2u);
-  for (const Transition& t : up.transitions) {
+  for (const MapTransition& t : up.transitions) {
     const int k = t.from_state;
     EXPECT_NEAR(t.jump_n, c * alpha * kSupplyPressurePa * (std::sqrt(k * (k + 1.0)) - k), 1e-7);
     EXPECT_EQ(t.type, DiscontinuityType::kJump);
@@ -76,7 +87,7 @@ TEST(Transitions, HandBuiltBatchJumpUpAndDown) {
 
   const TransitionAnalysis down = AnalyzeTransitions(quadratic, linear, spec, eps);
   ASSERT_EQ(down.transitions.size(), 2u);
-  for (const Transition& t : down.transitions) {
+  for (const MapTransition& t : down.transitions) {
     const int k = t.from_state;
     EXPECT_NEAR(t.jump_n, -c * beta * kSupplyPressurePa * kSupplyPressurePa * k / (k + 1.0), 1e-7);
     EXPECT_EQ(t.direction, JumpDirection::kDecrease);
@@ -109,7 +120,7 @@ TEST(Transitions, HandBuiltOrderlyDwellAndJumpUp) {
   EXPECT_EQ(dwell.direction, JumpDirection::kNone);
   EXPECT_EQ(dwell.effect, "Dwell at constant position");
   ASSERT_EQ(dwell.transitions.size(), 2u);
-  for (const Transition& t : dwell.transitions) {
+  for (const MapTransition& t : dwell.transitions) {
     EXPECT_NEAR(t.dwell_width_n, width, 1e-8 * width);
     EXPECT_NEAR(t.jump_n, 0.0, 1e-9);
     EXPECT_NEAR(t.pressure_after_pa, eps / gamma_high, 1e-6);
@@ -121,7 +132,7 @@ TEST(Transitions, HandBuiltOrderlyDwellAndJumpUp) {
   EXPECT_EQ(up.type, DiscontinuityType::kJump);
   EXPECT_EQ(up.direction, JumpDirection::kIncrease);
   ASSERT_EQ(up.transitions.size(), 2u);
-  for (const Transition& t : up.transitions) {
+  for (const MapTransition& t : up.transitions) {
     EXPECT_NEAR(t.jump_n, jump, 1e-8 * jump);
     EXPECT_EQ(t.dwell_width_n, 0.0);
   }
@@ -139,7 +150,7 @@ TEST(Transitions, LimitsAgreeWithBruteForceSampling) {
       for (double eps : {0.1, 0.15}) {
         const TransitionAnalysis a = AnalyzeTransitions(truth, model, spec, eps);
         ASSERT_EQ(a.transitions.size(), 2u);
-        for (const Transition& t : a.transitions) {
+        for (const MapTransition& t : a.transitions) {
           const double f = t.control_signal_n;
           EXPECT_EQ(RecruitmentState(f * (1 - 1e-12), model.MaxForce(kSupplyPressurePa, eps), 3), t.from_state);
           EXPECT_EQ(RecruitmentState(f * (1 + 1e-12), model.MaxForce(kSupplyPressurePa, eps), 3), t.to_state);
@@ -255,7 +266,7 @@ TEST(ControlMap, CurvesFollowTheCommandAndShowTheJumps) {
       }
       if (c.state[i] != c.state[i - 1] && c.state[i - 1] > 0) {
         // The sampled step across a transition is the exact jump up to the sampling resolution.
-        const Transition& t = c.transitions.transitions[c.state[i - 1] - 1];
+        const MapTransition& t = c.transitions.transitions[c.state[i - 1] - 1];
         EXPECT_NEAR(step, t.jump_n, 3 * spacing) << ScenarioKey(c.scenario);
       }
     }

@@ -33,7 +33,7 @@ FitDistribution FitOf(const CharacterizationData& data) {
                                      fit.free_strain->curve, fit.free_strain->covariance);
 }
 
-TransitionOutcome FromTransitionMap(const Transition& t) {
+TransitionOutcome FromTransitionMap(const MapTransition& t) {
   if (t.direction == JumpDirection::kIncrease) return TransitionOutcome::kJumpUp;
   if (t.direction == JumpDirection::kDecrease) return TransitionOutcome::kJumpDown;
   if (t.dwell_width_n > 0.0) return TransitionOutcome::kDwell;
