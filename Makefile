@@ -34,7 +34,7 @@ SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_aft
   LSAN_OPTIONS=suppressions=$(CURDIR)/tools/sanitizers/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps build test test-sanitize fuzz install reproduce plots bench figures format clean
+.PHONY: all deps build test test-sanitize test-tsan fuzz install reproduce plots bench figures format clean
 
 all: build
 
@@ -65,9 +65,21 @@ test-sanitize: deps
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	cd $(SANITIZE_DIR) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
 
-# libFuzzer targets (fuzz/) built with clang++ in $(FUZZ_DIR), each run FUZZ_SECONDS.
+# ThreadSanitizer on the suites that run OpenMP threads through the library (the sweep's
+# SimulateAll, the work queue's lanes, the Sobol' bootstrap) in $(TSAN_DIR). Not in CI:
+# Debian's libgomp has no TSan annotations, so its barriers read as races (docs/decisions.md).
+TSAN_TESTS ?= test_point_evaluation test_work_queue test_gsa_estimators
+test-tsan: deps
+	cmake -S . -B $(TSAN_DIR) $(SANITIZE_FLAGS) -DFAMVR_WITH_MPI=OFF -DFAMVR_SANITIZE=thread
+	cmake --build $(TSAN_DIR) -j $(JOBS) --target $(TSAN_TESTS)
+	cd $(TSAN_DIR) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 OMP_NUM_THREADS=2 \
+	  ctest --output-on-failure -j $(JOBS) -R '^(PointEvaluation|WorkQueue|SobolEstimators)\.'
+
+# libFuzzer targets (fuzz/) built with clang++ at -O1 (as the sanitizer build) in $(FUZZ_DIR),
+# each run FUZZ_SECONDS.
 fuzz:
-	cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DFAMVR_FUZZ=ON
+	cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \
+	  "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" -DFAMVR_FUZZ=ON
 	cmake --build $(FUZZ_DIR) -j $(JOBS)
 	sh tools/run_fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
 
