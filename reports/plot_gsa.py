@@ -18,6 +18,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from figure_save import save_figure  # noqa: E402
+
 
 def _num(x):
     return math.nan if x is None or x in ("", "nan") else float(x)
@@ -42,9 +44,7 @@ def _select(entries, run, output):
 
 
 def _save(fig, fig_dir, name, captions, caption):
-    fig.savefig(os.path.join(fig_dir, name), dpi=110)
-    plt.close(fig)
-    captions[name] = caption
+    save_figure(fig, fig_dir, name, captions, caption, dpi=110)
     print(f"plot_gsa.py: wrote {os.path.join(fig_dir, name)}")
 
 

@@ -16,6 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
 import report_unequal  # noqa: E402
+from figure_save import save_figure  # noqa: E402
 
 TYPE_CODES = {"none": 0, "dwell": 1, "jump decrease": 2, "jump increase": 3}
 
@@ -69,12 +70,10 @@ def plot(folder, fig_dir):
     fig.suptitle("Unequal motor units: one small + two large MUs (small first / large first) vs three equal MUs")
     fig.tight_layout(rect=(0, 0, 1, 0.98))
     name = "unequal_units_surfaces.png"
-    fig.savefig(os.path.join(fig_dir, name), dpi=200)
-    plt.close(fig)
-    captions[name] = ("Bundles of unequal MUs on the Figure 11 grid (c_SF = 1.1): efficiency (top two rows, batch "
+    save_figure(fig, fig_dir, name, captions, ("Bundles of unequal MUs on the Figure 11 grid (c_SF = 1.1): efficiency (top two rows, batch "
                       "and orderly) and IAE (bottom two rows, log color scale) for one small and two large MUs "
                       "recruited smallest first and largest first, and for three equal MUs of the same total "
-                      "blocked force; one color scale per row; red crosses mark chattering runs.")
+                      "blocked force; one color scale per row; red crosses mark chattering runs."))
 
     # 2. Efficiency ratio to the equal bundle (batch): where each order wins.
     if "equal" in data:
@@ -94,10 +93,8 @@ def plot(folder, fig_dir):
             ax.set_title(f"batch: {v} / equal")
         fig.tight_layout()
         name = "unequal_units_ratio.png"
-        fig.savefig(os.path.join(fig_dir, name), dpi=200)
-        plt.close(fig)
-        captions[name] = ("Efficiency of the unequal bundle divided by that of three equal MUs (batch, log color "
-                          "scale centred at 1): blue where the unequal bundle is more efficient.")
+        save_figure(fig, fig_dir, name, captions, ("Efficiency of the unequal bundle divided by that of three equal MUs (batch, log color "
+                          "scale centred at 1): blue where the unequal bundle is more efficient."))
 
     # 3. Transition map of each bundle: scheme x scenario, colored by the row's type.
     maps = {v: e["map"] for v, e in data.items() if "map" in e}
@@ -122,9 +119,7 @@ def plot(folder, fig_dir):
         fig.suptitle("Transition map (eps = 0.15): colors none / dwell / jump down / jump up / mixed")
         fig.tight_layout()
         name = "unequal_units_transition_map.png"
-        fig.savefig(os.path.join(fig_dir, name), dpi=200)
-        plt.close(fig)
-        captions[name] = ("Transition map of each bundle (docs/model.md section 9 with each MU's own model, "
+        save_figure(fig, fig_dir, name, captions, ("Transition map of each bundle (docs/model.md section 9 with each MU's own model, "
                           "eps = 0.15, c_SF = 1): the output-force jump at each recruitment transition k -> k+1 for "
-                          "batch and orderly and the eight controller-model scenarios.")
+                          "batch and orderly and the eight controller-model scenarios."))
     return captions

@@ -20,6 +20,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from figure_save import save_figure  # noqa: E402
+
 
 def _rows(path):
     with open(path, newline="") as f:
@@ -32,10 +34,7 @@ def _num(x):
 
 
 def _save(fig, fig_dir, name, caption, captions):
-    fig.savefig(os.path.join(fig_dir, name), dpi=200)
-    plt.close(fig)
-    captions[name] = caption
-    print(f"plot_uq.py: wrote {os.path.join(fig_dir, name)}")
+    save_figure(fig, fig_dir, name, captions, caption, label="plot_uq.py")
 
 
 def robust_csf(folder, fig_dir, captions):
