@@ -623,8 +623,9 @@ KINDS = [
 
 
 def register(name, detect, draw):
-    """For reports/plot_gsa.py, plot_uq.py, ...: a new kind of folder."""
-    KINDS.insert(len(KINDS), (name, detect, draw))
+    """For reports/plot_gsa.py, plot_uq.py, ...: a new kind of folder. It goes before the generic sweep
+    table: a folder is drawn as its first kind that fits, and a famvr gsa folder also holds results.csv."""
+    KINDS.insert(next(i for i, k in enumerate(KINDS) if k[0] == "sweep"), (name, detect, draw))
 
 
 def load_extensions():

@@ -5,6 +5,7 @@ compared with the famvr program on the same inputs."""
 import inspect
 import json
 import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -188,3 +189,19 @@ def test_a_run_leaving_the_physical_domain_is_the_clis_error(workdir):
     message = cli_error("simulate", "--study", fig10, "--run", "batch_csf", "--out", os.path.join(workdir, "o"),
                         "--m-ext-kg", 50, "--duration-s", 2)
     assert str(e.value) == message and "left the physical domain" in message
+
+
+def test_plot_draws_a_gsa_folder_as_gsa_not_as_a_sweep(workdir):
+    # A famvr gsa folder also holds results.csv / results.json (a sweep table's files): reports/plot.py
+    # must take the gsa kind, whose figures REPORT.md links, not the generic sweep plot.
+    pytest.importorskip("matplotlib")
+    study, out = os.path.join(workdir, "ishigami.json"), os.path.join(workdir, "ishigami")
+    with open(study, "w") as f:
+        json.dump({"gsa": {"method": "sobol", "N": 64, "seed": 1, "model": "ishigami", "second_order": True}}, f)
+    run_cli("gsa", "--study", study, "--out", out)
+    subprocess.run(["/usr/bin/python3", source("reports", "plot.py"), out], check=True, capture_output=True)
+    with open(os.path.join(out, "figures", "figures.json")) as f:
+        figures = json.load(f)
+    assert sorted(figures) == ["ishigami_convergence.png", "ishigami_indices.png", "ishigami_second_order.png"]
+    for name in figures:
+        assert os.path.getsize(os.path.join(out, "figures", name)) > 0
