@@ -7,10 +7,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/units.h"
+
 namespace famvr {
 
 namespace {
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 long SampleCount(const LiftTrajectory& trajectory, double Ts_s) {
   // Samples k = 0 .. K-1 cover [0, K Ts]; K Ts >= total time (1e-9 slack for round-off).

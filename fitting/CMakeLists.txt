@@ -1,5 +1,6 @@
 # libfamvr_fitting: F_fit / eps_fit from characterization data with Ceres (issue 3),
 # the characterization CSV reader, and synthetic characterization data.
+set(CMAKE_UNITY_BUILD ${FAMVR_UNITY_BUILD})  # batches of sources (top-level CMakeLists.txt)
 add_library(famvr_fitting
   quantiles.cpp
   characterization_csv.cpp

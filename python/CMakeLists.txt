@@ -4,7 +4,9 @@
 # PYTHONPATH=build/python makes `import famvr` work from the build tree.
 set(FAMVR_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/famvr)
 
-pybind11_add_module(famvr_python famvr_module.cpp)
+# NO_EXTRAS: no link-time optimization (the libraries it links are not LTO objects, so it
+# gained nothing and cost ~30 s of CPU per build) and no stripping.
+pybind11_add_module(famvr_python NO_EXTRAS famvr_module.cpp)
 target_link_libraries(famvr_python PRIVATE famvr_commands Python3::NumPy)
 set_target_properties(famvr_python PROPERTIES OUTPUT_NAME _famvr LIBRARY_OUTPUT_DIRECTORY ${FAMVR_PYTHON_PACKAGE_DIR})
 target_compile_definitions(famvr_python PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")

@@ -16,6 +16,17 @@ if(FAMVR_SANITIZE MATCHES "address")
   set(FAMVR_MPI_TEST_ENV_MOD "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
 endif()
 
+# One precompiled header (support/precompiled.h: GoogleTest, nlohmann_json, the standard headers)
+# built once and reused by every suite. Its owner is an executable like the suites (GCC uses a
+# precompiled header only with the same code-generation flags: -fPIE, -O level); it runs no test.
+add_executable(famvr_test_pch support/precompiled.cpp)
+target_link_libraries(famvr_test_pch PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+target_compile_definitions(famvr_test_pch PRIVATE FAMVR_SOURCE_DIR="${FAMVR_TEST_SOURCE_DIR}")
+target_precompile_headers(famvr_test_pch PRIVATE support/precompiled.h)
+if(FAMVR_SANITIZE)
+  target_compile_options(famvr_test_pch PRIVATE -O0)
+endif()
+
 # famvr_add_test(name sources... LIBS libs... [CLI] [MPI]): one suite; CLI suites run the famvr
 # binary, MPI suites start Open MPI (mpirun).
 function(famvr_add_test name)
@@ -28,6 +39,9 @@ function(famvr_add_test name)
     # of -O1; the famvr code it calls keeps -O1 (docs/decisions.md).
     target_compile_options(${name} PRIVATE -O0)
   endif()
+  # The header's flags (-fopenmp defines _OPENMP) on every suite, so each can use it.
+  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  target_precompile_headers(${name} REUSE_FROM famvr_test_pch)
   if(T_CLI)
     target_compile_definitions(${name} PRIVATE FAMVR_BINARY="$<TARGET_FILE:famvr>")
     add_dependencies(${name} famvr)

@@ -12,14 +12,9 @@
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/json_number.h"
 
 namespace famvr::cli {
-
-namespace {
-
-nlohmann::json NumberOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-
-}  // namespace
 
 nlohmann::json RunActuator(const ActuatorCommandOptions& o) {
   const ActuatorData data = LoadActuatorFile(o.actuator_file);
@@ -49,22 +44,23 @@ nlohmann::json RunActuator(const ActuatorCommandOptions& o) {
   }
   const ActuatorGeometry& g = actuator.geometry();
   const bool buckled = actuator.Buckled(p, strain);
-  return {{"actuator", data.name},
-          {"pressure_Pa", p},
-          {"strain", strain},
-          {"force_ideal_N", IdealForce(g, p, strain)},
-          {"force_N", actuator.Force(p, strain)},
-          {"kappa_F", NumberOrNull(actuator.KappaF(p))},
-          {"kappa_eps", NumberOrNull(actuator.KappaEps(p))},
-          {"free_strain", actuator.FreeStrain(p)},
-          {"buckled", buckled},
-          {"threshold_pressure_Pa", NumberOrNull(actuator.ThresholdPressure(strain, data.pressure_max_pa))},
-          {"volume_m3", g.Volume(strain)},
-          {"dV_dstrain_m3", g.VolumeStrainDerivative(strain)},
-          {"psys_Pa", p_sys},
-          {"max_force_N", actuator.MaxForce(p_sys, strain)},
-          {"units", o.units},
-          {"bundle_force_N", o.units * actuator.Force(p, strain)}};
+  return {
+      {"actuator", data.name},
+      {"pressure_Pa", p},
+      {"strain", strain},
+      {"force_ideal_N", IdealForce(g, p, strain)},
+      {"force_N", actuator.Force(p, strain)},
+      {"kappa_F", NumberOrNull<nlohmann::json>(actuator.KappaF(p))},
+      {"kappa_eps", NumberOrNull<nlohmann::json>(actuator.KappaEps(p))},
+      {"free_strain", actuator.FreeStrain(p)},
+      {"buckled", buckled},
+      {"threshold_pressure_Pa", NumberOrNull<nlohmann::json>(actuator.ThresholdPressure(strain, data.pressure_max_pa))},
+      {"volume_m3", g.Volume(strain)},
+      {"dV_dstrain_m3", g.VolumeStrainDerivative(strain)},
+      {"psys_Pa", p_sys},
+      {"max_force_N", actuator.MaxForce(p_sys, strain)},
+      {"units", o.units},
+      {"bundle_force_N", o.units * actuator.Force(p, strain)}};
 }
 
 void RegisterActuatorCommand(CLI::App& app) {

@@ -14,6 +14,7 @@
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
+#include "studies/io/json_number.h"
 #include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
@@ -21,15 +22,6 @@
 #include "studies/tuning/anti_chatter.h"
 
 namespace famvr::cli {
-
-namespace {
-
-std::string Number(double x) { return std::isfinite(x) ? FormatNumber(x) : "nan"; }
-nlohmann::ordered_json NumberOrNull(double x) {
-  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-}
-
-}  // namespace
 
 nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c) {
   const bool root = MpiSession::is_root();
@@ -53,10 +45,10 @@ nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c) {
     nlohmann::ordered_json points = nlohmann::ordered_json::array();
     for (const CsfPoint& p : summary.curves[k].points) {
       const bool found = p.chatter_free_in_range;
-      curves_csv += scheme + "," + rule + "," + summary.curves[k].variable + "," + Number(p.s_eps) + "," +
-                    Number(found ? p.required_c_SF : NAN) + "," + (found ? "1" : "0") + "," +
-                    Number(p.chattering_below) + "," + Number(p.at_required.mean_IAE_rad_s) + "," +
-                    Number(p.at_required.mean_efficiency) + "," + std::to_string(p.evaluations) + "\n";
+      curves_csv += scheme + "," + rule + "," + summary.curves[k].variable + "," + FiniteNumberText(p.s_eps) + "," +
+                    FiniteNumberText(found ? p.required_c_SF : NAN) + "," + (found ? "1" : "0") + "," +
+                    FiniteNumberText(p.chattering_below) + "," + FiniteNumberText(p.at_required.mean_IAE_rad_s) + "," +
+                    FiniteNumberText(p.at_required.mean_efficiency) + "," + std::to_string(p.evaluations) + "\n";
       points.push_back({{"s_eps", p.s_eps},
                         {"required_value", found ? NumberOrNull(p.required_c_SF) : nullptr},
                         {"chatter_free_in_range", found},
@@ -70,12 +62,13 @@ nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c) {
       "reversals_minus,IAE_rad_s,efficiency,E_in_J,max_abs_error_deg,final_theta_deg\n";
   for (const AntiChatterRow& r : summary.rows) {
     const SimulationResult& x = r.result;
-    rows_csv += Number(r.s_eps) + "," + r.scheme + "," + r.rule + "," + r.variable + "," + Number(r.value) + "," +
-                (r.chatter_free_in_range ? "1" : "0") + "," + r.label + "," + (x.chatter ? "1" : "0") + "," +
-                std::to_string(x.switches_plus) + "," + std::to_string(x.reversals_plus) + "," +
-                std::to_string(x.reversals_minus) + "," + Number(x.IAE_rad_s) + "," + Number(x.efficiency) + "," +
-                Number(x.E_in_J) + "," + Number(x.max_abs_error_deg) + "," +
-                Number(x.final_state.theta_rad * 180.0 / 3.14159265358979323846) + "\n";
+    rows_csv += FiniteNumberText(r.s_eps) + "," + r.scheme + "," + r.rule + "," + r.variable + "," +
+                FiniteNumberText(r.value) + "," + (r.chatter_free_in_range ? "1" : "0") + "," + r.label + "," +
+                (x.chatter ? "1" : "0") + "," + std::to_string(x.switches_plus) + "," +
+                std::to_string(x.reversals_plus) + "," + std::to_string(x.reversals_minus) + "," +
+                FiniteNumberText(x.IAE_rad_s) + "," + FiniteNumberText(x.efficiency) + "," +
+                FiniteNumberText(x.E_in_J) + "," + FiniteNumberText(x.max_abs_error_deg) + "," +
+                FiniteNumberText(x.final_state.theta_rad * 180.0 / 3.14159265358979323846) + "\n";
   }
   nlohmann::ordered_json rules = nlohmann::ordered_json::array();
   for (const AntiChatterRule& r : options.rules) {

@@ -14,6 +14,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
+#include "studies/io/json_number.h"
 #include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
@@ -22,13 +23,6 @@
 #include "studies/uncertainty/characterization_plan.h"
 
 namespace famvr::cli {
-
-namespace {
-std::string Number(double x) { return std::isfinite(x) ? FormatNumber(x) : "nan"; }
-nlohmann::ordered_json NumberOrNull(double x) {
-  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-}
-}  // namespace
 
 nlohmann::json RunPlanCharacterization(const PlanCharacterizationCommandOptions& o) {
   const auto started = std::chrono::steady_clock::now();
@@ -93,17 +87,19 @@ nlohmann::json RunPlanCharacterization(const PlanCharacterizationCommandOptions&
   for (const PlanCell& c : cells) {
     const double nan = std::nan("");
     // p at c_SF = 1 when the grid has it, else at the grid's first value.
-    csv += std::to_string(c.points) + "," + Number(c.noise_scale) + "," + Number(c.noise_scale * o.force_sigma_n) +
-           "," + Number(c.noise_scale * o.strain_sigma) + "," + std::to_string(c.replicate) + "," +
-           std::to_string(c.data_seed) + "," + (c.fit_valid ? "1" : "0") + "," + Number(c.rmse_force_n) + "," +
-           Number(c.rmse_strain) + "," + Number(c.draw_stats.rejection_rate()) + "," +
-           Number(c.static_found ? c.static_robust_c_SF : nan) + "," + Number(c.p_max_jump_up.front()) + "," +
-           Number(c.closed_loop ? c.closed_loop_robust_c_SF : nan) + "," +
-           Number(c.closed_loop ? c.closed_loop_p_chatter_at_1 : nan) + "\n";
+    csv += std::to_string(c.points) + "," + FiniteNumberText(c.noise_scale) + "," +
+           FiniteNumberText(c.noise_scale * o.force_sigma_n) + "," + FiniteNumberText(c.noise_scale * o.strain_sigma) +
+           "," + std::to_string(c.replicate) + "," + std::to_string(c.data_seed) + "," + (c.fit_valid ? "1" : "0") +
+           "," + FiniteNumberText(c.rmse_force_n) + "," + FiniteNumberText(c.rmse_strain) + "," +
+           FiniteNumberText(c.draw_stats.rejection_rate()) + "," +
+           FiniteNumberText(c.static_found ? c.static_robust_c_SF : nan) + "," +
+           FiniteNumberText(c.p_max_jump_up.front()) + "," +
+           FiniteNumberText(c.closed_loop ? c.closed_loop_robust_c_SF : nan) + "," +
+           FiniteNumberText(c.closed_loop ? c.closed_loop_p_chatter_at_1 : nan) + "\n";
     for (size_t i = 0; i < plan.c_SF_grid.size(); ++i) {
-      risk += std::to_string(c.points) + "," + Number(c.noise_scale) + "," + std::to_string(c.replicate) + "," +
-              Number(plan.c_SF_grid[i]) + "," + std::to_string(o.draws) + "," + Number(c.p_max_jump_up[i]) + "," +
-              Number(c.p_max_jump_up_high[i]) + "\n";
+      risk += std::to_string(c.points) + "," + FiniteNumberText(c.noise_scale) + "," + std::to_string(c.replicate) +
+              "," + FiniteNumberText(plan.c_SF_grid[i]) + "," + std::to_string(o.draws) + "," +
+              FiniteNumberText(c.p_max_jump_up[i]) + "," + FiniteNumberText(c.p_max_jump_up_high[i]) + "\n";
     }
     rows.push_back({{"points", c.points},
                     {"noise_scale", c.noise_scale},

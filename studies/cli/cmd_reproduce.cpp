@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/recruitment.h"
+#include "core/units.h"
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
@@ -40,8 +41,6 @@
 namespace famvr::cli {
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 struct ReproduceOptions {
   std::string out_dir;

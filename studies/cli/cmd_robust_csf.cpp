@@ -14,6 +14,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
+#include "studies/io/json_number.h"
 #include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
@@ -22,11 +23,6 @@
 namespace famvr::cli {
 
 namespace {
-
-nlohmann::ordered_json NumberOrNull(double x) {
-  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-}
-std::string Number(double x) { return std::isfinite(x) ? FormatNumber(x) : "nan"; }
 
 nlohmann::ordered_json PointJson(const ChatterAtCsf* p) {
   if (p == nullptr) return nullptr;
@@ -81,9 +77,10 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c) {
   std::string csv = "c_SF,p_chatter,p_low,p_high,mean_IAE_rad_s,mean_efficiency,runs,chatter_runs,in_grid\n";
   nlohmann::ordered_json curve = nlohmann::ordered_json::array();
   for (const ChatterAtCsf& p : s.points) {
-    csv += Number(p.c_SF) + "," + Number(p.p_chatter.p) + "," + Number(p.p_chatter.low) + "," +
-           Number(p.p_chatter.high) + "," + Number(p.mean_IAE_rad_s) + "," + Number(p.mean_efficiency) + "," +
-           std::to_string(p.runs) + "," + std::to_string(p.chatter) + "," + (p.in_grid ? "1" : "0") + "\n";
+    csv += FiniteNumberText(p.c_SF) + "," + FiniteNumberText(p.p_chatter.p) + "," + FiniteNumberText(p.p_chatter.low) +
+           "," + FiniteNumberText(p.p_chatter.high) + "," + FiniteNumberText(p.mean_IAE_rad_s) + "," +
+           FiniteNumberText(p.mean_efficiency) + "," + std::to_string(p.runs) + "," + std::to_string(p.chatter) + "," +
+           (p.in_grid ? "1" : "0") + "\n";
     nlohmann::ordered_json j = PointJson(&p);
     j["in_grid"] = p.in_grid;
     curve.push_back(j);
@@ -101,12 +98,13 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c) {
           {{"from", x.from_state}, {"to", x.from_state + 1}, {"theta_deg", x.theta_deg}, {"strain", x.strain}});
     }
     const bool any = !t.crossings.empty();
-    by_trajectory +=
-        std::to_string(t.member) + ",\"" + t.member_text + "\"," + t.scheme + "," + Number(t.duration_s) + "," +
-        Number(t.c_SF) + "," + std::to_string(t.runs) + "," + Number(t.p_chatter.p) + "," + Number(t.p_chatter.low) +
-        "," + Number(t.p_chatter.high) + "," + std::to_string(t.crossings.size()) + "," + strains + "," +
-        (any ? Number(t.p_static_jump_up.p) : "nan") + "," + (any ? Number(t.p_static_jump_up.low) : "nan") + "," +
-        (any ? Number(t.p_static_jump_up.high) : "nan") + "\n";
+    by_trajectory += std::to_string(t.member) + ",\"" + t.member_text + "\"," + t.scheme + "," +
+                     FiniteNumberText(t.duration_s) + "," + FiniteNumberText(t.c_SF) + "," + std::to_string(t.runs) +
+                     "," + FiniteNumberText(t.p_chatter.p) + "," + FiniteNumberText(t.p_chatter.low) + "," +
+                     FiniteNumberText(t.p_chatter.high) + "," + std::to_string(t.crossings.size()) + "," + strains +
+                     "," + (any ? FiniteNumberText(t.p_static_jump_up.p) : "nan") + "," +
+                     (any ? FiniteNumberText(t.p_static_jump_up.low) : "nan") + "," +
+                     (any ? FiniteNumberText(t.p_static_jump_up.high) : "nan") + "\n";
     lifts.push_back({{"member", t.member},
                      {"trajectory", t.member_text},
                      {"scheme", t.scheme},

@@ -11,12 +11,14 @@
 
 #include "core/simulator.h"
 #include "core/static_hold.h"
+#include "core/units.h"
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/switching_options.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
+#include "studies/io/json_number.h"
 #include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
@@ -25,8 +27,6 @@
 namespace famvr::cli {
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 /// Every K-th sample as a CSV row (units in the column names) and, when `columns` is
 /// given, the same values in memory (the Python module).
@@ -92,10 +92,6 @@ class CsvTrace : public TraceSink {
   SimulateTrace* columns_;
   std::string text_;
 };
-
-nlohmann::ordered_json NumberOrNull(double x) {
-  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-}
 
 /// The CSV of a run is built in memory: refuse one above kMaxCsvBytes, with the estimate.
 constexpr double kMaxCsvBytes = 4e9;

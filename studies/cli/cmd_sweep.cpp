@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/static_hold.h"
+#include "core/units.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/common/progress.h"
@@ -17,12 +18,6 @@
 #include "studies/sweep/simulation_sweep.h"
 
 namespace famvr::cli {
-
-namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-
-}  // namespace
 
 SweepResult RunSweepCommand(const SweepCommandOptions& o) {
   const SimulationSweepStudy study =

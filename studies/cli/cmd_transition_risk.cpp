@@ -15,8 +15,8 @@
 #include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/sampling/fit_distribution.h"
-#include "studies/uncertainty/transition_risk.h"
 #include "studies/sampling/wilson_interval.h"
+#include "studies/uncertainty/transition_risk.h"
 
 namespace famvr::cli {
 

@@ -13,6 +13,7 @@
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
+#include "studies/io/json_number.h"
 #include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
@@ -22,10 +23,6 @@
 namespace famvr::cli {
 
 namespace {
-
-nlohmann::ordered_json NumberOrNull(double x) {
-  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-}
 
 nlohmann::ordered_json MetricsJson(const SetMetrics& m) {
   return {{"trajectories", m.trajectories},
@@ -55,8 +52,6 @@ nlohmann::ordered_json BestOnBoundJson(const TuneSummary& s) {
   return on_bound;
 }
 
-std::string Number(double x) { return std::isfinite(x) ? FormatNumber(x) : "nan"; }
-
 std::string HistoryCsv(const TuneSummary& s) {
   std::string text = "evaluation,phase";
   for (const TuneVariable& v : s.variables) text += "," + v.name;
@@ -64,9 +59,9 @@ std::string HistoryCsv(const TuneSummary& s) {
   for (size_t k = 0; k < s.history.size(); ++k) {
     const TuneEvaluation& e = s.history[k];
     text += std::to_string(k + 1) + "," + e.phase;
-    for (double x : e.x) (text += ',') += Number(x);
+    for (double x : e.x) (text += ',') += FiniteNumberText(x);
     for (double x : {e.objective, e.training.mean_IAE_rad_s, e.training.mean_E_in_J, e.training.mean_efficiency}) {
-      (text += ',') += Number(x);
+      (text += ',') += FiniteNumberText(x);
     }
     ((text += ',') += std::to_string(e.training.chatter_count)) += '\n';
   }

@@ -12,6 +12,7 @@
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
+#include "studies/io/json_number.h"
 #include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
@@ -19,15 +20,6 @@
 #include "studies/tuning/csf_curve.h"
 
 namespace famvr::cli {
-
-namespace {
-
-nlohmann::ordered_json NumberOrNull(double x) {
-  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-}
-std::string Number(double x) { return std::isfinite(x) ? FormatNumber(x) : "nan"; }
-
-}  // namespace
 
 nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
   // Under MPI every rank runs the same optimization in lockstep (SimulateAll
@@ -54,10 +46,11 @@ nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
   for (const CsfPoint& p : curve.points) {
     // Without a chatter-free c_SF in range the metrics are those at c_SF_upper, reported apart.
     const bool found = p.chatter_free_in_range;
-    csv += Number(p.s_eps) + "," + Number(p.required_c_SF) + "," + (found ? "1" : "0") + "," +
-           Number(found ? p.at_required.mean_efficiency : NAN) + "," +
-           Number(found ? p.at_required.mean_IAE_rad_s : NAN) + "," + Number(found ? p.at_required.mean_E_in_J : NAN) +
-           "," + std::to_string(p.at_required.chatter_count) + "," + std::to_string(p.evaluations) + "\n";
+    csv += FiniteNumberText(p.s_eps) + "," + FiniteNumberText(p.required_c_SF) + "," + (found ? "1" : "0") + "," +
+           FiniteNumberText(found ? p.at_required.mean_efficiency : NAN) + "," +
+           FiniteNumberText(found ? p.at_required.mean_IAE_rad_s : NAN) + "," +
+           FiniteNumberText(found ? p.at_required.mean_E_in_J : NAN) + "," +
+           std::to_string(p.at_required.chatter_count) + "," + std::to_string(p.evaluations) + "\n";
     nlohmann::ordered_json row = {{"s_eps", p.s_eps},
                                   {"required_" + var, NumberOrNull(p.required_c_SF)},
                                   {"chatter_free_in_range", found},

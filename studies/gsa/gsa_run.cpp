@@ -20,6 +20,7 @@
 #include "studies/gsa/test_functions.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
+#include "studies/io/json_number.h"
 #include "studies/io/number_format.h"
 #include "studies/sampling/fit_distribution.h"
 #include "studies/sampling/morris_design.h"
@@ -32,14 +33,10 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-json Num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
-
 double CellNumber(const json& v) {
   if (v.is_number()) return v.get<double>();
   if (v.is_boolean()) return v.get<bool>() ? 1.0 : 0.0;
-  return kNaN;
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 /// One simulation's outputs in GsaMetrics order.
@@ -279,7 +276,7 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
         c[size_key] = size;
         for (const auto& [key, value] : named) {
           conv.push_back(FormatNumber(value));
-          c[key] = Num(value);
+          c[key] = NumberOrNull<json>(value);
         }
         analysis.convergence_csv += Csv(conv);
         convergence.push_back(c);
@@ -314,9 +311,9 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
             e["output"] = output;
             e["factor_i"] = factor_names[x.i];
             e["factor_j"] = factor_names[x.k];
-            e["S2"] = Num(x.S2);
-            e["S2_low"] = Num(x.S2_low);
-            e["S2_high"] = Num(x.S2_high);
+            e["S2"] = NumberOrNull<json>(x.S2);
+            e["S2_low"] = NumberOrNull<json>(x.S2_low);
+            e["S2_high"] = NumberOrNull<json>(x.S2_high);
             indices2.push_back(e);
           }
           for (size_t i = 0; i < d; ++i) {
@@ -387,9 +384,9 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
         const ProportionInterval p = WilsonInterval(chattering, trials);
         json c;
         if (with_run) c["run"] = g.name;
-        c["probability"] = Num(p.p);
-        c["wilson_low"] = Num(p.low);
-        c["wilson_high"] = Num(p.high);
+        c["probability"] = NumberOrNull<json>(p.p);
+        c["wilson_low"] = NumberOrNull<json>(p.low);
+        c["wilson_high"] = NumberOrNull<json>(p.high);
         c["chattering_runs"] = chattering;
         c["runs"] = trials;
         c["draws"] = sobol ? "A and B rows (2N independent draws)" : "every row of the trajectories";

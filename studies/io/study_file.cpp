@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/units.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
 #include "studies/io/folder_name.h"
@@ -22,7 +23,6 @@ namespace famvr {
 
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 /// Arm angles are limited to |theta| < 90 deg (the arm above or below the pivot).
 constexpr double kMaxAngleDeg = 90.0;
 /// A run may have at most this many samples (the CSV and the run time stay finite).

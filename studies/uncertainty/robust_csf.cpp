@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/pid_controller.h"
+#include "core/units.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
@@ -23,7 +24,6 @@ namespace famvr {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr int kCrossingGrid = 2001;
 
 // Columns of SimulationSweepMetrics().

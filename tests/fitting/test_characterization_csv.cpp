@@ -54,7 +54,8 @@ std::string SpreadsheetForm(const std::vector<Row>& rows, const std::string& eol
   for (const Row& r : rows) {
     s += std::to_string(trial++) + sep + " \"" + Number(r.pressure_pa / 6894.757293168361) + "\"" + sep +
          (r.force_n.empty() ? "" : Number(std::stod(r.force_n) / 4.4482216152605)) + sep +
-         (r.strain.empty() ? "" : "\"" + Number(std::stod(r.strain) * 100.0) + "\"") + sep + "\"ok, dry\"" + eol;
+         (r.strain.empty() ? "" : std::string("\"") + Number(std::stod(r.strain) * 100.0) + "\"") + sep +
+         "\"ok, dry\"" + eol;
     if (trial == 5) s += "   # a comment between rows" + eol + eol;
   }
   return s;

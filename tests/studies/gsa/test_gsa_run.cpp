@@ -151,7 +151,8 @@ TEST(GsaRun, IshigamiRunAgreesAndIsThreadIndependent) {
             (std::vector<std::string>{"output", "factor", "S1", "S1_low", "S1_high", "ST", "ST_low", "ST_high"}));
   const ClosedFormIndices truth = IshigamiIndices();
   for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(rows[i + 1][1], "x" + std::to_string(i + 1));
+    // std::string("x"), not "x" + string&&: GCC 12 at -O3 reports a false -Warray-bounds there.
+    EXPECT_EQ(rows[i + 1][1], std::string("x") + std::to_string(i + 1));
     EXPECT_NEAR(std::stod(rows[i + 1][2]), truth.S1[i], 0.05);
     EXPECT_NEAR(std::stod(rows[i + 1][5]), truth.ST[i], 0.05);
   }
