@@ -54,14 +54,14 @@ double Actuator::ForceAndPressureDerivative(double pressure_pa, double strain, d
   if (!(strain < free_strain)) return 0.0;                                                      // E26: buckled
   const double blocked_force = ValueAndSlope(blocked_force_, pressure_pa, &dblocked_force_dp);  // F_fit(P)
   // E15 with the arithmetic of AtPressure and Force (so F equals Force(P, eps) bit for bit).
-  const double force_scale_n = blocked_force / (a_ - b_);
+  const double force_scale_n = blocked_force * inverse_a_minus_b_;
   const double kappa_eps = ideal_free_strain_ / free_strain;
   const double s = strain < 0.0 ? 1.0 - strain : 1.0 - kappa_eps * strain;
   const double shape = a_ * s * s - b_;
   if (dforce_dpressure != nullptr) {
     const double ds_dp =
         strain < 0.0 ? 0.0 : ideal_free_strain_ * strain * dfree_strain_dp / (free_strain * free_strain);
-    *dforce_dpressure = dblocked_force_dp / (a_ - b_) * shape + force_scale_n * 2.0 * a_ * s * ds_dp;
+    *dforce_dpressure = dblocked_force_dp * inverse_a_minus_b_ * shape + force_scale_n * 2.0 * a_ * s * ds_dp;
   }
   return force_scale_n * shape;
 }

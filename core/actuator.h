@@ -115,7 +115,8 @@ class Actuator {
         free_strain_(free_strain),
         a_(geometry.a()),
         b_(geometry.b()),
-        ideal_free_strain_(geometry.ideal_free_strain()) {}
+        ideal_free_strain_(geometry.ideal_free_strain()),
+        inverse_a_minus_b_(1.0 / (a_ - b_)) {}
   /// The ideal model E11 (kappa_F = kappa_eps = 1).
   static Actuator Uncorrected(const ActuatorGeometry& geometry);
 
@@ -153,7 +154,7 @@ class Actuator {
     terms.pressure_pa = pressure_pa;
     terms.free_strain = FreeStrain(pressure_pa);
     if (pressure_pa > 0.0) {
-      terms.force_scale_n = BlockedForce(pressure_pa) / (a_ - b_);
+      terms.force_scale_n = BlockedForce(pressure_pa) * inverse_a_minus_b_;
       terms.kappa_eps = ideal_free_strain_ / terms.free_strain;
     }
     return terms;
@@ -202,6 +203,7 @@ class Actuator {
   double a_ = 0.0;
   double b_ = 0.0;
   double ideal_free_strain_ = 0.0;
+  double inverse_a_minus_b_ = 0.0;  // 1 / (a - b): F_fit / (a - b) as a product in AtPressure and the Newton step
 };
 
 }  // namespace famvr

@@ -54,7 +54,9 @@ class ArmPlant {
         l0_(fam_rest_length_m),
         inertia_(arm.inertia_kg_m2()),
         damping_(arm.rotational_damping_N_m_s()),
-        gravity_(arm.gravity_torque_amplitude_N_m()) {}
+        gravity_(arm.gravity_torque_amplitude_N_m()),
+        strain_per_rad_(r_ / l0_),
+        inverse_inertia_(1.0 / inertia_) {}
 
   double pulley_radius_m() const { return r_; }
   double fam_rest_length_m() const { return l0_; }
@@ -64,11 +66,11 @@ class ArmPlant {
 
   /// l_plus = l0 - r theta, l_minus = l0 + r theta   (E4), as strains.
   BundleStrains Strains(double theta_rad) const {
-    const double eps = r_ * theta_rad / l0_;
+    const double eps = strain_per_rad_ * theta_rad;
     return {eps, -eps};
   }
   /// d eps_plus / dt = r theta' / l0 (and d eps_minus / dt = -r theta' / l0).
-  double StrainRatePlus(double omega_rad_per_s) const { return r_ * omega_rad_per_s / l0_; }
+  double StrainRatePlus(double omega_rad_per_s) const { return strain_per_rad_ * omega_rad_per_s; }
 
   /// tau_actuators = (F_plus - F_minus) r_pulley   (E2)
   template <typename T>
@@ -84,11 +86,11 @@ class ArmPlant {
   /// theta'' = (tau_actuators + tau_ext - c theta') / I   (E1)
   template <typename T>
   T AngularAcceleration(const T& theta_rad, const T& omega_rad_per_s, const T& actuator_torque_n_m) const {
-    return (actuator_torque_n_m + ExternalTorque(theta_rad) - damping_ * omega_rad_per_s) / inertia_;
+    return (actuator_torque_n_m + ExternalTorque(theta_rad) - damping_ * omega_rad_per_s) * inverse_inertia_;
   }
   /// E1 with cos(theta) given (evaluated once and shared, see the simulator).
   double AngularAccelerationFromCos(double cos_theta, double omega_rad_per_s, double actuator_torque_n_m) const {
-    return (actuator_torque_n_m + -gravity_ * cos_theta - damping_ * omega_rad_per_s) / inertia_;
+    return (actuator_torque_n_m + -gravity_ * cos_theta - damping_ * omega_rad_per_s) * inverse_inertia_;
   }
   /// U_g = (m_arm g L / 2 + M_ext g L) cos(theta) / r_pulley   (E18) [N], cos(theta) given.
   double GravityCompensationForceFromCos(double cos_theta) const { return gravity_ * cos_theta / r_; }
@@ -104,6 +106,10 @@ class ArmPlant {
   double inertia_;
   double damping_;
   double gravity_;
+  // Divisions of the integrator's right-hand side as products: a division is a long
+  // latency on the step's one dependency chain (issue 12).
+  double strain_per_rad_;   // r / l0
+  double inverse_inertia_;  // 1 / I
 };
 
 }  // namespace famvr

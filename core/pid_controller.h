@@ -20,12 +20,13 @@ struct PidGains {
 /// derivative term 0 at the first sample k = 0; integrator starts at 0.
 class PidController {
  public:
-  PidController(const PidGains& gains, double sample_time_s) : gains_(gains), Ts_(sample_time_s) {}
+  PidController(const PidGains& gains, double sample_time_s)
+      : gains_(gains), Ts_(sample_time_s), inverse_Ts_(1.0 / sample_time_s) {}
 
   /// U_c [N] for the error e_k = theta_des(t_k) - theta(t_k) [rad] of the next sample.
   double Update(double error_rad) {
     integral_rad_s_ += error_rad * Ts_;
-    const double derivative = first_ ? 0.0 : (error_rad - previous_error_rad_) / Ts_;
+    const double derivative = first_ ? 0.0 : (error_rad - previous_error_rad_) * inverse_Ts_;
     first_ = false;
     previous_error_rad_ = error_rad;
     return gains_.KP_N_per_rad * error_rad + gains_.KI_N_per_rad_s * integral_rad_s_ +
@@ -41,6 +42,7 @@ class PidController {
  private:
   PidGains gains_;
   double Ts_;
+  double inverse_Ts_;  // 1 / Ts: the derivative term as a product
   double integral_rad_s_ = 0.0;
   double previous_error_rad_ = 0.0;
   bool first_ = true;
