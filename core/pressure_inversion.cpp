@@ -8,6 +8,13 @@
 
 namespace famvr {
 
+namespace {
+// A warm-started pressure solve (the previous samples' extrapolation) usually starts within 1e-5
+// of the root: a Newton step of at most 1e-6 |P| leaves an error near 1e-12 |P|, far inside the
+// 1e-10 tolerance, without a second evaluation of F and dF/dP (issue 12).
+constexpr double kPressureNewtonAccept = 1e-6;
+}  // namespace
+
 PressureSolution SolvePressureForForce(const Actuator& actuator, double force_n, double strain, double units,
                                        double p_sys_pa, double p_guess_pa) {
   if (!std::isfinite(force_n) || !std::isfinite(strain) || !(units > 0.0)) {
@@ -43,6 +50,7 @@ PressureSolution SolvePressureBelowMaxForce(const Actuator& actuator, double for
   RootOptions options;
   options.x_relative_tolerance = 1e-10;
   options.f_absolute_tolerance = 1e-13 * target;
+  options.newton_step_accept_relative = kPressureNewtonAccept;
   const RootResult root = SafeguardedNewton(
       [&](double p, double* dfdp) { return actuator.ForceAndPressureDerivative(p, strain, dfdp) - target; }, 0.0,
       p_sys_pa, p_guess_pa, options);
@@ -81,6 +89,7 @@ PressureSolution SolvePressureForForceSum(const BundleUnits& units, int active_u
   RootOptions options;
   options.x_relative_tolerance = 1e-10;
   options.f_absolute_tolerance = 1e-13 * force_n / active_units;
+  options.newton_step_accept_relative = kPressureNewtonAccept;
   const RootResult root = SafeguardedNewton(
       [&](double p, double* dfdp) {
         double force = 0.0, slope = 0.0;

@@ -10,6 +10,10 @@ namespace famvr {
 struct RootOptions {
   double x_relative_tolerance = 1e-10;  ///< stop when a step is below this times |x|
   double f_absolute_tolerance = 0.0;    ///< stop when |f(x)| <= this
+  /// Also stop after a Newton step (inside the bracket, positive slope) of at most this times |x|:
+  /// Newton converges quadratically, so the error left after it is of the order of that step
+  /// squared over |x| (relative error ~1e-12 for 1e-6). 0: off (every solve ends on x_relative_tolerance).
+  double newton_step_accept_relative = 0.0;
   int max_iterations = 100;
 };
 
@@ -42,10 +46,12 @@ RootResult SafeguardedNewton(Fn&& fn, double lo, double hi, double x0, const Roo
       hi = x;
     }
     double next = x - f / dfdx;
-    if (!(dfdx > 0.0) || !(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool newton = dfdx > 0.0 && next > lo && next < hi;
+    if (!newton) next = 0.5 * (lo + hi);
     const double step = std::abs(next - x);
     x = next;
-    if (step <= options.x_relative_tolerance * std::abs(x) || hi - lo <= options.x_relative_tolerance * std::abs(x)) {
+    if (step <= options.x_relative_tolerance * std::abs(x) || hi - lo <= options.x_relative_tolerance * std::abs(x) ||
+        (newton && step <= options.newton_step_accept_relative * std::abs(x))) {
       result.converged = true;
       break;
     }

@@ -1,6 +1,7 @@
 famvr_add_test(test_actuator test_actuator.cpp LIBS famvr_core)
 famvr_add_test(test_recruitment test_recruitment.cpp LIBS famvr_core)
 famvr_add_test(test_simulator test_simulator.cpp LIBS famvr_core)
+famvr_add_test(test_root_finding test_root_finding.cpp LIBS famvr_core)
 famvr_add_test(test_simulator_alloc test_simulator_alloc.cpp LIBS famvr_core)
 famvr_add_test(test_fluid_valve test_fluid_valve.cpp LIBS famvr_core)
 famvr_add_test(test_switching_rule test_switching_rule.cpp LIBS famvr_core)
