@@ -16,31 +16,32 @@ if(FAMVR_SANITIZE MATCHES "address")
   set(FAMVR_MPI_TEST_ENV_MOD "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
 endif()
 
+# famvr_suite_flags(target): what every suite and the precompiled header's owner share. GCC uses a
+# precompiled header only when the flags it was made with match (-fPIE, -O level, -fopenmp, which
+# defines _OPENMP), so both take them from here.
+function(famvr_suite_flags target)
+  target_link_libraries(${target} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  target_compile_definitions(${target} PRIVATE FAMVR_SOURCE_DIR="${FAMVR_TEST_SOURCE_DIR}")
+  if(FAMVR_SANITIZE)
+    # A suite's own code (gtest assertions, fixtures) at -O0 compiles in less than half the CPU
+    # of -O1; the famvr code it calls keeps -O1 (docs/decisions.md).
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()
+
 # One precompiled header (support/precompiled.h: GoogleTest, nlohmann_json, the standard headers)
-# built once and reused by every suite. Its owner is an executable like the suites (GCC uses a
-# precompiled header only with the same code-generation flags: -fPIE, -O level); it runs no test.
+# built once and reused by every suite. Its owner is an executable like the suites; it runs no test.
 add_executable(famvr_test_pch support/precompiled.cpp)
-target_link_libraries(famvr_test_pch PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
-target_compile_definitions(famvr_test_pch PRIVATE FAMVR_SOURCE_DIR="${FAMVR_TEST_SOURCE_DIR}")
+famvr_suite_flags(famvr_test_pch)
 target_precompile_headers(famvr_test_pch PRIVATE support/precompiled.h)
-if(FAMVR_SANITIZE)
-  target_compile_options(famvr_test_pch PRIVATE -O0)
-endif()
 
 # famvr_add_test(name sources... LIBS libs... [CLI] [MPI]): one suite; CLI suites run the famvr
 # binary, MPI suites start Open MPI (mpirun).
 function(famvr_add_test name)
   cmake_parse_arguments(T "CLI;MPI" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE FAMVR_SOURCE_DIR="${FAMVR_TEST_SOURCE_DIR}")
-  if(FAMVR_SANITIZE)
-    # A suite's own code (gtest assertions, fixtures) at -O0 compiles in less than half the CPU
-    # of -O1; the famvr code it calls keeps -O1 (docs/decisions.md).
-    target_compile_options(${name} PRIVATE -O0)
-  endif()
-  # The header's flags (-fopenmp defines _OPENMP) on every suite, so each can use it.
-  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  target_link_libraries(${name} PRIVATE ${T_LIBS})
+  famvr_suite_flags(${name})
   target_precompile_headers(${name} REUSE_FROM famvr_test_pch)
   if(T_CLI)
     target_compile_definitions(${name} PRIVATE FAMVR_BINARY="$<TARGET_FILE:famvr>")
