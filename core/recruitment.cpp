@@ -26,12 +26,6 @@ std::optional<RecruitmentScheme> ParseScheme(std::string_view name) {
   return std::nullopt;
 }
 
-int RecruitmentState(double desired_force_n, double max_unit_force_n, int units) {
-  if (!(max_unit_force_n > 0.0)) return units;
-  const double ratio = std::ceil(desired_force_n / max_unit_force_n);
-  return static_cast<int>(std::clamp(ratio, 1.0, static_cast<double>(units)));
-}
-
 BundleModel::BundleModel(const Actuator& controller_model, const BundleSpec& bundle_spec)
     : BundleModel(BundleUnits(controller_model, bundle_spec.units), bundle_spec) {}
 

@@ -51,8 +51,17 @@ struct BundleSpec {
   double supply_pressure_pa = 600e3;  ///< P_sys
 };
 
-/// n = min(N, max(1, ceil(F_des / F_max))), n = N if F_max <= 0   (E23)
-int RecruitmentState(double desired_force_n, double max_unit_force_n, int units);
+/// n = min(N, max(1, ceil(F_des / F_max))), n = N if F_max <= 0   (E23).
+/// Counted as n = 1 + #{k = 1 ... N-1 : F_des / F_max > k} (ceil(q) > k exactly when q > k,
+/// so the same n for every q): independent comparisons, where a ceil without SSE4.1 is a
+/// chain of conversions on the simulation step's dependency chain (issue 12).
+inline int RecruitmentState(double desired_force_n, double max_unit_force_n, int units) {
+  if (!(max_unit_force_n > 0.0)) return units;
+  const double ratio = desired_force_n / max_unit_force_n;
+  int n = 1;
+  for (int k = 1; k < units; ++k) n += ratio > k;
+  return n;
+}
 
 /// The controller's model of one bundle, its MUs in recruitment order, with each group's
 /// pressure-only terms at P_sys computed once: P_sys is constant for a run, so

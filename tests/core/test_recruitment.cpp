@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/controller_model.h"
@@ -24,6 +25,32 @@ TEST(RecruitmentState, E23) {
   EXPECT_EQ(RecruitmentState(1000.0, 100.0, 3), 3);
   EXPECT_EQ(RecruitmentState(1e-9, 100.0, 3), 1);
   EXPECT_EQ(RecruitmentState(10.0, 0.0, 3), 3);  // F_max <= 0: all units
+}
+
+// RecruitmentState counts comparisons instead of taking a ceil (issue 12): the same n as E23
+// written out, clamp(ceil(F_des / F_max), 1, N), at the recruitment thresholds themselves
+// (F_des / F_max an integer), one ulp either side of them, between them and beyond N.
+TEST(RecruitmentState, EqualsTheCeilOfE23AtAndAroundEveryThreshold) {
+  const auto e23 = [](double desired, double max_unit, int units) {
+    return static_cast<int>(std::clamp(std::ceil(desired / max_unit), 1.0, static_cast<double>(units)));
+  };
+  int cases = 0;
+  for (const double max_unit : {100.0, 371.0, 0.1, 1e-7, 3.0e5}) {
+    for (int units = 1; units <= kMaxUnitsPerBundle; ++units) {
+      for (int k = 0; k <= units + 2; ++k) {
+        const double threshold = k * max_unit;
+        for (const double desired : {threshold, std::nextafter(threshold, 0.0), std::nextafter(threshold, 1e300),
+                                     threshold + 0.5 * max_unit, threshold + 0.999 * max_unit}) {
+          if (!(desired > 0.0)) continue;
+          ASSERT_EQ(RecruitmentState(desired, max_unit, units), e23(desired, max_unit, units))
+              << "F_des " << desired << " F_max " << max_unit << " N " << units;
+          ++cases;
+        }
+      }
+    }
+  }
+  EXPECT_GT(cases, 1000);
+  EXPECT_EQ(RecruitmentState(1e300, 1e-300, 3), 3);  // F_des / F_max = inf: N
 }
 
 class Schemes : public ::testing::TestWithParam<RecruitmentScheme> {};
