@@ -206,4 +206,25 @@ class Actuator {
   double inverse_a_minus_b_ = 0.0;  // 1 / (a - b): F_fit / (a - b) as a product in AtPressure and the Newton step
 };
 
+// Inline: the pressure solve's Newton step calls it once or twice per bundle and sample.
+inline double Actuator::ForceAndPressureDerivative(double pressure_pa, double strain, double* dforce_dpressure) const {
+  if (dforce_dpressure != nullptr) *dforce_dpressure = 0.0;
+  if (!(pressure_pa > 0.0)) return 0.0;  // E26: not pressurized
+  double dfree_strain_dp = 0.0, dblocked_force_dp = 0.0;
+  const double free_strain = free_strain_.ValueAndSlope(pressure_pa, &dfree_strain_dp);        // eps_fit(P)
+  if (!(strain < free_strain)) return 0.0;                                                     // E26: buckled
+  const double blocked_force = blocked_force_.ValueAndSlope(pressure_pa, &dblocked_force_dp);  // F_fit(P)
+  // E15 with the arithmetic of AtPressure and Force (so F equals Force(P, eps) bit for bit).
+  const double force_scale_n = blocked_force * inverse_a_minus_b_;
+  const double kappa_eps = ideal_free_strain_ / free_strain;
+  const double s = strain < 0.0 ? 1.0 - strain : 1.0 - kappa_eps * strain;
+  const double shape = a_ * s * s - b_;
+  if (dforce_dpressure != nullptr) {
+    const double ds_dp =
+        strain < 0.0 ? 0.0 : ideal_free_strain_ * strain * dfree_strain_dp / (free_strain * free_strain);
+    *dforce_dpressure = dblocked_force_dp * inverse_a_minus_b_ * shape + force_scale_n * 2.0 * a_ * s * ds_dp;
+  }
+  return force_scale_n * shape;
+}
+
 }  // namespace famvr

@@ -43,6 +43,10 @@ class FitCurve {
   T operator()(const T& pressure_pa) const;
   /// dy/dP at P.
   double Derivative(double pressure_pa) const;
+  /// y(P) and dy/dP in one pass (the pressure solve's Newton step). For a polynomial the
+  /// value is Horner's y = (...(c_{n-1} p + c_{n-2}) p + ...) + c_0, the same arithmetic as
+  /// operator(), with the derivative carried along (dy = dy p + y before each step).
+  double ValueAndSlope(double pressure_pa, double* slope) const;
   /// dy/dP at P = 0 (used for the limit kappa_F(0), docs/model.md section 2).
   double SlopeAtZero() const { return Derivative(0.0); }
 
@@ -80,6 +84,21 @@ template <typename T>
 T FitCurve::operator()(const T& pressure_pa) const {
   if (model_ == FitModel::kLogarithmic) return T(EvaluateLogarithmic(coefficients_[0], coefficients_[1], pressure_pa));
   return T(EvaluatePolynomial(coefficients_.data(), size_, pressure_pa));
+}
+
+inline double FitCurve::ValueAndSlope(double pressure_pa, double* slope) const {
+  if (model_ != FitModel::kPolynomial) {
+    *slope = Derivative(pressure_pa);
+    return (*this)(pressure_pa);
+  }
+  double y = coefficients_[size_ - 1];
+  double dy = 0.0;
+  for (int k = size_ - 1; k-- > 0;) {
+    dy = dy * pressure_pa + y;
+    y = y * pressure_pa + coefficients_[k];
+  }
+  *slope = dy;
+  return y;
 }
 
 }  // namespace famvr

@@ -101,8 +101,12 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config, const
   if (!config.fluid_valve.StudyModel()) initial_air_kg_ = TotalAirMassKg(pressure_pa_, state_.theta_rad);
 }
 
-ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double theta_des_rad, const OdeState& y,
-                                                                double cos_theta) const {
+// Inlined into the RK4 stages of Step (GCC otherwise keeps one out-of-line copy for its five
+// call sites): a call per stage and a returned OdeState in memory on the step's dependency
+// chain (issue 12: fig11 ~18 % faster with it inlined, the same bits).
+[[gnu::always_inline]] inline ClosedLoopSimulation::OdeState ClosedLoopSimulation::Derivative(double theta_des_rad,
+                                                                                              const OdeState& y,
+                                                                                              double cos_theta) const {
   const BundleStrains strains = plant_.Strains(y.theta);
   const double force_plus = BundleForce(truth_plus_.units, terms_plus_, strains.plus);      // E27, E28
   const double force_minus = BundleForce(truth_minus_.units, terms_minus_, strains.minus);  // E27, E28
