@@ -56,7 +56,8 @@ class ArmPlant {
         damping_(arm.rotational_damping_N_m_s()),
         gravity_(arm.gravity_torque_amplitude_N_m()),
         strain_per_rad_(r_ / l0_),
-        inverse_inertia_(1.0 / inertia_) {}
+        inverse_inertia_(1.0 / inertia_),
+        gravity_per_radius_(gravity_ / r_) {}
 
   double pulley_radius_m() const { return r_; }
   double fam_rest_length_m() const { return l0_; }
@@ -93,7 +94,7 @@ class ArmPlant {
     return (actuator_torque_n_m + -gravity_ * cos_theta - damping_ * omega_rad_per_s) * inverse_inertia_;
   }
   /// U_g = (m_arm g L / 2 + M_ext g L) cos(theta) / r_pulley   (E18) [N], cos(theta) given.
-  double GravityCompensationForceFromCos(double cos_theta) const { return gravity_ * cos_theta / r_; }
+  double GravityCompensationForceFromCos(double cos_theta) const { return gravity_per_radius_ * cos_theta; }
   /// Kinetic plus gravitational potential energy, I theta'^2 / 2 + A sin(theta)
   /// with A the amplitude of E3 (tau_ext = -dU/dtheta) [J].
   double MechanicalEnergyJ(const ArmState& state) const {
@@ -108,8 +109,9 @@ class ArmPlant {
   double gravity_;
   // Divisions of the integrator's right-hand side as products: a division is a long
   // latency on the step's one dependency chain (issue 12).
-  double strain_per_rad_;   // r / l0
-  double inverse_inertia_;  // 1 / I
+  double strain_per_rad_;      // r / l0
+  double inverse_inertia_;     // 1 / I
+  double gravity_per_radius_;  // (m_arm g L / 2 + M_ext g L) / r_pulley, of U_g (E18)
 };
 
 }  // namespace famvr
