@@ -32,6 +32,7 @@
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
+#include "studies/io/input_file.h"
 #include "studies/io/install_paths.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/provenance.h"
@@ -73,6 +74,7 @@ std::string FileFingerprint(const std::string& path) {
 }
 
 nlohmann::json InputRecord(const std::string& path) {
+  RequireRegularFile(path);  // a missing input names its path (FAMVR_DATA_DIR / FAMVR_STUDIES_DIR defaults included)
   return {{"file", path}, {"bytes", std::filesystem::file_size(path)}, {"fnv1a64", FileFingerprint(path)}};
 }
 

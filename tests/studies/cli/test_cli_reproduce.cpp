@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -311,6 +312,23 @@ TEST(CliReproduce, NeedsOut) {
   const auto r = RunFamvr("reproduce --quick");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+}
+
+// A studies folder without the study files (FAMVR_STUDIES_DIR set to an empty folder): exit 2
+// naming the missing file, before any output is written (was an "internal" filesystem error).
+TEST(CliReproduce, MissingStudyFileIsNamed) {
+  const std::string studies = testing::UniqueTempPath("famvr_no_studies_", "dir");
+  const std::string out = testing::UniqueTempPath("famvr_reproduce_", "out");
+  std::filesystem::create_directories(studies);
+  ASSERT_EQ(setenv("FAMVR_STUDIES_DIR", studies.c_str(), 1), 0);
+  const auto r = RunFamvr("reproduce --quick --out '" + out + "'");
+  unsetenv("FAMVR_STUDIES_DIR");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  const std::string missing = (std::filesystem::path(studies) / "fig10.json").lexically_normal().string();
+  EXPECT_NE(r.err.find("famvr: error: " + missing + ": cannot open: no such file"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove_all(studies);
 }
 
 }  // namespace
