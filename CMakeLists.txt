@@ -21,9 +21,10 @@ set(FAMVR_SANITIZE "" CACHE STRING "Build everything with -fsanitize=<list> (add
 # libFuzzer targets in fuzz/ (make fuzz): configure with clang++; builds only the
 # libraries the readers need, no tests, benchmarks, MPI or famvr program.
 option(FAMVR_FUZZ "Build the libFuzzer targets of fuzz/ (clang++ only)" OFF)
-# The libraries (core/, fitting/, studies/) compiled in batches of sources, each batch one
+# The libraries of fitting/ and studies/ compiled in batches of sources, each batch one
 # translation unit: their headers (nlohmann_json, CLI11, Eigen) are parsed and their templates
 # instantiated once per batch instead of once per file (docs/decisions.md: the cold-build times).
+# core/ is compiled file by file, its code generation as measured for the simulation step.
 option(FAMVR_UNITY_BUILD "Compile each library's sources in batches (unity build)" ON)
 if(FAMVR_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

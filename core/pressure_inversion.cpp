@@ -13,6 +13,16 @@ namespace {
 // of the root: a Newton step of at most 1e-6 |P| leaves an error near 1e-12 |P|, far inside the
 // 1e-10 tolerance, without a second evaluation of F and dF/dP (issue 12).
 constexpr double kPressureNewtonAccept = 1e-6;
+
+/// The options of both pressure solves: P to 1e-10 relative or |residual| <= `residual_tolerance_n`,
+/// and the early stop after a small Newton step.
+RootOptions PressureRootOptions(double residual_tolerance_n) {
+  RootOptions options;
+  options.x_relative_tolerance = 1e-10;
+  options.f_absolute_tolerance = residual_tolerance_n;
+  options.newton_step_accept_relative = kPressureNewtonAccept;
+  return options;
+}
 }  // namespace
 
 PressureSolution SolvePressureForForce(const Actuator& actuator, double force_n, double strain, double units,
@@ -47,10 +57,7 @@ PressureSolution SolvePressureBelowMaxForce(const Actuator& actuator, double for
   if (!(p_guess_pa > 0.0 && p_guess_pa < p_sys_pa)) {
     p_guess_pa = p_sys_pa * (force_n / max_force);  // force roughly linear in P
   }
-  RootOptions options;
-  options.x_relative_tolerance = 1e-10;
-  options.f_absolute_tolerance = 1e-13 * target;
-  options.newton_step_accept_relative = kPressureNewtonAccept;
+  const RootOptions options = PressureRootOptions(1e-13 * target);
   const RootResult root = SafeguardedNewton(
       [&](double p, double* dfdp) { return actuator.ForceAndPressureDerivative(p, strain, dfdp) - target; }, 0.0,
       p_sys_pa, p_guess_pa, options);
@@ -86,10 +93,7 @@ PressureSolution SolvePressureForForceSum(const BundleUnits& units, int active_u
     return solution;
   }
   if (!(p_guess_pa > 0.0 && p_guess_pa < p_sys_pa)) p_guess_pa = p_sys_pa * (force_n / max_force_n);
-  RootOptions options;
-  options.x_relative_tolerance = 1e-10;
-  options.f_absolute_tolerance = 1e-13 * force_n / active_units;
-  options.newton_step_accept_relative = kPressureNewtonAccept;
+  const RootOptions options = PressureRootOptions(1e-13 * force_n / active_units);
   const RootResult root = SafeguardedNewton(
       [&](double p, double* dfdp) {
         double force = 0.0, slope = 0.0;

@@ -15,7 +15,6 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>

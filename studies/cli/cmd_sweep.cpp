@@ -3,7 +3,6 @@
 
 #include <iostream>
 #include <memory>
-#include <numbers>
 
 #include "core/static_hold.h"
 #include "core/units.h"

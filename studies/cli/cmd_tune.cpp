@@ -14,7 +14,6 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/json_number.h"
-#include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/sweep_driver.h"

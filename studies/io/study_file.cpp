@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
-#include <numbers>
 #include <set>
 #include <sstream>
 
