@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "core/units.h"
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
@@ -15,7 +16,6 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/json_number.h"
-#include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/sweep_driver.h"
@@ -68,7 +68,7 @@ nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c) {
                 std::to_string(x.reversals_plus) + "," + std::to_string(x.reversals_minus) + "," +
                 FiniteNumberText(x.IAE_rad_s) + "," + FiniteNumberText(x.efficiency) + "," +
                 FiniteNumberText(x.E_in_J) + "," + FiniteNumberText(x.max_abs_error_deg) + "," +
-                FiniteNumberText(x.final_state.theta_rad * 180.0 / 3.14159265358979323846) + "\n";
+                FiniteNumberText(x.final_state.theta_rad * kRadToDeg) + "\n";
   }
   nlohmann::ordered_json rules = nlohmann::ordered_json::array();
   for (const AntiChatterRule& r : options.rules) {
