@@ -3,7 +3,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <ostream>
@@ -15,6 +14,7 @@
 #include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 
 namespace famvr {
 
@@ -170,17 +170,7 @@ SweepShard ParseSweepShard(const std::string& text, const std::string& flag) {
   return shard;
 }
 
-std::string StudyIdentity(const json& resolved_study) {
-  const std::string text = resolved_study.dump();
-  uint64_t hash = 14695981039346656037ull;  // FNV-1a 64 offset basis
-  for (unsigned char c : text) {
-    hash ^= c;
-    hash *= 1099511628211ull;  // FNV prime
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
-  return std::string("fnv1a64:") + hex;
-}
+std::string StudyIdentity(const json& resolved_study) { return "fnv1a64:" + Fnv1a64Hex(resolved_study.dump()); }
 
 void WriteSweepTableCsv(const SweepTable& table, std::ostream& out) {
   std::string line;

@@ -14,6 +14,7 @@
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_error.h"
+#include "studies/io/provenance.h"
 #include "tests/support/temp_path.h"
 
 namespace famvr {
@@ -228,6 +229,14 @@ TEST(ArmFile, EveryFieldIsValidated) {
         j["m_pulley_kg"] = 0;
       },
       {"inertia"});
+}
+
+// The published FNV-1a 64 test vectors (Fowler, Noll, Vo: offset basis 14695981039346656037,
+// prime 1099511628211): the hash behind every "fnv1a64" field (inputs, study identities).
+TEST(Provenance, Fnv1a64HexMatchesThePublishedTestVectors) {
+  EXPECT_EQ(Fnv1a64Hex(""), "cbf29ce484222325");
+  EXPECT_EQ(Fnv1a64Hex("a"), "af63dc4c8601ec8c");
+  EXPECT_EQ(Fnv1a64Hex("foobar"), "85944171f73967e8");
 }
 
 TEST(AtomicFile, WritesCompleteFilesOnly) {
