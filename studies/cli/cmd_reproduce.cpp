@@ -8,9 +8,7 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <iomanip>
 #include <iostream>
@@ -57,24 +55,12 @@ struct ReproduceOptions {
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
-/// FNV-1a 64 of a file's bytes, as 16 hex digits: identifies the input that produced the outputs.
-std::string FileFingerprint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read this input file");
-  std::uint64_t h = 1469598103934665603ULL;
-  char c;
-  while (in.get(c)) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
-  }
-  std::ostringstream s;
-  s << std::hex << std::setw(16) << std::setfill('0') << h;
-  return s.str();
-}
-
+/// An input file's identity in the manifest: path, size and FNV-1a 64 of its bytes (identifies the
+/// input that produced the outputs). A missing or unreadable input names its path (the
+/// FAMVR_DATA_DIR / FAMVR_STUDIES_DIR defaults included).
 nlohmann::json InputRecord(const std::string& path) {
-  RequireRegularFile(path);  // a missing input names its path (FAMVR_DATA_DIR / FAMVR_STUDIES_DIR defaults included)
-  return {{"file", path}, {"bytes", std::filesystem::file_size(path)}, {"fnv1a64", FileFingerprint(path)}};
+  const std::string bytes = ReadInputFile(path);
+  return {{"file", path}, {"bytes", bytes.size()}, {"fnv1a64", Fnv1a64Hex(bytes)}};
 }
 
 /// One part of the reproduction: its folder under OUT and the function that fills it.

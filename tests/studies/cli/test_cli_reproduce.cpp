@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "studies/io/provenance.h"
 #include "tests/support/cli_runner.h"
 
 namespace famvr {
@@ -168,7 +169,9 @@ TEST_F(ReproduceQuick, ManifestListsExactlyTheFilesWritten) {
   for (const char* input : {"actuator", "arm", "characterization", "fig10_study", "fig11_study", "csf_study",
                             "gsa_study", "robust_csf_study", "unequal_study"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(m["inputs"][input]["file"].get<std::string>())) << input;
-    EXPECT_EQ(m["inputs"][input]["fnv1a64"].get<std::string>().size(), 16u) << input;
+    const std::string bytes = ReadWholeFile(m["inputs"][input]["file"].get<std::string>());
+    EXPECT_EQ(m["inputs"][input]["bytes"].get<size_t>(), bytes.size()) << input;
+    EXPECT_EQ(m["inputs"][input]["fnv1a64"].get<std::string>(), Fnv1a64Hex(bytes)) << input;
   }
   std::set<std::string> listed, in_parts;
   for (const auto& f : m["files"]) listed.insert(f.get<std::string>());
