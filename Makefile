@@ -34,9 +34,15 @@ SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_aft
   LSAN_OPTIONS=suppressions=$(CURDIR)/tools/sanitizers/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps build test test-sanitize test-tsan fuzz install reproduce plots bench figures format clean
+.PHONY: docs all deps build test test-sanitize test-tsan fuzz install reproduce plots bench figures format clean
 
 all: build
+
+# docs/input_ranges.md's section "Command options", generated from the commands' option tables.
+docs: $(BUILD_DIR)/CMakeCache.txt
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target famvr_option_docs
+	$(BUILD_DIR)/studies/commands/famvr_option_docs docs/input_ranges.md
+
 
 deps:
 	@sh tools/install_deps.sh $(DEBIAN_PACKAGES)

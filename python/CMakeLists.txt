@@ -1,6 +1,6 @@
 # python/: the `famvr` Python module (issue 16): a package famvr/ (the Python front end,
 # __init__.py) around the pybind11 extension famvr._famvr, which calls the same run
-# functions as the famvr program (famvr_commands). Built as build/python/famvr/, so
+# functions as the famvr program (famvr_commands, studies/commands/), never the CLI (studies/cli/). Built as build/python/famvr/, so
 # PYTHONPATH=build/python makes `import famvr` work from the build tree.
 set(FAMVR_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/famvr)
 

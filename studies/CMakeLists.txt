@@ -1,6 +1,6 @@
 # studies/: everything built on the core that reads or writes files, runs many
 # simulations or talks to the user. One CMake library per folder; dependencies
-# point one way: cli -> {maps, tuning, gsa, export} -> sweep -> sampling -> {io, distributed, common} -> core.
+# point one way: {cli, python} -> commands -> {maps, tuning, gsa, export} -> sweep -> sampling -> {io, distributed, common} -> core.
 set(CMAKE_UNITY_BUILD ${FAMVR_UNITY_BUILD})  # batches of sources (top-level CMakeLists.txt)
 add_subdirectory(common)
 add_subdirectory(io)
@@ -13,5 +13,6 @@ if(NOT FAMVR_FUZZ)  # the fuzz build needs only the readers (io, sampling, sweep
   add_subdirectory(gsa)
   add_subdirectory(export)
   add_subdirectory(uncertainty)
+  add_subdirectory(commands)
   add_subdirectory(cli)
 endif()

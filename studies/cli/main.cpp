@@ -6,8 +6,7 @@
 #include <iostream>
 
 #include "core/simulator.h"
-#include "studies/cli/cli_common.h"
-#include "studies/cli/commands.h"
+#include "studies/cli/cli_adapter.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
 #include "studies/io/provenance.h"
@@ -23,29 +22,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("famvr ") + FAMVR_VERSION);
 
-  famvr::cli::RegisterActuatorCommand(app);
-  famvr::cli::RegisterSensitivityCommand(app);
-  famvr::cli::RegisterControlMapCommand(app);
-  famvr::cli::RegisterTransitionMapCommand(app);
-  famvr::cli::RegisterForceStrainCommand(app);
-  famvr::cli::RegisterSimulateCommand(app);
-  famvr::cli::RegisterFitCommand(app);
-  famvr::cli::RegisterSynthesizeCharacterizationCommand(app);
-  famvr::cli::RegisterSweepCommand(app);
-  famvr::cli::RegisterMergeCommand(app);
-  famvr::cli::RegisterTuneCommand(app);
-  famvr::cli::RegisterTuneCsfCommand(app);
-  famvr::cli::RegisterGsaCommand(app);
-  famvr::cli::RegisterAntiChatterCommand(app);
-  famvr::cli::RegisterRobustCsfCommand(app);
-  famvr::cli::RegisterTransitionRiskCommand(app);
-  famvr::cli::RegisterPlanCharacterizationCommand(app);
-  famvr::cli::RegisterReproduceCommand(app);
-  famvr::cli::RegisterExportCommand(app);
-  famvr::cli::RegisterRerunCommand(app);
-  famvr::cli::RegisterPlotCommand(app);
-
-  famvr::cli::ApplyPlainNumberChecks(app);
+  famvr::cli::AddCommands(app);  // every command of studies/commands, flags from its option table
 
   try {
     app.parse(argc, argv);

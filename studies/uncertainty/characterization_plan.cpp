@@ -130,7 +130,8 @@ std::vector<PlanCell> ComputeCharacterizationPlan(const CharacterizationPlanOpti
         cell.static_found = std::isfinite(cell.static_robust_c_SF);
         if (o.closed_loop) {
           RobustCsfOptions loop = *o.closed_loop;
-          cell.cell_dir = o.out_dir + "/cells/" + CellName(n, scale, r);
+          // Without an output folder (a Python call without `out`) the cells' runs stay in memory.
+          cell.cell_dir = o.out_dir.empty() ? std::string() : o.out_dir + "/cells/" + CellName(n, scale, r);
           loop.out_dir = cell.cell_dir;
           loop.progress = false;
           const RobustCsfSummary s = ComputeRobustCsf(distribution, loop);

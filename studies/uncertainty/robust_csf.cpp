@@ -232,7 +232,8 @@ RobustCsfSummary ComputeRobustCsf(const FitDistribution& fit, const RobustCsfOpt
     config.truth = draws[d];
     return SimulationSweepMetricValues(Simulate(config));
   };
-  sweep.out_dir = o.out_dir + "/runs";
+  sweep.in_memory = o.out_dir.empty();  // a Python call without `out`: no files, nothing to resume
+  if (!sweep.in_memory) sweep.out_dir = o.out_dir + "/runs";
   nlohmann::json identity = {{"study", o.study},
                              {"fit",
                               {{"blocked_force", FitCurveToJson(nominal.blocked_force_fit())},

@@ -1,0 +1,44 @@
+// famvr export --mat OUT.mat DIR: every table and summary of a famvr output folder in one
+// MAT-file for MATLAB (studies/export/mat_export.h).
+
+#include <iostream>
+#include <memory>
+
+#include "studies/commands/command_common.h"
+#include "studies/commands/command_runs.h"
+#include "studies/commands/command_list.h"
+#include "studies/export/mat_export.h"
+#include "studies/io/input_error.h"
+
+namespace famvr::commands {
+
+nlohmann::json RunExport(const ExportCommandOptions& o) {
+  if (o.mat_file.empty()) throw InputError("export: --mat OUT.mat is required");
+  const MatExportSummary s = ExportFolderToMat(o.dir, o.mat_file);
+  std::cerr << "famvr: export: " << s.files.size() << " files of " << o.dir << " -> " << o.mat_file << "\n";
+  return {{"mat", o.mat_file}, {"files", s.files}, {"variables", s.variables}};
+}
+
+const Command<ExportCommandOptions>& ExportCommand() {
+  using O = ExportCommandOptions;
+  static const Command<O> command{{.name = "export",
+      .python = "export_mat",
+      .description =
+          "Write every table (*.csv) and summary (*.json) of a famvr output folder into one MAT-file (--mat):\n"
+          "one struct per file, a field per column (names made MATLAB identifiers, units kept in them), and\n"
+          "famvr_names with the original names. In MATLAB: s = load('OUT.mat'); plot(s.results.efficiency)."}, {
+          {{.flag = "--mat", .python = "mat",
+           .help = "MAT-file to write (level 5, written atomically)", .required = true, .path = true}, &O::mat_file},
+          {{.flag = "DIR", .python = "dir", .help = "famvr output folder (searched recursively)",
+           .required = true, .path = true}, &O::dir},
+      }};
+  return command;
+}
+
+CommandEntry ExportEntry() {
+  return MakeEntry<ExportCommandOptions>(ExportCommand(), [](const ExportCommandOptions& o, const RunContext&) {
+    return CommandRun{.summary = RunExport(o)};
+  });
+}
+
+}  // namespace famvr::commands

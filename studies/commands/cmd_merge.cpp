@@ -1,0 +1,67 @@
+// famvr merge: joins the result folders of `famvr sweep --shard K/M` runs into
+// the table a single run gives (issue 6), byte for byte.
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "studies/commands/command_runs.h"
+#include "studies/commands/command_list.h"
+#include "studies/io/input_error.h"
+#include "studies/io/provenance.h"
+#include <sstream>
+
+#include "studies/sweep/sweep_results.h"
+
+namespace famvr::commands {
+
+nlohmann::json RunMerge(const MergeCommandOptions& o, OutputFolder& folder) {
+  if (o.inputs.empty()) throw InputError("merge: give the result folders of the shards");
+  std::vector<SweepTable> parts;
+  for (const std::string& dir : o.inputs) {
+    std::error_code ec;
+    if (std::filesystem::exists(o.out_dir, ec) && std::filesystem::equivalent(dir, o.out_dir, ec)) {
+      throw InputError("merge: --out " + o.out_dir + " is one of the input folders; write the merged table elsewhere");
+    }
+    parts.push_back(ReadSweepTable(dir));
+  }
+  SweepTable merged = MergeSweepTables(parts, o.inputs);
+  merged.provenance = Provenance({{"parts", [&parts] {
+                                     nlohmann::json p = nlohmann::json::array();
+                                     for (const SweepTable& t : parts) p.push_back(t.provenance);
+                                     return p;
+                                   }()}});
+  std::ostringstream csv, json;
+  WriteSweepTableCsv(merged, csv);
+  WriteSweepTableJson(merged, json);
+  folder.Write("results.csv", csv.str());
+  folder.Write("results.json", json.str());
+  std::cerr << "merge: " << parts.size() << " parts, " << merged.rows.size() << " points of study " << merged.study_id
+            << " -> " << o.out_dir << "/results.csv, " << o.out_dir << "/results.json\n";
+  return {{"csv", o.out_dir + "/results.csv"},
+          {"json", o.out_dir + "/results.json"},
+          {"parts", parts.size()},
+          {"points", merged.rows.size()}};
+}
+
+const Command<MergeCommandOptions>& MergeCommand() {
+  using O = MergeCommandOptions;
+  static const Command<O> command{{.name = "merge",
+      .python = "merge",
+      .description =
+          "Join the result folders of sharded sweeps (famvr sweep --shard K/M) into the table of a single run.\n"
+          "Checks that every folder holds the same study and that no point is missing or duplicated."}, {
+          {{.flag = "dirs", .python = "dirs",
+           .help = "result folders of the shards (each with results.json)", .required = true, .path = true}, &O::inputs},
+          OutRow(&O::out_dir, "folder for the merged results.csv and results.json"),
+      }};
+  return command;
+}
+
+CommandEntry MergeEntry() {
+  return MakeEntry<MergeCommandOptions>(MergeCommand(), [](const MergeCommandOptions& o, const RunContext& c) {
+    return RunInFolder(o.out_dir, c, false, [&](OutputFolder& f) { return RunMerge(o, f); });
+  });
+}
+
+}  // namespace famvr::commands

@@ -1,0 +1,81 @@
+// famvr synthesize-characterization: synthetic lab data of an actuator with the
+// noise model of fitting/synthetic_characterization.h (regenerates data/latex_characterization.csv).
+
+#include <iostream>
+#include <memory>
+
+#include "fitting/synthetic_characterization.h"
+#include "studies/commands/command_common.h"
+#include "studies/commands/command_runs.h"
+#include "studies/commands/command_list.h"
+#include "studies/io/actuator_file.h"
+#include "studies/io/atomic_file.h"
+#include "studies/io/number_format.h"
+
+namespace famvr::commands {
+
+nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o, OutputFolder& folder) {
+  const ActuatorData truth = LoadActuatorFile(o.actuator_file);
+  SyntheticOptions options;
+  options.seed = o.seed;
+  options.repeats = o.repeats;
+  options.force_sigma_n = o.force_sigma_n;
+  options.strain_sigma = o.strain_sigma;
+  for (const double p : options.pressures_pa) {
+    if (p > truth.pressure_max_pa) {
+      throw InputError(o.actuator_file + ": the synthetic pressures reach 700 kPa, beyond the actuator's range (" +
+                       FormatNumber(truth.pressure_max_pa / 1e3) + " kPa)");
+    }
+  }
+  const CharacterizationData data = SynthesizeCharacterization(truth.actuator, options);
+  const std::string sigma_f = FormatNumber(o.force_sigma_n), sigma_eps = FormatNumber(o.strain_sigma);
+  const std::vector<std::string> comment = {
+      "SYNTHETIC characterization data (not measured): " + truth.name,
+      "generated from its fits F_fit(P), eps_fit(P) (docs/model.md section 3) at 50, 100, ..., 700 kPa, " +
+          std::to_string(o.repeats) + " repeats each",
+      "noise: F = F_fit(P) + " + sigma_f + " N * z, eps = eps_fit(P) + " + sigma_eps +
+          " * w, z, w ~ N(0, 1) independent (mt19937_64 + Box-Muller), rounded to 0.01 N and 1e-5",
+      "regenerate: famvr synthesize-characterization --seed " + std::to_string(o.seed) + " --repeats " +
+          std::to_string(o.repeats) + " --force-sigma-N " + sigma_f + " --strain-sigma " + sigma_eps + " --out FILE",
+  };
+  folder.WriteFile(o.out_file, CharacterizationCsvText(data, comment));
+  std::cerr << "famvr synthesize-characterization: wrote " << data.blocked_force.size() << " rows (seed " << o.seed
+            << ") to " << o.out_file << "\n";
+  return {{"csv", o.out_file}, {"rows", data.blocked_force.size()}, {"seed", o.seed}};
+}
+
+const Command<SynthesizeCommandOptions>& SynthesizeCharacterizationCommand() {
+  using O = SynthesizeCommandOptions;
+  static const Command<O> command{{.name = "synthesize-characterization",
+      .python = "synthesize_characterization",
+      .description = "Write synthetic characterization data (blocked force and free strain at 50 ... 700 kPa with\n"
+                     "Gaussian noise of known sigma, deterministic for a seed) for `famvr fit`."}, {
+          ActuatorRow(&O::actuator_file, "generating actuator file (JSON)"),
+          OutRow(&O::out_file, "output CSV"),
+          {{.flag = "--seed", .python = "seed", .help = "random seed"}, &O::seed},
+          {{.flag = "--repeats", .python = "repeats", .help = "measurements per pressure",
+           .range = NumericRange{1, 1000}}, &O::repeats},
+          {{.flag = "--force-sigma-N", .python = "force_sigma_N",
+           .help = "standard deviation of the blocked-force noise", .unit = "N",
+           .range = NumericRange{0.0, kMaxForceSigmaN}}, &O::force_sigma_n},
+          {{.flag = "--strain-sigma", .python = "strain_sigma",
+           .help = "standard deviation of the free-strain noise", .unit = "-",
+           .range = NumericRange{0.0, kMaxStrainSigma}}, &O::strain_sigma},
+      }};
+  return command;
+}
+
+CommandEntry SynthesizeCharacterizationEntry() {
+  return MakeEntry<SynthesizeCommandOptions>(SynthesizeCharacterizationCommand(),
+                                             [](const SynthesizeCommandOptions& o, const RunContext& c) {
+                                               SynthesizeCommandOptions named = o;
+                                               if (named.out_file.empty() && c.in_memory) {
+                                                 named.out_file = "characterization.csv";  // in memory
+                                               }
+                                               return RunInFolder(o.out_file, c, false, [&](OutputFolder& f) {
+                                                 return RunSynthesize(named, f);
+                                               });
+                                             });
+}
+
+}  // namespace famvr::commands

@@ -1,0 +1,47 @@
+#include "studies/commands/command_common.h"
+
+#include "studies/io/json_fields.h"
+
+#include "studies/io/number_format.h"
+
+#include "studies/io/study_file.h"
+
+#include "core/recruitment.h"
+#include "studies/io/input_file.h"
+#include "studies/io/install_paths.h"
+#include "studies/io/numeric_field.h"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace famvr::commands {
+
+std::string DataPath(const std::string& file_name) { return DataDirectoryOrHint() + "/" + file_name; }
+
+BundleList LoadMapBundle(const std::string& bundle_file, double p_sys_pa, double strain, int min_units, int* units) {
+  if (bundle_file.empty()) return {};
+  BundleList list = LoadBundleFile(bundle_file, p_sys_pa);
+  if (list.units.units() < min_units) {
+    throw InputError("--bundle " + bundle_file + ": lists " + std::to_string(list.units.units()) +
+                     " MUs; a bundle needs " + std::to_string(min_units) + " or more MUs to recruit");
+  }
+  if (std::isfinite(strain)) {
+    bool produces = false;
+    for (int g = 0; g < list.units.group_count(); ++g) {
+      produces = produces || strain < list.units.group(g).actuator.FreeStrain(p_sys_pa);
+    }
+    if (!produces) {
+      throw InputError("--strain " + FormatNumber(strain) + " / --bundle " + bundle_file +
+                       ": no listed MU produces force there up to P_sys (eps >= eps_fit(P_sys), E26)");
+    }
+  }
+  *units = list.units.units();
+  return list;
+}
+
+nlohmann::json MapBundleJson(const std::string& bundle_file) {
+  return {{"file", bundle_file}, {"contents", ReadJsonFile(bundle_file)}};
+}
+
+}  // namespace famvr::commands

@@ -1,0 +1,126 @@
+#include "studies/commands/command_registry.h"
+
+#include <sstream>
+
+#include "studies/commands/command_list.h"
+#include "studies/commands/output_folder.h"
+#include "studies/io/atomic_file.h"
+#include "studies/io/number_format.h"
+
+namespace famvr::commands {
+
+const char* KindText(OptionKind kind) {
+  switch (kind) {
+    case OptionKind::kFlag: return "FLAG";
+    case OptionKind::kInt: return "INT";
+    case OptionKind::kUInt64: return "UINT";
+    case OptionKind::kReal: return "FLOAT";
+    case OptionKind::kText: return "TEXT";
+    case OptionKind::kPath: return "PATH";
+    case OptionKind::kIntList: return "INT,...";
+    case OptionKind::kRealList: return "FLOAT,...";
+    case OptionKind::kTextList: return "TEXT ...";
+    case OptionKind::kStudy: return "STUDY";
+  }
+  return "TEXT";
+}
+
+const std::vector<CommandEntry>& AllCommands() {
+  static const std::vector<CommandEntry> entries = {
+      ActuatorEntry(),       SensitivityEntry(),        ControlMapEntry(),      TransitionMapEntry(),
+      ForceStrainEntry(),    SimulateEntry(),           FitEntry(),             SynthesizeCharacterizationEntry(),
+      SweepEntry(),          MergeEntry(),              TuneEntry(),            TuneCsfEntry(),
+      GsaEntry(),            AntiChatterEntry(),        RobustCsfEntry(),       TransitionRiskEntry(),
+      PlanCharacterizationEntry(), ReproduceEntry(),    ExportEntry(),          RerunEntry(),
+      PlotEntry()};
+  return entries;
+}
+
+const CommandEntry* FindCommand(const std::string& name) {
+  for (const CommandEntry& e : AllCommands()) {
+    if (e.name == name || e.python == name) return &e;
+  }
+  return nullptr;
+}
+
+namespace {
+std::string Cell(std::string text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') {
+      out += "\\|";
+    } else if (c == '\n') {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+std::string DefaultText(const nlohmann::json& d) {
+  if (d.is_null()) return "";
+  if (d.is_string()) return "`" + d.get<std::string>() + "`";
+  if (d.is_number_float()) return "`" + FormatNumber(d.get<double>()) + "`";
+  return "`" + d.dump() + "`";
+}
+}  // namespace
+
+std::string CommandOptionsMarkdown() {
+  std::ostringstream md;
+  md << "## Command options\n\n"
+     << "Generated from the commands' option tables (studies/commands/cmd_*.cpp) by `famvr-docs`; do not edit by\n"
+     << "hand (a test fails when this section differs from the tables). Every flag is also the keyword of the\n"
+     << "Python call (`famvr.CMD(python=...)`) with the same default and the same checks; a default that is a\n"
+     << "path of data/ is shown as its file name. `--threads`: 0 (the default) means OMP_NUM_THREADS, or all\n"
+     << "cores when it is not set, in every command.\n";
+  for (const CommandEntry& e : AllCommands()) {
+    md << "\n### famvr " << e.name << " (Python: famvr." << e.python << ")\n\n";
+    md << "| flag | Python | type | unit | range | default | meaning |\n";
+    md << "|---|---|---|---|---|---|---|\n";
+    for (const nlohmann::json& o : e.options) {
+      std::string range;
+      if (o.contains("range")) range = o["range"]["text"].get<std::string>();
+      if (o.contains("choices")) {
+        for (const auto& c : o["choices"]) range += (range.empty() ? "" : ", ") + c.get<std::string>();
+      }
+      nlohmann::json d = o["default"];
+      if (d.is_string()) {
+        // Data-file defaults are absolute paths of this build: the page shows the file name.
+        const std::string path = d.get<std::string>();
+        const auto slash = path.rfind('/');
+        if (slash != std::string::npos) d = "data/" + path.substr(slash + 1);
+      }
+      md << "| `" << o["flag"].get<std::string>() << "`" << (o["required"].get<bool>() ? " (required)" : "")
+         << " | `" << o["python"].get<std::string>() << "` | " << o["kind"].get<std::string>() << " | "
+         << o["unit"].get<std::string>() << " | " << Cell(range) << " | " << DefaultText(d) << " | "
+         << Cell(o["help"].get<std::string>()) << " |\n";
+    }
+  }
+  return md.str();
+}
+
+std::string OutputFolder::Write(const std::string& name, const std::string& contents) {
+  if (in_memory_) {
+    files_[name] = contents;
+    return name;
+  }
+  EnsureDirectory(dir_);
+  const std::string path = dir_ + "/" + name;
+  WriteFileAtomically(path, contents);
+  if (keep_copies_) files_[name] = contents;
+  return path;
+}
+
+std::string OutputFolder::WriteFile(const std::string& path, const std::string& contents) {
+  if (in_memory_) {
+    const auto slash = path.rfind('/');
+    const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+    files_[name] = contents;
+    return name;
+  }
+  WriteFileAtomically(path, contents);
+  if (keep_copies_) files_[path.substr(path.rfind('/') == std::string::npos ? 0 : path.rfind('/') + 1)] = contents;
+  return path;
+}
+
+}  // namespace famvr::commands
