@@ -20,10 +20,7 @@ namespace famvr::cli {
 namespace {
 
 void PrintAnalysis(const GsaAnalysis& analysis, const std::string& dir) {
-  for (const std::string& w : analysis.warnings) std::cerr << "famvr: warning: " << w << "\n";
-  std::cerr << analysis.summary << "famvr: gsa: wrote " << dir << "/indices.csv, " << dir << "/convergence.csv"
-            << (analysis.indices2_csv.empty() ? std::string() : ", " + dir + "/indices2.csv") << " and " << dir
-            << "/indices.json\n";
+  std::cerr << GsaConsoleReport(analysis.estimates, dir);
 }
 
 nlohmann::json Written(const std::string& dir, std::initializer_list<const char*> names) {

@@ -306,7 +306,7 @@ PartOutput RunGsaPart(const ReproduceOptions& o, const std::string& dir) {
   std::cerr << "famvr: reproduce: gsa_lift: " << study.design_rows() * study.runs.size() << " lifts on "
             << options.threads << " thread" << (options.threads == 1 ? "" : "s") << "\n";
   const GsaRunSummary r = RunGsa(study, options);
-  std::cerr << "famvr: reproduce: gsa_lift: " << r.sweep.BriefReport() << "\n" << r.analysis.summary;
+  std::cerr << "famvr: reproduce: gsa_lift: " << r.sweep.BriefReport() << "\n" << GsaSummaryText(r.analysis.estimates);
   PartOutput out;
   for (const char* f :
        {"study.json", "design.csv", "results.csv", "results.json", "indices.csv", "convergence.csv", "indices.json"}) {

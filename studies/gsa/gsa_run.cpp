@@ -45,23 +45,19 @@ std::vector<SweepMetric> GsaMetrics(const GsaStudy& study) {
 
 GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, const std::string& where, int threads,
                             const std::string& famvr_version) {
-  const GsaEstimates estimates = EstimateGsa(study, table, where, threads);
-  const GsaTables tables = GsaIndexTables(estimates);
   GsaAnalysis analysis;
-  analysis.indices_csv = GsaTableCsv(tables.indices);
-  analysis.convergence_csv = GsaTableCsv(tables.convergence);
-  if (tables.indices2) analysis.indices2_csv = GsaTableCsv(*tables.indices2);
-  analysis.indices_json = GsaIndicesJson(study, estimates, famvr_version);
-  analysis.warnings = estimates.warnings;
-  analysis.summary = GsaSummaryText(estimates);
+  analysis.estimates = EstimateGsa(study, table, where, threads);
+  analysis.tables = GsaIndexTables(analysis.estimates);
+  analysis.famvr_version = famvr_version;
   return analysis;
 }
 
-void WriteGsaAnalysis(const GsaAnalysis& analysis, const std::string& dir) {
-  WriteFileAtomically(dir + "/indices.csv", analysis.indices_csv);
-  WriteFileAtomically(dir + "/convergence.csv", analysis.convergence_csv);
-  if (!analysis.indices2_csv.empty()) WriteFileAtomically(dir + "/indices2.csv", analysis.indices2_csv);
-  WriteFileAtomically(dir + "/indices.json", analysis.indices_json.dump(2) + "\n");
+void WriteGsaAnalysis(const GsaStudy& study, const GsaAnalysis& analysis, const std::string& dir) {
+  WriteFileAtomically(dir + "/indices.csv", GsaTableCsv(analysis.tables.indices));
+  WriteFileAtomically(dir + "/convergence.csv", GsaTableCsv(analysis.tables.convergence));
+  if (analysis.tables.indices2) WriteFileAtomically(dir + "/indices2.csv", GsaTableCsv(*analysis.tables.indices2));
+  WriteFileAtomically(dir + "/indices.json",
+                      GsaIndicesJson(study, analysis.estimates, analysis.famvr_version).dump(2) + "\n");
 }
 
 GsaAnalysis AnalyzeGsaDirectory(const GsaStudy& study, const std::string& dir, const std::string& out_dir, int threads,
@@ -69,7 +65,7 @@ GsaAnalysis AnalyzeGsaDirectory(const GsaStudy& study, const std::string& dir, c
   const std::string path = dir + "/results.csv";
   const DesignTable table = ReadDesignCsv(path, /*allow_nonfinite=*/true);
   GsaAnalysis analysis = AnalyzeGsaTable(study, table, path, threads, famvr_version);
-  WriteGsaAnalysis(analysis, out_dir);
+  WriteGsaAnalysis(study, analysis, out_dir);
   return analysis;
 }
 
@@ -185,7 +181,7 @@ GsaRunSummary RunTestFunctionGsa(const GsaStudy& study, const GsaRunOptions& opt
     cells.emplace_back(y.values[r]);
   }
   summary.analysis = AnalyzeGsaTable(study, table, "results.csv", threads, options.famvr_version);
-  WriteGsaAnalysis(summary.analysis, options.out_dir);
+  WriteGsaAnalysis(study, summary.analysis, options.out_dir);
   summary.analyzed = true;
   return summary;
 }
@@ -269,7 +265,7 @@ GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options) {
     table.rows.push_back(std::move(cells));
   }
   summary.analysis = AnalyzeGsaTable(study, table, "results.csv", sweep.threads, options.famvr_version);
-  WriteGsaAnalysis(summary.analysis, options.out_dir);
+  WriteGsaAnalysis(study, summary.analysis, options.out_dir);
   summary.analyzed = true;
   return summary;
 }

@@ -19,13 +19,18 @@
 //   indices.json       all of the above plus the resolved study, seed, N, method, famvr
 //                      version and the chatter probability with its Wilson interval (X17)
 // The "run" column appears when the study lists "runs" (e.g. batch and orderly).
+// The analysis runs in stages: gsa_estimates.h (typed estimates), gsa_tables.h (typed tables
+// of the CSV files) and gsa_writers.h (CSV, indices.json and console text).
 
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "core/simulator.h"
+#include "studies/gsa/gsa_estimates.h"
 #include "studies/gsa/gsa_study.h"
+#include "studies/gsa/gsa_tables.h"
+#include "studies/gsa/gsa_writers.h"
 #include "studies/sampling/design_csv.h"
 #include "studies/sweep/sweep_driver.h"
 
@@ -42,13 +47,12 @@ struct GsaRunOptions {
   std::string famvr_version = "unknown";
 };
 
+/// An analysis, typed (issue 27): the files and the console text are written from it by
+/// gsa_writers.h (WriteGsaAnalysis, GsaConsoleReport, GsaSummaryText).
 struct GsaAnalysis {
-  std::string indices_csv;
-  std::string convergence_csv;
-  std::string indices2_csv;  ///< second-order S_ij (empty unless gsa.second_order)
-  nlohmann::json indices_json;
-  std::vector<std::string> warnings;  ///< e.g. outputs that are not finite in some runs
-  std::string summary;                ///< a few lines for the console
+  GsaEstimates estimates;     ///< indices, convergence, S2, chatter probability, fit draws, warnings
+  GsaTables tables;           ///< the rows of indices.csv, convergence.csv and indices2.csv
+  std::string famvr_version;  ///< for indices.json
 };
 
 struct GsaRunSummary {
@@ -75,10 +79,9 @@ SimulationConfig GsaDesignRowConfig(const StudyRun& run, const FactorSet& factor
 std::vector<SweepMetric> GsaMetrics(const GsaStudy& study);
 
 /// Analyzes a results table: columns [run,] factors (needed for Morris only), the
-/// study's outputs; rows in the design's order (per run). `unit`, when given, is
-/// the study's own unit design (exact Morris moves; otherwise they are read
-/// from the factor values). Throws InputError naming `where` for a table that
-/// does not fit the study.
+/// study's outputs; rows in the design's order (per run): EstimateGsa (exact Morris moves
+/// when the table holds the study's own design, else read from the factor values), then
+/// GsaIndexTables. Throws InputError naming `where` for a table that does not fit the study.
 GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, const std::string& where, int threads,
                             const std::string& famvr_version);
 
@@ -87,7 +90,8 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
 GsaAnalysis AnalyzeGsaDirectory(const GsaStudy& study, const std::string& dir, const std::string& out_dir, int threads,
                                 const std::string& famvr_version);
 
-/// indices.csv, convergence.csv, indices.json (and indices2.csv) in `dir`, each atomically.
-void WriteGsaAnalysis(const GsaAnalysis& analysis, const std::string& dir);
+/// indices.csv, convergence.csv, indices.json (and indices2.csv) in `dir`, each atomically
+/// (GsaTableCsv, GsaIndicesJson).
+void WriteGsaAnalysis(const GsaStudy& study, const GsaAnalysis& analysis, const std::string& dir);
 
 }  // namespace famvr

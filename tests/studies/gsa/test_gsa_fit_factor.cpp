@@ -162,7 +162,7 @@ TEST(GsaFitFactor, TinyCovarianceHasNoInfluence) {
                                        "fit_test.json");
   const GsaRunSummary s = RunGsa(study, Options(out.path));
   ASSERT_TRUE(s.analyzed);
-  const json& j = s.analysis.indices_json;
+  const json j = GsaIndicesJson(study, s.analysis.estimates, "test");
   ASSERT_EQ(j["indices"].size(), 4u);  // 2 outputs x 2 factors: the group once
   for (const char* output : {"IAE_rad_s", "efficiency"}) {
     const json fit = Entry(j, output, "actuator");
@@ -191,7 +191,7 @@ TEST(GsaFitFactor, TheOnlyFactorThatMattersHasTotalIndexNearOne) {
                     "fit_test.json");
   const GsaRunSummary s = RunGsa(study, Options(out.path));
   ASSERT_TRUE(s.analyzed);
-  const json& j = s.analysis.indices_json;
+  const json j = GsaIndicesJson(study, s.analysis.estimates, "test");
   for (const char* output : {"IAE_rad_s", "efficiency"}) {
     const json fit = Entry(j, output, "actuator");
     const json other = Entry(j, output, "controller.s_F");

@@ -249,10 +249,14 @@ TEST(GsaRun, AnalyzesATableComputedOutsideFamvr) {
   std::ofstream(dir + "/results.csv") << table.str();
   const GsaAnalysis analysis = AnalyzeGsaDirectory(study, dir, dir, 1, "test");
   const ClosedFormIndices truth = IshigamiIndices();
-  ASSERT_EQ(analysis.indices_json["indices"].size(), 3u);
+  ASSERT_EQ(analysis.estimates.outputs.size(), 1u);  // y
+  const GsaSizeEstimates& full = analysis.estimates.outputs[0].convergence.back();
+  ASSERT_EQ(full.size, analysis.estimates.design_size);
+  ASSERT_EQ(full.sobol.size(), 3u);
+  ASSERT_EQ(analysis.tables.indices.rows.size(), 3u);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(analysis.indices_json["indices"][i]["S1"].get<double>(), truth.S1[i], 0.03);
-    EXPECT_NEAR(analysis.indices_json["indices"][i]["ST"].get<double>(), truth.ST[i], 0.03);
+    EXPECT_NEAR(full.sobol[i].S1, truth.S1[i], 0.03);
+    EXPECT_NEAR(full.sobol[i].ST, truth.ST[i], 0.03);
   }
   // A table that does not fit the design is refused, naming it.
   std::ofstream(dir + "/results.csv") << "x1,x2,x3,y\n1,2,3,4\n";
