@@ -26,6 +26,7 @@
 #include "studies/sampling/morris_design.h"
 #include "studies/sampling/wilson_interval.h"
 #include "studies/sweep/point_evaluation.h"
+#include "studies/sweep/simulation_metrics.h"
 
 namespace famvr {
 
@@ -39,15 +40,13 @@ double CellNumber(const json& v) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-/// One simulation's outputs in GsaMetrics order.
+/// One simulation's outputs in GsaMetrics order (the kGsaColumn metrics, studies/sweep/simulation_metrics.h).
 std::vector<double> SimulationOutputs(const SimulationResult& r) {
-  return {r.efficiency,
-          r.IAE_rad_s,
-          r.max_abs_error_deg,
-          static_cast<double>(r.switches_plus + r.switches_minus),
-          static_cast<double>(r.reversals_plus + r.reversals_minus),
-          r.chatter ? 1.0 : 0.0,
-          static_cast<double>(r.steps)};
+  static const std::vector<SimulationMetric> columns = SimulationMetricsWith(kGsaColumn);
+  std::vector<double> values;
+  values.reserve(columns.size());
+  for (const SimulationMetric& m : columns) values.push_back(m.value(r));
+  return values;
 }
 
 size_t ColumnIndex(const std::vector<std::string>& columns, const std::string& name) {
@@ -123,10 +122,7 @@ json FitDrawReport(const GsaStudy& study, std::vector<std::string>* warnings, st
 
 std::vector<SweepMetric> GsaMetrics(const GsaStudy& study) {
   if (study.gsa.model != GsaModel::kSimulation) return {{"y", SweepMetricKind::kReal}};
-  return {{"efficiency", SweepMetricKind::kReal},        {"IAE_rad_s", SweepMetricKind::kReal},
-          {"max_abs_error_deg", SweepMetricKind::kReal}, {"switches", SweepMetricKind::kInteger},
-          {"reversals", SweepMetricKind::kInteger},      {"chatter", SweepMetricKind::kBoolean},
-          {"steps", SweepMetricKind::kInteger}};
+  return SimulationSweepMetricsWith(kGsaColumn);
 }
 
 GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, const std::string& where, int threads,

@@ -71,7 +71,8 @@ GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options);
 SimulationConfig GsaDesignRowConfig(const StudyRun& run, const FactorSet& factors, const nlohmann::json* cells,
                                     const std::string& where);
 
-/// The metric columns a study's runs produce (the outputs plus "steps" for a simulation).
+/// The metric columns a study's runs produce (the outputs plus "steps" for a simulation: the
+/// kGsaColumn metrics, studies/sweep/simulation_metrics.h).
 std::vector<SweepMetric> GsaMetrics(const GsaStudy& study);
 
 /// Analyzes a results table: columns [run,] factors (needed for Morris only), the

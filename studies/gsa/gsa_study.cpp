@@ -12,6 +12,7 @@
 #include "studies/io/number_format.h"
 #include "studies/sampling/morris_design.h"
 #include "studies/sweep/point_evaluation.h"
+#include "studies/sweep/simulation_metrics.h"
 #include "studies/sweep/sweep_results.h"
 #include "studies/sweep/sweep_space.h"
 
@@ -82,8 +83,11 @@ json WithoutProvenance(json study) {
 }  // namespace
 
 const std::vector<std::string>& GsaSimulationOutputs() {
-  static const std::vector<std::string> outputs = {"efficiency", "IAE_rad_s", "max_abs_error_deg",
-                                                   "switches",   "reversals", "chatter"};
+  static const std::vector<std::string> outputs = [] {
+    std::vector<std::string> names;
+    for (const SimulationMetric& m : SimulationMetricsWith(kGsaOutput)) names.emplace_back(m.name);
+    return names;
+  }();
   return outputs;
 }
 

@@ -56,8 +56,9 @@ struct GsaStudy {
   size_t design_rows() const;  ///< N (d + 2), N (2d + 2) with second_order, or r (d + 1)
 };
 
-/// The outputs a simulation study may analyze, with their units in the name:
-/// efficiency, IAE_rad_s, max_abs_error_deg, switches, reversals, chatter.
+/// The outputs a simulation study may analyze, with their units in the name (the kGsaOutput
+/// metrics, studies/sweep/simulation_metrics.h): efficiency, IAE_rad_s, max_abs_error_deg,
+/// switches, reversals, chatter.
 const std::vector<std::string>& GsaSimulationOutputs();
 
 /// Reads, resolves and validates a study file; InputError names the file and field.

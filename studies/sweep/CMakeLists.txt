@@ -7,6 +7,7 @@ add_library(famvr_sweep
   sweep_partial.cpp
   sweep_driver.cpp
   point_evaluation.cpp
+  simulation_metrics.cpp
   simulation_sweep.cpp
 )
 target_link_libraries(famvr_sweep PUBLIC famvr_sampling famvr_io famvr_distributed famvr_common OpenMP::OpenMP_CXX)

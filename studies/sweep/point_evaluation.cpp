@@ -2,13 +2,13 @@
 
 #include <omp.h>
 
-#include <algorithm>
 #include <exception>
 #include <stdexcept>
 
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/input_error.h"
 #include "studies/io/json_path.h"
+#include "studies/sweep/simulation_metrics.h"
 #include "studies/sweep/sweep_driver.h"
 
 namespace famvr {
@@ -33,60 +33,6 @@ nlohmann::json StudyAtPoint(nlohmann::json study, const std::vector<std::string>
   for (size_t j = 0; j < fields.size() && j < values.size(); ++j) SetStudyField(study, fields[j], values[j]);
   return study;
 }
-
-namespace {
-
-// The scalar fields of a SimulationResult as doubles (exact: the integers are far below 2^53).
-constexpr size_t kPackedFields = 20;
-
-void Pack(const SimulationResult& r, double* out) {
-  const double values[kPackedFields] = {r.efficiency,
-                                        r.W_out_J,
-                                        r.E_in_J,
-                                        r.IAE_rad_s,
-                                        r.max_abs_error_deg,
-                                        static_cast<double>(r.switches_plus),
-                                        static_cast<double>(r.switches_minus),
-                                        static_cast<double>(r.reversals_plus),
-                                        static_cast<double>(r.reversals_minus),
-                                        static_cast<double>(r.max_units_plus),
-                                        r.chatter ? 1.0 : 0.0,
-                                        static_cast<double>(r.steps),
-                                        r.simulated_time_s,
-                                        r.initial_state.theta_rad,
-                                        r.initial_state.omega_rad_per_s,
-                                        r.final_state.theta_rad,
-                                        r.final_state.omega_rad_per_s,
-                                        r.mechanical_energy_change_J,
-                                        static_cast<double>(r.unreachable_samples),
-                                        static_cast<double>(r.pressure_solves)};
-  std::copy(values, values + kPackedFields, out);
-}
-
-void Unpack(const double* v, SimulationResult& r) {
-  r.efficiency = v[0];
-  r.W_out_J = v[1];
-  r.E_in_J = v[2];
-  r.IAE_rad_s = v[3];
-  r.max_abs_error_deg = v[4];
-  r.switches_plus = static_cast<int>(v[5]);
-  r.switches_minus = static_cast<int>(v[6]);
-  r.reversals_plus = static_cast<int>(v[7]);
-  r.reversals_minus = static_cast<int>(v[8]);
-  r.max_units_plus = static_cast<int>(v[9]);
-  r.chatter = v[10] != 0.0;
-  r.steps = static_cast<long>(v[11]);
-  r.simulated_time_s = v[12];
-  r.initial_state.theta_rad = v[13];
-  r.initial_state.omega_rad_per_s = v[14];
-  r.final_state.theta_rad = v[15];
-  r.final_state.omega_rad_per_s = v[16];
-  r.mechanical_energy_change_J = v[17];
-  r.unreachable_samples = static_cast<long>(v[18]);
-  r.pressure_solves = static_cast<long>(v[19]);
-}
-
-}  // namespace
 
 std::vector<SimulationResult> SimulateAll(const std::vector<SimulationConfig>& configs, int threads,
                                           bool across_ranks) {
@@ -118,18 +64,20 @@ std::vector<SimulationResult> SimulateAll(const std::vector<SimulationConfig>& c
       if (failure) std::rethrow_exception(failure);
       throw std::runtime_error("a simulation failed on another MPI rank");
     }
+    // Every scalar field of a result (studies/sweep/simulation_metrics.h: kPacked).
+    const size_t packed = PackedSimulationResultSize();
     std::vector<double> local;
     for (long i = rank; i < n; i += stride) {
-      local.resize(local.size() + kPackedFields);
-      Pack(results[i], local.data() + local.size() - kPackedFields);
+      local.resize(local.size() + packed);
+      PackSimulationResult(results[i], local.data() + local.size() - packed);
     }
     const std::vector<double> all = MpiSession::AllGather(local);
     // Rank r contributed runs r, r + stride, ... in that order.
     size_t offset = 0;
     for (long r = 0; r < stride; ++r) {
       for (long i = r; i < n; i += stride) {
-        if (r != rank) Unpack(all.data() + offset, results[i]);
-        offset += kPackedFields;
+        if (r != rank) UnpackSimulationResult(all.data() + offset, results[i]);
+        offset += packed;
       }
     }
     return results;

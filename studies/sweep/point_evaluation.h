@@ -28,8 +28,10 @@ nlohmann::json StudyAtPoint(nlohmann::json study, const std::vector<std::string>
 ///
 /// With `across_ranks` in an MPI run (studies/distributed/mpi_session.h) the call
 /// is collective: every rank passes the same configurations, simulates every
-/// size-th one from its rank on, and all ranks receive every result (the scalar
-/// fields; `transitions` only for the runs a rank simulated itself), bit for bit
+/// size-th one from its rank on, and all ranks receive every result (every scalar
+/// field, air and valve metrics included: PackSimulationResult of
+/// studies/sweep/simulation_metrics.h; `transitions` only for the runs a rank
+/// simulated itself), bit for bit
 /// what one process computes. The tuner uses this so that every rank follows
 /// the same optimizer path.
 std::vector<SimulationResult> SimulateAll(const std::vector<SimulationConfig>& configs, int threads = 0,

@@ -9,6 +9,7 @@
 #include "studies/io/json_fields.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/point_evaluation.h"
+#include "studies/sweep/simulation_metrics.h"
 
 namespace famvr {
 
@@ -105,38 +106,33 @@ SimulationSweepStudy LoadSimulationSweepStudy(const std::string& file) {
 }
 
 const std::vector<SweepMetric>& SimulationSweepMetrics(bool fluid_columns) {
-  static const std::vector<SweepMetric> metrics = {
-      {"efficiency", SweepMetricKind::kReal},       {"IAE_rad_s", SweepMetricKind::kReal},
-      {"W_out_J", SweepMetricKind::kReal},          {"E_in_J", SweepMetricKind::kReal},
-      {"switches_plus", SweepMetricKind::kInteger}, {"reversals_plus", SweepMetricKind::kInteger},
-      {"chatter", SweepMetricKind::kBoolean},       {"max_units_plus", SweepMetricKind::kInteger},
-      {"steps", SweepMetricKind::kInteger}};
+  static const std::vector<SweepMetric> metrics = SimulationSweepMetricsWith(kSweepColumn);
   static const std::vector<SweepMetric> with_fluid = [] {
     std::vector<SweepMetric> m = metrics;
-    for (const char* name : {"air_mass_drawn_kg", "air_mass_vented_kg", "peak_valve_flow_kg_per_s",
-                             "pressure_error_rms_kPa", "pressure_error_max_kPa"}) {
-      m.push_back({name, SweepMetricKind::kReal});
-    }
+    for (const SweepMetric& fluid : SimulationSweepMetricsWith(kSweepFluidColumn)) m.push_back(fluid);
     return m;
   }();
   return fluid_columns ? with_fluid : metrics;
 }
 
 std::vector<double> SimulationSweepMetricValues(const SimulationResult& r, bool fluid_columns) {
-  std::vector<double> v{r.efficiency,
-                        r.IAE_rad_s,
-                        r.W_out_J,
-                        r.E_in_J,
-                        static_cast<double>(r.switches_plus),
-                        static_cast<double>(r.reversals_plus),
-                        r.chatter ? 1.0 : 0.0,
-                        static_cast<double>(r.max_units_plus),
-                        static_cast<double>(r.steps)};
-  if (fluid_columns) {
-    v.insert(v.end(), {r.air_mass_drawn_kg, r.air_mass_vented_kg, r.peak_valve_flow_kg_per_s,
-                       r.pressure_error_rms_Pa / 1e3, r.pressure_error_max_Pa / 1e3});
+  std::vector<double> v;
+  v.reserve(SimulationSweepMetrics(fluid_columns).size());
+  for (const SimulationMetricUse use : {kSweepColumn, kSweepFluidColumn}) {
+    if (use == kSweepFluidColumn && !fluid_columns) break;
+    for (const SimulationMetric& m : SimulationMetrics()) {
+      if (m.Has(use)) v.push_back(m.value(r));
+    }
   }
   return v;
+}
+
+size_t SimulationSweepColumn(const std::string& name, bool fluid_columns) {
+  const std::vector<SweepMetric>& metrics = SimulationSweepMetrics(fluid_columns);
+  for (size_t i = 0; i < metrics.size(); ++i) {
+    if (metrics[i].name == name) return i;
+  }
+  throw std::logic_error("no sweep column " + name);
 }
 
 namespace {

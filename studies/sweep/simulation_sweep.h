@@ -65,15 +65,19 @@ std::vector<SweepStudyVariant> SweepStudyVariants(const nlohmann::json& study, c
 
 SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_study, const std::string& file);
 
-/// The result columns after the swept fields: efficiency, IAE_rad_s, W_out_J,
+/// The result columns after the swept fields, derived from SimulationMetrics()
+/// (studies/sweep/simulation_metrics.h: kSweepColumn): efficiency, IAE_rad_s, W_out_J,
 /// E_in_J, switches_plus, reversals_plus, chatter, max_units_plus, steps; with
-/// `fluid_columns` also air_mass_drawn_kg, air_mass_vented_kg, peak_valve_flow_kg_per_s
-/// (X5-X10; empty for an incompressible fluid), pressure_error_rms_kPa and
-/// pressure_error_max_kPa (commanded minus actual MU pressure; 0 for ideal valves).
+/// `fluid_columns` also (kSweepFluidColumn) air_mass_drawn_kg, air_mass_vented_kg,
+/// peak_valve_flow_kg_per_s (X5-X10; empty for an incompressible fluid), pressure_error_rms_kPa
+/// and pressure_error_max_kPa (commanded minus actual MU pressure; 0 for ideal valves).
 const std::vector<SweepMetric>& SimulationSweepMetrics(bool fluid_columns = false);
 /// A simulation's values of SimulationSweepMetrics(fluid_columns), in that order
 /// (efficiency E5 is NaN when E_in = 0).
 std::vector<double> SimulationSweepMetricValues(const SimulationResult& result, bool fluid_columns = false);
+/// The index of column `name` in SimulationSweepMetrics(fluid_columns); throws
+/// std::logic_error when there is no such column.
+size_t SimulationSweepColumn(const std::string& name, bool fluid_columns = false);
 
 /// The configuration of point `point` of the space. Throws InputError naming the
 /// file and the point ("fig11.json point 7 (trajectory.duration_s=0.1, ...)").

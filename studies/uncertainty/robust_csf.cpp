@@ -25,8 +25,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kCrossingGrid = 2001;
 
-// Columns of SimulationSweepMetrics().
-constexpr size_t kEfficiency = 0, kIae = 1, kEnergyIn = 3, kChatter = 6;
+// Columns of SimulationSweepMetrics() (studies/sweep/simulation_metrics.h).
+const size_t kEfficiency = SimulationSweepColumn("efficiency"), kIae = SimulationSweepColumn("IAE_rad_s"),
+             kEnergyIn = SimulationSweepColumn("E_in_J"), kChatter = SimulationSweepColumn("chatter");
 
 std::vector<double> ParseCsfGrid(const FieldReader& r) {
   if (!r.Has("c_SF"))
