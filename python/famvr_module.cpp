@@ -1,7 +1,7 @@
 // famvr._famvr: the pybind11 extension under the `famvr` Python package (issue 16).
 //
 // A thin layer: the actuator model of core/ evaluated over flat float64 arrays, and the
-// command run functions of the famvr program (studies/cli/command_runs.h, uncertainty_runs.h)
+// command run functions of the famvr program (studies/cli/command_runs.h, studies/cli/uncertainty_runs.h)
 // called with their options structs filled from a dict of keyword arguments (one OptionTable
 // per command: Python name -> struct member; the struct's defaults are the CLI's and are
 // exported as _famvr.defaults). One implementation, two front ends: the package

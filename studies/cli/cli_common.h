@@ -22,13 +22,13 @@ CLI::Validator Finite();
 CLI::Validator AtLeast(double lo);             ///< finite and >= lo
 CLI::Validator GreaterThan(double lo);         ///< finite and > lo
 CLI::Validator Between(double lo, double hi);  ///< finite, lo < x < hi
-/// Finite and inside a field's physical range (numeric_field.h, docs/input_ranges.md).
+/// Finite and inside a field's physical range (studies/io/numeric_field.h, docs/input_ranges.md).
 CLI::Validator InRange(const NumericRange& range);
 /// ranges::kPressurePa in kPa, for the *-kPa flags.
 inline constexpr NumericRange kPressureKPa{0.0, ranges::kPressurePa.hi / 1e3, true};
 
 /// Adds to every numeric option of `app` and its subcommands the plain-decimal check of
-/// numeric_field.h: "0x10", "010", "1e3" for an integer, " 5" are refused, 1e-320 accepted
+/// studies/io/numeric_field.h: "0x10", "010", "1e3" for an integer, " 5" are refused, 1e-320 accepted
 /// (CLI11 alone reads 0x10 as 16 and 010 as 8). Called once by main after registering.
 void ApplyPlainNumberChecks(CLI::App& app);
 

@@ -1,6 +1,6 @@
 // famvr tune: PID gains and c_SF minimizing the weighted, start-normalized sum
 // of IAE and fluid energy (E6) over a training set, with a chatter penalty
-// (studies/tuning.h); DIR/tune.json and DIR/history.csv.
+// (studies/tuning/tuning.h); DIR/tune.json and DIR/history.csv.
 
 #include <cmath>
 #include <iostream>

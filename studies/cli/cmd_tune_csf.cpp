@@ -1,5 +1,5 @@
 // famvr tune-csf: the smallest chatter-free c_SF for each controller
-// free-strain error s_eps (studies/csf_curve.h); DIR/csf_curve.csv and .json.
+// free-strain error s_eps (studies/tuning/csf_curve.h); DIR/csf_curve.csv and .json.
 
 #include <cmath>
 #include <iostream>

@@ -1,6 +1,6 @@
 #pragma once
 // A global sensitivity study (issue 14; docs/model.md sections 14, 15): a
-// simulation study (study_file.h, optionally with "runs", e.g. batch and orderly)
+// simulation study (studies/io/study_file.h, optionally with "runs", e.g. batch and orderly)
 // plus a "gsa" object,
 //
 //   "gsa": {"method": "sobol", "N": 1024, "seed": 1, "design": "sobol", "bootstrap": 1000,

@@ -5,7 +5,7 @@
 //
 // Data flow: ReadJsonFile -> ResolveStudyReferences (the only file I/O) ->
 // ExpandRuns -> (a sweep may set fields by dotted path: SetJsonPath in json_path.h,
-// SetStudyField in point_evaluation.h) -> ParseSimulationConfig.
+// SetStudyField in studies/sweep/point_evaluation.h) -> ParseSimulationConfig.
 
 #include <initializer_list>
 #include <nlohmann/json.hpp>

@@ -12,7 +12,7 @@
 
 namespace famvr {
 
-/// Sets a field of a resolved study by dotted path (studies/json_path.h). The
+/// Sets a field of a resolved study by dotted path (studies/io/json_path.h). The
 /// two trajectory forms exclude each other, so setting trajectory.range_deg or
 /// trajectory.center_deg removes theta_start_deg / theta_end_deg, and setting
 /// either of those removes range_deg / center_deg.

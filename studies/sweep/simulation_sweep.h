@@ -1,6 +1,6 @@
 #pragma once
 // Sweeps of the closed-loop simulator (issue 6, `famvr sweep`): a simulation
-// study (study_file.h, docs/model.md sections 5-7, 10) plus a "space"
+// study (studies/io/study_file.h, docs/model.md sections 5-7, 10) plus a "space"
 // (sweep_space.h), evaluated by the sweep driver (sweep_driver.h).
 //
 //   const SimulationSweepStudy study = LoadSimulationSweepStudy("studies/fig11.json");

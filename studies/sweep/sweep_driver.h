@@ -53,7 +53,7 @@ struct SweepOptions {
   SweepShard shard;           ///< {0, 1}: every point
 
   std::string progress_label = "sweep";
-  bool progress = true;                  ///< progress lines (see progress.h)
+  bool progress = true;                  ///< progress lines (see studies/common/progress.h)
   bool progress_terminal = false;        ///< redraw in place (stderr is a terminal)
   std::ostream* progress_out = nullptr;  ///< nullptr: std::cerr
 };
@@ -75,7 +75,7 @@ struct SweepResult {
 };
 
 /// Runs the sweep; under MPI (studies/distributed) every rank calls it, rank 0
-/// serves the points as a dynamic queue (work_queue.h) and alone reads and
+/// serves the points as a dynamic queue (studies/distributed/work_queue.h) and alone reads and
 /// writes the files, and every rank evaluates points with its threads. Throws InputError for bad options (no out_dir, a
 /// partial file of another run, a partial file without --resume, an evaluator's InputError).
 SweepResult RunSweep(const SweepOptions& options);

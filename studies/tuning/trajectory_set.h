@@ -1,6 +1,6 @@
 #pragma once
 // A set of trajectories for tuning (issue 7): a simulation study and a space
-// (studies/sweep_space.h: grid, lhs or points) whose points are the members of
+// (studies/sweep/sweep_space.h: grid, lhs or points) whose points are the members of
 // the set, evaluated together at one setting of the tuned fields (PID gains,
 // c_SF, s_eps) in parallel by SimulateAll, and summarized by set means.
 

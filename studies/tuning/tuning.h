@@ -2,7 +2,7 @@
 // Tuning of the PID gains and the chatter safety factor (issue 7, docs/model.md
 // section 11 use 3): minimize a weighted sum of tracking error (IAE) and fluid
 // energy (E6) over a training set of trajectories, with a chatter penalty,
-// through MinimizeBounded (studies/nlopt_minimizer.h); then validate the start
+// through MinimizeBounded (studies/tuning/nlopt_minimizer.h); then validate the start
 // and the best point on a separate test set.
 //
 // Options -> Summary, Ceres style:

@@ -1,6 +1,6 @@
 // The anti-chatter switching rules through the famvr program (issue 18; docs/model.md
 // section 12): defaults bit-identical to the previous build's Figure 10 and Figure 11
-// outputs (reference data with its origin in data/prev_build_reference/README.md),
+// outputs (reference data with its origin in tests/studies/cli/data/prev_build_reference/README.md),
 // absent vs explicitly zero fields, bad input (exit 2 naming the field), both branches
 // of the static map, the hysteresis design curve of tune-csf checked by simulation,
 // and the anti-chatter comparison.
