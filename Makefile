@@ -99,8 +99,8 @@ bench: build
 reproduce: deps $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target famvr
 	$(BUILD_DIR)/famvr reproduce --out $(OUT) >/dev/null
-	$(BUILD_DIR)/famvr anti-chatter --study studies/anti_chatter.json --out $(OUT)/anti_chatter >/dev/null
-	$(BUILD_DIR)/famvr sweep --study studies/fig11_air.json --out $(OUT)/fig11_air --resume >/dev/null
+	$(BUILD_DIR)/famvr anti-chatter --study studies-data/anti_chatter.json --out $(OUT)/anti_chatter >/dev/null
+	$(BUILD_DIR)/famvr sweep --study studies-data/fig11_air.json --out $(OUT)/fig11_air --resume >/dev/null
 	@$(MAKE) --no-print-directory plots OUT=$(OUT)
 
 # PNGs (if matplotlib is there) and REPORT.md from the files in $(OUT).

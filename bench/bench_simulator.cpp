@@ -47,7 +47,7 @@ BENCHMARK_CAPTURE(BM_Simulate, orderly_40deg_0 .1s, famvr::RecruitmentScheme::kO
     ->Unit(benchmark::kMillisecond);
 
 /// The same 30 deg, 1 s lift with the fluid and valve models of docs/model.md section 13 (X5-X10),
-/// the parameters of studies/fig11_air.json (tau_v 5 ms; C = 4e-9 m^3/(s Pa), b_c = 0.3).
+/// the parameters of studies-data/fig11_air.json (tau_v 5 ms; C = 4e-9 m^3/(s Pa), b_c = 0.3).
 void BM_SimulateFluid(benchmark::State& state, famvr::RecruitmentScheme scheme, famvr::FluidModel fluid,
                       famvr::ValveModel valve) {
   famvr::SimulationConfig config = Fig11Lift(scheme, 30.0, 1.0);

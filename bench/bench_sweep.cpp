@@ -1,5 +1,5 @@
 // Sweep throughput (issue 6): control steps/s of `famvr sweep` on a subset of
-// Figure 11 (studies/fig11.json: every 4th duration 0.1 ... 10 s, ranges 10,
+// Figure 11 (studies-data/fig11.json: every 4th duration 0.1 ... 10 s, ranges 10,
 // 20, 30, 40 deg, batch / orderly / SEMU: 84 lifts) through the real sweep
 // driver (OpenMP, partial file, result tables), on 1 thread and on all
 // threads; prints the speed-up and the parallel efficiency at the end.
@@ -23,7 +23,7 @@ namespace {
 
 famvr::SimulationSweepStudy Fig11Subset() {
   famvr::SimulationSweepStudy study =
-      famvr::LoadSimulationSweepStudy(std::string(FAMVR_SOURCE_DIR) + "/studies/fig11.json");
+      famvr::LoadSimulationSweepStudy(std::string(FAMVR_SOURCE_DIR) + "/studies-data/fig11.json");
   famvr::SweepSpace subset;
   subset.kind = famvr::SweepSpaceKind::kPoints;
   subset.fields = study.space.fields;

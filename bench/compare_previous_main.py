@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Issue 12: Figure 11 (studies/fig11.json, 1200 lifts) on 1 thread with this build's famvr and
+"""Issue 12: Figure 11 (studies-data/fig11.json, 1200 lifts) on 1 thread with this build's famvr and
 the previous main's, side by side in one run, as control steps per CPU second of each process
 (user + system time: on a machine shared with other work only CPU time reflects per-core speed),
 and their ratio; then this build's speed-up from 1 to 2 threads (wall time: meaningful only on an
@@ -9,9 +9,10 @@ otherwise idle machine). Each binary runs --rounds times, alternating; the best 
 
 Without --previous, the previous main is built once from --commit in a temporary git worktree
 (its build is kept in BUILD_DIR/previous_main_<commit>/ for the next run, with a copy of that
-commit's studies/ and data/). The previous main runs its own Figure 11 study (--previous-study;
-default that copy, or the source tree above a --previous binary's build folder): it rejects today's
-data files, which gained fields ("description") since.
+commit's study files (studies-data/, or studies/ before they moved there) and data/). The previous
+main runs its own Figure 11 study (--previous-study; default that copy, or the source tree above a
+--previous binary's build folder): it rejects today's data files, which gained fields ("description")
+since.
 Standard library only.
 """
 import argparse
@@ -41,8 +42,9 @@ def build_previous(commit, build_root):
         subprocess.run(["cmake", "-S", tree, "-B", build, "-DCMAKE_BUILD_TYPE=Release"], check=True,
                        stdout=subprocess.DEVNULL)
         subprocess.run(["cmake", "--build", build, "-j", str(os.cpu_count() or 2), "--target", "famvr"], check=True)
-        for folder in ("studies", "data"):  # its own study and data files, for --previous-study
-            shutil.copytree(os.path.join(tree, folder), os.path.join(build, "source", folder), dirs_exist_ok=True)
+        for folder in ("studies-data", "studies", "data"):  # its own study and data files, for --previous-study
+            if os.path.isdir(os.path.join(tree, folder)):
+                shutil.copytree(os.path.join(tree, folder), os.path.join(build, "source", folder), dirs_exist_ok=True)
     finally:
         subprocess.run(["git", "-C", SOURCE, "worktree", "remove", "--force", tree], check=False)
     return binary
@@ -72,10 +74,11 @@ def main():
     parser.add_argument("--previous", help="the previous main's famvr (default: build it from --commit)")
     parser.add_argument("--commit", default="4a1833d", help="the previous main's commit (default 4a1833d)")
     parser.add_argument("--build-dir", default=os.path.join(SOURCE, "build"), help="where to keep its build")
-    parser.add_argument("--study", default=os.path.join(SOURCE, "studies", "fig11.json"))
+    parser.add_argument("--study", default=os.path.join(SOURCE, "studies-data", "fig11.json"))
     parser.add_argument("--previous-study",
                         help="the previous main's own copy of the study (default: the copy kept with its build, "
-                             "else ../studies/ next to the previous famvr's folder, else --study)")
+                             "else ../studies-data/ or ../studies/ next to the previous famvr's folder, "
+                             "else --study)")
     parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args()
     if args.rounds < 1:
@@ -85,7 +88,8 @@ def main():
     if previous_study is None:  # the copy kept with its build, or the source tree above an in-tree build folder
         name = os.path.basename(args.study)
         here = os.path.dirname(os.path.abspath(previous))
-        candidates = [os.path.join(here, "source", "studies", name), os.path.join(here, "..", "studies", name)]
+        bases = (os.path.join(here, "source"), os.path.join(here, ".."))
+        candidates = [os.path.join(base, folder, name) for base in bases for folder in ("studies-data", "studies")]
         previous_study = next((c for c in candidates if os.path.exists(c)), args.study)
     print(f"bench: the previous build runs {previous_study}", file=sys.stderr)
     for path in (args.famvr, previous):

@@ -3,7 +3,7 @@
     PYTHONPATH=build/python /usr/bin/python3 bench/python_module_bench.py [build/famvr]
 
 Checks that the numbers agree bit for bit and prints the times as JSON: a 10^6-point force
-array; famvr.simulate("studies/fig10.json") against `famvr simulate` (whole commands); the
+array; famvr.simulate("studies-data/fig10.json") against `famvr simulate` (whole commands); the
 Figure 11 sweep through famvr.sweep against `famvr sweep` (Python overhead per point).
 Timings are best of 3; on a shared machine they vary.
 """
@@ -52,7 +52,7 @@ try:
     t, _ = best(lambda: fam.force(P, eps), 5)
     out["force_1e6_points_ms"] = t * 1e3
 
-    fig10 = os.path.join(ROOT, "studies", "fig10.json")
+    fig10 = os.path.join(ROOT, "studies-data", "fig10.json")
     t_cli, _ = best(lambda: cli("simulate", "--study", fig10, "--out", os.path.join(tmp, "fig10")))
     t_py, runs = best(lambda: famvr.simulate(fig10))
     with open(os.path.join(tmp, "fig10", "summary.json")) as f:
@@ -61,7 +61,7 @@ try:
                for k in ("efficiency", "IAE_rad_s", "transitions", "switches", "chatter"))
     out["simulate_fig10"] = {"cli_s": t_cli, "python_s": t_py, "ratio": t_py / t_cli, "bit_identical": same}
 
-    fig11 = os.path.join(ROOT, "studies", "fig11.json")
+    fig11 = os.path.join(ROOT, "studies-data", "fig11.json")
     threads = os.cpu_count()
 
     def cli_sweep():

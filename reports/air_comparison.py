@@ -131,7 +131,7 @@ def section(out_dir, figures):
         "the same. famvr adds those models (docs/model.md section 13): air as an ideal gas at the ambient "
         "temperature, fluid energy as the exergy of the supply air drawn (X5-X7), and an ISO 6358 valve on each "
         "MU (X9, X10) whose pressure becomes a state integrated together with the arm. "
-        "`studies/fig11_air.json` is Figure 11's grid with air and a valve of C = 4e-9 m^3/(s Pa), b_c = 0.3, "
+        "`studies-data/fig11_air.json` is Figure 11's grid with air and a valve of C = 4e-9 m^3/(s Pa), b_c = 0.3, "
         "roughly a small fast-switching solenoid valve (see the study's description for the source).")
     lines.append("")
     lines.append("| fluid | scheme | mean efficiency | mean IAE [rad s] | mean E_in [J] | mean air drawn [g] |")

@@ -452,7 +452,7 @@ def simulate_runs(F, d):
     runs = summary["runs"]
     names = {r["name"] for r in runs}
     if any(n.endswith(("_csf", "_under_eps", "_corrected")) for n in names):
-        fig10(F, d)  # the Figure 10 layout (studies/fig10.json)
+        fig10(F, d)  # the Figure 10 layout (studies-data/fig10.json)
         return
     for first in range(0, len(runs), 4):
         group = runs[first:first + 4]

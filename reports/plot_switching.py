@@ -70,7 +70,7 @@ def plot(out_dir, fig_dir):
         if variable == "c_SF" and os.path.exists(csf_design):
             ref = [r for r in _read_csv(csf_design) if r.get("chatter_free_in_range") == "1"]
             ax.plot([_num(r["s_eps"]) for r in ref], [_num(r["required_c_SF"]) for r in ref], ":", color="0.3",
-                    label="tune-csf (studies/tune_csf.json)")
+                    label="tune-csf (studies-data/tune_csf.json)")
         ax.set_xlabel("controller free-strain scale s_eps [-]")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)

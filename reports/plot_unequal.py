@@ -1,6 +1,6 @@
 """Figures of the bundles of unequal motor units (issue 20; docs/model.md section 16), from the
 folders `famvr reproduce` writes in OUT/unequal_units/NAME/ (one per variant of
-studies/unequal_units.json). Called by plot.py:
+studies-data/unequal_units.json). Called by plot.py:
 
     plot_unequal.plot(folder, fig_dir) -> {png name: caption}
 

@@ -107,7 +107,7 @@ def section(out_dir, figures):
         "docs/model.md section 12 adds two switching rules: a hysteresis band h on de-recruitment (a bundle in "
         "state n drops only when F_des < (n-1)(1-h) F_max, X1-X3) and a minimum dwell t_d (a down-switch waits "
         "t_d after the last state change, X4); up-switches and venting are never delayed, and with h = t_d = 0 "
-        "the controller is E23 bit for bit. `famvr anti-chatter --study studies/anti_chatter.json` finds, for "
+        "the controller is E23 bit for bit. `famvr anti-chatter --study studies-data/anti_chatter.json` finds, for "
         "each s_eps and scheme, the smallest value of each rule for which no lift of the design set chatters "
         "(tune-csf's bisection), then simulates the evaluation set there "
         f"({meta['simulations']} simulations, {_fmt(meta['wall_s'], 3)} s).")

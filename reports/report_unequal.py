@@ -1,6 +1,6 @@
 """REPORT.md section of the bundles of unequal motor units (issue 20; docs/model.md section 16),
 from the files of `famvr reproduce` in OUT/unequal_units/NAME/ (one folder per variant of
-studies/unequal_units.json: results.csv of the Figure 11 grid, bundle.json, transition_map/).
+studies-data/unequal_units.json: results.csv of the Figure 11 grid, bundle.json, transition_map/).
 Called by report.py and plot_unequal.py:
 
     report_unequal.section(out_dir, figures) -> list of markdown lines
@@ -106,7 +106,7 @@ def section(out_dir, figures):
              "r0 = 4.5 mm, its blocked-force fit scaled by the area) and two large ones (the Latex FAM), recruited "
              "smallest first (order `size`, Henneman's size principle) or largest first (order `listed`), against "
              "three equal MUs of the same total blocked force and volume (docs/model.md section 16, X20-X23; "
-             "`studies/unequal_units.json`). Figure 11 grid: lifts from -dtheta/2 to +dtheta/2, c_SF = 1.1, the "
+             "`studies-data/unequal_units.json`). Figure 11 grid: lifts from -dtheta/2 to +dtheta/2, c_SF = 1.1, the "
              "corrected controller otherwise.")
     L.append("")
     L.append("| variant | MUs | scheme | points | mean efficiency | median efficiency | mean IAE [rad s] | "

@@ -2,7 +2,7 @@
 # shared helpers in support/. Every test gets a ctest TIMEOUT.
 include(GoogleTest)
 
-# Where the tests read the project's data files (data/, studies/, tests/data/). The
+# Where the tests read the project's data files (data/, studies-data/, tests/data/). The
 # mutation tool (tools/mutate.py) builds a mutated copy with this set to the
 # unmodified repository, so the tests' compile commands, and ccache, are unchanged.
 set(FAMVR_TEST_SOURCE_DIR "${PROJECT_SOURCE_DIR}" CACHE PATH "Source folder the tests read data files from")

@@ -15,7 +15,7 @@ score. A developer tool, not part of `make test`.
 The scratch folder (default build-mutate/ in the repository, ignored by git)
 holds a copy of the tracked files (refreshed on every run) and its own build/
 folder; the repository itself is never modified. The tests read their data
-files (data/, studies/, tests/data/) from the repository (FAMVR_TEST_SOURCE_DIR),
+files (data/, studies-data/, tests/data/) from the repository (FAMVR_TEST_SOURCE_DIR),
 so their compile commands equal the repository build's and ccache serves them. A mutation whose text is not
 found exactly once is an error of this list (the code moved: update it). A
 mutation that does not compile counts as neither killed nor survived.

@@ -28,13 +28,13 @@ F = fam.force(P[:, None], eps[None, :])  # N, shape (5, 301): broadcasting
 print(f"blocked force at 600 kPa: {fam.force(600e3, 0.0):.1f} N, free strain {fam.free_strain(600e3):.4f}")
 
 # 2. Figure 10's slow lift with the under_eps controller (chatter at the transitions).
-run = famvr.simulate(os.path.join(ROOT, "studies", "fig10.json"), run="batch_under_eps")["batch_under_eps"]
+run = famvr.simulate(os.path.join(ROOT, "studies-data", "fig10.json"), run="batch_under_eps")["batch_under_eps"]
 s, trace = run["summary"], run["trace"]
 print(f"batch_under_eps: efficiency {s['efficiency']:.4f}, IAE {s['IAE_rad_s']:.4f} rad s, "
       f"{len(s['transitions'])} transitions, chatter {s['chatter']}")
 
 # 3. A small sweep (Figure 11's study on a 6 x 2 x 3 grid): efficiency over lift duration.
-with open(os.path.join(ROOT, "studies", "fig11.json")) as f:
+with open(os.path.join(ROOT, "studies-data", "fig11.json")) as f:
     study = json.loads("".join(line for line in f if not line.lstrip().startswith("//")))
 study["actuator"] = os.path.join(ROOT, "data", "latex_fam.json")
 study["arm"] = os.path.join(ROOT, "data", "arm.json")

@@ -7,9 +7,9 @@ study files, the same validation and messages, the same numbers bit for bit.
     import famvr
     fam = famvr.Actuator.load("data/latex_fam.json")
     fam.force(600e3, 0.15)                              # N, at P = 600 kPa, eps = 0.15
-    runs = famvr.simulate("studies/fig10.json", run="batch_csf")
+    runs = famvr.simulate("studies-data/fig10.json", run="batch_csf")
     runs["batch_csf"]["summary"]["efficiency"], runs["batch_csf"]["trace"]["theta_deg"]
-    table = famvr.sweep("studies/fig11.json", threads=2)   # columns (DataFrame with pandas)
+    table = famvr.sweep("studies-data/fig11.json", threads=2)   # columns (DataFrame with pandas)
 
 A Python call for every command of the CLI, keyword arguments named as its flags in snake_case
 (``psys_kPa`` for ``--psys-kPa``, ``c_SF`` for ``--c-sf``, ``out`` for ``--out``) with the CLI's
@@ -555,7 +555,7 @@ def anti_chatter(study, threads=None, *, out=None, frame=None):
     s_eps and scheme the smallest chatter-free value of each rule (c_SF, hysteresis h, minimum
     dwell t_d, combinations) on the design set, and the evaluation set's metrics there.
 
-    study: a file with an "anti_chatter" object (e.g. studies/anti_chatter.json) or a dict.
+    study: a file with an "anti_chatter" object (e.g. studies-data/anti_chatter.json) or a dict.
     Returns {"design_curves.csv", "anti_chatter.csv", "anti_chatter.json"} (see read).
     """
     return _study_command("anti_chatter", study, threads, out, frame)
@@ -565,7 +565,7 @@ def robust_csf(study, threads=None, *, fit=None, out=None, draws=None, alpha=Non
     """The chatter probability versus c_SF over plants drawn from a fit's uncertainty, the robust
     c_SF (X18) and its cost in IAE and efficiency (famvr robust-csf; docs/model.md X11, X17, X18).
 
-    study: a file with a "robust_csf" object (e.g. studies/robust_csf.json) or a dict. fit: the fit
+    study: a file with a "robust_csf" object (e.g. studies-data/robust_csf.json) or a dict. fit: the fit
     file with covariance (famvr fit's output; overrides robust_csf.fit). draws, alpha: override the
     study's. resume: continue an interrupted run in out. Returns {"robust_csf.json",
     "chatter_vs_csf.csv", "chatter_by_trajectory.csv", "runs/results.csv", "runs/results.json"}.

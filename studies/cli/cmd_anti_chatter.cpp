@@ -116,7 +116,7 @@ void RegisterAntiChatterCommand(CLI::App& app) {
       "(tune-csf's bisection), then the evaluation set's chatter, reversals, IAE, efficiency and max error there.\n"
       "Writes DIR/design_curves.csv, DIR/anti_chatter.csv and DIR/anti_chatter.json.");
   cmd->add_option("--study", o->study_file,
-                  "study file (JSON with an \"anti_chatter\" object, e.g. studies/anti_chatter.json)")
+                  "study file (JSON with an \"anti_chatter\" object, e.g. studies-data/anti_chatter.json)")
       ->required();
   cmd->add_option("--out", o->out_dir, "output folder (created)")->required();
   cmd->add_option("--threads", o->threads, "simulation threads (0: OMP_NUM_THREADS or all cores)")

@@ -177,7 +177,7 @@ PartOutput RunSensitivityPart(const ReproduceOptions& o, const std::string& dir)
   return out;
 }
 
-/// Figure 11 (section 10): studies/fig11.json through the sweep engine (RunSimulationSweep, as
+/// Figure 11 (section 10): studies-data/fig11.json through the sweep engine (RunSimulationSweep, as
 /// famvr sweep). --quick keeps the study and coarsens its grid to 4 durations x 3 ranges.
 /// Resumes an interrupted run of the same study in DIR (results.partial.csv).
 PartOutput RunFig11Part(const ReproduceOptions& o, const std::string& dir) {
@@ -209,7 +209,7 @@ PartOutput RunFig11Part(const ReproduceOptions& o, const std::string& dir) {
 }
 
 /// Bundles of unequal MUs (docs/model.md section 16): every variant of
-/// studies/unequal_units.json (small first, large first, equal MUs) through the sweep engine
+/// studies-data/unequal_units.json (small first, large first, equal MUs) through the sweep engine
 /// into DIR/NAME/ (results.csv, results.json), coarsened by --quick as Figure 11 is, and each
 /// variant's transition map (DIR/NAME/transition_map/, its bundle in DIR/NAME/bundle.json).
 /// Resumes like the fig11 part.
@@ -255,7 +255,7 @@ PartOutput RunUnequalPart(const ReproduceOptions& o, const std::string& dir) {
   return out;
 }
 
-/// The c_SF design curve (section 7): studies/tune_csf.json through famvr tune-csf's run function.
+/// The c_SF design curve (section 7): studies-data/tune_csf.json through famvr tune-csf's run function.
 /// --quick: s_eps 0.8, 0.9, 1.0, tolerance 0.01, lifts of 2 s only.
 PartOutput RunCsfPart(const ReproduceOptions& o, const std::string& dir) {
   TuneCsfCommandOptions c;
@@ -287,7 +287,7 @@ void AddUncertaintyParts(std::vector<Part>& parts, const std::string& fit_file, 
   }
 }
 
-/// Global sensitivity of a lift (issue 14): studies/gsa_lift.json through famvr gsa's run
+/// Global sensitivity of a lift (issue 14): studies-data/gsa_lift.json through famvr gsa's run
 /// function. --quick: N = 8, 200 bootstrap resamples, a 1 s lift.
 PartOutput RunGsaPart(const ReproduceOptions& o, const std::string& dir) {
   nlohmann::json resolved = ResolveStudyReferences(ReadJsonFile(o.gsa_study), o.gsa_study);

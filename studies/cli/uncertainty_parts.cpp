@@ -1,5 +1,5 @@
 // famvr reproduce's parts for issue 15: the robust c_SF of the fit of
-// data/latex_characterization.csv (studies/robust_csf.json), its static transition risk,
+// data/latex_characterization.csv (studies-data/robust_csf.json), its static transition risk,
 // and the plan "safe c_SF vs the number of lab points".
 
 #include "studies/cli/uncertainty_runs.h"

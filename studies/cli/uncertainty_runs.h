@@ -87,7 +87,7 @@ struct UncertaintyPart {
   nlohmann::json settings;
   std::function<UncertaintyPartOutput(const std::string& dir)> run;
 };
-/// `fit_file` is the fit part's fit.json, `study` studies/robust_csf.json; --quick coarsens them.
+/// `fit_file` is the fit part's fit.json, `study` studies-data/robust_csf.json; --quick coarsens them.
 std::vector<UncertaintyPart> MakeUncertaintyParts(const std::string& fit_file, const std::string& study, bool quick,
                                                   int threads);
 

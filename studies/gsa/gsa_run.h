@@ -2,7 +2,7 @@
 // `famvr gsa` (issue 14): a gsa study (gsa_study.h) run on the sweep engine
 // (studies/sweep: OpenMP, resumable partial results, shards, MPI) and analyzed.
 //
-//   const GsaStudy study = LoadGsaStudy("studies/gsa_lift.json");
+//   const GsaStudy study = LoadGsaStudy("studies-data/gsa_lift.json");
 //   GsaRunOptions options;  options.out_dir = "out";  options.threads = 2;
 //   const GsaRunSummary summary = RunGsa(study, options);
 //

@@ -5,7 +5,8 @@
 //   2. share/famvr/<what> beside the running executable's folder or one of its parents
 //      (at most 4 levels up, from /proc/self/exe): an install has PREFIX/bin/famvr and
 //      PREFIX/share/famvr/data; the build tree has the same layout (CMake links
-//      BUILD/share/famvr/data to the source's data/), so a build works without installing.
+//      BUILD/share/famvr/data to the source's data/ and BUILD/share/famvr/studies to the
+//      source's studies-data/, cmake/FamvrInstall.cmake), so a build works without installing.
 //
 //   const std::string arm = DataDirectory() + "/arm.json";
 

@@ -52,7 +52,7 @@ std::vector<StudyRun> ExpandRuns(const nlohmann::json& resolved_study, const std
 /// "bundle_minus", docs/model.md section 16): every MU shares the study actuator's l0, and a
 /// listed bundle's MU count is N for both bundles (arm.units_per_bundle is replaced).
 /// Validates a resolved run and builds its configuration; every message names
-/// `where` (e.g. "studies/fig10.json run batch_csf") and the dotted field.
+/// `where` (e.g. "studies-data/fig10.json run batch_csf") and the dotted field.
 /// Unknown keys are errors, except `extra_top_level_keys` (a sweep's "space").
 /// No file I/O, so a sweep can call it per grid point. Checks P_sys against
 /// the actuator's fit range (ValidateSupplyPressure).

@@ -3,7 +3,7 @@
 // study (studies/io/study_file.h, docs/model.md sections 5-7, 10) plus a "space"
 // (sweep_space.h), evaluated by the sweep driver (sweep_driver.h).
 //
-//   const SimulationSweepStudy study = LoadSimulationSweepStudy("studies/fig11.json");
+//   const SimulationSweepStudy study = LoadSimulationSweepStudy("studies-data/fig11.json");
 //   SweepOptions options;  options.out_dir = "out";  options.threads = 2;
 //   const SweepResult result = RunSimulationSweep(study, options);
 //

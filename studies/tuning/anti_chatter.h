@@ -7,7 +7,7 @@
 // evaluation set's chatter, reversals, IAE, efficiency and max error at that value,
 // beside the baseline without any rule (c_SF = 1, h = 0, t_d = 0).
 //
-//   const AntiChatterOptions options = ParseAntiChatterStudy(resolved, "studies/anti_chatter.json");
+//   const AntiChatterOptions options = ParseAntiChatterStudy(resolved, "studies-data/anti_chatter.json");
 //   const AntiChatterSummary summary = RunAntiChatter(options);
 
 #include <nlohmann/json.hpp>

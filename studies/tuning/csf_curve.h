@@ -13,7 +13,7 @@
 // values are bisected in lockstep: each round simulates every (s_eps, member)
 // pair in one parallel SimulateAll.
 //
-//   CsfCurveOptions options = ParseCsfStudy(resolved_study, "studies/tune_csf.json");
+//   CsfCurveOptions options = ParseCsfStudy(resolved_study, "studies-data/tune_csf.json");
 //   const CsfCurveSummary curve = ComputeCsfCurve(options);
 //   std::cerr << curve.BriefReport() << "\n";
 

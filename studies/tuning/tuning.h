@@ -6,7 +6,7 @@
 // and the best point on a separate test set.
 //
 // Options -> Summary, Ceres style:
-//   const TuneOptions options = ParseTuneStudy(resolved_study, "studies/tune_gains.json");
+//   const TuneOptions options = ParseTuneStudy(resolved_study, "studies-data/tune_gains.json");
 //   const TuneSummary summary = Tune(options);
 //   std::cerr << summary.BriefReport() << "\n";
 //

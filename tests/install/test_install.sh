@@ -19,6 +19,10 @@ for f in bin/famvr share/famvr/data/latex_fam.json share/famvr/data/arm.json sha
          share/famvr/docs/schema/study.schema.json include/famvr/core/actuator.h lib/cmake/famvr/famvrConfig.cmake; do
   [ -e "$tmp/prefix/$f" ] || fail "not installed: $f"
 done
+# Every shipped study file (the source's studies-data/) in share/famvr/studies.
+for f in "$source"/studies-data/*.json; do
+  [ -e "$tmp/prefix/share/famvr/studies/$(basename "$f")" ] || fail "not installed: share/famvr/studies/$(basename "$f")"
+done
 # No compiled-in path of the build machine.
 if grep -q -F "$source" "$famvr"; then fail "the installed famvr contains the source path $source"; fi
 if grep -q -F "$(cd "$build" && pwd)" "$famvr"; then fail "the installed famvr contains the build path"; fi
@@ -38,6 +42,11 @@ grep -q "FAMVR_DATA_DIR" err.txt || { cat err.txt; fail "no hint at FAMVR_DATA_D
 FAMVR_DATA_DIR="$tmp/prefix/share/famvr/data.hidden" "$famvr" simulate --study study.json --out run3 >/dev/null 2>err.txt ||
   { cat err.txt; fail "FAMVR_DATA_DIR was not used"; }
 mv "$tmp/prefix/share/famvr/data.hidden" "$tmp/prefix/share/famvr/data"
+# An installed study file reads the installed data through its own "../data/..." references.
+"$famvr" simulate --study "$tmp/prefix/share/famvr/studies/fig10.json" --run batch_csf --duration-s 0.3 --out run4 \
+  >/dev/null 2>err.txt || { cat err.txt; fail "famvr simulate of the installed fig10.json"; }
+grep -q "\"file\": \"$tmp/prefix/share/famvr/data/latex_fam.json\"" run4/summary.json ||
+  fail "the installed fig10.json did not read the installed data"
 echo "installed famvr: ok"
 
 if [ "${3:-}" = "consumer" ]; then

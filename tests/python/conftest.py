@@ -54,7 +54,7 @@ def write_json(path, obj):
 
 
 def small_sweep_study():
-    """A 2 x 2 x 2 subset of studies/fig11.json (short lifts), as a dict."""
+    """A 2 x 2 x 2 subset of studies-data/fig11.json (short lifts), as a dict."""
     return {
         "name": "small_sweep",
         "actuator": source("data", "latex_fam.json"),

@@ -97,7 +97,7 @@ def test_tuning_equals_cli(workdir, kind):
 
 def test_read_any_output_folder(workdir):
     out = os.path.join(workdir, "sim")
-    run_cli("simulate", "--study", source("studies", "fig10.json"), "--run", "batch_csf", "--out", out,
+    run_cli("simulate", "--study", source("studies-data", "fig10.json"), "--run", "batch_csf", "--out", out,
             "--duration-s", 0.5, "--hold-before-s", 0.1, "--hold-after-s", 0.1, "--every", 5)
     r = famvr.read(out, frame=False)
     assert sorted(r) == ["batch_csf.csv", "summary.json"]

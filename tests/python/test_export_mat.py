@@ -51,7 +51,7 @@ def exported():
     root = tempfile.mkdtemp(prefix=f"famvr_py_{os.getpid()}_mat_")
     try:
         folder = os.path.join(root, "out")
-        run_cli("simulate", "--study", source("studies", "fig10.json"), "--run", "orderly_csf", "--out",
+        run_cli("simulate", "--study", source("studies-data", "fig10.json"), "--run", "orderly_csf", "--out",
                 os.path.join(folder, "fig10"), "--duration-s", 0.5, "--hold-before-s", 0.1, "--hold-after-s", 0.1,
                 "--every", 7)
         study = write_json(os.path.join(root, "small.json"), small_sweep_study())

@@ -141,17 +141,17 @@ def test_merge_equals_cli(workdir):
 def test_simulate_switching_and_air_flags_equal_cli(workdir):
     out = os.path.join(workdir, "cli")
     flags = dict(hysteresis=0.05, min_dwell_s=0.02, duration_s=0.5, hold_before_s=0.1, hold_after_s=0.1)
-    run_cli("simulate", "--study", source("studies", "fig10.json"), "--run", "batch_csf", "--out", out,
+    run_cli("simulate", "--study", source("studies-data", "fig10.json"), "--run", "batch_csf", "--out", out,
             "--hysteresis", 0.05, "--min-dwell-s", 0.02, "--duration-s", 0.5, "--hold-before-s", 0.1,
             "--hold-after-s", 0.1)
-    r = famvr.simulate(source("studies", "fig10.json"), run="batch_csf", **flags)
+    r = famvr.simulate(source("studies-data", "fig10.json"), run="batch_csf", **flags)
     cli = load(os.path.join(out, "summary.json"))["runs"][0]
     assert without(r["batch_csf"]["summary"], "csv", "wall_s") == without(cli, "csv", "wall_s")
     assert r["batch_csf"]["summary"]["controller"]["hysteresis"] == 0.05
     assert r["batch_csf"]["summary"]["controller"]["min_dwell_s"] == 0.02
     with pytest.raises(famvr.InputError) as e:
-        famvr.simulate(source("studies", "fig10.json"), run="batch_csf", fluid="steam")
-    assert str(e.value) == cli_error("simulate", "--study", source("studies", "fig10.json"), "--run", "batch_csf",
+        famvr.simulate(source("studies-data", "fig10.json"), run="batch_csf", fluid="steam")
+    assert str(e.value) == cli_error("simulate", "--study", source("studies-data", "fig10.json"), "--run", "batch_csf",
                                      "--out", os.path.join(workdir, "x"), "--fluid", "steam")
 
 
@@ -183,7 +183,7 @@ def test_reproduce_quick_equals_cli(workdir):
 
 
 def test_a_run_leaving_the_physical_domain_is_the_clis_error(workdir):
-    fig10 = source("studies", "fig10.json")
+    fig10 = source("studies-data", "fig10.json")
     with pytest.raises(ValueError) as e:
         famvr.simulate(fig10, run="batch_csf", M_ext_kg=50, duration_s=2)
     message = cli_error("simulate", "--study", fig10, "--run", "batch_csf", "--out", os.path.join(workdir, "o"),

@@ -11,7 +11,7 @@ import pytest
 import famvr
 from conftest import cli_error, run_cli, source
 
-FIG10 = source("studies", "fig10.json")
+FIG10 = source("studies-data", "fig10.json")
 SHORT = {"duration_s": 1.5, "hold_before_s": 0.2, "hold_after_s": 0.3}
 FLAGS = ["--duration-s", "1.5", "--hold-before-s", "0.2", "--hold-after-s", "0.3"]
 

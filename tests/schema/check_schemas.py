@@ -48,7 +48,7 @@ def errors(kind, doc):
 
 
 def kind_of(path, doc):
-    if os.path.basename(os.path.dirname(path)) == "studies":
+    if os.path.basename(os.path.dirname(path)) == "studies-data":
         return "study"
     if "l0_m" in doc:
         return "actuator"
@@ -57,7 +57,8 @@ def kind_of(path, doc):
     return None
 
 
-files = sorted(glob.glob(os.path.join(root, "studies", "*.json")) + glob.glob(os.path.join(root, "data", "*.json")))
+files = sorted(glob.glob(os.path.join(root, "studies-data", "*.json")) +
+               glob.glob(os.path.join(root, "data", "*.json")))
 check(len(files) >= 6, f"expected the shipped study and data files, found {len(files)}")
 seen_kinds = set()
 for path in files:

@@ -224,7 +224,7 @@ TEST_F(CliHardening, MergeAndResumeDoNotTrustEditedRows) {
 }
 
 TEST_F(CliHardening, LoopsTerminateOnTheirInputs) {
-  json study = json::parse(ReadWholeFile(std::string(FAMVR_SOURCE_DIR) + "/studies/tune_csf.json"));
+  json study = json::parse(ReadWholeFile(std::string(FAMVR_SOURCE_DIR) + "/studies-data/tune_csf.json"));
   study["actuator"] = kData + "latex_fam.json";
   study["arm"] = kData + "arm.json";
   study["tune_csf"]["tolerance"] = 1e-17;
@@ -237,7 +237,7 @@ TEST_F(CliHardening, LoopsTerminateOnTheirInputs) {
 }
 
 TEST_F(CliHardening, TuneWeightsAndBoundsAreInRange) {
-  json study = json::parse(ReadWholeFile(std::string(FAMVR_SOURCE_DIR) + "/studies/tune_gains.json"));
+  json study = json::parse(ReadWholeFile(std::string(FAMVR_SOURCE_DIR) + "/studies-data/tune_gains.json"));
   study["actuator"] = kData + "latex_fam.json";
   study["arm"] = kData + "arm.json";
   study["tune"]["objective"]["IAE_weight"] = 1e308;

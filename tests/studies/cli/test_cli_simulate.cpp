@@ -37,7 +37,7 @@ std::string StudyBody(const std::string& scheme, const std::string& controller, 
 
 TEST(CliSimulate, WritesCsvAndSummaryConsistently) {
   const std::string out = TempPath("out1");
-  const auto r = RunFamvr("simulate --study studies/fig10.json --out '" + out +
+  const auto r = RunFamvr("simulate --study studies-data/fig10.json --out '" + out +
                           "' --run batch_under_eps --duration-s 4 --hold-after-s 0.5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json summary = json::parse(ReadWholeFile(out + "/summary.json"));
@@ -98,7 +98,7 @@ TEST(CliSimulate, WritesCsvAndSummaryConsistently) {
 
 TEST(CliSimulate, EveryKthSampleAndOverrides) {
   const std::string out = TempPath("out2");
-  const auto r = RunFamvr("simulate --study studies/fig10.json --out '" + out +
+  const auto r = RunFamvr("simulate --study studies-data/fig10.json --out '" + out +
                           "' --every 10 --scheme semu --c-sf 1.3 --scenario over_F --duration-s 1 --ts-s 0.002 "
                           "--substeps 2 --theta-end-deg 20");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -120,7 +120,7 @@ TEST(CliSimulate, EveryKthSampleAndOverrides) {
 
 TEST(CliSimulate, WarnsWhenTheBundleCannotHoldTheArm) {
   const std::string out = TempPath("out3");
-  const auto r = RunFamvr("simulate --study studies/fig10.json --out '" + out +
+  const auto r = RunFamvr("simulate --study studies-data/fig10.json --out '" + out +
                           "' --run batch_corrected --theta-end-deg 46 --duration-s 1 --hold-after-s 0.1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(
@@ -128,7 +128,7 @@ TEST(CliSimulate, WarnsWhenTheBundleCannotHoldTheArm) {
       std::string::npos)
       << r.err;
   const auto ok =
-      RunFamvr("simulate --study studies/fig10.json --out '" + out + "' --run batch_corrected --duration-s 1");
+      RunFamvr("simulate --study studies-data/fig10.json --out '" + out + "' --run batch_corrected --duration-s 1");
   EXPECT_EQ(ok.err.find("warning"), std::string::npos) << ok.err;
 }
 
@@ -184,13 +184,14 @@ TEST(CliSimulate, BadStudiesExitWithCode2) {
     EXPECT_FALSE(std::filesystem::exists(out + "/summary.json")) << c.name;
   }
   EXPECT_EQ(RunFamvr("simulate --study no_such_study.json --out " + TempPath("x")).exit_code, 2);
-  const auto unknown_run = RunFamvr("simulate --study studies/fig10.json --out " + TempPath("y") + " --run nope");
+  const auto unknown_run = RunFamvr("simulate --study studies-data/fig10.json --out " + TempPath("y") + " --run nope");
   EXPECT_EQ(unknown_run.exit_code, 2);
   EXPECT_NE(unknown_run.err.find("batch_csf"), std::string::npos) << unknown_run.err;  // lists the runs
-  EXPECT_EQ(RunFamvr("simulate --study studies/fig10.json --out " + TempPath("z") + " --ts-s -1").exit_code, 2);
-  EXPECT_EQ(RunFamvr("simulate --study studies/fig10.json --out " + TempPath("z") + " --every 0").exit_code, 2);
-  EXPECT_EQ(RunFamvr("simulate --study studies/fig10.json --out " + TempPath("z") + " --scheme lazy").exit_code, 2);
-  const auto bad_c = RunFamvr("simulate --study studies/fig10.json --out " + TempPath("z") +
+  EXPECT_EQ(RunFamvr("simulate --study studies-data/fig10.json --out " + TempPath("z") + " --ts-s -1").exit_code, 2);
+  EXPECT_EQ(RunFamvr("simulate --study studies-data/fig10.json --out " + TempPath("z") + " --every 0").exit_code, 2);
+  EXPECT_EQ(RunFamvr("simulate --study studies-data/fig10.json --out " + TempPath("z") + " --scheme lazy").exit_code,
+            2);
+  const auto bad_c = RunFamvr("simulate --study studies-data/fig10.json --out " + TempPath("z") +
                               " --fluid air --valve iso6358 --valve-c -1e-8");
   EXPECT_EQ(bad_c.exit_code, 2);
   EXPECT_NE(bad_c.err.find("valve.C_m3_per_s_Pa"), std::string::npos) << bad_c.err;

@@ -49,7 +49,7 @@ class CliSwitching : public ::testing::Test {
 
 /// A repository study (comments allowed) with its data references made absolute.
 json RepositoryStudy(const std::string& name) {
-  std::ifstream in(kSource + "/studies/" + name);
+  std::ifstream in(kSource + "/studies-data/" + name);
   json study = json::parse(in, nullptr, true, /*ignore_comments=*/true);
   study["actuator"] = kSource + "/data/latex_fam.json";
   study["arm"] = kSource + "/data/arm.json";
@@ -65,12 +65,13 @@ TEST_F(CliSwitching, Figure10DefaultsMatchThePreviousBuild) {
   explicit_zero["controller"]["hysteresis"] = 0.0;
   explicit_zero["controller"]["min_dwell_s"] = 0.0;
   const std::string study_zero = Write("fig10_zero.json", explicit_zero);
-  const auto absent = RunFamvr("simulate --study studies/fig10.json --every 1 --out '" + Path("absent") + "'");
+  const auto absent = RunFamvr("simulate --study studies-data/fig10.json --every 1 --out '" + Path("absent") + "'");
   ASSERT_EQ(absent.exit_code, 0) << absent.err;
   const auto zero = RunFamvr("simulate --study '" + study_zero + "' --every 1 --out '" + Path("zero") + "'");
   ASSERT_EQ(zero.exit_code, 0) << zero.err;
-  const auto flags = RunFamvr("simulate --study studies/fig10.json --every 1 --hysteresis 0 --min-dwell-s 0 --out '" +
-                              Path("flags") + "'");
+  const auto flags =
+      RunFamvr("simulate --study studies-data/fig10.json --every 1 --hysteresis 0 --min-dwell-s 0 --out '" +
+               Path("flags") + "'");
   ASSERT_EQ(flags.exit_code, 0) << flags.err;
   std::ifstream summary_in(Path("absent/summary.json"));
   const json summary = json::parse(summary_in);
@@ -161,7 +162,7 @@ TEST_F(CliSwitching, BadRuleValuesExitTwoNamingTheField) {
   for (const std::string& flag :
        std::vector<std::string>{"--hysteresis -0.1", "--hysteresis 1", "--hysteresis nan", "--hysteresis inf",
                                 "--min-dwell-s -1", "--min-dwell-s nan", "--min-dwell-s inf"}) {
-    const auto r = RunFamvr("simulate --study studies/fig10.json " + flag + " --out '" + Path("bad_out") + "'");
+    const auto r = RunFamvr("simulate --study studies-data/fig10.json " + flag + " --out '" + Path("bad_out") + "'");
     EXPECT_EQ(r.exit_code, 2) << flag;
     EXPECT_NE(r.err.find(flag.substr(0, flag.find(' '))), std::string::npos) << flag << ": " << r.err;
   }

@@ -253,13 +253,13 @@ TEST_F(CliUnequal, BadListsExitTwoNamingTheField) {
 }
 
 TEST_F(CliUnequal, UnequalUnitsStudyRunsItsBaseAndListsItsVariants) {
-  std::ifstream in(kSource + "/studies/unequal_units.json");
+  std::ifstream in(kSource + "/studies-data/unequal_units.json");
   json study = json::parse(in);
   // Coarse grid; the study's relative references resolve from its own folder.
   study["space"]["grid"][0]["count"] = 2;
   study["space"]["grid"][1]["count"] = 2;
   for (auto& unit : study["bundle"]["units"]) {
-    unit["actuator"] = kSource + "/studies/" + unit["actuator"].get<std::string>();
+    unit["actuator"] = kSource + "/studies-data/" + unit["actuator"].get<std::string>();
   }
   study["actuator"] = kLatex;
   study["arm"] = kSource + "/data/arm.json";

@@ -229,7 +229,7 @@ TEST(ParseSimulationConfig, RejectsBadFieldsNamingThem) {
 }
 
 TEST(StudyFiles, Fig10StudyHasTheSixRunsOfSection10) {
-  const std::string path = kSource + "/studies/fig10.json";
+  const std::string path = kSource + "/studies-data/fig10.json";
   const auto runs = ExpandRuns(ResolveStudyReferences(ReadJsonFile(path), path), path);
   ASSERT_EQ(runs.size(), 6u);
   int csf = 0, under = 0, corrected = 0;

@@ -98,7 +98,8 @@ size_t ExpectSweepAgreesWithReference(const std::string& study_file, const std::
 }
 
 TEST(Fig11PreviousMain, EveryPointAgreesWithCommit4a1833d) {
-  const size_t compared = ExpectSweepAgreesWithReference("studies/fig11.json", "fig11_results_4a1833d.csv", "4a1833d");
+  const size_t compared =
+      ExpectSweepAgreesWithReference("studies-data/fig11.json", "fig11_results_4a1833d.csv", "4a1833d");
   EXPECT_EQ(compared, 1200 * SimulationSweepMetrics().size());
 }
 

@@ -21,7 +21,7 @@ namespace famvr {
 namespace {
 
 TEST(SimulateAllRanks, EveryRankGetsEveryMetricOfAirValveRuns) {
-  const std::string file = std::string(FAMVR_SOURCE_DIR) + "/studies/fig11_air.json";
+  const std::string file = std::string(FAMVR_SOURCE_DIR) + "/studies-data/fig11_air.json";
   const SimulationSweepStudy study = LoadSimulationSweepStudy(file);
   std::vector<SimulationConfig> configs;
   for (const char* scheme : {"batch", "orderly", "semu"}) {

@@ -64,10 +64,10 @@ bool Same(T a, T b) {
   }
 }
 
-/// A lift of studies/fig11_air.json's base (30 deg in 0.5 s) with compressible air and ISO 6358
+/// A lift of studies-data/fig11_air.json's base (30 deg in 0.5 s) with compressible air and ISO 6358
 /// valves (X5-X10), where every air and valve metric is a finite number.
 SimulationResult AirValveRun() {
-  const std::string file = std::string(FAMVR_SOURCE_DIR) + "/studies/fig11_air.json";
+  const std::string file = std::string(FAMVR_SOURCE_DIR) + "/studies-data/fig11_air.json";
   const SimulationSweepStudy study = LoadSimulationSweepStudy(file);
   const nlohmann::json point =
       StudyAtPoint(study.base, {"trajectory.duration_s", "trajectory.hold_after_s"}, {0.5, 0.5});

@@ -1,4 +1,4 @@
-// Simulation sweeps (issue 6): studies/fig11.json is Figure 11 of docs/model.md
+// Simulation sweeps (issue 6): studies-data/fig11.json is Figure 11 of docs/model.md
 // section 10, the metrics are the simulation's, shards partition the space.
 
 #include "studies/sweep/simulation_sweep.h"
@@ -18,7 +18,8 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 TEST(SimulationSweep, Fig11IsTheStudysGrid) {
-  const SimulationSweepStudy study = LoadSimulationSweepStudy(std::string(FAMVR_SOURCE_DIR) + "/studies/fig11.json");
+  const SimulationSweepStudy study =
+      LoadSimulationSweepStudy(std::string(FAMVR_SOURCE_DIR) + "/studies-data/fig11.json");
   ASSERT_EQ(study.space.size(), 25u * 16u * 3u);
   EXPECT_EQ(study.space.shape, (std::vector<size_t>{25, 16, 3}));
   EXPECT_EQ(study.space.fields, (std::vector<std::string>{"trajectory.duration_s", "trajectory.range_deg", "scheme"}));
@@ -77,10 +78,10 @@ TEST(SimulationSweep, MetricsAreTheSimulationsInColumnOrder) {
 /// Air with ISO 6358 valves (docs/model.md section 13): the sweep's rows carry the air and valve
 /// columns, each equal to the point's own simulation, and the air balance (X5) holds in them.
 TEST(SimulationSweep, AirStudiesCarryTheFluidColumns) {
-  EXPECT_FALSE(LoadSimulationSweepStudy(std::string(FAMVR_SOURCE_DIR) + "/studies/fig11.json").fluid_columns);
-  nlohmann::json resolved = ResolveStudyReferences(
-      ReadJsonFile(std::string(FAMVR_SOURCE_DIR) + "/studies/fig11_air.json"),
-      std::string(FAMVR_SOURCE_DIR) + "/studies/fig11_air.json");
+  EXPECT_FALSE(LoadSimulationSweepStudy(std::string(FAMVR_SOURCE_DIR) + "/studies-data/fig11.json").fluid_columns);
+  nlohmann::json resolved =
+      ResolveStudyReferences(ReadJsonFile(std::string(FAMVR_SOURCE_DIR) + "/studies-data/fig11_air.json"),
+                             std::string(FAMVR_SOURCE_DIR) + "/studies-data/fig11_air.json");
   resolved["space"] = {{"grid",
                         {{{"field", "trajectory.duration_s"}, {"values", {0.3}}},
                          {{"field", "scheme"}, {"values", {"batch", "orderly", "semu"}}}}}};
@@ -116,7 +117,8 @@ TEST(SimulationSweep, AirStudiesCarryTheFluidColumns) {
 }
 
 TEST(SimulationSweep, ShardsPartitionThePoints) {
-  const SimulationSweepStudy study = LoadSimulationSweepStudy(std::string(FAMVR_SOURCE_DIR) + "/studies/fig11.json");
+  const SimulationSweepStudy study =
+      LoadSimulationSweepStudy(std::string(FAMVR_SOURCE_DIR) + "/studies-data/fig11.json");
   const std::vector<SimulationConfig> all = ShardConfigs(study, {});
   size_t total = 0;
   for (int k = 0; k < 7; ++k) {

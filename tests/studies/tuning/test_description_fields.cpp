@@ -91,7 +91,7 @@ TEST(DescriptionField, AcceptedInSpaceTuneAndTuneCsf) {
 
 TEST(StrictJson, CommentsStayAcceptedOnInput) {
   const std::string path = UniqueTempPath("famvr_comments_", "study.json");
-  const std::string strict = ReadWholeFile(kSource + "/studies/fig10.json");
+  const std::string strict = ReadWholeFile(kSource + "/studies-data/fig10.json");
   {
     std::ofstream out(path);
     out << "// a comment line\n/* a block\n comment */\n" << strict << "\n// trailing\n";
@@ -102,8 +102,8 @@ TEST(StrictJson, CommentsStayAcceptedOnInput) {
 
 TEST(StrictJson, ShippedFilesParseWithoutCommentsAndDescribeThemselves) {
   int checked = 0;
-  for (const char* file : {"studies/fig10.json", "studies/fig11.json", "studies/tune_gains.json",
-                           "studies/tune_csf.json", "data/arm.json", "data/latex_fam.json"}) {
+  for (const char* file : {"studies-data/fig10.json", "studies-data/fig11.json", "studies-data/tune_gains.json",
+                           "studies-data/tune_csf.json", "data/arm.json", "data/latex_fam.json"}) {
     const std::string text = ReadWholeFile(kSource + "/" + file);
     ASSERT_FALSE(text.empty()) << file;
     json j;
