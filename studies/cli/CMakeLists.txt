@@ -35,9 +35,9 @@ add_library(famvr_commands
 target_link_libraries(famvr_commands PUBLIC famvr_cli_common famvr_maps famvr_fitting famvr_sweep famvr_tuning
                                             famvr_gsa famvr_uncertainty famvr_export famvr_distributed famvr_common)
 target_compile_definitions(famvr_commands PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
-# famvr reproduce: the commit for its manifest and the study files it runs (studies/fig10.json, ...).
-set_source_files_properties(cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS
-  "FAMVR_GIT_COMMIT=\"${FAMVR_GIT_COMMIT}\";FAMVR_STUDIES_DIR=\"${PROJECT_SOURCE_DIR}/studies\"")
+# famvr reproduce: the commit for its manifest. The study files it runs (fig10.json, ...) are found
+# at run time as the data are (StudiesDirectory, studies/io/install_paths.h), not compiled in.
+set_source_files_properties(cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS "FAMVR_GIT_COMMIT=\"${FAMVR_GIT_COMMIT}\"")
 
 add_executable(famvr main.cpp)
 target_link_libraries(famvr PRIVATE famvr_commands)
