@@ -7,9 +7,9 @@ study files, the same validation and messages, the same numbers bit for bit.
     import famvr
     fam = famvr.Actuator.load("data/latex_fam.json")
     fam.force(600e3, 0.15)                              # N, at P = 600 kPa, eps = 0.15
-    runs = famvr.simulate("studies/fig10.json", run="batch_csf")
+    runs = famvr.simulate("studies-data/fig10.json", run="batch_csf")
     runs["batch_csf"]["summary"]["efficiency"], runs["batch_csf"]["trace"]["theta_deg"]
-    table = famvr.sweep("studies/fig11.json", threads=2)   # columns (DataFrame with pandas)
+    table = famvr.sweep("studies-data/fig11.json", threads=2)# columns (DataFrame with pandas)
 
 A Python call for every command of the CLI, made from the command's own option table (one
 declaration, studies/commands/): keyword arguments named as its flags in snake_case with the

@@ -117,7 +117,7 @@ const Command<AntiChatterCommandOptions>& AntiChatterCommand() {
           "(tune-csf's bisection), then the evaluation set's chatter, reversals, IAE, efficiency and max error there.\n"
           "Writes DIR/design_curves.csv, DIR/anti_chatter.csv and DIR/anti_chatter.json."}, {
           StudyRow(&O::study_file, &O::resolved_study, true,
-                   "study file (JSON with an \"anti_chatter\" object, e.g. studies/anti_chatter.json)"),
+                   "study file (JSON with an \"anti_chatter\" object, e.g. studies-data/anti_chatter.json)"),
           OutRow(&O::out_dir, "output folder (created)"),
           ThreadsRow(&O::threads),
       }};

@@ -15,6 +15,7 @@
 #include "studies/io/input_error.h"
 #include "studies/sampling/fit_distribution.h"
 #include "studies/sweep/point_evaluation.h"
+#include "studies/sweep/simulation_metrics.h"
 
 namespace famvr {
 
@@ -22,25 +23,20 @@ namespace {
 
 using nlohmann::json;
 
-/// One simulation's outputs in GsaMetrics order.
+/// One simulation's outputs in GsaMetrics order (the kGsaColumn metrics, studies/sweep/simulation_metrics.h).
 std::vector<double> SimulationOutputs(const SimulationResult& r) {
-  return {r.efficiency,
-          r.IAE_rad_s,
-          r.max_abs_error_deg,
-          static_cast<double>(r.switches_plus + r.switches_minus),
-          static_cast<double>(r.reversals_plus + r.reversals_minus),
-          r.chatter ? 1.0 : 0.0,
-          static_cast<double>(r.steps)};
+  static const std::vector<SimulationMetric> columns = SimulationMetricsWith(kGsaColumn);
+  std::vector<double> values;
+  values.reserve(columns.size());
+  for (const SimulationMetric& m : columns) values.push_back(m.value(r));
+  return values;
 }
 
 }  // namespace
 
 std::vector<SweepMetric> GsaMetrics(const GsaStudy& study) {
   if (study.gsa.model != GsaModel::kSimulation) return {{"y", SweepMetricKind::kReal}};
-  return {{"efficiency", SweepMetricKind::kReal},        {"IAE_rad_s", SweepMetricKind::kReal},
-          {"max_abs_error_deg", SweepMetricKind::kReal}, {"switches", SweepMetricKind::kInteger},
-          {"reversals", SweepMetricKind::kInteger},      {"chatter", SweepMetricKind::kBoolean},
-          {"steps", SweepMetricKind::kInteger}};
+  return SimulationSweepMetricsWith(kGsaColumn);
 }
 
 GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, const std::string& where, int threads,

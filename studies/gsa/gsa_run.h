@@ -2,7 +2,7 @@
 // `famvr gsa` (issue 14): a gsa study (gsa_study.h) run on the sweep engine
 // (studies/sweep: OpenMP, resumable partial results, shards, MPI) and analyzed.
 //
-//   const GsaStudy study = LoadGsaStudy("studies/gsa_lift.json");
+//   const GsaStudy study = LoadGsaStudy("studies-data/gsa_lift.json");
 //   GsaRunOptions options;  options.out_dir = "out";  options.threads = 2;
 //   const GsaRunSummary summary = RunGsa(study, options);
 //
@@ -75,7 +75,8 @@ GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options);
 SimulationConfig GsaDesignRowConfig(const StudyRun& run, const FactorSet& factors, const nlohmann::json* cells,
                                     const std::string& where);
 
-/// The metric columns a study's runs produce (the outputs plus "steps" for a simulation).
+/// The metric columns a study's runs produce (the outputs plus "steps" for a simulation: the
+/// kGsaColumn metrics, studies/sweep/simulation_metrics.h).
 std::vector<SweepMetric> GsaMetrics(const GsaStudy& study);
 
 /// Analyzes a results table: columns [run,] factors (needed for Morris only), the

@@ -12,7 +12,7 @@
 
 namespace famvr {
 
-/// Sets a field of a resolved study by dotted path (studies/json_path.h). The
+/// Sets a field of a resolved study by dotted path (studies/io/json_path.h). The
 /// two trajectory forms exclude each other, so setting trajectory.range_deg or
 /// trajectory.center_deg removes theta_start_deg / theta_end_deg, and setting
 /// either of those removes range_deg / center_deg.
@@ -28,8 +28,10 @@ nlohmann::json StudyAtPoint(nlohmann::json study, const std::vector<std::string>
 ///
 /// With `across_ranks` in an MPI run (studies/distributed/mpi_session.h) the call
 /// is collective: every rank passes the same configurations, simulates every
-/// size-th one from its rank on, and all ranks receive every result (the scalar
-/// fields; `transitions` only for the runs a rank simulated itself), bit for bit
+/// size-th one from its rank on, and all ranks receive every result (every scalar
+/// field, air and valve metrics included: PackSimulationResult of
+/// studies/sweep/simulation_metrics.h; `transitions` only for the runs a rank
+/// simulated itself), bit for bit
 /// what one process computes. The tuner uses this so that every rank follows
 /// the same optimizer path.
 std::vector<SimulationResult> SimulateAll(const std::vector<SimulationConfig>& configs, int threads = 0,
