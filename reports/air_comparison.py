@@ -9,24 +9,13 @@ study's incompressible fluid (OUT/fig11) and air (OUT/fig11_air), and
 Reads famvr's files only; computes no physics (means and differences of the tables' columns).
 """
 
-import csv
 import math
 import os
 
+from _common import fmt, num, read_csv
+
 FLUIDS = (("fig11", "incompressible, ideal valves"), ("fig11_air", "air, ISO 6358 valves"))
 SCHEMES = ("batch", "orderly", "semu")
-
-
-def _num(x):
-    try:
-        return float(x)
-    except (TypeError, ValueError):
-        return math.nan
-
-
-def _rows(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def available(out_dir):
@@ -36,8 +25,8 @@ def available(out_dir):
 def _table(path):
     """{(duration_s, range_deg): {scheme: row}} of a Figure 11 sweep's results.csv."""
     table = {}
-    for r in _rows(path):
-        key = (_num(r["trajectory.duration_s"]), _num(r["trajectory.range_deg"]))
+    for r in read_csv(path):
+        key = (num(r["trajectory.duration_s"]), num(r["trajectory.range_deg"]))
         table.setdefault(key, {})[r["scheme"]] = r
     return table
 
@@ -57,13 +46,13 @@ def compare(out_dir):
         d_eff, d_iae = {}, {}
         for k in keys:
             b, o = table[k]["batch"], table[k]["orderly"]
-            d_eff[k] = _num(o["efficiency"]) - _num(b["efficiency"])
-            iae_b = _num(b["IAE_rad_s"])
-            d_iae[k] = (_num(o["IAE_rad_s"]) - iae_b) / iae_b if iae_b > 0 else math.nan
+            d_eff[k] = num(o["efficiency"]) - num(b["efficiency"])
+            iae_b = num(b["IAE_rad_s"])
+            d_iae[k] = (num(o["IAE_rad_s"]) - iae_b) / iae_b if iae_b > 0 else math.nan
         means = {}
         for s in SCHEMES:
             rows = [table[k][s] for k in keys]
-            means[s] = {col: _mean([_num(r.get(col)) for r in rows])
+            means[s] = {col: _mean([num(r.get(col)) for r in rows])
                         for col in ("efficiency", "IAE_rad_s", "E_in_J", "air_mass_drawn_kg", "max_units_plus",
                                     "pressure_error_rms_kPa")}
         result[name] = {"label": label, "keys": keys, "d_eff": d_eff, "d_iae": d_iae, "means": means,
@@ -115,10 +104,6 @@ def register(reg):
     reg("air-vs-incompressible", available, lambda F, d: F.captions.update(plot(d, F.fig_dir)))
 
 
-def _fmt(x, digits=3):
-    return "n/a" if not math.isfinite(x) else f"{x:.{digits}g}"
-
-
 def section(out_dir, figures):
     if not available(out_dir):
         return []
@@ -139,8 +124,8 @@ def section(out_dir, figures):
     for fl in (inc, air):
         for s in SCHEMES:
             m = fl["means"][s]
-            lines.append(f"| {fl['label']} | {s} | {_fmt(m['efficiency'], 4)} | {_fmt(m['IAE_rad_s'], 4)} | "
-                         f"{_fmt(m['E_in_J'], 4)} | {_fmt(m['air_mass_drawn_kg'] * 1e3, 4)} |")
+            lines.append(f"| {fl['label']} | {s} | {fmt(m['efficiency'], 4)} | {fmt(m['IAE_rad_s'], 4)} | "
+                         f"{fmt(m['E_in_J'], 4)} | {fmt(m['air_mass_drawn_kg'] * 1e3, 4)} |")
     lines.append("")
 
     def spread(fl, metric):
@@ -151,9 +136,9 @@ def section(out_dir, figures):
     ae, ai = spread(air, "d_eff"), spread(air, "d_iae")
     lines.append(
         f"Orderly minus batch over the {inc['points']} grid points: with the study's fluid the efficiency differs "
-        f"by {_fmt(ie[0])} on average (largest {_fmt(ie[1])}) and the IAE by {_fmt(100 * ii[0])} % "
-        f"(largest {_fmt(100 * ii[1])} %); with air and ISO 6358 valves by {_fmt(ae[0])} (largest {_fmt(ae[1])}) "
-        f"and {_fmt(100 * ai[0])} % (largest {_fmt(100 * ai[1])} %).")
+        f"by {fmt(ie[0], 3)} on average (largest {fmt(ie[1], 3)}) and the IAE by {fmt(100 * ii[0], 3)} % "
+        f"(largest {fmt(100 * ii[1], 3)} %); with air and ISO 6358 valves by {fmt(ae[0], 3)} (largest {fmt(ae[1], 3)}) "
+        f"and {fmt(100 * ai[0], 3)} % (largest {fmt(100 * ai[1], 3)} %).")
     lines.append("")
     lines.append(
         "Most of the grid's lifts need one MU, and there batch and orderly are the same controller; the schemes "
@@ -166,16 +151,16 @@ def section(out_dir, figures):
     for name, _ in FLUIDS:
         fl = c[name]
         table = _table(os.path.join(out_dir, name, "results.csv"))
-        keys = [k for k in fl["keys"] if _num(table[k]["batch"]["max_units_plus"]) > 1]
+        keys = [k for k in fl["keys"] if num(table[k]["batch"]["max_units_plus"]) > 1]
         multi[name] = {}
         for s in ("batch", "orderly"):
-            m = {col: _mean([_num(table[k][s].get(col)) for k in keys])
+            m = {col: _mean([num(table[k][s].get(col)) for k in keys])
                  for col in ("efficiency", "IAE_rad_s", "E_in_J", "air_mass_drawn_kg", "air_mass_vented_kg",
                              "pressure_error_rms_kPa")}
             multi[name][s] = m
-            lines.append(f"| {fl['label']} | {len(keys)} | {s} | {_fmt(m['efficiency'], 4)} | {_fmt(m['IAE_rad_s'], 4)} | "
-                         f"{_fmt(m['E_in_J'], 4)} | {_fmt(m['air_mass_drawn_kg'] * 1e3, 3)} | "
-                         f"{_fmt(m['air_mass_vented_kg'] * 1e3, 3)} | {_fmt(m['pressure_error_rms_kPa'], 3)} |")
+            lines.append(f"| {fl['label']} | {len(keys)} | {s} | {fmt(m['efficiency'], 4)} | {fmt(m['IAE_rad_s'], 4)} | "
+                         f"{fmt(m['E_in_J'], 4)} | {fmt(m['air_mass_drawn_kg'] * 1e3, 3)} | "
+                         f"{fmt(m['air_mass_vented_kg'] * 1e3, 3)} | {fmt(m['pressure_error_rms_kPa'], 3)} |")
     lines.append("")
     b, o = multi["fig11_air"]["batch"], multi["fig11_air"]["orderly"]
     bi, oi = multi["fig11"]["batch"], multi["fig11"]["orderly"]
@@ -185,18 +170,18 @@ def section(out_dir, figures):
 
     winner = "orderly" if o["E_in_J"] < b["E_in_J"] else "batch"
     lines.append(
-        f"So the answer is yes: with the study's fluid the two schemes stay within {_fmt(abs(rel(bi['E_in_J'], oi['E_in_J'])), 2)} % "
-        f"in E_in on these lifts, while with air batch draws {_fmt(rel(b['E_in_J'], o['E_in_J']), 3)} % more exergy "
-        f"than orderly ({_fmt(b['E_in_J'], 4)} vs {_fmt(o['E_in_J'], 4)} J), its efficiency is "
-        f"{_fmt(-rel(b['efficiency'], o['efficiency']), 3)} % lower and its IAE {_fmt(rel(b['IAE_rad_s'], o['IAE_rad_s']), 3)} % "
+        f"So the answer is yes: with the study's fluid the two schemes stay within {fmt(abs(rel(bi['E_in_J'], oi['E_in_J'])), 2)} % "
+        f"in E_in on these lifts, while with air batch draws {fmt(rel(b['E_in_J'], o['E_in_J']), 3)} % more exergy "
+        f"than orderly ({fmt(b['E_in_J'], 4)} vs {fmt(o['E_in_J'], 4)} J), its efficiency is "
+        f"{fmt(-rel(b['efficiency'], o['efficiency']), 3)} % lower and its IAE {fmt(rel(b['IAE_rad_s'], o['IAE_rad_s']), 3)} % "
         f"higher; {winner} wins. Where it comes from: at each transition batch recruitment drops every active MU to "
         "the new, lower common pressure and fills the new MU, while orderly keeps the full MUs at P_sys and fills "
         "one. With an incompressible fluid an MU's volume is set by its strain, not its pressure, so the supply "
         "(E6: P_sys per volume that enters) pays the same for both; with air the mass in an MU grows with its "
         "pressure (X5), so every gram vented to re-pressurise was drawn at the supply's exergy (X6): batch vents "
-        f"{_fmt(b['air_mass_vented_kg'] * 1e3, 3)} g per lift against orderly's {_fmt(o['air_mass_vented_kg'] * 1e3, 3)} g, "
+        f"{fmt(b['air_mass_vented_kg'] * 1e3, 3)} g per lift against orderly's {fmt(o['air_mass_vented_kg'] * 1e3, 3)} g, "
         "and its MUs lag their commands more through the finite valves (RMS pressure error "
-        f"{_fmt(b['pressure_error_rms_kPa'], 3)} vs {_fmt(o['pressure_error_rms_kPa'], 3)} kPa).")
+        f"{fmt(b['pressure_error_rms_kPa'], 3)} vs {fmt(o['pressure_error_rms_kPa'], 3)} kPa).")
     lines.append("")
     if "air_vs_incompressible.png" in figures:
         lines.append("![air_vs_incompressible.png](figures/air_vs_incompressible.png)")

@@ -11,7 +11,6 @@ DIR/figures/figures.json (file -> caption), which reports/report.py puts into RE
 in the figures carry no "Figure N", so they go into papers as they are.
 """
 
-import csv
 import json
 import math
 import os
@@ -37,25 +36,10 @@ except ImportError:  # pragma: no cover - message for the user
 
 import plot_switching  # noqa: E402  (after the matplotlib check)
 import plot_unequal  # noqa: E402
+from _common import num, read_csv, read_json  # noqa: E402
 
 SCENARIOS = ["corrected", "uncorrected", "over_both", "over_eps", "over_F", "under_both", "under_eps", "under_F"]
 STATE_COLORS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))]
-    header, body = rows[0], rows[1:]
-    return [dict(zip(header, r)) for r in body]
-
-
-def read_json(path):
-    with open(path) as f:
-        return json.load(f)
-
-
-def num(x):
-    return float(x) if x not in ("", "nan", None) else math.nan
 
 
 def have(d, *parts):

@@ -8,8 +8,6 @@ map of the pair indices S_ij.
 Reads only indices.json and convergence.csv (famvr's files); returns {png name: caption}. Needs matplotlib.
 """
 
-import csv
-import json
 import math
 import os
 
@@ -18,21 +16,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from _common import num, read_csv, read_json, short  # noqa: E402
 from figure_save import save_figure  # noqa: E402
-
-
-def _num(x):
-    return math.nan if x is None or x in ("", "nan") else float(x)
-
-
-def _read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    return [dict(zip(rows[0], r)) for r in rows[1:]]
-
-
-def _short(field):
-    return field.split(".")[-1]
 
 
 def _runs(j):
@@ -58,13 +43,13 @@ def sobol_bars(j, fig_dir, prefix, captions):
             sel = _select(j["indices"], run, output)
             xs = range(len(sel))
             for offset, key, color in ((-0.2, "S1", "tab:blue"), (0.2, "ST", "tab:orange")):
-                vals = [_num(e[key]) for e in sel]
-                lo = [max(0.0, v - _num(e[key + "_low"])) if not math.isnan(v) else 0 for v, e in zip(vals, sel)]
-                hi = [max(0.0, _num(e[key + "_high"]) - v) if not math.isnan(v) else 0 for v, e in zip(vals, sel)]
+                vals = [num(e[key]) for e in sel]
+                lo = [max(0.0, v - num(e[key + "_low"])) if not math.isnan(v) else 0 for v, e in zip(vals, sel)]
+                hi = [max(0.0, num(e[key + "_high"]) - v) if not math.isnan(v) else 0 for v, e in zip(vals, sel)]
                 ax.bar([x + offset for x in xs], [0 if math.isnan(v) else v for v in vals], 0.4, yerr=[lo, hi],
                        color=color, capsize=2, label=key)
             ax.set_xticks(list(xs))
-            ax.set_xticklabels([_short(e["factor"]) for e in sel], rotation=60, fontsize=7)
+            ax.set_xticklabels([short(e["factor"]) for e in sel], rotation=60, fontsize=7)
             ax.axhline(0, color="k", lw=0.5)
             ax.set_title(f"{output}" + (f" [{run}]" if run else ""), fontsize=8)
             ax.grid(axis="y", alpha=0.3)
@@ -84,8 +69,8 @@ def morris_scatter(j, fig_dir, prefix, captions):
         for o, output in enumerate(outputs):
             ax = axes[r][o]
             for e in _select(j["indices"], run, output):
-                ax.scatter(_num(e["mu_star"]), _num(e["sigma"]), s=14)
-                ax.annotate(_short(e["factor"]), (_num(e["mu_star"]), _num(e["sigma"])), fontsize=7)
+                ax.scatter(num(e["mu_star"]), num(e["sigma"]), s=14)
+                ax.annotate(short(e["factor"]), (num(e["mu_star"]), num(e["sigma"])), fontsize=7)
             ax.set_xlabel("mu*", fontsize=8)
             ax.set_ylabel("sigma", fontsize=8)
             ax.set_title(f"{output}" + (f" [{run}]" if run else ""), fontsize=8)
@@ -101,7 +86,7 @@ def convergence(j, folder, fig_dir, prefix, captions):
     path = os.path.join(folder, "convergence.csv")
     if not os.path.exists(path):
         return
-    rows = _read_csv(path)
+    rows = read_csv(path)
     sobol = j["method"] == "sobol"
     size, key = ("N", "ST") if sobol else ("trajectories", "mu_star")
     runs, outputs = _runs(j), j["outputs"]
@@ -113,7 +98,7 @@ def convergence(j, folder, fig_dir, prefix, captions):
             sel = [x for x in rows if x.get("run", "") == run and x["output"] == output]
             for factor in dict.fromkeys(x["factor"] for x in sel):
                 pts = [x for x in sel if x["factor"] == factor]
-                ax.plot([int(x[size]) for x in pts], [_num(x[key]) for x in pts], "o-", ms=3, label=_short(factor))
+                ax.plot([int(x[size]) for x in pts], [num(x[key]) for x in pts], "o-", ms=3, label=short(factor))
             ax.set_xscale("log", base=2)
             ax.set_title(f"{output}" + (f" [{run}]" if run else ""), fontsize=8)
             ax.grid(alpha=0.3)
@@ -139,7 +124,7 @@ def second_order_map(j, fig_dir, prefix, captions):
             grid = [[math.nan] * len(factors) for _ in factors]
             for e in _select(entries, run, output):
                 i, k = where[e["factor_i"]], where[e["factor_j"]]
-                grid[i][k] = grid[k][i] = _num(e["S2"])
+                grid[i][k] = grid[k][i] = num(e["S2"])
             image = ax.imshow(grid, cmap="viridis", vmin=0.0)
             top = max([v for row in grid for v in row if not math.isnan(v)] + [0.0])
             for i in range(len(factors)):
@@ -149,8 +134,8 @@ def second_order_map(j, fig_dir, prefix, captions):
                                 color="k" if grid[i][k] > 0.6 * top else "w")
             ax.set_xticks(range(len(factors)))
             ax.set_yticks(range(len(factors)))
-            ax.set_xticklabels([_short(f) for f in factors], rotation=60, fontsize=7)
-            ax.set_yticklabels([_short(f) for f in factors], fontsize=7)
+            ax.set_xticklabels([short(f) for f in factors], rotation=60, fontsize=7)
+            ax.set_yticklabels([short(f) for f in factors], fontsize=7)
             ax.set_title(f"{output}" + (f" [{run}]" if run else ""), fontsize=8)
             fig.colorbar(image, ax=ax, shrink=0.8)
     fig.suptitle(f"second-order Sobol' indices S_ij, N = {j['N']}", fontsize=10)
@@ -167,8 +152,7 @@ def plot_gsa(folder, fig_dir, prefix="gsa"):
     if not os.path.exists(path):
         print(f"plot_gsa.py: no {path}, skipping")
         return captions
-    with open(path) as f:
-        j = json.load(f)
+    j = read_json(path)
     os.makedirs(fig_dir, exist_ok=True)
     if j["method"] == "sobol":
         sobol_bars(j, fig_dir, prefix, captions)

@@ -19,8 +19,8 @@ RULE_STYLES = {
     "hysteresis": ("tab:orange", "s"),
     "dwell": ("tab:green", "^"),
 }
-# One reader and one aggregation for the figures and the report (reports/report_switching.py).
-from report_switching import NEAR_FREE_STRAIN, _num, _read_csv  # noqa: E402,F401
+# One aggregation for the figures and the report (reports/report_switching.py).
+from _common import num, read_csv  # noqa: E402
 from report_switching import _aggregate as _report_aggregate  # noqa: E402
 
 
@@ -43,8 +43,8 @@ def plot(out_dir, fig_dir):
         print("plot_switching.py: no anti_chatter/, skipping the anti-chatter figures")
         return captions
     os.makedirs(fig_dir, exist_ok=True)
-    curves = _read_csv(os.path.join(folder, "design_curves.csv"))
-    rows = _read_csv(os.path.join(folder, "anti_chatter.csv"))
+    curves = read_csv(os.path.join(folder, "design_curves.csv"))
+    rows = read_csv(os.path.join(folder, "anti_chatter.csv"))
     schemes = sorted({r["scheme"] for r in curves}, key=lambda s: s != "batch")
     rules = list(dict.fromkeys(r["rule"] for r in curves))
 
@@ -61,15 +61,15 @@ def plot(out_dir, fig_dir):
                     continue
                 color, marker = _style(rule, i)
                 ls = "-" if scheme == "batch" else "--"
-                xs = [_num(r["s_eps"]) for r in sel]
-                ys = [_num(r["required_value"]) for r in sel]
+                xs = [num(r["s_eps"]) for r in sel]
+                ys = [num(r["required_value"]) for r in sel]
                 ax.plot(xs, ys, marker=marker, ls=ls, color=color, label=f"{rule}, {scheme}")
-                miss = [_num(r["s_eps"]) for r in sel if r["chatter_free_in_range"] != "1"]
+                miss = [num(r["s_eps"]) for r in sel if r["chatter_free_in_range"] != "1"]
                 if miss:
                     ax.plot(miss, [0] * len(miss), "rx", ms=9)
         if variable == "c_SF" and os.path.exists(csf_design):
-            ref = [r for r in _read_csv(csf_design) if r.get("chatter_free_in_range") == "1"]
-            ax.plot([_num(r["s_eps"]) for r in ref], [_num(r["required_c_SF"]) for r in ref], ":", color="0.3",
+            ref = [r for r in read_csv(csf_design) if r.get("chatter_free_in_range") == "1"]
+            ax.plot([num(r["s_eps"]) for r in ref], [num(r["required_c_SF"]) for r in ref], ":", color="0.3",
                     label="tune-csf (studies/tune_csf.json)")
         ax.set_xlabel("controller free-strain scale s_eps [-]")
         ax.set_ylabel(label)

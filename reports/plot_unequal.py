@@ -16,6 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
 import report_unequal  # noqa: E402
+from _common import num  # noqa: E402
 from figure_save import save_figure  # noqa: E402
 
 TYPE_CODES = {"none": 0, "dwell": 1, "jump decrease": 2, "jump increase": 3}
@@ -43,8 +44,8 @@ def plot(folder, fig_dir):
     os.makedirs(fig_dir, exist_ok=True)
     variants = list(data)
     rows_all = [r for e in data.values() for r in e["rows"]]
-    durations = sorted({report_unequal._num(r[report_unequal.D_KEY]) for r in rows_all})
-    ranges = sorted({report_unequal._num(r[report_unequal.R_KEY]) for r in rows_all})
+    durations = sorted({num(r[report_unequal.D_KEY]) for r in rows_all})
+    ranges = sorted({num(r[report_unequal.R_KEY]) for r in rows_all})
 
     # 1. Efficiency and IAE surfaces: rows = (metric, scheme), columns = variants.
     panels = [("efficiency", "batch", "efficiency eta [-]", False), ("efficiency", "orderly", "efficiency eta [-]", False),
@@ -52,7 +53,7 @@ def plot(folder, fig_dir):
     fig, axes = plt.subplots(len(panels), len(variants), figsize=(5.4 * len(variants), 4.2 * len(panels)),
                              squeeze=False)
     for row, (metric, scheme, label, log) in enumerate(panels):
-        values = [report_unequal._num(r[metric]) for r in rows_all if r["scheme"] == scheme]
+        values = [num(r[metric]) for r in rows_all if r["scheme"] == scheme]
         values = [v for v in values if not math.isnan(v) and (v > 0 or not log)]
         if not values:
             continue
@@ -61,7 +62,7 @@ def plot(folder, fig_dir):
             ax = axes[row][col]
             _surface(ax, fig, report_unequal.grid(data[v]["rows"], scheme, metric), durations, ranges, label, vmin,
                      vmax, log)
-            chat = [(report_unequal._num(r[report_unequal.D_KEY]), report_unequal._num(r[report_unequal.R_KEY]))
+            chat = [(num(r[report_unequal.D_KEY]), num(r[report_unequal.R_KEY]))
                     for r in data[v]["rows"] if r["scheme"] == scheme and r["chatter"] in ("1", "true")]
             if chat:
                 ax.plot([c[0] for c in chat], [c[1] for c in chat], "rx", ms=5, label="chatter")

@@ -10,9 +10,6 @@ plan/ (a famvr reproduce folder) and returns {png name: caption}. Reads famvr's 
 no physics.
 """
 
-import csv
-import json
-import math
 import os
 
 import matplotlib
@@ -20,17 +17,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from _common import num, read_csv, read_json  # noqa: E402
 from figure_save import save_figure  # noqa: E402
-
-
-def _rows(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    return [dict(zip(rows[0], r)) for r in rows[1:]]
-
-
-def _num(x):
-    return float(x) if x not in ("", "nan", None) else math.nan
 
 
 def _save(fig, fig_dir, name, caption, captions):
@@ -40,13 +28,12 @@ def _save(fig, fig_dir, name, caption, captions):
 def robust_csf(folder, fig_dir, captions):
     if not os.path.exists(os.path.join(folder, "chatter_vs_csf.csv")):
         return
-    rows = _rows(os.path.join(folder, "chatter_vs_csf.csv"))
-    with open(os.path.join(folder, "robust_csf.json")) as f:
-        meta = json.load(f)
-    c = [_num(r["c_SF"]) for r in rows]
-    p = [_num(r["p_chatter"]) for r in rows]
-    lo = [_num(r["p_low"]) for r in rows]
-    hi = [_num(r["p_high"]) for r in rows]
+    rows = read_csv(os.path.join(folder, "chatter_vs_csf.csv"))
+    meta = read_json(os.path.join(folder, "robust_csf.json"))
+    c = [num(r["c_SF"]) for r in rows]
+    p = [num(r["p_chatter"]) for r in rows]
+    lo = [num(r["p_low"]) for r in rows]
+    hi = [num(r["p_high"]) for r in rows]
     alpha = meta["inputs"]["alpha"]
     fig, axes = plt.subplots(1, 2, figsize=(13, 5))
     ax = axes[0]
@@ -66,11 +53,11 @@ def robust_csf(folder, fig_dir, captions):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax = axes[1]
-    ax.plot(c, [_num(r["mean_efficiency"]) for r in rows], "o-", color="tab:green")
+    ax.plot(c, [num(r["mean_efficiency"]) for r in rows], "o-", color="tab:green")
     ax.set_xlabel("c_SF [-]")
     ax.set_ylabel("mean efficiency [-]", color="tab:green")
     ax2 = ax.twinx()
-    ax2.plot(c, [_num(r["mean_IAE_rad_s"]) for r in rows], "s--", color="tab:purple")
+    ax2.plot(c, [num(r["mean_IAE_rad_s"]) for r in rows], "s--", color="tab:purple")
     ax2.set_ylabel("mean IAE [rad s]", color="tab:purple")
     if meta.get("robust_c_SF") is not None:
         ax.axvline(meta["robust_c_SF"], color="tab:red")
@@ -88,7 +75,7 @@ def transition_risk(folder, fig_dir, captions):
     path = os.path.join(folder, "transition_risk.csv")
     if not os.path.exists(path):
         return
-    rows = _rows(path)
+    rows = read_csv(path)
     csfs = sorted({r["c_SF"] for r in rows}, key=float)
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharey=True)
     for ax, scheme in zip(axes, ("batch", "orderly")):
@@ -97,7 +84,7 @@ def transition_risk(folder, fig_dir, captions):
                 sel = [r for r in rows if r["scheme"] == scheme and r["c_SF"] == c and r["from"] == k]
                 if not sel:
                     continue
-                ax.plot([_num(r["strain"]) for r in sel], [_num(r["p_jump_up"]) for r in sel], ls=ls,
+                ax.plot([num(r["strain"]) for r in sel], [num(r["p_jump_up"]) for r in sel], ls=ls,
                         color=f"C{i}", label=f"c_SF = {float(c):g}, {k} -> {int(k) + 1}")
         ax.set_title(scheme, fontsize=10)
         ax.set_xlabel("strain [-]")
@@ -116,7 +103,7 @@ def plan(folder, fig_dir, captions):
     path = os.path.join(folder, "plan.csv")
     if not os.path.exists(path):
         return
-    rows = _rows(path)
+    rows = read_csv(path)
     scales = sorted({r["noise_scale"] for r in rows}, key=float)
     fig, ax = plt.subplots(figsize=(7.5, 5))
     for i, s in enumerate(scales):
@@ -124,7 +111,7 @@ def plan(folder, fig_dir, captions):
         points = sorted({int(r["points"]) for r in sel})
         med = []
         for n in points:
-            vals = sorted(_num(r["static_safe_c_SF"]) for r in sel if int(r["points"]) == n)
+            vals = sorted(num(r["static_safe_c_SF"]) for r in sel if int(r["points"]) == n)
             ax.plot([n] * len(vals), vals, ".", color=f"C{i}", alpha=0.5)
             med.append(vals[len(vals) // 2])
         ax.plot(points, med, "o-", color=f"C{i}",

@@ -6,8 +6,6 @@ and DIR/figures/figures.json written by reports/plot.py when matplotlib is avail
 in the report is read from famvr's output; nothing of the physics is recomputed here.
 """
 
-import csv
-import json
 import math
 import os
 import sys
@@ -15,25 +13,7 @@ import sys
 import air_comparison  # reports/air_comparison.py (issue 19)
 import report_switching
 import report_unequal
-
-
-def read_json(path):
-    with open(path) as f:
-        return json.load(f)
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(line for line in f if not line.startswith("#")))
-    return [dict(zip(rows[0], r)) for r in rows[1:]]
-
-
-def fmt(x, digits=4):
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return "n/a"
-    if isinstance(x, (int,)) and not isinstance(x, bool):
-        return str(x)
-    return f"{x:.{digits}g}"
+from _common import fmt, markdown_table, num, read_csv, read_json
 
 
 class Report:
@@ -63,11 +43,7 @@ class Report:
             self.add("")
 
     def table(self, header, rows):
-        self.add("| " + " | ".join(header) + " |")
-        self.add("|" + "---|" * len(header))
-        for r in rows:
-            self.add("| " + " | ".join(str(c) for c in r) + " |")
-        self.add("")
+        self.lines += markdown_table(header, rows)
 
 
 def efficiency_gain(rows):
@@ -109,7 +85,7 @@ def misleading_numbers(R):
         rows = read_csv(R.p("fig11", "results.csv"))
         key = lambda r: (r["trajectory.duration_s"], r["trajectory.range_deg"])
         by = {(r["scheme"], key(r)): r for r in rows}
-        eta = lambda r: float(r["efficiency"]) if r["efficiency"] not in ("", "nan") else math.nan
+        eta = lambda r: num(r["efficiency"])
         pairs = [(eta(by[("batch", k)]), eta(by[("orderly", k)])) for (s, k) in by if s == "batch"
                  and ("orderly", k) in by]
         rel = [abs(b - o) / o for b, o in pairs if o > 0 and not math.isnan(b) and not math.isnan(o)]

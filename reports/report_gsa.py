@@ -7,15 +7,13 @@ efficiency, read from indices.json (nothing recomputed).
 
 import math
 import os
-import json
+
+from _common import read_json, short
 
 
 def _fmt(x):
+    """An index with two decimals (not _common.fmt's significant digits): S1, ST, mu*, ..."""
     return "n/a" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.2f}"
-
-
-def _short(field):
-    return field.split(".")[-1]
 
 
 def _drivers(entries, key="ST", threshold=0.05):
@@ -27,8 +25,7 @@ def gsa_section(R, folder="gsa_lift", title="Global sensitivity of a lift (famvr
     path = R.p(folder, "indices.json")
     if not os.path.exists(path):
         return
-    with open(path) as f:
-        j = json.load(f)
+    j = read_json(path)
     R.add(f"## {title}")
     R.add("")
     sobol = j["method"] == "sobol"
@@ -45,7 +42,7 @@ def gsa_section(R, folder="gsa_lift", title="Global sensitivity of a lift (famvr
         for output in j["outputs"]:
             sel = [e for e in j["indices"] if e.get("run", "") == run and e["output"] == output]
             top = _drivers(sel, key, 0.0)[:3]
-            cells = [f"{_short(e['factor'])} {_fmt(e[key])}" + (f" (S1 {_fmt(e['S1'])})" if sobol else "")
+            cells = [f"{short(e['factor'])} {_fmt(e[key])}" + (f" (S1 {_fmt(e['S1'])})" if sobol else "")
                      for e in top]
             rows.append([run or "-", output] + cells + [""] * (3 - len(cells)))
     R.table(["scheme", "output", f"largest {key}", "second", "third"], rows)
@@ -63,7 +60,7 @@ def gsa_section(R, folder="gsa_lift", title="Global sensitivity of a lift (famvr
             if not top:
                 said.append(f"{name} depends on no single factor ({key} < 0.05 for all)")
                 continue
-            names = " and ".join(f"{_short(e['factor'])} ({key} {_fmt(e[key])})" for e in top[:2])
+            names = " and ".join(f"{short(e['factor'])} ({key} {_fmt(e[key])})" for e in top[:2])
             inter = ""
             if sobol:
                 gap = sum(e["ST"] - e["S1"] for e in sel if e["ST"] is not None and e["S1"] is not None)

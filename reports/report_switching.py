@@ -6,30 +6,12 @@ files of `famvr anti-chatter` in OUT/anti_chatter. Called by report.py:
 Standard library only; every number is read from famvr's output.
 """
 
-import csv
-import json
 import math
 import os
 
+from _common import fmt, markdown_table, num, read_csv, read_json
+
 NEAR_FREE_STRAIN = "near_free_strain"
-
-
-def _read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(line for line in f if not line.startswith("#")))
-    return [dict(zip(rows[0], r)) for r in rows[1:]]
-
-
-def _num(x):
-    return float(x) if x not in ("", "nan", None) else math.nan
-
-
-def _fmt(x, digits=4):
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return "n/a"
-    if isinstance(x, int):
-        return str(x)
-    return f"{x:.{digits}g}"
 
 
 def _aggregate(rows, near):
@@ -37,18 +19,18 @@ def _aggregate(rows, near):
     for r in rows:
         if (NEAR_FREE_STRAIN in r["trajectory"]) != near:
             continue
-        groups.setdefault((_num(r["s_eps"]), r["scheme"], r["rule"]), []).append(r)
+        groups.setdefault((num(r["s_eps"]), r["scheme"], r["rule"]), []).append(r)
     out = {}
     for key, g in groups.items():
-        etas = [_num(r["efficiency"]) for r in g if not math.isnan(_num(r["efficiency"]))]
+        etas = [num(r["efficiency"]) for r in g if not math.isnan(num(r["efficiency"]))]
         out[key] = {
             "members": len(g),
             "chatter": sum(r["chatter"] == "1" for r in g),
             "reversals": sum(int(r["reversals_plus"]) + int(r["reversals_minus"]) for r in g),
-            "IAE": sum(_num(r["IAE_rad_s"]) for r in g) / len(g),
+            "IAE": sum(num(r["IAE_rad_s"]) for r in g) / len(g),
             "efficiency": sum(etas) / len(etas) if etas else math.nan,
-            "max_error": max(_num(r["max_abs_error_deg"]) for r in g),
-            "value": _num(g[0]["value"]),
+            "max_error": max(num(r["max_abs_error_deg"]) for r in g),
+            "value": num(g[0]["value"]),
             "variable": g[0]["variable"],
             "found": g[0]["chatter_free_in_range"] == "1",
         }
@@ -58,16 +40,12 @@ def _aggregate(rows, near):
 def _value_text(v):
     if v["variable"] == "":
         return "-"
-    text = _fmt(v["value"], 3) + (" s" if v["variable"] == "min_dwell_s" else "")
+    text = fmt(v["value"], 3) + (" s" if v["variable"] == "min_dwell_s" else "")
     return text if v["found"] else f"none in range (at {text})"
 
 
 def _table(lines, header, rows):
-    lines.append("| " + " | ".join(header) + " |")
-    lines.append("|" + "---|" * len(header))
-    for r in rows:
-        lines.append("| " + " | ".join(str(c) for c in r) + " |")
-    lines.append("")
+    lines += markdown_table(header, rows)
 
 
 def _figure(lines, figures, name):
@@ -96,8 +74,8 @@ def section(out_dir, figures):
     folder = os.path.join(out_dir, "anti_chatter")
     if not os.path.exists(os.path.join(folder, "anti_chatter.csv")):
         return []
-    meta = json.load(open(os.path.join(folder, "anti_chatter.json")))
-    rows = _read_csv(os.path.join(folder, "anti_chatter.csv"))
+    meta = read_json(os.path.join(folder, "anti_chatter.json"))
+    rows = read_csv(os.path.join(folder, "anti_chatter.csv"))
     schemes = meta["schemes"]
     s_eps_values = sorted(meta["s_eps"])
     rules = ["none"] + [r["name"] for r in meta["rules"]]
@@ -110,7 +88,7 @@ def section(out_dir, figures):
         "the controller is E23 bit for bit. `famvr anti-chatter --study studies/anti_chatter.json` finds, for "
         "each s_eps and scheme, the smallest value of each rule for which no lift of the design set chatters "
         "(tune-csf's bisection), then simulates the evaluation set there "
-        f"({meta['simulations']} simulations, {_fmt(meta['wall_s'], 3)} s).")
+        f"({meta['simulations']} simulations, {fmt(meta['wall_s'], 3)} s).")
     lines.append("")
     lines.append("Design set: " + ", ".join(meta["evaluation_labels"][:-1]) + "; the evaluation set adds "
                  f"`{meta['evaluation_labels'][-1]}`. Rules: " +
@@ -130,8 +108,8 @@ def section(out_dir, figures):
                 v = table.get((s, scheme, rule))
                 if v is None:
                     continue
-                body.append((_fmt(s, 3), rule, _value_text(v), v["chatter"], v["reversals"], _fmt(v["IAE"]),
-                             _fmt(v["efficiency"]), _fmt(v["max_error"])))
+                body.append((fmt(s, 3), rule, _value_text(v), v["chatter"], v["reversals"], fmt(v["IAE"]),
+                             fmt(v["efficiency"]), fmt(v["max_error"])))
         _table(lines, ["s_eps", "rule", "design value", "chatter", "reversals", "mean IAE [rad s]",
                        "mean efficiency", "max error [deg]"], body)
     _figure(lines, figures, "anti_chatter_design.png")
@@ -148,8 +126,8 @@ def section(out_dir, figures):
                 for rule in rules:
                     v = near.get((s, scheme, rule))
                     if v is not None:
-                        body.append((scheme, _fmt(s, 3), rule, _value_text(v), "yes" if v["chatter"] else "no",
-                                     v["reversals"], _fmt(v["IAE"]), _fmt(v["efficiency"]), _fmt(v["max_error"])))
+                        body.append((scheme, fmt(s, 3), rule, _value_text(v), "yes" if v["chatter"] else "no",
+                                     v["reversals"], fmt(v["IAE"]), fmt(v["efficiency"]), fmt(v["max_error"])))
         _table(lines, ["scheme", "s_eps", "rule", "value", "chatter", "reversals", "IAE [rad s]", "efficiency",
                        "max error [deg]"], body)
     lines += findings(table, near, schemes, s_eps_values, rules)
@@ -187,17 +165,17 @@ def findings(table, near, schemes, s_eps_values, rules):
         lines.append(
             f"c_SF removes the cause: it moves the controller's free strain back over the true one, so the jump up at "
             f"the transition (section 9) disappears, the lifts make no reversal at all and IAE falls to the corrected "
-            f"controller's level (at s_eps = {s0:g}, {sch}: c_SF = {_fmt(_get(table, s0, sch, 'c_SF', 'value'), 3)}, "
+            f"controller's level (at s_eps = {s0:g}, {sch}: c_SF = {fmt(_get(table, s0, sch, 'c_SF', 'value'), 3)}, "
             f"{_get(table, s0, sch, 'c_SF', 'reversals')} reversals, mean IAE "
-            f"{_fmt(_get(table, s0, sch, 'c_SF', 'IAE'))} rad s vs {_fmt(_get(table, s0, sch, 'none', 'IAE'))} "
+            f"{fmt(_get(table, s0, sch, 'c_SF', 'IAE'))} rad s vs {fmt(_get(table, s0, sch, 'none', 'IAE'))} "
             f"without a rule) at the same efficiency. The hysteresis band and the dwell only slow the switching down: "
             f"they make the lifts chatter-free by section 10's definition (fewer than 4 reversals within 0.1 s) but "
             f"the gap in the force-strain space stays, the bundle still cycles across the transition "
             f"({_get(table, s0, sch, 'hysteresis', 'reversals')} reversals with h = "
-            f"{_fmt(_get(table, s0, sch, 'hysteresis', 'value'), 3)}, "
-            f"{_get(table, s0, sch, 'dwell', 'reversals')} with t_d = {_fmt(_get(table, s0, sch, 'dwell', 'value'), 3)} s) "
-            f"and IAE stays where it was without a rule ({_fmt(_get(table, s0, sch, 'hysteresis', 'IAE'))} and "
-            f"{_fmt(_get(table, s0, sch, 'dwell', 'IAE'))} rad s). They are the rules to use when the free-strain fit "
+            f"{fmt(_get(table, s0, sch, 'hysteresis', 'value'), 3)}, "
+            f"{_get(table, s0, sch, 'dwell', 'reversals')} with t_d = {fmt(_get(table, s0, sch, 'dwell', 'value'), 3)} s) "
+            f"and IAE stays where it was without a rule ({fmt(_get(table, s0, sch, 'hysteresis', 'IAE'))} and "
+            f"{fmt(_get(table, s0, sch, 'dwell', 'IAE'))} rad s). They are the rules to use when the free-strain fit "
             f"cannot be trusted or changed (they need no model of the error and cost little efficiency), and where "
             f"the switching rate, not the tracking, is the concern. The dwell has two limits: it never postpones "
             f"venting or an up-switch, so where the cycling runs through those (the largest errors) no t_d <= "
@@ -205,8 +183,8 @@ def findings(table, near, schemes, s_eps_values, rules):
             f"bisection then reports a verified chatter-free value, not necessarily the smallest). A small c_SF "
             f"with a band (c_SF_1.05+hysteresis) needs a much smaller h than the band alone and at mild errors "
             f"(s_eps >= 0.95) c_SF = 1.05 alone is enough, but it costs IAE where no error exists (s_eps = 1: "
-            f"{_fmt(_get(table, 1.0, sch, 'c_SF_1.05+hysteresis', 'IAE'))} vs "
-            f"{_fmt(_get(table, 1.0, sch, 'none', 'IAE'))} rad s).")
+            f"{fmt(_get(table, 1.0, sch, 'c_SF_1.05+hysteresis', 'IAE'))} vs "
+            f"{fmt(_get(table, 1.0, sch, 'none', 'IAE'))} rad s).")
         lines.append("")
     if "orderly" in schemes and "batch" in schemes and "hysteresis" in rules:
         cmp = [(s, _get(table, s, "batch", "hysteresis", "value"), _get(table, s, "orderly", "hysteresis", "value"))
@@ -218,7 +196,7 @@ def findings(table, near, schemes, s_eps_values, rules):
             "bottom of the band (section 12; the falling branch of `transition-map --hysteresis h` shows it as a jump "
             "down of k h F_max at each k+1 -> k with the corrected controller). The surplus pushes the arm past the "
             "reference when the demand falls, so orderly needs the wider band (h batch / orderly: " +
-            ", ".join(f"s_eps {s:g}: {_fmt(b, 3)} / {_fmt(o, 3)}" for s, b, o in cmp) +
+            ", ".join(f"s_eps {s:g}: {fmt(b, 3)} / {fmt(o, 3)}" for s, b, o in cmp) +
             ") and cycles more with the band or the dwell at mild errors.")
         lines.append("")
     if near:

@@ -9,29 +9,14 @@ Called by report.py and plot_unequal.py:
 Standard library only; every number is read from famvr's output.
 """
 
-import csv
-import json
 import math
 import os
+
+from _common import fmt, num, read_csv, read_json
 
 ORDER = ["small_first", "large_first", "equal"]
 SCHEMES = ["batch", "orderly", "semu"]
 D_KEY, R_KEY = "trajectory.duration_s", "trajectory.range_deg"
-
-
-def _num(x):
-    return float(x) if x not in ("", "nan", None) else math.nan
-
-
-def _read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
-
-
-def _fmt(x, digits=4):
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return "n/a"
-    return f"{x:.{digits}g}"
 
 
 def variants(folder):
@@ -48,26 +33,24 @@ def load(folder):
     out = {}
     for v in variants(folder):
         d = os.path.join(folder, v)
-        entry = {"rows": _read_csv(os.path.join(d, "results.csv"))}
-        with open(os.path.join(d, "bundle.json")) as f:
-            entry["bundle"] = json.load(f)
+        entry = {"rows": read_csv(os.path.join(d, "results.csv")),
+                 "bundle": read_json(os.path.join(d, "bundle.json"))}
         tm = os.path.join(d, "transition_map", "transition_map.json")
         if os.path.exists(tm):
-            with open(tm) as f:
-                entry["map"] = json.load(f)
+            entry["map"] = read_json(tm)
         out[v] = entry
     return out
 
 
 def grid(rows, scheme, metric):
     """{(duration, range): value} of one scheme."""
-    return {(_num(r[D_KEY]), _num(r[R_KEY])): _num(r[metric]) for r in rows if r["scheme"] == scheme}
+    return {(num(r[D_KEY]), num(r[R_KEY])): num(r[metric]) for r in rows if r["scheme"] == scheme}
 
 
 def stats(rows, scheme):
     r = [x for x in rows if x["scheme"] == scheme]
-    etas = [_num(x["efficiency"]) for x in r if not math.isnan(_num(x["efficiency"]))]
-    iae = [_num(x["IAE_rad_s"]) for x in r]
+    etas = [num(x["efficiency"]) for x in r if not math.isnan(num(x["efficiency"]))]
+    iae = [num(x["IAE_rad_s"]) for x in r]
     etas_sorted = sorted(etas)
     return {
         "points": len(r),
@@ -75,7 +58,7 @@ def stats(rows, scheme):
         "median_eta": etas_sorted[len(etas_sorted) // 2] if etas_sorted else math.nan,
         "mean_iae": sum(iae) / len(iae) if iae else math.nan,
         "chatter": sum(x["chatter"] in ("1", "true") for x in r),
-        "switches": sum(_num(x["switches_plus"]) for x in r) / len(r) if r else math.nan,
+        "switches": sum(num(x["switches_plus"]) for x in r) / len(r) if r else math.nan,
     }
 
 
@@ -117,9 +100,9 @@ def section(out_dir, figures):
             st = stats(e["rows"], s)
             if st["points"] == 0:
                 continue
-            L.append(f"| {v} | {_bundle_text(e['bundle'])} | {s} | {st['points']} | {_fmt(st['mean_eta'])} | "
-                     f"{_fmt(st['median_eta'])} | {_fmt(st['mean_iae'])} | {st['chatter']} | "
-                     f"{_fmt(st['switches'], 3)} |")
+            L.append(f"| {v} | {_bundle_text(e['bundle'])} | {s} | {st['points']} | {fmt(st['mean_eta'])} | "
+                     f"{fmt(st['median_eta'])} | {fmt(st['mean_iae'])} | {st['chatter']} | "
+                     f"{fmt(st['switches'], 3)} |")
     L.append("")
     # Which order wins, per grid point.
     for s in ("batch", "orderly"):
@@ -131,7 +114,7 @@ def section(out_dir, figures):
     best = max(means, key=means.get)
     L.append("")
     L.append(f"**Which order wins:** `{best}` has the highest mean efficiency with batch recruitment "
-             f"({_fmt(means[best])}, against " + ", ".join(f"{_fmt(m)} for {v}" for v, m in means.items() if v != best)
+             f"({fmt(means[best])}, against " + ", ".join(f"{fmt(m)} for {v}" for v, m in means.items() if v != best)
              + "). Recruiting the small MU first lets small loads be carried by a small volume (E6 sums each MU's "
              "own volume); largest first fills a large MU for the same small load. Tracking (IAE) hardly depends "
              "on the order. SEMU (X23) is the same for every variant (the same total area, fits and volume), a "
@@ -166,7 +149,7 @@ def section(out_dir, figures):
             ups[v] = max([t["jump_N"] for r in m["rows"] for t in r["transitions"]
                           if t["discontinuity_type"] in ("jump", "mixed") and t["jump_N"] > 0] or [0.0])
         L.append("Largest jump up (the chatter risk of section 9) over the scenarios: " +
-                 ", ".join(f"{_fmt(u)} N for {v}" for v, u in ups.items()) +
+                 ", ".join(f"{fmt(u)} N for {v}" for v, u in ups.items()) +
                  ". The small MU's transition 1 -> 2 hands the load to a large MU whose model error is the larger "
                  "in newtons, so recruiting by size trades efficiency for somewhat larger jumps (and more "
                  "switches: the table above), which c_SF = 1.1 absorbs on this grid (no chattering run).")

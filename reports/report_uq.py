@@ -5,38 +5,24 @@ uncertainty_section(out_dir) returns (markdown lines, figure names in order). St
 only; every number is read from famvr's files.
 """
 
-import csv
-import json
-import math
 import os
 
-
-def _rows(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    return [dict(zip(rows[0], r)) for r in rows[1:]]
-
-
-def _f(x, digits=4):
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return "n/a"
-    return f"{x:.{digits}g}"
+from _common import fmt, read_csv, read_json
 
 
 def uncertainty_section(out_dir):
     lines, figures = [], []
     folder = os.path.join(out_dir, "robust_csf")
     if os.path.exists(os.path.join(folder, "robust_csf.json")):
-        with open(os.path.join(folder, "robust_csf.json")) as f:
-            j = json.load(f)
+        j = read_json(os.path.join(folder, "robust_csf.json"))
         i = j["inputs"]
         lines += ["## Robust c_SF for the fit's uncertainty", ""]
         lines.append(
             f"Plants drawn from the covariance of the fit `{os.path.basename(i['fit'])}` ({i['draws']} draws, "
             f"{j['draws_rejected']} rejected), the controller on the nominal fit, {i['trajectories']} lifts; chatter "
             f"probability with Wilson 95 % intervals at each c_SF on the same draws. Robust c_SF at alpha = "
-            f"{i['alpha']:g}: **{_f(j['robust_c_SF'])}**; the deterministic tune-csf answer on the nominal plant: "
-            f"{_f(j['deterministic']['c_SF'])}.")
+            f"{i['alpha']:g}: **{fmt(j['robust_c_SF'])}**; the deterministic tune-csf answer on the nominal plant: "
+            f"{fmt(j['deterministic']['c_SF'])}.")
         lines.append("")
         header = ["c_SF", "role", "P(chatter)", "95 % interval", "mean IAE [rad s]", "mean efficiency"]
         table = []
@@ -44,9 +30,9 @@ def uncertainty_section(out_dir):
                         ("deterministic (tune-csf)", j["deterministic"].get("over_draws")),
                         ("robust (X18)", j.get("at_robust_c_SF"))):
             if p:
-                table.append([_f(p["c_SF"]), role, _f(p["p_chatter"], 3),
-                              f"[{_f(p['p_low'], 3)}, {_f(p['p_high'], 3)}]", _f(p["mean_IAE_rad_s"]),
-                              _f(p["mean_efficiency"])])
+                table.append([fmt(p["c_SF"]), role, fmt(p["p_chatter"], 3),
+                              f"[{fmt(p['p_low'], 3)}, {fmt(p['p_high'], 3)}]", fmt(p["mean_IAE_rad_s"]),
+                              fmt(p["mean_efficiency"])])
         lines.append("| " + " | ".join(header) + " |")
         lines.append("|" + "---|" * len(header))
         lines += ["| " + " | ".join(r) + " |" for r in table]
@@ -61,14 +47,13 @@ def uncertainty_section(out_dir):
             lines.append("| scheme | c_SF | closed-loop P(chatter) | static P(jump up) |")
             lines.append("|---|---|---|---|")
             for t in sel:
-                lines.append(f"| {t['scheme']} | {_f(t['c_SF'])} | {_f(t['p_chatter'], 3)} | "
-                             f"{_f(t['p_static_jump_up'], 3)} |")
+                lines.append(f"| {t['scheme']} | {fmt(t['c_SF'])} | {fmt(t['p_chatter'], 3)} | "
+                             f"{fmt(t['p_static_jump_up'], 3)} |")
             lines.append("")
         figures.append("robust_csf.png")
     tr = os.path.join(out_dir, "transition_risk", "transition_risk.json")
     if os.path.exists(tr):
-        with open(tr) as f:
-            j = json.load(f)
+        j = read_json(tr)
         lines += ["## Static transition risk", ""]
         lines.append(f"{j['inputs']['draws']} draws of the fit, {len(j['inputs']['strains'])} strains: the largest "
                      "jump-up probability over transitions and strains per scheme and c_SF.")
@@ -76,13 +61,13 @@ def uncertainty_section(out_dir):
         lines.append("| c_SF | scheme | max P(jump up) | at transition | strain |")
         lines.append("|---|---|---|---|---|")
         for w in j["max_jump_up"]:
-            lines.append(f"| {_f(w['c_SF'])} | {w['scheme']} | {_f(w['max_p_jump_up'], 3)} | "
-                         f"{w['from']} -> {w['to']} | {_f(w['strain'], 3)} |")
+            lines.append(f"| {fmt(w['c_SF'])} | {w['scheme']} | {fmt(w['max_p_jump_up'], 3)} | "
+                         f"{w['from']} -> {w['to']} | {fmt(w['strain'], 3)} |")
         lines.append("")
         figures.append("transition_risk.png")
     plan = os.path.join(out_dir, "plan", "plan.csv")
     if os.path.exists(plan):
-        rows = _rows(plan)
+        rows = read_csv(plan)
         lines += ["## Planning the lab work", ""]
         lines.append("Static safe c_SF (median over replicate synthetic data sets) versus the characterization "
                      "points per curve and the noise (multiples of 2 N and 0.002):")
@@ -96,7 +81,7 @@ def uncertainty_section(out_dir):
             for s in scales:
                 vals = sorted(float(r["static_safe_c_SF"]) for r in rows
                               if int(r["points"]) == n and r["noise_scale"] == s)
-                cells.append(_f(vals[len(vals) // 2]) if vals else "n/a")
+                cells.append(fmt(vals[len(vals) // 2]) if vals else "n/a")
             lines.append(f"| {n} | " + " | ".join(cells) + " |")
         lines.append("")
         figures.append("plan_characterization.png")
