@@ -10,11 +10,15 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 # without it `make reproduce` still writes every JSON/CSV file and the report).
 # The Python module and its tests (issue 16): pybind11-dev python3-dev python3-numpy, run by
 # python3-pytest; python3-scipy reads the MAT-files of famvr export --mat (libmatio-dev) back.
+# `pip install .` (pyproject.toml + setup.py, offline: issue 27) and its test: python3-pip python3-venv
+# python3-build python3-wheel python3-setuptools; the notebooks of examples/notebooks/, executed by
+# `make test`: python3-nbconvert python3-ipykernel.
 DEBIAN_PACKAGES = build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev \
   nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
   libboost-dev \
   pkg-config libmatio-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy \
-  python3 python3-jsonschema
+  python3 python3-jsonschema \
+  python3-pip python3-venv python3-build python3-wheel python3-setuptools python3-nbconvert python3-ipykernel
 PLOT_PACKAGES = python3-matplotlib
 
 # reproduce: output folder, and Debian's python3 (python3-matplotlib is installed for it,
