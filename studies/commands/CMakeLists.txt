@@ -34,9 +34,8 @@ add_library(famvr_commands
 target_link_libraries(famvr_commands PUBLIC famvr_io famvr_maps famvr_fitting famvr_sweep famvr_tuning famvr_gsa
                                             famvr_uncertainty famvr_export famvr_distributed famvr_common)
 target_compile_definitions(famvr_commands PRIVATE FAMVR_VERSION="${PROJECT_VERSION}")
-# famvr reproduce: the commit for its manifest and the study files it runs (studies/fig10.json, ...).
-set_source_files_properties(cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS
-  "FAMVR_GIT_COMMIT=\"${FAMVR_GIT_COMMIT}\";FAMVR_STUDIES_DIR=\"${PROJECT_SOURCE_DIR}/studies\"")
+# famvr reproduce: the commit for its manifest (the study files are found at run time, studies/io/install_paths.h).
+set_source_files_properties(cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS "FAMVR_GIT_COMMIT=\"${FAMVR_GIT_COMMIT}\"")
 
 # The generated section of docs/input_ranges.md (make docs; a test fails when it is stale).
 add_executable(famvr_option_docs option_docs_main.cpp)
