@@ -13,7 +13,7 @@ Environment:
     CMAKE_BUILD_PARALLEL_LEVEL  parallel build jobs (default: every core).
 
 The wheel holds famvr/share/famvr/data/ (every file of data/) and famvr/share/famvr/studies/
-(studies/*.json): the extension looks for share/famvr/{data,studies} beside itself
+(studies-data/*.json): the extension looks for share/famvr/{data,studies} beside itself
 (studies/io/install_paths.h), so an installed package finds them from any folder, and the studies'
 "../data/..." paths resolve as in the source tree.
 """
@@ -48,7 +48,7 @@ def _shipped_files():
     files = [(path, os.path.join("share", "famvr", "data", os.path.basename(path)))
              for path in sorted(glob.glob(os.path.join(ROOT, "data", "*"))) if os.path.isfile(path)]
     files += [(path, os.path.join("share", "famvr", "studies", os.path.basename(path)))
-              for path in sorted(glob.glob(os.path.join(ROOT, "studies", "*.json")))]
+              for path in sorted(glob.glob(os.path.join(ROOT, "studies-data", "*.json")))]
     return files
 
 
@@ -62,7 +62,7 @@ def _build_base():
 
 
 class BuildPy(build_py):
-    """python/famvr/ as usual, plus data/ and studies/*.json under famvr/share/famvr/."""
+    """python/famvr/ as usual, plus data/ and studies-data/*.json (as studies/) under famvr/share/famvr/."""
 
     def run(self):
         super().run()
