@@ -105,7 +105,7 @@ nlohmann::json ToJson(py::handle v, const std::string& where) {
     }
     return o;
   }
-  throw py::type_error(where + ": must be a number, a str, a bool, a list or a dict, got " +
+  throw py::type_error(where + " must be a number, a str, a bool, a list or a dict, got " +
                        std::string(py::str(py::type::of(v).attr("__name__"))));
 }
 

@@ -94,7 +94,7 @@ void AddCommand(CLI::App& app, const CommandEntry& entry) {
     if (!default_text.empty()) option->default_str(default_text);
   }
   cmd->callback([&entry, given] {
-    nlohmann::json arguments = nlohmann::json::object();
+    nlohmann::json arguments = nlohmann::json::object(), typed = nlohmann::json::object();
     for (const nlohmann::json& o : entry.options) {
       const std::string python = o["python"].get<std::string>();
       if (o["kind"] == "FLAG") {
@@ -109,9 +109,10 @@ void AddCommand(CLI::App& app, const CommandEntry& entry) {
         arguments[python] = list;
       } else {
         arguments[python] = Value(o, texts.back());
+        typed[python] = texts.back();
       }
     }
-    const commands::CommandRun run = entry.run(arguments, {.python_names = false, .progress = true});
+    const commands::CommandRun run = entry.run(arguments, {.python_names = false, .progress = true, .texts = &typed});
     if (run.print) std::cout << run.summary.dump(2) << "\n";
     if (run.exit_code != 0) throw CLI::RuntimeError(run.exit_code);
   });

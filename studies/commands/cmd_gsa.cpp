@@ -31,7 +31,7 @@ nlohmann::json Written(const std::string& dir, std::initializer_list<const char*
 
 }  // namespace
 
-nlohmann::json RunGsaCommand(const GsaCommandOptions& o) {
+nlohmann::json RunGsaCommand(const GsaCommandOptions& o, OutputFolder& folder) {
   const bool root = MpiSession::is_root();
   if (!o.analyze_dir.empty()) {
     if (o.resume || o.design_only || o.shard != "0/1") {
@@ -45,14 +45,16 @@ nlohmann::json RunGsaCommand(const GsaCommandOptions& o) {
     const GsaAnalysis analysis = AnalyzeGsaDirectory(study, o.analyze_dir, out,
                                                      o.threads > 0 ? o.threads : DefaultSweepThreads(), FAMVR_VERSION);
     PrintAnalysis(analysis, out);
+    for (const auto& [name, contents] : GsaAnalysisFiles(study, analysis)) folder.Record(name, contents);
     return {
         {"out", out}, {"analyzed", true}, {"files", Written(out, {"indices.csv", "convergence.csv", "indices.json"})}};
   }
   if (o.study_file.empty()) throw InputError("gsa: --study FILE is required (or --analyze DIR)");
-  if (o.out_dir.empty()) throw InputError("gsa: --out DIR is required");
+  if (o.out_dir.empty() && !folder.in_memory()) throw InputError("gsa: --out DIR is required");
   const GsaStudy study = LoadGsaStudy(o.study_file);
   GsaRunOptions options;
   options.out_dir = o.out_dir;
+  options.in_memory = folder.in_memory();
   options.threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
   options.resume = o.resume;
   options.shard = ParseSweepShard(o.shard);
@@ -69,6 +71,7 @@ nlohmann::json RunGsaCommand(const GsaCommandOptions& o) {
   if (!root) return {};
   nlohmann::json out = {{"out", o.out_dir}, {"design_rows", summary.design_rows}, {"analyzed", summary.analyzed}};
   if (o.design_only) {
+    for (const auto& [name, contents] : summary.design_files) folder.Record(name, contents);
     std::cerr << "famvr: gsa: wrote " << o.out_dir << "/design.csv (" << summary.design_rows << " rows) and "
               << o.out_dir << "/study.json\n";
     out["files"] = Written(o.out_dir, {"study.json", "design.csv"});
@@ -82,6 +85,7 @@ nlohmann::json RunGsaCommand(const GsaCommandOptions& o) {
     return out;
   }
   PrintAnalysis(summary.analysis, o.out_dir);
+  for (const auto& [name, contents] : GsaAnalysisFiles(study, summary.analysis)) folder.Record(name, contents);
   out["files"] = Written(o.out_dir, {"study.json", "design.csv", "results.csv", "results.json", "indices.csv",
                                      "convergence.csv", "indices.json"});
   return out;
@@ -118,9 +122,10 @@ const Command<GsaCommandOptions>& GsaCommand() {
 }
 
 CommandEntry GsaEntry() {
-  return MakeEntry<GsaCommandOptions>(GsaCommand(), [](const GsaCommandOptions& o, const RunContext&) {
+  return MakeEntry<GsaCommandOptions>(GsaCommand(), [](const GsaCommandOptions& o, const RunContext& c) {
     // famvr gsa reports on stderr; stdout stays empty.
-    return CommandRun{.summary = RunGsaCommand(o), .print = false};
+    return RunInFolder(o.out_dir.empty() ? o.analyze_dir : o.out_dir, c, false,
+                       [&](OutputFolder& f) { return RunGsaCommand(o, f); });
   });
 }
 

@@ -93,7 +93,8 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c, OutputFolder& fold
     std::string strains;
     nlohmann::ordered_json crossings = nlohmann::ordered_json::array();
     for (const LiftCrossing& x : t.crossings) {
-      strains += (strains.empty() ? "" : ";") + FormatNumber(x.strain);
+      if (!strains.empty()) strains += ';';  // (not ";" + text: GCC 12's false -Wrestrict, PR 105329)
+      strains += FormatNumber(x.strain);
       crossings.push_back(
           {{"from", x.from_state}, {"to", x.from_state + 1}, {"theta_deg", x.theta_deg}, {"strain", x.strain}});
     }

@@ -22,6 +22,7 @@ SweepResult RunSweepCommand(const SweepCommandOptions& o) {
   const SimulationSweepStudy study =
       o.study ? ParseSimulationSweepStudy(ResolveStudyReferences(*o.study, o.study_file), o.study_file)
               : LoadSimulationSweepStudy(o.study_file);
+  if (o.resume && o.out_dir.empty()) throw InputError("sweep: --resume needs --out (the folder of the interrupted run)");
   SweepOptions options;
   options.out_dir = o.out_dir;
   options.in_memory = o.out_dir.empty();
@@ -97,13 +98,10 @@ const Command<SweepCommandOptions>& SweepCommand() {
   return command;
 }
 
-/// The sweep's table in memory: point, the space's fields (JSON values), the metrics (numbers).
+/// The sweep's table in memory, the columns of results.csv: the space's fields (JSON values), the metrics.
 Table SweepMemoryTable(const SweepResult& r) {
   const SweepTable& t = r.table;
   Table table{.name = "results"};
-  Column points{.name = "point", .kind = "integer"};
-  for (const SweepRow& row : t.rows) points.numbers.push_back(static_cast<double>(row.point));
-  table.columns.push_back(std::move(points));
   for (size_t f = 0; f < t.fields.size(); ++f) {
     Column c{.name = t.fields[f], .kind = "value"};
     for (const SweepRow& row : t.rows) c.values.push_back(row.values[f]);

@@ -20,6 +20,7 @@ const char* KindText(OptionKind kind) {
     case OptionKind::kIntList: return "INT,...";
     case OptionKind::kRealList: return "FLOAT,...";
     case OptionKind::kTextList: return "TEXT ...";
+    case OptionKind::kPathList: return "PATH ...";
     case OptionKind::kStudy: return "STUDY";
   }
   return "TEXT";

@@ -36,6 +36,7 @@ struct RunContext {
   bool python_names = false;  ///< messages name Python keywords (true) or CLI flags (false)
   bool progress = true;       ///< progress lines on stderr (the CLI: yes; Python: only when asked)
   bool in_memory = false;     ///< results returned in memory too (Python); files only where a folder is given
+  const nlohmann::json* texts = nullptr;  ///< the CLI: {keyword: the value as typed}, for messages
 };
 
 /// What a run gives its front end.
@@ -74,7 +75,7 @@ CommandEntry MakeEntry(const Command<O>& command, std::function<CommandRun(const
   e.options = Describe(command)["options"];
   e.defaults = Defaults(command);
   e.run = [&command, run = std::move(run)](const nlohmann::json& arguments, const RunContext& context) {
-    return run(FromArguments(command, arguments, context.python_names), context);
+    return run(FromArguments(command, arguments, context.python_names, context.texts), context);
   };
   return e;
 }

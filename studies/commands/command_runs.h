@@ -235,7 +235,12 @@ struct GsaCommandOptions {
   std::string shard = "0/1";
 };
 /// Returns {"out", "design_rows", "analyzed", "files": [...]} (famvr gsa prints it on stderr only).
-nlohmann::json RunGsaCommand(const GsaCommandOptions& o);
+nlohmann::json RunGsaCommand(const GsaCommandOptions& o, OutputFolder& folder);
+/// The same, writing into o.out_dir.
+inline nlohmann::json RunGsaCommand(const GsaCommandOptions& o) {
+  OutputFolder folder(o.out_dir);
+  return RunGsaCommand(o, folder);
+}
 
 /// famvr anti-chatter: DIR/design_curves.csv, DIR/anti_chatter.csv, DIR/anti_chatter.json.
 struct AntiChatterCommandOptions {

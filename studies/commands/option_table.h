@@ -49,7 +49,7 @@ using Member = std::variant<bool O::*, int O::*, long O::*, std::uint64_t O::*, 
 
 /// What the front ends show of an option's type ("flag", "int", "real", "text", "path",
 /// "int list", "real list", "text list", "study").
-enum class OptionKind { kFlag, kInt, kUInt64, kReal, kText, kPath, kIntList, kRealList, kTextList, kStudy };
+enum class OptionKind { kFlag, kInt, kUInt64, kReal, kText, kPath, kIntList, kRealList, kTextList, kPathList, kStudy };
 
 /// What an option is, apart from the member it fills (a plain struct: the tables initialise it
 /// by designated initializers, which GCC 12 cannot do for a class template's defaulted members).
@@ -99,8 +99,10 @@ nlohmann::json Defaults(const Command<O>& command);
 /// The options struct from {python keyword: value}: missing or null keys keep the default; an
 /// unknown key, a value of the wrong type, a non-finite number or one outside its range, a text
 /// not among its choices throws InputError naming the flag (cli) or keyword (python) and the value.
+/// `texts` (the CLI): {keyword: the value as typed}, shown in messages instead of the parsed value.
 template <typename O>
-O FromArguments(const Command<O>& command, const nlohmann::json& arguments, bool python_names);
+O FromArguments(const Command<O>& command, const nlohmann::json& arguments, bool python_names,
+                const nlohmann::json* texts = nullptr);
 
 /// Every option's description (flag, python, kind, unit, range, choices, default, help,
 /// required) as JSON: what the Python module and the docs page are generated from.

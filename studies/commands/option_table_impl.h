@@ -61,10 +61,11 @@ inline std::string TypeText(const nlohmann::json& v) {
 struct Where {
   std::string name;
   bool python;
+  std::string text;  ///< the value as the user typed it (the CLI), shown in messages; empty: from the JSON
 };
 template <typename O>
 Where WhereOf(const Command<O>& command, const Option<O>& option, bool python_names) {
-  return python_names ? Where{command.python + ": " + option.python, true} : Where{option.flag + ":", false};
+  return python_names ? Where{command.python + ": " + option.python, true, ""} : Where{option.flag + ":", false, ""};
 }
 
 [[noreturn]] inline void Refuse(const Where& w, const std::string& what, bool type_error = false) {
@@ -72,11 +73,16 @@ Where WhereOf(const Command<O>& command, const Option<O>& option, bool python_na
   throw InputError(w.name + " " + what);
 }
 
+/// The value in a message: as typed on the command line where known (a scalar), else from JSON.
+inline std::string Shown(const Where& w, const nlohmann::json& v) {
+  return !w.text.empty() && !v.is_array() ? PrintableText(w.text) : ValueText(v);
+}
+
 template <typename O>
 void CheckRange(const Option<O>& option, const Where& w, double x, const nlohmann::json& v) {
-  if (!std::isfinite(x)) Refuse(w, "must be finite, got " + ValueText(v));
+  if (!std::isfinite(x)) Refuse(w, "must be finite, got " + Shown(w, v));
   if (option.range && !option.range->Contains(x)) {
-    Refuse(w, "must be " + option.range->Text() + ", got " + ValueText(v));
+    Refuse(w, "must be " + option.range->Text() + ", got " + Shown(w, v));
   }
 }
 
@@ -149,6 +155,11 @@ T Convert(const Option<O>& option, const Where& w, const nlohmann::json& v) {
     return Text(option, w, v);
   } else {
     using E = typename T::value_type;
+    // A number is a list of one number; a text is not a list of texts (a path given where a list
+    // of paths belongs is a mistake, not a list of one).
+    if constexpr (std::is_same_v<E, std::string>) {
+      if (!v.is_array()) Refuse(w, "must be a list of texts, got " + TypeText(v) + " " + ValueText(v), true);
+    }
     T out;
     for (const nlohmann::json& e : Elements(v)) out.push_back(Convert<O, E>(option, w, e));
     return out;
@@ -171,8 +182,7 @@ nlohmann::json DefaultJson(const T& value) {
 
 template <typename O>
 OptionKind KindOf(const Option<O>& option) {
-  if (option.path) return OptionKind::kPath;
-  return std::visit(
+  const OptionKind kind = std::visit(
       [](auto member) {
         if constexpr (std::is_same_v<decltype(member), StudyMembers<O>>) {
           return OptionKind::kStudy;
@@ -181,6 +191,8 @@ OptionKind KindOf(const Option<O>& option) {
         }
       },
       option.member);
+  if (!option.path) return kind;
+  return kind == OptionKind::kTextList ? OptionKind::kPathList : kind == OptionKind::kText ? OptionKind::kPath : kind;
 }
 
 template <typename O>
@@ -202,7 +214,8 @@ nlohmann::json Defaults(const Command<O>& command) {
 }
 
 template <typename O>
-O FromArguments(const Command<O>& command, const nlohmann::json& arguments, bool python_names) {
+O FromArguments(const Command<O>& command, const nlohmann::json& arguments, bool python_names,
+                const nlohmann::json* texts) {
   if (!arguments.is_object()) throw InputError(command.python + ": the arguments must be an object");
   O o{};
   for (auto it = arguments.begin(); it != arguments.end(); ++it) {
@@ -217,7 +230,10 @@ O FromArguments(const Command<O>& command, const nlohmann::json& arguments, bool
     }
     const nlohmann::json& v = it.value();
     if (v.is_null()) continue;
-    const detail::Where w = detail::WhereOf(command, *option, python_names);
+    detail::Where w = detail::WhereOf(command, *option, python_names);
+    if (texts != nullptr && texts->contains(it.key()) && (*texts)[it.key()].is_string()) {
+      w.text = (*texts)[it.key()].template get<std::string>();
+    }
     std::visit(
         [&](auto member) {
           if constexpr (std::is_same_v<decltype(member), StudyMembers<O>>) {

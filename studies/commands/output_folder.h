@@ -26,6 +26,11 @@ class OutputFolder {
   /// A file named by its own path (fit's FIT.json, synthesize-characterization's CSV): written
   /// there atomically, or kept in memory under its file name. Returns the path, or the name.
   std::string WriteFile(const std::string& path, const std::string& contents);
+  /// A file that another writer has written (or, in memory, would have): kept when the folder is
+  /// in memory or keeps copies, nothing otherwise.
+  void Record(const std::string& name, const std::string& contents) {
+    if (in_memory_ || keep_copies_) files_[name] = contents;
+  }
   /// A JSON document, indented by 2, with a final newline.
   std::string WriteJson(const std::string& name, const nlohmann::json& j) { return Write(name, j.dump(2) + "\n"); }
 

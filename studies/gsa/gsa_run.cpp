@@ -4,6 +4,7 @@
 #include <chrono>
 #include <optional>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/simulator.h"
@@ -48,12 +49,17 @@ GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, con
   return analysis;
 }
 
+std::vector<std::pair<std::string, std::string>> GsaAnalysisFiles(const GsaStudy& study, const GsaAnalysis& analysis) {
+  std::vector<std::pair<std::string, std::string>> files = {
+      {"indices.csv", GsaTableCsv(analysis.tables.indices)},
+      {"convergence.csv", GsaTableCsv(analysis.tables.convergence)}};
+  if (analysis.tables.indices2) files.emplace_back("indices2.csv", GsaTableCsv(*analysis.tables.indices2));
+  files.emplace_back("indices.json", GsaIndicesJson(study, analysis.estimates, analysis.famvr_version).dump(2) + "\n");
+  return files;
+}
+
 void WriteGsaAnalysis(const GsaStudy& study, const GsaAnalysis& analysis, const std::string& dir) {
-  WriteFileAtomically(dir + "/indices.csv", GsaTableCsv(analysis.tables.indices));
-  WriteFileAtomically(dir + "/convergence.csv", GsaTableCsv(analysis.tables.convergence));
-  if (analysis.tables.indices2) WriteFileAtomically(dir + "/indices2.csv", GsaTableCsv(*analysis.tables.indices2));
-  WriteFileAtomically(dir + "/indices.json",
-                      GsaIndicesJson(study, analysis.estimates, analysis.famvr_version).dump(2) + "\n");
+  for (const auto& [name, contents] : GsaAnalysisFiles(study, analysis)) WriteFileAtomically(dir + "/" + name, contents);
 }
 
 GsaAnalysis AnalyzeGsaDirectory(const GsaStudy& study, const std::string& dir, const std::string& out_dir, int threads,
@@ -121,9 +127,16 @@ GsaRunSummary RunTestFunctionGsa(const GsaStudy& study, const GsaRunOptions& opt
   summary.design_rows = rows;
   const std::string design_csv = options.out_dir + "/design.csv", results_csv = options.out_dir + "/results.csv";
   MpiSession::OnRoot([&] {
+    if (options.in_memory) return;
     EnsureDirectory(options.out_dir);
     WriteFileAtomically(options.out_dir + "/study.json", study.resolved.dump(2) + "\n");
   });
+  if (options.in_memory && options.design_only) {
+    std::ostringstream design;
+    WriteFlatCsvs(design, x, nullptr, nullptr, threads);
+    summary.design_files = {{"study.json", study.resolved.dump(2) + "\n"}, {"design.csv", design.str()}};
+    return summary;
+  }
   if (options.design_only || options.shard.count > 1) {
     MpiSession::OnRoot([&] {
       WriteFileAtomicallyWith(design_csv, [&](std::ostream& out) { WriteFlatCsvs(out, x, nullptr, nullptr, threads); });
@@ -155,11 +168,13 @@ GsaRunSummary RunTestFunctionGsa(const GsaStudy& study, const GsaRunOptions& opt
   t.fields = x.fields;
   t.metrics = GsaMetrics(study);
   // design.csv and results.csv in one pass (a row's values formatted once), results.json after.
-  WriteFileAtomicallyWith(design_csv, [&](std::ostream& design) {
-    WriteFileAtomicallyWith(results_csv, [&](std::ostream& out) { WriteFlatCsvs(design, x, &out, &y, threads); });
-  });
-  WriteFileAtomicallyWith(options.out_dir + "/results.json",
-                          [&](std::ostream& out) { WriteFlatResultsJson(out, t, x, y, threads); });
+  if (!options.in_memory) {
+    WriteFileAtomicallyWith(design_csv, [&](std::ostream& design) {
+      WriteFileAtomicallyWith(results_csv, [&](std::ostream& out) { WriteFlatCsvs(design, x, &out, &y, threads); });
+    });
+    WriteFileAtomicallyWith(options.out_dir + "/results.json",
+                            [&](std::ostream& out) { WriteFlatResultsJson(out, t, x, y, threads); });
+  }
 
   // The analysis reads the table as --analyze reads results.csv: its y column (Sobol'), and
   // the factor values as well for Morris (the moves are checked against the study's design).
@@ -177,7 +192,7 @@ GsaRunSummary RunTestFunctionGsa(const GsaStudy& study, const GsaRunOptions& opt
     cells.emplace_back(y.values[r]);
   }
   summary.analysis = AnalyzeGsaTable(study, table, "results.csv", threads, options.famvr_version);
-  WriteGsaAnalysis(study, summary.analysis, options.out_dir);
+  if (!options.in_memory) WriteGsaAnalysis(study, summary.analysis, options.out_dir);
   summary.analyzed = true;
   return summary;
 }
@@ -185,7 +200,10 @@ GsaRunSummary RunTestFunctionGsa(const GsaStudy& study, const GsaRunOptions& opt
 }  // namespace
 
 GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options) {
-  if (options.out_dir.empty()) throw InputError("gsa: an output folder is required (--out DIR)");
+  if (options.out_dir.empty() && !options.in_memory) throw InputError("gsa: an output folder is required (--out DIR)");
+  if (options.in_memory && (options.shard.count > 1 || options.resume)) {
+    throw InputError("gsa: --shard and --resume work on an output folder: give one (--out DIR)");
+  }
   const GsaSettings& s = study.gsa;
   const UnitDesign unit = GsaUnitDesign(study);
   if (s.model != GsaModel::kSimulation) return RunTestFunctionGsa(study, options, unit);
@@ -194,10 +212,15 @@ GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options) {
   GsaRunSummary summary;
   summary.design_rows = values.size();
   MpiSession::OnRoot([&] {
+    if (options.in_memory) return;
     EnsureDirectory(options.out_dir);
     WriteFileAtomically(options.out_dir + "/study.json", study.resolved.dump(2) + "\n");
     WriteFileAtomically(options.out_dir + "/design.csv", DesignCsv({factor_fields, values}));
   });
+  if (options.in_memory && options.design_only) {
+    summary.design_files = {{"study.json", study.resolved.dump(2) + "\n"},
+                            {"design.csv", DesignCsv({factor_fields, values})}};
+  }
   if (options.design_only) return summary;
 
   // The sweep space: every run of the study x every row of the design (run-major).
@@ -229,6 +252,7 @@ GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options) {
   sweep.metrics = GsaMetrics(study);
   sweep.steps_metric = "steps";
   sweep.out_dir = options.out_dir;
+  sweep.in_memory = options.in_memory;
   sweep.study_id = study.study_id;
   sweep.study_file = study.file;
   sweep.threads = options.threads > 0 ? options.threads : DefaultSweepThreads();
@@ -261,7 +285,7 @@ GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options) {
     table.rows.push_back(std::move(cells));
   }
   summary.analysis = AnalyzeGsaTable(study, table, "results.csv", sweep.threads, options.famvr_version);
-  WriteGsaAnalysis(study, summary.analysis, options.out_dir);
+  if (!options.in_memory) WriteGsaAnalysis(study, summary.analysis, options.out_dir);
   summary.analyzed = true;
   return summary;
 }

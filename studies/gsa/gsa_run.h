@@ -42,6 +42,7 @@ struct GsaRunOptions {
   bool resume = false;
   SweepShard shard;
   bool design_only = false;  ///< write study.json and design.csv only
+  bool in_memory = false;    ///< no files at all (out_dir, resume unused): the analysis is only returned
   bool progress = true;
   bool progress_terminal = false;
   std::string famvr_version = "unknown";
@@ -49,6 +50,11 @@ struct GsaRunOptions {
 
 /// An analysis, typed (issue 27): the files and the console text are written from it by
 /// gsa_writers.h (WriteGsaAnalysis, GsaConsoleReport, GsaSummaryText).
+struct GsaAnalysis;
+/// The analysis files as they are written (name -> contents): indices.csv, convergence.csv,
+/// indices2.csv (second order), indices.json.
+std::vector<std::pair<std::string, std::string>> GsaAnalysisFiles(const GsaStudy& study, const GsaAnalysis& analysis);
+
 struct GsaAnalysis {
   GsaEstimates estimates;     ///< indices, convergence, S2, chatter probability, fit draws, warnings
   GsaTables tables;           ///< the rows of indices.csv, convergence.csv and indices2.csv
@@ -61,6 +67,8 @@ struct GsaRunSummary {
   bool analyzed = false;  ///< every point present (not a partial shard)
   SweepResult sweep;
   GsaAnalysis analysis;
+  /// in_memory with design_only: the files a design-only run writes (study.json, design.csv).
+  std::vector<std::pair<std::string, std::string>> design_files;
 };
 
 /// Writes study.json and design.csv, runs the design (unless design_only) and,

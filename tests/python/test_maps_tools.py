@@ -157,7 +157,7 @@ def test_simulate_switching_and_air_flags_equal_cli(workdir):
 
 def test_reproduce_bad_input():
     with pytest.raises(ValueError, match="threads"):
-        famvr.reproduce("/tmp/never", threads=0)
+        famvr.reproduce("/tmp/never", threads=-1)
     with pytest.raises(TypeError, match="out"):
         famvr.reproduce(3)
 

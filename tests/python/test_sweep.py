@@ -76,9 +76,9 @@ def test_errors(workdir, study_file):
     with pytest.raises(famvr.InputError) as e:
         famvr.sweep(bad_file)
     assert str(e.value) == cli_error("sweep", "--study", bad_file, "--out", os.path.join(workdir, "never"))
-    with pytest.raises(ValueError, match="sweep: threads must be >= 1"):
-        famvr.sweep(study_file, threads=0)
-    with pytest.raises(TypeError, match="sweep: threads must be an int"):
+    with pytest.raises(famvr.InputError, match="sweep: threads must be >= 0 and <= 4096, got -1"):
+        famvr.sweep(study_file, threads=-1)
+    with pytest.raises(TypeError, match="sweep: threads must be an integer"):
         famvr.sweep(study_file, threads="2")
-    with pytest.raises(ValueError, match="resume needs out"):
+    with pytest.raises(ValueError, match="resume needs --out"):
         famvr.sweep(study_file, resume=True)

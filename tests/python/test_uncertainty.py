@@ -220,7 +220,7 @@ def test_gsa_equals_cli(workdir):
     # design_only: the design and the study, nothing run.
     d = famvr.gsa(study, design_only=True, frame=False)
     assert sorted(d) == ["design.csv", "study.json"]
-    for column, values in r["design.csv"].items():
+    for column, values in famvr.read_csv(os.path.join(cli_out, "design.csv"), frame=False).items():
         np.testing.assert_array_equal(d["design.csv"][column], values, err_msg=column)
 
 

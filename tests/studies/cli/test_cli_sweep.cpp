@@ -248,7 +248,7 @@ TEST(CliSweep, MalformedStudiesAndFlagsExit2NamingTheProblem) {
                {"space.grid[0].from", "c_SF"});
   expect_error("shard", kSmallSpace, "--shard 3/3", {"--shard", "3/3"});
   expect_error("shard_text", kSmallSpace, "--shard two", {"--shard", "two"});
-  expect_error("threads", kSmallSpace, "--threads 0", {"--threads"});
+  expect_error("threads", kSmallSpace, "--threads -1", {"--threads", ">= 0"});
   // Both trajectory forms in the base study.
   expect_error("base", kSmallSpace, "", {"range_deg", "without its space"}, R"(, "theta_start_deg": 0)");
   // A sweep study has a space, not runs.
