@@ -64,6 +64,7 @@ add_custom_target(famvr_build_info
   COMMENT "famvr: git commit of the build"
   VERBATIM)
 
+add_subdirectory(base)
 add_subdirectory(core)
 add_subdirectory(fitting)
 add_subdirectory(studies)

@@ -1,5 +1,5 @@
 # libfamvr_fitting: F_fit / eps_fit from characterization data with Ceres (issue 3),
-# the characterization CSV reader, and synthetic characterization data.
+# the characterization CSV reader, and synthetic characterization data. May use base/ and core/.
 set(CMAKE_UNITY_BUILD ${FAMVR_UNITY_BUILD})  # batches of sources (top-level CMakeLists.txt)
 add_library(famvr_fitting
   quantiles.cpp
@@ -7,4 +7,4 @@ add_library(famvr_fitting
   synthetic_characterization.cpp
   actuator_fit.cpp
 )
-target_link_libraries(famvr_fitting PUBLIC famvr_core Ceres::ceres Eigen3::Eigen)
+target_link_libraries(famvr_fitting PUBLIC famvr_base famvr_core Ceres::ceres Eigen3::Eigen)

@@ -11,8 +11,8 @@
 #include <set>
 #include <sstream>
 
+#include "base/input_error.h"
 #include "fitting/quantiles.h"
-#include "studies/io/input_error.h"
 
 namespace famvr {
 

@@ -10,7 +10,7 @@
 #include <optional>
 #include <sstream>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 
 namespace famvr {
 

@@ -19,5 +19,3 @@ foreach(entry ${FAMVR_FUZZ_TARGETS})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE FAMVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
-# The characterization reader's InputError lives in studies/io.
-target_include_directories(fuzz_characterization_csv PRIVATE ${PROJECT_SOURCE_DIR})

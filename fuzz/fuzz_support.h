@@ -18,7 +18,7 @@
 #include <string>
 #include <typeinfo>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 
 namespace famvr::fuzz {
 

@@ -23,12 +23,12 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "core/pressure_inversion.h"
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/uncertainty_runs.h"
 #include "studies/io/actuator_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/simulation_sweep.h"
 

@@ -1,6 +1,7 @@
 # studies/: everything built on the core that reads or writes files, runs many
 # simulations or talks to the user. One CMake library per folder; dependencies
-# point one way: cli -> {maps, tuning, gsa, export} -> sweep -> sampling -> {io, distributed, common} -> core.
+# point one way: cli -> {maps, tuning, gsa, export} -> sweep -> sampling -> {io, distributed, common} -> {core, base};
+# fitting/ -> {core, base}; base/ (InputError) is below every folder but core/, which uses none.
 set(CMAKE_UNITY_BUILD ${FAMVR_UNITY_BUILD})  # batches of sources (top-level CMakeLists.txt)
 add_subdirectory(common)
 add_subdirectory(io)

@@ -67,6 +67,7 @@ if(FAMVR_PYTHON_FOUND)
   add_subdirectory(python)
 endif()
 add_subdirectory(schema)
+add_subdirectory(layers)
 if(NOT FAMVR_SANITIZE)  # packaging checks: a sanitized -g build holds its paths and needs -fsanitize to link
   add_subdirectory(install)
 endif()

@@ -4,11 +4,11 @@
 #include <iostream>
 #include <memory>
 
+#include "base/input_error.h"
 #include "studies/cli/cli_common.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/export/mat_export.h"
-#include "studies/io/input_error.h"
 
 namespace famvr::cli {
 

@@ -6,12 +6,12 @@
 #include <iostream>
 #include <memory>
 
+#include "base/input_error.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/gsa/gsa_run.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/sweep/sweep_results.h"
 

@@ -5,9 +5,9 @@
 #include <iostream>
 #include <memory>
 
+#include "base/input_error.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
-#include "studies/io/input_error.h"
 #include "studies/io/provenance.h"
 #include "studies/sweep/sweep_results.h"
 

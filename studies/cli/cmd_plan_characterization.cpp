@@ -8,11 +8,11 @@
 #include <iostream>
 #include <memory>
 
+#include "base/input_error.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/uncertainty_runs.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/json_number.h"
 #include "studies/io/number_format.h"

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "studies/cli/commands.h"
-#include "studies/io/input_error.h"
 #include "studies/io/install_paths.h"
 
 namespace famvr::cli {

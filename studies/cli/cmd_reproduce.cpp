@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "core/recruitment.h"
 #include "core/units.h"
 #include "studies/cli/cli_common.h"
@@ -28,7 +29,6 @@
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/input_file.h"
 #include "studies/io/install_paths.h"
 #include "studies/io/json_fields.h"

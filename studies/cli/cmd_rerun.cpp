@@ -19,9 +19,9 @@
 #include <memory>
 #include <sstream>
 
+#include "base/input_error.h"
 #include "studies/cli/commands.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/install_paths.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/provenance.h"

@@ -4,13 +4,13 @@
 #include <iostream>
 #include <memory>
 
+#include "base/input_error.h"
 #include "core/static_hold.h"
 #include "core/units.h"
 #include "studies/cli/command_runs.h"
 #include "studies/cli/commands.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
-#include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/io/study_file.h"

@@ -7,11 +7,11 @@
 #include <iostream>
 #include <memory>
 
+#include "base/input_error.h"
 #include "studies/cli/commands.h"
 #include "studies/cli/uncertainty_runs.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/sampling/fit_distribution.h"

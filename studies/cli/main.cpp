@@ -5,11 +5,11 @@
 #include <exception>
 #include <iostream>
 
+#include "base/input_error.h"
 #include "core/simulator.h"
 #include "studies/cli/cli_common.h"
 #include "studies/cli/commands.h"
 #include "studies/distributed/mpi_session.h"
-#include "studies/io/input_error.h"
 #include "studies/io/provenance.h"
 
 int main(int argc, char** argv) {

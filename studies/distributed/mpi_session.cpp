@@ -5,7 +5,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 
 #ifdef FAMVR_HAVE_MPI
 #include <mpi.h>

@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
+#include "base/input_error.h"
 #include "studies/distributed/mpi_session.h"
-#include "studies/io/input_error.h"
 
 #ifdef FAMVR_HAVE_MPI
 #include <mpi.h>

@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 
 namespace famvr {
 

@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "base/input_error.h"
 #include "studies/export/csv_table.h"
 #include "studies/export/matlab_names.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 
 namespace famvr {

@@ -12,6 +12,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "core/simulator.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/gsa/flat_tables.h"
@@ -19,7 +20,6 @@
 #include "studies/gsa/sobol_indices.h"
 #include "studies/gsa/test_functions.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_number.h"
 #include "studies/io/number_format.h"
 #include "studies/sampling/fit_distribution.h"

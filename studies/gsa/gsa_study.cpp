@@ -6,8 +6,8 @@
 #include <numbers>
 #include <optional>
 
+#include "base/input_error.h"
 #include "studies/io/actuator_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
 #include "studies/sampling/morris_design.h"

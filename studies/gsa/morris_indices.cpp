@@ -5,8 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "studies/gsa/sobol_indices.h"
-#include "studies/io/input_error.h"
 
 namespace famvr {
 

@@ -1,5 +1,5 @@
 # studies/io: file formats. Validated actuator, arm and study files, dotted field
-# paths into JSON, atomic writes, number text. May use core/ only.
+# paths into JSON, atomic writes, number text. May use base/ and core/ only.
 add_library(famvr_io
   json_fields.cpp
   input_file.cpp
@@ -12,7 +12,7 @@ add_library(famvr_io
   install_paths.cpp
   provenance.cpp
 )
-target_link_libraries(famvr_io PUBLIC famvr_core nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(famvr_io PUBLIC famvr_base famvr_core nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})
 # provenance.cpp: the generated famvr_build_info.h (version, git commit of the build).
 add_dependencies(famvr_io famvr_build_info)
 set_source_files_properties(provenance.cpp PROPERTIES INCLUDE_DIRECTORIES ${PROJECT_BINARY_DIR}/generated

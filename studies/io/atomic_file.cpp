@@ -11,7 +11,7 @@
 #include <mutex>
 #include <system_error>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 
 namespace famvr {
 

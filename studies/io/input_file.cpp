@@ -6,7 +6,7 @@
 #include <sstream>
 #include <system_error>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 
 namespace famvr {
 

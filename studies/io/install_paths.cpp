@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 
 namespace famvr {
 

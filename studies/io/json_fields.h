@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/numeric_field.h"
 
 namespace famvr {

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/json_fields.h"
 
 namespace famvr {

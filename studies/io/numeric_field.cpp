@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/input_file.h"
 
 namespace famvr {

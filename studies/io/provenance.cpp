@@ -7,8 +7,8 @@
 #include <sstream>
 #include <vector>
 
+#include "base/input_error.h"
 #include "famvr_build_info.h"  // generated at build time (cmake/FamvrBuildInfo.cmake)
-#include "studies/io/input_error.h"
 
 namespace famvr {
 

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/number_format.h"
 
 namespace famvr {

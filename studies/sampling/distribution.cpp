@@ -7,7 +7,7 @@
 #include <span>
 #include <utility>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/number_format.h"
 #include "studies/sampling/fit_distribution.h"
 

@@ -1,6 +1,6 @@
 #include "studies/sampling/factor_set.h"
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/json_path.h"
 

@@ -13,7 +13,7 @@
 #include <limits>
 #include <sstream>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/sampling/distribution.h"
 

@@ -1,6 +1,6 @@
 #include "studies/sampling/saltelli_design.h"
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 
 namespace famvr {
 

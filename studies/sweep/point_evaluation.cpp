@@ -6,8 +6,8 @@
 #include <exception>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "studies/distributed/mpi_session.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_path.h"
 #include "studies/sweep/sweep_driver.h"
 

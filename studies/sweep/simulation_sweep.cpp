@@ -4,8 +4,8 @@
 
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "studies/io/folder_name.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/point_evaluation.h"

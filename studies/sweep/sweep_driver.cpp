@@ -13,11 +13,11 @@
 #include <set>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/distributed/work_queue.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
 #include "studies/sweep/sweep_partial.h"
 
 namespace famvr {

@@ -11,7 +11,7 @@
 #include <limits>
 #include <sstream>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/input_file.h"
 #include "studies/io/number_format.h"
 

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
 #include "studies/io/provenance.h"

@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/json_path.h"
 #include "studies/io/number_format.h"

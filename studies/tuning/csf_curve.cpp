@@ -6,8 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "base/input_error.h"
 #include "studies/common/progress.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/point_evaluation.h"

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/point_evaluation.h"

@@ -6,11 +6,11 @@
 #include <limits>
 #include <sstream>
 
+#include "base/input_error.h"
 #include "fitting/synthetic_characterization.h"
 #include "studies/distributed/mpi_session.h"
-#include "studies/io/input_error.h"
-#include "studies/uncertainty/transition_risk.h"
 #include "studies/sampling/wilson_interval.h"
+#include "studies/uncertainty/transition_risk.h"
 
 namespace famvr {
 

@@ -7,10 +7,10 @@
 #include <limits>
 #include <sstream>
 
+#include "base/input_error.h"
 #include "core/pid_controller.h"
 #include "core/units.h"
 #include "studies/distributed/mpi_session.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/point_evaluation.h"

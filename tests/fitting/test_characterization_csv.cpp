@@ -11,9 +11,9 @@
 #include <string>
 #include <tuple>
 
+#include "base/input_error.h"
 #include "fitting/actuator_fit.h"
 #include "fitting/characterization_csv.h"
-#include "studies/io/input_error.h"
 
 namespace famvr {
 namespace {

@@ -9,11 +9,11 @@
 #include <numbers>
 #include <string>
 
+#include "base/input_error.h"
 #include "fitting/actuator_fit.h"
 #include "fitting/characterization_csv.h"
 #include "fitting/quantiles.h"
 #include "fitting/synthetic_characterization.h"
-#include "studies/io/input_error.h"
 #include "tests/support/test_fixtures.h"
 
 namespace famvr {

@@ -1,6 +1,6 @@
 # The work queue in one process and under mpirun with 2 and 3 ranks (issue 9).
 add_executable(test_work_queue test_work_queue.cpp)
-target_link_libraries(test_work_queue PRIVATE famvr_distributed famvr_io GTest::gtest)
+target_link_libraries(test_work_queue PRIVATE famvr_distributed GTest::gtest)
 add_test(NAME WorkQueue.OneProcess COMMAND test_work_queue)
 set_tests_properties(WorkQueue.OneProcess PROPERTIES TIMEOUT 120)
 if(FAMVR_WITH_MPI AND FAMVR_MPIEXEC)

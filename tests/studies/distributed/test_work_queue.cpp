@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/input_error.h"
 #include "studies/distributed/mpi_session.h"
-#include "studies/io/input_error.h"
 
 namespace famvr {
 namespace {

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "base/input_error.h"
 #include "studies/gsa/gsa_run.h"
-#include "studies/io/input_error.h"
 #include "studies/io/study_file.h"
 #include "studies/sampling/distribution.h"
 #include "studies/sampling/fit_distribution.h"

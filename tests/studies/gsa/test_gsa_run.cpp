@@ -13,8 +13,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "base/input_error.h"
 #include "studies/gsa/test_functions.h"
-#include "studies/io/input_error.h"
 #include "studies/io/study_file.h"
 #include "tests/support/cli_runner.h"
 

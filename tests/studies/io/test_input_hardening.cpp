@@ -12,8 +12,8 @@
 #include <fstream>
 #include <string>
 
+#include "base/input_error.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/input_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/numeric_field.h"

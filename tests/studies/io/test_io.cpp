@@ -10,10 +10,10 @@
 #include <limits>
 #include <string>
 
+#include "base/input_error.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/provenance.h"
 #include "tests/support/temp_path.h"
 

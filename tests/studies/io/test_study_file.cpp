@@ -6,7 +6,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/json_path.h"
 #include "studies/io/study_file.h"

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <set>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/sampling/design_csv.h"
 #include "studies/sampling/factor_set.h"
 #include "studies/sampling/morris_design.h"

@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/sampling/factor_set.h"
 #include "studies/sampling/unit_design.h"
 

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/study_file.h"
 
 namespace famvr {

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/study_file.h"
 

@@ -14,8 +14,8 @@
 #include <sstream>
 #include <string>
 
+#include "base/input_error.h"
 #include "studies/common/progress.h"
-#include "studies/io/input_error.h"
 #include "studies/sweep/sweep_driver.h"
 #include "studies/sweep/sweep_partial.h"
 #include "tests/support/cli_runner.h"

@@ -9,7 +9,7 @@
 #include <set>
 #include <string>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/json_path.h"
 #include "studies/sweep/sweep_space.h"
 

@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <fstream>
 
+#include "base/input_error.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/arm_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/simulation_sweep.h"

@@ -11,7 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/point_evaluation.h"
 #include "studies/tuning/csf_curve.h"

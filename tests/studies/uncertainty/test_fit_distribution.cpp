@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "tests/support/test_fixtures.h"
 
 namespace famvr {
