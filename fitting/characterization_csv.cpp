@@ -5,11 +5,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 
+#include "base/csv.h"
 #include "base/input_error.h"
 
 namespace famvr {
@@ -35,14 +34,6 @@ std::string Lower(std::string_view s) {
   return out;
 }
 
-/// Invisible or space-like code points a spreadsheet may leave in a cell.
-bool IsInvisible(char32_t cp) {
-  return (cp >= 0x80 && cp <= 0x9F) || cp == 0xA0 || cp == 0xAD || cp == 0x34F || cp == 0x61C || cp == 0x115F ||
-         cp == 0x1160 || cp == 0x17B4 || cp == 0x17B5 || cp == 0x180E || (cp >= 0x2000 && cp <= 0x200F) ||
-         (cp >= 0x2028 && cp <= 0x202F) || (cp >= 0x205F && cp <= 0x206F) || cp == 0x3000 || cp == 0x3164 ||
-         cp == 0xFEFF || cp == 0xFFA0 || (cp >= 0xFFF9 && cp <= 0xFFFB);
-}
-
 std::optional<double> ParseNumber(std::string_view cell) {
   if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
   double x = 0.0;
@@ -64,62 +55,6 @@ class Location {
   int line_;
   std::string_view text_;
 };
-
-/// Cells of one line: quoted cells ("a, b", "say ""x""") keep their separators and quotes;
-/// blanks around a cell are dropped.
-std::vector<std::string> SplitCells(std::string_view line, char separator, const Location& where) {
-  std::vector<std::string> cells;
-  size_t i = 0;
-  while (true) {
-    while (i < line.size() && IsBlank(line[i]) && line[i] != separator) ++i;
-    std::string cell;
-    if (i < line.size() && line[i] == '"') {
-      ++i;
-      bool closed = false;
-      while (i < line.size()) {
-        if (line[i] == '"') {
-          if (i + 1 < line.size() && line[i + 1] == '"') {
-            cell += '"';
-            i += 2;
-            continue;
-          }
-          ++i;
-          closed = true;
-          break;
-        }
-        cell += line[i++];
-      }
-      if (!closed) where.Fail("a quoted cell is not closed (a \" without its closing \")");
-      while (i < line.size() && IsBlank(line[i]) && line[i] != separator) ++i;
-      if (i < line.size() && line[i] != separator) {
-        where.Fail("text after the closing quote of cell " + std::to_string(cells.size() + 1));
-      }
-    } else {
-      const size_t end = line.find(separator, i);
-      cell = std::string(Trim(line.substr(i, end == std::string_view::npos ? std::string_view::npos : end - i)));
-      i = end == std::string_view::npos ? line.size() : end;
-    }
-    cells.push_back(std::move(cell));
-    if (i >= line.size()) break;
-    ++i;  // the separator
-  }
-  return cells;
-}
-
-/// The separator of the file: a comma, or a semicolon / tab when the header has no comma
-/// outside quotes (spreadsheets in locales with a decimal comma).
-char DetectSeparator(std::string_view header) {
-  bool quoted = false;
-  bool semicolon = false, tab = false;
-  for (char c : header) {
-    if (c == '"') quoted = !quoted;
-    if (quoted) continue;
-    if (c == ',') return ',';
-    semicolon = semicolon || c == ';';
-    tab = tab || c == '\t';
-  }
-  return semicolon ? ';' : tab ? '\t' : ',';
-}
 
 enum class Column { kPressure, kBlockedForce, kFreeStrain, kIgnored };
 
@@ -180,83 +115,22 @@ const char* ColumnName(Column c) {
 
 }  // namespace
 
-std::string EscapeInvisible(std::string_view text) {
-  std::string out;
-  char buffer[16];
-  size_t i = 0;
-  while (i < text.size()) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (c < 0x80) {
-      if (c == '\t') {
-        out += "\\t";
-      } else if (c == '\r') {
-        out += "\\r";
-      } else if (c == '\n') {
-        out += "\\n";
-      } else if (c < 0x20 || c == 0x7F) {
-        std::snprintf(buffer, sizeof buffer, "\\x%02X", c);
-        out += buffer;
-      } else {
-        out += static_cast<char>(c);
-      }
-      ++i;
-      continue;
-    }
-    // A UTF-8 sequence: its length from the lead byte, then continuation bytes 10xxxxxx.
-    const int length = (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-    bool valid = length > 0 && i + length <= text.size();
-    char32_t cp = length == 2 ? c & 0x1F : length == 3 ? c & 0x0F : c & 0x07;
-    for (int k = 1; valid && k < length; ++k) {
-      const unsigned char cc = static_cast<unsigned char>(text[i + k]);
-      valid = (cc >> 6) == 0x2;
-      cp = (cp << 6) | (cc & 0x3F);
-    }
-    if (!valid) {
-      std::snprintf(buffer, sizeof buffer, "\\x%02X", c);
-      out += buffer;
-      ++i;
-      continue;
-    }
-    if (IsInvisible(cp)) {
-      std::snprintf(buffer, sizeof buffer, "\\u{%04X}", static_cast<unsigned>(cp));
-      out += buffer;
-    } else {
-      out.append(text.substr(i, length));
-    }
-    i += length;
-  }
-  return out;
-}
-
 CharacterizationData ParseCharacterizationCsv(std::string_view text, const std::string& source) {
   CharacterizationData data;
   data.source = source;
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 byte-order mark
-
   std::vector<HeaderColumn> columns;
   std::vector<std::string> ignored;
-  char separator = ',';
   bool have_header = false;
-  int line_number = 0;
-  size_t start = 0;
-  while (start < text.size()) {
-    // One physical line, ended by LF, CRLF or CR.
-    size_t end = text.find_first_of("\r\n", start);
-    const std::string_view line =
-        text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
-    if (end == std::string_view::npos) {
-      start = text.size();
-    } else {
-      start = end + (text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n' ? 2 : 1);
-    }
-    ++line_number;
-    const std::string_view content = Trim(line);
-    if (content.empty() || content.front() == '#') continue;
-    const Location where(source, line_number, content);
+  // Records as base/csv.h reads them (BOM, LF / CRLF / CR, quotes, comments, blank lines); the
+  // separator is the header's.
+  CsvReader reader(text, source, CsvReader::kDetectSeparator);
+  CsvRecord record;
+  while (reader.Next(&record)) {
+    const int line_number = record.line;
+    const Location where(source, line_number, Trim(record.text));
 
     if (!have_header) {
-      separator = DetectSeparator(content);
-      const std::vector<std::string> names = SplitCells(content, separator, where);
+      const std::vector<std::string>& names = record.cells;
       if (ParseNumber(names.front())) {
         where.Fail("missing header row: expected column names (" + std::string(kKnownColumns) + "), got numbers");
       }
@@ -294,7 +168,7 @@ CharacterizationData ParseCharacterizationCsv(std::string_view text, const std::
       continue;
     }
 
-    const std::vector<std::string> cells = SplitCells(content, separator, where);
+    const std::vector<std::string>& cells = record.cells;
     if (cells.size() != columns.size()) {
       where.Fail("expected " + std::to_string(columns.size()) + " cells, got " + std::to_string(cells.size()));
     }
@@ -335,18 +209,14 @@ CharacterizationData ParseCharacterizationCsv(std::string_view text, const std::
     if (strain) data.free_strain.push_back({pressure_pa, *strain, line_number});
   }
   if (!have_header) {
-    throw InputError(source + ":" + std::to_string(line_number) +
+    throw InputError(source + ":" + std::to_string(reader.lines_read()) +
                      ": empty file (no header row; expected columns such as pressure_kPa,blocked_force_N,free_strain)");
   }
   return data;
 }
 
 CharacterizationData ReadCharacterizationCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseCharacterizationCsv(text.str(), path);
+  return ParseCharacterizationCsv(ReadCsvFile(path), path);
 }
 
 std::string CharacterizationCsvText(const CharacterizationData& data, const std::vector<std::string>& comment) {
@@ -362,21 +232,16 @@ std::string CharacterizationCsvText(const CharacterizationData& data, const std:
   }
   std::string out;
   for (const std::string& c : comment) out += "# " + c + "\n";
-  out += "pressure_kPa,blocked_force_N,free_strain\n";
-  char buffer[96];
+  AppendCsvRow(out, {"pressure_kPa", "blocked_force_N", "free_strain"});
+  // Fixed digits, whole however large the number.
+  const auto fixed = [](const char* format, double x) {
+    std::string text(static_cast<size_t>(std::snprintf(nullptr, 0, format, x)), '\0');
+    std::snprintf(text.data(), text.size() + 1, format, x);
+    return text;
+  };
   for (const auto& [line, row] : rows) {
-    std::snprintf(buffer, sizeof buffer, "%.3f,", row.first / 1e3);
-    out += buffer;
-    if (row.second.first) {
-      std::snprintf(buffer, sizeof buffer, "%.2f", *row.second.first);
-      out += buffer;
-    }
-    out += ",";
-    if (row.second.second) {
-      std::snprintf(buffer, sizeof buffer, "%.5f", *row.second.second);
-      out += buffer;
-    }
-    out += "\n";
+    AppendCsvRow(out, {fixed("%.3f", row.first / 1e3), row.second.first ? fixed("%.2f", *row.second.first) : "",
+                       row.second.second ? fixed("%.5f", *row.second.second) : ""});
   }
   return out;
 }

@@ -3,11 +3,11 @@
 // versus pressure (docs/model.md section 11, use 1), read from a CSV file as labs
 // write it (spreadsheets, acquisition software). The accepted form (data/README.md):
 //
-// - text in UTF-8, with or without a byte-order mark; lines end in LF, CRLF or CR;
-// - cells separated by commas (or by semicolons / tabs when the header has no comma),
-//   optionally quoted ("a ""quoted"" cell", quotes may hold the separator); blanks
-//   around cells are ignored; blank lines are skipped; a line whose first non-blank
-//   character is `#` is a comment;
+// - CSV as base/csv.h reads it: text in UTF-8, with or without a byte-order mark; lines
+//   end in LF, CRLF or CR; cells separated by commas (or by semicolons / tabs when the
+//   header has no comma), optionally quoted ("a ""quoted"" cell", quotes may hold the
+//   separator and line breaks); blanks around cells are ignored; blank lines are
+//   skipped; a line whose first non-blank character is `#` is a comment;
 // - a header row naming one pressure column and one or both measurements, the unit in
 //   the name (case-insensitive): pressure_Pa, pressure_kPa, pressure_bar, pressure_psi;
 //   blocked_force_N or blocked_force_lbf (also force_N, force_lbf); free_strain (a
@@ -23,6 +23,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "base/csv.h"  // EscapeInvisible, for messages that show a line
 
 namespace famvr {
 
@@ -54,12 +56,8 @@ CharacterizationData ParseCharacterizationCsv(std::string_view text, const std::
 CharacterizationData ReadCharacterizationCsv(const std::string& path);
 
 /// CSV text of `data` in the canonical form (pressure_kPa, blocked_force_N,
-/// free_strain; LF, no quotes), preceded by `comment` lines (each prefixed with "# ").
+/// free_strain; LF, no cell needs quotes), preceded by `comment` lines (each prefixed with "# ").
 /// Force printed to 0.01 N, strain to 1e-5.
 std::string CharacterizationCsvText(const CharacterizationData& data, const std::vector<std::string>& comment);
-
-/// `text` with control characters, invisible / space-like Unicode characters and
-/// invalid UTF-8 bytes escaped (\t, \r, \n, \xNN, \u{XXXX}); printable text unchanged.
-std::string EscapeInvisible(std::string_view text);
 
 }  // namespace famvr

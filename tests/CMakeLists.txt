@@ -1,4 +1,4 @@
-# tests/: GoogleTest suites mirroring the source folders (core/, fitting/, studies/<room>/);
+# tests/: GoogleTest suites mirroring the source folders (base/, core/, fitting/, studies/<room>/);
 # shared helpers in support/. Every test gets a ctest TIMEOUT.
 include(GoogleTest)
 
@@ -60,6 +60,7 @@ if(FAMVR_WITH_MPI AND FAMVR_MPIEXEC)
   string(REPLACE ";" " " FAMVR_MPIRUN_LINE "${FAMVR_MPIRUN}")
 endif()
 
+add_subdirectory(base)
 add_subdirectory(core)
 add_subdirectory(fitting)
 add_subdirectory(studies)

@@ -167,5 +167,18 @@ TEST(LabCsv, MeasurementColumnsWithUnknownUnitsAreErrors) {
   EXPECT_NE(ErrorOf("pressure_kPa,trial\n600,1\n").find("no measurement column"), std::string::npos);
 }
 
+TEST(LabCsv, AQuotedNoteMaySpanLines) {
+  // A notes cell with a line break (spreadsheets allow one): the rows after it keep their lines.
+  const CharacterizationData d = ParseCharacterizationCsv(
+      "pressure_kPa,blocked_force_N,notes\r\n100,10,\"first\r\nsecond, line\"\r\n200,20,ok\r\n", "lab.csv");
+  ASSERT_EQ(d.blocked_force.size(), 2u);
+  EXPECT_EQ(d.blocked_force[0].line, 2);
+  EXPECT_EQ(d.blocked_force[1].line, 4);
+  EXPECT_EQ(d.blocked_force[1].pressure_pa, 200e3);
+  EXPECT_EQ(d.blocked_force[1].value, 20.0);
+  const std::string m = ErrorOf("pressure_kPa,blocked_force_N,notes\n100,10,\"a\nb\"\n200,x,ok\n");
+  EXPECT_NE(m.find("lab.csv:4: blocked_force: \"x\" is not a number"), std::string::npos) << m;
+}
+
 }  // namespace
 }  // namespace famvr
