@@ -1,7 +1,5 @@
 #include "studies/gsa/flat_tables.h"
 
-#include "studies/sweep/csv_cell.h"
-
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -9,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <stdexcept>
+
+#include "base/csv.h"
 
 namespace famvr {
 
@@ -78,23 +78,11 @@ void StreamRows(const std::array<std::ostream*, K>& outs, size_t n, int threads,
 void WriteFlatCsvs(std::ostream& design, const FlatColumns& factors, std::ostream* results, const FlatColumns* metrics,
                    int threads) {
   if (metrics && factors.rows() != metrics->rows()) throw std::invalid_argument("WriteFlatCsvs: row counts differ");
-  std::string head;
-  for (size_t j = 0; j < factors.fields.size(); ++j) {
-    if (j) head += ',';
-    head += factors.fields[j];
-  }
-  head += '\n';
-  design << head;
+  design << CsvRow(factors.fields);
   if (metrics) {
-    head.clear();
     std::vector<std::string> header = factors.fields;
     header.insert(header.end(), metrics->fields.begin(), metrics->fields.end());
-    for (size_t i = 0; i < header.size(); ++i) {
-      if (i) head += ',';
-      head += CsvCell(header[i]);
-    }
-    head += '\n';
-    *results << head;
+    *results << CsvRow(header);
   }
   const size_t k = factors.fields.size(), m = metrics ? metrics->fields.size() : 0;
   StreamRows<2>({&design, metrics ? results : nullptr}, factors.rows(), threads,

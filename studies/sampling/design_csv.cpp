@@ -2,34 +2,16 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
+#include "base/csv.h"
 #include "base/input_error.h"
 #include "studies/io/number_format.h"
 
 namespace famvr {
 
 namespace {
-
-std::vector<std::string> SplitCells(const std::string& line) {
-  std::vector<std::string> cells;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  for (std::string& c : cells) {  // trim blanks
-    const size_t b = c.find_first_not_of(" \t");
-    const size_t e = c.find_last_not_of(" \t");
-    c = b == std::string::npos ? std::string() : c.substr(b, e - b + 1);
-  }
-  return cells;
-}
 
 std::string CellText(const nlohmann::json& v) {
   if (v.is_number_integer()) return std::to_string(v.get<long long>());
@@ -38,10 +20,8 @@ std::string CellText(const nlohmann::json& v) {
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
   if (v.is_string()) {
     const std::string s = v.get<std::string>();
-    if (s.find_first_of(",\"\n\r") != std::string::npos || s.empty()) {
-      throw std::invalid_argument("design CSV: the text value \"" + s + "\" cannot be written (empty, comma or quote)");
-    }
-    return s;
+    if (s.empty()) throw std::invalid_argument("design CSV: the empty text cannot be written (it reads as no value)");
+    return s;  // quoted by AppendCsvRow when it needs it
   }
   throw std::invalid_argument("design CSV: cannot write the value " + v.dump());
 }
@@ -50,30 +30,24 @@ std::string CellText(const nlohmann::json& v) {
 
 std::string DesignCsv(const DesignTable& design) {
   std::string text;
-  for (size_t j = 0; j < design.fields.size(); ++j) text += (j ? "," : "") + design.fields[j];
-  text += "\n";
+  AppendCsvRow(text, design.fields);
+  std::vector<std::string> cells;
   for (const auto& row : design.rows) {
-    for (size_t j = 0; j < row.size(); ++j) {
-      if (j) text += ",";
-      text += CellText(row[j]);
-    }
-    text += "\n";
+    cells.clear();
+    for (const nlohmann::json& v : row) cells.push_back(CellText(v));
+    AppendCsvRow(text, cells);
   }
   return text;
 }
 
 DesignTable ParseDesignCsv(const std::string& text, const std::string& file, bool allow_nonfinite) {
   DesignTable design;
-  std::istringstream in(text);
-  std::string line;
-  int line_number = 0;
   bool have_header = false;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
-    const std::string where = file + ":" + std::to_string(line_number);
-    std::vector<std::string> cells = SplitCells(line);
+  CsvReader reader(text, file);
+  CsvRecord record;
+  while (reader.Next(&record)) {
+    const std::string where = file + ":" + std::to_string(record.line);
+    std::vector<std::string>& cells = record.cells;
     if (!have_header) {
       std::set<std::string> seen;
       for (size_t j = 0; j < cells.size(); ++j) {
@@ -82,7 +56,7 @@ DesignTable ParseDesignCsv(const std::string& text, const std::string& file, boo
           throw InputError(where + ": column \"" + cells[j] + "\" appears twice in the header");
         }
       }
-      design.fields = cells;
+      design.fields = std::move(cells);
       have_header = true;
       continue;
     }
@@ -120,11 +94,7 @@ DesignTable ParseDesignCsv(const std::string& text, const std::string& file, boo
 }
 
 DesignTable ReadDesignCsv(const std::string& path, bool allow_nonfinite) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the design file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return ParseDesignCsv(s.str(), path, allow_nonfinite);
+  return ParseDesignCsv(ReadCsvFile(path), path, allow_nonfinite);
 }
 
 }  // namespace famvr

@@ -8,9 +8,10 @@
 //   1.05,0.93,batch
 //
 // Cells: numbers (written by FormatNumber, so they read back bit for bit),
-// true / false, or other text (a string value, e.g. a scheme); no quoting, so a
-// text cell may not hold a comma or a quote. Blank lines and lines starting
-// with '#' are skipped.
+// true / false, or other text (a string value, e.g. a scheme), each read and
+// written as base/csv.h does (quoted when it holds a comma, a quote or a line
+// break, ...; a quoted number is still a number). Blank lines and lines whose
+// first non-blank character is '#' are skipped.
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -23,12 +24,14 @@ struct DesignTable {
   std::vector<std::vector<nlohmann::json>> rows;  ///< rows[i][j]: value of fields[j]
 };
 
-/// The CSV text of a design (throws std::invalid_argument for a text value the format cannot hold).
+/// The CSV text of a design (throws std::invalid_argument for an empty text value, which would
+/// read back as a missing cell, or a value that is not a number, boolean or string).
 std::string DesignCsv(const DesignTable& design);
 
 /// Parses design CSV text; `file` names it in messages. Throws InputError naming
 /// the file, line and column for a bad header (empty or repeated name), a row
-/// with the wrong number of cells, an empty cell or a non-finite number.
+/// with the wrong number of cells, an empty cell or a non-finite number, and the
+/// file and line for a quote that is not closed or text after a closing quote.
 /// `allow_nonfinite`: read nan / inf as numbers (a results table, whose outputs may be NaN).
 DesignTable ParseDesignCsv(const std::string& text, const std::string& file, bool allow_nonfinite = false);
 

@@ -264,6 +264,27 @@ TEST(GsaRun, AnalyzesATableComputedOutsideFamvr) {
   }
 }
 
+TEST(GsaRun, AnalyzeReadsAQuotedTable) {
+  // results.csv saved again by a spreadsheet or pandas: a BOM, CRLF, every cell quoted, a comment.
+  // --analyze (ReadDesignCsv) reads the same table from it and gives the same indices.
+  TempDirs temp;
+  const GsaStudy study = ParseGsaStudy({{"gsa", {{"N", 256}, {"seed", 3}, {"model", "ishigami"}}}}, "ishigami.json");
+  const std::string dir = temp.Make("plain"), quoted = temp.Make("quoted");
+  ASSERT_TRUE(RunGsa(study, Options(dir, 1)).analyzed);
+  std::filesystem::create_directories(quoted);
+  std::string text = "\xEF\xBB\xBF# saved again by a spreadsheet\r\n";
+  const auto rows = ReadCsv(dir + "/results.csv");  // numbers and plain names: no quotes to read
+  ASSERT_EQ(rows.size(), 1u + 256 * 5);
+  for (const auto& row : rows) {
+    for (size_t i = 0; i < row.size(); ++i) text += (i ? ",\"" : "\"") + row[i] + "\"";
+    text += "\r\n";
+  }
+  std::ofstream(quoted + "/results.csv", std::ios::binary) << text;
+  AnalyzeGsaDirectory(study, quoted, quoted, 1, "test");
+  EXPECT_EQ(ReadWholeFile(quoted + "/indices.csv"), ReadWholeFile(dir + "/indices.csv"));
+  EXPECT_EQ(ReadWholeFile(quoted + "/convergence.csv"), ReadWholeFile(dir + "/convergence.csv"));
+}
+
 TEST(GsaRun, MorrisOfTheGFunctionRanksAsOneOverOnePlusA) {
   TempDirs temp;
   const GsaStudy study = ParseGsaStudy({{"gsa",

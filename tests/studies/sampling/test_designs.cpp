@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <limits>
 #include <set>
 
 #include "base/input_error.h"
@@ -13,6 +15,7 @@
 #include "studies/sampling/morris_design.h"
 #include "studies/sampling/saltelli_design.h"
 #include "studies/sampling/unit_design.h"
+#include "tests/support/temp_path.h"
 
 namespace famvr {
 namespace {
@@ -172,6 +175,69 @@ TEST(DesignCsv, RoundTripsBitForBitAndNamesBadCells) {
   EXPECT_NE(error("a,a\n1,2\n").find("appears twice"), std::string::npos);
   EXPECT_NE(error("a,b\n").find("no rows"), std::string::npos);
   EXPECT_TRUE(std::isnan(ParseDesignCsv("y\nnan\n", "r.csv", true).rows[0][0].get<double>()));
+}
+
+TEST(DesignCsv, TextCellsAreQuotedAndReadBack) {
+  // Text values with separators, quotes, line breaks, edge blanks and a leading '#' (the
+  // writer refused them before it quoted).
+  DesignTable t;
+  t.fields = {"run", "controller.s_eps", "note"};
+  t.rows = {{"lift, slow", 0.5, "say \"hi\""}, {"#2", 1.0 / 3.0, "two\nlines"}, {" padded ", -2.0, "plain"}};
+  const std::string text = DesignCsv(t);
+  EXPECT_EQ(text,
+            "run,controller.s_eps,note\n"
+            "\"lift, slow\",0.5,\"say \"\"hi\"\"\"\n"
+            "\"#2\",0.3333333333333333,\"two\nlines\"\n"
+            "\" padded \",-2,plain\n");
+  const DesignTable back = ParseDesignCsv(text, "d.csv");
+  EXPECT_EQ(back.fields, t.fields);
+  EXPECT_EQ(back.rows, t.rows);
+  t.rows = {{"", 1.0, "x"}};
+  EXPECT_THROW(DesignCsv(t), std::invalid_argument);  // would read back as a missing cell
+}
+
+TEST(DesignCsv, ReadsAQuotedTableFromAFileAsGsaAnalyzeDoes) {
+  // A results table as spreadsheets and pandas write it: BOM, CRLF, every cell quoted (numbers
+  // too), a quoted comma, doubled quotes and a line break in a text cell, blanks around cells.
+  const std::string path = testing::UniqueTempPath("design_", "quoted.csv");
+  std::ofstream(path, std::ios::binary) << "\xEF\xBB\xBF"
+                                           "\"run\",\"x1\",\"y\"\r\n"
+                                           "\"batch, fast\",\"0.25\",\"1e-3\"\r\n"
+                                           "# a comment\r\n"
+                                           "  \"say \"\"x\"\"\r\nsecond line\"  , 0.5 ,nan\r\n"
+                                           "orderly,true,-inf\r\n";
+  const DesignTable d = ReadDesignCsv(path, /*allow_nonfinite=*/true);
+  EXPECT_EQ(d.fields, (std::vector<std::string>{"run", "x1", "y"}));
+  ASSERT_EQ(d.rows.size(), 3u);
+  EXPECT_EQ(d.rows[0][0], "batch, fast");
+  EXPECT_EQ(d.rows[0][1].get<double>(), 0.25);  // a quoted number is a number
+  EXPECT_EQ(d.rows[0][2].get<double>(), 1e-3);
+  EXPECT_EQ(d.rows[1][0], "say \"x\"\r\nsecond line");
+  EXPECT_EQ(d.rows[1][1].get<double>(), 0.5);
+  EXPECT_TRUE(std::isnan(d.rows[1][2].get<double>()));
+  EXPECT_EQ(d.rows[2][1], true);
+  EXPECT_EQ(d.rows[2][2].get<double>(), -std::numeric_limits<double>::infinity());
+  // Errors name the file and the line, counting the line break inside the quotes.
+  std::ofstream(path, std::ios::binary) << "a,b\n\"x\ny\",1\n2\n";
+  try {
+    ReadDesignCsv(path);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":4: expected 2 cells"), std::string::npos) << e.what();
+  }
+  std::ofstream(path, std::ios::binary) << "a,b\n1,2\n3,\"open\n";
+  try {
+    ReadDesignCsv(path);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":3: a quoted cell is not closed"), std::string::npos) << e.what();
+  }
+  try {
+    ReadDesignCsv(path + ".missing");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ".missing: cannot open"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
