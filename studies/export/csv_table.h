@@ -1,7 +1,7 @@
 #pragma once
-// The CSV tables famvr writes (a header row, then one row per line; text fields
-// quoted when they hold a comma, quote or newline, as studies/cli/study_output.h
-// writes them; `#` starts a comment line), read back as text columns.
+// The CSV tables famvr writes (a header row, then one record per row; cells as
+// base/csv.h writes and reads them: quoted when they hold a comma, a quote or a line
+// break, ...; `#` starts a comment line), read back as text columns.
 
 #include <string>
 #include <vector>
@@ -14,9 +14,10 @@ struct CsvTable {
 };
 
 /// Parses CSV text; `file` names it in messages. Throws InputError naming the
-/// file and line for a row whose field count differs from the header's, an
-/// unterminated quote or an empty or duplicated header name.
+/// file and line for a row whose field count differs from the header's, a quote
+/// that is not closed, text after a closing quote or an empty or duplicated header name.
 CsvTable ParseCsvTable(const std::string& text, const std::string& file);
+/// Reads and parses the file at `path` (InputError when it cannot be opened).
 CsvTable ReadCsvTable(const std::string& path);
 
 /// True when `field` is a whole number text (what FormatNumber writes, "nan",
