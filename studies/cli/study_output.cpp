@@ -1,5 +1,6 @@
 #include "studies/cli/study_output.h"
 
+#include "base/csv.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/number_format.h"
 
@@ -13,15 +14,7 @@ nlohmann::json ActuatorInputJson(const std::string& path, const ActuatorData& da
 
 std::string CsvNumber(double x) { return FormatNumber(x); }
 
-std::string CsvText(std::string_view text) {
-  if (text.find_first_of(",\"\n\r") == std::string_view::npos) return std::string(text);
-  std::string quoted = "\"";
-  for (char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
+std::string CsvText(std::string_view text) { return CsvCell(text); }
 
 std::string WriteOutput(const std::string& dir, const std::string& name, const std::string& contents) {
   EnsureDirectory(dir);

@@ -13,8 +13,10 @@ namespace famvr::cli {
 /// {"file": path, ...the actuator's fields (ActuatorToJson)}: the actuator that produced an output.
 nlohmann::json ActuatorInputJson(const std::string& path, const ActuatorData& data);
 
-/// One CSV field: numbers via FormatNumber, text quoted when it holds a comma, quote or newline.
+/// One CSV field holding a number: FormatNumber's text (shortest round trip; never quoted).
 std::string CsvNumber(double x);
+/// One CSV field holding text: base/csv.h's CsvCell (quoted when it holds a comma, a quote or a
+/// line break, has a blank at either end or begins with '#').
 std::string CsvText(std::string_view text);
 
 /// Writes `contents` to dir/name atomically; returns the path.

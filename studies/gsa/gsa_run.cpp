@@ -12,6 +12,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "base/csv.h"
 #include "base/input_error.h"
 #include "core/simulator.h"
 #include "studies/distributed/mpi_session.h"
@@ -71,11 +72,8 @@ struct RunRows {
   std::vector<size_t> rows;
 };
 
-std::string Csv(const std::vector<std::string>& cells) {
-  std::string line;
-  for (size_t i = 0; i < cells.size(); ++i) line += (i ? "," : "") + cells[i];
-  return line + "\n";
-}
+/// One record of indices.csv / convergence.csv / indices2.csv (base/csv.h's quoting).
+std::string Csv(const std::vector<std::string>& cells) { return CsvRow(cells); }
 
 std::string Interval(double x, double lo, double hi) {
   char text[96];

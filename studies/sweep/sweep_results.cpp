@@ -1,5 +1,4 @@
 #include "studies/sweep/sweep_results.h"
-#include "studies/sweep/csv_cell.h"
 
 #include <charconv>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/csv.h"
 #include "base/input_error.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
@@ -79,19 +79,6 @@ std::string JoinNames(const std::vector<std::string>& names) {
 }
 
 }  // namespace
-
-/// A CSV cell, quoted when it holds a separator, a quote, a line break or edge spaces.
-std::string CsvCell(const std::string& text) {
-  const bool quote = text.find_first_of(",\"\r\n") != std::string::npos ||
-                     (!text.empty() && (text.front() == ' ' || text.back() == ' '));
-  if (!quote) return text;
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
 
 std::string SweepSpaceKindName(SweepSpaceKind kind) {
   switch (kind) {
