@@ -2,6 +2,7 @@
 # `make fuzz` (-DFAMVR_FUZZ=ON); seed corpora in fuzz/corpus/<target>/, crash
 # reproducers in fuzz/regressions/<target>/.
 set(FAMVR_FUZZ_TARGETS
+  fuzz_csv:famvr_base
   fuzz_characterization_csv:famvr_fitting
   fuzz_actuator_json:famvr_io
   fuzz_arm_json:famvr_io
