@@ -2,6 +2,7 @@
 # `make fuzz` (-DFAMVR_FUZZ=ON); seed corpora in fuzz/corpus/<target>/, crash
 # reproducers in fuzz/regressions/<target>/.
 set(FAMVR_FUZZ_TARGETS
+  fuzz_csv:famvr_base
   fuzz_characterization_csv:famvr_fitting
   fuzz_actuator_json:famvr_io
   fuzz_arm_json:famvr_io
@@ -19,5 +20,3 @@ foreach(entry ${FAMVR_FUZZ_TARGETS})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE FAMVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
-# The characterization reader's InputError lives in studies/io.
-target_include_directories(fuzz_characterization_csv PRIVATE ${PROJECT_SOURCE_DIR})

@@ -22,11 +22,11 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "core/pressure_inversion.h"
 #include "studies/commands/command_common.h"
 #include "studies/commands/command_registry.h"
 #include "studies/io/actuator_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/simulation_sweep.h"
 

@@ -5,10 +5,10 @@
 #include <exception>
 #include <iostream>
 
+#include "base/input_error.h"
 #include "core/simulator.h"
 #include "studies/cli/cli_adapter.h"
 #include "studies/distributed/mpi_session.h"
-#include "studies/io/input_error.h"
 #include "studies/io/provenance.h"
 
 int main(int argc, char** argv) {

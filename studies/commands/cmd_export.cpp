@@ -8,7 +8,7 @@
 #include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
 #include "studies/export/mat_export.h"
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 
 namespace famvr::commands {
 

@@ -11,7 +11,6 @@
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/gsa/gsa_run.h"
-#include "studies/io/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/sweep/sweep_results.h"
 

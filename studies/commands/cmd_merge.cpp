@@ -7,7 +7,7 @@
 
 #include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/provenance.h"
 #include <sstream>
 

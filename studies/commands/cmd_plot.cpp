@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "studies/commands/command_list.h"
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/install_paths.h"
 
 namespace famvr::commands {

@@ -21,7 +21,6 @@
 
 #include "studies/commands/command_list.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/install_paths.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/provenance.h"

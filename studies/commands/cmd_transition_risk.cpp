@@ -11,7 +11,6 @@
 #include "studies/commands/uncertainty_runs.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
 #include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/sampling/fit_distribution.h"

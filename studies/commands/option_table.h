@@ -18,7 +18,7 @@
 #include <variant>
 #include <vector>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/numeric_field.h"
 
 namespace famvr::commands {

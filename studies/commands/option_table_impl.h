@@ -5,7 +5,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/io/input_file.h"
 #include "studies/io/number_format.h"
 #include "studies/io/study_file.h"

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <span>
 
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/sampling/morris_design.h"
 #include "studies/sampling/saltelli_design.h"
 

@@ -7,13 +7,15 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/csv.h"
+#include "base/input_error.h"
 #include "core/simulator.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/gsa/flat_tables.h"
 #include "studies/gsa/gsa_writers.h"
 #include "studies/gsa/test_functions.h"
 #include "studies/io/atomic_file.h"
-#include "studies/io/input_error.h"
+#include "base/input_error.h"
 #include "studies/sampling/fit_distribution.h"
 #include "studies/sweep/point_evaluation.h"
 #include "studies/sweep/simulation_metrics.h"

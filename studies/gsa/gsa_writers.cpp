@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "base/csv.h"
 #include "studies/io/json_number.h"
 #include "studies/io/number_format.h"
 #include "studies/sampling/morris_design.h"
@@ -31,7 +32,7 @@ std::string CellText(const GsaCell& cell) {
     case 1:
       return std::to_string(std::get<std::int64_t>(cell));
     default:
-      return std::get<std::string>(cell);
+      return CsvCell(std::get<std::string>(cell));  // the one quoting rule (base/csv.h)
   }
 }
 
@@ -44,7 +45,7 @@ std::string GsaTableCsv(const GsaTable& table) {
   std::string text;
   for (size_t c = 0; c < table.columns.size(); ++c) {
     if (c) text += ',';
-    text += table.columns[c].name;
+    text += CsvCell(table.columns[c].name);
   }
   text += "\n";
   for (size_t r = 0; r < table.rows.size(); ++r) {
