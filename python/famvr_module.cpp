@@ -16,9 +16,11 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -122,12 +124,18 @@ py::object ToPython(const nlohmann::json& j) {
       for (const nlohmann::json& e : j) l.append(ToPython(e));
       return l;
     }
-    case nlohmann::json::value_t::string: return py::str(j.get_ref<const std::string&>());
-    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
-    case nlohmann::json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
-    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
-    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
-    default: return py::none();
+    case nlohmann::json::value_t::string:
+      return py::str(j.get_ref<const std::string&>());
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.get<double>());
+    default:
+      return py::none();
   }
 }
 
@@ -147,6 +155,21 @@ py::list TableColumns(commands::Table& t) {
   return columns;
 }
 
+/// Sends std::cerr into `to` while alive (nothing when `to` is null), and back when it ends, also
+/// by an exception. One call at a time per process (the Python front end's calls).
+class StderrCapture {
+ public:
+  explicit StderrCapture(std::ostringstream* to) : old_(to != nullptr ? std::cerr.rdbuf(to->rdbuf()) : nullptr) {}
+  ~StderrCapture() {
+    if (old_ != nullptr) std::cerr.rdbuf(old_);
+  }
+  StderrCapture(const StderrCapture&) = delete;
+  StderrCapture& operator=(const StderrCapture&) = delete;
+
+ private:
+  std::streambuf* old_;
+};
+
 /// _famvr.call(name, kwargs, progress): runs the command with the GIL released; returns
 /// (summary dict, {file name: contents} of the files kept in memory, [(table name, columns)]).
 py::tuple Call(const std::string& name, const py::dict& kwargs, bool progress) {
@@ -158,9 +181,19 @@ py::tuple Call(const std::string& name, const py::dict& kwargs, bool progress) {
     arguments[key] = ToJson(item.second, entry->python + ": " + key);
   }
   commands::CommandRun run;
+  std::ostringstream captured;
   {
+    // Silent unless asked: without progress, what the command writes on stderr (its report and
+    // progress lines) is kept here; its warnings become Python warnings below.
+    const StderrCapture capture(progress ? nullptr : &captured);
     py::gil_scoped_release release;
     run = entry->run(arguments, {.python_names = true, .progress = progress, .in_memory = true});
+  }
+  std::istringstream lines(captured.str());
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("warning: ") != std::string::npos && PyErr_WarnEx(PyExc_UserWarning, line.c_str(), 1) != 0) {
+      throw py::error_already_set();
+    }
   }
   py::dict files;
   for (const auto& [file, contents] : run.files) files[py::str(file)] = py::bytes(contents).attr("decode")("utf-8");
@@ -250,7 +283,10 @@ PYBIND11_MODULE(_famvr, m) {
   m.def("commands", [] {
     nlohmann::json all = nlohmann::json::array();
     for (const commands::CommandEntry& e : commands::AllCommands()) {
-      all.push_back({{"name", e.name}, {"python", e.python}, {"description", e.description}, {"options", e.options},
+      all.push_back({{"name", e.name},
+                     {"python", e.python},
+                     {"description", e.description},
+                     {"options", e.options},
                      {"defaults", e.defaults}});
     }
     return ToPython(all);

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "studies/commands/command_registry.h"
 #include "base/input_error.h"
+#include "studies/commands/command_registry.h"
 #include "studies/io/input_file.h"
 #include "studies/io/number_format.h"
 #include "studies/io/numeric_field.h"

@@ -9,8 +9,8 @@
 #include "core/pressure_inversion.h"
 #include "core/recruitment.h"
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/json_number.h"
 
@@ -65,21 +65,37 @@ nlohmann::json RunActuator(const ActuatorCommandOptions& o) {
 
 const Command<ActuatorCommandOptions>& ActuatorCommand() {
   using O = ActuatorCommandOptions;
-  static const Command<O> command{{.name = "actuator",
-      .python = "actuator",
-      .description = "Evaluate the FAM force model (docs/model.md E11-E15, E26) at a pressure and strain, or invert it\n"
-                     "for the pressure that gives a force. Prints one JSON object."}, {
+  static const Command<O> command{
+      {.name = "actuator",
+       .python = "actuator",
+       .description =
+           "Evaluate the FAM force model (docs/model.md E11-E15, E26) at a pressure and strain, or invert it\n"
+           "for the pressure that gives a force. Prints one JSON object."},
+      {
           ActuatorRow(&O::actuator_file),
-          {{.flag = "--pressure-kPa", .python = "pressure_kPa", .help = "applied pressure",
-           .unit = "kPa", .range = NumericRange{0.0, kPressureKPa.hi}}, &O::pressure_kPa},
-          {{.flag = "--strain", .python = "strain",
-           .help = "strain eps = (l0 - l) / l0, > 0 is contraction", .unit = "-",
-           .range = NumericRange{ActuatorGeometry::kMinStrain, ActuatorGeometry::kMaxStrain, true, true}}, &O::strain},
-          {{.flag = "--invert-force-N", .python = "invert_force_N",
-           .help = "find the smallest pressure giving this bundle force (units MUs at one pressure)", .unit = "N",
-           .range = ranges::kForceN}, &O::invert_force_N},
-          {{.flag = "--units", .python = "units", .help = "number of MUs acting together",
-           .range = NumericRange{1, kMaxUnitsPerBundle}}, &O::units},
+          {{.flag = "--pressure-kPa",
+            .python = "pressure_kPa",
+            .help = "applied pressure",
+            .unit = "kPa",
+            .range = NumericRange{0.0, kPressureKPa.hi}},
+           &O::pressure_kPa},
+          {{.flag = "--strain",
+            .python = "strain",
+            .help = "strain eps = (l0 - l) / l0, > 0 is contraction",
+            .unit = "-",
+            .range = NumericRange{ActuatorGeometry::kMinStrain, ActuatorGeometry::kMaxStrain, true, true}},
+           &O::strain},
+          {{.flag = "--invert-force-N",
+            .python = "invert_force_N",
+            .help = "find the smallest pressure giving this bundle force (units MUs at one pressure)",
+            .unit = "N",
+            .range = ranges::kForceN},
+           &O::invert_force_N},
+          {{.flag = "--units",
+            .python = "units",
+            .help = "number of MUs acting together",
+            .range = NumericRange{1, kMaxUnitsPerBundle}},
+           &O::units},
           SupplyPressureRow(&O::psys_kPa),
       }};
   return command;

@@ -9,8 +9,8 @@
 
 #include "core/units.h"
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/atomic_file.h"
@@ -109,13 +109,16 @@ nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c, OutputF
 
 const Command<AntiChatterCommandOptions>& AntiChatterCommand() {
   using O = AntiChatterCommandOptions;
-  static const Command<O> command{{.name = "anti-chatter",
-      .python = "anti_chatter",
-      .description =
-          "Compare the anti-chatter rules (docs/model.md sections 7, 12: c_SF, hysteresis h, minimum dwell t_d and\n"
-          "combinations): per s_eps and scheme the smallest chatter-free value of each rule on the design set\n"
-          "(tune-csf's bisection), then the evaluation set's chatter, reversals, IAE, efficiency and max error there.\n"
-          "Writes DIR/design_curves.csv, DIR/anti_chatter.csv and DIR/anti_chatter.json."}, {
+  static const Command<O> command{
+      {.name = "anti-chatter",
+       .python = "anti_chatter",
+       .description =
+           "Compare the anti-chatter rules (docs/model.md sections 7, 12: c_SF, hysteresis h, minimum dwell t_d and\n"
+           "combinations): per s_eps and scheme the smallest chatter-free value of each rule on the design set\n"
+           "(tune-csf's bisection), then the evaluation set's chatter, reversals, IAE, efficiency and max error "
+           "there.\n"
+           "Writes DIR/design_curves.csv, DIR/anti_chatter.csv and DIR/anti_chatter.json."},
+      {
           StudyRow(&O::study_file, &O::resolved_study, true,
                    "study file (JSON with an \"anti_chatter\" object, e.g. studies-data/anti_chatter.json)"),
           OutRow(&O::out_dir, "output folder (created)"),
@@ -125,10 +128,10 @@ const Command<AntiChatterCommandOptions>& AntiChatterCommand() {
 }
 
 CommandEntry AntiChatterEntry() {
-  return MakeEntry<AntiChatterCommandOptions>(AntiChatterCommand(),
-                                              [](const AntiChatterCommandOptions& o, const RunContext& c) {
-                                                return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) { return RunAntiChatterCommand(o, f); });
-                                              });
+  return MakeEntry<AntiChatterCommandOptions>(
+      AntiChatterCommand(), [](const AntiChatterCommandOptions& o, const RunContext& c) {
+        return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) { return RunAntiChatterCommand(o, f); });
+      });
 }
 
 }  // namespace famvr::commands

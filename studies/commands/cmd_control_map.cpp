@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/commands/study_output.h"
 #include "studies/commands/switching_options.h"
 #include "studies/commands/transition_output.h"
@@ -21,11 +21,7 @@ namespace famvr::commands {
 
 nlohmann::json RunControlMap(const ControlMapCliOptions& cli, OutputFolder& folder) {
   ControlMapCliOptions o = cli;
-  const ActuatorData data = LoadActuatorFile(o.actuator_file);
-  const double p_sys = o.psys_kPa * 1e3;
-  const BundleList bundle = LoadMapBundle(o.bundle_file, p_sys, o.strain, 1, &o.units);
-  ValidateSupplyPressure(data, p_sys, "--psys-kPa");
-  if (!bundle.listed()) ValidateStrainBelowFreeStrain(data, p_sys, o.strain, "--strain / --psys-kPa");
+  const auto [data, p_sys, bundle] = LoadMapInputs(o.actuator_file, o.bundle_file, o.psys_kPa, o.strain, 1, &o.units);
   ControlMapOptions options;
   options.strain = o.strain;
   options.units = o.units;
@@ -87,19 +83,26 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& cli, OutputFolder& fold
 const Command<ControlMapCliOptions>& ControlMapCommand() {
   using O = ControlMapCliOptions;
   static const Command<O> command = [] {
-    Command<O> c{{.name = "control-map",
-        .python = "control_map",
-        .description =
-            "Figures 6-7: the plant's output force versus the control signal F_tot (0 to 1.05 x the controller\n"
-            "model's full-bundle force) for batch and orderly bundles and the eight controller-model scenarios\n"
-            "(docs/model.md sections 7, 9). Writes DIR/control_map.csv and DIR/control_map.json (transition "
-            "points)."}, BundleMapRows(&O::bundle_file, &O::actuator_file, &O::strain, &O::psys_kPa, &O::units, 1,
-                                 &O::c_SF)};
-    c.options.push_back({{.flag = "--points", .python = "points",
-                         .help = "samples of F_tot per curve", .range = NumericRange{2, 1000000}}, &O::points});
-    c.options.push_back({{.flag = "--range-factor", .python = "range_factor",
-                         .help = "F_tot up to this times the controller's full-bundle force", .unit = "-",
-                         .range = NumericRange{0.0, 100.0, true, true}}, &O::range_factor});
+    Command<O> c{
+        {.name = "control-map",
+         .python = "control_map",
+         .description =
+             "Figures 6-7: the plant's output force versus the control signal F_tot (0 to 1.05 x the controller\n"
+             "model's full-bundle force) for batch and orderly bundles and the eight controller-model scenarios\n"
+             "(docs/model.md sections 7, 9). Writes DIR/control_map.csv and DIR/control_map.json (transition "
+             "points)."},
+        BundleMapRows(&O::bundle_file, &O::actuator_file, &O::strain, &O::psys_kPa, &O::units, 1, &O::c_SF)};
+    c.options.push_back({{.flag = "--points",
+                          .python = "points",
+                          .help = "samples of F_tot per curve",
+                          .range = NumericRange{2, 1000000}},
+                         &O::points});
+    c.options.push_back({{.flag = "--range-factor",
+                          .python = "range_factor",
+                          .help = "F_tot up to this times the controller's full-bundle force",
+                          .unit = "-",
+                          .range = NumericRange{0.0, 100.0, true, true}},
+                         &O::range_factor});
     c.options.push_back(MapHysteresisRow(&O::hysteresis));
     c.options.push_back(OutRow(&O::out_dir, "output folder"));
     return c;

@@ -4,11 +4,11 @@
 #include <iostream>
 #include <memory>
 
-#include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
-#include "studies/commands/command_list.h"
-#include "studies/export/mat_export.h"
 #include "base/input_error.h"
+#include "studies/commands/command_common.h"
+#include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
+#include "studies/export/mat_export.h"
 
 namespace famvr::commands {
 
@@ -21,16 +21,26 @@ nlohmann::json RunExport(const ExportCommandOptions& o) {
 
 const Command<ExportCommandOptions>& ExportCommand() {
   using O = ExportCommandOptions;
-  static const Command<O> command{{.name = "export",
-      .python = "export_mat",
-      .description =
-          "Write every table (*.csv) and summary (*.json) of a famvr output folder into one MAT-file (--mat):\n"
-          "one struct per file, a field per column (names made MATLAB identifiers, units kept in them), and\n"
-          "famvr_names with the original names. In MATLAB: s = load('OUT.mat'); plot(s.results.efficiency)."}, {
-          {{.flag = "--mat", .python = "mat",
-           .help = "MAT-file to write (level 5, written atomically)", .required = true, .path = true}, &O::mat_file},
-          {{.flag = "DIR", .python = "dir", .help = "famvr output folder (searched recursively)",
-           .required = true, .path = true}, &O::dir},
+  static const Command<O> command{
+      {.name = "export",
+       .python = "export_mat",
+       .description =
+           "Write every table (*.csv) and summary (*.json) of a famvr output folder into one MAT-file (--mat):\n"
+           "one struct per file, a field per column (names made MATLAB identifiers, units kept in them), and\n"
+           "famvr_names with the original names. In MATLAB: s = load('OUT.mat'); plot(s.results.efficiency)."},
+      {
+          {{.flag = "--mat",
+            .python = "mat",
+            .help = "MAT-file to write (level 5, written atomically)",
+            .required = true,
+            .path = true},
+           &O::mat_file},
+          {{.flag = "DIR",
+            .python = "dir",
+            .help = "famvr output folder (searched recursively)",
+            .required = true,
+            .path = true},
+           &O::dir},
       }};
   return command;
 }

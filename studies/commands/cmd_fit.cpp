@@ -10,8 +10,8 @@
 #include "fitting/actuator_fit.h"
 #include "fitting/characterization_csv.h"
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/input_file.h"
@@ -203,32 +203,57 @@ nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder) {
 const Command<FitCommandOptions>& FitCommand() {
   using O = FitCommandOptions;
   const NumericRange order{1, FitCurve::kMaxCoefficients - 1};
-  static const Command<O> command{{.name = "fit",
-      .python = "fit",
-      .description =
-          "Fit the blocked force F_fit(P) and free strain eps_fit(P) (docs/model.md section 3) to lab data with\n"
-          "Ceres; writes FIT.json (fits, covariance, RMSE, R^2), FIT.curves.csv (curves, kappa_F, kappa_eps\n"
-          "and their 95 % bands) and FIT.residuals.csv; a brief report goes to stderr."}, {
-          {{.flag = "--data", .python = "data",
-           .help = "characterization CSV: pressure_kPa|pressure_Pa|pressure_bar, blocked_force_N and/or free_strain",
-           .required = true, .path = true}, &O::data_file},
+  static const Command<O> command{
+      {.name = "fit",
+       .python = "fit",
+       .description =
+           "Fit the blocked force F_fit(P) and free strain eps_fit(P) (docs/model.md section 3) to lab data with\n"
+           "Ceres; writes FIT.json (fits, covariance, RMSE, R^2), FIT.curves.csv (curves, kappa_F, kappa_eps\n"
+           "and their 95 % bands) and FIT.residuals.csv; a brief report goes to stderr."},
+      {
+          {{.flag = "--data",
+            .python = "data",
+            .help = "characterization CSV: pressure_kPa|pressure_Pa|pressure_bar, blocked_force_N and/or free_strain",
+            .required = true,
+            .path = true},
+           &O::data_file},
           OutRow(&O::out_file, "output FIT.json (FIT.curves.csv, FIT.residuals.csv next to it)"),
-          {{.flag = "--actuator", .python = "actuator",
-           .help = "BASE.json: write a complete actuator file with BASE's geometry and the new fits", .path = true}, &O::actuator_file},
-          {{.flag = "--force-order", .python = "force_order",
-           .help = "polynomial order of the blocked force", .range = order}, &O::force_order},
-          {{.flag = "--strain-order", .python = "strain_order",
-           .help = "polynomial order of the free strain", .range = order}, &O::strain_order},
-          {{.flag = "--strain-model", .python = "strain_model",
-           .help = "free-strain model: polynomial, or log: c1 ln(1 + P / c2)", .choices = {"polynomial", "log"}}, &O::strain_model},
-          {{.flag = "--loss", .python = "loss", .help = "robust loss: none, huber, cauchy",
-           .choices = {"none", "huber", "cauchy"}}, &O::loss},
-          {{.flag = "--loss-scale", .python = "loss_scale",
-           .help = "robust loss scale in noise standard deviations (1.4826 MAD of the plain fit's residuals); "
-                   "default 1.345 (huber), 2.385 (cauchy)",
-           .unit = "-", .range = NumericRange{0.0, 1e300, true}}, &O::loss_scale},
-          {{.flag = "--with-constant", .python = "with_constant",
-           .help = "polynomials get a constant term (default: through the origin)"}, &O::with_constant},
+          {{.flag = "--actuator",
+            .python = "actuator",
+            .help = "BASE.json: write a complete actuator file with BASE's geometry and the new fits",
+            .path = true},
+           &O::actuator_file},
+          {{.flag = "--force-order",
+            .python = "force_order",
+            .help = "polynomial order of the blocked force",
+            .range = order},
+           &O::force_order},
+          {{.flag = "--strain-order",
+            .python = "strain_order",
+            .help = "polynomial order of the free strain",
+            .range = order},
+           &O::strain_order},
+          {{.flag = "--strain-model",
+            .python = "strain_model",
+            .help = "free-strain model: polynomial, or log: c1 ln(1 + P / c2)",
+            .choices = {"polynomial", "log"}},
+           &O::strain_model},
+          {{.flag = "--loss",
+            .python = "loss",
+            .help = "robust loss: none, huber, cauchy",
+            .choices = {"none", "huber", "cauchy"}},
+           &O::loss},
+          {{.flag = "--loss-scale",
+            .python = "loss_scale",
+            .help = "robust loss scale in noise standard deviations (1.4826 MAD of the plain fit's residuals); "
+                    "default 1.345 (huber), 2.385 (cauchy)",
+            .unit = "-",
+            .range = NumericRange{0.0, 1e300, true}},
+           &O::loss_scale},
+          {{.flag = "--with-constant",
+            .python = "with_constant",
+            .help = "polynomials get a constant term (default: through the origin)"},
+           &O::with_constant},
       }};
   return command;
 }

@@ -9,8 +9,8 @@
 
 #include "core/controller_model.h"
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/commands/study_output.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/provenance.h"
@@ -25,10 +25,8 @@ constexpr int kMaxForceStrainPoints = 10000;
 
 nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli, OutputFolder& folder) {
   ForceStrainCliOptions o = cli;
-  const ActuatorData data = LoadActuatorFile(o.actuator_file);
-  const double p_sys = o.psys_kPa * 1e3;
-  const BundleList bundle = LoadMapBundle(o.bundle_file, p_sys, std::numeric_limits<double>::quiet_NaN(), 2, &o.units);
-  ValidateSupplyPressure(data, p_sys, "--psys-kPa");
+  const auto [data, p_sys, bundle] =
+      LoadMapInputs(o.actuator_file, o.bundle_file, o.psys_kPa, std::numeric_limits<double>::quiet_NaN(), 2, &o.units);
   if (o.units < 2) throw InputError("--units " + std::to_string(o.units) + ": a bundle needs 2 or more MUs to recruit");
   if (o.strain_points > kMaxForceStrainPoints) {
     // Measured (issue 13): 100,000 points took 117 s and 6.6 GB, i.e. about 1.2 ms and 66 kB per point.
@@ -107,10 +105,9 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli, OutputFolder& fo
   if (bundle.listed()) out["inputs"]["bundle"] = MapBundleJson(o.bundle_file);
   out["provenance"] =
       Provenance(out["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
-  nlohmann::json printed = {
-      {"states_csv", folder.Write("force_strain_states.csv", states_csv.str())},
-      {"boundaries_csv", folder.Write("force_strain_boundaries.csv", boundaries_csv.str())},
-      {"json", folder.WriteJson("force_strain.json", out)}};
+  nlohmann::json printed = {{"states_csv", folder.Write("force_strain_states.csv", states_csv.str())},
+                            {"boundaries_csv", folder.Write("force_strain_boundaries.csv", boundaries_csv.str())},
+                            {"json", folder.WriteJson("force_strain.json", out)}};
   nlohmann::json summary = nlohmann::json::array();
   for (const nlohmann::json& c : json_curves) {
     summary.push_back({{"scheme", c["scheme"]},
@@ -126,16 +123,19 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli, OutputFolder& fo
 const Command<ForceStrainCliOptions>& ForceStrainCommand() {
   using O = ForceStrainCliOptions;
   static const Command<O> command = [] {
-    Command<O> c{{.name = "force-strain",
-        .python = "force_strain",
-        .description =
-            "Figures 8-9: on a strain grid from 0 to eps_fit(P_sys), the output-force interval of each recruitment\n"
-            "state and the gaps, overlaps and dwells between consecutive states, for batch and orderly bundles and\n"
-            "the corrected, uncorrected, over_both and under_both controller models (docs/model.md section 9)."}, BundleMapRows<O>(&O::bundle_file, &O::actuator_file, nullptr, &O::psys_kPa, &O::units, 2,
-                                    &O::c_SF)};
-    c.options.push_back({{.flag = "--strain-points", .python = "strain_points",
-                         .help = "strains from 0 to eps_fit(P_sys), both included",
-                         .range = NumericRange{2, 1000000000}}, &O::strain_points});
+    Command<O> c{
+        {.name = "force-strain",
+         .python = "force_strain",
+         .description =
+             "Figures 8-9: on a strain grid from 0 to eps_fit(P_sys), the output-force interval of each recruitment\n"
+             "state and the gaps, overlaps and dwells between consecutive states, for batch and orderly bundles and\n"
+             "the corrected, uncorrected, over_both and under_both controller models (docs/model.md section 9)."},
+        BundleMapRows<O>(&O::bundle_file, &O::actuator_file, nullptr, &O::psys_kPa, &O::units, 2, &O::c_SF)};
+    c.options.push_back({{.flag = "--strain-points",
+                          .python = "strain_points",
+                          .help = "strains from 0 to eps_fit(P_sys), both included",
+                          .range = NumericRange{2, 1000000000}},
+                         &O::strain_points});
     c.options.push_back(OutRow(&O::out_dir, "output folder"));
     return c;
   }();
@@ -143,9 +143,10 @@ const Command<ForceStrainCliOptions>& ForceStrainCommand() {
 }
 
 CommandEntry ForceStrainEntry() {
-  return MakeEntry<ForceStrainCliOptions>(ForceStrainCommand(), [](const ForceStrainCliOptions& o, const RunContext& c) {
-    return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) { return RunForceStrain(o, f); });
-  });
+  return MakeEntry<ForceStrainCliOptions>(
+      ForceStrainCommand(), [](const ForceStrainCliOptions& o, const RunContext& c) {
+        return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) { return RunForceStrain(o, f); });
+      });
 }
 
 }  // namespace famvr::commands

@@ -6,8 +6,8 @@
 #include <iostream>
 #include <memory>
 
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/gsa/gsa_run.h"
@@ -92,30 +92,41 @@ nlohmann::json RunGsaCommand(const GsaCommandOptions& o, OutputFolder& folder) {
 
 const Command<GsaCommandOptions>& GsaCommand() {
   using O = GsaCommandOptions;
-  static const Command<O> command{{.name = "gsa",
-      .python = "gsa",
-      .description =
-          "Global sensitivity analysis (docs/model.md sections 14, 15): Sobol' indices S1 / ST with bootstrap 95 %\n"
-          "intervals (Saltelli design) or Morris screening (mu, mu*, sigma) of efficiency, IAE_rad_s,\n"
-          "max_abs_error_deg, switches, reversals and chatter over the study's \"gsa\".\"factors\" (distributions), "
-          "or of\n"
-          "the Ishigami / G test functions. Writes DIR/study.json, design.csv, results.csv/.json (every run),\n"
-          "indices.csv, convergence.csv and indices.json (\"second_order\": true adds S_ij in indices2.csv);\n"
-          "resumable (--resume) and shardable like famvr sweep."}, {
-          {{.flag = "--study", .python = "study",
-           .help = "gsa study file (JSON): a simulation study plus \"gsa\"", .path = true}, &O::study_file},
+  static const Command<O> command{
+      {.name = "gsa",
+       .python = "gsa",
+       .description =
+           "Global sensitivity analysis (docs/model.md sections 14, 15): Sobol' indices S1 / ST with bootstrap 95 %\n"
+           "intervals (Saltelli design) or Morris screening (mu, mu*, sigma) of efficiency, IAE_rad_s,\n"
+           "max_abs_error_deg, switches, reversals and chatter over the study's \"gsa\".\"factors\" (distributions), "
+           "or of\n"
+           "the Ishigami / G test functions. Writes DIR/study.json, design.csv, results.csv/.json (every run),\n"
+           "indices.csv, convergence.csv and indices.json (\"second_order\": true adds S_ij in indices2.csv);\n"
+           "resumable (--resume) and shardable like famvr sweep."},
+      {
+          {{.flag = "--study",
+            .python = "study",
+            .help = "gsa study file (JSON): a simulation study plus \"gsa\"",
+            .path = true},
+           &O::study_file},
           OutRow(&O::out_dir, "output folder (created)", false),
           ThreadsRow(&O::threads, "OpenMP threads"),
-          {{.flag = "--resume", .python = "resume",
-           .help = "continue an interrupted run from DIR/results.partial.csv"}, &O::resume},
-          {{.flag = "--shard", .python = "shard",
-           .help = "evaluate only points K, K+M, ... (0 <= K < M); join with famvr merge, then --analyze"}, &O::shard},
-          {{.flag = "--design-only", .python = "design_only",
-           .help = "write DIR/design.csv (a points_file for any sweep) and stop"}, &O::design_only},
-          {{.flag = "--analyze", .python = "analyze",
-           .help = "recompute the indices from DIR/results.csv (famvr's or another tool's; the study from --study "
-                   "or DIR/study.json)",
-           .path = true}, &O::analyze_dir},
+          {{.flag = "--resume", .python = "resume", .help = "continue an interrupted run from DIR/results.partial.csv"},
+           &O::resume},
+          {{.flag = "--shard",
+            .python = "shard",
+            .help = "evaluate only points K, K+M, ... (0 <= K < M); join with famvr merge, then --analyze"},
+           &O::shard},
+          {{.flag = "--design-only",
+            .python = "design_only",
+            .help = "write DIR/design.csv (a points_file for any sweep) and stop"},
+           &O::design_only},
+          {{.flag = "--analyze",
+            .python = "analyze",
+            .help = "recompute the indices from DIR/results.csv (famvr's or another tool's; the study from --study "
+                    "or DIR/study.json)",
+            .path = true},
+           &O::analyze_dir},
       }};
   return command;
 }

@@ -5,11 +5,11 @@
 #include <iostream>
 #include <memory>
 
-#include "studies/commands/command_runs.h"
-#include "studies/commands/command_list.h"
-#include "base/input_error.h"
-#include "studies/io/provenance.h"
 #include <sstream>
+#include "base/input_error.h"
+#include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
+#include "studies/io/provenance.h"
 
 #include "studies/sweep/sweep_results.h"
 
@@ -46,13 +46,19 @@ nlohmann::json RunMerge(const MergeCommandOptions& o, OutputFolder& folder) {
 
 const Command<MergeCommandOptions>& MergeCommand() {
   using O = MergeCommandOptions;
-  static const Command<O> command{{.name = "merge",
-      .python = "merge",
-      .description =
-          "Join the result folders of sharded sweeps (famvr sweep --shard K/M) into the table of a single run.\n"
-          "Checks that every folder holds the same study and that no point is missing or duplicated."}, {
-          {{.flag = "dirs", .python = "dirs",
-           .help = "result folders of the shards (each with results.json)", .required = true, .path = true}, &O::inputs},
+  static const Command<O> command{
+      {.name = "merge",
+       .python = "merge",
+       .description =
+           "Join the result folders of sharded sweeps (famvr sweep --shard K/M) into the table of a single run.\n"
+           "Checks that every folder holds the same study and that no point is missing or duplicated."},
+      {
+          {{.flag = "dirs",
+            .python = "dirs",
+            .help = "result folders of the shards (each with results.json)",
+            .required = true,
+            .path = true},
+           &O::inputs},
           OutRow(&O::out_dir, "folder for the merged results.csv and results.json"),
       }};
   return command;

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "studies/commands/command_list.h"
 #include "base/input_error.h"
+#include "studies/commands/command_list.h"
 #include "studies/io/install_paths.h"
 
 namespace famvr::commands {
@@ -53,16 +53,17 @@ int RunPlot(const PlotOptions& o) {
 
 const Command<PlotOptions>& PlotCommand() {
   using O = PlotOptions;
-  static const Command<O> command{{.name = "plot",
-      .python = "plot",
-      .description =
-          "Draw what fits a famvr output folder (a simulate run, a sweep, a tune history, a c_SF curve, the maps,\n"
-          "a fit, a reproduce folder) into DIR/figures/: PNG at 200 dpi, PDF/SVG on request (reports/plot.py,\n"
-          "Debian's python3-matplotlib)."}, {
-          {{.flag = "DIR", .python = "dir", .help = "a famvr output folder", .required = true,
-           .path = true}, &O::dir},
-          {{.flag = "--format", .python = "format",
-           .help = "extra formats besides PNG: pdf, svg or pdf,svg"}, &O::formats},
+  static const Command<O> command{
+      {.name = "plot",
+       .python = "plot",
+       .description =
+           "Draw what fits a famvr output folder (a simulate run, a sweep, a tune history, a c_SF curve, the maps,\n"
+           "a fit, a reproduce folder) into DIR/figures/: PNG at 200 dpi, PDF/SVG on request (reports/plot.py,\n"
+           "Debian's python3-matplotlib)."},
+      {
+          {{.flag = "DIR", .python = "dir", .help = "a famvr output folder", .required = true, .path = true}, &O::dir},
+          {{.flag = "--format", .python = "format", .help = "extra formats besides PNG: pdf, svg or pdf,svg"},
+           &O::formats},
       }};
   return command;
 }

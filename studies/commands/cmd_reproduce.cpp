@@ -21,8 +21,8 @@
 #include "core/recruitment.h"
 #include "core/units.h"
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/commands/study_output.h"
 #include "studies/commands/uncertainty_runs.h"
 #include "studies/gsa/gsa_run.h"
@@ -141,7 +141,7 @@ PartOutput RunSensitivityPart(const ReproduceOptions& o, const std::string& dir)
   point.actuator_file = o.actuator_file;
   point.pressure_kPa = 300.0;
   point.strain = 0.15;
-  const nlohmann::json p = RunSensitivity(point);
+  const nlohmann::json p = WriteInto(RunSensitivity, point, point.out_dir);
   out.files.push_back(WriteJsonOutput(dir, "sensitivity_point.json", p));
   std::ostringstream csv;
   csv << "pressure_Pa,strain,quantity,unit,analytic,autodiff,finite_difference\n";
@@ -162,7 +162,7 @@ PartOutput RunSensitivityPart(const ReproduceOptions& o, const std::string& dir)
     grid.pressure_points = 6;
     grid.strain_points = 6;
   }
-  const nlohmann::json g = RunSensitivity(grid);
+  const nlohmann::json g = WriteInto(RunSensitivity, grid, grid.out_dir);
   out.files.push_back(g.at("csv"));
   out.files.push_back(g.at("json"));
   const nlohmann::json& eps = p.at("dF_deps_fit");
@@ -243,7 +243,7 @@ PartOutput RunUnequalPart(const ReproduceOptions& o, const std::string& dir) {
     TransitionMapCliOptions tm;
     tm.bundle_file = bundle_file;
     tm.out_dir = options.out_dir + "/transition_map";
-    RunTransitionMap(tm);
+    WriteInto(RunTransitionMap, tm, tm.out_dir);
     out.files.push_back(bundle_file);
     out.files.push_back(tm.out_dir + "/transition_map.csv");
     out.files.push_back(tm.out_dir + "/transition_map.json");
@@ -272,7 +272,7 @@ PartOutput RunCsfPart(const ReproduceOptions& o, const std::string& dir) {
     }
     c.resolved_study = resolved;
   }
-  const nlohmann::json r = RunTuneCsf(c);
+  const nlohmann::json r = WriteInto(RunTuneCsf, c, c.out_dir);
   return PartOutput{{r.at("csv"), r.at("json")}, r};
 }
 
@@ -335,7 +335,7 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
                    [fit](const std::string& dir) {
                      FitCommandOptions f = fit;
                      f.out_file = dir + "/fit.json";
-                     const nlohmann::json r = RunFit(f);
+                     const nlohmann::json r = WriteInto(RunFit, f, f.out_file);
                      PartOutput out;
                      out.files = {r.at("json"), r.at("curves_csv"), r.at("residuals_csv")};
                      out.summary = r;
@@ -359,7 +359,7 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
                    [cm](const std::string& dir) {
                      ControlMapCliOptions c = cm;
                      c.out_dir = dir;
-                     const nlohmann::json r = RunControlMap(c);
+                     const nlohmann::json r = WriteInto(RunControlMap, c, c.out_dir);
                      return PartOutput{{r.at("csv"), r.at("json")}, r};
                    }});
 
@@ -373,7 +373,7 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
                    [tm](const std::string& dir) {
                      TransitionMapCliOptions t = tm;
                      t.out_dir = dir;
-                     const nlohmann::json r = RunTransitionMap(t);
+                     const nlohmann::json r = WriteInto(RunTransitionMap, t, t.out_dir);
                      return PartOutput{{r.at("json"), r.at("csv"), r.at("model_error_csv")}, r.at("rows")};
                    }});
 
@@ -386,7 +386,7 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
                    [fs](const std::string& dir) {
                      ForceStrainCliOptions f = fs;
                      f.out_dir = dir;
-                     const nlohmann::json r = RunForceStrain(f);
+                     const nlohmann::json r = WriteInto(RunForceStrain, f, f.out_dir);
                      return PartOutput{{r.at("states_csv"), r.at("boundaries_csv"), r.at("json")}, r.at("curves")};
                    }});
 
@@ -513,17 +513,19 @@ nlohmann::json RunReproduceCommand(const std::string& out_dir, bool quick, int t
 
 const Command<ReproduceOptions>& ReproduceCommand() {
   using O = ReproduceOptions;
-  static const Command<O> command{{.name = "reproduce",
-      .python = "reproduce",
-      .description =
-          "Every figure and table of the study as JSON and CSV, one folder per part (anchors, fit, sensitivity,\n"
-          "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10, fig11,\n"
-          "unequal_units = bundles of unequal MUs (docs/model.md section 16), csf_design = the c_SF design curve, "
-          "gsa_lift = Sobol' indices of a lift) and OUT/manifest.json (inputs, version, git commit, wall time and "
-          "files per part). Plots: reports/plot.py."}, {
+  static const Command<O> command{
+      {.name = "reproduce",
+       .python = "reproduce",
+       .description =
+           "Every figure and table of the study as JSON and CSV, one folder per part (anchors, fit, sensitivity,\n"
+           "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10, fig11,\n"
+           "unequal_units = bundles of unequal MUs (docs/model.md section 16), csf_design = the c_SF design curve, "
+           "gsa_lift = Sobol' indices of a lift) and OUT/manifest.json (inputs, version, git commit, wall time and "
+           "files per part). Plots: reports/plot.py."},
+      {
           OutRow(&O::out_dir, "output folder (created), e.g. reports/out"),
-          {{.flag = "--quick", .python = "quick",
-           .help = "coarse grids and short runs (seconds; for tests)"}, &O::quick},
+          {{.flag = "--quick", .python = "quick", .help = "coarse grids and short runs (seconds; for tests)"},
+           &O::quick},
           ThreadsRow(&O::threads, "threads of the Figure 11 sweep and the c_SF curve"),
       }};
   return command;

@@ -312,15 +312,21 @@ int RunRerun(const RerunOptions& o) {
 
 const Command<RerunOptions>& RerunCommand() {
   using O = RerunOptions;
-  static const Command<O> command{{.name = "rerun",
-      .python = "rerun",
-      .description =
-          "Repeat a result from its own record and say whether it matches: reads the \"provenance\" of DIR's JSON\n"
-          "(command line, resolved inputs), runs the command again into a fresh folder with the recorded inputs,\n"
-          "and compares every JSON and CSV file (timings, thread counts and paths aside). Exit 0: matches;\n"
-          "3: differs (the differing files and their first difference on stdout)."}, {
-          {{.flag = "DIR", .python = "dir",
-           .help = "an output folder of famvr (or one of its JSON files)", .required = true, .path = true}, &O::dir},
+  static const Command<O> command{
+      {.name = "rerun",
+       .python = "rerun",
+       .description =
+           "Repeat a result from its own record and say whether it matches: reads the \"provenance\" of DIR's JSON\n"
+           "(command line, resolved inputs), runs the command again into a fresh folder with the recorded inputs,\n"
+           "and compares every JSON and CSV file (timings, thread counts and paths aside). Exit 0: matches;\n"
+           "3: differs (the differing files and their first difference on stdout)."},
+      {
+          {{.flag = "DIR",
+            .python = "dir",
+            .help = "an output folder of famvr (or one of its JSON files)",
+            .required = true,
+            .path = true},
+           &O::dir},
           OutRow(&O::out_dir, "keep the rerun's files in this (new or empty) folder", false),
       }};
   return command;
@@ -329,9 +335,8 @@ const Command<RerunOptions>& RerunCommand() {
 CommandEntry RerunEntry() {
   return MakeEntry<RerunOptions>(RerunCommand(), [](const RerunOptions& o, const RunContext&) {
     const int code = RunRerun(o);
-    return CommandRun{.summary = {{"dir", o.dir}, {"matches", code == 0}, {"exit_code", code}},
-                      .print = false,
-                      .exit_code = code};
+    return CommandRun{
+        .summary = {{"dir", o.dir}, {"matches", code == 0}, {"exit_code", code}}, .print = false, .exit_code = code};
   });
 }
 

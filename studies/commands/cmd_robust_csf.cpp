@@ -184,34 +184,44 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c, OutputFolder& fold
 
 const Command<RobustCsfCommandOptions>& RobustCsfCommand() {
   using O = RobustCsfCommandOptions;
-  static const Command<O> command{{.name = "robust-csf",
-      .python = "robust_csf",
-      .description =
-          "Chatter probability versus c_SF over plants drawn from a fit's uncertainty (docs/model.md, X11, X17),\n"
-          "the controller on the nominal fit; the robust c_SF (X18: smallest c_SF whose upper Wilson bound is <=\n"
-          "alpha) and its cost in IAE and efficiency next to c_SF = 1 and the deterministic tune-csf answer.\n"
-          "Parallel, resumable (--resume), on MPI like famvr sweep. Writes DIR/robust_csf.json,\n"
-          "DIR/chatter_vs_csf.csv, DIR/chatter_by_trajectory.csv and the runs in DIR/runs/."}, {
+  static const Command<O> command{
+      {.name = "robust-csf",
+       .python = "robust_csf",
+       .description =
+           "Chatter probability versus c_SF over plants drawn from a fit's uncertainty (docs/model.md, X11, X17),\n"
+           "the controller on the nominal fit; the robust c_SF (X18: smallest c_SF whose upper Wilson bound is <=\n"
+           "alpha) and its cost in IAE and efficiency next to c_SF = 1 and the deterministic tune-csf answer.\n"
+           "Parallel, resumable (--resume), on MPI like famvr sweep. Writes DIR/robust_csf.json,\n"
+           "DIR/chatter_vs_csf.csv, DIR/chatter_by_trajectory.csv and the runs in DIR/runs/."},
+      {
           StudyRow(&O::study_file, &O::resolved_study, true,
                    "study file (JSON with a \"robust_csf\" object; see README)"),
-          {{.flag = "--fit", .python = "fit",
-           .help = "fit file with covariance (famvr fit's output); overrides robust_csf.fit", .path = true}, &O::fit_file},
+          {{.flag = "--fit",
+            .python = "fit",
+            .help = "fit file with covariance (famvr fit's output); overrides robust_csf.fit",
+            .path = true},
+           &O::fit_file},
           OutRow(&O::out_dir, "output folder (created)"),
-          {{.flag = "--draws", .python = "draws",
-           .help = "draws of the fit (overrides robust_csf.draws)"}, &O::draws},
-          {{.flag = "--alpha", .python = "alpha",
-           .help = "target upper bound of the chatter probability (overrides robust_csf.alpha)", .unit = "-"}, &O::alpha},
+          {{.flag = "--draws", .python = "draws", .help = "draws of the fit (overrides robust_csf.draws)"}, &O::draws},
+          {{.flag = "--alpha",
+            .python = "alpha",
+            .help = "target upper bound of the chatter probability (overrides robust_csf.alpha)",
+            .unit = "-"},
+           &O::alpha},
           ThreadsRow(&O::threads),
-          {{.flag = "--resume", .python = "resume",
-           .help = "continue an interrupted run (DIR/runs/results.partial.csv)"}, &O::resume},
+          {{.flag = "--resume",
+            .python = "resume",
+            .help = "continue an interrupted run (DIR/runs/results.partial.csv)"},
+           &O::resume},
       }};
   return command;
 }
 
 CommandEntry RobustCsfEntry() {
-  return MakeEntry<RobustCsfCommandOptions>(RobustCsfCommand(), [](const RobustCsfCommandOptions& o, const RunContext& c) {
-    return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) { return RunRobustCsf(o, f); });
-  });
+  return MakeEntry<RobustCsfCommandOptions>(
+      RobustCsfCommand(), [](const RobustCsfCommandOptions& o, const RunContext& c) {
+        return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) { return RunRobustCsf(o, f); });
+      });
 }
 
 }  // namespace famvr::commands

@@ -10,8 +10,8 @@
 
 #include "core/recruitment.h"
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/commands/study_output.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/provenance.h"
@@ -189,42 +189,75 @@ nlohmann::json RunSensitivity(const SensitivityCliOptions& o, OutputFolder& fold
 const Command<SensitivityCliOptions>& SensitivityCommand() {
   using O = SensitivityCliOptions;
   const NumericRange positive{0.0, 1e300, true};
-  static const Command<O> command{{.name = "sensitivity",
-      .python = "sensitivity",
-      .description =
-          "Force sensitivities dF/dkappa_F, dF/dkappa_eps, dF/dF_fit, dF/deps_fit (docs/model.md E33-E38) and the\n"
-          "bundle pressure sensitivities (E29-E32), each by closed form, automatic differentiation (ceres::Jet)\n"
-          "and central finite differences. One point prints JSON; --grid --out DIR writes a (P, eps) grid."}, {
+  static const Command<O> command{
+      {.name = "sensitivity",
+       .python = "sensitivity",
+       .description =
+           "Force sensitivities dF/dkappa_F, dF/dkappa_eps, dF/dF_fit, dF/deps_fit (docs/model.md E33-E38) and the\n"
+           "bundle pressure sensitivities (E29-E32), each by closed form, automatic differentiation (ceres::Jet)\n"
+           "and central finite differences. One point prints JSON; --grid --out DIR writes a (P, eps) grid."},
+      {
           ActuatorRow(&O::actuator_file),
-          {{.flag = "--pressure-kPa", .python = "pressure_kPa",
-           .help = "pressure P, 0 < P <= P_sys", .unit = "kPa", .range = positive}, &O::pressure_kPa},
-          {{.flag = "--strain", .python = "strain", .help = "strain eps, 0 <= eps < eps_fit(P)",
-           .unit = "-", .range = NumericRange{0.0, 1e300}}, &O::strain},
-          {{.flag = "--units", .python = "units", .help = "active MUs n of the bundle (E29-E32)",
-           .range = NumericRange{1, kMaxUnitsPerBundle}}, &O::units},
+          {{.flag = "--pressure-kPa",
+            .python = "pressure_kPa",
+            .help = "pressure P, 0 < P <= P_sys",
+            .unit = "kPa",
+            .range = positive},
+           &O::pressure_kPa},
+          {{.flag = "--strain",
+            .python = "strain",
+            .help = "strain eps, 0 <= eps < eps_fit(P)",
+            .unit = "-",
+            .range = NumericRange{0.0, 1e300}},
+           &O::strain},
+          {{.flag = "--units",
+            .python = "units",
+            .help = "active MUs n of the bundle (E29-E32)",
+            .range = NumericRange{1, kMaxUnitsPerBundle}},
+           &O::units},
           SupplyPressureRow(&O::psys_kPa, positive),
-          {{.flag = "--fd-step", .python = "fd_step",
-           .help = "central-difference step, relative to the parameter", .unit = "-",
-           .range = NumericRange{0.0, 0.01, true, true}}, &O::fd_step},
-          {{.flag = "--grid", .python = "grid",
-           .help = "evaluate over a (pressure, strain) grid, unbuckled points only"}, &O::grid},
+          {{.flag = "--fd-step",
+            .python = "fd_step",
+            .help = "central-difference step, relative to the parameter",
+            .unit = "-",
+            .range = NumericRange{0.0, 0.01, true, true}},
+           &O::fd_step},
+          {{.flag = "--grid",
+            .python = "grid",
+            .help = "evaluate over a (pressure, strain) grid, unbuckled points only"},
+           &O::grid},
           OutRow(&O::out_dir, "output folder for --grid (sensitivity_grid.csv, sensitivity_grid.json)", false),
-          {{.flag = "--p-min-kPa", .python = "p_min_kPa", .help = "grid: lowest pressure",
-           .unit = "kPa", .range = positive}, &O::p_min_kPa},
-          {{.flag = "--p-max-kPa", .python = "p_max_kPa",
-           .help = "grid: highest pressure (default P_sys)", .unit = "kPa", .range = positive}, &O::p_max_kPa},
-          {{.flag = "--pressure-points", .python = "pressure_points",
-           .help = "grid: pressures", .range = NumericRange{1, 10000}}, &O::pressure_points},
-          {{.flag = "--strain-points", .python = "strain_points",
-           .help = "grid: strains from 0 to max eps_fit", .range = NumericRange{2, 10000}}, &O::strain_points},
+          {{.flag = "--p-min-kPa",
+            .python = "p_min_kPa",
+            .help = "grid: lowest pressure",
+            .unit = "kPa",
+            .range = positive},
+           &O::p_min_kPa},
+          {{.flag = "--p-max-kPa",
+            .python = "p_max_kPa",
+            .help = "grid: highest pressure (default P_sys)",
+            .unit = "kPa",
+            .range = positive},
+           &O::p_max_kPa},
+          {{.flag = "--pressure-points",
+            .python = "pressure_points",
+            .help = "grid: pressures",
+            .range = NumericRange{1, 10000}},
+           &O::pressure_points},
+          {{.flag = "--strain-points",
+            .python = "strain_points",
+            .help = "grid: strains from 0 to max eps_fit",
+            .range = NumericRange{2, 10000}},
+           &O::strain_points},
       }};
   return command;
 }
 
 CommandEntry SensitivityEntry() {
-  return MakeEntry<SensitivityCliOptions>(SensitivityCommand(), [](const SensitivityCliOptions& o, const RunContext& c) {
-    return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) { return RunSensitivity(o, f); });
-  });
+  return MakeEntry<SensitivityCliOptions>(
+      SensitivityCommand(), [](const SensitivityCliOptions& o, const RunContext& c) {
+        return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) { return RunSensitivity(o, f); });
+      });
 }
 
 }  // namespace famvr::commands

@@ -12,8 +12,8 @@
 #include "core/static_hold.h"
 #include "core/units.h"
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/commands/switching_options.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/json_fields.h"
@@ -250,8 +250,9 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
                 << " units at P_sys = " << config.arm.P_sys_Pa / 1e3 << " kPa give " << shortfall->available_force_n
                 << " N\n";
     }
-    if (o.progress) std::cerr << "famvr: simulate: run " << (i + 1) << "/" << runs.size() << " " << name << " ("
-              << SchemeName(config.scheme) << ", " << config.trajectory.total_time_s() << " s)...\n";
+    if (o.progress)
+      std::cerr << "famvr: simulate: run " << (i + 1) << "/" << runs.size() << " " << name << " ("
+                << SchemeName(config.scheme) << ", " << config.trajectory.total_time_s() << " s)...\n";
     const auto samples = static_cast<size_t>(config.trajectory.total_time_s() / config.Ts_s) + 1;
     CsvTrace trace(o.every, config.arm.units_per_bundle, samples, files,
                    record != nullptr ? &record->traces[i] : nullptr, config.fluid_valve.PressureStates());
@@ -293,27 +294,32 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
 const Command<SimulateOptions>& SimulateCommand() {
   using O = SimulateOptions;
   const auto scale = [](const char* flag, const char* python, std::optional<double> O::*member, const char* help) {
-    return Option<O>{{.flag = flag, .python = python, .help = help, .unit = "-",
-                     .range = ranges::kModelScale}, member};
+    return Option<O>{{.flag = flag, .python = python, .help = help, .unit = "-", .range = ranges::kModelScale}, member};
   };
   const auto quantity = [](const char* flag, const char* python, std::optional<double> O::*member, const char* help,
                            const char* unit, NumericRange range) {
     return Option<O>{{.flag = flag, .python = python, .help = help, .unit = unit, .range = range}, member};
   };
-  static const Command<O> command{{.name = "simulate",
-      .python = "simulate",
-      .description =
-          "Closed-loop simulation of the arm (docs/model.md sections 5-7, 10) for every run of a study file:\n"
-          "writes DIR/NAME.csv (every K-th sample) and DIR/summary.json; field flags override every run."}, {
+  static const Command<O> command{
+      {.name = "simulate",
+       .python = "simulate",
+       .description =
+           "Closed-loop simulation of the arm (docs/model.md sections 5-7, 10) for every run of a study file:\n"
+           "writes DIR/NAME.csv (every K-th sample) and DIR/summary.json; field flags override every run."},
+      {
           StudyRow(&O::study_file, &O::study, false, "study file (JSON)"),
           OutRow(&O::out_dir, "output folder (created)"),
-          {{.flag = "--every", .python = "every", .help = "write every K-th sample to the CSV",
-           .range = NumericRange{1, 1000000000}}, &O::every},
+          {{.flag = "--every",
+            .python = "every",
+            .help = "write every K-th sample to the CSV",
+            .range = NumericRange{1, 1000000000}},
+           &O::every},
           {{.flag = "--run", .python = "run", .help = "simulate only the run with this name"}, &O::run},
-          {{.flag = "--scheme", .python = "scheme",
-           .help = "recruitment scheme: batch, orderly or semu"}, &O::scheme},
-          {{.flag = "--scenario", .python = "scenario",
-           .help = "controller model scenario (docs/model.md section 7), e.g. corrected, under_eps"}, &O::scenario},
+          {{.flag = "--scheme", .python = "scheme", .help = "recruitment scheme: batch, orderly or semu"}, &O::scheme},
+          {{.flag = "--scenario",
+            .python = "scenario",
+            .help = "controller model scenario (docs/model.md section 7), e.g. corrected, under_eps"},
+           &O::scenario},
           scale("--c-sf", "c_SF", &O::c_SF, "chatter safety factor c_SF"),
           scale("--s-f", "s_F", &O::s_F, "controller scale s_F of F_fit"),
           scale("--s-eps", "s_eps", &O::s_eps, "controller scale s_eps of eps_fit"),
@@ -321,16 +327,19 @@ const Command<SimulateOptions>& SimulateCommand() {
           quantity("--ki", "KI", &O::KI, "K_I", "N/(rad s)", ranges::kGain),
           quantity("--kd", "KD", &O::KD, "K_D", "N s/rad", ranges::kGain),
           quantity("--ts-s", "Ts_s", &O::Ts_s, "controller sample time Ts", "s", ranges::kSampleTimeS),
-          {{.flag = "--substeps", .python = "substeps", .help = "RK4 steps per sample",
-           .range = NumericRange{1, 1000}}, &O::substeps},
+          {{.flag = "--substeps", .python = "substeps", .help = "RK4 steps per sample", .range = NumericRange{1, 1000}},
+           &O::substeps},
           quantity("--hysteresis", "hysteresis", &O::hysteresis,
                    "hysteresis band h on de-recruitment, a fraction of F_max, 0 <= h < 1 (docs/model.md, X1-X3)", "-",
                    kHysteresisRange),
           quantity("--min-dwell-s", "min_dwell_s", &O::min_dwell_s,
                    "minimum dwell t_d before a down-switch (docs/model.md, X4); up-switches never wait", "s",
                    NumericRange{0.0, 1e300}),
-          {{.flag = "--units", .python = "units", .help = "MUs per bundle N",
-           .range = NumericRange{1, kMaxUnitsPerBundle}}, &O::units},
+          {{.flag = "--units",
+            .python = "units",
+            .help = "MUs per bundle N",
+            .range = NumericRange{1, kMaxUnitsPerBundle}},
+           &O::units},
           quantity("--m-ext-kg", "M_ext_kg", &O::M_ext_kg, "tip mass M_ext", "kg", ranges::kMassKg),
           quantity("--psys-kPa", "psys_kPa", &O::psys_kPa, "supply pressure P_sys", "kPa", kPressureKPa),
           quantity("--duration-s", "duration_s", &O::duration_s, "lift duration", "s", ranges::kDurationS),
@@ -340,21 +349,31 @@ const Command<SimulateOptions>& SimulateCommand() {
           quantity("--range-deg", "range_deg", &O::range_deg, "lift range (start = center - range/2)", "deg",
                    ranges::kRangeDeg),
           quantity("--center-deg", "center_deg", &O::center_deg, "lift center", "deg", ranges::kAngleDeg),
-          quantity("--hold-before-s", "hold_before_s", &O::hold_before_s, "hold before the lift", "s",
-                   ranges::kHoldS),
+          quantity("--hold-before-s", "hold_before_s", &O::hold_before_s, "hold before the lift", "s", ranges::kHoldS),
           quantity("--hold-after-s", "hold_after_s", &O::hold_after_s, "hold after the lift", "s", ranges::kHoldS),
-          {{.flag = "--fluid", .python = "fluid",
-           .help = "working fluid: incompressible (the study's) or air (X5-X7)"}, &O::fluid},
-          {{.flag = "--valve", .python = "valve",
-           .help = "valve model: ideal, first_order (X8) or iso6358 (X9, X10; air)"}, &O::valve},
-          {{.flag = "--valve-tau-s", .python = "valve_tau_s",
-           .help = "first-order valve time constant tau_v", .unit = "s"}, &O::valve_tau_s},
-          {{.flag = "--valve-c", .python = "valve_C",
-           .help = "ISO 6358 sonic conductance C", .unit = "m^3/(s Pa)"}, &O::valve_C},
-          {{.flag = "--valve-b-c", .python = "valve_b_c",
-           .help = "ISO 6358 critical pressure ratio b_c, in (0, 1)", .unit = "-"}, &O::valve_b_c},
-          {{.flag = "--valve-dp-band-pa", .python = "valve_dP_band_Pa",
-           .help = "ISO 6358 closing band dP_band", .unit = "Pa"}, &O::valve_dP_band_Pa},
+          {{.flag = "--fluid", .python = "fluid", .help = "working fluid: incompressible (the study's) or air (X5-X7)"},
+           &O::fluid},
+          {{.flag = "--valve",
+            .python = "valve",
+            .help = "valve model: ideal, first_order (X8) or iso6358 (X9, X10; air)"},
+           &O::valve},
+          {{.flag = "--valve-tau-s",
+            .python = "valve_tau_s",
+            .help = "first-order valve time constant tau_v",
+            .unit = "s"},
+           &O::valve_tau_s},
+          {{.flag = "--valve-c", .python = "valve_C", .help = "ISO 6358 sonic conductance C", .unit = "m^3/(s Pa)"},
+           &O::valve_C},
+          {{.flag = "--valve-b-c",
+            .python = "valve_b_c",
+            .help = "ISO 6358 critical pressure ratio b_c, in (0, 1)",
+            .unit = "-"},
+           &O::valve_b_c},
+          {{.flag = "--valve-dp-band-pa",
+            .python = "valve_dP_band_Pa",
+            .help = "ISO 6358 closing band dP_band",
+            .unit = "Pa"},
+           &O::valve_dP_band_Pa},
       }};
   return command;
 }

@@ -7,8 +7,8 @@
 #include "base/input_error.h"
 #include "core/static_hold.h"
 #include "core/units.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/number_format.h"
@@ -22,7 +22,8 @@ SweepResult RunSweepCommand(const SweepCommandOptions& o) {
   const SimulationSweepStudy study =
       o.study ? ParseSimulationSweepStudy(ResolveStudyReferences(*o.study, o.study_file), o.study_file)
               : LoadSimulationSweepStudy(o.study_file);
-  if (o.resume && o.out_dir.empty()) throw InputError("sweep: --resume needs --out (the folder of the interrupted run)");
+  if (o.resume && o.out_dir.empty())
+    throw InputError("sweep: --resume needs --out (the folder of the interrupted run)");
   SweepOptions options;
   options.out_dir = o.out_dir;
   options.in_memory = o.out_dir.empty();
@@ -80,20 +81,25 @@ SweepResult RunSweepCommand(const SweepCommandOptions& o) {
 
 const Command<SweepCommandOptions>& SweepCommand() {
   using O = SweepCommandOptions;
-  static const Command<O> command{{.name = "sweep",
-      .python = "sweep",
-      .description =
-          "Closed-loop simulations (docs/model.md sections 5-7, 10) over a parameter space: a simulation study plus\n"
-          "\"space\" (grid, lhs or points over dotted fields such as trajectory.duration_s, scheme, controller.c_SF).\n"
-          "Writes DIR/results.csv and DIR/results.json (one row per point, in the space's order; bit-identical for\n"
-          "any thread count); rows are appended to DIR/results.partial.csv as points finish (--resume continues)."}, {
+  static const Command<O> command{
+      {.name = "sweep",
+       .python = "sweep",
+       .description =
+           "Closed-loop simulations (docs/model.md sections 5-7, 10) over a parameter space: a simulation study plus\n"
+           "\"space\" (grid, lhs or points over dotted fields such as trajectory.duration_s, scheme, "
+           "controller.c_SF).\n"
+           "Writes DIR/results.csv and DIR/results.json (one row per point, in the space's order; bit-identical for\n"
+           "any thread count); rows are appended to DIR/results.partial.csv as points finish (--resume continues)."},
+      {
           StudyRow(&O::study_file, &O::study, false, "sweep study file (JSON): a simulation study plus \"space\""),
           OutRow(&O::out_dir, "output folder (created)"),
           ThreadsRow(&O::threads, "OpenMP threads"),
-          {{.flag = "--resume", .python = "resume",
-           .help = "continue an interrupted run from DIR/results.partial.csv"}, &O::resume},
-          {{.flag = "--shard", .python = "shard",
-           .help = "evaluate only points K, K+M, K+2M, ... (0 <= K < M), for job arrays; join with famvr merge"}, &O::shard},
+          {{.flag = "--resume", .python = "resume", .help = "continue an interrupted run from DIR/results.partial.csv"},
+           &O::resume},
+          {{.flag = "--shard",
+            .python = "shard",
+            .help = "evaluate only points K, K+M, K+2M, ... (0 <= K < M), for job arrays; join with famvr merge"},
+           &O::shard},
       }};
   return command;
 }
@@ -120,21 +126,22 @@ Table SweepMemoryTable(const SweepResult& r) {
 }
 
 CommandEntry SweepEntry() {
-  return MakeEntry<SweepCommandOptions>(SweepCommand(), [](const SweepCommandOptions& given, const RunContext& context) {
-    SweepCommandOptions o = given;
-    o.progress = context.progress;
-    const SweepResult r = RunSweepCommand(o);
-    CommandRun run{.summary = {{"study_id", r.table.study_id},
-                               {"total_points", r.table.total_points},
-                               {"wall_s", r.wall_s},
-                               {"threads", r.threads},
-                               {"evaluated_points", r.evaluated_points},
-                               {"resumed_points", r.resumed_points},
-                               {"report", r.BriefReport()}},
-                   .print = false};
-    if (context.in_memory) run.tables.push_back(SweepMemoryTable(r));
-    return run;
-  });
+  return MakeEntry<SweepCommandOptions>(SweepCommand(),
+                                        [](const SweepCommandOptions& given, const RunContext& context) {
+                                          SweepCommandOptions o = given;
+                                          o.progress = context.progress;
+                                          const SweepResult r = RunSweepCommand(o);
+                                          CommandRun run{.summary = {{"study_id", r.table.study_id},
+                                                                     {"total_points", r.table.total_points},
+                                                                     {"wall_s", r.wall_s},
+                                                                     {"threads", r.threads},
+                                                                     {"evaluated_points", r.evaluated_points},
+                                                                     {"resumed_points", r.resumed_points},
+                                                                     {"report", r.BriefReport()}},
+                                                         .print = false};
+                                          if (context.in_memory) run.tables.push_back(SweepMemoryTable(r));
+                                          return run;
+                                        });
 }
 
 }  // namespace famvr::commands

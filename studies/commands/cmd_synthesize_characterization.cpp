@@ -6,8 +6,8 @@
 
 #include "fitting/synthetic_characterization.h"
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/number_format.h"
@@ -46,36 +46,45 @@ nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o, OutputFolder& fo
 
 const Command<SynthesizeCommandOptions>& SynthesizeCharacterizationCommand() {
   using O = SynthesizeCommandOptions;
-  static const Command<O> command{{.name = "synthesize-characterization",
-      .python = "synthesize_characterization",
-      .description = "Write synthetic characterization data (blocked force and free strain at 50 ... 700 kPa with\n"
-                     "Gaussian noise of known sigma, deterministic for a seed) for `famvr fit`."}, {
+  static const Command<O> command{
+      {.name = "synthesize-characterization",
+       .python = "synthesize_characterization",
+       .description = "Write synthetic characterization data (blocked force and free strain at 50 ... 700 kPa with\n"
+                      "Gaussian noise of known sigma, deterministic for a seed) for `famvr fit`."},
+      {
           ActuatorRow(&O::actuator_file, "generating actuator file (JSON)"),
           OutRow(&O::out_file, "output CSV"),
           {{.flag = "--seed", .python = "seed", .help = "random seed"}, &O::seed},
-          {{.flag = "--repeats", .python = "repeats", .help = "measurements per pressure",
-           .range = NumericRange{1, 1000}}, &O::repeats},
-          {{.flag = "--force-sigma-N", .python = "force_sigma_N",
-           .help = "standard deviation of the blocked-force noise", .unit = "N",
-           .range = NumericRange{0.0, kMaxForceSigmaN}}, &O::force_sigma_n},
-          {{.flag = "--strain-sigma", .python = "strain_sigma",
-           .help = "standard deviation of the free-strain noise", .unit = "-",
-           .range = NumericRange{0.0, kMaxStrainSigma}}, &O::strain_sigma},
+          {{.flag = "--repeats",
+            .python = "repeats",
+            .help = "measurements per pressure",
+            .range = NumericRange{1, 1000}},
+           &O::repeats},
+          {{.flag = "--force-sigma-N",
+            .python = "force_sigma_N",
+            .help = "standard deviation of the blocked-force noise",
+            .unit = "N",
+            .range = NumericRange{0.0, kMaxForceSigmaN}},
+           &O::force_sigma_n},
+          {{.flag = "--strain-sigma",
+            .python = "strain_sigma",
+            .help = "standard deviation of the free-strain noise",
+            .unit = "-",
+            .range = NumericRange{0.0, kMaxStrainSigma}},
+           &O::strain_sigma},
       }};
   return command;
 }
 
 CommandEntry SynthesizeCharacterizationEntry() {
-  return MakeEntry<SynthesizeCommandOptions>(SynthesizeCharacterizationCommand(),
-                                             [](const SynthesizeCommandOptions& o, const RunContext& c) {
-                                               SynthesizeCommandOptions named = o;
-                                               if (named.out_file.empty() && c.in_memory) {
-                                                 named.out_file = "characterization.csv";  // in memory
-                                               }
-                                               return RunInFolder(o.out_file, c, false, [&](OutputFolder& f) {
-                                                 return RunSynthesize(named, f);
-                                               });
-                                             });
+  return MakeEntry<SynthesizeCommandOptions>(
+      SynthesizeCharacterizationCommand(), [](const SynthesizeCommandOptions& o, const RunContext& c) {
+        SynthesizeCommandOptions named = o;
+        if (named.out_file.empty() && c.in_memory) {
+          named.out_file = "characterization.csv";  // in memory
+        }
+        return RunInFolder(o.out_file, c, false, [&](OutputFolder& f) { return RunSynthesize(named, f); });
+      });
 }
 
 }  // namespace famvr::commands

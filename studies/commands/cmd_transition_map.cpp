@@ -9,8 +9,8 @@
 
 #include "core/controller_model.h"
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/commands/study_output.h"
 #include "studies/commands/switching_options.h"
 #include "studies/commands/transition_output.h"
@@ -22,11 +22,7 @@ namespace famvr::commands {
 
 nlohmann::json RunTransitionMap(const TransitionMapCliOptions& cli, OutputFolder& folder) {
   TransitionMapCliOptions o = cli;
-  const ActuatorData data = LoadActuatorFile(o.actuator_file);
-  const double p_sys = o.psys_kPa * 1e3;
-  const BundleList bundle = LoadMapBundle(o.bundle_file, p_sys, o.strain, 2, &o.units);
-  ValidateSupplyPressure(data, p_sys, "--psys-kPa");
-  if (!bundle.listed()) ValidateStrainBelowFreeStrain(data, p_sys, o.strain, "--strain / --psys-kPa");
+  const auto [data, p_sys, bundle] = LoadMapInputs(o.actuator_file, o.bundle_file, o.psys_kPa, o.strain, 2, &o.units);
   if (o.units < 2) throw InputError("--units " + std::to_string(o.units) + ": a bundle needs 2 or more MUs to recruit");
   if (!(o.scale_max > o.scale_min)) throw InputError("--scale-max must exceed --scale-min");
   TransitionMapOptions options;
@@ -135,36 +131,48 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& cli, OutputFolder
 const Command<TransitionMapCliOptions>& TransitionMapCommand() {
   using O = TransitionMapCliOptions;
   static const Command<O> command = [] {
-    Command<O> c{{.name = "transition-map",
-        .python = "transition_map",
-        .description =
-            "Table 2: classify each recruitment transition (none, jump up/down, dwell; docs/model.md section 9) of "
-            "batch\nand orderly bundles for the eight controller-model scenarios, from exact one-sided limits of the "
-            "output\nforce. Writes DIR/transition_map.json and DIR/transition_map.csv."}, BundleMapRows(&O::bundle_file, &O::actuator_file, &O::strain, &O::psys_kPa, &O::units, 2,
-                                 &O::c_SF)};
+    Command<O> c{
+        {.name = "transition-map",
+         .python = "transition_map",
+         .description =
+             "Table 2: classify each recruitment transition (none, jump up/down, dwell; docs/model.md section 9) of "
+             "batch\nand orderly bundles for the eight controller-model scenarios, from exact one-sided limits of the "
+             "output\nforce. Writes DIR/transition_map.json and DIR/transition_map.csv."},
+        BundleMapRows(&O::bundle_file, &O::actuator_file, &O::strain, &O::psys_kPa, &O::units, 2, &O::c_SF)};
     const NumericRange positive{0.0, 1e300, true};
     c.options.push_back(MapHysteresisRow(&O::hysteresis));
     c.options.push_back(OutRow(&O::out_dir, "output folder"));
-    c.options.push_back({{.flag = "--model-error-grid", .python = "model_error_grid",
-                         .help = "also classify over s_eps x s_F (DIR/transition_map_model_error.csv)"}, &O::model_error_grid});
-    c.options.push_back({{.flag = "--grid-points", .python = "grid_points",
-                         .help = "model-error grid: points per axis", .range = NumericRange{2, 1001}}, &O::grid_points});
-    c.options.push_back({{.flag = "--scale-min", .python = "scale_min",
-                         .help = "model-error grid: lowest s_eps and s_F", .unit = "-", .range = positive}, &O::scale_min});
-    c.options.push_back({{.flag = "--scale-max", .python = "scale_max",
-                         .help = "model-error grid: highest s_eps and s_F", .unit = "-", .range = positive}, &O::scale_max});
+    c.options.push_back({{.flag = "--model-error-grid",
+                          .python = "model_error_grid",
+                          .help = "also classify over s_eps x s_F (DIR/transition_map_model_error.csv)"},
+                         &O::model_error_grid});
+    c.options.push_back({{.flag = "--grid-points",
+                          .python = "grid_points",
+                          .help = "model-error grid: points per axis",
+                          .range = NumericRange{2, 1001}},
+                         &O::grid_points});
+    c.options.push_back({{.flag = "--scale-min",
+                          .python = "scale_min",
+                          .help = "model-error grid: lowest s_eps and s_F",
+                          .unit = "-",
+                          .range = positive},
+                         &O::scale_min});
+    c.options.push_back({{.flag = "--scale-max",
+                          .python = "scale_max",
+                          .help = "model-error grid: highest s_eps and s_F",
+                          .unit = "-",
+                          .range = positive},
+                         &O::scale_max});
     return c;
   }();
   return command;
 }
 
 CommandEntry TransitionMapEntry() {
-  return MakeEntry<TransitionMapCliOptions>(TransitionMapCommand(),
-                                            [](const TransitionMapCliOptions& o, const RunContext& c) {
-                                              return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) {
-                                                return RunTransitionMap(o, f);
-                                              });
-                                            });
+  return MakeEntry<TransitionMapCliOptions>(
+      TransitionMapCommand(), [](const TransitionMapCliOptions& o, const RunContext& c) {
+        return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) { return RunTransitionMap(o, f); });
+      });
 }
 
 }  // namespace famvr::commands

@@ -127,26 +127,38 @@ nlohmann::json RunTransitionRisk(const TransitionRiskCommandOptions& o, OutputFo
 
 const Command<TransitionRiskCommandOptions>& TransitionRiskCommand() {
   using O = TransitionRiskCommandOptions;
-  static const Command<O> command{{.name = "transition-risk",
-      .python = "transition_risk",
-      .description =
-          "Static transition risk of a fit's uncertainty (docs/model.md, X19): plants drawn from FIT.json's\n"
-          "covariance (X11), the controller on the nominal fit x c_SF; per scheme, transition k -> k+1 and strain\n"
-          "the probabilities of jump up (chatter risk), jump down, dwell and none. No simulation. Writes\n"
-          "DIR/transition_risk.csv and DIR/transition_risk.json."}, {
-          {{.flag = "--fit", .python = "fit",
-           .help = "fit file with covariance (famvr fit's output)", .required = true, .path = true}, &O::fit_file},
+  static const Command<O> command{
+      {.name = "transition-risk",
+       .python = "transition_risk",
+       .description =
+           "Static transition risk of a fit's uncertainty (docs/model.md, X19): plants drawn from FIT.json's\n"
+           "covariance (X11), the controller on the nominal fit x c_SF; per scheme, transition k -> k+1 and strain\n"
+           "the probabilities of jump up (chatter risk), jump down, dwell and none. No simulation. Writes\n"
+           "DIR/transition_risk.csv and DIR/transition_risk.json."},
+      {
+          {{.flag = "--fit",
+            .python = "fit",
+            .help = "fit file with covariance (famvr fit's output)",
+            .required = true,
+            .path = true},
+           &O::fit_file},
           OutRow(&O::out_dir, "output folder (created)"),
           ActuatorRow(&O::actuator_file, "geometry and pressure range when the fit file has none"),
           {{.flag = "--draws", .python = "draws", .help = "draws of the fit"}, &O::draws},
           {{.flag = "--seed", .python = "seed", .help = "seed of the draws"}, &O::seed},
-          {{.flag = "--c-sf", .python = "c_SF", .help = "c_SF values (comma-separated)",
-           .unit = "-"}, &O::c_SF},
-          {{.flag = "--strain", .python = "strain", .help = "one strain (instead of a grid)",
-           .unit = "-", .range = NumericRange{0.0, 1e300}}, &O::strain},
-          {{.flag = "--strain-points", .python = "strain_points",
-           .help = "strains from 0 to eps_fit(P_sys) of the nominal fit", .range = NumericRange{1, 100000},
-           .excludes = {"--strain"}}, &O::strain_points},
+          {{.flag = "--c-sf", .python = "c_SF", .help = "c_SF values (comma-separated)", .unit = "-"}, &O::c_SF},
+          {{.flag = "--strain",
+            .python = "strain",
+            .help = "one strain (instead of a grid)",
+            .unit = "-",
+            .range = NumericRange{0.0, 1e300}},
+           &O::strain},
+          {{.flag = "--strain-points",
+            .python = "strain_points",
+            .help = "strains from 0 to eps_fit(P_sys) of the nominal fit",
+            .range = NumericRange{1, 100000},
+            .excludes = {"--strain"}},
+           &O::strain_points},
           {{.flag = "--units", .python = "units", .help = "MUs per bundle"}, &O::units},
           SupplyPressureRow(&O::psys_kPa, NumericRange{0.0, 1e300, true}),
           ThreadsRow(&O::threads, "threads"),
@@ -155,10 +167,10 @@ const Command<TransitionRiskCommandOptions>& TransitionRiskCommand() {
 }
 
 CommandEntry TransitionRiskEntry() {
-  return MakeEntry<TransitionRiskCommandOptions>(TransitionRiskCommand(),
-                                                 [](const TransitionRiskCommandOptions& o, const RunContext& c) {
-                                                   return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) { return RunTransitionRisk(o, f); });
-                                                 });
+  return MakeEntry<TransitionRiskCommandOptions>(
+      TransitionRiskCommand(), [](const TransitionRiskCommandOptions& o, const RunContext& c) {
+        return RunInFolder(o.out_dir, c, true, [&](OutputFolder& f) { return RunTransitionRisk(o, f); });
+      });
 }
 
 }  // namespace famvr::commands

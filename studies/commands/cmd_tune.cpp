@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/atomic_file.h"
@@ -139,13 +139,15 @@ nlohmann::json RunTune(const TuneCommandOptions& c, OutputFolder& folder) {
 
 const Command<TuneCommandOptions>& TuneCommand() {
   using O = TuneCommandOptions;
-  static const Command<O> command{{.name = "tune",
-      .python = "tune",
-      .description =
-          "Tune PID gains, c_SF and the switching rules (any of KP, KI, KD, c_SF, hysteresis, min_dwell_s) with "
-          "NLopt: minimize the weighted sum of IAE and fluid\n"
-          "energy over the study's training trajectories, each normalized by its start-point value, plus a chatter\n"
-          "penalty; validate start and best on the test trajectories. Writes DIR/tune.json and DIR/history.csv."}, {
+  static const Command<O> command{
+      {.name = "tune",
+       .python = "tune",
+       .description =
+           "Tune PID gains, c_SF and the switching rules (any of KP, KI, KD, c_SF, hysteresis, min_dwell_s) with "
+           "NLopt: minimize the weighted sum of IAE and fluid\n"
+           "energy over the study's training trajectories, each normalized by its start-point value, plus a chatter\n"
+           "penalty; validate start and best on the test trajectories. Writes DIR/tune.json and DIR/history.csv."},
+      {
           StudyRow(&O::study_file, &O::resolved_study, true,
                    "tuning study file (JSON with a \"tune\" object; see README)"),
           OutRow(&O::out_dir, "output folder (created)"),

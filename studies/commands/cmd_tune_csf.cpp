@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "studies/commands/command_common.h"
-#include "studies/commands/command_runs.h"
 #include "studies/commands/command_list.h"
+#include "studies/commands/command_runs.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/io/atomic_file.h"
@@ -102,13 +102,15 @@ nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c, OutputFolder& folder) 
 
 const Command<TuneCsfCommandOptions>& TuneCsfCommand() {
   using O = TuneCsfCommandOptions;
-  static const Command<O> command{{.name = "tune-csf",
-      .python = "tune_csf",
-      .description =
-          "For each controller free-strain scale s_eps of the study's list, the smallest c_SF in a range for which "
-          "no\ntrajectory of the set chatters (bisection, assuming chatter is monotone in c_SF), with the set's mean\n"
-          "efficiency and IAE there. With tune_csf.variable = hysteresis or min_dwell_s the same for the switching\n"
-          "rules' h or t_d (docs/model.md, X1-X4). Writes DIR/csf_curve.csv and DIR/csf_curve.json."}, {
+  static const Command<O> command{
+      {.name = "tune-csf",
+       .python = "tune_csf",
+       .description =
+           "For each controller free-strain scale s_eps of the study's list, the smallest c_SF in a range for which "
+           "no\ntrajectory of the set chatters (bisection, assuming chatter is monotone in c_SF), with the set's mean\n"
+           "efficiency and IAE there. With tune_csf.variable = hysteresis or min_dwell_s the same for the switching\n"
+           "rules' h or t_d (docs/model.md, X1-X4). Writes DIR/csf_curve.csv and DIR/csf_curve.json."},
+      {
           StudyRow(&O::study_file, &O::resolved_study, true,
                    "study file (JSON with a \"tune_csf\" object; see README)"),
           OutRow(&O::out_dir, "output folder (created)"),

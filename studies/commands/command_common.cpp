@@ -40,6 +40,17 @@ BundleList LoadMapBundle(const std::string& bundle_file, double p_sys_pa, double
   return list;
 }
 
+MapInputs LoadMapInputs(const std::string& actuator_file, const std::string& bundle_file, double psys_kPa,
+                        double strain, int min_units, int* units) {
+  MapInputs in{LoadActuatorFile(actuator_file), psys_kPa * 1e3, {}};
+  in.bundle = LoadMapBundle(bundle_file, in.p_sys_pa, strain, min_units, units);
+  ValidateSupplyPressure(in.data, in.p_sys_pa, "--psys-kPa");
+  if (!in.bundle.listed() && std::isfinite(strain)) {
+    ValidateStrainBelowFreeStrain(in.data, in.p_sys_pa, strain, "--strain / --psys-kPa");
+  }
+  return in;
+}
+
 nlohmann::json MapBundleJson(const std::string& bundle_file) {
   return {{"file", bundle_file}, {"contents", ReadJsonFile(bundle_file)}};
 }

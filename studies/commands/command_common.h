@@ -8,6 +8,7 @@
 #include "core/actuator.h"
 #include "core/bundle_units.h"
 #include "core/recruitment.h"
+#include "studies/io/actuator_file.h"
 
 #include "studies/commands/option_table.h"
 #include "studies/io/numeric_field.h"
@@ -31,6 +32,17 @@ inline constexpr NumericRange kThreadsRange{0.0, 4096.0};
 /// (NaN: not checked) up to P_sys, or the list has fewer than `min_units` MUs.
 BundleList LoadMapBundle(const std::string& bundle_file, double p_sys_pa, double strain, int min_units, int* units);
 
+/// The inputs of a recruitment map, loaded and checked: the actuator (--actuator), P_sys [Pa]
+/// (--psys-kPa, within the actuator's range), the listed MUs of --bundle (LoadMapBundle; sets
+/// *units) and, for identical MUs and a finite `strain`, eps < eps_fit(P_sys).
+struct MapInputs {
+  ActuatorData data;
+  double p_sys_pa;
+  BundleList bundle;
+};
+MapInputs LoadMapInputs(const std::string& actuator_file, const std::string& bundle_file, double psys_kPa,
+                        double strain, int min_units, int* units);
+
 /// What the map outputs record of the bundle: the file and its resolved contents.
 nlohmann::json MapBundleJson(const std::string& bundle_file);
 
@@ -39,26 +51,23 @@ nlohmann::json MapBundleJson(const std::string& bundle_file);
 /// --out DIR (or FILE): where the command writes.
 template <typename O>
 Option<O> OutRow(std::string O::*member, std::string help, bool required = true) {
-  return {{.flag = "--out", .python = "out", .help = std::move(help), .required = required,
-          .path = true}, member};
+  return {{.flag = "--out", .python = "out", .help = std::move(help), .required = required, .path = true}, member};
 }
 /// --threads N, 0 = OMP_NUM_THREADS or all cores (the one meaning of --threads, docs/input_ranges.md).
 template <typename O>
 Option<O> ThreadsRow(int O::*member, std::string what = "simulation threads") {
   return {{.flag = "--threads",
-          .python = "threads",
-          .help = std::move(what) + " (0: OMP_NUM_THREADS, or all cores when it is not set)",
-          .range = kThreadsRange}, member};
+           .python = "threads",
+           .help = std::move(what) + " (0: OMP_NUM_THREADS, or all cores when it is not set)",
+           .range = kThreadsRange},
+          member};
 }
 /// --study FILE (or, in Python, the study itself as a dict).
 template <typename O>
 Option<O> StudyRow(std::string O::*file, std::optional<nlohmann::json> O::*json, bool resolve, std::string help,
                    bool required = true) {
-  return {{.flag = "--study",
-          .python = "study",
-          .help = std::move(help),
-          .required = required,
-          .path = true}, StudyMembers<O>{file, json, resolve}};
+  return {{.flag = "--study", .python = "study", .help = std::move(help), .required = required, .path = true},
+          StudyMembers<O>{file, json, resolve}};
 }
 /// --actuator FILE.
 template <typename O>
@@ -68,21 +77,19 @@ Option<O> ActuatorRow(std::string O::*member, std::string help = "actuator file 
 /// --psys-kPa P: the supply pressure.
 template <typename O>
 Option<O> SupplyPressureRow(double O::*member, NumericRange range = kPressureKPa) {
-  return {{.flag = "--psys-kPa",
-          .python = "psys_kPa",
-          .help = "supply pressure P_sys",
-          .unit = "kPa",
-          .range = range}, member};
+  return {{.flag = "--psys-kPa", .python = "psys_kPa", .help = "supply pressure P_sys", .unit = "kPa", .range = range},
+          member};
 }
 /// --hysteresis h of the map commands (X2).
 template <typename O>
 Option<O> MapHysteresisRow(double O::*member) {
   return {{.flag = "--hysteresis",
-          .python = "hysteresis",
-          .help = "hysteresis h (docs/model.md X2): h > 0 adds the falling branch, transitions k+1 -> k at "
-                  "k (1 - h) F_max, and the columns hysteresis,branch",
-          .unit = "-",
-          .range = kHysteresisRange}, member};
+           .python = "hysteresis",
+           .help = "hysteresis h (docs/model.md X2): h > 0 adds the falling branch, transitions k+1 -> k at "
+                   "k (1 - h) F_max, and the columns hysteresis,branch",
+           .unit = "-",
+           .range = kHysteresisRange},
+          member};
 }
 /// The rows of the recruitment-map commands (control-map, transition-map, force-strain):
 /// --bundle, --actuator (the true plant), --strain (when given), --psys-kPa, --units
@@ -92,29 +99,33 @@ std::vector<Option<O>> BundleMapRows(std::string O::*bundle_file, std::string O:
                                      double O::*psys_kPa, int O::*units, int min_units, double O::*c_SF) {
   std::vector<Option<O>> rows;
   rows.push_back({{.flag = "--bundle",
-                  .python = "bundle",
-                  .help = "bundle file (JSON) listing the MUs, {\"units\": [{\"actuator\": FILE, \"count\": N}, "
-                          "...], \"order\": \"listed\"|\"size\"} (docs/model.md section 16); replaces --actuator "
-                          "and --units",
-                  .path = true}, bundle_file});
+                   .python = "bundle",
+                   .help = "bundle file (JSON) listing the MUs, {\"units\": [{\"actuator\": FILE, \"count\": N}, "
+                           "...], \"order\": \"listed\"|\"size\"} (docs/model.md section 16); replaces --actuator "
+                           "and --units",
+                   .path = true},
+                  bundle_file});
   rows.push_back(ActuatorRow(actuator_file, "actuator file (JSON), the true plant"));
   if (strain != nullptr) {
     rows.push_back({{.flag = "--strain",
-                    .python = "strain",
-                    .help = "strain eps of the bundle",
-                    .unit = "-",
-                    .range = NumericRange{ActuatorGeometry::kMinStrain, ActuatorGeometry::kMaxStrain, true, true}}, strain});
+                     .python = "strain",
+                     .help = "strain eps of the bundle",
+                     .unit = "-",
+                     .range = NumericRange{ActuatorGeometry::kMinStrain, ActuatorGeometry::kMaxStrain, true, true}},
+                    strain});
   }
   rows.push_back(SupplyPressureRow(psys_kPa));
   rows.push_back({{.flag = "--units",
-                  .python = "units",
-                  .help = "MUs per bundle N",
-                  .range = NumericRange{static_cast<double>(min_units), static_cast<double>(kMaxUnitsPerBundle)}}, units});
+                   .python = "units",
+                   .help = "MUs per bundle N",
+                   .range = NumericRange{static_cast<double>(min_units), static_cast<double>(kMaxUnitsPerBundle)}},
+                  units});
   rows.push_back({{.flag = "--c-sf",
-                  .python = "c_SF",
-                  .help = "chatter safety factor c_SF on the controller's free-strain fit",
-                  .unit = "-",
-                  .range = ranges::kModelScale}, c_SF});
+                   .python = "c_SF",
+                   .help = "chatter safety factor c_SF on the controller's free-strain fit",
+                   .unit = "-",
+                   .range = ranges::kModelScale},
+                  c_SF});
   return rows;
 }
 

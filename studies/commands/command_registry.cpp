@@ -11,29 +11,54 @@ namespace famvr::commands {
 
 const char* KindText(OptionKind kind) {
   switch (kind) {
-    case OptionKind::kFlag: return "FLAG";
-    case OptionKind::kInt: return "INT";
-    case OptionKind::kUInt64: return "UINT";
-    case OptionKind::kReal: return "FLOAT";
-    case OptionKind::kText: return "TEXT";
-    case OptionKind::kPath: return "PATH";
-    case OptionKind::kIntList: return "INT,...";
-    case OptionKind::kRealList: return "FLOAT,...";
-    case OptionKind::kTextList: return "TEXT ...";
-    case OptionKind::kPathList: return "PATH ...";
-    case OptionKind::kStudy: return "STUDY";
+    case OptionKind::kFlag:
+      return "FLAG";
+    case OptionKind::kInt:
+      return "INT";
+    case OptionKind::kUInt64:
+      return "UINT";
+    case OptionKind::kReal:
+      return "FLOAT";
+    case OptionKind::kText:
+      return "TEXT";
+    case OptionKind::kPath:
+      return "PATH";
+    case OptionKind::kIntList:
+      return "INT,...";
+    case OptionKind::kRealList:
+      return "FLOAT,...";
+    case OptionKind::kTextList:
+      return "TEXT ...";
+    case OptionKind::kPathList:
+      return "PATH ...";
+    case OptionKind::kStudy:
+      return "STUDY";
   }
   return "TEXT";
 }
 
 const std::vector<CommandEntry>& AllCommands() {
-  static const std::vector<CommandEntry> entries = {
-      ActuatorEntry(),       SensitivityEntry(),        ControlMapEntry(),      TransitionMapEntry(),
-      ForceStrainEntry(),    SimulateEntry(),           FitEntry(),             SynthesizeCharacterizationEntry(),
-      SweepEntry(),          MergeEntry(),              TuneEntry(),            TuneCsfEntry(),
-      GsaEntry(),            AntiChatterEntry(),        RobustCsfEntry(),       TransitionRiskEntry(),
-      PlanCharacterizationEntry(), ReproduceEntry(),    ExportEntry(),          RerunEntry(),
-      PlotEntry()};
+  static const std::vector<CommandEntry> entries = {ActuatorEntry(),
+                                                    SensitivityEntry(),
+                                                    ControlMapEntry(),
+                                                    TransitionMapEntry(),
+                                                    ForceStrainEntry(),
+                                                    SimulateEntry(),
+                                                    FitEntry(),
+                                                    SynthesizeCharacterizationEntry(),
+                                                    SweepEntry(),
+                                                    MergeEntry(),
+                                                    TuneEntry(),
+                                                    TuneCsfEntry(),
+                                                    GsaEntry(),
+                                                    AntiChatterEntry(),
+                                                    RobustCsfEntry(),
+                                                    TransitionRiskEntry(),
+                                                    PlanCharacterizationEntry(),
+                                                    ReproduceEntry(),
+                                                    ExportEntry(),
+                                                    RerunEntry(),
+                                                    PlotEntry()};
   return entries;
 }
 
@@ -91,8 +116,8 @@ std::string CommandOptionsMarkdown() {
         const auto slash = path.rfind('/');
         if (slash != std::string::npos) d = "data/" + path.substr(slash + 1);
       }
-      md << "| `" << o["flag"].get<std::string>() << "`" << (o["required"].get<bool>() ? " (required)" : "")
-         << " | `" << o["python"].get<std::string>() << "` | " << o["kind"].get<std::string>() << " | "
+      md << "| `" << o["flag"].get<std::string>() << "`" << (o["required"].get<bool>() ? " (required)" : "") << " | `"
+         << o["python"].get<std::string>() << "` | " << o["kind"].get<std::string>() << " | "
          << o["unit"].get<std::string>() << " | " << Cell(range) << " | " << DefaultText(d) << " | "
          << Cell(o["help"].get<std::string>()) << " |\n";
     }

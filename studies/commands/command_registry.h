@@ -41,20 +41,20 @@ struct RunContext {
 
 /// What a run gives its front end.
 struct CommandRun {
-  nlohmann::json summary{};                   ///< the run's summary (paths written, counts, results)
-  bool print = true;                          ///< the CLI prints the summary on stdout (false: nothing)
-  int exit_code = 0;                          ///< a command's own code (rerun: 3 = differs)
-  std::map<std::string, std::string> files{};   ///< in_memory: file name -> contents, as they would be written
-  std::vector<Table> tables{};                ///< typed tables (simulate's traces, sweep's results)
+  nlohmann::json summary{};                    ///< the run's summary (paths written, counts, results)
+  bool print = true;                           ///< the CLI prints the summary on stdout (false: nothing)
+  int exit_code = 0;                           ///< a command's own code (rerun: 3 = differs)
+  std::map<std::string, std::string> files{};  ///< in_memory: file name -> contents, as they would be written
+  std::vector<Table> tables{};                 ///< typed tables (simulate's traces, sweep's results)
 };
 
 /// One command of the registry.
 struct CommandEntry {
-  std::string name{};              ///< CLI subcommand, "control-map"
-  std::string python{};            ///< Python function, "control_map"
-  std::string description{};       ///< --help text
-  nlohmann::json options{};      ///< Describe(): flag, python, kind, unit, range, default, help per option
-  nlohmann::json defaults{};       ///< {python keyword: default}
+  std::string name{};         ///< CLI subcommand, "control-map"
+  std::string python{};       ///< Python function, "control_map"
+  std::string description{};  ///< --help text
+  nlohmann::json options{};   ///< Describe(): flag, python, kind, unit, range, default, help per option
+  nlohmann::json defaults{};  ///< {python keyword: default}
   /// Runs the command on {python keyword: value} (validated by the option table).
   std::function<CommandRun(const nlohmann::json& arguments, const RunContext& context)> run;
 };

@@ -49,11 +49,6 @@ struct SensitivityCliOptions {
   int strain_points = 41;
 };
 nlohmann::json RunSensitivity(const SensitivityCliOptions& o, OutputFolder& folder);
-/// The same, writing into o.out_dir.
-inline nlohmann::json RunSensitivity(const SensitivityCliOptions& o) {
-  OutputFolder folder(o.out_dir);
-  return RunSensitivity(o, folder);
-}
 
 /// famvr control-map (Figures 6, 7): DIR/control_map.csv, DIR/control_map.json.
 struct ControlMapCliOptions {
@@ -69,11 +64,6 @@ struct ControlMapCliOptions {
   std::string out_dir;
 };
 nlohmann::json RunControlMap(const ControlMapCliOptions& o, OutputFolder& folder);
-/// The same, writing into o.out_dir.
-inline nlohmann::json RunControlMap(const ControlMapCliOptions& o) {
-  OutputFolder folder(o.out_dir);
-  return RunControlMap(o, folder);
-}
 
 /// famvr transition-map (Table 2): DIR/transition_map.json, .csv [, transition_map_model_error.csv].
 struct TransitionMapCliOptions {
@@ -91,11 +81,6 @@ struct TransitionMapCliOptions {
   double scale_max = 1.2;
 };
 nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o, OutputFolder& folder);
-/// The same, writing into o.out_dir.
-inline nlohmann::json RunTransitionMap(const TransitionMapCliOptions& o) {
-  OutputFolder folder(o.out_dir);
-  return RunTransitionMap(o, folder);
-}
 
 /// famvr force-strain (Figures 8, 9): DIR/force_strain_states.csv, force_strain_boundaries.csv, force_strain.json.
 struct ForceStrainCliOptions {
@@ -108,11 +93,6 @@ struct ForceStrainCliOptions {
   std::string out_dir;
 };
 nlohmann::json RunForceStrain(const ForceStrainCliOptions& o, OutputFolder& folder);
-/// The same, writing into o.out_dir.
-inline nlohmann::json RunForceStrain(const ForceStrainCliOptions& o) {
-  OutputFolder folder(o.out_dir);
-  return RunForceStrain(o, folder);
-}
 
 /// famvr simulate (Figure 10 and any study file): DIR/NAME.csv per run, DIR/summary.json.
 struct SimulateOptions {
@@ -172,11 +152,6 @@ struct TuneCommandOptions {
 };
 /// Returns the tune.json object.
 nlohmann::json RunTune(const TuneCommandOptions& c, OutputFolder& folder);
-/// The same, writing into c.out_dir.
-inline nlohmann::json RunTune(const TuneCommandOptions& c) {
-  OutputFolder folder(c.out_dir);
-  return RunTune(c, folder);
-}
 
 /// famvr export --mat: every table and summary of a famvr output folder in one MAT-file.
 struct ExportCommandOptions {
@@ -200,11 +175,6 @@ struct FitCommandOptions {
 };
 /// Returns {"json", "curves_csv", "residuals_csv", "blocked_force": {rmse, r2, n}, "free_strain": {...}}.
 nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder);
-/// The same, writing into o.out_file.
-inline nlohmann::json RunFit(const FitCommandOptions& o) {
-  OutputFolder folder(o.out_file);
-  return RunFit(o, folder);
-}
 
 /// famvr tune-csf (the c_SF design curve, docs/model.md section 7): DIR/csf_curve.csv, DIR/csf_curve.json.
 struct TuneCsfCommandOptions {
@@ -217,11 +187,6 @@ struct TuneCsfCommandOptions {
 };
 /// Returns {"csv", "json", "points", "simulations", "wall_s"}.
 nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c, OutputFolder& folder);
-/// The same, writing into c.out_dir.
-inline nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c) {
-  OutputFolder folder(c.out_dir);
-  return RunTuneCsf(c, folder);
-}
 
 /// famvr gsa (studies/gsa/gsa_run.h): DIR/study.json, design.csv, results.csv/.json, indices.csv,
 /// convergence.csv, indices.json; or, with analyze_dir, the indices of an existing results table.
@@ -236,11 +201,6 @@ struct GsaCommandOptions {
 };
 /// Returns {"out", "design_rows", "analyzed", "files": [...]} (famvr gsa prints it on stderr only).
 nlohmann::json RunGsaCommand(const GsaCommandOptions& o, OutputFolder& folder);
-/// The same, writing into o.out_dir.
-inline nlohmann::json RunGsaCommand(const GsaCommandOptions& o) {
-  OutputFolder folder(o.out_dir);
-  return RunGsaCommand(o, folder);
-}
 
 /// famvr anti-chatter: DIR/design_curves.csv, DIR/anti_chatter.csv, DIR/anti_chatter.json.
 struct AntiChatterCommandOptions {
@@ -252,11 +212,6 @@ struct AntiChatterCommandOptions {
 };
 /// Returns {"design_curves_csv", "csv", "json", "simulations", "wall_s"}.
 nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c, OutputFolder& folder);
-/// The same, writing into c.out_dir.
-inline nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c) {
-  OutputFolder folder(c.out_dir);
-  return RunAntiChatterCommand(c, folder);
-}
 
 /// famvr synthesize-characterization: the CSV of synthetic lab data (fitting/synthetic_characterization.h).
 struct SynthesizeCommandOptions {
@@ -269,11 +224,6 @@ struct SynthesizeCommandOptions {
 };
 /// Returns {"csv", "rows", "seed"}.
 nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o, OutputFolder& folder);
-/// The same, writing into o.out_file.
-inline nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o) {
-  OutputFolder folder(o.out_file);
-  return RunSynthesize(o, folder);
-}
 
 /// famvr merge: the shards' result folders joined into OUT/results.csv and OUT/results.json.
 struct MergeCommandOptions {

@@ -43,9 +43,8 @@ struct StudyMembers {
 template <typename O>
 using Member = std::variant<bool O::*, int O::*, long O::*, std::uint64_t O::*, double O::*, std::string O::*,
                             std::optional<int> O::*, std::optional<long> O::*, std::optional<double> O::*,
-                            std::optional<std::string> O::*,
-                            std::vector<int> O::*, std::vector<double> O::*, std::vector<std::string> O::*,
-                            StudyMembers<O>>;
+                            std::optional<std::string> O::*, std::vector<int> O::*, std::vector<double> O::*,
+                            std::vector<std::string> O::*, StudyMembers<O>>;
 
 /// What the front ends show of an option's type ("flag", "int", "real", "text", "path",
 /// "int list", "real list", "text list", "study").
@@ -59,11 +58,11 @@ struct OptionInfo {
   std::string flag{};
   std::string python{};
   std::string help{};
-  std::string unit{};                  ///< "kPa", "s", "N", "-" (dimensionless); empty: not a quantity
+  std::string unit{};                   ///< "kPa", "s", "N", "-" (dimensionless); empty: not a quantity
   std::optional<NumericRange> range{};  ///< numbers (every element of a list)
-  std::vector<std::string> choices{};  ///< text: one of these
-  bool required = false;               ///< on the command line (Python: by the signature; `out` never)
-  bool path = false;                   ///< text naming a file or folder (shown as PATH)
+  std::vector<std::string> choices{};   ///< text: one of these
+  bool required = false;                ///< on the command line (Python: by the signature; `out` never)
+  bool path = false;                    ///< text naming a file or folder (shown as PATH)
   std::vector<std::string> excludes{};  ///< flags that cannot be given with this one
 };
 

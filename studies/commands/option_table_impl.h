@@ -46,14 +46,21 @@ inline std::string ValueText(const nlohmann::json& v) {
 
 inline std::string TypeText(const nlohmann::json& v) {
   switch (v.type()) {
-    case nlohmann::json::value_t::boolean: return "a bool";
+    case nlohmann::json::value_t::boolean:
+      return "a bool";
     case nlohmann::json::value_t::number_integer:
-    case nlohmann::json::value_t::number_unsigned: return "an integer";
-    case nlohmann::json::value_t::number_float: return "a number";
-    case nlohmann::json::value_t::string: return "a text";
-    case nlohmann::json::value_t::array: return "a list";
-    case nlohmann::json::value_t::object: return "an object";
-    default: return "null";
+    case nlohmann::json::value_t::number_unsigned:
+      return "an integer";
+    case nlohmann::json::value_t::number_float:
+      return "a number";
+    case nlohmann::json::value_t::string:
+      return "a text";
+    case nlohmann::json::value_t::array:
+      return "a list";
+    case nlohmann::json::value_t::object:
+      return "an object";
+    default:
+      return "null";
   }
 }
 
@@ -104,14 +111,13 @@ I Integer(const Option<O>& option, const Where& w, const nlohmann::json& v) {
   }
   if (!integral) Refuse(w, "must be an integer, got " + TypeText(v) + " " + ValueText(v), true);
   if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<I>::max())) {
-    Refuse(w, "must be at most " + std::to_string(std::numeric_limits<I>::max()) + ", got " +
-                                     ValueText(v));
+    Refuse(w, "must be at most " + std::to_string(std::numeric_limits<I>::max()) + ", got " + ValueText(v));
   }
   const double x = v.get<double>();
   if (x < static_cast<double>(std::numeric_limits<I>::lowest()) ||
       x > static_cast<double>(std::numeric_limits<I>::max())) {
     Refuse(w, "must be between " + std::to_string(std::numeric_limits<I>::lowest()) + " and " +
-                                     std::to_string(std::numeric_limits<I>::max()) + ", got " + ValueText(v));
+                  std::to_string(std::numeric_limits<I>::max()) + ", got " + ValueText(v));
   }
   CheckRange(option, w, x, v);
   if (v.is_number_unsigned()) return static_cast<I>(v.get<std::uint64_t>());
@@ -274,8 +280,8 @@ O FromArguments(const Command<O>& command, const nlohmann::json& arguments, bool
         const auto jt = arguments.find(other.python);
         if (other.flag == other_flag && jt != arguments.end() && !jt->is_null() &&
             !(jt->is_boolean() && !jt->template get<bool>())) {
-          throw InputError((python_names ? command.python + ": " : std::string()) +
-                           MessageName(option, python_names) + " excludes " + MessageName(other, python_names));
+          throw InputError((python_names ? command.python + ": " : std::string()) + MessageName(option, python_names) +
+                           " excludes " + MessageName(other, python_names));
         }
       }
     }
@@ -306,8 +312,8 @@ nlohmann::json Describe(const Command<O>& command) {
     if (!option.excludes.empty()) j["excludes"] = option.excludes;
     options.push_back(j);
   }
-  return {{"name", command.name}, {"python", command.python}, {"description", command.description},
-          {"options", options}};
+  return {
+      {"name", command.name}, {"python", command.python}, {"description", command.description}, {"options", options}};
 }
 
 }  // namespace famvr::commands

@@ -50,4 +50,12 @@ class OutputFolder {
   std::map<std::string, std::string> files_;
 };
 
+/// run(o, folder) with its files written into `dir`: for callers that run a command where its
+/// options say (famvr reproduce's parts), e.g. WriteInto(RunControlMap, options, options.out_dir).
+template <typename O>
+nlohmann::json WriteInto(nlohmann::json (*run)(const O&, OutputFolder&), const O& o, const std::string& dir) {
+  OutputFolder folder(dir);
+  return run(o, folder);
+}
+
 }  // namespace famvr::commands

@@ -35,7 +35,7 @@ std::vector<UncertaintyPart> MakeUncertaintyParts(const std::string& fit_file, c
            }
            c.resolved_study = resolved;
          }
-         const nlohmann::json r = RunRobustCsf(c);
+         const nlohmann::json r = WriteInto(RunRobustCsf, c, c.out_dir);
          return UncertaintyPartOutput{
              {r.at("json"), r.at("csv"), r.at("by_trajectory_csv"), r.at("runs_csv"), r.at("runs_json")}, r};
        }});
@@ -51,7 +51,7 @@ std::vector<UncertaintyPart> MakeUncertaintyParts(const std::string& fit_file, c
                      t.c_SF = {1.0, 1.02, 1.05, 1.1};
                      t.seed = 20240611;
                      t.threads = threads;
-                     const nlohmann::json r = RunTransitionRisk(t);
+                     const nlohmann::json r = WriteInto(RunTransitionRisk, t, t.out_dir);
                      return UncertaintyPartOutput{{r.at("csv"), r.at("json")}, r};
                    }});
   parts.push_back({"plan",
@@ -68,7 +68,7 @@ std::vector<UncertaintyPart> MakeUncertaintyParts(const std::string& fit_file, c
                      p.draws = quick ? 200 : 1000;
                      p.seed = 20240611;
                      p.threads = threads;
-                     const nlohmann::json r = RunPlanCharacterization(p);
+                     const nlohmann::json r = WriteInto(RunPlanCharacterization, p, p.out_dir);
                      return UncertaintyPartOutput{{r.at("csv"), r.at("risk_csv"), r.at("json")}, r};
                    }});
   return parts;

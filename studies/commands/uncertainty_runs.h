@@ -26,11 +26,6 @@ struct RobustCsfCommandOptions {
   std::optional<nlohmann::json> resolved_study;  ///< instead of reading study_file (reproduce --quick)
 };
 nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& o, OutputFolder& folder);
-/// The same, writing into o.out_dir.
-inline nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& o) {
-  OutputFolder folder(o.out_dir);
-  return RunRobustCsf(o, folder);
-}
 
 /// famvr transition-risk: DIR/transition_risk.csv, DIR/transition_risk.json.
 struct TransitionRiskCommandOptions {
@@ -47,11 +42,6 @@ struct TransitionRiskCommandOptions {
   int threads = 0;
 };
 nlohmann::json RunTransitionRisk(const TransitionRiskCommandOptions& o, OutputFolder& folder);
-/// The same, writing into o.out_dir.
-inline nlohmann::json RunTransitionRisk(const TransitionRiskCommandOptions& o) {
-  OutputFolder folder(o.out_dir);
-  return RunTransitionRisk(o, folder);
-}
 
 }  // namespace famvr::commands
 
@@ -79,11 +69,6 @@ struct PlanCharacterizationCommandOptions {
   int threads = 0;
 };
 nlohmann::json RunPlanCharacterization(const PlanCharacterizationCommandOptions& o, OutputFolder& folder);
-/// The same, writing into o.out_dir.
-inline nlohmann::json RunPlanCharacterization(const PlanCharacterizationCommandOptions& o) {
-  OutputFolder folder(o.out_dir);
-  return RunPlanCharacterization(o, folder);
-}
 
 }  // namespace famvr::commands
 

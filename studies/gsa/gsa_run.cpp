@@ -15,7 +15,6 @@
 #include "studies/gsa/gsa_writers.h"
 #include "studies/gsa/test_functions.h"
 #include "studies/io/atomic_file.h"
-#include "base/input_error.h"
 #include "studies/sampling/fit_distribution.h"
 #include "studies/sweep/point_evaluation.h"
 #include "studies/sweep/simulation_metrics.h"
@@ -61,7 +60,8 @@ std::vector<std::pair<std::string, std::string>> GsaAnalysisFiles(const GsaStudy
 }
 
 void WriteGsaAnalysis(const GsaStudy& study, const GsaAnalysis& analysis, const std::string& dir) {
-  for (const auto& [name, contents] : GsaAnalysisFiles(study, analysis)) WriteFileAtomically(dir + "/" + name, contents);
+  for (const auto& [name, contents] : GsaAnalysisFiles(study, analysis))
+    WriteFileAtomically(dir + "/" + name, contents);
 }
 
 GsaAnalysis AnalyzeGsaDirectory(const GsaStudy& study, const std::string& dir, const std::string& out_dir, int threads,

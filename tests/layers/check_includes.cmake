@@ -10,6 +10,11 @@ set(rules
   "studies/common="
   "studies/distributed=base"
   "studies/io=base|core"
+  # The command layer and its two front ends (issue 27): the front ends use the layer, never
+  # each other; the layer uses neither.
+  "studies/commands=base|core|fitting|studies/common|studies/io|studies/distributed|studies/sampling|studies/sweep|studies/maps|studies/tuning|studies/gsa|studies/export|studies/uncertainty"
+  "studies/cli=base|core|studies/commands|studies/io|studies/distributed"
+  "python=base|core|studies/commands|studies/io|studies/sweep"
 )
 set(breaches "")
 foreach(rule ${rules})

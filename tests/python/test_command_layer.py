@@ -143,3 +143,12 @@ def test_type_and_value_errors_name_the_keyword():
         famvr.control_map(units=2 ** 63)
     with pytest.raises(TypeError, match="unexpected keyword argument 'pointz'"):
         famvr.control_map(pointz=3)
+
+
+def test_every_command_is_silent_unless_asked(capfd):
+    """A command's report lines (here synthesize-characterization's "wrote ...") reach stderr only
+    with progress=True; warnings become Python warnings."""
+    famvr.synthesize_characterization(seed=3, repeats=1)
+    assert capfd.readouterr().err == ""
+    famvr.synthesize_characterization(seed=3, repeats=1, progress=True)
+    assert "famvr synthesize-characterization:" in capfd.readouterr().err

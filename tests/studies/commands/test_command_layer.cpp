@@ -64,8 +64,14 @@ std::string PyError(const nlohmann::json& args) {
 }
 
 TEST(OptionTable, ValuesReachTheirMembersAndMissingOnesKeepTheDefaults) {
-  const Toy t = Cli({{"out", "d"}, {"count", 5}, {"scale", 0.25}, {"seed", 18446744073709551615ull}, {"quick", true},
-                     {"mode", "slow"}, {"grid", {0.0, 9.5}}, {"points", 6}});
+  const Toy t = Cli({{"out", "d"},
+                     {"count", 5},
+                     {"scale", 0.25},
+                     {"seed", 18446744073709551615ull},
+                     {"quick", true},
+                     {"mode", "slow"},
+                     {"grid", {0.0, 9.5}},
+                     {"points", 6}});
   EXPECT_EQ(t.count, 5);
   EXPECT_EQ(t.scale, 0.25);
   EXPECT_EQ(t.seed, std::numeric_limits<std::uint64_t>::max());
