@@ -29,6 +29,7 @@ text after ``famvr: error:``); a wrong type raises ``TypeError`` and a bad value
 ``ValueError``, each naming the argument. Long runs release the GIL and use OpenMP threads.
 """
 
+import copy as _copy
 import csv as _csv
 import io as _io
 import json as _json
@@ -362,40 +363,32 @@ def _result(name, summary, files, tables, frame):
     return out
 
 
-def _make_command(spec):
-    import inspect
+def _run(name, arguments, progress, frame):
+    """A command function's body: the engine's call and its result (see _result)."""
+    summary, files, tables, _ = _call(name, arguments, progress or name in ("rerun", "plot"))
+    if name in ("rerun", "plot"):
+        return summary
+    return _result(name, summary, files, tables, frame)
 
+
+def _make_command(spec):
+    """The Python function of one command, written out with its keywords and defaults (Python binds
+    the arguments itself), its docstring the option table's help."""
     name = spec["python"]
-    parameters = []
     options = spec["options"]
     first = [o for p in _POSITIONAL for o in options if o["python"] == p]
     rest = [o for o in options if o not in first]
-    for o in first:
-        required = o["required"] and o["python"] != "out"  # without out: the files stay in memory
-        default = inspect.Parameter.empty if required else spec["defaults"][o["python"]]
-        parameters.append(inspect.Parameter(o["python"], inspect.Parameter.POSITIONAL_OR_KEYWORD, default=default))
-    for o in rest:
-        parameters.append(inspect.Parameter(o["python"], inspect.Parameter.KEYWORD_ONLY,
-                                            default=spec["defaults"][o["python"]]))
-    parameters.append(inspect.Parameter("progress", inspect.Parameter.KEYWORD_ONLY, default=False))
-    parameters.append(inspect.Parameter("frame", inspect.Parameter.KEYWORD_ONLY, default=None))
-    signature = inspect.Signature(parameters)
-
-    def command(*args, **kwargs):
-        try:
-            bound = signature.bind(*args, **kwargs)
-        except TypeError as e:
-            raise TypeError(f"{name}: {e}") from None
-        arguments = dict(bound.arguments)
-        progress = arguments.pop("progress", False)
-        frame = arguments.pop("frame", None)
-        if name == "rerun" or name == "plot":
-            progress = True
-        summary, files, tables, code = _call(name, arguments, progress)
-        if name in ("rerun", "plot"):
-            return summary
-        return _result(name, summary, files, tables, frame)
-
+    defaults = {o["python"]: spec["defaults"][o["python"]] for o in options}
+    # Required arguments (but `out`: without it the files stay in memory) come first, positional.
+    params = [o["python"] if o["required"] and o["python"] != "out" else f"{o['python']}=_defaults[{o['python']!r}]"
+              for o in first]
+    params += ["*"] + [f"{o['python']}=_defaults[{o['python']!r}]" for o in rest] + ["progress=False", "frame=None"]
+    keys = ", ".join(f"{o['python']!r}: {o['python']}" for o in first + rest)
+    source = (f"def {name}({', '.join(params)}):\n"
+              f"    return _run({name!r}, {{{keys}}}, progress, frame)\n")
+    namespace = {"_run": _run, "_defaults": defaults}
+    exec(compile(source, f"<famvr.{name}>", "exec"), namespace)
+    command = namespace[name]
     lines = [spec["description"].replace("\n", " "), "", f"famvr {spec['name']} from Python; the CLI's options:", ""]
     for o in options:
         unit = f" [{o['unit']}]" if o["unit"] and o["unit"] != "-" else ""
@@ -403,9 +396,8 @@ def _make_command(spec):
         lines.append(f"{o['python']} ({o['flag']}): {o['help']}{unit}{rng}")
     lines += ["progress: progress lines on stderr (default: silent).",
               "frame: CSV tables as pandas DataFrames (None: when pandas is importable)."]
-    command.__name__ = command.__qualname__ = name
     command.__doc__ = "\n".join(lines)
-    command.__signature__ = signature
+    command.__module__ = __name__
     return command
 
 
@@ -420,7 +412,7 @@ def defaults(command):
     command = _text("defaults", "command", command)
     if command not in _SPECS:
         raise ValueError(f"defaults: famvr has no command {command!r} (commands: {', '.join(sorted(_SPECS))})")
-    return dict(_SPECS[command]["defaults"])
+    return _copy.deepcopy(_SPECS[command]["defaults"])
 
 
 def commands():

@@ -379,13 +379,14 @@ const Command<SimulateOptions>& SimulateCommand() {
 }
 
 CommandEntry SimulateEntry() {
-  return MakeEntry<SimulateOptions>(SimulateCommand(), [](const SimulateOptions& given, const RunContext& context) {
-    SimulateOptions o = given;
+  return MakeEntry<SimulateOptions>(SimulateCommand(), [](SimulateOptions& o, const RunContext& context) {
     o.progress = context.progress;
     if (!context.in_memory) return CommandRun{.summary = RunSimulate(o), .print = false};
     SimulateRecord record;
     RunSimulate(o, &record);
-    CommandRun run{.summary = nlohmann::json::parse(record.summary.dump()), .print = false};
+    // In memory the runs' summaries only: summary.json's provenance (the resolved study) is in the
+    // file when `out` is given, and converting it to Python was a third of a short lift's call.
+    CommandRun run{.summary = {{"runs", nlohmann::json(record.summary["runs"])}}, .print = false};
     const nlohmann::json& runs = record.summary["runs"];
     for (size_t r = 0; r < record.traces.size(); ++r) {
       SimulateTrace& trace = record.traces[r];

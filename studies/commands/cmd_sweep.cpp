@@ -127,8 +127,7 @@ Table SweepMemoryTable(const SweepResult& r) {
 
 CommandEntry SweepEntry() {
   return MakeEntry<SweepCommandOptions>(SweepCommand(),
-                                        [](const SweepCommandOptions& given, const RunContext& context) {
-                                          SweepCommandOptions o = given;
+                                        [](SweepCommandOptions& o, const RunContext& context) {
                                           o.progress = context.progress;
                                           const SweepResult r = RunSweepCommand(o);
                                           CommandRun run{.summary = {{"study_id", r.table.study_id},

@@ -65,9 +65,10 @@ const std::vector<CommandEntry>& AllCommands();
 /// The command with this CLI or Python name, or nullptr.
 const CommandEntry* FindCommand(const std::string& name);
 
-/// An entry from a static option table and its run function.
+/// An entry from a static option table and its run function (which may adjust the options it is
+/// given, e.g. to the front end's progress setting, without copying them).
 template <typename O>
-CommandEntry MakeEntry(const Command<O>& command, std::function<CommandRun(const O&, const RunContext&)> run) {
+CommandEntry MakeEntry(const Command<O>& command, std::function<CommandRun(O&, const RunContext&)> run) {
   CommandEntry e;
   e.name = command.name;
   e.python = command.python;
@@ -75,7 +76,8 @@ CommandEntry MakeEntry(const Command<O>& command, std::function<CommandRun(const
   e.options = Describe(command)["options"];
   e.defaults = Defaults(command);
   e.run = [&command, run = std::move(run)](const nlohmann::json& arguments, const RunContext& context) {
-    return run(FromArguments(command, arguments, context.python_names, context.texts), context);
+    O options = FromArguments(command, arguments, context.python_names, context.texts);
+    return run(options, context);
   };
   return e;
 }

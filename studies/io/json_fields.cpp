@@ -1,8 +1,11 @@
 #include "studies/io/json_fields.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
 
@@ -123,7 +126,35 @@ nlohmann::json ParseJsonText(std::string_view text, const std::string& file) {
   }
 }
 
-nlohmann::json ReadJsonFile(const std::string& path) { return ParseJsonText(ReadInputFile(path), path); }
+nlohmann::json ReadJsonFile(const std::string& path) {
+  // A file read again unchanged (the same size and modification time) is parsed once per process:
+  // a Python loop over famvr.simulate reads the study's actuator and arm files on every call, and
+  // parsing them was an eighth of a short lift's call. Small files only, at most 256 of them.
+  struct Entry {
+    std::uintmax_t size;
+    std::filesystem::file_time_type mtime;
+    nlohmann::json value;
+  };
+  static std::mutex mutex;
+  static std::map<std::string, Entry> cache;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  const std::filesystem::file_time_type mtime =
+      ec ? std::filesystem::file_time_type() : std::filesystem::last_write_time(path, ec);
+  const bool cacheable = !ec && size <= (std::uintmax_t{1} << 20);
+  if (cacheable) {
+    const std::lock_guard lock(mutex);
+    const auto it = cache.find(path);
+    if (it != cache.end() && it->second.size == size && it->second.mtime == mtime) return it->second.value;
+  }
+  nlohmann::json value = ParseJsonText(ReadInputFile(path), path);
+  if (cacheable) {
+    const std::lock_guard lock(mutex);
+    if (cache.size() >= 256) cache.clear();
+    cache[path] = Entry{size, mtime, value};
+  }
+  return value;
+}
 
 std::string JsonValueText(const nlohmann::json& value) {
   std::string text = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
