@@ -119,10 +119,10 @@ const Command<AntiChatterCommandOptions>& AntiChatterCommand() {
            "there.\n"
            "Writes DIR/design_curves.csv, DIR/anti_chatter.csv and DIR/anti_chatter.json."},
       {
-          StudyRow(&O::study_file, &O::resolved_study, true,
+          StudyRow<O>(&O::study_file, &O::resolved_study, true,
                    "study file (JSON with an \"anti_chatter\" object, e.g. studies-data/anti_chatter.json)"),
-          OutRow(&O::out_dir, "output folder (created)"),
-          ThreadsRow(&O::threads),
+          OutRow<O>(&O::out_dir, "output folder (created)"),
+          ThreadsRow<O>(&O::threads),
       }};
   return command;
 }

@@ -148,10 +148,10 @@ const Command<TuneCommandOptions>& TuneCommand() {
            "energy over the study's training trajectories, each normalized by its start-point value, plus a chatter\n"
            "penalty; validate start and best on the test trajectories. Writes DIR/tune.json and DIR/history.csv."},
       {
-          StudyRow(&O::study_file, &O::resolved_study, true,
+          StudyRow<O>(&O::study_file, &O::resolved_study, true,
                    "tuning study file (JSON with a \"tune\" object; see README)"),
-          OutRow(&O::out_dir, "output folder (created)"),
-          ThreadsRow(&O::threads),
+          OutRow<O>(&O::out_dir, "output folder (created)"),
+          ThreadsRow<O>(&O::threads),
       }};
   return command;
 }

@@ -111,10 +111,10 @@ const Command<TuneCsfCommandOptions>& TuneCsfCommand() {
            "efficiency and IAE there. With tune_csf.variable = hysteresis or min_dwell_s the same for the switching\n"
            "rules' h or t_d (docs/model.md, X1-X4). Writes DIR/csf_curve.csv and DIR/csf_curve.json."},
       {
-          StudyRow(&O::study_file, &O::resolved_study, true,
+          StudyRow<O>(&O::study_file, &O::resolved_study, true,
                    "study file (JSON with a \"tune_csf\" object; see README)"),
-          OutRow(&O::out_dir, "output folder (created)"),
-          ThreadsRow(&O::threads),
+          OutRow<O>(&O::out_dir, "output folder (created)"),
+          ThreadsRow<O>(&O::threads),
       }};
   return command;
 }

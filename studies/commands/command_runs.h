@@ -142,14 +142,19 @@ struct SweepCommandOptions {
 /// Returns the sweep's result (its table in the space's order).
 SweepResult RunSweepCommand(const SweepCommandOptions& o);
 
-/// famvr tune: DIR/tune.json and DIR/history.csv.
-struct TuneCommandOptions {
+/// The options of a command that runs a study file's object into a folder (tune, tune-csf,
+/// anti-chatter): the study, the folder and the threads.
+struct StudyCommandOptions {
   std::string study_file;
   std::string out_dir;
   int threads = 0;
-  /// The resolved study to use instead of reading study_file (which then only names it).
+  /// The resolved study to use instead of reading study_file (which then only names it), e.g. a
+  /// coarsened copy (famvr reproduce --quick) or a Python dict.
   std::optional<nlohmann::json> resolved_study;
 };
+
+/// famvr tune: DIR/tune.json and DIR/history.csv.
+struct TuneCommandOptions : StudyCommandOptions {};
 /// Returns the tune.json object.
 nlohmann::json RunTune(const TuneCommandOptions& c, OutputFolder& folder);
 
@@ -177,14 +182,7 @@ struct FitCommandOptions {
 nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder);
 
 /// famvr tune-csf (the c_SF design curve, docs/model.md section 7): DIR/csf_curve.csv, DIR/csf_curve.json.
-struct TuneCsfCommandOptions {
-  std::string study_file;
-  std::string out_dir;
-  int threads = 0;
-  /// The resolved study to use instead of reading study_file (which then only names it), e.g. a
-  /// coarsened copy (famvr reproduce --quick).
-  std::optional<nlohmann::json> resolved_study;
-};
+struct TuneCsfCommandOptions : StudyCommandOptions {};
 /// Returns {"csv", "json", "points", "simulations", "wall_s"}.
 nlohmann::json RunTuneCsf(const TuneCsfCommandOptions& c, OutputFolder& folder);
 
@@ -203,13 +201,7 @@ struct GsaCommandOptions {
 nlohmann::json RunGsaCommand(const GsaCommandOptions& o, OutputFolder& folder);
 
 /// famvr anti-chatter: DIR/design_curves.csv, DIR/anti_chatter.csv, DIR/anti_chatter.json.
-struct AntiChatterCommandOptions {
-  std::string study_file;
-  std::string out_dir;
-  int threads = 0;
-  /// The resolved study to use instead of reading study_file (which then only names it).
-  std::optional<nlohmann::json> resolved_study;
-};
+struct AntiChatterCommandOptions : StudyCommandOptions {};
 /// Returns {"design_curves_csv", "csv", "json", "simulations", "wall_s"}.
 nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c, OutputFolder& folder);
 
