@@ -29,6 +29,7 @@
 #include "studies/commands/command_common.h"
 #include "studies/commands/command_registry.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/provenance.h"
 #include "studies/io/study_file.h"
 #include "studies/sweep/simulation_sweep.h"
 
@@ -180,6 +181,11 @@ py::tuple Call(const std::string& name, const py::dict& kwargs, bool progress) {
     const std::string key = py::str(item.first);
     arguments[key] = ToJson(item.second, entry->python + ": " + key);
   }
+  // The outputs' provenance records the famvr command line that repeats this call (famvr rerun).
+  const std::vector<std::string> command_line = commands::CommandLineOf(*entry, arguments);
+  std::vector<const char*> argv;
+  for (const std::string& a : command_line) argv.push_back(a.c_str());
+  SetCommandLine(static_cast<int>(argv.size()), argv.data());
   commands::CommandRun run;
   std::ostringstream captured;
   {

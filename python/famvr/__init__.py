@@ -43,6 +43,14 @@ from ._famvr import InputError
 
 __version__ = _famvr.__version__
 
+# famvr rerun (also from here) repeats a run with the famvr program: the build's (beside this
+# package in build/python/) or the one on PATH, unless FAMVR_BINARY names it.
+if not _os.environ.get("FAMVR_BINARY"):
+    _beside = _os.path.join(_os.path.dirname(_os.path.abspath(__file__)), "..", "..", "famvr")
+    _found = _beside if _os.path.isfile(_beside) else __import__("shutil").which("famvr")
+    if _found:
+        _os.environ["FAMVR_BINARY"] = _os.path.normpath(_found)
+
 __all__ = ["Actuator", "InputError", "read", "read_csv", "data_path", "defaults", "commands"] + [
     c["python"] for c in _famvr.commands()]
 

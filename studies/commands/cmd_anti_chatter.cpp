@@ -120,7 +120,7 @@ const Command<AntiChatterCommandOptions>& AntiChatterCommand() {
            "Writes DIR/design_curves.csv, DIR/anti_chatter.csv and DIR/anti_chatter.json."},
       {
           StudyRow<O>(&O::study_file, &O::resolved_study, true,
-                   "study file (JSON with an \"anti_chatter\" object, e.g. studies-data/anti_chatter.json)"),
+                      "study file (JSON with an \"anti_chatter\" object, e.g. studies-data/anti_chatter.json)"),
           OutRow<O>(&O::out_dir, "output folder (created)"),
           ThreadsRow<O>(&O::threads),
       }};

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -177,10 +178,22 @@ std::string ReadText(const fs::path& p) {
   return s.str();
 }
 
+/// The famvr program that repeats the run: this process when it is famvr, else (the Python
+/// module) $FAMVR_BINARY, set by the package to the build's or installation's famvr.
+std::string FamvrProgram() {
+  const std::string self = ExecutablePath();
+  if (fs::path(self).filename() == "famvr") return self;
+  const char* env = std::getenv("FAMVR_BINARY");
+  if (env != nullptr && *env != '\0') {
+    if (!fs::is_regular_file(env)) throw InputError("FAMVR_BINARY " + PrintableText(env) + ": no such program");
+    return env;
+  }
+  throw InputError("rerun: the famvr program is needed to repeat a run and was not found (set FAMVR_BINARY)");
+}
+
 /// Runs famvr with args in `cwd`, stdout to `stdout_file`; returns the exit code.
 int RunFamvr(const std::vector<std::string>& args, const std::string& cwd, const std::string& stdout_file) {
-  const std::string exe = ExecutablePath();
-  if (exe.empty()) throw std::runtime_error("rerun: cannot find the running famvr (/proc/self/exe)");
+  const std::string exe = FamvrProgram();
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);

@@ -126,21 +126,20 @@ Table SweepMemoryTable(const SweepResult& r) {
 }
 
 CommandEntry SweepEntry() {
-  return MakeEntry<SweepCommandOptions>(SweepCommand(),
-                                        [](SweepCommandOptions& o, const RunContext& context) {
-                                          o.progress = context.progress;
-                                          const SweepResult r = RunSweepCommand(o);
-                                          CommandRun run{.summary = {{"study_id", r.table.study_id},
-                                                                     {"total_points", r.table.total_points},
-                                                                     {"wall_s", r.wall_s},
-                                                                     {"threads", r.threads},
-                                                                     {"evaluated_points", r.evaluated_points},
-                                                                     {"resumed_points", r.resumed_points},
-                                                                     {"report", r.BriefReport()}},
-                                                         .print = false};
-                                          if (context.in_memory) run.tables.push_back(SweepMemoryTable(r));
-                                          return run;
-                                        });
+  return MakeEntry<SweepCommandOptions>(SweepCommand(), [](SweepCommandOptions& o, const RunContext& context) {
+    o.progress = context.progress;
+    const SweepResult r = RunSweepCommand(o);
+    CommandRun run{.summary = {{"study_id", r.table.study_id},
+                               {"total_points", r.table.total_points},
+                               {"wall_s", r.wall_s},
+                               {"threads", r.threads},
+                               {"evaluated_points", r.evaluated_points},
+                               {"resumed_points", r.resumed_points},
+                               {"report", r.BriefReport()}},
+                   .print = false};
+    if (context.in_memory) run.tables.push_back(SweepMemoryTable(r));
+    return run;
+  });
 }
 
 }  // namespace famvr::commands

@@ -149,7 +149,7 @@ const Command<TuneCommandOptions>& TuneCommand() {
            "penalty; validate start and best on the test trajectories. Writes DIR/tune.json and DIR/history.csv."},
       {
           StudyRow<O>(&O::study_file, &O::resolved_study, true,
-                   "tuning study file (JSON with a \"tune\" object; see README)"),
+                      "tuning study file (JSON with a \"tune\" object; see README)"),
           OutRow<O>(&O::out_dir, "output folder (created)"),
           ThreadsRow<O>(&O::threads),
       }};

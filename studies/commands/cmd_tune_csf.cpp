@@ -112,7 +112,7 @@ const Command<TuneCsfCommandOptions>& TuneCsfCommand() {
            "rules' h or t_d (docs/model.md, X1-X4). Writes DIR/csf_curve.csv and DIR/csf_curve.json."},
       {
           StudyRow<O>(&O::study_file, &O::resolved_study, true,
-                   "study file (JSON with a \"tune_csf\" object; see README)"),
+                      "study file (JSON with a \"tune_csf\" object; see README)"),
           OutRow<O>(&O::out_dir, "output folder (created)"),
           ThreadsRow<O>(&O::threads),
       }};

@@ -91,6 +91,39 @@ std::string DefaultText(const nlohmann::json& d) {
 }
 }  // namespace
 
+std::vector<std::string> CommandLineOf(const CommandEntry& entry, const nlohmann::json& arguments) {
+  const auto text = [](const nlohmann::json& v) {
+    if (v.is_string()) return v.get<std::string>();
+    if (v.is_number_float()) return FormatNumber(v.get<double>());
+    return v.dump();
+  };
+  std::vector<std::string> args = {"famvr", entry.name};
+  for (const nlohmann::json& o : entry.options) {
+    const std::string& key = o["python"].get_ref<const std::string&>();
+    const std::string& flag = o["flag"].get_ref<const std::string&>();
+    const auto it = arguments.find(key);
+    if (it == arguments.end() || it->is_null()) continue;
+    if (it->is_object()) return {};
+    const bool positional = flag.rfind("--", 0) != 0;
+    if (o["kind"] == "FLAG") {
+      if (it->is_boolean() && it->get<bool>()) args.push_back(flag);
+      continue;
+    }
+    if (it->is_array() && positional) {
+      for (const nlohmann::json& e : *it) args.push_back(text(e));
+    } else if (it->is_array()) {
+      std::string joined;
+      for (const nlohmann::json& e : *it) joined += (joined.empty() ? "" : ",") + text(e);
+      args.push_back(flag);
+      args.push_back(joined);
+    } else {
+      if (!positional) args.push_back(flag);
+      args.push_back(text(*it));
+    }
+  }
+  return args;
+}
+
 std::string CommandOptionsMarkdown() {
   std::ostringstream md;
   md << "## Command options\n\n"

@@ -93,6 +93,12 @@ CommandRun RunInFolder(const std::string& dir, const RunContext& context, bool p
   return result;
 }
 
+/// The famvr command line that repeats a run of `entry` on `arguments` ({"famvr", name, flags
+/// and values...}, numbers in shortest round-trip form), recorded in the outputs' provenance of a
+/// Python call so that `famvr rerun` can repeat it; empty when no command line can (a study
+/// given as an object).
+std::vector<std::string> CommandLineOf(const CommandEntry& entry, const nlohmann::json& arguments);
+
 /// docs/input_ranges.md's section "Command options", generated from the tables (a test fails
 /// when the committed page differs).
 std::string CommandOptionsMarkdown();

@@ -152,3 +152,14 @@ def test_every_command_is_silent_unless_asked(capfd):
     assert capfd.readouterr().err == ""
     famvr.synthesize_characterization(seed=3, repeats=1, progress=True)
     assert "famvr synthesize-characterization:" in capfd.readouterr().err
+
+
+def test_a_python_call_records_the_command_line_that_repeats_it(workdir):
+    """famvr rerun repeats a folder a Python call wrote (its provenance holds the equivalent
+    famvr command line), from Python and from the CLI."""
+    out = os.path.join(workdir, "cm")
+    r = famvr.transition_map(strain=0.12, c_SF=1.05, out=out, frame=False)
+    line = r["transition_map.json"]["provenance"]["command_line"]
+    assert line[:2] == ["famvr", "transition-map"] and line[line.index("--c-sf") + 1] == "1.05"
+    assert famvr.rerun(out)["matches"] is True
+    assert run_cli("rerun", out)[0] == 0
