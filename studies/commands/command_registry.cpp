@@ -129,7 +129,8 @@ std::string CommandOptionsMarkdown() {
   md << "## Command options\n\n"
      << "Generated from the commands' option tables (studies/commands/cmd_*.cpp) by `make docs`; do not edit by\n"
      << "hand (a test fails when this section differs from the tables). Every flag is also a keyword of the\n"
-     << "Python call (column Python: `famvr.control_map(points=101)`) with the same default and the same checks; a default that is a\n"
+     << "Python call (column Python: `famvr.control_map(points=101)`) with the same default and the same checks; "
+        "a default that is a\n"
      << "path of data/ is shown as its file name. `--threads`: 0 (the default) means OMP_NUM_THREADS, or all\n"
      << "cores when it is not set, in every command.\n";
   for (const CommandEntry& e : AllCommands()) {
