@@ -216,6 +216,27 @@ MUTATIONS = [
              "        brackets[i].lo = c;\n      } else {\n        brackets[i].hi = c;",
              "        brackets[i].hi = c;\n      } else {\n        brackets[i].lo = c;",
              "tune-csf: bisection moves the wrong end of the bracket", ["test_tuning"]),
+    # ---- the command layer (issue 27): one option table per command, both front ends' checks
+    Mutation("option_integral_float_accepted", "studies/commands/option_table_impl.h",
+             "    integral = std::isfinite(x) && x == std::floor(x);",
+             "    integral = std::isfinite(x);",
+             "option table: 2.5 accepted for an integer option", ["test_command_layer"]),
+    Mutation("option_range_unchecked", "studies/commands/option_table_impl.h",
+             "  if (option.range && !option.range->Contains(x)) {",
+             "  if (false && option.range && !option.range->Contains(x)) {",
+             "option table: a value outside its range accepted", ["test_command_layer"]),
+    Mutation("option_required_for_python", "studies/commands/option_table_impl.h",
+             "    if (!option.required || python_names) continue;",
+             "    if (!option.required) continue;",
+             "option table: a Python call without out refused (no results in memory)", ["test_command_layer"]),
+    Mutation("option_excludes_ignored", "studies/commands/option_table_impl.h",
+             "    for (const std::string& other_flag : option.excludes) {",
+             "    for (const std::string& other_flag : std::vector<std::string>{}) {",
+             "option table: exclusive options given together", ["test_command_layer"]),
+    Mutation("json_cache_ignores_mtime", "studies/io/json_fields.cpp",
+             "it->second.size == size && it->second.mtime == mtime",
+             "it->second.size == size",
+             "ReadJsonFile: a rewritten file of the same size served from the cache", ["test_json_file_cache"]),
 ]
 
 
