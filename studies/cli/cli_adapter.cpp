@@ -59,18 +59,6 @@ std::string HelpText(const nlohmann::json& o) {
   return help;
 }
 
-std::string DefaultText(const nlohmann::json& d) {
-  if (d.is_null()) return "";
-  if (d.is_string()) return d.get<std::string>();
-  if (d.is_number_float()) return FormatNumber(d.get<double>());
-  if (d.is_array()) {
-    std::string s;
-    for (const auto& e : d) s += (s.empty() ? "" : ",") + DefaultText(e);
-    return s;
-  }
-  return d.dump();
-}
-
 void AddCommand(CLI::App& app, const CommandEntry& entry) {
   CLI::App* cmd = app.add_subcommand(entry.name, entry.description);
   auto given = std::make_shared<GivenValues>();
@@ -90,7 +78,7 @@ void AddCommand(CLI::App& app, const CommandEntry& entry) {
       option->expected(1);
     }
     if (o["required"].get<bool>()) option->required();
-    const std::string default_text = DefaultText(o["default"]);
+    const std::string default_text = commands::ArgumentText(o["default"]);
     if (!default_text.empty()) option->default_str(default_text);
   }
   cmd->callback([&entry, given] {

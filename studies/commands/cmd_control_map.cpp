@@ -91,7 +91,7 @@ const Command<ControlMapCliOptions>& ControlMapCommand() {
              "model's full-bundle force) for batch and orderly bundles and the eight controller-model scenarios\n"
              "(docs/model.md sections 7, 9). Writes DIR/control_map.csv and DIR/control_map.json (transition "
              "points)."},
-        BundleMapRows(&O::bundle_file, &O::actuator_file, &O::strain, &O::psys_kPa, &O::units, 1, &O::c_SF)};
+        BundleMapRows<O>(&O::bundle_file, &O::actuator_file, &O::strain, &O::psys_kPa, &O::units, 1, &O::c_SF)};
     c.options.push_back({{.flag = "--points",
                           .python = "points",
                           .help = "samples of F_tot per curve",
@@ -103,8 +103,8 @@ const Command<ControlMapCliOptions>& ControlMapCommand() {
                           .unit = "-",
                           .range = NumericRange{0.0, 100.0, true, true}},
                          &O::range_factor});
-    c.options.push_back(MapHysteresisRow(&O::hysteresis));
-    c.options.push_back(OutRow(&O::out_dir, "output folder"));
+    c.options.push_back(MapHysteresisRow<O>(&O::hysteresis));
+    c.options.push_back(OutRow<O>(&O::out_dir, "output folder"));
     return c;
   }();
   return command;

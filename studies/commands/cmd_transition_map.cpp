@@ -138,10 +138,10 @@ const Command<TransitionMapCliOptions>& TransitionMapCommand() {
              "Table 2: classify each recruitment transition (none, jump up/down, dwell; docs/model.md section 9) of "
              "batch\nand orderly bundles for the eight controller-model scenarios, from exact one-sided limits of the "
              "output\nforce. Writes DIR/transition_map.json and DIR/transition_map.csv."},
-        BundleMapRows(&O::bundle_file, &O::actuator_file, &O::strain, &O::psys_kPa, &O::units, 2, &O::c_SF)};
+        BundleMapRows<O>(&O::bundle_file, &O::actuator_file, &O::strain, &O::psys_kPa, &O::units, 2, &O::c_SF)};
     const NumericRange positive{0.0, 1e300, true};
-    c.options.push_back(MapHysteresisRow(&O::hysteresis));
-    c.options.push_back(OutRow(&O::out_dir, "output folder"));
+    c.options.push_back(MapHysteresisRow<O>(&O::hysteresis));
+    c.options.push_back(OutRow<O>(&O::out_dir, "output folder"));
     c.options.push_back({{.flag = "--model-error-grid",
                           .python = "model_error_grid",
                           .help = "also classify over s_eps x s_F (DIR/transition_map_model_error.csv)"},

@@ -83,20 +83,21 @@ std::string Cell(std::string text) {
   }
   return out;
 }
-std::string DefaultText(const nlohmann::json& d) {
-  if (d.is_null()) return "";
-  if (d.is_string()) return "`" + d.get<std::string>() + "`";
-  if (d.is_number_float()) return "`" + FormatNumber(d.get<double>()) + "`";
-  return "`" + d.dump() + "`";
-}
 }  // namespace
 
+std::string ArgumentText(const nlohmann::json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) return FormatNumber(v.get<double>());
+  if (v.is_array()) {
+    std::string joined;
+    for (const nlohmann::json& e : v) joined += (joined.empty() ? "" : ",") + ArgumentText(e);
+    return joined;
+  }
+  return v.dump();
+}
+
 std::vector<std::string> CommandLineOf(const CommandEntry& entry, const nlohmann::json& arguments) {
-  const auto text = [](const nlohmann::json& v) {
-    if (v.is_string()) return v.get<std::string>();
-    if (v.is_number_float()) return FormatNumber(v.get<double>());
-    return v.dump();
-  };
   std::vector<std::string> args = {"famvr", entry.name};
   for (const nlohmann::json& o : entry.options) {
     const std::string& key = o["python"].get_ref<const std::string&>();
@@ -110,15 +111,10 @@ std::vector<std::string> CommandLineOf(const CommandEntry& entry, const nlohmann
       continue;
     }
     if (it->is_array() && positional) {
-      for (const nlohmann::json& e : *it) args.push_back(text(e));
-    } else if (it->is_array()) {
-      std::string joined;
-      for (const nlohmann::json& e : *it) joined += (joined.empty() ? "" : ",") + text(e);
-      args.push_back(flag);
-      args.push_back(joined);
+      for (const nlohmann::json& e : *it) args.push_back(ArgumentText(e));
     } else {
       if (!positional) args.push_back(flag);
-      args.push_back(text(*it));
+      args.push_back(ArgumentText(*it));
     }
   }
   return args;
@@ -152,8 +148,8 @@ std::string CommandOptionsMarkdown() {
       }
       md << "| `" << o["flag"].get<std::string>() << "`" << (o["required"].get<bool>() ? " (required)" : "") << " | `"
          << o["python"].get<std::string>() << "` | " << o["kind"].get<std::string>() << " | "
-         << o["unit"].get<std::string>() << " | " << Cell(range) << " | " << DefaultText(d) << " | "
-         << Cell(o["help"].get<std::string>()) << " |\n";
+         << o["unit"].get<std::string>() << " | " << Cell(range) << " | "
+         << (d.is_null() ? "" : "`" + ArgumentText(d) + "`") << " | " << Cell(o["help"].get<std::string>()) << " |\n";
     }
   }
   return md.str();

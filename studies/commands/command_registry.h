@@ -93,6 +93,10 @@ CommandRun RunInFolder(const std::string& dir, const RunContext& context, bool p
   return result;
 }
 
+/// A value as a command line writes it: text as is, numbers in shortest round-trip form, a list
+/// comma-joined, null as "" (the CLI's --help defaults, CommandLineOf, the docs page).
+std::string ArgumentText(const nlohmann::json& v);
+
 /// The famvr command line that repeats a run of `entry` on `arguments` ({"famvr", name, flags
 /// and values...}, numbers in shortest round-trip form), recorded in the outputs' provenance of a
 /// Python call so that `famvr rerun` can repeat it; empty when no command line can (a study

@@ -50,8 +50,9 @@ struct SensitivityCliOptions {
 };
 nlohmann::json RunSensitivity(const SensitivityCliOptions& o, OutputFolder& folder);
 
-/// famvr control-map (Figures 6, 7): DIR/control_map.csv, DIR/control_map.json.
-struct ControlMapCliOptions {
+/// The options control-map and transition-map share: the plant (actuator, or listed MUs), the
+/// bundle's strain, P_sys, N, c_SF, the hysteresis band and the output folder.
+struct MapAtStrainOptions {
   std::string actuator_file = DefaultActuatorFile();
   std::string bundle_file;  ///< --bundle: listed MUs (docs/model.md section 16) instead of --actuator/--units
   double strain = 0.15;
@@ -59,22 +60,18 @@ struct ControlMapCliOptions {
   int units = 3;
   double c_SF = 1.0;
   double hysteresis = 0.0;  ///< > 0: also the falling branch (X2), with hysteresis,branch columns
+  std::string out_dir;
+};
+
+/// famvr control-map (Figures 6, 7): DIR/control_map.csv, DIR/control_map.json.
+struct ControlMapCliOptions : MapAtStrainOptions {
   int points = 2001;
   double range_factor = 1.05;
-  std::string out_dir;
 };
 nlohmann::json RunControlMap(const ControlMapCliOptions& o, OutputFolder& folder);
 
 /// famvr transition-map (Table 2): DIR/transition_map.json, .csv [, transition_map_model_error.csv].
-struct TransitionMapCliOptions {
-  std::string actuator_file = DefaultActuatorFile();
-  std::string bundle_file;  ///< --bundle: listed MUs (docs/model.md section 16) instead of --actuator/--units
-  double strain = 0.15;
-  double psys_kPa = 600.0;
-  int units = 3;
-  double c_SF = 1.0;
-  double hysteresis = 0.0;  ///< > 0: also the falling branch (X2), with hysteresis,branch columns
-  std::string out_dir;
+struct TransitionMapCliOptions : MapAtStrainOptions {
   bool model_error_grid = false;
   int grid_points = 41;
   double scale_min = 0.8;
