@@ -44,8 +44,8 @@ include(FamvrDependencies)
 
 add_compile_options(-Wall -Wextra)
 if(FAMVR_SANITIZE)
-  # UBSan must fail the test, not print and go on.
-  add_compile_options(-fsanitize=${FAMVR_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  # UBSan must fail the test, not print and go on. -g1: line tables for the reports (docs/decisions.md).
+  add_compile_options(-fsanitize=${FAMVR_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g1)
   add_link_options(-fsanitize=${FAMVR_SANITIZE})
 endif()
 if(FAMVR_FUZZ)
