@@ -42,6 +42,9 @@ def sobol_bars(j, fig_dir, prefix, captions):
             ax = axes[r][o]
             sel = _select(j["indices"], run, output)
             xs = range(len(sel))
+            if not sel:  # a constant output: no index (indices.json's warnings)
+                ax.text(0.5, 0.5, "constant output,\nno index", ha="center", va="center", fontsize=8,
+                        transform=ax.transAxes)
             for offset, key, color in ((-0.2, "S1", "tab:blue"), (0.2, "ST", "tab:orange")):
                 vals = [num(e[key]) for e in sel]
                 lo = [max(0.0, v - num(e[key + "_low"])) if not math.isnan(v) else 0 for v, e in zip(vals, sel)]
@@ -114,7 +117,8 @@ def second_order_map(j, fig_dir, prefix, captions):
     if not entries:
         return
     runs, outputs = _runs(j), j["outputs"]
-    factors = [e["factor"] for e in _select(j["indices"], runs[0], outputs[0])]
+    factors = sorted({e["factor"] for e in j["indices"]} | {e[k] for e in entries for k in ("factor_i", "factor_j")},
+                     key=list(j["factors"]).index)
     where = {f: i for i, f in enumerate(factors)}
     fig, axes = plt.subplots(len(runs), len(outputs), figsize=(2.9 * len(outputs) + 1, 2.8 * len(runs) + 0.6),
                              squeeze=False)

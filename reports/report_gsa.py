@@ -21,6 +21,16 @@ def _drivers(entries, key="ST", threshold=0.05):
     return [e for e in ranked if e[key] >= threshold][:3]
 
 
+def _chatter_sentence(c, lead=" The chatter probability over the input ranges is"):
+    """X17: the fraction of draws (the N rows of A) that chatter, with both 95 % intervals."""
+    if not c:
+        return ""
+    return (f"{lead} {_fmt(c['probability'])} "
+            f"(95 %: Wilson {_fmt(c['wilson_low'])} to {_fmt(c['wilson_high'])}, Clopper-Pearson "
+            f"{_fmt(c.get('clopper_pearson_low'))} to {_fmt(c.get('clopper_pearson_high'))}; "
+            f"{c['chattering_draws']} of {c['draws']} draws, the rows of A).")
+
+
 def gsa_section(R, folder="gsa_lift", title="Global sensitivity of a lift (famvr gsa)"):
     path = R.p(folder, "indices.json")
     if not os.path.exists(path):
@@ -67,10 +77,14 @@ def gsa_section(R, folder="gsa_lift", title="Global sensitivity of a lift (famvr
                 inter = "; mostly through interactions" if gap > 0.5 * sum(e["ST"] for e in top) else ""
             said.append(f"{name} is driven by {names}{inter}")
         c = chatter.get(run)
-        prob = (f" The chatter probability over the input ranges is {_fmt(c['probability'])} "
-                f"(Wilson 95 %: {_fmt(c['wilson_low'])} to {_fmt(c['wilson_high'])}, {c['runs']} draws).") if c else ""
-        parts.append((f"For {run} recruitment, " if run else "") + "; ".join(said) + "." + prob)
+        parts.append((f"For {run} recruitment, " if run else "") + "; ".join(said) + "." + _chatter_sentence(c))
+    if "any" in chatter and "any" not in runs:
+        parts.append(_chatter_sentence(chatter["any"], "The probability that a draw chatters under some scheme is"))
     R.add(" ".join(parts))
+    constant = [w for w in j.get("warnings", []) if "constant output, no index" in w]
+    if constant:
+        R.add("")
+        R.add("No index for " + "; ".join(constant) + ".")
     R.add("")
     prefix = folder
     for name in (f"{prefix}_indices.png", f"{prefix}_morris.png", f"{prefix}_convergence.png"):

@@ -12,6 +12,7 @@
 #include "studies/distributed/mpi_session.h"
 #include "studies/gsa/gsa_run.h"
 #include "studies/io/json_fields.h"
+#include "studies/io/provenance.h"
 #include "studies/sweep/sweep_results.h"
 
 namespace famvr::commands {
@@ -20,6 +21,13 @@ namespace {
 
 void PrintAnalysis(const GsaAnalysis& analysis, const std::string& dir) {
   std::cerr << GsaConsoleReport(analysis.estimates, dir);
+}
+
+/// DIR/provenance.json: what `famvr rerun DIR` repeats (not in memory: a Python call without
+/// `out` has no folder to repeat). Apart from indices.json, whose bytes must not depend on the
+/// command line (threads, output folder, resume).
+void WriteProvenance(OutputFolder& folder, const nlohmann::json& provenance) {
+  if (!folder.in_memory()) folder.WriteJson("provenance.json", {{"provenance", provenance}});
 }
 
 nlohmann::json Written(const std::string& dir, std::initializer_list<const char*> names) {
@@ -41,12 +49,19 @@ nlohmann::json RunGsaCommand(const GsaCommandOptions& o, OutputFolder& folder) {
                              : LoadGsaStudy(o.study_file);
     const std::string out = o.out_dir.empty() ? o.analyze_dir : o.out_dir;
     if (!root) return {};
+    // Provenance (issue 29): `famvr rerun` repeats the analysis of the same DIR/results.csv.
+    const nlohmann::json provenance =
+        o.study_file.empty() ? Provenance({{"study", study.resolved}, {"results", o.analyze_dir + "/results.csv"}})
+                             : Provenance({{"study", study.resolved}, {"results", o.analyze_dir + "/results.csv"}},
+                                          {{"--study", ProvenanceJsonFile(o.study_file, study.resolved)}});
     const GsaAnalysis analysis = AnalyzeGsaDirectory(study, o.analyze_dir, out,
                                                      o.threads > 0 ? o.threads : DefaultSweepThreads(), FAMVR_VERSION);
+    WriteProvenance(folder, provenance);
     PrintAnalysis(analysis, out);
     for (const auto& [name, contents] : GsaAnalysisFiles(study, analysis)) folder.Record(name, contents);
-    return {
-        {"out", out}, {"analyzed", true}, {"files", Written(out, {"indices.csv", "convergence.csv", "indices.json"})}};
+    return {{"out", out},
+            {"analyzed", true},
+            {"files", Written(out, {"indices.csv", "convergence.csv", "indices.json", "provenance.json"})}};
   }
   if (o.study_file.empty()) throw InputError("gsa: --study FILE is required (or --analyze DIR)");
   if (o.out_dir.empty() && !folder.in_memory()) throw InputError("gsa: --out DIR is required");
@@ -68,25 +83,28 @@ nlohmann::json RunGsaCommand(const GsaCommandOptions& o, OutputFolder& folder) {
   }
   const GsaRunSummary summary = RunGsa(study, options);
   if (!root) return {};
+  // Provenance (issue 29) of every folder: a run, a design, a shard.
+  WriteProvenance(
+      folder, Provenance({{"study", study.resolved}}, {{"--study", ProvenanceJsonFile(o.study_file, study.resolved)}}));
   nlohmann::json out = {{"out", o.out_dir}, {"design_rows", summary.design_rows}, {"analyzed", summary.analyzed}};
   if (o.design_only) {
     for (const auto& [name, contents] : summary.design_files) folder.Record(name, contents);
     std::cerr << "famvr: gsa: wrote " << o.out_dir << "/design.csv (" << summary.design_rows << " rows) and "
               << o.out_dir << "/study.json\n";
-    out["files"] = Written(o.out_dir, {"study.json", "design.csv"});
+    out["files"] = Written(o.out_dir, {"study.json", "design.csv", "provenance.json"});
     return out;
   }
   std::cerr << "famvr: " << summary.sweep.BriefReport() << "\n";
   if (!summary.analyzed) {
     std::cerr << "famvr: gsa: shard " << options.shard.Text() << " written to " << o.out_dir
               << "; join the shards with famvr merge, then run famvr gsa --analyze DIR\n";
-    out["files"] = Written(o.out_dir, {"study.json", "design.csv", "results.csv", "results.json"});
+    out["files"] = Written(o.out_dir, {"study.json", "design.csv", "results.csv", "results.json", "provenance.json"});
     return out;
   }
   PrintAnalysis(summary.analysis, o.out_dir);
   for (const auto& [name, contents] : GsaAnalysisFiles(study, summary.analysis)) folder.Record(name, contents);
   out["files"] = Written(o.out_dir, {"study.json", "design.csv", "results.csv", "results.json", "indices.csv",
-                                     "convergence.csv", "indices.json"});
+                                     "convergence.csv", "indices.json", "provenance.json"});
   return out;
 }
 

@@ -223,7 +223,12 @@ int RunRerun(const RerunOptions& o) {
   if (args.size() < 2) throw InputError(record_file + ": the recorded command line is empty");
   const std::string cwd_recorded = record.value("working_directory", "");
   const std::string cwd = fs::is_directory(cwd_recorded) ? cwd_recorded : "";
-  const std::string out_recorded = FlagValue(args, "--out");
+  std::string out_recorded = FlagValue(args, "--out");
+  // `gsa --analyze DIR` without --out wrote into DIR: the rerun writes its analysis elsewhere.
+  if (out_recorded.empty() && args.size() > 1 && args[1] == "gsa" && !FlagValue(args, "--analyze").empty()) {
+    out_recorded = FlagValue(args, "--analyze");
+    args.insert(args.end(), {"--out", out_recorded});
+  }
   if (out_recorded.empty()) throw InputError(record_file + ": the recorded command has no --out to repeat");
 
   // The recorded output and where DIR lies in it (a reproduce part is a subfolder of its --out).

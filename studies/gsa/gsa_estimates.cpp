@@ -1,6 +1,7 @@
 #include "studies/gsa/gsa_estimates.h"
 
 #include <algorithm>
+#include <boost/math/distributions/binomial.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -8,6 +9,8 @@
 #include <span>
 
 #include "base/input_error.h"
+#include "studies/gsa/gsa_study.h"
+#include "studies/io/number_format.h"
 #include "studies/sampling/morris_design.h"
 #include "studies/sampling/saltelli_design.h"
 
@@ -73,7 +76,88 @@ std::vector<GsaFitDraws> FitDraws(const GsaStudy& study, std::vector<std::string
   return report;
 }
 
+/// "x", "x, y" ... for messages.
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text;
+}
+
+/// Issue 29: the table's design columns (every column but "run" and the output / metric
+/// columns) must be the study's factors, so a --study that does not fit the table is refused.
+void CheckDesignColumns(const GsaStudy& study, const DesignTable& table, const std::string& where) {
+  std::vector<std::string> known = GsaSimulationOutputs();
+  known.insert(known.end(), {"steps", "y", "run"});
+  const std::vector<std::string> factors = study.gsa.factors.columns();
+  std::vector<std::string> extra, missing;
+  bool any = false;
+  for (const std::string& f : table.fields) {
+    if (std::find(known.begin(), known.end(), f) != known.end()) continue;
+    any = true;
+    if (std::find(factors.begin(), factors.end(), f) == factors.end()) extra.push_back(f);
+  }
+  if (!any) return;  // outputs only (a table of another tool): nothing to check
+  for (const std::string& f : factors) {
+    if (std::find(table.fields.begin(), table.fields.end(), f) == table.fields.end()) missing.push_back(f);
+  }
+  if (extra.empty() && missing.empty()) return;
+  throw InputError(where + ": the table's design columns are not the study's factors (" + study.file + ": " +
+                   JoinNames(factors) + ")" + (extra.empty() ? "" : "; not factors of the study: " + JoinNames(extra)) +
+                   (missing.empty() ? "" : "; missing: " + JoinNames(missing)));
+}
+
+/// Issue 29: a Saltelli table's rows must be the study's design in its order: the factor
+/// values equal the regenerated design row by row, or (a design made elsewhere, e.g. by SALib)
+/// every block has the structure A, AB_i (A with factor i from B), [BA_i,] B. A table whose
+/// rows were reordered has neither and is refused, naming the first cell that breaks the order.
+void CheckSaltelliRows(const GsaStudy& study, const DesignTable& table, const std::vector<size_t>& rows,
+                       const std::vector<std::vector<json>>& design, const std::string& where, const std::string& run) {
+  const GsaSettings& s = study.gsa;
+  std::vector<size_t> columns;  // per unit column of the factors, its table column
+  for (const std::string& name : s.factors.columns()) {
+    const auto it = std::find(table.fields.begin(), table.fields.end(), name);
+    if (it == table.fields.end()) return;  // no factor values: nothing to check
+    columns.push_back(static_cast<size_t>(it - table.fields.begin()));
+  }
+  bool same = rows.size() == design.size();
+  for (size_t k = 0; same && k < rows.size(); ++k) {
+    for (size_t c = 0; same && c < columns.size(); ++c) same = table.rows[rows[k]][columns[c]] == design[k][c];
+  }
+  if (same) return;
+  const size_t d = s.factors.size(), block = SaltelliBlockSize(d, s.second_order);
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const size_t in_block = k % block, first = k - in_block;
+    if (in_block == 0 || in_block == block - 1) continue;  // A, B
+    const bool ab = in_block <= d;                         // AB_i, else BA_i
+    const Factor& f = s.factors.factors[(in_block - 1) % d];
+    for (size_t c = 0; c < columns.size(); ++c) {
+      const int unit_column = static_cast<int>(c);
+      const bool moved = unit_column >= f.first_column && unit_column < f.first_column + f.distribution.dimension;
+      const size_t from = (moved == ab) ? first + block - 1 : first;  // B's row or A's row
+      const json& value = table.rows[rows[k]][columns[c]];
+      if (value == table.rows[rows[from]][columns[c]]) continue;
+      throw InputError(table.Where(where, rows[k]) + ", column \"" + table.fields[columns[c]] + "\": " + value.dump() +
+                       " is neither the study's design value (" + study.file + ", seed " + std::to_string(s.seed) +
+                       ") nor " + (from == first ? "A's" : "B's") + " value " +
+                       table.rows[rows[from]][columns[c]].dump() + " of its block (" + (ab ? "AB_" : "BA_") +
+                       std::to_string((in_block - 1) % d + 1) + (run.empty() ? "" : ", run " + run) +
+                       "): the rows are not a Saltelli design in SALib's order (reordered or another design?)");
+    }
+  }
+}
+
 }  // namespace
+
+void ClopperPearsonInterval(long successes, long trials, double alpha, double* low, double* high) {
+  if (trials <= 0) {
+    *low = *high = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  using boost::math::binomial_distribution;
+  const double n = static_cast<double>(trials), k = static_cast<double>(successes);
+  *low = binomial_distribution<>::find_lower_bound_on_p(n, k, alpha / 2);
+  *high = binomial_distribution<>::find_upper_bound_on_p(n, k, alpha / 2);
+}
 
 GsaEstimates EstimateGsa(const GsaStudy& study, const DesignTable& table, const std::string& where, int threads) {
   const GsaSettings& s = study.gsa;
@@ -106,6 +190,7 @@ GsaEstimates EstimateGsa(const GsaStudy& study, const DesignTable& table, const 
     if (c == SIZE_MAX) throw InputError(where + ": no column \"" + out + "\" (an output of the study)");
     output_columns.push_back(c);
   }
+  CheckDesignColumns(study, table, where);
   GsaEstimates e;
   e.method = s.method;
   e.second_order = second_order;
@@ -136,6 +221,14 @@ GsaEstimates EstimateGsa(const GsaStudy& study, const DesignTable& table, const 
     }
   }
   for (const RunRows& g : groups) e.runs.push_back(g.name);
+  bool has_factor_columns = true;
+  for (const std::string& name : s.factors.columns()) {
+    has_factor_columns = has_factor_columns && EstimateColumnIndex(table.fields, name) != SIZE_MAX;
+  }
+  if (sobol && has_factor_columns) {
+    const std::vector<std::vector<json>> design = GsaDesignValues(study, GsaUnitDesign(study));
+    for (const RunRows& g : groups) CheckSaltelliRows(study, table, g.rows, design, where, g.name);
+  }
   e.rows_per_run = groups.front().rows.size();
 
   // Morris moves: exact from the study's own design when the table holds it, else from the values.
@@ -147,6 +240,8 @@ GsaEstimates EstimateGsa(const GsaStudy& study, const DesignTable& table, const 
     own_steps = MorrisStepsFromUnitDesign(unit, s.factors);
   }
 
+  // X17: per run, the chatter flag of each A row (-1: not finite).
+  std::vector<std::pair<std::string, std::vector<int>>> chatter_flags;
   for (const RunRows& g : groups) {
     const size_t units = g.rows.size() / block;  // N or r
     e.design_size = units;
@@ -176,7 +271,12 @@ GsaEstimates EstimateGsa(const GsaStudy& study, const DesignTable& table, const 
       std::vector<double> y;
       y.reserve(g.rows.size());
       for (size_t r : g.rows) {
-        y.push_back(EstimateCellNumber(table.rows[r][output_columns[o]]));
+        const json& cell = table.rows[r][output_columns[o]];
+        if (!cell.is_number() && !cell.is_boolean()) {
+          throw InputError(table.Where(where, r) + ", column \"" + out.output + "\": expected a number, got " +
+                           cell.dump());
+        }
+        y.push_back(EstimateCellNumber(cell));
         if (!std::isfinite(y.back())) ++out.nonfinite;
       }
       if (out.nonfinite > 0) {
@@ -184,7 +284,15 @@ GsaEstimates EstimateGsa(const GsaStudy& study, const DesignTable& table, const 
                              std::to_string(out.nonfinite) + " of " + std::to_string(y.size()) +
                              " runs are not finite (efficiency without supply energy?); its indices are NaN");
       }
-      if (sobol) {
+      // A constant output (every usable row the same value) has no index: V = 0 (X13, X14).
+      if (out.nonfinite == 0) {
+        const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
+        out.constant = !y.empty() && *lo == *hi;
+      }
+      if (out.constant) {
+        e.warnings.push_back(out.output + (g.name.empty() ? "" : " [" + g.name + "]") +
+                             ": constant output, no index (every run gives " + FormatNumber(y.front()) + ")");
+      } else if (sobol) {
         // X13, X14 (and the S_ik of section 15) with their bootstrap intervals: sobol_indices.h.
         SaltelliOutputs split = SplitSaltelliOutputs(y, d, second_order);
         const std::vector<std::vector<double>> f_BA = std::move(split.f_BA);
@@ -211,21 +319,47 @@ GsaEstimates EstimateGsa(const GsaStudy& study, const DesignTable& table, const 
           out.convergence.push_back({r, {}, EstimateMorrisIndices(y, steps, d, options)});
         }
       }
-      // X17: the chatter probability over the independent draws (A and B rows of a
-      // Saltelli design; every row of the Morris trajectories).
-      if (out.output == "chatter") {
-        long chattering = 0, trials = 0;
-        for (size_t k = 0; k < y.size(); ++k) {
-          if (sobol && k % block != 0 && k % block != block - 1) continue;
-          if (!std::isfinite(y[k])) continue;
-          ++trials;
-          if (y[k] > 0.5) ++chattering;
+      // X17: the A rows' chatter flags of this run (the draws), counted over runs below.
+      if (sobol && out.output == "chatter") {
+        std::vector<int> flags(units, -1);
+        for (size_t j = 0; j < units; ++j) {
+          const double v = y[j * block];
+          if (std::isfinite(v)) flags[j] = v > 0.5 ? 1 : 0;
         }
-        out.chatter = WilsonInterval(chattering, trials);
+        chatter_flags.emplace_back(g.name, std::move(flags));
       }
       e.outputs.push_back(std::move(out));
     }
   }
+  // X17: per run its fraction of chattering draws; with several runs a draw chatters when any
+  // run chatters on it (a draw whose flag is not finite in some run is not counted).
+  const auto add_chatter = [&](const std::string& label, const std::vector<size_t>& members) {
+    GsaChatter c;
+    c.run = label;
+    long chattering = 0, draws = 0;
+    const size_t n = chatter_flags.front().second.size();
+    for (size_t j = 0; j < n; ++j) {
+      bool usable = true, any = false;
+      for (size_t m : members) {
+        const int flag = chatter_flags[m].second[j];
+        usable = usable && flag >= 0;
+        any = any || flag == 1;
+      }
+      if (!usable) continue;
+      ++draws;
+      if (any) ++chattering;
+    }
+    for (size_t m : members) c.runs.push_back(chatter_flags[m].first);
+    c.wilson = WilsonInterval(chattering, draws);
+    ClopperPearsonInterval(chattering, draws, 0.05, &c.clopper_pearson_low, &c.clopper_pearson_high);
+    e.chatter.push_back(std::move(c));
+  };
+  std::vector<size_t> every;
+  for (size_t m = 0; m < chatter_flags.size(); ++m) {
+    add_chatter(chatter_flags[m].first, {m});
+    every.push_back(m);
+  }
+  if (chatter_flags.size() > 1) add_chatter("any", every);
   e.fit_draws = FitDraws(study, &e.warnings);
   return e;
 }

@@ -45,12 +45,27 @@ struct GsaOutputEstimates {
   /// Sobol' with second_order: S_ik for i < k (Saltelli 2002, docs/model.md section 15) at the
   /// full N, pairs (0,1), (0,2) ... (d-2,d-1); else empty.
   std::vector<SobolIndex2> second;
-  /// The output "chatter": its probability with the Wilson 95 % interval (X17) over the
-  /// independent draws (the A and B rows of a Saltelli design; every row of a Morris design).
-  std::optional<ProportionInterval> chatter;
+  /// Every usable row gives the same value (SALib's ptp == 0): no index is estimated (the
+  /// convergence is empty), indices.json and the console say "constant output, no index".
+  bool constant = false;
 };
 
-/// The accepted and rejected draws of a `fit` factor over the 2N independent draws (the A and B
+/// X17 (revised) for a Saltelli design: only the N rows of A are a sample of the input
+/// distribution (B and AB_i come from the same quasi-random points), so the trials are the A
+/// rows (draws); a draw chatters when any run of the set chatters on it. One entry per run
+/// (its own fraction over the same draws) and, with named runs, one for "any run".
+struct GsaChatter {
+  std::string run;                ///< the run, "any" (a draw chatters when any run does), or "" without runs
+  std::vector<std::string> runs;  ///< the runs counted (one, or all for "any")
+  ProportionInterval wilson;      ///< the fraction of draws that chatter with its Wilson 95 % interval
+  double clopper_pearson_low = 0.0, clopper_pearson_high = 0.0;  ///< exact 95 % interval (0.025 each side)
+};
+
+/// The exact (Clopper-Pearson) interval of k successes in n trials, alpha / 2 on each side
+/// (boost::math::binomial_distribution<>::find_lower/upper_bound_on_p); NaN for n = 0.
+void ClopperPearsonInterval(long successes, long trials, double alpha, double* low, double* high);
+
+/// The accepted and rejected draws of a `fit` factor over the 2N draws (the A and B
 /// rows) of a Saltelli design.
 struct GsaFitDraws {
   std::string factor;    ///< the factor's field ("actuator")
@@ -69,7 +84,10 @@ struct GsaEstimates {
   size_t design_size = 0;                   ///< N (Sobol') or r (Morris): the full design's size
   std::vector<GsaOutputEstimates> outputs;  ///< per run (in order), per output (in the study's order)
   std::vector<GsaFitDraws> fit_draws;       ///< per `fit` factor (Sobol' only)
-  /// Outputs that are not finite in some rows, then the fit factors rejecting most draws, as
+  /// The chatter probability (X17) when "chatter" is an output of a Sobol' study; a Morris
+  /// design is no sample of the inputs and reports none.
+  std::vector<GsaChatter> chatter;
+  /// Outputs that are not finite in some rows or constant, then the fit factors rejecting most draws, as
   /// sentences without the CLI's "famvr: warning: " prefix.
   std::vector<std::string> warnings;
 

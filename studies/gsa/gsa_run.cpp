@@ -217,11 +217,11 @@ GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options) {
     if (options.in_memory) return;
     EnsureDirectory(options.out_dir);
     WriteFileAtomically(options.out_dir + "/study.json", study.resolved.dump(2) + "\n");
-    WriteFileAtomically(options.out_dir + "/design.csv", DesignCsv({factor_fields, values}));
+    WriteFileAtomically(options.out_dir + "/design.csv", DesignCsv({factor_fields, values, {}}));
   });
   if (options.in_memory && options.design_only) {
     summary.design_files = {{"study.json", study.resolved.dump(2) + "\n"},
-                            {"design.csv", DesignCsv({factor_fields, values})}};
+                            {"design.csv", DesignCsv({factor_fields, values, {}})}};
   }
   if (options.design_only) return summary;
 

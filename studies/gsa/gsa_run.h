@@ -11,13 +11,18 @@
 //   design.csv         the design: one column per factor (field path), one row per
 //                      run of the design in SALib's order (a valid points_file)
 //   results.csv/.json  every run (the sweep table: [run,] factors..., outputs..., steps)
-//   indices.csv        [run,] output, factor, S1, S1_low, S1_high, ST, ST_low, ST_high   (Sobol)
-//                      [run,] output, factor, mu, mu_star, sigma, mu_star_low, mu_star_high (Morris)
+//   indices.csv        [run,] output, factor, S1, S1_low, S1_high, S1_conf, ST, ST_low, ST_high,
+//                      ST_conf (Sobol); [run,] output, factor, mu, mu_star, sigma, mu_star_low,
+//                      mu_star_high, mu_star_conf (Morris)
 //   convergence.csv    the same indices at N/8, N/4, N/2, N (Morris: r/8 ... r trajectories)
-//   indices2.csv       [run,] output, factor_i, factor_j, S2, S2_low, S2_high  (Sobol with
+//   indices2.csv       [run,] output, factor_i, factor_j, S2, S2_low, S2_high, S2_conf (Sobol with
 //                      "second_order": true: the design has BA_i blocks, N (2d + 2) rows)
 //   indices.json       all of the above plus the resolved study, seed, N, method, famvr
 //                      version and the chatter probability with its Wilson interval (X17)
+//   provenance.json    {"provenance": ...} (studies/io/provenance.h), written by `famvr gsa` for
+//                      every folder (run, design only, shard, --analyze), so `famvr rerun DIR`
+//                      repeats it; apart from indices.json, which stays the same bytes for any
+//                      thread count, output folder or resume
 // The "run" column appears when the study lists "runs" (e.g. batch and orderly).
 // The analysis runs in stages: gsa_estimates.h (typed estimates), gsa_tables.h (typed tables
 // of the CSV files) and gsa_writers.h (CSV, indices.json and console text).

@@ -196,7 +196,9 @@ GsaStudy ParseGsaStudy(const json& resolved, const std::string& file) {
   // Method and design size.
   const std::string method = g.Has("method") ? g.String("method") : "sobol";
   s.seed = ReadSeed(g);
-  s.bootstrap = g.Has("bootstrap") ? g.Integer("bootstrap", 0, 100000) : 1000;
+  // At least 10 resamples: every index is reported with its intervals (0 would present a point
+  // estimate as its own interval; docs/decisions.md).
+  s.bootstrap = g.Has("bootstrap") ? g.Integer("bootstrap", 10, 100000) : 1000;
   if (method == "sobol") {
     s.method = GsaMethod::kSobol;
     if (g.Has("levels")) g.Fail("levels", "only for \"method\": \"morris\"");

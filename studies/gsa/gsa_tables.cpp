@@ -22,24 +22,23 @@ std::vector<GsaColumn> KeyColumns(bool with_run, std::initializer_list<const cha
 std::vector<GsaColumn> ValueColumns(bool sobol) {
   if (sobol) {
     return {{"S1", "1", GsaCellKind::kNumber},      {"S1_low", "1", GsaCellKind::kNumber},
-            {"S1_high", "1", GsaCellKind::kNumber}, {"ST", "1", GsaCellKind::kNumber},
-            {"ST_low", "1", GsaCellKind::kNumber},  {"ST_high", "1", GsaCellKind::kNumber}};
+            {"S1_high", "1", GsaCellKind::kNumber}, {"S1_conf", "1", GsaCellKind::kNumber},
+            {"ST", "1", GsaCellKind::kNumber},      {"ST_low", "1", GsaCellKind::kNumber},
+            {"ST_high", "1", GsaCellKind::kNumber}, {"ST_conf", "1", GsaCellKind::kNumber}};
   }
-  return {{"mu", "output", GsaCellKind::kNumber},
-          {"mu_star", "output", GsaCellKind::kNumber},
-          {"sigma", "output", GsaCellKind::kNumber},
-          {"mu_star_low", "output", GsaCellKind::kNumber},
-          {"mu_star_high", "output", GsaCellKind::kNumber}};
+  return {{"mu", "output", GsaCellKind::kNumber},           {"mu_star", "output", GsaCellKind::kNumber},
+          {"sigma", "output", GsaCellKind::kNumber},        {"mu_star_low", "output", GsaCellKind::kNumber},
+          {"mu_star_high", "output", GsaCellKind::kNumber}, {"mu_star_conf", "output", GsaCellKind::kNumber}};
 }
 
 /// One factor's values at one size, in ValueColumns order.
 void AppendValues(const GsaEstimates& e, const GsaSizeEstimates& at, size_t i, std::vector<GsaCell>* cells) {
   if (e.sobol()) {
     const SobolIndex& x = at.sobol[i];
-    cells->insert(cells->end(), {x.S1, x.S1_low, x.S1_high, x.ST, x.ST_low, x.ST_high});
+    cells->insert(cells->end(), {x.S1, x.S1_low, x.S1_high, x.S1_conf, x.ST, x.ST_low, x.ST_high, x.ST_conf});
   } else {
     const MorrisIndex& x = at.morris[i];
-    cells->insert(cells->end(), {x.mu, x.mu_star, x.sigma, x.mu_star_low, x.mu_star_high});
+    cells->insert(cells->end(), {x.mu, x.mu_star, x.sigma, x.mu_star_low, x.mu_star_high, x.mu_star_conf});
   }
 }
 
@@ -65,7 +64,8 @@ GsaTables GsaIndexTables(const GsaEstimates& e) {
     t.indices2->columns = KeyColumns(with_run, {"factor_i", "factor_j"});
     t.indices2->columns.insert(t.indices2->columns.end(), {{"S2", "1", GsaCellKind::kNumber},
                                                            {"S2_low", "1", GsaCellKind::kNumber},
-                                                           {"S2_high", "1", GsaCellKind::kNumber}});
+                                                           {"S2_high", "1", GsaCellKind::kNumber},
+                                                           {"S2_conf", "1", GsaCellKind::kNumber}});
   }
   for (const GsaOutputEstimates& o : e.outputs) {
     const auto key = [&](std::initializer_list<std::string> factors) {
@@ -91,7 +91,7 @@ GsaTables GsaIndexTables(const GsaEstimates& e) {
     if (t.indices2) {
       for (const SobolIndex2& x : o.second) {
         std::vector<GsaCell> cells = key({e.factors[x.i], e.factors[x.k]});
-        cells.insert(cells.end(), {x.S2, x.S2_low, x.S2_high});
+        cells.insert(cells.end(), {x.S2, x.S2_low, x.S2_high, x.S2_conf});
         t.indices2->rows.push_back(std::move(cells));
       }
     }

@@ -3,10 +3,12 @@
 // tables, in the rows and columns of indices.csv, indices2.csv and convergence.csv. A table
 // holds values, not text: stage (c), gsa_writers.h, formats them.
 //
-//   indices.csv      [run,] output, factor, S1, S1_low, S1_high, ST, ST_low, ST_high     (Sobol')
-//                    [run,] output, factor, mu, mu_star, sigma, mu_star_low, mu_star_high (Morris)
+//   indices.csv      [run,] output, factor, S1, S1_low, S1_high, S1_conf, ST, ST_low, ST_high, ST_conf (Sobol')
+//                    [run,] output, factor, mu, mu_star, sigma, mu_star_low, mu_star_high, mu_star_conf
+//                    (Morris); _low/_high the bootstrap percentile 95 % interval, _conf SALib's
+//                    normal half-width (1.96 sd of the resamples)
 //   convergence.csv  the same with N (or trajectories) after factor, at every convergence size
-//   indices2.csv     [run,] output, factor_i, factor_j, S2, S2_low, S2_high (second_order)
+//   indices2.csv     [run,] output, factor_i, factor_j, S2, S2_low, S2_high, S2_conf (second_order)
 //
 // Rows: per run, per output (the study's orders), then per size (convergence) and per factor,
 // or per pair i < k (indices2).

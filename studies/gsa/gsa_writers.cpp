@@ -25,6 +25,13 @@ std::string Interval(double x, double lo, double hi) {
   return text;
 }
 
+/// "[lo, hi]" with 3 significant digits.
+std::string Bracket(double lo, double hi) {
+  char text[64];
+  std::snprintf(text, sizeof text, "[%.3g, %.3g]", lo, hi);
+  return text;
+}
+
 std::string CellText(const GsaCell& cell) {
   switch (cell.index()) {
     case 0:
@@ -101,9 +108,11 @@ json GsaIndicesJson(const GsaStudy& study, const GsaEstimates& e, const std::str
               {{"S1", x.S1},
                {"S1_low", x.S1_low},
                {"S1_high", x.S1_high},
+               {"S1_conf", x.S1_conf},
                {"ST", x.ST},
                {"ST_low", x.ST_low},
-               {"ST_high", x.ST_high}});
+               {"ST_high", x.ST_high},
+               {"ST_conf", x.ST_conf}});
         } else {
           const MorrisIndex& x = at.morris[i];
           add(e.factors[i], "trajectories", at.size,
@@ -111,7 +120,8 @@ json GsaIndicesJson(const GsaStudy& study, const GsaEstimates& e, const std::str
                {"mu_star", x.mu_star},
                {"sigma", x.sigma},
                {"mu_star_low", x.mu_star_low},
-               {"mu_star_high", x.mu_star_high}});
+               {"mu_star_high", x.mu_star_high},
+               {"mu_star_conf", x.mu_star_conf}});
         }
       }
     }
@@ -124,20 +134,28 @@ json GsaIndicesJson(const GsaStudy& study, const GsaEstimates& e, const std::str
       x2["S2"] = NumberOrNull<json>(x.S2);
       x2["S2_low"] = NumberOrNull<json>(x.S2_low);
       x2["S2_high"] = NumberOrNull<json>(x.S2_high);
+      x2["S2_conf"] = NumberOrNull<json>(x.S2_conf);
       indices2.push_back(x2);
     }
-    if (o.chatter) {
-      const ProportionInterval& p = *o.chatter;
-      json c;
-      if (with_run) c["run"] = o.run;
-      c["probability"] = NumberOrNull<json>(p.p);
-      c["wilson_low"] = NumberOrNull<json>(p.low);
-      c["wilson_high"] = NumberOrNull<json>(p.high);
-      c["chattering_runs"] = p.successes;
-      c["runs"] = p.trials;
-      c["draws"] = sobol ? "A and B rows (2N independent draws)" : "every row of the trajectories";
-      chatter.push_back(c);
+  }
+  // X17: draws are the N rows of A (the only sample of the inputs in a Saltelli design).
+  for (const GsaChatter& x : e.chatter) {
+    const ProportionInterval& p = x.wilson;
+    json c;
+    if (with_run) {
+      c["run"] = x.run;
+      c["runs_counted"] = x.runs;
     }
+    c["probability"] = NumberOrNull<json>(p.p);
+    c["wilson_low"] = NumberOrNull<json>(p.low);
+    c["wilson_high"] = NumberOrNull<json>(p.high);
+    c["clopper_pearson_low"] = NumberOrNull<json>(x.clopper_pearson_low);
+    c["clopper_pearson_high"] = NumberOrNull<json>(x.clopper_pearson_high);
+    c["chattering_draws"] = p.successes;
+    c["draws"] = p.trials;
+    c["sample"] = x.runs.size() > 1 ? "the N rows of A; a draw chatters when any of the runs chatters on it"
+                                    : "the N rows of A (B and AB_i are no further sample of the inputs)";
+    chatter.push_back(c);
   }
   json fit_draws = json::array();
   for (const GsaFitDraws& f : e.fit_draws) {
@@ -220,12 +238,13 @@ std::string GsaSummaryText(const GsaEstimates& e) {
       text += "famvr: gsa: " + label + ": largest S2 " + names[top->i] + " x " + names[top->k] + " " +
               Interval(top->S2, top->S2_low, top->S2_high) + "\n";
     }
-    if (o.chatter) {
-      const ProportionInterval& p = *o.chatter;
-      text += "famvr: gsa: chatter probability" + (o.run.empty() ? "" : " [" + o.run + "]") + ": " +
-              Interval(p.p, p.low, p.high) + " (Wilson 95 %, " + std::to_string(p.successes) + " of " +
-              std::to_string(p.trials) + " draws)\n";
-    }
+  }
+  for (const GsaChatter& x : e.chatter) {
+    const ProportionInterval& p = x.wilson;
+    text += "famvr: gsa: chatter probability" + (x.run.empty() ? "" : " [" + x.run + "]") + ": " +
+            Interval(p.p, p.low, p.high) + " (Wilson 95 %; Clopper-Pearson " +
+            Bracket(x.clopper_pearson_low, x.clopper_pearson_high) + "; " + std::to_string(p.successes) + " of " +
+            std::to_string(p.trials) + " draws, the rows of A)\n";
   }
   for (const GsaFitDraws& f : e.fit_draws) {
     text += "famvr: gsa: fit " + f.factor + " (" + f.fit_file + "): " + std::to_string(f.stats.rejected) +

@@ -116,6 +116,7 @@ std::vector<MorrisIndex> EstimateMorrisIndices(const std::vector<double>& output
     for (int b = 0; b < options.resamples; ++b) values.push_back(boot[static_cast<size_t>(b) * d + i]);
     values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
                  values.end());
+    result[i].mu_star_conf = NormalHalfWidth(values);
     std::sort(values.begin(), values.end());
     result[i].mu_star_low = SortedPercentile(values, 0.025);
     result[i].mu_star_high = SortedPercentile(values, 0.975);

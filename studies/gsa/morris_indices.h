@@ -7,7 +7,8 @@
 //
 // Over the r trajectories: mu_i = mean EE_i, mu*_i = mean |EE_i| (Campolongo et
 // al. 2007), sigma_i = standard deviation of EE_i (1 / (r - 1)), and a 95 %
-// bootstrap interval of mu* over the trajectories (as SALib's morris.analyze).
+// bootstrap interval of mu* over the trajectories, as a percentile interval and in SALib's
+// normal form (mu_star_conf); mu, mu*, sigma equal SALib's morris.analyze on the same table.
 
 #include <cstddef>
 #include <cstdint>
@@ -38,6 +39,7 @@ std::vector<MorrisStep> MorrisStepsFromValues(const std::vector<std::vector<nloh
 
 struct MorrisIndex {
   double mu = 0.0, mu_star = 0.0, sigma = 0.0, mu_star_low = 0.0, mu_star_high = 0.0;
+  double mu_star_conf = 0.0;  ///< kNormalZ95 x sd (ddof 1) of the resamples (SALib's mu_star_conf)
 };
 
 struct MorrisOptions {

@@ -14,19 +14,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include "studies/sampling/splitmix64.h"
+
 namespace famvr {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-/// splitmix64: independent seeds for the resamples from one study seed.
-uint64_t MixSeed(uint64_t seed, uint64_t b) {
-  uint64_t z = seed + 0x9E3779B97F4A7C15ull * (b + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 
 }  // namespace
 
@@ -50,6 +44,36 @@ SaltelliOutputs SplitSaltelliOutputs(const std::vector<double>& outputs, size_t 
     s.f_B[j] = y[block - 1];
   }
   return s;
+}
+
+SaltelliOutputs CentredSaltelliOutputs(const SaltelliOutputs& o, size_t rows) {
+  const size_t n = rows == 0 ? o.rows() : std::min(rows, o.rows());
+  SaltelliOutputs c;
+  const auto head = [n](const std::vector<double>& v) { return std::vector<double>(v.begin(), v.begin() + n); };
+  c.f_A = head(o.f_A);
+  c.f_B = head(o.f_B);
+  for (const auto& v : o.f_AB) c.f_AB.push_back(head(v));
+  for (const auto& v : o.f_BA) c.f_BA.push_back(head(v));
+  // The mean of every output of the rows (SALib's Y.mean()), then f <- f - mean.
+  double sum = 0.0;
+  size_t count = 0;
+  const auto add = [&](const std::vector<double>& v) {
+    for (double y : v) sum += y;
+    count += v.size();
+  };
+  add(c.f_A);
+  add(c.f_B);
+  for (const auto& v : c.f_AB) add(v);
+  for (const auto& v : c.f_BA) add(v);
+  const double mean = count > 0 ? sum / static_cast<double>(count) : 0.0;
+  const auto centre = [mean](std::vector<double>& v) {
+    for (double& y : v) y -= mean;
+  };
+  centre(c.f_A);
+  centre(c.f_B);
+  for (auto& v : c.f_AB) centre(v);
+  for (auto& v : c.f_BA) centre(v);
+  return c;
 }
 
 SobolPointEstimate SobolPointEstimates(const SaltelliOutputs& o, const size_t* rows, size_t n) {
@@ -83,6 +107,16 @@ SobolPointEstimate SobolPointEstimates(const SaltelliOutputs& o, const size_t* r
   return e;
 }
 
+double NormalHalfWidth(const std::vector<double>& values) {
+  if (values.size() < 2) return kNaN;
+  double mean = 0.0;
+  for (double x : values) mean += x;
+  mean /= static_cast<double>(values.size());
+  double squares = 0.0;
+  for (double x : values) squares += (x - mean) * (x - mean);
+  return kNormalZ95 * std::sqrt(squares / static_cast<double>(values.size() - 1));
+}
+
 double SortedPercentile(const std::vector<double>& sorted, double q) {
   if (sorted.empty()) return kNaN;
   const double position = q * static_cast<double>(sorted.size() - 1);
@@ -98,7 +132,7 @@ namespace {
 /// boost::random::mt19937_64 seeded with splitmix64(seed, b).
 template <typename RowFunction>
 void ForEachBootstrapRow(uint64_t seed, int b, size_t n, const RowFunction& row) {
-  boost::random::mt19937_64 rng(MixSeed(seed, static_cast<uint64_t>(b)));
+  boost::random::mt19937_64 rng(SplitMix64At(seed, static_cast<uint64_t>(b)));
   if (n >= 2 && (n & (n - 1)) == 0) {
     // n = 2^k (every Sobol' design and its convergence subsets): the bits of a 64-bit draw are
     // independent fair coins, so any k of them make a uniform row. k <= 16: four rows per draw,
@@ -176,17 +210,19 @@ std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& o, const Sob
   return EstimateSobol(o, options).first;
 }
 
-SobolEstimates EstimateSobol(const SaltelliOutputs& o, const SobolOptions& options) {
-  const size_t n = options.rows == 0 ? o.rows() : std::min(options.rows, o.rows());
-  const size_t d = o.factors();
-  const bool second = !o.f_BA.empty();
+SobolEstimates EstimateSobol(const SaltelliOutputs& outputs, const SobolOptions& options) {
+  const size_t n = options.rows == 0 ? outputs.rows() : std::min(options.rows, outputs.rows());
+  const size_t d = outputs.factors();
+  const bool second = !outputs.f_BA.empty();
+  // Section 15: every estimate on the centred outputs (the first n rows).
+  const SaltelliOutputs c = CentredSaltelliOutputs(outputs, n);
   std::vector<size_t> all(n);
   std::iota(all.begin(), all.end(), size_t{0});
-  const SobolPointEstimate point = SobolPointEstimates(o, all.data(), n);
+  const SobolPointEstimate point = SobolPointEstimates(c, all.data(), n);
   SobolEstimates result;
   result.first.resize(d);
   for (size_t i = 0; i < d; ++i) {
-    result.first[i] = {point.S1[i], point.S1[i], point.S1[i], point.ST[i], point.ST[i], point.ST[i]};
+    result.first[i] = {point.S1[i], point.S1[i], point.S1[i], point.ST[i], point.ST[i], point.ST[i], 0.0, 0.0};
   }
   const bool usable_point = std::isfinite(point.variance) && point.variance > 0.0;
   // Pairs (i, k), i < k: the point estimate mean_j (f(BA_i) f(AB_k) - f(A) f(B)) / V - S_i - S_k.
@@ -196,38 +232,38 @@ SobolEstimates EstimateSobol(const SaltelliOutputs& o, const SobolOptions& optio
   }
   for (const auto& [i, k] : pairs) {
     double sum = 0.0;
-    for (size_t j = 0; j < n; ++j) sum += o.f_BA[i][j] * o.f_AB[k][j] - o.f_A[j] * o.f_B[j];
+    for (size_t j = 0; j < n; ++j) sum += c.f_BA[i][j] * c.f_AB[k][j] - c.f_A[j] * c.f_B[j];
     const double s2 = usable_point ? sum / n / point.variance - point.S1[i] - point.S1[k] : kNaN;
-    result.second.push_back({i, k, s2, s2, s2});
+    result.second.push_back({i, k, s2, s2, s2, 0.0});
   }
   if (options.resamples <= 0 || !usable_point) return result;
 
   // A resample is the multiset of its rows: w_j = how often row j is drawn, and every sum over
-  // the resample is sum_j w_j t_j over per-row terms computed once, read in order (no gathers):
-  //   p_j = (f(A)_j - m) + (f(B)_j - m),  q_j = (f(A)_j - m)^2 + (f(B)_j - m)^2
-  //   (m the mean of all 2n outputs, so the resample's V = Q/(2n) - (P/(2n))^2 cancels nothing),
+  // the resample is sum_j w_j t_j over per-row terms computed once, read in order (no gathers),
+  // on the outputs centred once (as SALib's bootstrap of its standardised Y):
+  //   p_j = f(A)_j + f(B)_j,  q_j = f(A)_j^2 + f(B)_j^2  (the resample's V = Q/(2n) - (P/(2n))^2;
+  //   the centring keeps P small, so nothing cancels),
   //   per factor the summands of X13 and X14, f(B)_j (f(AB_i)_j - f(A)_j) and (f(A)_j - f(AB_i)_j)^2,
   //   per pair f(BA_i)_j f(AB_k)_j - f(A)_j f(B)_j.
   // Each resample is summed by one thread in a fixed order: the same bits for any thread count.
-  double mean = 0.0;
-  for (size_t j = 0; j < n; ++j) mean += o.f_A[j] + o.f_B[j];
-  mean /= 2.0 * n;
   const size_t p = pairs.size();
   const size_t columns = 2 + 2 * d + p, blocks = (columns + kLanes - 1) / kLanes;
   // Column c of row j at terms[(c / kLanes) n kLanes + j kLanes + c % kLanes] (unused lanes 0).
   std::vector<double> terms(blocks * n * kLanes, 0.0);
-  const auto term = [&](size_t c, size_t j) -> double& { return terms[((c / kLanes) * n + j) * kLanes + c % kLanes]; };
+  const auto term = [&](size_t col, size_t j) -> double& {
+    return terms[((col / kLanes) * n + j) * kLanes + col % kLanes];
+  };
   for (size_t j = 0; j < n; ++j) {
-    const double a = o.f_A[j], b = o.f_B[j], ca = a - mean, cb = b - mean;
-    term(0, j) = ca + cb;
-    term(1, j) = ca * ca + cb * cb;
+    const double a = c.f_A[j], b = c.f_B[j];
+    term(0, j) = a + b;
+    term(1, j) = a * a + b * b;
     for (size_t i = 0; i < d; ++i) {
-      const double abij = o.f_AB[i][j];
+      const double abij = c.f_AB[i][j];
       term(2 + i, j) = b * (abij - a);               // X13
       term(2 + d + i, j) = (a - abij) * (a - abij);  // X14
     }
     for (size_t q = 0; q < p; ++q)
-      term(2 + 2 * d + q, j) = o.f_BA[pairs[q].first][j] * o.f_AB[pairs[q].second][j] - a * b;
+      term(2 + 2 * d + q, j) = c.f_BA[pairs[q].first][j] * c.f_AB[pairs[q].second][j] - a * b;
   }
   const int resamples = options.resamples;
   const size_t per = d + d + p;  // S1, ST, S2 of one resample
@@ -256,24 +292,29 @@ SobolEstimates EstimateSobol(const SaltelliOutputs& o, const SobolOptions& optio
       }
     }
   }
-  // Percentile interval of column c of the resamples; a resample whose variance is 0 gives NaN
-  // and is dropped (rare: few distinct rows).
-  const auto interval = [&](size_t c, double* low, double* high) {
+  // Percentile interval and normal half-width of column col of the resamples; a resample whose
+  // variance is 0 gives NaN and is dropped (rare: few distinct rows).
+  const auto interval = [&](size_t col, double* low, double* high, double* conf) {
     std::vector<double> v;
     v.reserve(static_cast<size_t>(resamples));
     for (int b = 0; b < resamples; ++b) {
-      const double x = boot[static_cast<size_t>(b) * per + c];
+      const double x = boot[static_cast<size_t>(b) * per + col];
       if (std::isfinite(x)) v.push_back(x);
     }
+    *conf = NormalHalfWidth(v);
     std::sort(v.begin(), v.end());
     *low = SortedPercentile(v, 0.025);
     *high = SortedPercentile(v, 0.975);
   };
   for (size_t i = 0; i < d; ++i) {
-    interval(i, &result.first[i].S1_low, &result.first[i].S1_high);
-    interval(d + i, &result.first[i].ST_low, &result.first[i].ST_high);
+    SobolIndex& x = result.first[i];
+    interval(i, &x.S1_low, &x.S1_high, &x.S1_conf);
+    interval(d + i, &x.ST_low, &x.ST_high, &x.ST_conf);
   }
-  for (size_t q = 0; q < p; ++q) interval(2 * d + q, &result.second[q].S2_low, &result.second[q].S2_high);
+  for (size_t q = 0; q < p; ++q) {
+    SobolIndex2& x = result.second[q];
+    interval(2 * d + q, &x.S2_low, &x.S2_high, &x.S2_conf);
+  }
   return result;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Variance-based sensitivity indices from the outputs of Saltelli's design
-// (docs/model.md X12-X14; studies/sampling/saltelli_design.h):
+// (docs/model.md X12-X14; studies/sampling/saltelli_design.h). Every output is first centred,
+// f <- f - mean(f) over all the design's outputs of the rows used (A, AB_i, [BA_i,] B: SALib's
+// Y - Y.mean(); section 15, revised: the uncentred estimator's noise grows with mean / sd). Then
 //
 //   S_i  = mean_j f(B)_j (f(AB_i)_j - f(A)_j) / V          (X13, Saltelli et al. 2010)
 //   ST_i = mean_j (f(A)_j - f(AB_i)_j)^2 / (2 V)           (X14, Jansen 1999)
@@ -8,9 +10,11 @@
 //   S_ik = mean_j (f(BA_i)_j f(AB_k)_j - f(A)_j f(B)_j) / V - S_i - S_k   (i < k; Saltelli 2002,
 //          as SALib's calc_second_order=True: BA_i and AB_k share x_i from A and x_k from B),
 //
-// with 95 % bootstrap intervals: B resamples of the rows j with replacement
-// (the same rows for A, B and every AB_i), percentiles 2.5 and 97.5 (linear
-// interpolation between order statistics, numpy's default). The resamples are
+// so the point estimates are SALib's sobol.analyze on the same table (to rounding), with 95 %
+// bootstrap intervals in two forms: B resamples of the rows j with replacement (the same rows
+// for A, B and every AB_i; the outputs centred once, as SALib does), the percentiles 2.5 and
+// 97.5 (linear interpolation between order statistics, numpy's default) and SALib's normal form
+// S1_conf = 1.959964 x the resamples' standard deviation (ddof 1). The resamples are
 // drawn by boost::random::mt19937_64 seeded per resample (BootstrapRows), and each
 // is summed by one thread as sum_j w_j t_j over per-row terms t_j (w_j: how often
 // row j is drawn), so the intervals are the same for any thread count.
@@ -36,7 +40,12 @@ struct SaltelliOutputs {
 /// per j). outputs.size() must be a multiple of d + 2 (second_order: 2d + 2).
 SaltelliOutputs SplitSaltelliOutputs(const std::vector<double>& outputs, size_t factors, bool second_order = false);
 
-/// Point estimates on the rows rows[0 .. n-1] (indices into the design's j; may repeat).
+/// The first `rows` rows j (0: all) of `outputs`, every output minus the mean of all of them
+/// (A, every AB_i and BA_i, B): the centring of section 15 (SALib's Y - Y.mean()).
+SaltelliOutputs CentredSaltelliOutputs(const SaltelliOutputs& outputs, size_t rows = 0);
+
+/// Point estimates of X13, X14 on the rows rows[0 .. n-1] (indices into the design's j; may
+/// repeat) of outputs as given: EstimateSobol centres them first (CentredSaltelliOutputs).
 struct SobolPointEstimate {
   std::vector<double> S1;
   std::vector<double> ST;
@@ -44,14 +53,18 @@ struct SobolPointEstimate {
 };
 SobolPointEstimate SobolPointEstimates(const SaltelliOutputs& outputs, const size_t* rows, size_t n);
 
+/// Bootstrap half-width in SALib's normal form: z_0.975 x the resamples' standard deviation.
+inline constexpr double kNormalZ95 = 1.959963984540054;
+
 struct SobolIndex {
   double S1 = 0.0, S1_low = 0.0, S1_high = 0.0;
   double ST = 0.0, ST_low = 0.0, ST_high = 0.0;
+  double S1_conf = 0.0, ST_conf = 0.0;  ///< kNormalZ95 x sd (ddof 1) of the resamples (SALib's columns)
 };
 
 struct SobolOptions {
   size_t rows = 0;       ///< use the first `rows` rows j (0: all)
-  int resamples = 1000;  ///< bootstrap resamples (0: no intervals, low = high = estimate)
+  int resamples = 1000;  ///< bootstrap resamples (0: no intervals: low = high = estimate, conf = 0)
   uint64_t seed = 1;     ///< bootstrap seed
   int threads = 1;       ///< OpenMP threads for the resamples
 };
@@ -64,6 +77,7 @@ std::vector<SobolIndex> EstimateSobolIndices(const SaltelliOutputs& outputs, con
 struct SobolIndex2 {
   size_t i = 0, k = 0;
   double S2 = 0.0, S2_low = 0.0, S2_high = 0.0;
+  double S2_conf = 0.0;  ///< kNormalZ95 x sd (ddof 1) of the resamples
 };
 
 struct SobolEstimates {
@@ -76,6 +90,9 @@ SobolEstimates EstimateSobol(const SaltelliOutputs& outputs, const SobolOptions&
 
 /// Percentile q in [0, 1] of sorted values, linear interpolation (numpy "linear").
 double SortedPercentile(const std::vector<double>& sorted, double q);
+
+/// kNormalZ95 x the standard deviation (1 / (n - 1)) of values: SALib's "_conf" half-width.
+double NormalHalfWidth(const std::vector<double>& values);
 
 /// The rows of bootstrap resample b of n rows: boost::random::mt19937_64 seeded by
 /// splitmix64(seed, b); for n = 2^k (k <= 16) each 64-bit draw gives four rows (the top k bits

@@ -87,6 +87,7 @@ DesignTable ParseDesignCsv(const std::string& text, const std::string& file, boo
       }
     }
     design.rows.push_back(std::move(row));
+    design.lines.push_back(static_cast<long>(record.line));
   }
   if (!have_header) throw InputError(file + ": empty design (expected a header naming the fields)");
   if (design.rows.empty()) throw InputError(file + ": the design has a header but no rows");

@@ -22,6 +22,12 @@ namespace famvr {
 struct DesignTable {
   std::vector<std::string> fields;
   std::vector<std::vector<nlohmann::json>> rows;  ///< rows[i][j]: value of fields[j]
+  std::vector<long> lines;                        ///< the file line (1-based) of each row when parsed (else empty)
+
+  /// "FILE:LINE" of row i ("FILE row i+1" when the lines are unknown), for messages.
+  std::string Where(const std::string& file, size_t i) const {
+    return i < lines.size() ? file + ":" + std::to_string(lines[i]) : file + " row " + std::to_string(i + 1);
+  }
 };
 
 /// The CSV text of a design (throws std::invalid_argument for an empty text value, which would

@@ -16,6 +16,7 @@
 #include "base/input_error.h"
 #include "studies/io/json_fields.h"
 #include "studies/sampling/distribution.h"
+#include "studies/sampling/splitmix64.h"
 
 namespace famvr {
 
@@ -26,12 +27,7 @@ constexpr long kMaxConsecutiveRejections = 10000;
 constexpr int kRangeGrid = 4096;  // as ValidateFitIncreasing (studies/io/actuator_file.cpp)
 
 /// SplitMix64 finalizer: decorrelates the per-draw seeds of consecutive indices.
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+std::uint64_t Mix(std::uint64_t x) { return SplitMix64(x); }
 
 /// The distribution of one curve: the free coefficients (positive variance), their standard
 /// deviations and the Cholesky factor of their correlation matrix (X11).

@@ -3,25 +3,14 @@
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/sobol.hpp>
 #include <boost/random/uniform_01.hpp>
+#include <boost/random/uniform_int_distribution.hpp>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <stdexcept>
 #include <string>
 
 namespace famvr {
-
-namespace {
-
-/// Unbiased integer in [0, n) from raw 64-bit draws (rejection of the top remainder).
-uint64_t BoundedDraw(std::mt19937_64& rng, uint64_t n) {
-  const uint64_t limit = UINT64_MAX - (UINT64_MAX % n + 1) % n;  // largest multiple of n, minus 1
-  while (true) {
-    const uint64_t x = rng();
-    if (x <= limit) return x % n;
-  }
-}
-
-}  // namespace
 
 int MaxSobolDimension() { return static_cast<int>(boost::random::detail::qrng_tables::sobol::max_dimension); }
 
@@ -30,10 +19,13 @@ UnitDesign ShiftedSobolDesign(size_t rows, int columns, uint64_t seed) {
     throw std::invalid_argument("Sobol' design: dimension " + std::to_string(columns) + " outside 1 ... " +
                                 std::to_string(MaxSobolDimension()));
   }
+  // X12: a random digital shift, one 64-bit word per dimension XORed with the point's 64-bit
+  // fraction (Boost's sobol yields the fraction times 2^64). Each coordinate's binary digits are
+  // flipped alike for every point, so every elementary interval keeps its count (the (t, m, d)-net
+  // property of the first 2^m points) while each point is uniform on [0, 1)^d.
   boost::random::mt19937_64 rng(seed);
-  boost::random::uniform_01<double> uniform;
-  std::vector<double> shift(columns);
-  for (double& s : shift) s = uniform(rng);
+  std::vector<std::uint64_t> shift(static_cast<size_t>(columns));
+  for (std::uint64_t& s : shift) s = rng();
 
   boost::random::sobol sequence(static_cast<unsigned>(columns));
   UnitDesign design;
@@ -44,10 +36,11 @@ UnitDesign ShiftedSobolDesign(size_t rows, int columns, uint64_t seed) {
   // it first gives points 0 ... n-1, balanced for n a power of 2 (points 1 ... n are not).
   for (size_t i = 0; i < rows; ++i) {
     for (int j = 0; j < columns; ++j) {
-      const double s = i == 0 ? 0.0 : std::ldexp(static_cast<double>(sequence()), -64);  // [0, 1)
-      double u = s + shift[j];
-      if (u >= 1.0) u -= 1.0;
-      design.values[i * static_cast<size_t>(columns) + static_cast<size_t>(j)] = u;
+      const std::uint64_t fraction = i == 0 ? 0 : static_cast<std::uint64_t>(sequence());
+      const std::uint64_t shifted = fraction ^ shift[static_cast<size_t>(j)];
+      // The top 53 bits: exactly representable, in [0, 1) (a 64-bit value rounded to double could reach 1).
+      design.values[i * static_cast<size_t>(columns) + static_cast<size_t>(j)] =
+          static_cast<double>(shifted >> 11) * 0x1.0p-53;
     }
   }
   return design;
@@ -70,7 +63,11 @@ std::vector<std::vector<double>> LatinHypercubeUnitSamples(int samples, int dime
   std::vector<uint64_t> strata(samples);
   for (int d = 0; d < dimensions; ++d) {
     for (int k = 0; k < samples; ++k) strata[k] = static_cast<uint64_t>(k);
-    for (int k = samples - 1; k > 0; --k) std::swap(strata[k], strata[BoundedDraw(rng, k + 1)]);
+    for (int k = samples - 1; k > 0; --k) {
+      // Boost's bounded integers (unbiased, the same on every standard library).
+      boost::random::uniform_int_distribution<uint64_t> pick(0, static_cast<uint64_t>(k));
+      std::swap(strata[k], strata[pick(rng)]);
+    }
     for (int i = 0; i < samples; ++i) {
       const double offset = static_cast<double>(rng() >> 11) * 0x1.0p-53;  // [0, 1)
       unit[i][d] = (static_cast<double>(strata[i]) + offset) / samples;

@@ -4,11 +4,12 @@
 // (factor_set.h). All are deterministic from their seed on every platform:
 //
 // - Sobol': Boost.Random's `sobol` (Joe-Kuo direction numbers, Gray-code order),
-//   preceded by the origin (point 0, which Boost's engine skips), with a Cranley-Patterson random shift: every
-//   coordinate is (s + U_j) mod 1 with one U_j ~ U[0, 1) per dimension drawn by
-//   boost::random::mt19937_64 and uniform_01 (Boost's, so the same on every
-//   standard library). For n a power of 2 every elementary interval of width
-//   1/n in one coordinate holds exactly one point, shifted or not.
+//   preceded by the origin (point 0, which Boost's engine skips), with a random digital shift
+//   (X12): every coordinate's 64-bit fraction is XORed with one random word per dimension drawn
+//   by boost::random::mt19937_64, then its top 53 bits taken. The shift keeps the sequence's
+//   (t, m, d)-net property: for n = 2^m points every elementary interval of volume 2^(t - m)
+//   holds exactly 2^t of them (the first two dimensions, t = 0: every box 2^-a x 2^-b with
+//   a + b = m holds one point).
 // - random: independent uniform_01 draws of boost::random::mt19937_64.
 // - Latin hypercube: one point per stratum in every dimension (LatinHypercubeUnitSamples).
 
@@ -30,8 +31,8 @@ struct UnitDesign {
 /// The largest dimension Boost's Sobol' tables support.
 int MaxSobolDimension();
 
-/// The first `rows` points of the `columns`-dimensional Sobol' sequence, shifted
-/// by a random vector drawn from `seed` (Cranley-Patterson). Throws
+/// The first `rows` points of the `columns`-dimensional Sobol' sequence, digitally shifted
+/// by random words drawn from `seed` (X12). Throws
 /// std::invalid_argument for columns outside 1 ... MaxSobolDimension().
 UnitDesign ShiftedSobolDesign(size_t rows, int columns, uint64_t seed);
 
@@ -43,9 +44,9 @@ UnitDesign RandomUnitDesign(size_t rows, int columns, uint64_t seed);
 /// [k / samples, (k + 1) / samples). Deterministic from `seed` on every platform:
 /// it uses only the raw 64-bit output of std::mt19937_64 (fully specified by the
 /// C++ standard), not the implementation-defined std distributions. Per
-/// dimension: a Fisher-Yates shuffle of the strata (unbiased bounded integers by
-/// rejection), then one uniform offset per sample (top 53 bits of one draw).
-/// (The sweeps' "lhs" space, issue 6; kept bit for bit.)
+/// dimension: a Fisher-Yates shuffle of the strata (boost::random::uniform_int_distribution on
+/// the std engine: Boost's algorithm, so the same on every standard library), then one uniform
+/// offset per sample (top 53 bits of one draw). (The sweeps' "lhs" space, issue 6.)
 std::vector<std::vector<double>> LatinHypercubeUnitSamples(int samples, int dimensions, uint64_t seed);
 
 /// LatinHypercubeUnitSamples as a UnitDesign.

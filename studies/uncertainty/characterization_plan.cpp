@@ -9,6 +9,7 @@
 #include "base/input_error.h"
 #include "fitting/synthetic_characterization.h"
 #include "studies/distributed/mpi_session.h"
+#include "studies/sampling/splitmix64.h"
 #include "studies/sampling/wilson_interval.h"
 #include "studies/uncertainty/transition_risk.h"
 
@@ -16,12 +17,7 @@ namespace famvr {
 
 namespace {
 
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+std::uint64_t Mix(std::uint64_t x) { return SplitMix64(x); }
 
 std::string CellName(int points, double noise_scale, int replicate) {
   std::ostringstream s;

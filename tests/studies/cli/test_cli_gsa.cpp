@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -183,16 +184,29 @@ TEST(CliGsa, RunsGetARunColumnAndTheChatterProbability) {
     EXPECT_EQ(ReadWholeFile(one + "/" + f), ReadWholeFile(two + "/" + f)) << f;
   }
   const auto rows = ReadCsv(one + "/indices.csv");
-  ASSERT_EQ(rows.size(), 1u + 2 * 3 * 2);  // runs x outputs x factors
+  const json j = json::parse(ReadWholeFile(one + "/indices.json"));
+  size_t constant = 0;  // a constant output (e.g. chatter never happening) has no index rows
+  for (const json& w : j["warnings"])
+    constant += w.get<std::string>().find("constant output, no index") != std::string::npos;
+  ASSERT_EQ(rows.size(), 1u + (2 * 3 - constant) * 2);  // (runs x outputs - constant ones) x factors
   EXPECT_EQ(rows[0][0], "run");
   EXPECT_EQ(rows[1][0], "batch");
   EXPECT_EQ(rows.back()[0], "orderly");
-  const json j = json::parse(ReadWholeFile(one + "/indices.json"));
-  ASSERT_EQ(j["chatter_probability"].size(), 2u);
-  const json& c = j["chatter_probability"][0];
-  EXPECT_EQ(c["runs"], 16);  // the 2N rows of A and B
-  EXPECT_LE(c["wilson_low"].get<double>(), c["probability"].get<double>());
-  EXPECT_GE(c["wilson_high"].get<double>(), c["probability"].get<double>());
+  // X17: per run and for "any" run, over the N = 8 draws (the rows of A).
+  ASSERT_EQ(j["chatter_probability"].size(), 3u);
+  EXPECT_EQ(j["chatter_probability"][2]["run"], "any");
+  EXPECT_EQ(j["chatter_probability"][2]["runs_counted"], json({"batch", "orderly"}));
+  for (const json& c : j["chatter_probability"]) {
+    EXPECT_EQ(c["draws"], 8);
+    EXPECT_FALSE(c.contains("runs"));
+    EXPECT_LE(c["wilson_low"].get<double>(), c["probability"].get<double>());
+    EXPECT_GE(c["wilson_high"].get<double>(), c["probability"].get<double>());
+    EXPECT_LE(c["clopper_pearson_low"].get<double>(), c["probability"].get<double>());
+    EXPECT_GE(c["clopper_pearson_high"].get<double>(), c["probability"].get<double>());
+  }
+  // A draw chatters when any run does: at least as often as either run.
+  EXPECT_GE(j["chatter_probability"][2]["chattering_draws"], j["chatter_probability"][0]["chattering_draws"]);
+  EXPECT_GE(j["chatter_probability"][2]["chattering_draws"], j["chatter_probability"][1]["chattering_draws"]);
   EXPECT_NE(a.err.find("chatter probability [batch]"), std::string::npos) << a.err;
   // Every row of the results is one lift: the orderly block is rows 33 ... 64.
   const auto results = ReadCsv(one + "/results.csv");
@@ -264,6 +278,82 @@ TEST(CliGsa, KilledWithSigkillAndResumedGivesTheSameFiles) {
   const RunResult analyzed = RunFamvr("gsa --analyze '" + killed + "'");
   ASSERT_EQ(analyzed.exit_code, 0) << analyzed.err;
   EXPECT_EQ(ReadWholeFile(killed + "/indices.csv"), ReadWholeFile(whole + "/indices.csv"));
+}
+
+/// The text of a file, with line `line` (1-based) replaced by `f(line)`.
+void EditLines(const std::string& path, const std::function<std::string(int, const std::string&)>& f) {
+  std::ifstream in(path);
+  std::string text, line;
+  for (int n = 1; std::getline(in, line); ++n) text += f(n, line) + "\n";
+  in.close();
+  std::ofstream(path) << text;
+}
+
+TEST(CliGsa, AnalyzeRefusesAReorderedTableAForeignStudyAndATextCell) {
+  // Issue 29: an analysis of rows that are not the study's design in its order, of a study
+  // whose factors are not the table's columns, or of a text output, is refused with exit 2.
+  Temp t;
+  const std::string study =
+      t.Study("ish", {{"gsa", {{"N", 16}, {"seed", 2}, {"model", "ishigami"}, {"bootstrap", 50}}}});
+  const std::string dir = t.Dir("ish_out");
+  ASSERT_EQ(RunFamvr("gsa --study '" + study + "' --out '" + dir + "'").exit_code, 0);
+  // The test function's table holds the design (x1, x2, x3) and y; swap data rows 2 and 3 (lines 3, 4).
+  const std::string shuffled = t.Dir("shuffled");
+  std::filesystem::create_directories(shuffled);
+  std::filesystem::copy(dir + "/study.json", shuffled + "/study.json");
+  std::filesystem::copy(dir + "/results.csv", shuffled + "/results.csv");
+  std::string line3, line4;
+  EditLines(shuffled + "/results.csv", [&](int n, const std::string& l) {
+    if (n == 3) line3 = l;
+    if (n == 4) line4 = l;
+    return l;
+  });
+  EditLines(shuffled + "/results.csv", [&](int n, const std::string& l) {
+    return n == 3 ? line4 : n == 4 ? line3 : l;
+  });
+  const RunResult a = RunFamvr("gsa --analyze '" + shuffled + "'");
+  EXPECT_EQ(a.exit_code, 2) << a.err;
+  EXPECT_NE(a.err.find(shuffled + "/results.csv:3, column \"x"), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("not a Saltelli design"), std::string::npos) << a.err;
+  // A study whose factors are not the table's columns (the G function of x1, x2; the table has x3 too).
+  const std::string other =
+      t.Study("other", {{"gsa", {{"N", 16}, {"seed", 2}, {"model", {{"sobol_g", {0, 1}}}}, {"bootstrap", 50}}}});
+  const RunResult b = RunFamvr("gsa --analyze '" + dir + "' --study '" + other + "' --out '" + t.Dir("b") + "'");
+  EXPECT_EQ(b.exit_code, 2) << b.err;
+  EXPECT_NE(b.err.find(dir + "/results.csv: the table's design columns are not the study's factors"), std::string::npos)
+      << b.err;
+  EXPECT_NE(b.err.find("not factors of the study: x3"), std::string::npos) << b.err;
+  // A text cell in the output column: the file, line, column and value.
+  const std::string text = t.Dir("text");
+  std::filesystem::create_directories(text);
+  std::filesystem::copy(dir + "/study.json", text + "/study.json");
+  std::filesystem::copy(dir + "/results.csv", text + "/results.csv");
+  EditLines(text + "/results.csv",
+            [](int n, const std::string& l) { return n == 5 ? l.substr(0, l.rfind(',')) + ",oops" : l; });
+  const RunResult c = RunFamvr("gsa --analyze '" + text + "'");
+  EXPECT_EQ(c.exit_code, 2) << c.err;
+  EXPECT_NE(c.err.find(text + "/results.csv:5, column \"y\": expected a number, got \"oops\""), std::string::npos)
+      << c.err;
+}
+
+TEST(CliGsa, RerunRepeatsAGsaFolderAndAnAnalysis) {
+  // Issue 29: every gsa folder records its provenance (indices.json), so famvr rerun repeats it.
+  Temp t;
+  const std::string study =
+      t.Study("ish", {{"gsa", {{"N", 32}, {"seed", 3}, {"model", "ishigami"}, {"bootstrap", 100}}}});
+  const std::string dir = t.Dir("ish_out");
+  ASSERT_EQ(RunFamvr("gsa --study '" + study + "' --out '" + dir + "'").exit_code, 0);
+  std::filesystem::remove(study);  // the rerun uses the recorded study
+  const RunResult again = RunFamvr("rerun '" + dir + "'");
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("matches"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("indices.csv: same"), std::string::npos) << again.err;
+  // An analysis written into its own folder (no --out) is repeated into another one.
+  ASSERT_EQ(RunFamvr("gsa --analyze '" + dir + "'").exit_code, 0);
+  const RunResult analyzed = RunFamvr("rerun '" + dir + "'");
+  EXPECT_EQ(analyzed.exit_code, 0) << analyzed.err;
+  EXPECT_NE(analyzed.err.find("--analyze"), std::string::npos) << analyzed.err;
+  EXPECT_NE(analyzed.err.find("indices.json: same"), std::string::npos) << analyzed.err;
 }
 
 }  // namespace

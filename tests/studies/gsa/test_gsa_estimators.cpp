@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "studies/gsa/gsa_estimates.h"
 #include "studies/gsa/morris_indices.h"
 #include "studies/gsa/sobol_indices.h"
 #include "studies/gsa/test_functions.h"
@@ -22,28 +23,59 @@ namespace {
 
 using nlohmann::json;
 
-TEST(SobolEstimators, HandMadeTableComputedDirectly) {
-  // N = 4, d = 2, in block order A_j, AB_1,j, AB_2,j, B_j:
-  //   f(A) = 1 2 3 4,  f(B) = 2 0 1 3,  f(AB_1) = 2 2 4 5,  f(AB_2) = 0 2 3 6.
-  // V = variance of {1 2 3 4 2 0 1 3} = (1 + 0 + 1 + 4 + 0 + 4 + 1 + 1) / 8 = 1.5 (mean 2).
-  // S_1 = mean(2*1, 0*0, 1*1, 3*1) / V = 1.5 / 1.5 = 1;       ST_1 = mean(1, 0, 1, 1) / 3 = 0.25.
-  // S_2 = mean(2*-1, 0*0, 1*0, 3*2) / V = 1 / 1.5 = 2/3;      ST_2 = mean(1, 0, 0, 4) / 3 = 5/12.
-  const std::vector<double> y = {1, 2, 0, 2, 2, 2, 2, 0, 3, 4, 3, 1, 4, 5, 6, 3};
-  const SaltelliOutputs split = SplitSaltelliOutputs(y, 2);
-  EXPECT_EQ(split.f_A, (std::vector<double>{1, 2, 3, 4}));
-  EXPECT_EQ(split.f_B, (std::vector<double>{2, 0, 1, 3}));
+// A hand table, N = 4, d = 2, second order (blocks A_j, AB_1,j, AB_2,j, BA_1,j, BA_2,j, B_j):
+//   f(A) = 0 1 0 1,  f(AB_1) = 4 5 0 2,  f(AB_2) = 3 0 1 0,  f(BA_1) = 4 4 5 4,  f(BA_2) = 3 0 4 1,
+//   f(B) = 0 1 1 4.
+// Section 15: centre on the mean of all 24 outputs, 48 / 24 = 2:
+//   A' = -2 -1 -2 -1,  B' = -2 -1 -1 2,  AB_1' = 2 3 -2 0,  AB_2' = 1 -2 -1 -2,  BA_1' = 2 2 3 2.
+// V = 1/8 sum over {A, B} = {0 1 0 1 0 1 1 4} (mean 1) of squares 1 0 1 0 1 0 0 9 = 12 / 8 = 3/2.
+// X13: S_1 = mean B' (AB_1 - A) = mean(-2*4, -1*4, -1*0, 2*1) = -10/4, / V = -5/3;
+//      S_2 = mean B' (AB_2 - A) = mean(-2*3, -1*-1, -1*1, 2*-1) = -8/4, / V = -4/3.
+// X14: ST_1 = mean (A - AB_1)^2 / (2V) = (16 + 16 + 0 + 1) / 4 / 3 = 11/4;
+//      ST_2 = (9 + 1 + 1 + 1) / 4 / 3 = 1.
+// S_12 = mean(BA_1' AB_2' - A' B') / V - S_1 - S_2 = ((2 - 4 - 3 - 4) - (4 + 1 + 2 - 2)) / 4 / (3/2) + 5/3 + 4/3
+//      = -14/6 + 3 = 2/3.
+// What wrong estimators give on the same table (each differs by more than 0.2):
+//   uncentred X13: S_1 = mean B (AB_1 - A) / V = (0 + 4 + 0 + 4) / 4 / V = 4/3, S_2 = -2/3, and
+//   S_12 = mean(BA_1 AB_2 - A B) / V - S_1 - S_2 = (17 - 5) / 4 / V - 4/3 + 2/3 = 4/3;
+//   Sobol' 1993, mean B' AB_1' / V = (-4 - 3 + 2 + 0) / 4 / V = -5/6; V of f(A) only = 1/4 (ST_1 = 33/2);
+//   V with 1 / (2N - 1) = 12/7 (S_1 = -35/24).
+const std::vector<double> kHandA = {0, 1, 0, 1}, kHandAB1 = {4, 5, 0, 2}, kHandAB2 = {3, 0, 1, 0},
+                          kHandBA1 = {4, 4, 5, 4}, kHandBA2 = {3, 0, 4, 1}, kHandB = {0, 1, 1, 4};
+
+std::vector<double> HandTableBlocks(double add) {
+  std::vector<double> y;
+  for (size_t j = 0; j < 4; ++j) {
+    for (double v : {kHandA[j], kHandAB1[j], kHandAB2[j], kHandBA1[j], kHandBA2[j], kHandB[j]}) y.push_back(v + add);
+  }
+  return y;
+}
+
+TEST(SobolEstimators, HandTableOfCentredS1STAndS12) {
+  const SaltelliOutputs split = SplitSaltelliOutputs(HandTableBlocks(0.0), 2, /*second_order=*/true);
+  EXPECT_EQ(split.f_A, kHandA);
+  EXPECT_EQ(split.f_B, kHandB);
+  EXPECT_EQ(split.f_BA[1], kHandBA2);
   SobolOptions options;
   options.resamples = 0;
-  const auto est = EstimateSobolIndices(split, options);
-  EXPECT_NEAR(est[0].S1, 1.0, 1e-15);
-  EXPECT_NEAR(est[0].ST, 0.25, 1e-15);
-  EXPECT_NEAR(est[1].S1, 2.0 / 3.0, 1e-15);
-  EXPECT_NEAR(est[1].ST, 5.0 / 12.0, 1e-15);
-  // The first two rows only: V = var{1 2 2 0} = 0.6875; S_1 = mean(2*1, 0) / V; ST_2 = mean(1, 0) / (2 V).
+  const SobolEstimates est = EstimateSobol(split, options);
+  EXPECT_NEAR(est.first[0].S1, -5.0 / 3.0, 1e-14);
+  EXPECT_NEAR(est.first[1].S1, -4.0 / 3.0, 1e-14);
+  EXPECT_NEAR(est.first[0].ST, 11.0 / 4.0, 1e-14);
+  EXPECT_NEAR(est.first[1].ST, 1.0, 1e-14);
+  ASSERT_EQ(est.second.size(), 1u);
+  EXPECT_NEAR(est.second[0].S2, 2.0 / 3.0, 1e-14);
+  // Without resamples there is no interval: low = high = the estimate, no half-width.
+  EXPECT_EQ(est.first[0].S1_low, est.first[0].S1);
+  EXPECT_EQ(est.first[0].S1_conf, 0.0);
+  // The first two rows only (a convergence subset) are centred on their own 12 outputs:
+  // mean (0+4+3+4+3+0 + 1+5+0+4+0+1) / 12 = 25/12; {A, B} = {0 1 0 1}: V = 1/4;
+  // S_1 = mean((B - 25/12) (AB_1 - A)) / V = ((-25/12) 4 + (-13/12) 4) / 2 / (1/4) = -76/3;
+  // ST_2 = mean (A - AB_2)^2 / (2V) = (9 + 1) / 2 / (1/2) = 10.
   options.rows = 2;
-  const auto half = EstimateSobolIndices(split, options);
-  EXPECT_NEAR(half[0].S1, 1.0 / 0.6875, 1e-14);
-  EXPECT_NEAR(half[1].ST, 0.5 / (2 * 0.6875), 1e-14);
+  const SobolEstimates half = EstimateSobol(split, options);
+  EXPECT_NEAR(half.first[0].S1, -76.0 / 3.0, 1e-12);
+  EXPECT_NEAR(half.first[1].ST, 10.0, 1e-12);
 }
 
 TEST(SobolEstimators, PercentileIsNumpysLinear) {
@@ -98,6 +130,30 @@ TEST(ClosedForms, IshigamiAndGReproduceThePublishedNumbers) {
   EXPECT_NEAR(SobolG(x, {0.0, 1.0}), 2.0 * 2.0 / 2.0, 1e-15);
 }
 
+TEST(SobolEstimators, AConstantAddedToTheOutputChangesNoIndex) {
+  // Centring (section 15): the indices of f + c are those of f. Without it S_i moves by
+  // c mean(AB_i - A) / V (here by ~1e3 on the hand table, and by ~1e3 / sqrt(N) on Ishigami).
+  SobolOptions options;
+  options.resamples = 0;
+  const SobolEstimates a = EstimateSobol(SplitSaltelliOutputs(HandTableBlocks(0.0), 2, true), options);
+  const SobolEstimates b = EstimateSobol(SplitSaltelliOutputs(HandTableBlocks(1e3), 2, true), options);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(a.first[i].S1, b.first[i].S1, 1e-12 * 3);  // index scale ~ 3 on this table
+    EXPECT_NEAR(a.first[i].ST, b.first[i].ST, 1e-12 * 3);
+  }
+  EXPECT_NEAR(a.second[0].S2, b.second[0].S2, 1e-12 * 3);
+  const UnitDesign d = SaltelliDesign(UnitFactors(3), 256, BaseSampler::kSobol, 5, true);
+  std::vector<double> y = IshigamiOutputs(d), shifted = y;
+  for (double& v : shifted) v += 1e3;
+  const SobolEstimates c = EstimateSobol(SplitSaltelliOutputs(y, 3, true), options);
+  const SobolEstimates e = EstimateSobol(SplitSaltelliOutputs(shifted, 3, true), options);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(c.first[i].S1, e.first[i].S1, 1e-12);
+    EXPECT_NEAR(c.first[i].ST, e.first[i].ST, 1e-12);
+    EXPECT_NEAR(c.second[i].S2, e.second[i].S2, 1e-12);
+  }
+}
+
 TEST(SobolEstimators, IshigamiWithin002AtN8192) {
   const FactorSet f = UnitFactors(3);
   const UnitDesign d = SaltelliDesign(f, 8192, BaseSampler::kSobol, 1);
@@ -137,6 +193,12 @@ TEST(SobolEstimators, IshigamiIntervalsCoverTheTruthOverSeeds1To20) {
   for (BaseSampler sampler : {BaseSampler::kSobol, BaseSampler::kRandom}) {
     const double coverage = Coverage(IshigamiOutputs, f, 1024, IshigamiIndices(), sampler);
     EXPECT_GE(coverage, 0.85) << BaseSamplerName(sampler);
+    // Both bounds for the random design, where the row bootstrap is the right model: intervals
+    // too wide (e.g. correlated resample rows) fail the upper one. A Sobol' design's errors are
+    // smaller than i.i.d. rows' (QMC), so its bootstrap intervals over-cover (~1, docs/model.md).
+    if (sampler == BaseSampler::kRandom) {
+      EXPECT_LE(coverage, 0.995) << BaseSamplerName(sampler);
+    }
   }
 }
 
@@ -166,6 +228,10 @@ TEST(SobolEstimators, GFunctionForSeveralAVectors) {
       EXPECT_NEAR(est[i].ST, truth.ST[i], 0.02) << "a_" << i << " = " << a[i];
     }
     EXPECT_GE(Coverage(GOutputs(a), f, 1024, truth, BaseSampler::kSobol), 0.85) << a.size() << " factors";
+    if (a.size() != 3) continue;  // both bounds on one a vector (the random design; cost)
+    const double random = Coverage(GOutputs(a), f, 1024, truth, BaseSampler::kRandom);
+    EXPECT_GE(random, 0.85) << a.size() << " factors " << random;
+    EXPECT_LE(random, 0.995) << a.size() << " factors " << random;
   }
 }
 
@@ -187,11 +253,13 @@ TEST(SobolEstimators, BootstrapIsTheSameForOneAndTwoThreads) {
 
 TEST(SobolEstimators, BootstrapIntervalsArePercentilesOfDirectlyComputedResamples) {
   // The estimator sums per-row terms weighted by how often each row is drawn; here every
-  // resample is recomputed from its drawn rows by SobolPointEstimates (gathered, two-pass V).
+  // resample is recomputed from its drawn rows by SobolPointEstimates (gathered, two-pass V) on
+  // the outputs centred once (as SALib's bootstrap of its standardised Y).
   const FactorSet f = UnitFactors(3);
   for (size_t n : {size_t{256}, size_t{300}}) {  // a power of 2 (fields of one draw) and not
     const UnitDesign d = SaltelliDesign(f, n, BaseSampler::kRandom, 7);
     const SaltelliOutputs split = SplitSaltelliOutputs(IshigamiOutputs(d), 3);
+    const SaltelliOutputs centred = CentredSaltelliOutputs(split);
     SobolOptions options;
     options.resamples = 200;
     options.seed = 11;
@@ -200,13 +268,18 @@ TEST(SobolEstimators, BootstrapIntervalsArePercentilesOfDirectlyComputedResample
     std::vector<size_t> rows(n);
     for (int b = 0; b < options.resamples; ++b) {
       BootstrapRows(options.seed, b, n, rows.data());
-      const SobolPointEstimate e = SobolPointEstimates(split, rows.data(), n);
+      const SobolPointEstimate e = SobolPointEstimates(centred, rows.data(), n);
       for (int i = 0; i < 3; ++i) {
         s1[i].push_back(e.S1[i]);
         st[i].push_back(e.ST[i]);
       }
     }
     for (int i = 0; i < 3; ++i) {
+      // SALib's normal form: 1.96 x the sample standard deviation (1 / (B - 1)) of the resamples.
+      double mean = 0.0, squares = 0.0;
+      for (double x : s1[i]) mean += x / s1[i].size();
+      for (double x : s1[i]) squares += (x - mean) * (x - mean);
+      EXPECT_NEAR(est[i].S1_conf, 1.959963984540054 * std::sqrt(squares / (s1[i].size() - 1)), 1e-12) << n;
       std::sort(s1[i].begin(), s1[i].end());
       std::sort(st[i].begin(), st[i].end());
       EXPECT_NEAR(est[i].S1_low, SortedPercentile(s1[i], 0.025), 1e-12) << n;
@@ -243,6 +316,43 @@ TEST(SobolEstimators, BootstrapRowsAreUniform) {
     }
     for (double c : count) worst = std::max(worst, std::fabs(c / draws - p) / se);
     EXPECT_LT(worst, 5.0) << n;
+  }
+}
+
+TEST(SobolEstimators, BootstrapRowsOfOneResampleAreIndependent) {
+  // For n = 2^k one 64-bit draw gives four rows: each of them must be independent of the one
+  // before it (a field reused for two rows would make P(row k = row k-1) = 1 at that position).
+  // Per position k mod 4, P(row k = row k-1) = 1/n and the pair (row k-1, row k) uniform on n^2:
+  // counts within 5 standard errors over 4000 resamples.
+  for (size_t n : {size_t{8}, size_t{16}, size_t{64}}) {
+    const int resamples = 4000;
+    std::vector<size_t> rows(n);
+    std::vector<double> equal(4, 0.0), trials(4, 0.0);
+    std::vector<double> pairs(n * n, 0.0);
+    double pair_count = 0.0;
+    for (int b = 0; b < resamples; ++b) {
+      BootstrapRows(5, b, n, rows.data());
+      for (size_t k = 1; k < n; ++k) {
+        equal[k % 4] += rows[k] == rows[k - 1];
+        trials[k % 4] += 1.0;
+        if (k % 4 != 0) {  // within one draw
+          pairs[rows[k - 1] * n + rows[k]] += 1.0;
+          pair_count += 1.0;
+        }
+      }
+    }
+    const double p = 1.0 / n;
+    for (int position = 0; position < 4; ++position) {
+      const double se = std::sqrt(p * (1 - p) / trials[position]);
+      EXPECT_NEAR(equal[position] / trials[position], p, 5 * se) << "n " << n << ", position " << position;
+    }
+    // Chi-square of the within-draw pairs against uniform, n^2 - 1 degrees of freedom: mean
+    // n^2 - 1, sd sqrt(2 (n^2 - 1)); 6 sd above the mean fails.
+    const double expected = pair_count / (n * n);
+    double chi2 = 0.0;
+    for (double c : pairs) chi2 += (c - expected) * (c - expected) / expected;
+    const double dof = static_cast<double>(n * n - 1);
+    EXPECT_LT(chi2, dof + 6 * std::sqrt(2 * dof)) << n;
   }
 }
 
@@ -378,6 +488,7 @@ TEST(SobolEstimators, SecondOrderIntervalsCoverTheTruthOverSeeds1To20) {
     }
   }
   EXPECT_GE(static_cast<double>(inside) / pairs, 0.85);
+  EXPECT_LE(static_cast<double>(inside) / pairs, 0.995);
 }
 
 TEST(SobolEstimators, SecondOrderBootstrapIsTheSameForOneAndTwoThreads) {
@@ -393,6 +504,33 @@ TEST(SobolEstimators, SecondOrderBootstrapIsTheSameForOneAndTwoThreads) {
     EXPECT_EQ(a.second[q].S2_high, b.second[q].S2_high);
     EXPECT_LT(a.second[q].S2_low, a.second[q].S2_high);
   }
+}
+
+TEST(MorrisEstimators, HandTableOfMuMuStarAndSigma) {
+  // d = 2, r = 3 trajectories of 3 rows, p = 4 levels: Delta = 4 / (2 * 3) = 2/3 (X15).
+  //   trajectory 1: y = 1, 3, 2, moves (x1 up, x2 down): EE_1 = (3 - 1) / Delta = 3, EE_2 = (3 - 2) / Delta = 1.5
+  //   trajectory 2: y = 0, -1, 1, moves (x2 up, x1 up):  EE_2 = -1 / Delta = -1.5, EE_1 = 2 / Delta = 3
+  //   trajectory 3: y = 2, 2, 4, moves (x1 down, x2 up): EE_1 = 0, EE_2 = 2 / Delta = 3
+  // x1: EE 3, 3, 0: mu = 2, mu* = 2, sigma = sqrt((1 + 1 + 4) / (3 - 1)) = sqrt 3 (sqrt 2 with 1 / r);
+  // x2: EE 1.5, -1.5, 3: mu = 1, mu* = 2, sigma = sqrt((0.25 + 6.25 + 4) / 2) = sqrt 5.25.
+  const std::vector<double> y = {1, 3, 2, 0, -1, 1, 2, 2, 4};
+  const std::vector<MorrisStep> steps = {{0, 1.0}, {1, -1.0}, {1, 1.0}, {0, 1.0}, {0, -1.0}, {1, 1.0}};
+  MorrisOptions options;
+  options.delta = MorrisDelta(4);
+  EXPECT_DOUBLE_EQ(options.delta, 2.0 / 3.0);
+  options.resamples = 0;
+  const auto est = EstimateMorrisIndices(y, steps, 2, options);
+  EXPECT_NEAR(est[0].mu, 2.0, 1e-14);
+  EXPECT_NEAR(est[0].mu_star, 2.0, 1e-14);
+  EXPECT_NEAR(est[0].sigma, std::sqrt(3.0), 1e-14);
+  EXPECT_NEAR(est[1].mu, 1.0, 1e-14);
+  EXPECT_NEAR(est[1].mu_star, 2.0, 1e-14);
+  EXPECT_NEAR(est[1].sigma, std::sqrt(5.25), 1e-14);
+  // The same moves read from the factor values (a table of another tool).
+  const std::vector<std::vector<json>> values = {{0, 0}, {1, 0}, {1, -1}, {0, 0}, {0, 1},
+                                                 {1, 1}, {1, 0}, {0, 0},  {0, 1}};
+  const auto read = EstimateMorrisIndices(y, MorrisStepsFromValues(values, 2, "t"), 2, options);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(read[i].sigma, est[i].sigma);
 }
 
 TEST(MorrisEstimators, LinearFunctionHasExactEffects) {
@@ -447,6 +585,18 @@ TEST(WilsonInterval, MatchesTheScoreFormula) {
   const ProportionInterval all = WilsonInterval(10, 10);
   EXPECT_EQ(all.high, 1.0);
   EXPECT_NEAR(all.low, 1 - 0.27754, 1e-5);
+}
+
+TEST(ClopperPearson, MatchesTheBetaQuantiles) {
+  // Exact interval of k in n: [Beta^-1(0.025; k, n - k + 1), Beta^-1(0.975; k + 1, n - k)]
+  // (scipy.stats.beta.ppf): 3 of 8 -> [0.0852334141, 0.7551367836]; 0 of 200 -> [0, 0.0182753404].
+  double low = 0, high = 0;
+  ClopperPearsonInterval(3, 8, 0.05, &low, &high);
+  EXPECT_NEAR(low, 0.0852334141, 1e-9);
+  EXPECT_NEAR(high, 0.7551367836, 1e-9);
+  ClopperPearsonInterval(0, 200, 0.05, &low, &high);
+  EXPECT_EQ(low, 0.0);
+  EXPECT_NEAR(high, 0.0182753404, 1e-9);
 }
 
 }  // namespace

@@ -197,11 +197,9 @@ TEST(GsaFitFactor, TheOnlyFactorThatMattersHasTotalIndexNearOne) {
     const json other = Entry(j, output, "controller.s_F");
     // The fit carries all the variance: ST = S1 = 1 up to the estimators' sampling error at N = 128.
     EXPECT_NEAR(fit["ST"].get<double>(), 1.0, 0.15) << output;
-    // S1 (X13) is not centred: its error grows as mean^2 / variance, about 10^3 for efficiency
-    // (~0.3, varying by ~1 % with the fit), so it is checked on the tracking error only.
-    if (std::string(output) == "IAE_rad_s") {
-      EXPECT_NEAR(fit["S1"].get<double>(), 1.0, 0.15) << output;
-    }
+    // S1 (X13) on centred outputs (section 15): also for efficiency, whose mean^2 / variance is
+    // about 10^3 (the uncentred estimator was off by ~0.3 there).
+    EXPECT_NEAR(fit["S1"].get<double>(), 1.0, 0.15) << output;
     EXPECT_LT(std::abs(other["ST"].get<double>()), 1e-3) << output;
   }
   const json& draws = j["fit_draws"][0];

@@ -144,17 +144,17 @@ TEST(GsaRun, IshigamiRunAgreesAndIsThreadIndependent) {
        {"design.csv", "results.csv", "results.json", "indices.csv", "convergence.csv", "indices.json", "study.json"}) {
     EXPECT_EQ(ReadWholeFile(one + "/" + f), ReadWholeFile(two + "/" + f)) << f;
   }
-  // indices.csv: output, factor, S1, S1_low, S1_high, ST, ST_low, ST_high; near the closed form.
+  // indices.csv: output, factor, S1, S1_low, S1_high, S1_conf, ST, ...; near the closed form.
   const auto rows = ReadCsv(one + "/indices.csv");
   ASSERT_EQ(rows.size(), 4u);
-  EXPECT_EQ(rows[0],
-            (std::vector<std::string>{"output", "factor", "S1", "S1_low", "S1_high", "ST", "ST_low", "ST_high"}));
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"output", "factor", "S1", "S1_low", "S1_high", "S1_conf", "ST", "ST_low",
+                                               "ST_high", "ST_conf"}));
   const ClosedFormIndices truth = IshigamiIndices();
   for (int i = 0; i < 3; ++i) {
     // std::string("x"), not "x" + string&&: GCC 12 at -O3 reports a false -Warray-bounds there.
     EXPECT_EQ(rows[i + 1][1], std::string("x") + std::to_string(i + 1));
     EXPECT_NEAR(std::stod(rows[i + 1][2]), truth.S1[i], 0.05);
-    EXPECT_NEAR(std::stod(rows[i + 1][5]), truth.ST[i], 0.05);
+    EXPECT_NEAR(std::stod(rows[i + 1][6]), truth.ST[i], 0.05);
   }
   // Convergence: N/8, N/4, N/2, N for each factor; the last equals indices.csv.
   const auto conv = ReadCsv(one + "/convergence.csv");
@@ -187,10 +187,11 @@ TEST(GsaRun, SecondOrderIshigamiWritesIndices2AndAnalyzesAgain) {
   for (const char* f : {"design.csv", "results.csv", "indices.csv", "indices2.csv", "indices.json"}) {
     EXPECT_EQ(ReadWholeFile(one + "/" + f), ReadWholeFile(two + "/" + f)) << f;
   }
-  // indices2.csv: output, factor_i, factor_j, S2, S2_low, S2_high for (x1,x2), (x1,x3), (x2,x3).
+  // indices2.csv: output, factor_i, factor_j, S2, S2_low, S2_high, S2_conf for (x1,x2), (x1,x3), (x2,x3).
   const auto rows = ReadCsv(one + "/indices2.csv");
   ASSERT_EQ(rows.size(), 4u);
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"output", "factor_i", "factor_j", "S2", "S2_low", "S2_high"}));
+  EXPECT_EQ(rows[0],
+            (std::vector<std::string>{"output", "factor_i", "factor_j", "S2", "S2_low", "S2_high", "S2_conf"}));
   const double pi = std::numbers::pi, p8 = std::pow(pi, 8);
   const double s13 = 0.01 * p8 * (1.0 / 18 - 1.0 / 50) / (49.0 / 8 + 0.1 * std::pow(pi, 4) / 5 + 0.01 * p8 / 18 + 0.5);
   const double truth[3] = {0.0, s13, 0.0};
@@ -204,7 +205,7 @@ TEST(GsaRun, SecondOrderIshigamiWritesIndices2AndAnalyzesAgain) {
   // The first-order indices keep their meaning on the larger design.
   const auto first = ReadCsv(one + "/indices.csv");
   const ClosedFormIndices c = IshigamiIndices();
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(std::stod(first[i + 1][5]), c.ST[i], 0.03);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(std::stod(first[i + 1][6]), c.ST[i], 0.03);
   const json j = json::parse(ReadWholeFile(one + "/indices.json"));
   EXPECT_EQ(j["second_order"], true);
   ASSERT_EQ(j["indices2"].size(), 3u);
@@ -302,8 +303,8 @@ TEST(GsaRun, MorrisOfTheGFunctionRanksAsOneOverOnePlusA) {
   const GsaRunSummary s = RunGsa(study, Options(dir, 2));
   const auto rows = ReadCsv(dir + "/indices.csv");
   ASSERT_EQ(rows.size(), 5u);
-  EXPECT_EQ(rows[0],
-            (std::vector<std::string>{"output", "factor", "mu", "mu_star", "sigma", "mu_star_low", "mu_star_high"}));
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"output", "factor", "mu", "mu_star", "sigma", "mu_star_low",
+                                               "mu_star_high", "mu_star_conf"}));
   for (int i = 1; i < 4; ++i) EXPECT_GT(std::stod(rows[i][3]), std::stod(rows[i + 1][3])) << rows[i][1];
   // --analyze of the table gives the same indices.
   const std::string again = temp.Make("morris_again");

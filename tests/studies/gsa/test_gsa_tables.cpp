@@ -30,7 +30,9 @@ std::vector<std::string> Names(const GsaTable& t) {
 std::string Text(const GsaCell& cell) { return std::get<std::string>(cell); }
 double Number(const GsaCell& cell) { return std::get<double>(cell); }
 
-SobolIndex Sobol(double base) { return {base, base - 0.1, base + 0.1, base + 0.2, base + 0.15, base + 0.25}; }
+SobolIndex Sobol(double base) {
+  return {base, base - 0.1, base + 0.1, base + 0.2, base + 0.15, base + 0.25, 0.09, 0.05};
+}
 
 /// Two runs, one output "y", two factors; sizes 2 and 4 (the full N); second order at N = 4.
 GsaEstimates HandMadeSobol() {
@@ -51,7 +53,7 @@ GsaEstimates HandMadeSobol() {
     const double shift = o.run == "r1" ? 0.0 : 0.5;
     o.convergence.push_back({2, {Sobol(0.1 + shift), Sobol(0.2 + shift)}, {}});
     o.convergence.push_back({4, {Sobol(0.3 + shift), Sobol(kNaN)}, {}});
-    o.second.push_back({0, 1, 0.05 + shift, -0.01, 0.125});
+    o.second.push_back({0, 1, 0.05 + shift, -0.01, 0.125, 0.07});
     e.outputs.push_back(o);
   }
   return e;
@@ -59,13 +61,13 @@ GsaEstimates HandMadeSobol() {
 
 TEST(GsaTables, SobolColumnsAndRowsInTheFilesOrder) {
   const GsaTables t = GsaIndexTables(HandMadeSobol());
-  EXPECT_EQ(Names(t.indices), (std::vector<std::string>{"run", "output", "factor", "S1", "S1_low", "S1_high", "ST",
-                                                        "ST_low", "ST_high"}));
+  EXPECT_EQ(Names(t.indices), (std::vector<std::string>{"run", "output", "factor", "S1", "S1_low", "S1_high", "S1_conf",
+                                                        "ST", "ST_low", "ST_high", "ST_conf"}));
   EXPECT_EQ(Names(t.convergence), (std::vector<std::string>{"run", "output", "factor", "N", "S1", "S1_low", "S1_high",
-                                                            "ST", "ST_low", "ST_high"}));
+                                                            "S1_conf", "ST", "ST_low", "ST_high", "ST_conf"}));
   ASSERT_TRUE(t.indices2);
   EXPECT_EQ(Names(*t.indices2),
-            (std::vector<std::string>{"run", "output", "factor_i", "factor_j", "S2", "S2_low", "S2_high"}));
+            (std::vector<std::string>{"run", "output", "factor_i", "factor_j", "S2", "S2_low", "S2_high", "S2_conf"}));
   // Kinds and units: keys are text, N an integer count, the indices dimensionless numbers.
   EXPECT_EQ(t.convergence.columns[0].kind, GsaCellKind::kText);
   EXPECT_EQ(t.convergence.columns[2].unit, "");
@@ -73,7 +75,7 @@ TEST(GsaTables, SobolColumnsAndRowsInTheFilesOrder) {
   EXPECT_EQ(t.convergence.columns[3].unit, "1");
   EXPECT_EQ(t.convergence.columns[4].kind, GsaCellKind::kNumber);
   EXPECT_EQ(t.convergence.columns[4].unit, "1");
-  EXPECT_EQ(t.indices.column("ST_high"), 8u);
+  EXPECT_EQ(t.indices.column("ST_high"), 9u);
   EXPECT_EQ(t.indices.column("N"), SIZE_MAX);
 
   // indices: the full N only, per run, per factor.
@@ -83,12 +85,14 @@ TEST(GsaTables, SobolColumnsAndRowsInTheFilesOrder) {
   EXPECT_EQ(Text(t.indices.rows[0][2]), "a.x");
   EXPECT_EQ(Text(t.indices.rows[1][2]), "b.y");
   EXPECT_EQ(Text(t.indices.rows[2][0]), "r2");
-  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][3]), 0.3);   // S1
-  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][4]), 0.2);   // S1_low
-  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][5]), 0.4);   // S1_high
-  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][6]), 0.5);   // ST
-  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][7]), 0.45);  // ST_low
-  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][8]), 0.55);  // ST_high
+  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][3]), 0.3);    // S1
+  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][4]), 0.2);    // S1_low
+  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][5]), 0.4);    // S1_high
+  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][6]), 0.09);   // S1_conf
+  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][7]), 0.5);    // ST
+  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][8]), 0.45);   // ST_low
+  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][9]), 0.55);   // ST_high
+  EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][10]), 0.05);  // ST_conf
   EXPECT_TRUE(std::isnan(Number(t.indices.rows[1][3])));
   EXPECT_DOUBLE_EQ(Number(t.indices.rows[2][3]), 0.8);
 
@@ -111,6 +115,7 @@ TEST(GsaTables, SobolColumnsAndRowsInTheFilesOrder) {
   EXPECT_DOUBLE_EQ(Number(t.indices2->rows[1][4]), 0.55);
   EXPECT_DOUBLE_EQ(Number(t.indices2->rows[1][5]), -0.01);
   EXPECT_DOUBLE_EQ(Number(t.indices2->rows[1][6]), 0.125);
+  EXPECT_DOUBLE_EQ(Number(t.indices2->rows[1][7]), 0.07);
 }
 
 TEST(GsaTables, MorrisWithoutRunsHasNoRunColumnAndTrajectories) {
@@ -121,23 +126,23 @@ TEST(GsaTables, MorrisWithoutRunsHasNoRunColumnAndTrajectories) {
   e.design_size = 8;
   GsaOutputEstimates o;
   o.output = "y";
-  o.convergence.push_back({4, {}, {{1.0, 2.0, 3.0, 1.5, 2.5}}});
-  o.convergence.push_back({8, {}, {{-1.0, 4.0, 0.5, 3.5, 4.5}}});
+  o.convergence.push_back({4, {}, {{1.0, 2.0, 3.0, 1.5, 2.5, 0.4}}});
+  o.convergence.push_back({8, {}, {{-1.0, 4.0, 0.5, 3.5, 4.5, 0.25}}});
   e.outputs.push_back(o);
   const GsaTables t = GsaIndexTables(e);
-  EXPECT_EQ(Names(t.indices),
-            (std::vector<std::string>{"output", "factor", "mu", "mu_star", "sigma", "mu_star_low", "mu_star_high"}));
+  EXPECT_EQ(Names(t.indices), (std::vector<std::string>{"output", "factor", "mu", "mu_star", "sigma", "mu_star_low",
+                                                        "mu_star_high", "mu_star_conf"}));
   EXPECT_EQ(Names(t.convergence), (std::vector<std::string>{"output", "factor", "trajectories", "mu", "mu_star",
-                                                            "sigma", "mu_star_low", "mu_star_high"}));
+                                                            "sigma", "mu_star_low", "mu_star_high", "mu_star_conf"}));
   EXPECT_FALSE(t.indices2);
   EXPECT_EQ(t.indices.columns[2].unit, "output");  // an elementary effect is in the output's unit
   ASSERT_EQ(t.indices.rows.size(), 1u);
   EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][2]), -1.0);
   EXPECT_DOUBLE_EQ(Number(t.indices.rows[0][6]), 4.5);
   EXPECT_EQ(GsaTableCsv(t.convergence),
-            "output,factor,trajectories,mu,mu_star,sigma,mu_star_low,mu_star_high\n"
-            "y,x1,4,1,2,3,1.5,2.5\n"
-            "y,x1,8,-1,4,0.5,3.5,4.5\n");
+            "output,factor,trajectories,mu,mu_star,sigma,mu_star_low,mu_star_high,mu_star_conf\n"
+            "y,x1,4,1,2,3,1.5,2.5,0.4\n"
+            "y,x1,8,-1,4,0.5,3.5,4.5,0.25\n");
 }
 
 TEST(GsaWriters, CsvBytesOfAHandMadeTable) {
@@ -174,7 +179,12 @@ TEST(GsaWriters, CsvRefusesCellsThatDoNotFitTheColumns) {
 TEST(GsaWriters, SummaryAndConsoleReportOfHandMadeEstimates) {
   GsaEstimates e = HandMadeSobol();
   e.outputs[1].output = "chatter";
-  e.outputs[1].chatter = WilsonInterval(3, 8);
+  GsaChatter c;
+  c.run = "r2";
+  c.runs = {"r2"};
+  c.wilson = WilsonInterval(3, 8);
+  ClopperPearsonInterval(3, 8, 0.05, &c.clopper_pearson_low, &c.clopper_pearson_high);
+  e.chatter.push_back(c);
   e.warnings = {"y [r1]: 1 of 24 runs are not finite"};
   const std::string summary = GsaSummaryText(e);
   // r1: b.y's ST is NaN, so a.x (ST 0.5) is the largest; the S2 line; r2 likewise plus chatter.
@@ -183,7 +193,8 @@ TEST(GsaWriters, SummaryAndConsoleReportOfHandMadeEstimates) {
             "famvr: gsa: y [r1]: largest S2 a.x x b.y 0.05 [-0.01, 0.125]\n"
             "famvr: gsa: chatter [r2]: largest ST a.x 1 [0.95, 1.05], its S1 0.8 [0.7, 0.9]\n"
             "famvr: gsa: chatter [r2]: largest S2 a.x x b.y 0.55 [-0.01, 0.125]\n"
-            "famvr: gsa: chatter probability [r2]: 0.375 [0.137, 0.694] (Wilson 95 %, 3 of 8 draws)\n");
+            "famvr: gsa: chatter probability [r2]: 0.375 [0.137, 0.694] (Wilson 95 %; Clopper-Pearson [0.0852, "
+            "0.755]; 3 of 8 draws, the rows of A)\n");
   EXPECT_EQ(GsaConsoleReport(e, "out"), "famvr: warning: y [r1]: 1 of 24 runs are not finite\n" + summary +
                                             "famvr: gsa: wrote out/indices.csv, out/convergence.csv, "
                                             "out/indices2.csv and out/indices.json\n");
@@ -209,9 +220,11 @@ TEST(GsaWriters, IndicesJsonOfHandMadeEstimates) {
                                    {"S1", 0.3},
                                    {"S1_low", 0.3 - 0.1},
                                    {"S1_high", 0.3 + 0.1},
+                                   {"S1_conf", 0.09},
                                    {"ST", 0.3 + 0.2},
                                    {"ST_low", 0.3 + 0.15},
-                                   {"ST_high", 0.3 + 0.25}}));
+                                   {"ST_high", 0.3 + 0.25},
+                                   {"ST_conf", 0.05}}));
   EXPECT_TRUE(j["indices"][1]["S1"].is_null());  // NaN
   ASSERT_EQ(j["convergence"].size(), 4u);
   EXPECT_EQ(j["convergence"][0]["N"], 2);

@@ -1,10 +1,11 @@
-// Designs of the unit cube (Sobol' with a random shift, random, LHS) and the
+// Designs of the unit cube (Sobol' with a random digital shift, random, LHS) and the
 // Saltelli and Morris designs built on them (docs/model.md X12, X15), and design
 // CSV files.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -22,32 +23,63 @@ namespace {
 
 using nlohmann::json;
 
-double Frac(double x) { return x - std::floor(x); }
+/// The 53-bit integer of a design coordinate u = k 2^-53.
+uint64_t Bits53(double u) { return static_cast<uint64_t>(std::ldexp(u, 53)); }
 
-TEST(UnitDesign, ShiftedSobolKeepsTheSobolStructure) {
+TEST(UnitDesign, ShiftedSobolIsTheSobolSequenceXoredWithOneWordPerDimension) {
   const UnitDesign d = ShiftedSobolDesign(1024, 5, 11);
   ASSERT_EQ(d.rows, 1024u);
   for (int j = 0; j < d.columns; ++j) {
-    // Sobol' point 1 is (1/2, ..., 1/2) and point 0 the origin, so (p1 - p0) mod 1 = 1/2 whatever the shift.
-    EXPECT_NEAR(Frac(d.at(1, j) - d.at(0, j)), 0.5, 1e-15);
-    // Points 2 and 3 are (1/4 or 3/4) in every dimension.
-    const double q = Frac(d.at(2, j) - d.at(0, j));
-    EXPECT_TRUE(std::fabs(q - 0.25) < 1e-15 || std::fabs(q - 0.75) < 1e-15) << q;
-    // n = 2^10 points: exactly one in every interval [m / n, (m + 1) / n) of each coordinate.
-    std::set<long> cells;
+    // Point 0 is the origin, so row 0 is the shift itself and row i XOR row 0 the unshifted point:
+    // Sobol' point 1 is 1/2 in every dimension, points 2 and 3 are 1/4 or 3/4.
+    const uint64_t shift = Bits53(d.at(0, j));
+    EXPECT_EQ(Bits53(d.at(1, j)) ^ shift, uint64_t{1} << 52);
+    const uint64_t p2 = Bits53(d.at(2, j)) ^ shift;
+    EXPECT_TRUE(p2 == (uint64_t{1} << 51) || p2 == (uint64_t{3} << 51)) << p2;
     for (size_t i = 0; i < d.rows; ++i) {
-      const double u = d.at(i, j);
-      ASSERT_GE(u, 0.0);
-      ASSERT_LT(u, 1.0);
-      cells.insert(static_cast<long>(std::floor(u * 1024)));
+      ASSERT_GE(d.at(i, j), 0.0);
+      ASSERT_LT(d.at(i, j), 1.0);
     }
-    EXPECT_EQ(cells.size(), 1024u) << "dimension " << j;
   }
   // Two dimensions are not the same sequence: Sobol' point 2 is (3/4, 1/4, ...) and point 6 (5/8, 1/8, ...).
-  EXPECT_NEAR(Frac(d.at(2, 0) - d.at(0, 0)), 0.75, 1e-15);
-  EXPECT_NEAR(Frac(d.at(2, 1) - d.at(0, 1)), 0.25, 1e-15);
-  EXPECT_NEAR(Frac(d.at(6, 0) - d.at(0, 0)), 0.625, 1e-15);
-  EXPECT_NEAR(Frac(d.at(6, 1) - d.at(0, 1)), 0.125, 1e-15);
+  EXPECT_EQ(Bits53(d.at(2, 0)) ^ Bits53(d.at(0, 0)), uint64_t{3} << 51);
+  EXPECT_EQ(Bits53(d.at(2, 1)) ^ Bits53(d.at(0, 1)), uint64_t{1} << 51);
+  EXPECT_EQ(Bits53(d.at(6, 0)) ^ Bits53(d.at(0, 0)), uint64_t{5} << 50);
+  EXPECT_EQ(Bits53(d.at(6, 1)) ^ Bits53(d.at(0, 1)), uint64_t{1} << 50);
+}
+
+/// Points of (columns x, y) of the first 2^m rows in each elementary box 2^-a x 2^-b.
+std::vector<long> BoxCounts(const UnitDesign& d, size_t points, int x, int y, int a, int b) {
+  std::vector<long> counts(size_t{1} << (a + b), 0);
+  for (size_t i = 0; i < points; ++i) {
+    const long cx = static_cast<long>(std::floor(std::ldexp(d.at(i, x), a)));
+    const long cy = static_cast<long>(std::floor(std::ldexp(d.at(i, y), b)));
+    ++counts[static_cast<size_t>((cx << b) + cy)];
+  }
+  return counts;
+}
+
+TEST(UnitDesign, DigitallyShiftedSobolFirstPowerOfTwoRowsAreANet) {
+  // X12: the first 2^m points of Sobol' dimensions 1 and 2 form a (0, m, 2)-net, and a digital
+  // shift keeps it: for every split m = a + b every box [k/2^a, (k+1)/2^a) x [l/2^b, (l+1)/2^b)
+  // holds exactly 2^(m - a - b) = 1 point. An additive (Cranley-Patterson) shift breaks it (it
+  // moves the boxes' edges). Every single dimension is a (0, m, 1)-net: one point per 1/2^m.
+  for (uint64_t seed : {1u, 7u, 12345u}) {
+    const UnitDesign d = ShiftedSobolDesign(256, 4, seed);  // Saltelli's A of two factors: columns 0, 1
+    for (int m : {4, 6, 8}) {
+      const size_t points = size_t{1} << m;
+      for (int a = 0; a <= m; ++a) {
+        const std::vector<long> counts = BoxCounts(d, points, 0, 1, a, m - a);
+        for (size_t box = 0; box < counts.size(); ++box) {
+          ASSERT_EQ(counts[box], 1) << "seed " << seed << ", m " << m << ", a " << a << ", box " << box;
+        }
+      }
+      for (int j = 0; j < d.columns; ++j) {
+        const std::vector<long> counts = BoxCounts(d, points, j, j, m, 0);
+        for (long c : counts) ASSERT_EQ(c, 1) << "dimension " << j;
+      }
+    }
+  }
 }
 
 TEST(UnitDesign, SeedsAreReproducibleAndDistinct) {
