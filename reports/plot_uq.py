@@ -37,8 +37,11 @@ def robust_csf(folder, fig_dir, captions):
     alpha = meta["inputs"]["alpha"]
     fig, axes = plt.subplots(1, 2, figsize=(13, 5))
     ax = axes[0]
-    ax.fill_between(c, lo, hi, color="tab:blue", alpha=0.25, label="Wilson 95 % interval (X17)")
-    ax.plot(c, p, "o-", color="tab:blue", label="chatter probability over draws x lifts")
+    ax.fill_between(c, lo, hi, color="tab:blue", alpha=0.25, label="Wilson 95 % interval over the draws (X17)")
+    ax.plot(c, p, "o-", color="tab:blue", label="P(chatter): draws on which some lift chatters")
+    if rows and "p_upper_cp" in rows[0]:
+        ax.plot(c, [num(r["p_upper_cp"]) for r in rows], "v--", color="tab:orange",
+                label="one-sided 95 % Clopper-Pearson bound (X18's decision)")
     ax.axhline(alpha, color="tab:red", ls=":", label=f"alpha = {alpha:g}")
     if meta.get("robust_c_SF") is not None:
         ax.axvline(meta["robust_c_SF"], color="tab:red", label=f"robust c_SF = {meta['robust_c_SF']:.4g} (X18)")
@@ -67,7 +70,8 @@ def robust_csf(folder, fig_dir, captions):
     fig.tight_layout()
     _save(fig, fig_dir, "robust_csf.png",
           "Chatter probability versus c_SF over plants drawn from the fit's covariance (controller on the nominal "
-          "fit), its Wilson 95 % band, the robust c_SF (smallest c_SF whose upper bound is <= alpha) and the "
+          "fit; a draw chatters when any of its lifts does), its Wilson 95 % band over the draws, the one-sided "
+          "Clopper-Pearson bound, the robust c_SF (smallest c_SF whose Clopper-Pearson bound is <= alpha) and the "
           "deterministic tune-csf answer; right: mean efficiency and IAE at each c_SF.", captions)
 
 
@@ -77,26 +81,44 @@ def transition_risk(folder, fig_dir, captions):
         return
     rows = read_csv(path)
     csfs = sorted({r["c_SF"] for r in rows}, key=float)
-    fig, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharey=True)
-    for ax, scheme in zip(axes, ("batch", "orderly")):
+    sized = bool(rows) and "p_jump_up_above" in rows[0]
+    fig, axes = plt.subplots(2 if sized else 1, 2, figsize=(13, 9 if sized else 4.8), sharex=True, squeeze=False)
+    for col, scheme in enumerate(("batch", "orderly")):
+        ax = axes[0][col]
         for i, c in enumerate(csfs):
             for k, ls in (("1", "-"), ("2", "--")):
                 sel = [r for r in rows if r["scheme"] == scheme and r["c_SF"] == c and r["from"] == k]
                 if not sel:
                     continue
-                ax.plot([num(r["strain"]) for r in sel], [num(r["p_jump_up"]) for r in sel], ls=ls,
-                        color=f"C{i}", label=f"c_SF = {float(c):g}, {k} -> {int(k) + 1}")
+                strain = [num(r["strain"]) for r in sel]
+                if sized:
+                    ax.plot(strain, [num(r["p_jump_up"]) for r in sel], ls=":", color=f"C{i}", alpha=0.5, lw=1)
+                    ax.plot(strain, [num(r["p_jump_up_above"]) for r in sel], ls=ls, color=f"C{i}",
+                            label=f"c_SF = {float(c):g}, {k} -> {int(k) + 1}")
+                    axes[1][col].plot(strain, [num(r["jump_p95_N"]) for r in sel], ls=ls, color=f"C{i}",
+                                      label=f"c_SF = {float(c):g}, {k} -> {int(k) + 1}")
+                else:
+                    ax.plot(strain, [num(r["p_jump_up"]) for r in sel], ls=ls, color=f"C{i}",
+                            label=f"c_SF = {float(c):g}, {k} -> {int(k) + 1}")
         ax.set_title(scheme, fontsize=10)
-        ax.set_xlabel("strain [-]")
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel("P(jump up) [-]")
-    axes[1].legend(fontsize=7, ncol=2)
-    fig.suptitle("Static chatter risk of the fit's uncertainty (X19): jump-up probability at each transition")
+        if sized:
+            axes[1][col].axhline(0.0, color="0.3", lw=0.8)
+            axes[1][col].set_xlabel("strain [-]")
+            axes[1][col].grid(alpha=0.3)
+        else:
+            ax.set_xlabel("strain [-]")
+    axes[0][0].set_ylabel("P(jump up > threshold) [-] (dotted: any jump up)" if sized else "P(jump up) [-]")
+    axes[0][1].legend(fontsize=7, ncol=2)
+    if sized:
+        axes[1][0].set_ylabel("95th percentile of the jump [N]")
+    fig.suptitle("Static chatter risk of the fit's uncertainty (X19): jump-up probability and size at each transition")
     fig.tight_layout()
     _save(fig, fig_dir, "transition_risk.png",
-          "Probability that a recruitment transition jumps up (chatter risk) for plants drawn from the fit, "
-          "versus strain, batch and orderly, transitions 1 -> 2 (solid) and 2 -> 3 (dashed), for a few c_SF.",
-          captions)
+          "Probability that a recruitment transition jumps up by more than the threshold (1 % of the state's F_max "
+          "unless --min-jump-N; dotted: any jump up) for plants drawn from the fit, versus strain, batch and "
+          "orderly, transitions 1 -> 2 (solid) and 2 -> 3 (dashed), for a few c_SF; below: the 95th percentile "
+          "of the signed jump [N].", captions)
 
 
 def plan(folder, fig_dir, captions):
@@ -124,8 +146,9 @@ def plan(folder, fig_dir, captions):
     ax.legend(fontsize=8)
     fig.tight_layout()
     _save(fig, fig_dir, "plan_characterization.png",
-          "Planning the lab work: the smallest c_SF whose static jump-up probability (upper Wilson bound, over "
-          "schemes, transitions and strains) is at most alpha, versus the number of synthetic characterization "
+          "Planning the lab work: the smallest c_SF whose static jump-up probability (one-sided Clopper-Pearson "
+          "bound, coefficients drawn from a multivariate t, X24; over schemes and the lift's transitions) is at "
+          "most alpha, versus the number of synthetic characterization "
           "points, for three noise levels (dots: replicate data sets).", captions)
 
 

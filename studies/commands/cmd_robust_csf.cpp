@@ -26,11 +26,14 @@ namespace {
 nlohmann::ordered_json PointJson(const ChatterAtCsf* p) {
   if (p == nullptr) return nullptr;
   return {{"c_SF", p->c_SF},
-          {"runs", p->runs},
-          {"chatter_runs", p->chatter},
+          {"draws", p->draws},
+          {"chatter_draws", p->chatter},
           {"p_chatter", p->p_chatter.p},
           {"p_low", p->p_chatter.low},
           {"p_high", p->p_chatter.high},
+          {"p_upper_cp", p->p_upper_cp},
+          {"pairs", p->runs},
+          {"chatter_pairs", p->chatter_runs},
           {"mean_IAE_rad_s", NumberOrNull(p->mean_IAE_rad_s)},
           {"mean_efficiency", NumberOrNull(p->mean_efficiency)},
           {"mean_E_in_J", NumberOrNull(p->mean_E_in_J)}};
@@ -47,6 +50,7 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c, OutputFolder& fold
   if (c.draws) {
     if (*c.draws <= 0) throw InputError("--draws must be >= 1, got " + std::to_string(*c.draws));
     options.draws = *c.draws;
+    options.draws_name = "--draws";
   }
   if (c.alpha) {
     if (!(*c.alpha > 0.0 && *c.alpha < 1.0))
@@ -73,19 +77,39 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c, OutputFolder& fold
   if (!warning.empty()) log << "famvr: robust-csf: " << warning << "\n";
   if (!root) return {};
 
-  std::string csv = "c_SF,p_chatter,p_low,p_high,mean_IAE_rad_s,mean_efficiency,runs,chatter_runs,in_grid\n";
+  // X17: the trials are the draws; per trajectory, its fraction and interval over the same draws beside.
+  std::string csv =
+      "c_SF,p_chatter,p_low,p_high,p_upper_cp,mean_IAE_rad_s,mean_efficiency,draws,chatter_draws,"
+      "max_p_chatter_trajectory,max_p_chatter_trajectory_low,max_p_chatter_trajectory_high,pairs,chatter_pairs,"
+      "in_grid\n";
   nlohmann::ordered_json curve = nlohmann::ordered_json::array();
   for (const ChatterAtCsf& p : s.points) {
+    const TrajectoryRisk* worst = nullptr;  // the trajectory that chatters on most draws at this c_SF
+    nlohmann::ordered_json per_trajectory = nlohmann::ordered_json::array();
+    for (const TrajectoryRisk& t : s.trajectories) {
+      if (t.c_SF != p.c_SF) continue;
+      if (worst == nullptr || t.chatter > worst->chatter) worst = &t;
+      per_trajectory.push_back({{"member", t.member},
+                                {"trajectory", t.member_text},
+                                {"chatter_draws", t.chatter},
+                                {"p_chatter", t.p_chatter.p},
+                                {"p_low", t.p_chatter.low},
+                                {"p_high", t.p_chatter.high}});
+    }
+    const ProportionInterval w = worst != nullptr ? worst->p_chatter : WilsonInterval(0, 0);
     csv += FiniteNumberText(p.c_SF) + "," + FiniteNumberText(p.p_chatter.p) + "," + FiniteNumberText(p.p_chatter.low) +
-           "," + FiniteNumberText(p.p_chatter.high) + "," + FiniteNumberText(p.mean_IAE_rad_s) + "," +
-           FiniteNumberText(p.mean_efficiency) + "," + std::to_string(p.runs) + "," + std::to_string(p.chatter) + "," +
-           (p.in_grid ? "1" : "0") + "\n";
+           "," + FiniteNumberText(p.p_chatter.high) + "," + FiniteNumberText(p.p_upper_cp) + "," +
+           FiniteNumberText(p.mean_IAE_rad_s) + "," + FiniteNumberText(p.mean_efficiency) + "," +
+           std::to_string(p.draws) + "," + std::to_string(p.chatter) + "," + FiniteNumberText(w.p) + "," +
+           FiniteNumberText(w.low) + "," + FiniteNumberText(w.high) + "," + std::to_string(p.runs) + "," +
+           std::to_string(p.chatter_runs) + "," + (p.in_grid ? "1" : "0") + "\n";
     nlohmann::ordered_json j = PointJson(&p);
     j["in_grid"] = p.in_grid;
+    j["by_trajectory"] = per_trajectory;
     curve.push_back(j);
   }
   std::string by_trajectory =
-      "member,trajectory,scheme,duration_s,c_SF,runs,p_chatter,p_chatter_low,p_chatter_high,crossings,"
+      "member,trajectory,scheme,duration_s,c_SF,draws,chatter_draws,p_chatter,p_chatter_low,p_chatter_high,crossings,"
       "crossing_strains,p_static_jump_up,p_static_low,p_static_high\n";
   nlohmann::ordered_json lifts = nlohmann::ordered_json::array();
   for (const TrajectoryRisk& t : s.trajectories) {
@@ -99,10 +123,11 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c, OutputFolder& fold
     }
     const bool any = !t.crossings.empty();
     by_trajectory += std::to_string(t.member) + ",\"" + t.member_text + "\"," + t.scheme + "," +
-                     FiniteNumberText(t.duration_s) + "," + FiniteNumberText(t.c_SF) + "," + std::to_string(t.runs) +
-                     "," + FiniteNumberText(t.p_chatter.p) + "," + FiniteNumberText(t.p_chatter.low) + "," +
-                     FiniteNumberText(t.p_chatter.high) + "," + std::to_string(t.crossings.size()) + "," + strains +
-                     "," + (any ? FiniteNumberText(t.p_static_jump_up.p) : "nan") + "," +
+                     FiniteNumberText(t.duration_s) + "," + FiniteNumberText(t.c_SF) + "," + std::to_string(t.draws) +
+                     "," + std::to_string(t.chatter) + "," + FiniteNumberText(t.p_chatter.p) + "," +
+                     FiniteNumberText(t.p_chatter.low) + "," + FiniteNumberText(t.p_chatter.high) + "," +
+                     std::to_string(t.crossings.size()) + "," + strains + "," +
+                     (any ? FiniteNumberText(t.p_static_jump_up.p) : "nan") + "," +
                      (any ? FiniteNumberText(t.p_static_jump_up.low) : "nan") + "," +
                      (any ? FiniteNumberText(t.p_static_jump_up.high) : "nan") + "\n";
     lifts.push_back({{"member", t.member},
@@ -110,7 +135,8 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c, OutputFolder& fold
                      {"scheme", t.scheme},
                      {"duration_s", t.duration_s},
                      {"c_SF", t.c_SF},
-                     {"runs", t.runs},
+                     {"draws", t.draws},
+                     {"chatter_draws", t.chatter},
                      {"p_chatter", t.p_chatter.p},
                      {"p_chatter_low", t.p_chatter.low},
                      {"p_chatter_high", t.p_chatter.high},
@@ -122,9 +148,12 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c, OutputFolder& fold
   const CsfPoint& det = s.deterministic;
   const nlohmann::ordered_json out = {
       {"definition",
-       "X17/X18: plants drawn from the fit (X11), controller on the nominal fit x c_SF; p_chatter = chattering "
-       "(draw, trajectory) pairs / runs with its Wilson 95 % interval [p_low, p_high]; robust_c_SF = the smallest "
-       "grid c_SF whose p_high <= alpha, and at every larger grid c_SF; all c_SF on the same draws"},
+       "X17/X18: plants drawn from the fit (X11), controller on the nominal fit x c_SF; the trials are the draws: a "
+       "draw chatters when any trajectory of the set chatters on it; p_chatter = chatter_draws / draws with its "
+       "Wilson 95 % interval [p_low, p_high] and its one-sided 95 % Clopper-Pearson upper bound p_upper_cp; "
+       "robust_c_SF = the smallest grid c_SF whose p_upper_cp <= alpha, and at every larger grid c_SF; all c_SF on "
+       "the same draws; by_trajectory: each trajectory's own fraction of the draws and its Wilson interval; pairs "
+       "and chatter_pairs count (draw, trajectory) runs, which are not independent trials"},
       {"inputs",
        {{"study", c.study_file},
         {"fit", fit_file},
@@ -153,9 +182,11 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c, OutputFolder& fold
       {"draws_accepted", s.draw_stats.accepted},
       {"draws_rejected", s.draw_stats.rejected},
       {"rejection_rate", s.draw_stats.rejection_rate()},
+      {"rejection_shift", s.draw_shift.ToJson()},
       {"curve", curve},
       {"lifts", lifts},
       {"simulations", s.simulations},
+      {"simulations_resumed", s.simulations_resumed},
       {"threads", options.threads},
       {"ranks", s.sweep.ranks},
       {"wall_s", s.wall_s}};
@@ -165,7 +196,7 @@ nlohmann::json RunRobustCsf(const RobustCsfCommandOptions& c, OutputFolder& fold
   log << "famvr: " << s.BriefReport() << "\n";
   if (!s.found) {
     log << "famvr: robust-csf: even c_SF = " << options.c_SF_grid.back()
-        << " has an upper Wilson bound above alpha = " << options.alpha
+        << " has a Clopper-Pearson upper bound above alpha = " << options.alpha
         << " (robust_c_SF null): widen the range or add draws\n";
   }
   log << "famvr: robust-csf: wrote " << c.out_dir
@@ -189,8 +220,9 @@ const Command<RobustCsfCommandOptions>& RobustCsfCommand() {
        .python = "robust_csf",
        .description =
            "Chatter probability versus c_SF over plants drawn from a fit's uncertainty (docs/model.md, X11, X17),\n"
-           "the controller on the nominal fit; the robust c_SF (X18: smallest c_SF whose upper Wilson bound is <=\n"
-           "alpha) and its cost in IAE and efficiency next to c_SF = 1 and the deterministic tune-csf answer.\n"
+           "the controller on the nominal fit; the trials are the draws (a draw chatters when any trajectory does);\n"
+           "the robust c_SF (X18: smallest c_SF whose one-sided 95 % Clopper-Pearson upper bound is <= alpha) and its "
+           "cost in IAE and efficiency next to c_SF = 1 and the deterministic tune-csf answer.\n"
            "Parallel, resumable (--resume), on MPI like famvr sweep. Writes DIR/robust_csf.json,\n"
            "DIR/chatter_vs_csf.csv, DIR/chatter_by_trajectory.csv and the runs in DIR/runs/."},
       {

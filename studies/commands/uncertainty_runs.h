@@ -39,6 +39,7 @@ struct TransitionRiskCommandOptions {
   int strain_points = 50;
   int units = 3;
   double psys_kPa = 600.0;
+  std::optional<double> min_jump_N;  ///< X19's jump threshold; default 1 % of the state's F_max (k M(P_sys, eps))
   int threads = 0;
 };
 nlohmann::json RunTransitionRisk(const TransitionRiskCommandOptions& o, OutputFolder& folder);
@@ -58,6 +59,7 @@ struct PlanCharacterizationCommandOptions {
   int replicates = 1;
   std::uint64_t seed = 1;
   long draws = 1000;
+  std::string draw_distribution = "t";  ///< X24: "t" (n - p degrees of freedom) or "normal" (X11)
   double c_SF_from = 1.0, c_SF_to = 1.3;
   int c_SF_count = 31;
   double alpha = 0.05;

@@ -372,6 +372,14 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
   }
   if (config.bundle_plus.listed()) config.arm.units_per_bundle = config.bundle_plus.units.units();
   if (config.bundle_minus.listed()) config.arm.units_per_bundle = config.bundle_minus.units.units();
+  // A listed bundle's MUs carry their own actuators and controller models (section 16): the controller's
+  // actuator of the unlisted MUs would silently apply to none of them (issue 28). Only both sides
+  // listed make it void; one unlisted side still uses it.
+  if (top.Has("controller_actuator") && config.bundle_plus.listed() && config.bundle_minus.listed()) {
+    top.Fail("controller_actuator",
+             "has no effect with a listed \"bundle\" (docs/model.md section 16: every listed MU's controller model "
+             "is built from its own actuator file); remove it, or give the MUs the actuators you mean");
+  }
 
   const std::string scheme = top.String("scheme");
   const auto parsed_scheme = ParseScheme(scheme);

@@ -6,12 +6,15 @@
 #include <Eigen/Eigenvalues>
 #include <array>
 #include <bit>
+#include <boost/random/chi_squared_distribution.hpp>
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "base/input_error.h"
 #include "studies/io/json_fields.h"
@@ -120,6 +123,45 @@ std::optional<FitCurve> CurveFromNormals(const FitCurveDistribution& d, const do
   return FitCurve::Polynomial(std::span<const double>(c.data(), mu.size()));
 }
 
+/// The covariance must describe a fit, not a guess: the standard deviation of the curve at every
+/// pressure of a grid over (0, p_max] (first order in the coefficients, exact for polynomials),
+/// sqrt(sum_i (f(mu + h D L e_i) - f(mu))^2) / h, must stay below the nominal curve's full scale
+/// max |f| there; beyond it the draws are not physical fits (issue 29: a covariance x 1e300 gave
+/// plants of 1e150 N that left the simulation's domain).
+void ValidateCovarianceScale(const FitCurveDistribution& d, double p_max_pa, const std::string& where) {
+  const int m = static_cast<int>(d.free_index.size());
+  if (m == 0) return;
+  constexpr int kGrid = 64;
+  constexpr double kStep = 1e-3;
+  double full_scale = 0.0;
+  for (int k = 1; k <= kGrid; ++k) full_scale = std::max(full_scale, std::abs(d.mean(p_max_pa * k / kGrid)));
+  std::vector<double> z(static_cast<size_t>(m), 0.0);
+  std::vector<std::optional<FitCurve>> perturbed;
+  for (int i = 0; i < m; ++i) {
+    z.assign(static_cast<size_t>(m), 0.0);
+    z[i] = kStep;
+    perturbed.push_back(CurveFromNormals(d, z.data()));
+  }
+  for (int k = 1; k <= kGrid; ++k) {
+    const double p = p_max_pa * k / kGrid;
+    const double f = d.mean(p);
+    double variance = 0.0;
+    for (const std::optional<FitCurve>& c : perturbed) {
+      const double delta = c ? ((*c)(p)-f) / kStep : std::numeric_limits<double>::infinity();
+      variance += delta * delta;
+    }
+    const double sd = std::sqrt(variance);
+    if (!(sd <= full_scale)) {
+      std::ostringstream m_text;
+      m_text << where << ": field \"" << d.name << ".covariance\": the fit's standard deviation at " << p / 1e3
+             << " kPa is " << sd << (d.name == "blocked_force" ? " N" : "") << ", above the curve's full scale "
+             << full_scale << " on (0, " << p_max_pa / 1e3
+             << "] kPa: its draws would not be physical fits (is the covariance scaled or in other units?)";
+      throw InputError(m_text.str());
+    }
+  }
+}
+
 }  // namespace
 
 std::string FitDrawStats::Warning(const std::string& fit_file) const {
@@ -152,6 +194,8 @@ FitDistribution FitDistribution::FromCurves(const std::string& name, const Actua
   d.blocked_force_ = MakeCurveDistribution("blocked_force", blocked_force, force_covariance, name);
   d.free_strain_ = MakeCurveDistribution("free_strain", free_strain, strain_covariance, name);
   if (d.dimension() > kMaxDimension) throw InputError(name + ": too many fit coefficients");
+  ValidateCovarianceScale(d.blocked_force_, base.pressure_max_pa, name);
+  ValidateCovarianceScale(d.free_strain_, base.pressure_max_pa, name);
   return d;
 }
 
@@ -203,13 +247,27 @@ std::optional<Actuator> FitDistribution::FromStandardNormals(std::span<const dou
   return Actuator(nominal_.actuator.geometry(), *force, *strain);
 }
 
+void FitDistribution::set_degrees_of_freedom(int blocked_force_dof, int free_strain_dof) {
+  if (blocked_force_dof < 0 || free_strain_dof < 0) throw std::invalid_argument("degrees of freedom must be >= 0");
+  dof_[0] = blocked_force_dof;
+  dof_[1] = free_strain_dof;
+}
+
 Actuator FitDistribution::Draw(std::uint64_t seed, std::uint64_t index, long* rejected) const {
   boost::random::mt19937_64 engine(Mix(Mix(seed) ^ index));
   boost::random::normal_distribution<double> normal(0.0, 1.0);
   std::array<double, kMaxDimension> z{};
   const int d = dimension();
+  const int force_d = static_cast<int>(blocked_force_.free_index.size());
   for (long attempt = 0; attempt < kMaxConsecutiveRejections; ++attempt) {
     for (int i = 0; i < d; ++i) z[i] = normal(engine);
+    // X24: z / sqrt(chi^2_nu / nu) per curve (after the normals, so nu = 0 leaves the normal draws unchanged).
+    for (int c = 0; c < 2; ++c) {
+      if (dof_[c] <= 0) continue;
+      boost::random::chi_squared_distribution<double> chi2(static_cast<double>(dof_[c]));
+      const double scale = 1.0 / std::sqrt(chi2(engine) / static_cast<double>(dof_[c]));
+      for (int i = c == 0 ? 0 : force_d; i < (c == 0 ? force_d : d); ++i) z[i] *= scale;
+    }
     std::optional<Actuator> a = FromStandardNormals(std::span<const double>(z.data(), static_cast<size_t>(d)));
     if (a) return *a;
     if (rejected != nullptr) ++*rejected;
@@ -248,9 +306,63 @@ FitDistribution::UnitDraw FitDistribution::FromUnit(std::span<const double> unit
   return draw;
 }
 
+double BytesPerDraw() { return static_cast<double>(sizeof(Actuator) + sizeof(long)); }
+
+void RefuseUnaffordableDraws(const std::string& what, long draws, double extra_bytes_per_draw) {
+  const double per_draw = BytesPerDraw() + extra_bytes_per_draw;
+  if (static_cast<double>(draws) * per_draw <= kMaxDrawMemoryBytes) return;
+  std::ostringstream m;
+  m << what << " " << draws << " would need about " << static_cast<double>(draws) * per_draw / 1e9
+    << " GB of memory for the draws (" << per_draw << " bytes each); at most "
+    << static_cast<long>(kMaxDrawMemoryBytes / per_draw) << " draws (" << kMaxDrawMemoryBytes / 1e9 << " GB)";
+  throw InputError(m.str());
+}
+
+nlohmann::ordered_json FitDrawShift::ToJson() const {
+  return {{"definition",
+           "X11: mean over the accepted draws against the nominal fit at P_sys; a shift of several standard errors "
+           "is caused by the rejection of unphysical draws (a truncated normal)"},
+          {"pressure_Pa", pressure_pa},
+          {"nominal_F_fit_N", nominal_force_n},
+          {"mean_F_fit_N", mean_force_n},
+          {"F_fit_shift_N", force_shift_n()},
+          {"F_fit_standard_error_N", force_standard_error_n},
+          {"nominal_eps_fit", nominal_strain},
+          {"mean_eps_fit", mean_strain},
+          {"eps_fit_shift", strain_shift()},
+          {"eps_fit_standard_error", strain_standard_error}};
+}
+
+FitDrawShift DrawShift(const Actuator& nominal, const std::vector<Actuator>& draws, double pressure_pa) {
+  FitDrawShift s;
+  s.pressure_pa = pressure_pa;
+  s.nominal_force_n = nominal.BlockedForce(pressure_pa);
+  s.nominal_strain = nominal.FreeStrain(pressure_pa);
+  const double n = static_cast<double>(draws.size());
+  if (draws.empty()) return s;
+  double f = 0.0, e = 0.0;
+  for (const Actuator& a : draws) {
+    f += a.BlockedForce(pressure_pa);
+    e += a.FreeStrain(pressure_pa);
+  }
+  s.mean_force_n = f / n;
+  s.mean_strain = e / n;
+  double vf = 0.0, ve = 0.0;
+  for (const Actuator& a : draws) {
+    vf += (a.BlockedForce(pressure_pa) - s.mean_force_n) * (a.BlockedForce(pressure_pa) - s.mean_force_n);
+    ve += (a.FreeStrain(pressure_pa) - s.mean_strain) * (a.FreeStrain(pressure_pa) - s.mean_strain);
+  }
+  if (draws.size() > 1) {
+    s.force_standard_error_n = std::sqrt(vf / (n - 1.0) / n);
+    s.strain_standard_error = std::sqrt(ve / (n - 1.0) / n);
+  }
+  return s;
+}
+
 std::vector<Actuator> FitDistribution::DrawMany(std::uint64_t seed, long count, int threads,
                                                 FitDrawStats* stats) const {
   if (count <= 0) throw InputError("draws must be >= 1, got " + std::to_string(count));
+  RefuseUnaffordableDraws("draws", count);
   std::vector<Actuator> draws(static_cast<size_t>(count));
   std::vector<long> rejected(static_cast<size_t>(count), 0);
   std::exception_ptr failure;

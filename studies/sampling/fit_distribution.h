@@ -11,6 +11,14 @@
 // (0, P_max] (eps_fit also below 1; checked on the 4096-point grid of the actuator files) is
 // rejected and redrawn; the rejections are counted.
 //
+// Student t draws (X24): when a curve's sigma was estimated from n points with p coefficients,
+// its coefficients may be drawn from the multivariate t with nu = n - p degrees of freedom,
+//
+//     c = mu + D L z / sqrt(w),   w ~ chi^2_nu / nu (one w per curve and draw)               (X24)
+//
+// (Boost.Random chi_squared_distribution after the curve's normals; set_degrees_of_freedom);
+// 0 degrees of freedom (the default) is the normal of X11.
+//
 // Draw i under a seed uses its own boost::random::mt19937_64 seeded from (seed, i) and Boost's
 // normal_distribution (the same numbers with every compiler and standard library), so draws do
 // not depend on the thread or rank count. The sampled fit is the plant's actuator; the
@@ -69,6 +77,11 @@ class FitDistribution {
   const FitCurveDistribution& free_strain() const { return free_strain_; }
   /// d: standard normals per draw (free coefficients of both curves, F_fit's first).
   int dimension() const;
+  /// X24: draw each curve from the multivariate t with these degrees of freedom (n - p of its fit);
+  /// 0: the normal (X11). Negative: std::invalid_argument.
+  void set_degrees_of_freedom(int blocked_force_dof, int free_strain_dof);
+  int blocked_force_dof() const { return dof_[0]; }
+  int free_strain_dof() const { return dof_[1]; }
 
   /// The actuator with coefficients mu + D L z (X11), or nullopt when the draw is rejected
   /// (not positive and increasing on (0, P_max], eps_fit >= 1, log c2 <= 0). z has dimension().
@@ -97,7 +110,29 @@ class FitDistribution {
   ActuatorData nominal_;
   FitCurveDistribution blocked_force_;
   FitCurveDistribution free_strain_;
+  int dof_[2] = {0, 0};  ///< X24's nu per curve (0: normal)
 };
+
+/// The most memory a set of draws may take (their actuators; a bigger request is refused with an estimate).
+inline constexpr double kMaxDrawMemoryBytes = 2e9;
+/// Bytes one draw keeps (its Actuator and its rejection count).
+double BytesPerDraw();
+/// InputError "`what` N would need about X GB for the draws (B bytes each); at most M draws" when
+/// `draws` x (BytesPerDraw() + extra_bytes_per_draw) exceeds kMaxDrawMemoryBytes.
+void RefuseUnaffordableDraws(const std::string& what, long draws, double extra_bytes_per_draw = 0.0);
+
+/// The shift the rejection of unphysical draws causes (X11): the mean of F_fit(P_sys) and
+/// eps_fit(P_sys) over the accepted draws against the nominal fit's values, with the standard
+/// error of each mean (a shift of a few standard errors is the truncation, not sampling noise).
+struct FitDrawShift {
+  double pressure_pa = 0.0;
+  double nominal_force_n = 0.0, mean_force_n = 0.0, force_standard_error_n = 0.0;
+  double nominal_strain = 0.0, mean_strain = 0.0, strain_standard_error = 0.0;
+  double force_shift_n() const { return mean_force_n - nominal_force_n; }
+  double strain_shift() const { return mean_strain - nominal_strain; }
+  nlohmann::ordered_json ToJson() const;
+};
+FitDrawShift DrawShift(const Actuator& nominal, const std::vector<Actuator>& draws, double pressure_pa);
 
 /// True when `fit` is finite, positive and strictly increasing on (0, p_max_pa] and below
 /// `upper_bound` there (the grid check of ValidateFitIncreasing, without an exception).

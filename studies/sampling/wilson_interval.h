@@ -1,6 +1,6 @@
 #pragma once
 // The Wilson score interval of a binomial proportion (docs/model.md section 15, X17): k
-// successes in n trials (a chatter probability over runs, a jump-up probability over draws),
+// successes in n trials (a chatter probability over draws, a jump-up probability over draws),
 // z = 1.959963984540054 for 95 %:
 //
 //     center = (p + z^2 / (2 n)) / (1 + z^2 / n),   half = z sqrt(p (1 - p) / n + z^2 / (4 n^2)) / (1 + z^2 / n)
@@ -8,12 +8,21 @@
 // with p = k / n, [center - half, center + half]; exactly 0 at k = 0 and 1 at k = n (where the
 // upper bound at k = 0 is z^2 / (n + z^2)). No trials: p, low and high are NaN (written null).
 // The one interval of the sampling layer, used by famvr gsa and the uncertainty commands.
+//
+// Where a decision needs a guaranteed bound (X18, the safe c_SF of X24), the one-sided
+// Clopper-Pearson upper bound at confidence 1 - a (Boost.Math, binomial_distribution::
+// find_upper_bound_on_p, the exact interval): the p_U with P(K <= k | n, p_U) = a, so that
+// P(p <= p_U) >= 1 - a for every p; at k = 0 it is 1 - a^(1/n), at k = n it is 1. Its coverage
+// is at least 1 - a whatever p and n (the Wilson interval's is only about 95 % on average).
 
+#include <boost/math/distributions/binomial.hpp>
 #include <cmath>
 
 namespace famvr {
 
 inline constexpr double kWilsonZ95 = 1.959963984540054;
+/// The one-sided level of the decision bound: 95 % confidence that p <= the bound.
+inline constexpr double kDecisionBoundLevel = 0.05;
 
 struct ProportionInterval {
   double p = 0.0;     ///< k / n
@@ -40,6 +49,15 @@ inline ProportionInterval WilsonInterval(long successes, long trials, double z =
   r.low = successes == 0 ? 0.0 : std::fmax(0.0, center - half);
   r.high = successes == trials ? 1.0 : std::fmin(1.0, center + half);
   return r;
+}
+
+/// One-sided Clopper-Pearson upper bound of k successes in n trials at confidence 1 - a
+/// (default 95 %); NaN without trials.
+inline double ClopperPearsonUpper(long successes, long trials, double a = kDecisionBoundLevel) {
+  if (trials <= 0) return std::nan("");
+  if (successes >= trials) return 1.0;
+  return boost::math::binomial_distribution<double>::find_upper_bound_on_p(static_cast<double>(trials),
+                                                                           static_cast<double>(successes), a);
 }
 
 }  // namespace famvr

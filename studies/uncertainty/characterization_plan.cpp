@@ -40,10 +40,52 @@ double SmallestSafeValue(const std::vector<double>& grid, const std::vector<doub
   return best;
 }
 
+bool TrulySafe(const Actuator& truth, const Actuator& controller_fit, double c_SF, const SimulationConfig& lift) {
+  const Actuator model(controller_fit.geometry(), controller_fit.blocked_force_fit(),
+                       controller_fit.free_strain_fit().Scaled(c_SF));
+  for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
+    SimulationConfig config = lift;
+    config.scheme = scheme;
+    const BundleSpec spec{scheme, config.arm.units_per_bundle, config.arm.P_sys_Pa};
+    for (const LiftCrossing& x : QuasiStaticCrossings(config, model)) {
+      if (TransitionClassifier(model, spec, x.strain, x.from_state).Classify(truth) == TransitionOutcome::kJumpUp)
+        return false;
+    }
+  }
+  return true;
+}
+
+std::vector<PlanCalibration> CalibrationOf(const std::vector<PlanCell>& cells, double alpha) {
+  std::vector<PlanCalibration> out;
+  for (const PlanCell& c : cells) {
+    auto it = std::find_if(out.begin(), out.end(), [&](const PlanCalibration& k) {
+      return k.points == c.points && k.noise_scale == c.noise_scale;
+    });
+    if (it == out.end()) {
+      out.push_back({});
+      it = out.end() - 1;
+      it->points = c.points;
+      it->noise_scale = c.noise_scale;
+    }
+    ++it->replicates;
+    if (c.static_found) {
+      ++it->claims;
+      it->truly_safe += c.truly_safe;
+    }
+  }
+  for (PlanCalibration& k : out) {
+    k.calibration = WilsonInterval(k.truly_safe, k.claims);
+    k.below_target = k.claims > 0 && k.calibration.p < 1.0 - alpha;
+    k.significantly_below = k.claims > 0 && k.calibration.high < 1.0 - alpha;
+  }
+  return out;
+}
+
 std::vector<PlanCell> ComputeCharacterizationPlan(const CharacterizationPlanOptions& o) {
   if (o.points.empty() || o.noise_scales.empty())
     throw InputError("plan-characterization: no point counts or noise levels");
   if (o.c_SF_grid.size() < 2) throw InputError("plan-characterization: the c_SF grid needs at least two values");
+  RefuseUnaffordableDraws("plan-characterization: --draws", o.draws);
   const int needed = std::max(o.fit.force_order, o.fit.strain_order) + 1;  // through the origin: p + 1 points
   for (int n : o.points) {
     if (n < needed) {
@@ -94,11 +136,18 @@ std::vector<PlanCell> ComputeCharacterizationPlan(const CharacterizationPlanOpti
           cell.max_jump_up.assign(o.c_SF_grid.size(), 0);
           cell.p_max_jump_up.assign(o.c_SF_grid.size(), std::numeric_limits<double>::quiet_NaN());
           cell.p_max_jump_up_high.assign(o.c_SF_grid.size(), std::numeric_limits<double>::quiet_NaN());
+          cell.p_max_jump_up_upper_cp.assign(o.c_SF_grid.size(), std::numeric_limits<double>::quiet_NaN());
           cells.push_back(cell);
           continue;
         }
-        const FitDistribution distribution = FitDistribution::FromCurves(
+        FitDistribution distribution = FitDistribution::FromCurves(
             data.source, frame, force, fit.blocked_force->covariance, strain, fit.free_strain->covariance);
+        if (o.student_t) {
+          // X24: sigma estimated from n points with p coefficients: t with n - p degrees of freedom.
+          cell.force_dof = fit.blocked_force->n - fit.blocked_force->parameters;
+          cell.strain_dof = fit.free_strain->n - fit.free_strain->parameters;
+          distribution.set_degrees_of_freedom(cell.force_dof, cell.strain_dof);
+        }
         const std::vector<Actuator> draws = distribution.DrawMany(o.seed, o.draws, o.threads, &cell.draw_stats);
         const Actuator& nominal = distribution.nominal().actuator;
         for (double c : o.c_SF_grid) {
@@ -125,9 +174,12 @@ std::vector<PlanCell> ComputeCharacterizationPlan(const CharacterizationPlanOpti
           cell.max_jump_up.push_back(worst);
           cell.p_max_jump_up.push_back(p.p);
           cell.p_max_jump_up_high.push_back(p.high);
+          cell.p_max_jump_up_upper_cp.push_back(ClopperPearsonUpper(worst, o.draws));
         }
-        cell.static_robust_c_SF = SmallestSafeValue(o.c_SF_grid, cell.p_max_jump_up_high, o.alpha);
+        // The decision on the guaranteed (Clopper-Pearson) bound.
+        cell.static_robust_c_SF = SmallestSafeValue(o.c_SF_grid, cell.p_max_jump_up_upper_cp, o.alpha);
         cell.static_found = std::isfinite(cell.static_robust_c_SF);
+        cell.truly_safe = cell.static_found && TrulySafe(o.truth.actuator, nominal, cell.static_robust_c_SF, o.lift);
         if (o.closed_loop) {
           RobustCsfOptions loop = *o.closed_loop;
           // Without an output folder (a Python call without `out`) the cells' runs stay in memory.

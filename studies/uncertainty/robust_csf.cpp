@@ -1,11 +1,13 @@
 #include "studies/uncertainty/robust_csf.h"
 
 #include <algorithm>
+#include <boost/math/tools/toms748_solve.hpp>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "base/input_error.h"
 #include "core/pid_controller.h"
@@ -16,6 +18,7 @@
 #include "studies/sweep/point_evaluation.h"
 #include "studies/sweep/simulation_sweep.h"
 #include "studies/sweep/sweep_results.h"
+#include "studies/sweep/sweep_space.h"
 #include "studies/uncertainty/transition_risk.h"
 
 namespace famvr {
@@ -24,6 +27,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kCrossingGrid = 2001;
+/// A sweep row in memory and on disk, about (the metrics, the point's fields, the CSV text).
+constexpr double kSweepRowBytes = 600.0;
+constexpr boost::uintmax_t kCrossingIterations = 200;
 
 // Columns of SimulationSweepMetrics() (studies/sweep/simulation_metrics.h).
 const size_t kEfficiency = SimulationSweepColumn("efficiency"), kIae = SimulationSweepColumn("IAE_rad_s"),
@@ -70,6 +76,14 @@ RobustCsfOptions ParseRobustCsfStudy(const nlohmann::json& resolved_study, const
   o.study = resolved_study;
   o.study.erase("robust_csf");
   const SimulationConfig base = ParseSimulationConfig(o.study, file);
+  // The drawn plant replaces the study's actuator in the MUs of an unlisted bundle only (section 16):
+  // with a listed bundle every draw would be silently ignored (issue 28).
+  if (base.bundle_plus.listed() || base.bundle_minus.listed()) {
+    const char* field = top.Has("bundle") ? "bundle" : base.bundle_plus.listed() ? "bundle_plus" : "bundle_minus";
+    top.Fail(field,
+             "a robust-csf study draws the plant's actuator from the fit (X11), which a bundle that lists its MUs "
+             "(docs/model.md section 16) would ignore: remove the listed bundle (per-MU fit draws are not supported)");
+  }
   if (base.controller_model.uncorrected) {
     top.Fail("controller.scenario", "the uncorrected controller (ideal model E11) does not use the fit");
   }
@@ -125,12 +139,11 @@ std::vector<LiftCrossing> QuasiStaticCrossings(const SimulationConfig& config, c
       const double theta = lo + (hi - lo) * i / (kCrossingGrid - 1);
       const double value = g(theta);
       if ((previous < 0.0) != (value < 0.0)) {
-        double a = previous_theta, b = theta;
-        for (int it = 0; it < 80; ++it) {
-          const double mid = 0.5 * (a + b);
-          ((g(mid) < 0.0) == (previous < 0.0) ? a : b) = mid;
-        }
-        const double root = 0.5 * (a + b);
+        // TOMS 748 (Alefeld, Potra, Shi) on the bracket of the sign change, to 50 bits.
+        boost::uintmax_t iterations = kCrossingIterations;
+        const std::pair<double, double> bracket = boost::math::tools::toms748_solve(
+            g, previous_theta, theta, previous, value, boost::math::tools::eps_tolerance<double>(50), iterations);
+        const double root = 0.5 * (bracket.first + bracket.second);
         crossings.push_back({k, root * kRadToDeg, r_over_l0 * root});
       }
       previous_theta = theta;
@@ -140,6 +153,36 @@ std::vector<LiftCrossing> QuasiStaticCrossings(const SimulationConfig& config, c
   std::sort(crossings.begin(), crossings.end(),
             [](const LiftCrossing& x, const LiftCrossing& y) { return x.theta_deg < y.theta_deg; });
   return crossings;
+}
+
+ChatterAtCsf ChatterOverDraws(double c_SF, const std::vector<std::vector<bool>>& chatter) {
+  ChatterAtCsf p;
+  p.c_SF = c_SF;
+  const size_t draws = chatter.empty() ? 0 : chatter.front().size();
+  p.draws = static_cast<long>(draws);
+  for (size_t d = 0; d < draws; ++d) {
+    bool any = false;  // X17: the draw chatters when any trajectory of the set chatters on it
+    for (const std::vector<bool>& member : chatter) {
+      if (member.size() != draws) throw std::invalid_argument("ChatterOverDraws: rows of unequal length");
+      ++p.runs;
+      p.chatter_runs += member[d];
+      any = any || member[d];
+    }
+    p.chatter += any;
+  }
+  p.p_chatter = WilsonInterval(p.chatter, p.draws);
+  p.p_upper_cp = ClopperPearsonUpper(p.chatter, p.draws);
+  return p;
+}
+
+double RobustCsfOf(const std::vector<ChatterAtCsf>& points, double alpha) {
+  double robust = kNaN;
+  for (auto it = points.rbegin(); it != points.rend(); ++it) {
+    if (!it->in_grid) continue;
+    if (!(it->p_upper_cp <= alpha)) break;
+    robust = it->c_SF;
+  }
+  return robust;
 }
 
 const ChatterAtCsf* RobustCsfSummary::At(double c_SF) const {
@@ -164,7 +207,9 @@ std::string RobustCsfSummary::BriefReport() const {
     s << "none in range";
   }
   s << "; " << draw_stats.accepted << " draws (" << draw_stats.rejected << " rejected), " << points.size()
-    << " c_SF values, " << simulations << " simulations in " << wall_s << " s";
+    << " c_SF values, " << simulations << " simulations";
+  if (simulations_resumed > 0) s << " (" << simulations_resumed << " resumed)";
+  s << " in " << wall_s << " s";
   if (!monotone) s << "; chatter is not monotone in c_SF";
   return s.str();
 }
@@ -174,6 +219,21 @@ RobustCsfSummary ComputeRobustCsf(const FitDistribution& fit, const RobustCsfOpt
   RobustCsfSummary summary;
   const int threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
   if (o.draws <= 0) throw InputError(o.where + ": draws must be >= 1, got " + std::to_string(o.draws));
+  // Refuse up front what cannot fit in memory: the draws, and the sweep's rows (as famvr sweep's limit).
+  RefuseUnaffordableDraws(o.where + ": " + o.draws_name, o.draws);
+  const double sweep_points =
+      static_cast<double>(o.c_SF_grid.size() + 2) * static_cast<double>(o.set.size()) * static_cast<double>(o.draws);
+  if (sweep_points > static_cast<double>(kMaxSweepPoints)) {
+    std::ostringstream m;
+    m << o.where << ": " << o.draws_name << " " << o.draws << " x " << o.set.size() << " trajectories x up to "
+      << o.c_SF_grid.size() + 2 << " c_SF values = " << sweep_points << " simulations (about "
+      << sweep_points * kSweepRowBytes / 1e9 << " GB of results); at most " << kMaxSweepPoints
+      << " points in one sweep: at most "
+      << static_cast<long>(static_cast<double>(kMaxSweepPoints) /
+                           (static_cast<double>(o.c_SF_grid.size() + 2) * static_cast<double>(o.set.size())))
+      << " draws";
+    throw InputError(m.str());
+  }
 
   // Plants drawn from the fit (X11); identical on every rank.
   const std::vector<Actuator> draws = fit.DrawMany(o.seed, o.draws, threads, &summary.draw_stats);
@@ -183,6 +243,7 @@ RobustCsfSummary ComputeRobustCsf(const FitDistribution& fit, const RobustCsfOpt
   TrajectorySet set = o.set;
   set.study["actuator"] = ActuatorToJson(fit.nominal());
   const SimulationConfig base = ParseSimulationConfig(set.study, o.where);
+  summary.draw_shift = DrawShift(nominal, draws, base.arm.P_sys_Pa);
 
   // The deterministic answer: tune-csf's bisection on the nominal plant.
   CsfCurveOptions csf;
@@ -254,7 +315,9 @@ RobustCsfSummary ComputeRobustCsf(const FitDistribution& fit, const RobustCsfOpt
   sweep.progress = o.progress;
   sweep.progress_terminal = o.progress_terminal;
   summary.sweep = RunSweep(sweep);
-  summary.simulations += static_cast<long>(summary.sweep.evaluated_points);
+  // Every simulation the result rests on, those of an interrupted run taken from its partial file included.
+  summary.simulations += static_cast<long>(summary.sweep.evaluated_points + summary.sweep.resumed_points);
+  summary.simulations_resumed = static_cast<long>(summary.sweep.resumed_points);
 
   if (MpiSession::is_root()) {
     const std::vector<SweepRow>& rows = summary.sweep.table.rows;
@@ -262,15 +325,12 @@ RobustCsfSummary ComputeRobustCsf(const FitDistribution& fit, const RobustCsfOpt
       return rows[(ci * members + m) * draw_count + d].metrics[column];
     };
     for (size_t ci = 0; ci < values.size(); ++ci) {
-      ChatterAtCsf p;
-      p.c_SF = values[ci];
-      p.in_grid = std::find(o.c_SF_grid.begin(), o.c_SF_grid.end(), values[ci]) != o.c_SF_grid.end();
+      std::vector<std::vector<bool>> chatter(members, std::vector<bool>(draw_count));
       double iae = 0.0, efficiency = 0.0, energy = 0.0;
       long with_energy = 0;
       for (size_t m = 0; m < members; ++m) {
         for (size_t d = 0; d < draw_count; ++d) {
-          ++p.runs;
-          if (metric(ci, m, d, kChatter) != 0.0) ++p.chatter;
+          chatter[m][d] = metric(ci, m, d, kChatter) != 0.0;
           iae += metric(ci, m, d, kIae);
           energy += metric(ci, m, d, kEnergyIn);
           const double eta = metric(ci, m, d, kEfficiency);
@@ -280,20 +340,16 @@ RobustCsfSummary ComputeRobustCsf(const FitDistribution& fit, const RobustCsfOpt
           }
         }
       }
-      p.p_chatter = WilsonInterval(p.chatter, p.runs);
+      ChatterAtCsf p = ChatterOverDraws(values[ci], chatter);
+      p.in_grid = std::find(o.c_SF_grid.begin(), o.c_SF_grid.end(), values[ci]) != o.c_SF_grid.end();
       p.mean_IAE_rad_s = iae / static_cast<double>(p.runs);
       p.mean_E_in_J = energy / static_cast<double>(p.runs);
       p.mean_efficiency = with_energy > 0 ? efficiency / static_cast<double>(with_energy) : kNaN;
       summary.points.push_back(p);
     }
     // X18: the smallest grid value meeting the target at it and at every larger grid value.
-    summary.robust_c_SF = kNaN;
-    for (auto it = summary.points.rbegin(); it != summary.points.rend(); ++it) {
-      if (!it->in_grid) continue;
-      if (!(it->p_chatter.high <= o.alpha)) break;
-      summary.found = true;
-      summary.robust_c_SF = it->c_SF;
-    }
+    summary.robust_c_SF = RobustCsfOf(summary.points, o.alpha);
+    summary.found = std::isfinite(summary.robust_c_SF);
     for (size_t i = 1; i < summary.points.size(); ++i) {
       if (summary.points[i].chatter > summary.points[i - 1].chatter) summary.monotone = false;
     }
@@ -308,10 +364,10 @@ RobustCsfSummary ComputeRobustCsf(const FitDistribution& fit, const RobustCsfOpt
         t.duration_s = config.trajectory.duration_s;
         t.c_SF = values[ci];
         for (size_t d = 0; d < draw_count; ++d) {
-          ++t.runs;
+          ++t.draws;
           if (metric(ci, m, d, kChatter) != 0.0) ++t.chatter;
         }
-        t.p_chatter = WilsonInterval(t.chatter, t.runs);
+        t.p_chatter = WilsonInterval(t.chatter, t.draws);
         const Actuator model = BuildControllerModel(nominal, config.controller_model);
         t.crossings = QuasiStaticCrossings(config, model);
         std::vector<TransitionClassifier> classifiers;

@@ -2,10 +2,13 @@
 // The robust chatter safety factor (issue 15, docs/model.md sections 14-15, X11, X17, X18):
 // plants drawn from a fit's uncertainty (X11), the controller on the nominal fit x c_SF;
 // over a trajectory set (as in tune-csf) and a grid of c_SF values, the chatter probability
-// (the fraction of (draw, trajectory) pairs that chatter, section 10) with its Wilson 95 %
-// interval (X17), every c_SF on the same draws (common random numbers), and the robust c_SF
-// (X18): the smallest grid value whose upper Wilson bound is <= alpha, here also at every
-// larger grid value (so a non-monotone curve cannot give a value below a failing one).
+// over the draws (X17, revised: the trials are the draws, independent; a draw chatters when any
+// trajectory of the set chatters on it, section 10) with its Wilson 95 % interval and its
+// one-sided 95 % Clopper-Pearson upper bound (studies/sampling/wilson_interval.h); per
+// trajectory its own fraction and interval over the same draws; every c_SF on the same draws
+// (common random numbers); and the robust c_SF (X18): the smallest grid value whose
+// Clopper-Pearson upper bound is <= alpha, here also at every larger grid value (so a
+// non-monotone curve cannot give a value below a failing one).
 //
 // The closed-loop runs are one sweep (studies/sweep: parallel, resumable, MPI) over the points
 // (c_SF, member, draw), c_SF slowest; the deterministic answer (the nominal plant, no
@@ -26,10 +29,10 @@
 #include <vector>
 
 #include "studies/sampling/fit_distribution.h"
+#include "studies/sampling/wilson_interval.h"
 #include "studies/sweep/sweep_driver.h"
 #include "studies/tuning/csf_curve.h"
 #include "studies/tuning/trajectory_set.h"
-#include "studies/sampling/wilson_interval.h"
 
 namespace famvr {
 
@@ -40,8 +43,9 @@ struct RobustCsfOptions {
   std::optional<std::string> fit_file;  ///< robust_csf.fit resolved against the study's folder
   TrajectorySet set;                    ///< the trajectories (may not set controller.c_SF)
   std::vector<double> c_SF_grid;        ///< ascending, the search values
-  double alpha = 0.05;                  ///< target: upper Wilson bound of P(chatter) <= alpha
+  double alpha = 0.05;                  ///< target: Clopper-Pearson upper bound of P(chatter) <= alpha (X18)
   long draws = 200;
+  std::string draws_name = "robust_csf.draws";  ///< where `draws` came from, for messages ("--draws" when overridden)
   std::uint64_t seed = 1;
   double tolerance = 1e-3;  ///< of the deterministic (tune-csf) bisection
   // Running.
@@ -58,10 +62,13 @@ RobustCsfOptions ParseRobustCsfStudy(const nlohmann::json& resolved_study, const
 
 struct ChatterAtCsf {
   double c_SF = 1.0;
-  bool in_grid = true;  ///< a search value (else added: c_SF = 1 or the deterministic answer)
-  long runs = 0;
-  long chatter = 0;
-  ProportionInterval p_chatter;
+  bool in_grid = true;           ///< a search value (else added: c_SF = 1 or the deterministic answer)
+  long draws = 0;                ///< the trials of X17
+  long chatter = 0;              ///< draws on which some trajectory of the set chatters
+  long runs = 0;                 ///< (draw, trajectory) pairs: draws x trajectories
+  long chatter_runs = 0;         ///< chattering pairs (not independent trials: for the record)
+  ProportionInterval p_chatter;  ///< chatter / draws with its Wilson 95 % interval
+  double p_upper_cp = 0.0;       ///< one-sided 95 % Clopper-Pearson upper bound of chatter / draws (X18)
   double mean_IAE_rad_s = 0.0;
   double mean_efficiency = 0.0;  ///< over runs with E_in > 0
   double mean_E_in_J = 0.0;
@@ -80,9 +87,9 @@ struct TrajectoryRisk {
   std::string scheme;
   double duration_s = 0.0;
   double c_SF = 1.0;
-  long runs = 0;
-  long chatter = 0;
-  ProportionInterval p_chatter;         ///< closed loop
+  long draws = 0;
+  long chatter = 0;                     ///< draws on which this trajectory chatters
+  ProportionInterval p_chatter;         ///< closed loop, over the draws
   std::vector<LiftCrossing> crossings;  ///< none for SEMU or a lift that crosses none
   long static_jump_up = 0;              ///< draws with a jump up at some crossed transition (X19)
   ProportionInterval p_static_jump_up;
@@ -95,13 +102,24 @@ struct RobustCsfSummary {
   bool monotone = true;              ///< the chatter count never rises with c_SF
   CsfPoint deterministic;            ///< tune-csf's answer on the nominal plant
   FitDrawStats draw_stats;
+  FitDrawShift draw_shift;                   ///< accepted draws' mean F_fit, eps_fit at P_sys vs the nominal (X11)
   std::vector<TrajectoryRisk> trajectories;  ///< member x evaluated c_SF
   SweepResult sweep;
-  long simulations = 0;
+  long simulations = 0;  ///< every simulation the result rests on (tune-csf's and the sweep's, resumed ones included)
+  long simulations_resumed = 0;  ///< of them, taken from an interrupted run's partial file (--resume)
   double wall_s = 0.0;
   const ChatterAtCsf* At(double c_SF) const;
   std::string BriefReport() const;
 };
+
+/// X17 at one c_SF: `chatter[m][d]` is true when trajectory m chatters on draw d (every row the
+/// same length, the draws). A draw chatters when any trajectory does; the point's counts,
+/// Wilson interval over the draws and Clopper-Pearson bound (means left 0).
+ChatterAtCsf ChatterOverDraws(double c_SF, const std::vector<std::vector<bool>>& chatter);
+
+/// X18: the smallest in-grid c_SF of `points` (ascending) whose p_upper_cp <= alpha there and at
+/// every larger in-grid value; NaN when none.
+double RobustCsfOf(const std::vector<ChatterAtCsf>& points, double alpha);
 
 /// Every rank of an MPI run calls it (the sweep and tune-csf are collective); the summary is
 /// complete on rank 0.

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -11,6 +12,25 @@ namespace famvr {
 
 namespace {
 constexpr int kBisectionSteps = 100;
+
+/// boost::math::tools::bisect on the sign of `above(P)` over [lo, hi] (above(lo) false, above(hi)
+/// true), halving to the last representable midpoint or kBisectionSteps: the upper end (above).
+template <class Above>
+double BisectUpper(Above above, double lo, double hi) {
+  boost::uintmax_t iterations = kBisectionSteps + 3;  // bisect counts its first three evaluations
+  const auto sign = [&](double p) { return above(p) ? 1.0 : -1.0; };
+  const auto never = [](double, double) { return false; };  // stop only at the representable midpoint
+  return boost::math::tools::bisect(sign, lo, hi, never, iterations).second;
+}
+}  // namespace
+
+double SortedQuantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double position = q * static_cast<double>(sorted.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(position));
+  const size_t hi = std::min(lo + 1, sorted.size() - 1);
+  const double t = position - static_cast<double>(lo);
+  return sorted[lo] + t * (sorted[hi] - sorted[lo]);
 }
 
 std::string_view TransitionOutcomeName(TransitionOutcome outcome) {
@@ -31,13 +51,8 @@ double ThresholdPressureByBisection(const Actuator& actuator, double strain, dou
   if (strain < 0.0) return 0.0;
   if (actuator.FreeStrain(0.0) > strain) return 0.0;
   if (!(actuator.FreeStrain(p_max_pa) > strain)) return std::numeric_limits<double>::infinity();
-  double lo = 0.0, hi = p_max_pa;  // eps_fit(lo) <= strain < eps_fit(hi)
-  for (int i = 0; i < kBisectionSteps && hi - lo > 0.0; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (mid <= lo || mid >= hi) break;
-    (actuator.FreeStrain(mid) > strain ? hi : lo) = mid;
-  }
-  return hi;
+  // eps_fit(0) <= strain < eps_fit(p_max)
+  return BisectUpper([&](double p) { return actuator.FreeStrain(p) > strain; }, 0.0, p_max_pa);
 }
 
 TransitionClassifier::TransitionClassifier(const Actuator& model, const BundleSpec& spec, double strain, int from_state,
@@ -60,15 +75,17 @@ TransitionClassifier::TransitionClassifier(const Actuator& model, const BundleSp
   // E24 as F_tot -> k F_max+: k+1 MUs at P_a with (k+1) M(P_a) = k F_max; M rises from 0 at the
   // model's threshold to F_max at P_sys.
   const double target = static_cast<double>(k_) * f_max_ / static_cast<double>(k_ + 1);
-  double lo = model_threshold, hi = p_sys;
-  for (int i = 0; i < kBisectionSteps; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (mid <= lo || mid >= hi) break;
-    (model.Force(mid, strain) >= target ? hi : lo) = mid;
-  }
-  pressure_after_ = hi;
+  pressure_after_ = BisectUpper([&](double p) { return model.Force(p, strain) >= target; }, model_threshold, p_sys);
   controlled_after_ = k_ + 1;
   supply_after_ = 0;
+}
+
+double TransitionClassifier::Jump(const Actuator& truth) const {
+  if (!exists_) return 0.0;
+  const double true_unit = truth.Force(spec_.supply_pressure_pa, strain_);
+  const double before = k_ * true_unit;  // batch and orderly: k MUs at P_sys
+  const double after = controlled_after_ * truth.Force(pressure_after_, strain_) + supply_after_ * true_unit;
+  return after - before;  // E27, E28
 }
 
 TransitionOutcome TransitionClassifier::Classify(const Actuator& truth) const {
@@ -78,9 +95,7 @@ TransitionOutcome TransitionClassifier::Classify(const Actuator& truth) const {
   const double true_unit = truth.Force(p_sys, eps);
   const double tolerance =
       relative_tolerance_ * std::max(1e-300, std::max(spec_.units * true_unit, spec_.units * f_max_));
-  const double before = k_ * true_unit;  // batch and orderly: k MUs at P_sys
-  const double after = controlled_after_ * truth.Force(pressure_after_, eps) + supply_after_ * true_unit;
-  const double jump = after - before;
+  const double jump = Jump(truth);
   if (jump > tolerance) return TransitionOutcome::kJumpUp;
   if (jump < -tolerance) return TransitionOutcome::kJumpDown;
   // Dwell: the new MU(s) commanded below the plant's threshold pressure (E26).
@@ -126,8 +141,17 @@ std::vector<TransitionRiskRow> ComputeTransitionRisk(const Actuator& nominal, co
     const TransitionClassifier classifier(model, BundleSpec{row.scheme, o.units, o.supply_pressure_pa}, row.strain,
                                           row.from_state, o.relative_tolerance);
     row.exists = classifier.exists();
+    row.state_max_force_n = classifier.state_max_force_n();
+    row.min_jump_n = o.min_jump_n > 0.0 ? o.min_jump_n : kDefaultMinJumpFraction * row.state_max_force_n;
+    std::vector<double> jumps;
+    jumps.reserve(draws.size());
     for (const Actuator& truth : draws) {
-      switch (classifier.Classify(truth)) {
+      const double jump = classifier.Jump(truth);
+      jumps.push_back(jump);
+      const TransitionOutcome outcome = classifier.Classify(truth);
+      // A jump up larger than the threshold (always a subset of the jumps up).
+      if (outcome == TransitionOutcome::kJumpUp && jump > row.min_jump_n) ++row.jump_up_above;
+      switch (outcome) {
         case TransitionOutcome::kJumpUp:
           ++row.jump_up;
           break;
@@ -142,6 +166,9 @@ std::vector<TransitionRiskRow> ComputeTransitionRisk(const Actuator& nominal, co
           break;
       }
     }
+    std::sort(jumps.begin(), jumps.end());
+    row.jump_median_n = SortedQuantile(jumps, 0.5);
+    row.jump_p95_n = SortedQuantile(jumps, 0.95);
   }
   return rows;
 }

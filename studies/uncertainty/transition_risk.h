@@ -16,10 +16,21 @@
 // Outcome precedence (a batch transition whose new state is fully buckled is a jump down and a
 // dwell): jump up, jump down, dwell, none.
 //
+// The size of the jump (X19, revised): per row the median and the 95th percentile of the signed
+// jump T_after - T_before [N] over the draws (linear interpolation between order statistics,
+// numpy's default), and P(jump up > threshold) with the threshold in N (--min-jump-N; default
+// 1 % of the state's F_max, the controller model's force of the k MUs of state k at P_sys,
+// k M(P_sys, eps) = the control signal at the transition; docs/decisions.md).
+//
+// Root finding (issue 28): the thresholds and P_a are found by boost::math::tools::bisect on the
+// sign of the predicate (every halving to the last representable midpoint, as the hand-written
+// loop it replaced: identical results).
+//
 // The model side (F_max, P_a, P_th,M) depends only on the nominal fit, strain and c_SF and is
 // computed once per (strain, c_SF, transition); a draw costs a few force evaluations.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,6 +53,10 @@ class TransitionClassifier {
   /// False when the model's F_max <= 0 (E23 gives n = N for every signal: no transition).
   bool exists() const { return exists_; }
   TransitionOutcome Classify(const Actuator& truth) const;
+  /// The signed jump T_after - T_before [N] at this transition for the plant `truth` (0 when no transition).
+  double Jump(const Actuator& truth) const;
+  /// The control signal at the transition, k F_max [N]: the state's F_max (X19's default threshold is 1 % of it).
+  double state_max_force_n() const { return k_ * f_max_; }
 
   double controller_unit_force_n() const { return f_max_; }
   double pressure_after_pa() const { return pressure_after_; }
@@ -62,12 +77,20 @@ class TransitionClassifier {
 /// Smallest P in [0, p_max] with eps_fit(P) > strain, by bisection (+inf if none; 0 for strain < 0).
 double ThresholdPressureByBisection(const Actuator& actuator, double strain, double p_max_pa);
 
+/// Percentile q in [0, 1] of sorted values, linear interpolation (numpy "linear"); NaN when empty.
+double SortedQuantile(const std::vector<double>& sorted, double q);
+
+/// X19's default jump threshold: this fraction of the state's F_max (k M(P_sys, eps)).
+inline constexpr double kDefaultMinJumpFraction = 0.01;
+
 struct TransitionRiskOptions {
   std::vector<double> strains;
   std::vector<double> c_SF = {1.0};
   int units = 3;
   double supply_pressure_pa = 600e3;
   double relative_tolerance = 1e-6;
+  /// X19's jump threshold [N] for p_jump_up_above; <= 0 or NaN: 1 % of each row's state F_max.
+  double min_jump_n = std::numeric_limits<double>::quiet_NaN();
   int threads = 0;  ///< 0: all
 };
 
@@ -78,7 +101,12 @@ struct TransitionRiskRow {
   double c_SF = 1.0;
   long draws = 0;
   long jump_up = 0, jump_down = 0, dwell = 0, none = 0;
-  bool exists = true;  ///< false: the model has no transition here (F_max <= 0), counted as none
+  bool exists = true;              ///< false: the model has no transition here (F_max <= 0), counted as none
+  double state_max_force_n = 0.0;  ///< k M(P_sys, eps)
+  double min_jump_n = 0.0;         ///< the threshold of jump_up_above [N]
+  long jump_up_above = 0;          ///< draws whose jump is > min_jump_n (X19)
+  double jump_median_n = 0.0;      ///< median of the signed jump over the draws [N]
+  double jump_p95_n = 0.0;         ///< its 95th percentile [N]
 };
 
 /// Rows ordered c_SF (slowest), scheme (batch, orderly), transition k, strain (fastest).

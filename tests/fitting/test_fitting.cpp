@@ -190,6 +190,39 @@ TEST(Fitting, RobustLossesResistOutliers) {
   }
 }
 
+TEST(Fitting, RobustSigmaIsTheMadTimes14826OnAHandTable) {
+  // y = 100 N/(100 kPa) x P + 0.5 N r_j at P = 100 .. 800 kPa with r = (+1, +1, -1, -1, -1, -1, +1, +1):
+  // sum_j P_j r_j = 0 (1 + 2 + 7 + 8 = 3 + 4 + 5 + 6), so the least-squares line through the origin is
+  // exactly 100 x P/100 kPa with residuals 0.5 r_j; their median is 0 and the MAD 0.5, so
+  // sigma_hat = 1.4826 x 0.5 (the MAD of a normal is 0.6745 sigma). Every residual lies inside
+  // Huber's quadratic zone (1.345 sigma_hat = 0.997 N > 0.5 N) and has the same Cauchy weight, so the
+  // robust fits keep that line, sigma and covariance sigma_hat^2 / sum P_j^2.
+  const double r[8] = {1, 1, -1, -1, -1, -1, 1, 1};
+  std::vector<Measurement> data;
+  double sum_p2 = 0.0;
+  for (int j = 0; j < 8; ++j) {
+    const double p = 100e3 * (j + 1);
+    data.push_back({p, 100.0 * p / 100e3 + 0.5 * r[j], j + 2});
+    sum_p2 += p * p;
+  }
+  const double sigma_hat = 1.4826 * 0.5;
+  for (const FitLoss loss : {FitLoss::kHuber, FitLoss::kCauchy}) {
+    FitOptions options;
+    options.loss = loss;
+    const CurveFit fit = FitOneCurve(data, "blocked_force", FitModel::kPolynomial, 1, options, "hand");
+    SCOPED_TRACE(FitLossName(loss));
+    EXPECT_NEAR(fit.curve.coefficients()[1], 100.0 / 100e3, 1e-12);
+    EXPECT_NEAR(fit.sigma, sigma_hat, 1e-12);
+    EXPECT_NEAR(fit.loss_scale, (loss == FitLoss::kHuber ? 1.345 : 2.385) * sigma_hat, 1e-12);
+    if (loss == FitLoss::kHuber) {
+      EXPECT_NEAR(fit.covariance(1, 1) / (sigma_hat * sigma_hat / sum_p2), 1.0, 1e-6);
+    }
+  }
+  // The plain fit's sigma is sqrt(SSR / (n - p)) = 0.5 sqrt(8 / 7), not the MAD's.
+  const CurveFit plain = FitOneCurve(data, "blocked_force", FitModel::kPolynomial, 1, FitOptions{}, "hand");
+  EXPECT_NEAR(plain.sigma, 0.5 * std::sqrt(8.0 / 7.0), 1e-12);
+}
+
 TEST(Fitting, NinetyFivePercentBandsCoverTheGeneratingCurve) {
   const Actuator truth = LatexActuator();
   const ActuatorGeometry geometry;

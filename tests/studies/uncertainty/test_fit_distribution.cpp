@@ -1,6 +1,9 @@
 // The fit distribution (docs/model.md section 14, X11): draws through the Cholesky factor recover
 // the fit's mean and covariance, rejection keeps only increasing positive fits, draws do not
-// depend on the thread count, and a fit file without covariance is refused naming the field.
+// depend on the thread count, and a fit file without covariance is refused naming the field;
+// X24's t draws have the t's tails (closed-form CDF of t_3); a covariance far beyond the curve's
+// scale (x 1e300) and draws that cannot fit in memory are refused; the rejection shift is the
+// mean over the accepted draws against the nominal.
 
 #include "studies/sampling/fit_distribution.h"
 
@@ -92,6 +95,82 @@ TEST(FitDistribution, DrawsRecoverTheFitsMeanAndCovariance) {
       }
     }
   }
+}
+
+TEST(FitDistribution, StudentTDrawsHaveTheTailsOfTThreeDegreesOfFreedom) {
+  // nu = 3 for both curves: each free coefficient is mu + sd t_3 (the correlation does not change a
+  // marginal). P(|t_3| > 1.96) = 2 (1 - F(1.96)) with F(t) = 1/2 + (t / (sqrt 3 (1 + t^2/3)) +
+  // atan(t / sqrt 3)) / pi = 0.1449; a normal gives 0.05.
+  FitDistribution fit = MakeDistribution(0.3);  // small deviations: no draw rejected (no truncation)
+  fit.set_degrees_of_freedom(3, 3);
+  const long n = 4000;
+  FitDrawStats stats;
+  const std::vector<Actuator> draws = fit.DrawMany(5, n, 2, &stats);
+  EXPECT_EQ(stats.rejected, 0);
+  const double t = 1.96, r3 = std::sqrt(3.0);
+  const double tail = 2.0 * (0.5 - (t / (r3 * (1.0 + t * t / 3.0)) + std::atan(t / r3)) / M_PI);
+  const double se = std::sqrt(tail * (1.0 - tail) / n);
+  const double force_sd = std::sqrt(ForceCovariance(0.3)(1, 1));
+  const double strain_sd = std::sqrt(StrainCovariance(0.3)(3, 3));
+  long force_out = 0, strain_out = 0;
+  for (const Actuator& a : draws) {
+    force_out += std::abs(a.blocked_force_fit().coefficients()[1] -
+                          testing::LatexActuator().blocked_force_fit().coefficients()[1]) > t * force_sd;
+    strain_out += std::abs(a.free_strain_fit().coefficients()[3] -
+                           testing::LatexActuator().free_strain_fit().coefficients()[3]) > t * strain_sd;
+  }
+  EXPECT_NEAR(static_cast<double>(force_out) / n, tail, 4.0 * se);
+  EXPECT_NEAR(static_cast<double>(strain_out) / n, tail, 4.0 * se);
+  // 0 degrees of freedom is the normal again: the same draws as a distribution never given a nu.
+  fit.set_degrees_of_freedom(0, 0);
+  EXPECT_EQ(fit.Draw(5, 17).free_strain_fit().coefficients()[3],
+            MakeDistribution(0.3).Draw(5, 17).free_strain_fit().coefficients()[3]);
+}
+
+TEST(FitDistribution, ACovarianceBeyondTheCurvesScaleIsRefusedNamingTheField) {
+  const Actuator latex = testing::LatexActuator();
+  try {
+    FitDistribution::FromCurves("huge_fit.json", LatexData(), latex.blocked_force_fit(), ForceCovariance(1.0) * 1e300,
+                                latex.free_strain_fit(), StrainCovariance(1.0));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("huge_fit.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("blocked_force.covariance"), std::string::npos) << e.what();
+  }
+  // The boundary: a standard deviation of the curve just above its full scale is refused, below it is not.
+  // eps_fit's sd at 500 kPa from StrainCovariance(s) grows as s; find s where it equals max eps_fit.
+  EXPECT_NO_THROW(MakeDistribution(30.0));
+  EXPECT_THROW(FitDistribution::FromCurves("wide.json", LatexData(), latex.blocked_force_fit(), ForceCovariance(1.0),
+                                           latex.free_strain_fit(), StrainCovariance(1e4)),
+               InputError);
+}
+
+TEST(FitDistribution, DrawsThatCannotFitInMemoryAreRefusedWithAnEstimate) {
+  try {
+    RefuseUnaffordableDraws("--draws", 1'000'000'000);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--draws 1000000000"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("GB"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(RefuseUnaffordableDraws("--draws", 100000));
+  EXPECT_THROW(MakeDistribution(1.0).DrawMany(1, 1'000'000'000, 1, nullptr), InputError);
+}
+
+TEST(FitDistribution, RejectionShiftIsTheAcceptedDrawsMeanAgainstTheNominal) {
+  const Actuator latex = testing::LatexActuator();
+  std::vector<Actuator> draws;
+  for (double s : {0.9, 1.0, 1.4}) {  // F_fit scaled: mean 1.1 x nominal; eps_fit x 1 and 1.2
+    draws.emplace_back(latex.geometry(), latex.blocked_force_fit().Scaled(s),
+                       latex.free_strain_fit().Scaled(s == 1.4 ? 1.2 : 1.0));
+  }
+  const FitDrawShift shift = DrawShift(latex, draws, 600e3);
+  const double f = latex.BlockedForce(600e3), e = latex.FreeStrain(600e3);
+  EXPECT_DOUBLE_EQ(shift.nominal_force_n, f);
+  EXPECT_NEAR(shift.force_shift_n(), 0.1 * f, 1e-12 * f);
+  EXPECT_NEAR(shift.strain_shift(), 0.2 * e / 3.0, 1e-14);
+  // Standard error of the mean: sd (n - 1 denominator) / sqrt(n); F values 0.9, 1, 1.4 (x f): sd = f sqrt(0.07).
+  EXPECT_NEAR(shift.force_standard_error_n, f * std::sqrt(0.07) / std::sqrt(3.0), 1e-9 * f);
 }
 
 TEST(FitDistribution, DrawsDoNotDependOnTheThreadCount) {

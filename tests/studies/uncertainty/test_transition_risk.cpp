@@ -1,6 +1,8 @@
 // Static transition risk (docs/model.md section 15, X19): the fast classification agrees with a
 // direct count through the transition-map code (studies/maps, an independent evaluation of the
-// one-sided limits); a noise-free fit has no jump up at c_SF >= 1.01.
+// one-sided limits); a noise-free fit has no jump up at c_SF >= 1.01; the jump's median, 95th
+// percentile and thresholded probability on a hand-checked case; the Wilson and Clopper-Pearson
+// bounds' closed forms; the Boost bisections agree with the core threshold pressure.
 
 #include "studies/uncertainty/transition_risk.h"
 
@@ -50,6 +52,81 @@ TEST(WilsonInterval, ClosedForms) {
   EXPECT_NEAR(half.low + half.high, 1.0, 1e-15);
   const double z2 = kWilsonZ95 * kWilsonZ95;
   EXPECT_NEAR(half.high - 0.5, kWilsonZ95 * std::sqrt(0.25 / 100 + z2 / 40000) / (1 + z2 / 100), 1e-15);
+}
+
+TEST(ClopperPearson, ClosedFormsAndExactCoverage) {
+  // k = 0: P(K = 0 | p) = (1 - p)^n = a at the bound: 1 - a^(1/n) (one-sided, a = 0.05).
+  for (long n : {1L, 10L, 14L, 200L}) {
+    EXPECT_NEAR(ClopperPearsonUpper(0, n), 1.0 - std::pow(0.05, 1.0 / static_cast<double>(n)), 1e-12) << n;
+  }
+  EXPECT_EQ(ClopperPearsonUpper(5, 5), 1.0);
+  // k = 2 of n = 10: at the bound p_U the binomial CDF P(K <= 2) is exactly a (summed by hand here).
+  const double pu = ClopperPearsonUpper(2, 10);
+  const double q = 1.0 - pu;
+  const double cdf = std::pow(q, 10) + 10 * pu * std::pow(q, 9) + 45 * pu * pu * std::pow(q, 8);
+  EXPECT_NEAR(cdf, 0.05, 1e-10);
+  // The one-sided 95 % bound lies below the two-sided 95 % one (1 - 0.025^(1/n) at k = 0) and, at k = 0,
+  // below Wilson's z^2 / (n + z^2) for n >= 4.
+  EXPECT_LT(ClopperPearsonUpper(0, 200), 1.0 - std::pow(0.025, 1.0 / 200));
+  EXPECT_LT(ClopperPearsonUpper(0, 200), WilsonInterval(0, 200).high);
+}
+
+TEST(TransitionRisk, SortedQuantileInterpolatesLinearly) {
+  const std::vector<double> v = {-1.0, 0.0, 2.0, 5.0, 10.0};
+  EXPECT_DOUBLE_EQ(SortedQuantile(v, 0.5), 2.0);
+  EXPECT_DOUBLE_EQ(SortedQuantile(v, 0.95), 5.0 + 0.8 * (10.0 - 5.0));  // position 0.95 x 4 = 3.8
+  EXPECT_DOUBLE_EQ(SortedQuantile(v, 0.0), -1.0);
+  EXPECT_DOUBLE_EQ(SortedQuantile(v, 1.0), 10.0);
+  EXPECT_TRUE(std::isnan(SortedQuantile({}, 0.5)));
+}
+
+TEST(TransitionRisk, JumpSizeQuantilesAndThresholdOnAHandCheckedCase) {
+  // Orderly 1 -> 2 at eps = 0.15 with c_SF = 0.95: the controller under-estimates the free strain,
+  // so its threshold P_th,M is above the plant's and the new MU starts at T(P_th,M, eps) > 0 (E25):
+  // the jump is T(P_th,M) exactly. Plants with F_fit scaled by s scale that force by s (E15 is linear
+  // in kappa_F): jumps s J0 for s = 0.9, 1, 1.2.
+  const Actuator nominal = testing::LatexActuator();
+  const double eps = 0.15, p_sys = 600e3, c_SF = 0.95;
+  const Actuator model(nominal.geometry(), nominal.blocked_force_fit(), nominal.free_strain_fit().Scaled(c_SF));
+  const double p_th_model = model.ThresholdPressure(eps, p_sys);  // core's own root finder
+  const double j0 = nominal.Force(p_th_model, eps);
+  ASSERT_GT(j0, 1.0);
+  std::vector<Actuator> draws;
+  for (double s : {1.2, 0.9, 1.0}) {
+    draws.emplace_back(nominal.geometry(), nominal.blocked_force_fit().Scaled(s), nominal.free_strain_fit());
+  }
+  TransitionRiskOptions options;
+  options.strains = {eps};
+  options.c_SF = {c_SF};
+  options.units = 2;
+  options.min_jump_n = 1.05 * j0;  // only the s = 1.2 plant's jump is above
+  const std::vector<TransitionRiskRow> rows = ComputeTransitionRisk(nominal, draws, options);
+  ASSERT_EQ(rows.size(), 2u);  // batch, orderly
+  const TransitionRiskRow& orderly = rows[1];
+  ASSERT_EQ(orderly.scheme, RecruitmentScheme::kOrderly);
+  EXPECT_EQ(orderly.jump_up, 3);
+  EXPECT_NEAR(orderly.jump_median_n, j0, 1e-6 * j0);
+  EXPECT_NEAR(orderly.jump_p95_n, (1.0 + 0.9 * 0.2) * j0, 1e-6 * j0);  // sorted 0.9, 1, 1.2: position 1.9
+  EXPECT_EQ(orderly.jump_up_above, 1);
+  EXPECT_DOUBLE_EQ(orderly.min_jump_n, 1.05 * j0);
+  // The default threshold: 1 % of the state's F_max, 1 x M(P_sys, eps).
+  options.min_jump_n = std::nan("");
+  const TransitionRiskRow d = ComputeTransitionRisk(nominal, draws, options)[1];
+  EXPECT_DOUBLE_EQ(d.min_jump_n, 0.01 * model.MaxForce(p_sys, eps));
+  EXPECT_DOUBLE_EQ(d.state_max_force_n, model.MaxForce(p_sys, eps));
+  long expected_above = 0;
+  for (double s : {0.9, 1.0, 1.2}) expected_above += s * j0 > d.min_jump_n;
+  EXPECT_EQ(d.jump_up_above, expected_above);
+}
+
+TEST(TransitionRisk, BoostBisectionsAgreeWithTheCoreThresholdPressure) {
+  const Actuator a = testing::LatexActuator();
+  for (double eps : {0.0, 0.05, 0.15, 0.25}) {
+    const double boost = ThresholdPressureByBisection(a, eps, 600e3);
+    EXPECT_NEAR(boost, a.ThresholdPressure(eps, 600e3), 1e-6) << eps;
+    EXPECT_GT(a.FreeStrain(boost), eps);  // the upper end of the bracket: just above the threshold
+  }
+  EXPECT_TRUE(std::isinf(ThresholdPressureByBisection(a, 0.9, 600e3)));
 }
 
 TEST(TransitionRisk, AgreesWithADirectCountThroughTheTransitionMap) {
