@@ -1,5 +1,8 @@
 // famvr robust-csf, transition-risk and plan-characterization as a user runs them: outputs,
-// bad input (exit 2 naming the field), the rejected-draws warning naming the fit.
+// bad input (exit 2 naming the field), the rejected-draws warning naming the fit; issue 29's
+// probes: c_SF 11 and a strain beyond eps_fit(P_sys) in transition-risk, --draws 1e9 in all three
+// (refused with a memory estimate), a covariance x 1e300, the simulation count after --resume, a
+// listed bundle in robust-csf and with controller_actuator.
 
 #include <gtest/gtest.h>
 
@@ -68,17 +71,39 @@ TEST_F(UncertaintyCli, TransitionRiskWritesTheTableAndRejectsBadInput) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = ReadCsv(dir_ + "/tr/transition_risk.csv");
   ASSERT_EQ(rows.size(), 1u + 2 * 2 * 2 * 5);  // header + c_SF x scheme x transition x strain
-  const std::vector<std::string> header = {"scheme",        "from",          "to",          "strain",  "c_SF",
-                                           "draws",         "p_jump_up",     "p_jump_down", "p_dwell", "p_none",
-                                           "p_jump_up_low", "p_jump_up_high"};
+  const std::vector<std::string> header = {"scheme",
+                                           "from",
+                                           "to",
+                                           "strain",
+                                           "c_SF",
+                                           "draws",
+                                           "p_jump_up",
+                                           "p_jump_down",
+                                           "p_dwell",
+                                           "p_none",
+                                           "p_jump_up_low",
+                                           "p_jump_up_high",
+                                           "jump_median_N",
+                                           "jump_p95_N",
+                                           "min_jump_N",
+                                           "p_jump_up_above",
+                                           "p_jump_up_above_low",
+                                           "p_jump_up_above_high"};
   EXPECT_EQ(rows[0], header);
   for (size_t i = 1; i < rows.size(); ++i) {
     const double sum = std::stod(rows[i][6]) + std::stod(rows[i][7]) + std::stod(rows[i][8]) + std::stod(rows[i][9]);
     EXPECT_NEAR(sum, 1.0, 1e-12) << i;
     EXPECT_EQ(rows[i][5], "300");
+    // X19: a jump up above the threshold is a jump up; the median is not above the 95th percentile.
+    EXPECT_LE(std::stod(rows[i][15]), std::stod(rows[i][6])) << i;
+    EXPECT_LE(std::stod(rows[i][12]), std::stod(rows[i][13])) << i;
+    EXPECT_GE(std::stod(rows[i][14]), 0.0) << i;
   }
   const nlohmann::json j = nlohmann::json::parse(ReadWholeFile(dir_ + "/tr/transition_risk.json"));
   EXPECT_EQ(j["inputs"]["draws"], 300);
+  // X11: the rejection's shift, the accepted draws' mean against the nominal at P_sys.
+  EXPECT_TRUE(j["rejection_shift"].contains("F_fit_shift_N"));
+  EXPECT_TRUE(j["rejection_shift"].contains("eps_fit_shift"));
   EXPECT_EQ(j["inputs"]["fit"], fit);
   // Provenance (issue 17): the build, the command line and the fit file's content hash.
   EXPECT_EQ(j["provenance"]["inputs"]["draws"], 300);
@@ -89,6 +114,28 @@ TEST_F(UncertaintyCli, TransitionRiskWritesTheTableAndRejectsBadInput) {
   RunResult bad = RunFamvr("transition-risk --fit '" + fit + "' --out '" + dir_ + "/x' --draws 0");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--draws"), std::string::npos) << bad.err;
+  // Issue 29: c_SF outside (0, 10], a strain beyond eps_fit(P_sys), draws that cannot fit in memory.
+  bad = RunFamvr("transition-risk --fit '" + fit + "' --out '" + dir_ + "/x' --c-sf 1,11");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--c-sf"), std::string::npos) << bad.err;
+  bad = RunFamvr("transition-risk --fit '" + fit + "' --out '" + dir_ + "/x' --strain 0.6");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("eps_fit(P_sys)"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("0.6"), std::string::npos) << bad.err;
+  bad = RunFamvr("transition-risk --fit '" + fit + "' --out '" + dir_ + "/x' --draws 1000000000");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("GB"), std::string::npos) << bad.err;
+  bad = RunFamvr("transition-risk --fit '" + fit + "' --out '" + dir_ + "/x' --min-jump-N 0");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--min-jump-N"), std::string::npos) << bad.err;
+  nlohmann::json huge = nlohmann::json::parse(ReadWholeFile(fit));
+  for (auto& row : huge["blocked_force"]["covariance"]) {
+    for (auto& x : row) x = x.get<double>() * 1e300;
+  }
+  bad = RunFamvr("transition-risk --fit '" + Write("huge.json", huge) + "' --out '" + dir_ + "/x'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("blocked_force.covariance"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("huge.json"), std::string::npos) << bad.err;
   nlohmann::json no_cov = nlohmann::json::parse(ReadWholeFile(fit));
   no_cov["free_strain"].erase("covariance");
   bad = RunFamvr("transition-risk --fit '" + Write("nocov.json", no_cov) + "' --out '" + dir_ + "/x'");
@@ -121,10 +168,16 @@ TEST_F(UncertaintyCli, RobustCsfWritesItsFilesAndRejectsBadInput) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = ReadCsv(dir_ + "/rc/chatter_vs_csf.csv");
   ASSERT_GE(rows.size(), 4u);  // header + 3 grid values (+ the deterministic answer)
-  const std::vector<std::string> first = {"c_SF",           "p_chatter",       "p_low", "p_high",
-                                          "mean_IAE_rad_s", "mean_efficiency", "runs"};
-  EXPECT_EQ(std::vector<std::string>(rows[0].begin(), rows[0].begin() + 7), first);
-  for (size_t i = 1; i < rows.size(); ++i) EXPECT_EQ(rows[i][6], "20");  // 10 draws x 2 trajectories
+  // X17: the trials are the 10 draws; the 20 (draw, trajectory) pairs only for the record.
+  const std::vector<std::string> first = {"c_SF",           "p_chatter",       "p_low", "p_high",       "p_upper_cp",
+                                          "mean_IAE_rad_s", "mean_efficiency", "draws", "chatter_draws"};
+  EXPECT_EQ(std::vector<std::string>(rows[0].begin(), rows[0].begin() + 9), first);
+  EXPECT_EQ(rows[0][12], "pairs");
+  for (size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i][7], "10");
+    EXPECT_EQ(rows[i][12], "20");
+    EXPECT_LE(std::stol(rows[i][8]), 10);
+  }
   const nlohmann::json j = nlohmann::json::parse(ReadWholeFile(dir_ + "/rc/robust_csf.json"));
   EXPECT_TRUE(j.contains("robust_c_SF"));
   EXPECT_TRUE(j["deterministic"].contains("c_SF"));
@@ -146,6 +199,12 @@ TEST_F(UncertaintyCli, RobustCsfWritesItsFilesAndRejectsBadInput) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(ReadWholeFile(dir_ + "/rc/chatter_vs_csf.csv"), ReadWholeFile(dir_ + "/rc2/chatter_vs_csf.csv"));
   EXPECT_EQ(ReadWholeFile(dir_ + "/rc/runs/results.csv"), ReadWholeFile(dir_ + "/rc2/runs/results.csv"));
+  // Every simulation counted after the resume (issue 29: 422 instead of 604), the resumed ones named.
+  const nlohmann::json j2 = nlohmann::json::parse(ReadWholeFile(dir_ + "/rc2/robust_csf.json"));
+  EXPECT_EQ(j2["simulations"], j["simulations"]);
+  EXPECT_EQ(j["simulations_resumed"], 0);
+  EXPECT_GE(j2["simulations_resumed"].get<long>(), 37);
+  EXPECT_TRUE(j["rejection_shift"].contains("mean_F_fit_N"));
 
   const auto expect_bad = [&](nlohmann::json s, const std::string& field, const std::string& extra = "") {
     const RunResult b = RunFamvr("robust-csf --study '" + Write("bad.json", s) + "' --fit '" + fit + "' --out '" +
@@ -166,6 +225,20 @@ TEST_F(UncertaintyCli, RobustCsfWritesItsFilesAndRejectsBadInput) {
   s["robust_csf"]["draws"] = 0;
   expect_bad(s, "robust_csf.draws");
   expect_bad(SmallStudy(), "--draws", " --draws 0");
+  expect_bad(SmallStudy(), "--draws 1000000000", " --draws 1000000000");  // issue 29: bad_alloc before
+  // A listed bundle would ignore the fit's draws (issue 28): refused naming the field.
+  s = SmallStudy();
+  s["bundle"] = {{"units", {{{"actuator", std::string(FAMVR_SOURCE_DIR) + "/data/latex_fam.json"}, {"count", 3}}}},
+                 {"order", "listed"}};
+  expect_bad(s, "bundle");
+  nlohmann::json huge = nlohmann::json::parse(ReadWholeFile(fit));
+  for (auto& row : huge["free_strain"]["covariance"]) {
+    for (auto& x : row) x = x.get<double>() * 1e300;
+  }
+  const RunResult h =
+      RunFamvr("robust-csf --study '" + study + "' --fit '" + Write("huge.json", huge) + "' --out '" + dir_ + "/bad'");
+  EXPECT_EQ(h.exit_code, 2) << h.err;
+  EXPECT_NE(h.err.find("free_strain.covariance"), std::string::npos) << h.err;
   expect_bad(SmallStudy(), "--alpha", " --alpha 0");
   nlohmann::json no_cov = nlohmann::json::parse(ReadWholeFile(fit));
   no_cov["blocked_force"].erase("covariance");
@@ -190,6 +263,17 @@ TEST_F(UncertaintyCli, PlanCharacterizationIsDeterministicUnderItsSeed) {
   const RunResult bad = RunFamvr("plan-characterization --points 3 --out '" + dir_ + "/p3'");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--points"), std::string::npos) << bad.err;
+  // X24: the calibration table, one row per (points, noise); the t draws' degrees of freedom n - p.
+  const auto calibration = ReadCsv(dir_ + "/p1/plan_calibration.csv");
+  ASSERT_EQ(calibration.size(), 1u + 4);
+  EXPECT_EQ(calibration[0][5], "calibration");
+  const auto plan = ReadCsv(dir_ + "/p1/plan.csv");
+  EXPECT_EQ(plan[0][14], "force_dof");
+  EXPECT_EQ(plan[1][14], "4");  // 6 points, F_fit c1 P + c2 P^2
+  EXPECT_EQ(plan[1][15], "3");  // the cubic eps_fit through the origin
+  const RunResult big = RunFamvr("plan-characterization --draws 1000000000 --out '" + dir_ + "/p3'");
+  EXPECT_EQ(big.exit_code, 2);
+  EXPECT_NE(big.err.find("GB"), std::string::npos) << big.err;
   const RunResult bad_alpha = RunFamvr("plan-characterization --alpha 1 --out '" + dir_ + "/p3'");
   EXPECT_EQ(bad_alpha.exit_code, 2);
   EXPECT_NE(bad_alpha.err.find("--alpha"), std::string::npos) << bad_alpha.err;

@@ -228,6 +228,22 @@ TEST(ParseSimulationConfig, RejectsBadFieldsNamingThem) {
   EXPECT_THROW(ParseSimulationConfig(r, "t"), InputError);
 }
 
+TEST(ParseSimulationConfig, ControllerActuatorWithAListedBundleIsRefusedNotIgnored) {
+  // Issue 28: a bundle that lists its MUs builds every controller model from the MUs' own actuator
+  // files (docs/model.md section 16), so "controller_actuator" would apply to none of them.
+  json study = BaseStudy();
+  study["controller_actuator"] = "data/latex_fam.json";
+  EXPECT_EQ(ErrorOf(ResolvedRun(study)), "");  // without a listed bundle it is the unlisted MUs' model
+  study["bundle"] = json::parse(R"({"units": [{"actuator": "data/latex_fam.json", "count": 3}]})");
+  const std::string error = ErrorOf(ResolvedRun(study));
+  EXPECT_NE(error.find("\"controller_actuator\""), std::string::npos) << error;
+  EXPECT_NE(error.find("listed"), std::string::npos) << error;
+  // One side listed: the other side's MUs still use it.
+  study.erase("bundle");
+  study["bundle_plus"] = json::parse(R"({"units": [{"actuator": "data/latex_fam.json", "count": 3}]})");
+  EXPECT_EQ(ErrorOf(ResolvedRun(study)), "");
+}
+
 TEST(StudyFiles, Fig10StudyHasTheSixRunsOfSection10) {
   const std::string path = kSource + "/studies-data/fig10.json";
   const auto runs = ExpandRuns(ResolveStudyReferences(ReadJsonFile(path), path), path);
