@@ -133,7 +133,8 @@ def test_robust_csf_equals_cli(workdir, fit_file):
     cli = load(os.path.join(cli_out, "robust_csf.json"))
     assert without(r["robust_csf.json"], *RUN_FIELDS) == without(cli, *RUN_FIELDS)
     curve = r["chatter_vs_csf.csv"]
-    assert (curve["runs"] == 16).all()  # 8 draws x 2 trajectories
+    assert (curve["draws"] == 8).all() and (curve["pairs"] == 16).all()  # X17: 8 draws (x 2 trajectories)
+    assert (curve["p_chatter"] <= curve["p_upper_cp"]).all()
     assert ((curve["p_low"] <= curve["p_chatter"]) & (curve["p_chatter"] <= curve["p_high"])).all()
     assert ((curve["p_low"] >= 0) & (curve["p_high"] <= 1)).all()
     # The study as a dict (paths from the current folder) gives the same curve.
@@ -172,7 +173,7 @@ def test_plan_characterization_equals_cli(workdir):
     cli_out, py_out = os.path.join(workdir, "cli"), os.path.join(workdir, "py")
     run_cli("plan-characterization", "--out", cli_out, "--threads", 1, *plan_flags())
     r = famvr.plan_characterization(out=py_out, threads=2, frame=False, **PLAN)
-    same_files(cli_out, py_out, ["plan.csv", "plan_risk.csv"])
+    same_files(cli_out, py_out, ["plan.csv", "plan_risk.csv", "plan_calibration.csv"])
     cli = load(os.path.join(cli_out, "plan.json"))
     assert without(r["plan.json"], *RUN_FIELDS) == without(cli, *RUN_FIELDS)
     plan = r["plan.csv"]
