@@ -54,23 +54,24 @@ std::vector<UncertaintyPart> MakeUncertaintyParts(const std::string& fit_file, c
                      const nlohmann::json r = WriteInto(RunTransitionRisk, t, t.out_dir);
                      return UncertaintyPartOutput{{r.at("csv"), r.at("json")}, r};
                    }});
-  parts.push_back({"plan",
-                   "planning the lab work: static safe c_SF vs the number of characterization points and the noise",
-                   {{"points", quick ? "6, 14" : "6, 8, 10, 14, 20, 28, 42, 56"},
-                    {"noise_scales", quick ? "1" : "0.5, 1, 2"},
-                    {"replicates", quick ? 1 : 3}},
-                   [=](const std::string& dir) {
-                     PlanCharacterizationCommandOptions p;
-                     p.out_dir = dir;
-                     p.points = quick ? std::vector<int>{6, 14} : std::vector<int>{6, 8, 10, 14, 20, 28, 42, 56};
-                     p.noise_scales = quick ? std::vector<double>{1.0} : std::vector<double>{0.5, 1.0, 2.0};
-                     p.replicates = quick ? 1 : 3;
-                     p.draws = quick ? 200 : 1000;
-                     p.seed = 20240611;
-                     p.threads = threads;
-                     const nlohmann::json r = WriteInto(RunPlanCharacterization, p, p.out_dir);
-                     return UncertaintyPartOutput{{r.at("csv"), r.at("risk_csv"), r.at("json")}, r};
-                   }});
+  parts.push_back(
+      {"plan",
+       "planning the lab work: static safe c_SF vs the number of characterization points and the noise",
+       {{"points", quick ? "6, 14" : "6, 8, 10, 14, 20, 28, 42, 56"},
+        {"noise_scales", quick ? "1" : "0.5, 1, 2"},
+        {"replicates", quick ? 1 : 3}},
+       [=](const std::string& dir) {
+         PlanCharacterizationCommandOptions p;
+         p.out_dir = dir;
+         p.points = quick ? std::vector<int>{6, 14} : std::vector<int>{6, 8, 10, 14, 20, 28, 42, 56};
+         p.noise_scales = quick ? std::vector<double>{1.0} : std::vector<double>{0.5, 1.0, 2.0};
+         p.replicates = quick ? 1 : 3;
+         p.draws = quick ? 200 : 1000;
+         p.seed = 20240611;
+         p.threads = threads;
+         const nlohmann::json r = WriteInto(RunPlanCharacterization, p, p.out_dir);
+         return UncertaintyPartOutput{{r.at("csv"), r.at("risk_csv"), r.at("calibration_csv"), r.at("json")}, r};
+       }});
   return parts;
 }
 

@@ -87,6 +87,7 @@ const std::vector<std::string> kExpectedFiles = {
     "transition_risk/transition_risk.json",
     "plan/plan.csv",
     "plan/plan_risk.csv",
+    "plan/plan_calibration.csv",
     "plan/plan.json",
     "fit/fit.json",
     "fit/fit.curves.csv",
