@@ -1,11 +1,13 @@
 #include "base/csv.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <utility>
 
 #include "base/input_error.h"
+#include "base/input_files.h"
 
 namespace famvr {
 
@@ -134,11 +136,14 @@ std::vector<CsvRecord> ParseCsvRecords(std::string_view text, const std::string&
 }
 
 std::string ReadCsvFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open");
+  const std::string open = InputPathToOpen(path);
+  errno = 0;
+  std::ifstream in(open, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open: " + ErrnoText(errno != 0 ? errno : ENOENT));
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(path + ": cannot read");
+  NoteInputRead(path, text.str());
   return text.str();
 }
 

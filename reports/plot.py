@@ -36,7 +36,7 @@ except ImportError:  # pragma: no cover - message for the user
 
 import plot_switching  # noqa: E402  (after the matplotlib check)
 import plot_unequal  # noqa: E402
-from _common import num, read_csv, read_json  # noqa: E402
+from _common import DataError, num, read_csv, read_json  # noqa: E402
 
 SCENARIOS = ["corrected", "uncorrected", "over_both", "over_eps", "over_F", "under_both", "under_eps", "under_F"]
 STATE_COLORS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
@@ -50,6 +50,8 @@ class Figures:
     def __init__(self, out_dir, formats=("png",)):
         self.out_dir = out_dir
         self.fig_dir = os.path.join(out_dir, "figures")
+        if os.path.exists(self.fig_dir) and not os.path.isdir(self.fig_dir):
+            raise DataError(f"{self.fig_dir}: is a file; the figures go into this folder (move the file)")
         os.makedirs(self.fig_dir, exist_ok=True)
         self.formats = formats
         self.captions = {}
@@ -650,18 +652,32 @@ def main(argv):
     formats = ["png"] + [f for f in args.format.replace(" ", "").split(",") if f and f != "png"]
     for f in formats:
         if f not in ("png", "pdf", "svg"):
-            sys.stderr.write(f"plot.py: error: unknown format {f!r} (png, pdf, svg)\n")
+            sys.stderr.write(f"famvr: error: plot: unknown format {f!r} (png, pdf, svg)\n")
             return 2
     if not os.path.isdir(args.dir):
-        sys.stderr.write(f"plot.py: error: {args.dir} is not a folder\n")
+        sys.stderr.write(f"famvr: error: plot: {args.dir} is not a folder\n")
         return 2
     load_extensions()
-    F = Figures(args.dir, formats)
-    if draw_folder(F, args.dir) == 0:
-        sys.stderr.write(f"plot.py: error: {args.dir} holds no famvr output that plot.py knows "
-                         f"(kinds: {', '.join(k[0] for k in KINDS)})\n")
+    # A folder that famvr did not write as it is (a corrupt summary.json, a truncated CSV, a
+    # `figures` that is a file, a file without the columns famvr writes) is the user's error:
+    # one line naming it and exit 2, never a traceback.
+    try:
+        F = Figures(args.dir, formats)
+        if draw_folder(F, args.dir) == 0:
+            sys.stderr.write(f"famvr: error: plot: {args.dir} holds no famvr output that plot.py knows "
+                             f"(kinds: {', '.join(k[0] for k in KINDS)})\n")
+            return 2
+        F.write_index()
+    except DataError as e:
+        sys.stderr.write(f"famvr: error: plot: {e}\n")
         return 2
-    F.write_index()
+    except OSError as e:
+        sys.stderr.write(f"famvr: error: plot: {e.filename or args.dir}: {e.strerror or e}\n")
+        return 2
+    except (KeyError, IndexError, ValueError, TypeError) as e:
+        sys.stderr.write(f"famvr: error: plot: {args.dir}: a file does not hold what famvr writes "
+                         f"({type(e).__name__}: {e}); rewrite the folder with famvr\n")
+        return 2
     return 0
 
 

@@ -237,6 +237,28 @@ MUTATIONS = [
              "it->second.size == size && it->second.mtime == mtime",
              "it->second.size == size",
              "ReadJsonFile: a rewritten file of the same size served from the cache", ["test_json_file_cache"]),
+    # ---- files read, rerun, resume (issue 29)
+    Mutation("resume_efficiency_unchecked", "studies/sweep/sweep_results.cpp",
+             "const double expected = *w_out / *e_in;  // E5, as the simulation computes it",
+             "const double expected = *efficiency;",
+             "--resume / merge: a row's efficiency not checked against W_out / E_in (E5)", ["test_sweep_driver"]),
+    Mutation("resume_efficiency_nan_passes", "studies/sweep/sweep_results.cpp",
+             "if (!(std::fabs(*efficiency - expected) <= 1e-12 * std::fabs(expected) + 1e-300)) {",
+             "if (std::fabs(*efficiency - expected) > 1e-12 * std::fabs(expected) + 1e-300) {",
+             "--resume: an efficiency nan beside finite energies passes the comparison", ["test_sweep_driver"]),
+    Mutation("output_check_ignores_links", "base/input_files.cpp",
+             "const bool same = read.absolute == absolute || fs::equivalent(fs::path(output), fs::path(read.absolute), ec);",
+             "const bool same = read.absolute == absolute;",
+             "output-path check: an output reaching an input through a link replaces it", ["test_cli_provenance"]),
+    Mutation("rerun_replay_ignored", "base/input_files.cpp",
+             "return it == map.end() ? path : it->second;",
+             "return path;",
+             "rerun: files read through other files (a bundle's actuators, a points_file) read from disk again",
+             ["test_cli_provenance"]),
+    Mutation("files_read_not_logged", "studies/io/input_file.cpp",
+             "  NoteInputRead(path, s.str());\n  return s.str();",
+             "  return s.str();",
+             "provenance: a file read by ReadInputFile is not in files_read", ["test_cli_provenance"]),
 ]
 
 

@@ -73,12 +73,24 @@ def _text(fn, name, value):
     return value
 
 
-def _integer(fn, name, value, lo=None):
+_INT_MAX = 2**31 - 1  # the engine's int
+
+
+def _integer(fn, name, value, lo=None, hi=_INT_MAX):
+    """An int in [lo, hi] (hi: the engine's int unless a documented range is smaller); the value in
+    every message, so 2**63 is "out of range", not a type error."""
     if isinstance(value, bool) or not isinstance(value, (int, _np.integer)):
-        raise TypeError(f"{fn}: {name} must be an int, got {type(value).__name__}")
+        raise TypeError(f"{fn}: {name} must be an int, got {type(value).__name__} {value!r}")
     if lo is not None and value < lo:
         raise ValueError(f"{fn}: {name} must be >= {lo}, got {value}")
+    if hi is not None and value > hi:
+        raise ValueError(f"{fn}: {name} must be <= {hi}, got {value}")
     return int(value)
+
+
+def _max_units():
+    """N's documented upper bound (the option tables' --units range, docs/input_ranges.md)."""
+    return int(next(o for o in _SPECS["simulate"]["options"] if o["python"] == "units")["range"]["hi"])
 
 
 def _number(fn, name, value, lo=None, lo_open=False):
@@ -226,11 +238,12 @@ class Actuator:
         """The smallest pressure P [Pa] in [P_th(eps), p_sys] with units * F(P, eps) = F [N]
         (docs/model.md section 6): 0 for F <= 0, p_sys where even p_sys falls short. With
         return_reachable, also the boolean array "reachable below p_sys" (as famvr actuator
-        --invert-force-N prints). p_sys [Pa] within the fits' range; units >= 1."""
+        --invert-force-N prints). p_sys [Pa] within the fits' range; 1 <= units <= 16 (the documented
+        range of N)."""
         F = _array("invert", "F", F)
         eps = _array("invert", "eps", eps, lo=-1.0, hi=1.0, lo_open=True, hi_open=True)
         p_sys = _array("invert", "p_sys", p_sys, lo=0.0, lo_open=True, hi=self.pressure_max_Pa, unit=" Pa")
-        units = _integer("invert", "units", units, lo=1)
+        units = _integer("invert", "units", units, lo=1, hi=_max_units())
         (f, e, s), shape = _broadcast("invert", [("F", F), ("eps", eps), ("p_sys", p_sys)])
         pressure, reachable = self._impl.invert(f, e, s, units, int(_np.prod(shape)))
         pressure = _shaped(pressure, shape)

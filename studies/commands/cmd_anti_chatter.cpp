@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "base/csv.h"
 #include "core/units.h"
 #include "studies/commands/command_common.h"
 #include "studies/commands/command_list.h"
@@ -45,10 +46,11 @@ nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c, OutputF
     nlohmann::ordered_json points = nlohmann::ordered_json::array();
     for (const CsfPoint& p : summary.curves[k].points) {
       const bool found = p.chatter_free_in_range;
-      curves_csv += scheme + "," + rule + "," + summary.curves[k].variable + "," + FiniteNumberText(p.s_eps) + "," +
-                    FiniteNumberText(found ? p.required_c_SF : NAN) + "," + (found ? "1" : "0") + "," +
-                    FiniteNumberText(p.chattering_below) + "," + FiniteNumberText(p.at_required.mean_IAE_rad_s) + "," +
-                    FiniteNumberText(p.at_required.mean_efficiency) + "," + std::to_string(p.evaluations) + "\n";
+      // Every row through the one CSV writer (base/csv.h): rule names and labels are the user's text.
+      AppendCsvRow(curves_csv, {scheme, rule, summary.curves[k].variable, FiniteNumberText(p.s_eps),
+                                FiniteNumberText(found ? p.required_c_SF : NAN), found ? "1" : "0",
+                                FiniteNumberText(p.chattering_below), FiniteNumberText(p.at_required.mean_IAE_rad_s),
+                                FiniteNumberText(p.at_required.mean_efficiency), std::to_string(p.evaluations)});
       points.push_back({{"s_eps", p.s_eps},
                         {"required_value", found ? NumberOrNull(p.required_c_SF) : nullptr},
                         {"chatter_free_in_range", found},
@@ -62,13 +64,12 @@ nlohmann::json RunAntiChatterCommand(const AntiChatterCommandOptions& c, OutputF
       "reversals_minus,IAE_rad_s,efficiency,E_in_J,max_abs_error_deg,final_theta_deg\n";
   for (const AntiChatterRow& r : summary.rows) {
     const SimulationResult& x = r.result;
-    rows_csv += FiniteNumberText(r.s_eps) + "," + r.scheme + "," + r.rule + "," + r.variable + "," +
-                FiniteNumberText(r.value) + "," + (r.chatter_free_in_range ? "1" : "0") + "," + r.label + "," +
-                (x.chatter ? "1" : "0") + "," + std::to_string(x.switches_plus) + "," +
-                std::to_string(x.reversals_plus) + "," + std::to_string(x.reversals_minus) + "," +
-                FiniteNumberText(x.IAE_rad_s) + "," + FiniteNumberText(x.efficiency) + "," +
-                FiniteNumberText(x.E_in_J) + "," + FiniteNumberText(x.max_abs_error_deg) + "," +
-                FiniteNumberText(x.final_state.theta_rad * kRadToDeg) + "\n";
+    AppendCsvRow(rows_csv,
+                 {FiniteNumberText(r.s_eps), r.scheme, r.rule, r.variable, FiniteNumberText(r.value),
+                  r.chatter_free_in_range ? "1" : "0", r.label, x.chatter ? "1" : "0", std::to_string(x.switches_plus),
+                  std::to_string(x.reversals_plus), std::to_string(x.reversals_minus), FiniteNumberText(x.IAE_rad_s),
+                  FiniteNumberText(x.efficiency), FiniteNumberText(x.E_in_J), FiniteNumberText(x.max_abs_error_deg),
+                  FiniteNumberText(x.final_state.theta_rad * kRadToDeg)});
   }
   nlohmann::ordered_json rules = nlohmann::ordered_json::array();
   for (const AntiChatterRule& r : options.rules) {

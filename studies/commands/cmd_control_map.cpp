@@ -2,11 +2,13 @@
 // plant's output force versus the control signal F_tot for batch and orderly bundles and
 // the eight controller-model scenarios, with the exact transition points.
 
+#include <cmath>
 #include <iostream>
 #include <limits>
 #include <memory>
 #include <sstream>
 
+#include "base/input_error.h"
 #include "studies/commands/command_common.h"
 #include "studies/commands/command_list.h"
 #include "studies/commands/command_runs.h"
@@ -14,10 +16,19 @@
 #include "studies/commands/switching_options.h"
 #include "studies/commands/transition_output.h"
 #include "studies/io/actuator_file.h"
+#include "studies/io/number_format.h"
 #include "studies/io/provenance.h"
 #include "studies/maps/control_map.h"
 
 namespace famvr::commands {
+
+namespace {
+/// The memory a control map may take (its CSV text, twice while it is written).
+constexpr double kMaxControlMapBytes = 1e9;
+int MaxControlMapPoints(bool branches) {
+  return static_cast<int>(kMaxControlMapBytes / (2.0 * 8.0 * (branches ? 2.0 : 1.0) * 110.0 * 2.0));
+}
+}  // namespace
 
 nlohmann::json RunControlMap(const ControlMapCliOptions& cli, OutputFolder& folder) {
   ControlMapCliOptions o = cli;
@@ -32,6 +43,18 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& cli, OutputFolder& fold
   options.hysteresis = o.hysteresis;
   options.points = o.points;
   options.range_factor = o.range_factor;
+  // The map is held in memory as CSV text (about 110 bytes a row, twice while it is written): refuse
+  // what cannot fit, with the estimate, before computing it (as the sweeps refuse their sizes).
+  {
+    const double rows = 2.0 * 8.0 * (o.hysteresis > 0.0 ? 2.0 : 1.0) * o.points;  // schemes x scenarios x branches
+    const double bytes = rows * 110.0 * 2.0;
+    if (bytes > kMaxControlMapBytes) {
+      throw InputError("--points " + std::to_string(o.points) + ": the map has " + FormatNumber(rows) +
+                       " rows, about " + FormatNumber(std::round(bytes / 1e8) / 10.0) + " GB in memory (at most " +
+                       FormatNumber(kMaxControlMapBytes / 1e9) + " GB); ask for fewer points (" +
+                       std::to_string(MaxControlMapPoints(o.hysteresis > 0.0)) + " at most)");
+    }
+  }
   const std::vector<ControlMapCurve> curves = ComputeControlMap(data.actuator, options);
 
   std::ostringstream csv;

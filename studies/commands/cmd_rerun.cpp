@@ -2,11 +2,12 @@
 // studies/io/provenance.h) and says whether the new files match the old ones.
 //
 // The recorded command line is run again by this famvr, in the recorded working folder
-// when it still exists, with --out pointing to a fresh folder and every recorded input
-// file replaced by its recorded content (so a study or actuator edited since does not
-// change the rerun). Then every JSON and CSV file of DIR is compared with its namesake:
-// JSON values exactly, except timing fields (wall_s, ...), thread and rank counts, the
-// provenance block and strings holding a path; CSV cells exactly, except cells holding a path.
+// when it still exists, with --out pointing to a fresh folder and every file the run read
+// replayed from its recorded content ("files_read", base/input_files.h: a study, the files it
+// names, actuator files of a bundle, a points_file; so a file edited or removed since does not
+// change the rerun). The temporary folder is removed on every exit. Then every JSON and CSV file of DIR is compared
+// with its namesake: JSON values exactly, except timing fields (wall_s, ...), thread and rank counts, the provenance
+// block and strings holding a path; CSV cells exactly, except cells holding a path.
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -191,8 +192,10 @@ std::string FamvrProgram() {
   throw InputError("rerun: the famvr program is needed to repeat a run and was not found (set FAMVR_BINARY)");
 }
 
-/// Runs famvr with args in `cwd`, stdout to `stdout_file`; returns the exit code.
-int RunFamvr(const std::vector<std::string>& args, const std::string& cwd, const std::string& stdout_file) {
+/// Runs famvr with args in `cwd`, stdout to `stdout_file`, with the environment variables `env`
+/// added; returns the exit code.
+int RunFamvr(const std::vector<std::string>& args, const std::string& cwd, const std::string& stdout_file,
+             const std::vector<std::pair<std::string, std::string>>& env) {
   const std::string exe = FamvrProgram();
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -203,6 +206,7 @@ int RunFamvr(const std::vector<std::string>& args, const std::string& cwd, const
   if (pid < 0) throw std::runtime_error("rerun: fork failed");
   if (pid == 0) {
     if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
+    for (const auto& [name, value] : env) setenv(name.c_str(), value.c_str(), 1);
     const int fd = open(stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) dup2(fd, STDOUT_FILENO);
     execv(exe.c_str(), argv.data());
@@ -241,14 +245,43 @@ int RunRerun(const RerunOptions& o) {
   const fs::path work =
       keep ? fs::absolute(o.out_dir) : fs::temp_directory_path() / ("famvr_rerun_" + std::to_string(getpid()));
   if (keep && fs::exists(work) && !fs::is_empty(work)) throw InputError("--out " + o.out_dir + " is not empty");
+  // The temporary folder goes on every way out of here (a failed rerun, a thrown error, a match).
+  struct RemoveOnExit {
+    fs::path dir;
+    ~RemoveOnExit() {
+      std::error_code ec;
+      if (!dir.empty()) fs::remove_all(dir, ec);
+    }
+  } remove_on_exit{keep ? fs::path() : work};
   fs::create_directories(work / "inputs");
   const fs::path new_out = out_is_file ? work / "out" / fs::path(out_recorded).filename() : work / "out";
   fs::create_directories(out_is_file ? new_out.parent_path() : new_out);
   SetFlag(args, "--out", new_out.string());
   std::erase(args, std::string("--resume"));
 
-  // Recorded inputs replace the original files.
-  if (record.contains("files")) {
+  // Every file the run read is replayed from its recorded content (base/input_files.h): the
+  // rerun reads the recorded copy wherever the original run read the file (the study, files it
+  // names: actuators of a bundle, a points_file, ...). Records of older versions without
+  // "files_read": the recorded input-file flags are replaced by their recorded content.
+  std::vector<std::pair<std::string, std::string>> env;
+  const bool replay = record.contains("files_read") && record["files_read"].is_array();
+  if (replay) {
+    std::string list;
+    int n = 0;
+    for (const json& read : record["files_read"]) {
+      const bool text = read.contains("content"), binary = read.contains("content_base64");
+      if (!text && !binary) continue;  // too large to record: the rerun reads the file itself
+      const std::string original = read.at("path").get<std::string>();
+      const fs::path copy = work / "inputs" / "read" / std::to_string(n++) / fs::path(original).filename();
+      WriteFileAtomically(copy.string(), text ? read["content"].get<std::string>()
+                                              : Unbase64(read["content_base64"].get<std::string>()));
+      list += original + '\0' + copy.string() + '\0';
+    }
+    WriteFileAtomically((work / "inputs" / "replay.list").string(), list);
+    env.emplace_back("FAMVR_REPLAY_INPUTS", (work / "inputs" / "replay.list").string());
+    env.emplace_back("FAMVR_REPLAY_CWD", cwd_recorded.empty() ? fs::current_path().string() : cwd_recorded);
+  }
+  if (!replay && record.contains("files")) {
     for (const auto& item : record["files"].items()) {
       if (!item.value().contains("content")) continue;
       const json& content = item.value()["content"];
@@ -274,7 +307,7 @@ int RunRerun(const RerunOptions& o) {
   std::cerr << "famvr: rerun: " << record_file << " (famvr " << record.value("famvr_version", "?") << ", commit "
             << record.value("git_commit", "?") << "; this is " << FamvrVersion() << ", commit " << FamvrGitCommit()
             << ")\nfamvr: rerun: " << shown << "\n";
-  const int code = RunFamvr(args, cwd, (work / "stdout.txt").string());
+  const int code = RunFamvr(args, cwd, (work / "stdout.txt").string(), env);
   if (code != 0) throw InputError("rerun: the repeated command exited with code " + std::to_string(code));
 
   const fs::path fresh = out_is_file ? new_out.parent_path() : new_out / inside;
@@ -317,7 +350,6 @@ int RunRerun(const RerunOptions& o) {
                     {"rerun_out", keep ? new_out.string() : std::string()}}
                    .dump(2)
             << "\n";
-  if (!keep) fs::remove_all(work);
   return matches ? 0 : 3;
 }
 

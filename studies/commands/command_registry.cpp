@@ -1,6 +1,11 @@
 #include "studies/commands/command_registry.h"
 
+#include <algorithm>
+#include <cstdlib>
 #include <sstream>
+
+#include "base/input_error.h"
+#include "studies/io/input_file.h"
 
 #include "studies/commands/command_list.h"
 #include "studies/commands/output_folder.h"
@@ -67,6 +72,28 @@ const CommandEntry* FindCommand(const std::string& name) {
     if (e.name == name || e.python == name) return &e;
   }
   return nullptr;
+}
+
+void CheckThreadsEnvironment() {
+  const char* value = std::getenv("OMP_NUM_THREADS");
+  if (value == nullptr) return;
+  const std::string text = value;
+  bool valid = !text.empty();
+  size_t begin = 0;
+  while (valid && begin <= text.size()) {
+    const size_t comma = std::min(text.find(',', begin), text.size());
+    std::string item = text.substr(begin, comma - begin);
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    valid = !item.empty() && item.size() <= 9 && item.find_first_not_of("0123456789") == std::string::npos &&
+            std::stol(item) >= 1;
+    begin = comma + 1;
+  }
+  if (!valid) {
+    throw InputError("OMP_NUM_THREADS=" + PrintableText(text) +
+                     ": expected a whole number of threads >= 1 (or a comma-separated list of them), or unset it; "
+                     "--threads N sets the threads of one command");
+  }
 }
 
 namespace {

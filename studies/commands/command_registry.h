@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_files.h"
 #include "studies/commands/option_table.h"
 #include "studies/commands/output_folder.h"
 
@@ -65,6 +66,11 @@ const std::vector<CommandEntry>& AllCommands();
 /// The command with this CLI or Python name, or nullptr.
 const CommandEntry* FindCommand(const std::string& name);
 
+/// Throws InputError naming OMP_NUM_THREADS and its value unless it is unset or a list of whole
+/// numbers >= 1 ("4", "4,2": OpenMP's syntax); libgomp only notes a bad value and runs on.
+/// Every command with a --threads option checks it before it runs.
+void CheckThreadsEnvironment();
+
 /// An entry from a static option table and its run function (which may adjust the options it is
 /// given, e.g. to the front end's progress setting, without copying them).
 template <typename O>
@@ -76,6 +82,10 @@ CommandEntry MakeEntry(const Command<O>& command, std::function<CommandRun(O&, c
   e.options = Describe(command)["options"];
   e.defaults = Defaults(command);
   e.run = [&command, run = std::move(run)](const nlohmann::json& arguments, const RunContext& context) {
+    ForgetInputsRead();  // this run's provenance lists the files this run reads (base/input_files.h)
+    for (const Option<O>& option : command.options) {
+      if (option.flag == "--threads") CheckThreadsEnvironment();
+    }
     O options = FromArguments(command, arguments, context.python_names, context.texts);
     return run(options, context);
   };

@@ -3,6 +3,9 @@
 #include <matio.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -11,6 +14,7 @@
 #include <set>
 
 #include "base/input_error.h"
+#include "base/input_files.h"
 #include "studies/export/csv_table.h"
 #include "studies/export/matlab_names.h"
 #include "studies/io/json_fields.h"
@@ -50,11 +54,52 @@ MatVar DoubleMatrix(const char* name, size_t rows, size_t cols, const std::vecto
                  "a double array");
 }
 
+/// `text` as valid UTF-8 (each invalid byte, overlong form or surrogate replaced by U+FFFD) and
+/// its number of code points.
+std::string ValidUtf8(const std::string& text, size_t* code_points) {
+  std::string out;
+  *code_points = 0;
+  size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const int length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    char32_t cp = length == 1 ? c : length == 2 ? c & 0x1F : length == 3 ? c & 0x0F : c & 0x07;
+    bool valid = length > 0 && i + length <= text.size();
+    for (int k = 1; valid && k < length; ++k) {
+      const auto cc = static_cast<unsigned char>(text[i + k]);
+      valid = (cc >> 6) == 0x2;
+      cp = (cp << 6) | (cc & 0x3F);
+    }
+    valid = valid && !(length == 2 && cp < 0x80) && !(length == 3 && cp < 0x800) && !(length == 4 && cp < 0x10000) &&
+            !(cp >= 0xD800 && cp <= 0xDFFF) && cp <= 0x10FFFF;
+    if (valid) {
+      out.append(text, i, length);
+      i += length;
+    } else {
+      out += "\xEF\xBF\xBD";  // U+FFFD
+      ++i;
+    }
+    ++*code_points;
+  }
+  return out;
+}
+
+/// The texts of the MAT-file being written: a char array refers to its bytes (libmatio copies
+/// dims x 1 bytes, not the UTF-8 bytes of dims characters), so they live until the file is closed.
+thread_local std::deque<std::string>* g_texts = nullptr;
+
+/// The one MAT string writer: a 1 x n char array of n characters stored as their UTF-8 bytes
+/// (miUTF8, as scipy.io.savemat writes text), which MATLAB and scipy.io.loadmat read back as the
+/// text for any UTF-8 (UTF-8 bytes as n miUINT8 chars are Latin-1 to MATLAB and unreadable to
+/// scipy beyond ASCII).
 MatVar Text(const char* name, const std::string& text) {
-  size_t dims[2] = {text.empty() ? 0u : 1u, text.size()};
-  return Checked(
-      Mat_VarCreate(name, MAT_C_CHAR, MAT_T_UINT8, 2, dims, text.empty() ? nullptr : const_cast<char*>(text.data()), 0),
-      "a char array");
+  size_t characters = 0;
+  g_texts->push_back(ValidUtf8(text, &characters));
+  std::string& bytes = g_texts->back();
+  size_t dims[2] = {characters == 0 ? 0u : 1u, characters};
+  return Checked(Mat_VarCreate(name, MAT_C_CHAR, MAT_T_UTF8, 2, dims, bytes.empty() ? nullptr : bytes.data(),
+                               MAT_F_DONT_COPY_DATA),
+                 "a char array");
 }
 
 MatVar Logical(const char* name, const std::vector<unsigned char>& values) {
@@ -206,10 +251,20 @@ MatExportSummary ExportFolderToMat(const std::string& dir, const std::string& ma
   MatlabNameSet variable_names;
   variable_names.Add("famvr_names");  // reserved for the name map
 
+  RequireNotAnInput(mat_path);  // the output never replaces a file of DIR (base/input_files.h)
   const std::string tmp = mat_path + ".tmp";
+  errno = 0;
   mat_t* mat = Mat_CreateVer(tmp.c_str(), nullptr, MAT_FT_MAT5);
-  if (mat == nullptr) throw InputError(mat_path + ": cannot create the MAT-file");
+  if (mat == nullptr) {
+    throw InputError(mat_path + ": cannot create the MAT-file" +
+                     (errno != 0 ? ": " + ErrnoText(errno) : std::string()));
+  }
   MatExportSummary summary;
+  std::deque<std::string> texts;  // the bytes of every char array, until the file is closed
+  g_texts = &texts;
+  struct ResetTexts {
+    ~ResetTexts() { g_texts = nullptr; }
+  } reset_texts;
   std::vector<std::string> map_fields;
   std::vector<MatVar> map_values;
   try {
@@ -249,10 +304,17 @@ MatExportSummary ExportFolderToMat(const std::string& dir, const std::string& ma
     throw;
   }
   Mat_Close(mat);
+  try {
+    RequireNotAnInput(mat_path);  // again, now that DIR's files are read (--mat DIR/summary.json)
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
   fs::rename(tmp, mat_path, ec);
   if (ec) {
+    const std::string reason = ec.message();  // before the cleanup below resets ec
     fs::remove(tmp, ec);
-    throw InputError(mat_path + ": cannot write (" + ec.message() + ")");
+    throw InputError(mat_path + ": cannot write (" + reason + ")");
   }
   return summary;
 }

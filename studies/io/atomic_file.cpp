@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <system_error>
 
 #include "base/input_error.h"
+#include "base/input_files.h"
 
 namespace famvr {
 
@@ -82,6 +84,7 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
 
 void WriteFileAtomicallyWith(const std::string& path, const std::function<void(std::ostream&)>& write) {
   InstallTemporaryFileCleanup();
+  RequireNotAnInput(path);  // the one output-path check: an output never replaces a file this run read
   const std::filesystem::path target(path);
   if (target.has_parent_path()) EnsureDirectory(target.parent_path().string());
   std::error_code status_ec;
@@ -89,8 +92,9 @@ void WriteFileAtomicallyWith(const std::string& path, const std::function<void(s
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
   const PendingTemporaryFile pending(temporary);
   {
+    errno = 0;
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write file");
+    if (!out) throw InputError(path + ": cannot write file: " + ErrnoText(errno != 0 ? errno : EIO));
     try {
       write(out);
     } catch (...) {

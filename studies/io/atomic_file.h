@@ -8,7 +8,8 @@
 namespace famvr {
 
 /// Writes `contents` to `path` through a temporary file in the same folder and
-/// a rename, so readers see the old file or the complete new one. Creates the
+/// a rename, so readers see the old file or the complete new one. Refuses (InputError naming
+/// both) to replace a file this run read (RequireNotAnInput, base/input_files.h). Creates the
 /// parent folders. Throws InputError naming the path on failure. The temporary
 /// is removed on error and, through the handlers of InstallTemporaryFileCleanup,
 /// when SIGINT, SIGTERM or SIGHUP ends the process while it is written.

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "base/input_files.h"
 #include "studies/io/input_file.h"
 
 namespace famvr {
@@ -130,28 +131,36 @@ nlohmann::json ReadJsonFile(const std::string& path) {
   // A file read again unchanged (the same size and modification time) is parsed once per process:
   // a Python loop over famvr.simulate reads the study's actuator and arm files on every call, and
   // parsing them was an eighth of a short lift's call. Small files only, at most 256 of them.
+  // The cache is keyed by the file opened (a rerun's recorded copy) and remembers the bytes, so a
+  // cached read is noted in the run's log of files read like any other (base/input_files.h).
   struct Entry {
     std::uintmax_t size;
     std::filesystem::file_time_type mtime;
+    std::string bytes;
     nlohmann::json value;
   };
   static std::mutex mutex;
   static std::map<std::string, Entry> cache;
+  const std::string open = InputPathToOpen(path);
   std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  const std::uintmax_t size = std::filesystem::file_size(open, ec);
   const std::filesystem::file_time_type mtime =
-      ec ? std::filesystem::file_time_type() : std::filesystem::last_write_time(path, ec);
+      ec ? std::filesystem::file_time_type() : std::filesystem::last_write_time(open, ec);
   const bool cacheable = !ec && size <= (std::uintmax_t{1} << 20);
   if (cacheable) {
     const std::lock_guard lock(mutex);
-    const auto it = cache.find(path);
-    if (it != cache.end() && it->second.size == size && it->second.mtime == mtime) return it->second.value;
+    const auto it = cache.find(open);
+    if (it != cache.end() && it->second.size == size && it->second.mtime == mtime) {
+      NoteInputRead(path, it->second.bytes);
+      return it->second.value;
+    }
   }
-  nlohmann::json value = ParseJsonText(ReadInputFile(path), path);
+  std::string bytes = ReadInputFile(path);
+  nlohmann::json value = ParseJsonText(bytes, path);
   if (cacheable) {
     const std::lock_guard lock(mutex);
     if (cache.size() >= 256) cache.clear();
-    cache[path] = Entry{size, mtime, value};
+    cache[open] = Entry{size, mtime, std::move(bytes), value};
   }
   return value;
 }

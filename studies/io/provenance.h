@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 namespace famvr {
 
@@ -23,7 +24,9 @@ namespace famvr {
 void SetCommandLine(int argc, const char* const* argv);
 
 /// {"famvr_version", "git_commit", "git_tree_modified", "command_line": [...],
-///  "working_directory", "inputs", "files"}.
+///  "working_directory", "inputs", "files", "files_read"}: "files_read" lists every file the run
+/// read (base/input_files.h), [{"path" (absolute), "given", "bytes", "fnv1a64", "content" (UTF-8
+/// text) or "content_base64" (other bytes); no content beyond 4 MiB}], which `famvr rerun` replays.
 nlohmann::json Provenance(const nlohmann::json& inputs, const nlohmann::json& files = nlohmann::json::object());
 
 /// A JSON input as the command resolved it: {"path", "content"}.
@@ -31,6 +34,9 @@ nlohmann::json ProvenanceJsonFile(const std::string& path, const nlohmann::json&
 /// A text input (e.g. a characterization CSV): {"path", "bytes", "fnv1a64", "content"}; the
 /// content is kept up to 4 MiB (larger files are identified by size and hash only).
 nlohmann::json ProvenanceTextFile(const std::string& path);
+
+/// The bytes of a "files_read" entry's "content_base64".
+std::string Unbase64(std::string_view text);
 
 /// FNV-1a 64 of bytes as 16 hex digits.
 std::string Fnv1a64Hex(const std::string& bytes);

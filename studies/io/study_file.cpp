@@ -258,7 +258,7 @@ std::vector<StudyRun> ExpandRuns(const nlohmann::json& resolved_study, const std
   if (!top.Has("runs")) {
     std::string name = top.Has("name") ? top.String("name") : std::filesystem::path(study_path).stem().string();
     if (!IsSafeFolderName(name))
-      top.Fail("name", "a run name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
+      top.Fail("name", std::string("a run name ") + kSafeFolderNameRule + ", got \"" + name + "\"");
     base["name"] = name;
     runs.push_back({name, std::move(base)});
     return runs;
@@ -272,7 +272,7 @@ std::vector<StudyRun> ExpandRuns(const nlohmann::json& resolved_study, const std
     const FieldReader run(list[i], study_path, key);
     const std::string name = run.String("name");
     if (!IsSafeFolderName(name))
-      run.Fail("name", "a run name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
+      run.Fail("name", std::string("a run name ") + kSafeFolderNameRule + ", got \"" + name + "\"");
     if (!names.insert(name).second) run.Fail("name", "duplicate run name \"" + name + "\"");
     nlohmann::json spec = DeepMerge(base, list[i]);
     runs.push_back({name, std::move(spec)});

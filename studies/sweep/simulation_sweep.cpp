@@ -83,7 +83,7 @@ std::vector<SweepStudyVariant> SweepStudyVariants(const nlohmann::json& study, c
     const FieldReader v(list[i], file, "variants[" + std::to_string(i) + "]");
     const std::string name = v.String("name");
     if (!IsSafeFolderName(name)) {
-      v.Fail("name", "a variant name may use only letters, digits, '_', '-' and '.', got \"" + name + "\"");
+      v.Fail("name", std::string("a variant name ") + kSafeFolderNameRule + ", got \"" + name + "\"");
     }
     if (!names.insert(name).second) v.Fail("name", "duplicate variant name \"" + name + "\"");
     if (v.Has("space")) v.Fail("space", "a variant overrides the study's fields, not its space");

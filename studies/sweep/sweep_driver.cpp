@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "base/input_error.h"
+#include "base/input_files.h"
 #include "studies/common/progress.h"
 #include "studies/distributed/mpi_session.h"
 #include "studies/distributed/work_queue.h"
@@ -115,6 +116,9 @@ SweepResult RunSweep(const SweepOptions& options) {
       return;
     }
     EnsureDirectory(options.out_dir);
+    // The files this sweep writes, checked before any point is simulated (a points_file named
+    // results.csv in --out is refused here, not after the run).
+    for (const char* name : {"results.csv", "results.json"}) RequireNotAnInput(options.out_dir + "/" + name);
     partial_exists = std::filesystem::exists(partial_path);
     if (partial_exists && !options.resume) {
       throw InputError(partial_path +
@@ -122,16 +126,9 @@ SweepResult RunSweep(const SweepOptions& options) {
                        "start over");
     }
     if (partial_exists) {
-      const auto done = ReadPartialResults(partial_path, header, options.shard, total, metric_count);
+      // Every row checked (issue 13, 29): an edited row is not trusted; the file and line name it.
+      const auto done = ReadPartialResults(partial_path, header, options.shard, total, metric_count, &options.metrics);
       for (auto& [point, values] : done) {
-        for (size_t m = 0; m < metric_count; ++m) {  // an edited row is not trusted (issue 13)
-          const std::string problem = MetricValueProblem(options.metrics[m], values[m]);
-          if (!problem.empty()) {
-            throw InputError(partial_path + ": point " + std::to_string(point) + ": column \"" +
-                             options.metrics[m].name + "\": " + problem +
-                             "; delete the file (or the row) to recompute it");
-          }
-        }
         const size_t slot =
             (point - static_cast<size_t>(options.shard.index)) / static_cast<size_t>(options.shard.count);
         metrics[slot] = values;

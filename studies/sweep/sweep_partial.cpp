@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "base/input_error.h"
+#include "base/input_files.h"
 #include "studies/io/input_file.h"
 #include "studies/io/number_format.h"
 
@@ -55,7 +56,7 @@ std::string PartialResultsRow(size_t point, const std::vector<double>& metrics) 
 
 std::map<size_t, std::vector<double>> ReadPartialResults(const std::string& path, const std::string& header,
                                                          const SweepShard& shard, size_t total_points,
-                                                         size_t metric_count) {
+                                                         size_t metric_count, const std::vector<SweepMetric>* checked) {
   std::string text = ReadInputFile(path);
   // Drop a torn last line and cut it off the file.
   const size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
@@ -112,6 +113,10 @@ std::map<size_t, std::vector<double>> ReadPartialResults(const std::string& path
     for (size_t m = 0; m < metric_count; ++m) {
       if (!ParseDouble(cells[m + 1], metrics[m])) fail("column " + std::to_string(m + 2) + " is not a number");
     }
+    if (checked != nullptr) {
+      const std::string problem = MetricRowProblem(*checked, metrics);
+      if (!problem.empty()) fail("point " + std::to_string(point) + ": " + problem);
+    }
     if (!done.emplace(point, std::move(metrics)).second) fail("point " + std::to_string(point) + " is listed twice");
     begin = end + 1;
   }
@@ -120,6 +125,7 @@ std::map<size_t, std::vector<double>> ReadPartialResults(const std::string& path
 
 PartialResultsWriter::PartialResultsWriter(const std::string& path, const std::string& header, bool fresh)
     : path_(path) {
+  if (fresh) RequireNotAnInput(path);
   const int flags = O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (fresh ? O_TRUNC : 0);
   fd_ = ::open(path.c_str(), flags, 0644);
   if (fd_ < 0) throw InputError(path + ": cannot open for writing: " + std::strerror(errno));

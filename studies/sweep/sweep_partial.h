@@ -28,9 +28,13 @@ std::string PartialResultsRow(size_t point, const std::vector<double>& metrics);
 /// file, so appending continues on a clean line. A file with a different header
 /// (another study, shard or metric set), a malformed complete line, a point
 /// outside the shard or a point listed twice throws InputError naming the file and line.
+/// With `metrics` (the run's metric columns), every row is also checked by MetricRowProblem
+/// (sweep_results.h: efficiency = W_out / E_in, ranges, whole counts), a row a run cannot have
+/// written refused with the file and line.
 std::map<size_t, std::vector<double>> ReadPartialResults(const std::string& path, const std::string& header,
                                                          const SweepShard& shard, size_t total_points,
-                                                         size_t metric_count);
+                                                         size_t metric_count,
+                                                         const std::vector<SweepMetric>* metrics = nullptr);
 
 /// Appends rows to a partial file with one write(2) per row, so each row
 /// reaches the file whole and is not lost when the process is killed.

@@ -104,6 +104,47 @@ std::string MetricValueProblem(const SweepMetric& m, double x) {
   return {};
 }
 
+std::string MetricRowProblem(const std::vector<SweepMetric>& metrics, const std::vector<double>& values) {
+  const auto column = [&](std::string_view name) -> const double* {
+    for (size_t m = 0; m < metrics.size() && m < values.size(); ++m) {
+      if (metrics[m].name == name) return &values[m];
+    }
+    return nullptr;
+  };
+  for (size_t m = 0; m < metrics.size() && m < values.size(); ++m) {
+    const std::string problem = MetricValueProblem(metrics[m], values[m]);
+    if (!problem.empty()) return "column " + metrics[m].name + ": " + problem;
+  }
+  for (const char* name : {"IAE_rad_s", "max_abs_error_deg", "simulated_time_s", "air_mass_drawn_kg",
+                           "air_mass_vented_kg", "peak_valve_flow_kg_per_s"}) {
+    const double* x = column(name);
+    if (x != nullptr && *x < 0.0) return std::string("column ") + name + ": expected >= 0, got " + FormatNumber(*x);
+  }
+  const double* efficiency = column("efficiency");
+  const double* w_out = column("W_out_J");
+  const double* e_in = column("E_in_J");
+  if (e_in != nullptr && !std::isfinite(*e_in)) {
+    return "column E_in_J: expected a finite energy, got " + FormatNumber(*e_in);
+  }
+  // W_out undefined (a non-finite value is written nan): the efficiency cannot be checked.
+  if (efficiency != nullptr && w_out != nullptr && e_in != nullptr && !std::isnan(*w_out)) {
+    if (!(*e_in > 0.0)) {
+      if (!std::isnan(*efficiency)) {
+        return "column efficiency: expected nan (undefined) where E_in_J = " + FormatNumber(*e_in) + ", got " +
+               FormatNumber(*efficiency);
+      }
+    } else {
+      const double expected = *w_out / *e_in;  // E5, as the simulation computes it
+      if (!(std::fabs(*efficiency - expected) <= 1e-12 * std::fabs(expected) + 1e-300)) {
+        return "column efficiency: " + FormatNumber(*efficiency) +
+               " is not W_out_J / E_in_J = " + FormatNumber(*w_out) + " / " + FormatNumber(*e_in) + " = " +
+               FormatNumber(expected) + " (E5)";
+      }
+    }
+  }
+  return {};
+}
+
 namespace {
 /// For a grid with one field per dimension: every row with the same index along a
 /// dimension has the same value of its field (an edited value is off the grid).
@@ -303,6 +344,11 @@ SweepTable SweepTableFromJson(const json& j, const std::string& file) {
       row.metrics.push_back(MetricFromJson(r, m.name, m.kind));
       const std::string problem = MetricValueProblem(m, row.metrics.back());
       if (!problem.empty()) r.Fail(m.name, problem);
+    }
+    const std::string problem = MetricRowProblem(t.metrics, row.metrics);
+    if (!problem.empty()) {
+      throw InputError(file + ": rows[" + std::to_string(i) + "] (point " + std::to_string(row.point) +
+                       "): " + problem);
     }
     t.rows.push_back(std::move(row));
   }

@@ -35,6 +35,13 @@ struct SweepShard {
 /// merge and --resume check every row they read with it (issue 13).
 std::string MetricValueProblem(const SweepMetric& m, double x);
 
+/// The one check of a result row that a sweep did not compute here (--resume's partial rows,
+/// merge's tables; issue 29): every metric by MetricValueProblem, then what the metrics imply of
+/// each other where their columns are present: efficiency = W_out_J / E_in_J (E5) to rounding,
+/// NaN exactly when E_in_J <= 0 (unchecked when W_out_J is nan); E_in_J finite; IAE_rad_s, max_abs_error_deg,
+/// simulated_time_s and the air masses >= 0. Empty when the row is one a run can produce, else "column NAME: reason".
+std::string MetricRowProblem(const std::vector<SweepMetric>& metrics, const std::vector<double>& values);
+
 /// Parses "K/M" (integers, M >= 1, 0 <= K < M); throws InputError naming `flag` and the text.
 SweepShard ParseSweepShard(const std::string& text, const std::string& flag = "--shard");
 

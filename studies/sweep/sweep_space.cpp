@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "base/input_error.h"
+#include "studies/io/input_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/json_path.h"
 #include "studies/io/number_format.h"
@@ -207,13 +208,15 @@ SweepSpace ParsePointsFile(const FieldReader& space, const SweepFieldCheck& chec
   if (name.empty()) space.Fail("points_file", "expected a file name, got \"\"");
   std::filesystem::path path(name);
   if (path.is_relative()) path = std::filesystem::path(space.file()).parent_path() / path;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) space.Fail("points_file", "cannot open \"" + path.string() + "\"");
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text;
+  try {
+    text = ReadInputFile(path.string());  // noted in the run's files read: provenance, rerun, output check
+  } catch (const InputError& e) {
+    space.Fail("points_file", e.what());
+  }
   DesignTable design;
   try {
-    design = ParseDesignCsv(text.str(), path.string());
+    design = ParseDesignCsv(text, path.string());
   } catch (const InputError& e) {
     space.Fail("points_file", e.what());
   }
@@ -264,7 +267,7 @@ SweepSpace ParsePointsFile(const FieldReader& space, const SweepFieldCheck& chec
   result.fields = design.fields;
   result.points = std::move(design.rows);
   result.shape = {result.points.size()};
-  result.source_digest = StudyIdentity(nlohmann::json(text.str()));
+  result.source_digest = StudyIdentity(nlohmann::json(text));
   return result;
 }
 

@@ -217,7 +217,7 @@ TEST(Csv, SyntaxErrorsNameTheFileAndTheLine) {
     ReadCsvFile("/nonexistent/famvr.csv");
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/famvr.csv: cannot open");
+    EXPECT_STREQ(e.what(), "/nonexistent/famvr.csv: cannot open: No such file or directory");
   }
 }
 

@@ -127,3 +127,19 @@ def test_input_errors_carry_the_cli_message():
     d["r0_m"] = -1.0
     with pytest.raises(famvr.InputError, match="r0_m"):
         famvr.Actuator.from_dict(d)
+
+
+def test_invert_units_out_of_range_names_the_value():
+    """units: an int within N's documented range 1..16; 2**63 is out of range (said with its value),
+    not "must be an int, got int"; a complex number is refused by type."""
+    a = famvr.Actuator.load()
+    assert a.invert(10.0, 0.1, 5e5, units=16) > 0
+    for bad in (17, 2**63, 0):
+        with pytest.raises(ValueError, match=f"invert: units must be .*got {bad}$"):
+            a.invert(10.0, 0.1, 5e5, units=bad)
+    with pytest.raises(TypeError, match="units must be an int, got complex"):
+        a.invert(10.0, 0.1, 5e5, units=1j)
+    with pytest.raises(TypeError, match="control_map: points must be .*complex"):
+        famvr.control_map(points=2j)
+    with pytest.raises(famvr.InputError, match="control_map: points must be at most 2147483647, got 9223372036854775808"):
+        famvr.control_map(points=2**63)

@@ -163,3 +163,46 @@ def test_a_python_call_records_the_command_line_that_repeats_it(workdir):
     assert line[:2] == ["famvr", "transition-map"] and line[line.index("--c-sf") + 1] == "1.05"
     assert famvr.rerun(out)["matches"] is True
     assert run_cli("rerun", out)[0] == 0
+
+
+def test_plot_refuses_a_folder_it_cannot_read(workdir):
+    """famvr plot on a corrupt summary.json, a truncated CSV or a `figures` that is a file: one line
+    "famvr: error: plot: <file>: ..." and exit 2, never a Python traceback."""
+    pytest.importorskip("matplotlib")
+    import shutil
+    import subprocess
+
+    from conftest import FAMVR_BINARY
+
+    def plot(folder):
+        env = dict(os.environ, FAMVR_REPORTS_DIR=source("reports"), MPLBACKEND="Agg")
+        p = subprocess.run([FAMVR_BINARY, "plot", folder], capture_output=True, text=True, env=env, timeout=300)
+        return p.returncode, p.stderr
+
+    cm = os.path.join(workdir, "cm")
+    run_cli("control-map", "--points", 5, "--out", cm)
+    with open(os.path.join(cm, "control_map.csv")) as f:
+        table = f.read()
+    truncated = os.path.join(workdir, "truncated")
+    os.makedirs(truncated)
+    shutil.copy(os.path.join(cm, "control_map.json"), truncated)
+    with open(os.path.join(truncated, "control_map.csv"), "w") as f:
+        f.write(table[: len(table) // 2].rsplit(",", 1)[0])  # cut in the middle of a record
+    code, err = plot(truncated)
+    assert code == 2 and "Traceback" not in err, err
+    assert "famvr: error: plot: " + os.path.join(truncated, "control_map.csv") + ": record" in err, err
+
+    sim = os.path.join(workdir, "sim")
+    run_cli("simulate", "--study", source("studies-data", "fig10.json"), "--run", "orderly_csf", "--out", sim,
+            "--duration-s", 0.2, "--hold-before-s", 0.05, "--hold-after-s", 0.05)
+    with open(os.path.join(sim, "summary.json"), "w") as f:
+        f.write('{"runs": [')
+    code, err = plot(sim)
+    assert code == 2 and "Traceback" not in err, err
+    assert "summary.json: invalid JSON" in err, err
+
+    with open(os.path.join(cm, "figures"), "w") as f:
+        f.write("not a folder")
+    code, err = plot(cm)
+    assert code == 2 and "Traceback" not in err, err
+    assert "figures: is a file" in err, err

@@ -137,3 +137,26 @@ def test_errors(exported):
     code, _, err = run_cli("export", "--mat", mat + ".y", empty, check=False)
     assert code == 2 and "no .csv or .json file" in err
     assert not os.path.exists(mat + ".y")
+
+
+def test_non_ascii_text_reads_back_in_scipy(workdir):
+    """The one MAT string writer: any UTF-8 text (Latin, CJK, beyond the BMP) is a char array of its
+    characters (miUTF8) that scipy.io.loadmat reads as the same text (bytes as uint8 chars were not)."""
+    folder = os.path.join(workdir, "utf8")
+    os.makedirs(folder)
+    texts = ["é", "naïve ✓", "弾性", "𝄞 clef", "plain"]
+    write_json(os.path.join(folder, "summary.json"), {"name": texts[0], "labels": texts, "é_field": 1.5})
+    with open(os.path.join(folder, "table.csv"), "w", encoding="utf-8", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["label", "force_N"])
+        for i, t in enumerate(texts):
+            writer.writerow([t, i])
+    mat = os.path.join(workdir, "utf8.mat")
+    run_cli("export", "--mat", mat, folder)
+    m = scipy.io.loadmat(mat, simplify_cells=True)
+    assert m["summary"]["name"] == "é"
+    assert list(m["summary"]["labels"]) == texts
+    assert list(m["table"]["label"]) == texts
+    np.testing.assert_array_equal(m["table"]["force_N"], np.arange(len(texts), dtype=float))
+    # The original (non-identifier) field name is kept, readable, in famvr_names.
+    assert "é_field" in list(m["famvr_names"]["summary"]["original"])

@@ -221,6 +221,34 @@ TEST_F(CliHardening, MergeAndResumeDoNotTrustEditedRows) {
   std::ofstream(partial) << text;
   ExpectInputError(RunFamvr("sweep --threads 1 --resume --study '" + file + "' --out '" + out + "'"),
                    {partial, "steps", "-5"});
+  // The efficiency of a resumed row is W_out / E_in (E5) of that row: 12.5 or nan beside its own
+  // finite energies is refused with the file and line (line 3: the row of point 0 after the header).
+  for (const char* tampered : {"12.5", "nan"}) {
+    std::string row = ReadWholeFile(partial);
+    const size_t begin = row.find("\n0,") + 3, end = row.find(',', begin);  // efficiency is the first metric
+    row.replace(begin, end - begin, tampered);
+    if (row.rfind(",-5\n") != std::string::npos) row.replace(row.rfind(",-5\n"), 4, ",1\n");  // steps valid again
+    std::ofstream(partial) << row;
+    ExpectInputError(RunFamvr("sweep --threads 1 --resume --study '" + file + "' --out '" + out + "'"),
+                     {partial + ": line ", "column efficiency: " + std::string(tampered) + " is not W_out_J / E_in_J"});
+  }
+}
+
+TEST_F(CliHardening, AControlMapTooLargeForMemoryIsRefusedWithItsEstimate) {
+  // 2 schemes x 8 scenarios x 1e6 points = 1.6e7 rows, about 3.5 GB of CSV text held in memory.
+  const auto r = RunFamvr("control-map --points 1000000 --out '" + Path("cm") + "'");
+  ExpectInputError(r, {"--points 1000000", "1.6e+07 rows", "3.5 GB", "284090 at most"});
+  EXPECT_FALSE(std::filesystem::exists(Path("cm/control_map.csv")));
+}
+
+TEST_F(CliHardening, RunNamesAreCheckedBeforeSimulating) {
+  json study = SmallStudy();
+  study["name"] = std::string(300, 'a');
+  const auto r = RunFamvr("simulate --study '" + WriteJson("long.json", study) + "' --out '" + Path("o") + "'");
+  ExpectInputError(r, {"field \"name\"", "at most 200"});
+  EXPECT_EQ(r.err.find("simulate: "), std::string::npos) << "simulated before refusing: " << r.err;
+  study["name"] = std::string(200, 'a');
+  EXPECT_EQ(RunFamvr("simulate --study '" + WriteJson("ok.json", study) + "' --out '" + Path("o") + "'").exit_code, 0);
 }
 
 TEST_F(CliHardening, LoopsTerminateOnTheirInputs) {

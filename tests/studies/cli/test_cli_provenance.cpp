@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "tests/support/cli_runner.h"
 
@@ -139,6 +141,157 @@ TEST(Provenance, TuneWarnsWhenTheBestPointLiesOnABound) {
   EXPECT_NE(r.err.find("warning: tune: the best point lies on the upper bound of KP"), std::string::npos) << r.err;
   std::filesystem::remove_all(out);
   std::remove(study.c_str());
+}
+
+/// The folder `dir` of a test: a temporary folder holding the inputs of several commands, some of
+/// them read through other files (a bundle's actuator files, a points_file).
+struct RerunInputs {
+  std::string dir;
+  explicit RerunInputs(const std::string& name) : dir(TempPath(name)) {
+    std::filesystem::create_directories(dir);
+    const std::string data = std::string(FAMVR_SOURCE_DIR) + "/data/";
+    std::filesystem::copy_file(data + "latex_fam.json", dir + "/big.json");
+    std::filesystem::copy_file(data + "latex_fam_small.json", dir + "/small.json");
+    const std::string units =
+        R"({"units": [{"actuator": "big.json", "count": 2}, {"actuator": "small.json", "count": 1}], "order": "size"})";
+    const std::string lift = R"("controller": {"scenario": "under_eps", "c_SF": 1.0},
+      "trajectory": {"theta_start_deg": 0, "theta_end_deg": 30, "duration_s": 0.3, "hold_before_s": 0.05,
+                     "hold_after_s": 0.05})";
+    std::ofstream(dir + "/bundle.json") << units;
+    std::ofstream(dir + "/sim.json") << "{\"scheme\": \"batch\", \"bundle\": " << units << ", " << lift << "}";
+    std::ofstream(dir + "/design.csv") << "controller.c_SF\n1.1\n1.2\n";
+    std::ofstream(dir + "/sweep.json") << "{\"scheme\": \"batch\", " << lift
+                                       << ", \"space\": {\"points_file\": \"design.csv\"}}";
+    std::ofstream(dir + "/tune.json") << "{\"scheme\": \"batch\", " << lift << R"(,
+      "tune": {"variables": [{"name": "KD", "lower": 10, "upper": 150, "start": 47}], "max_evaluations": 3,
+               "training": {"points": [{"scheme": "batch"}]}, "test": {"points": [{"trajectory.duration_s": 0.4}]}}})";
+    std::ofstream(dir + "/ac.json") << "{\"scheme\": \"batch\", " << lift << R"(,
+      "anti_chatter": {"s_eps": [1.0], "schemes": ["batch"],
+        "rules": [{"name": "hysteresis", "variable": "hysteresis", "lower": 0.0, "upper": 0.6, "tolerance": 0.1}],
+        "design_set": {"points": [{"trajectory.duration_s": 0.3}]},
+        "evaluation_set": {"points": [{"trajectory.duration_s": 0.3}, {"trajectory.duration_s": 0.4}]},
+        "evaluation_labels": ["a,b", "x \"q\""]}})";
+  }
+  std::string Quoted(const std::string& name) const { return "'" + dir + "/" + name + "'"; }
+};
+
+TEST(Provenance, EveryFolderIsRerunFromItsRecordAloneAfterItsInputsChange) {
+  const RerunInputs in("all");
+  const std::string fit = in.dir + "/o_fit/FIT.json";
+  const std::vector<std::pair<std::string, std::string>> commands = {
+      {"o_sim", "simulate --study " + in.Quoted("sim.json")},
+      {"o_sweep", "sweep --threads 1 --study " + in.Quoted("sweep.json")},
+      {"o_cm", "control-map --points 11 --bundle " + in.Quoted("bundle.json")},
+      {"o_tm", "transition-map --bundle " + in.Quoted("bundle.json")},
+      {"o_fs", "force-strain --bundle " + in.Quoted("bundle.json")},
+      {"o_tune", "tune --threads 1 --study " + in.Quoted("tune.json")},
+      {"o_ac", "anti-chatter --threads 1 --study " + in.Quoted("ac.json")},
+      {"o_fit", "fit --data data/latex_characterization.csv"},
+      {"o_tr", "transition-risk --draws 40 --strain-points 3 --threads 1 --fit '" + fit + "'"},
+  };
+  for (const auto& [folder, command] : commands) {
+    const std::string out = folder == "o_fit" ? fit : in.dir + "/" + folder;
+    const auto r = RunFamvr(command + " --out '" + out + "'");
+    ASSERT_EQ(r.exit_code, 0) << command << "\n" << r.err;
+  }
+  // Every file that a run read through another file is in its record.
+  const json sim = json::parse(ReadWholeFile(in.dir + "/o_sim/summary.json"))["provenance"];
+  std::set<std::string> read;
+  for (const json& f : sim["files_read"]) read.insert(std::filesystem::path(f["path"].get<std::string>()).filename());
+  EXPECT_TRUE(read.count("big.json") && read.count("small.json") && read.count("sim.json")) << sim["files_read"];
+  // The anti-chatter labels are the user's text: quoted by the one CSV writer.
+  const std::string rows = ReadWholeFile(in.dir + "/o_ac/anti_chatter.csv");
+  EXPECT_NE(rows.find(",\"a,b\","), std::string::npos) << rows;
+  EXPECT_NE(rows.find(",\"x \"\"q\"\"\","), std::string::npos) << rows;
+
+  // The inputs change or go away after the runs: the record alone repeats each of them.
+  for (const char* f : {"big.json", "small.json", "bundle.json", "sim.json", "design.csv", "sweep.json"}) {
+    std::ofstream(in.dir + "/" + f) << "{ not what was read";
+  }
+  std::filesystem::remove(in.dir + "/tune.json");
+  std::filesystem::remove(in.dir + "/ac.json");
+  for (const auto& [folder, command] : commands) {
+    const auto r = RunFamvr("rerun '" + in.dir + "/" + folder + "'");
+    EXPECT_EQ(r.exit_code, 0) << folder << "\n" << r.err;
+    if (r.exit_code == 0) {
+      EXPECT_TRUE(json::parse(r.out)["matches"].get<bool>()) << folder << r.out;
+    }
+  }
+}
+
+TEST(Provenance, AFailedRerunLeavesNoTemporaryFolder) {
+  const RerunInputs in("failed");
+  ASSERT_EQ(RunFamvr("control-map --points 5 --out '" + in.dir + "/cm'").exit_code, 0);
+  json j = json::parse(ReadWholeFile(in.dir + "/cm/control_map.json"));
+  j["provenance"]["command_line"].push_back("--no-such-flag");
+  std::ofstream(in.dir + "/cm/control_map.json") << j.dump();
+  const auto r = RunFamvr("rerun '" + in.dir + "/cm'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  // The rerun's folder is named by its pid, which the log shows: it must be gone.
+  const auto at = r.err.find("famvr_rerun_");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const std::string name = r.err.substr(at, r.err.find('/', at) - at);
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::temp_directory_path() / name)) << name;
+}
+
+TEST(Provenance, AnOutputNeverReplacesAnInput) {
+  const RerunInputs in("clobber");
+  // `sweep --out .` in the folder of its points_file results.csv: refused before any point is run.
+  std::ofstream(in.dir + "/results.csv") << "controller.c_SF\n1.1\n1.2\n";
+  std::ofstream(in.dir + "/s.json") << R"({"scheme": "batch", "trajectory": {"theta_start_deg": 0,
+    "theta_end_deg": 30, "duration_s": 0.3, "hold_before_s": 0.05, "hold_after_s": 0.05},
+    "space": {"points_file": "results.csv"}})";
+  const auto r = RunFamvr("sweep --threads 1 --study '" + in.dir + "/s.json' --out '" + in.dir + "/.'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("results.csv: would replace"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a file this run read"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadWholeFile(in.dir + "/results.csv"), "controller.c_SF\n1.1\n1.2\n");
+  EXPECT_FALSE(std::filesystem::exists(in.dir + "/results.partial.csv"));
+  // The same file through a link.
+  std::filesystem::create_directories(in.dir + "/o");
+  std::filesystem::create_symlink(in.dir + "/results.csv", in.dir + "/o/results.csv");
+  const auto linked = RunFamvr("sweep --threads 1 --study '" + in.dir + "/s.json' --out '" + in.dir + "/o'");
+  EXPECT_EQ(linked.exit_code, 2) << linked.err;
+  EXPECT_EQ(ReadWholeFile(in.dir + "/results.csv"), "controller.c_SF\n1.1\n1.2\n");
+  // export --mat onto one of the folder's own files.
+  ASSERT_EQ(RunFamvr("control-map --points 5 --out '" + in.dir + "/cm'").exit_code, 0);
+  const std::string before = ReadWholeFile(in.dir + "/cm/control_map.csv");
+  const auto mat = RunFamvr("export --mat '" + in.dir + "/cm/control_map.csv' '" + in.dir + "/cm'");
+  EXPECT_EQ(mat.exit_code, 2) << mat.err;
+  EXPECT_NE(mat.err.find("would replace"), std::string::npos) << mat.err;
+  EXPECT_EQ(ReadWholeFile(in.dir + "/cm/control_map.csv"), before);
+}
+
+TEST(Provenance, ErrorsNameTheSystemsReason) {
+  const RerunInputs in("errno");
+  // A loop of links is not "no such file".
+  std::filesystem::create_symlink(in.dir + "/loop_a", in.dir + "/loop_b");
+  std::filesystem::create_symlink(in.dir + "/loop_b", in.dir + "/loop_a");
+  const auto loop = RunFamvr("control-map --actuator '" + in.dir + "/loop_a' --out '" + in.dir + "/x'");
+  EXPECT_EQ(loop.exit_code, 2);
+  EXPECT_NE(loop.err.find("Too many levels of symbolic links"), std::string::npos) << loop.err;
+  // A MAT-file that cannot be moved into place says why (not "Success").
+  ASSERT_EQ(RunFamvr("control-map --points 5 --out '" + in.dir + "/cm'").exit_code, 0);
+  std::filesystem::create_directories(in.dir + "/taken.mat/inside");
+  const auto mat = RunFamvr("export --mat '" + in.dir + "/taken.mat' '" + in.dir + "/cm'");
+  EXPECT_EQ(mat.exit_code, 2) << mat.err;
+  EXPECT_EQ(mat.err.find("Success"), std::string::npos) << mat.err;
+  EXPECT_NE(mat.err.find("cannot write ("), std::string::npos) << mat.err;
+}
+
+TEST(Provenance, OmpNumThreadsIsChecked) {
+  const RerunInputs in("omp");
+  for (const char* bad : {"abc", "-3", "0", "2,x"}) {
+    setenv("OMP_NUM_THREADS", bad, 1);
+    const auto r = RunFamvr("sweep --study " + in.Quoted("sweep.json") + " --out " + in.Quoted("s"));
+    unsetenv("OMP_NUM_THREADS");
+    EXPECT_EQ(r.exit_code, 2) << bad << r.err;
+    EXPECT_NE(r.err.find(std::string("famvr: error: OMP_NUM_THREADS=") + bad + ":"), std::string::npos) << r.err;
+  }
+  setenv("OMP_NUM_THREADS", "2", 1);
+  const auto good = RunFamvr("sweep --study " + in.Quoted("sweep.json") + " --out " + in.Quoted("s"));
+  unsetenv("OMP_NUM_THREADS");
+  EXPECT_EQ(good.exit_code, 0) << good.err;
 }
 
 }  // namespace

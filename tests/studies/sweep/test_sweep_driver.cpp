@@ -297,6 +297,46 @@ TEST(SweepPartial, ReaderRejectsDuplicatesAndForeignPoints) {
   EXPECT_EQ(ReadWholeFile(path), header);
 }
 
+// The one check of a row a run did not compute here (issue 29): what the metrics imply of each
+// other. W_out = 3.5 J, E_in = 13.7 J: efficiency E5 = 3.5 / 13.7 = 0.25547445255474455.
+TEST(SweepPartial, ResumedRowsAreCheckedAgainstTheirOwnEnergies) {
+  const std::string dir = FreshDir("partial_energy");
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/results.partial.csv";
+  const std::vector<SweepMetric> metrics = {
+      {"efficiency", SweepMetricKind::kReal},       {"IAE_rad_s", SweepMetricKind::kReal},
+      {"W_out_J", SweepMetricKind::kReal},          {"E_in_J", SweepMetricKind::kReal},
+      {"switches_plus", SweepMetricKind::kInteger}, {"chatter", SweepMetricKind::kBoolean}};
+  const SweepShard shard{0, 1};
+  const std::string header = PartialResultsHeader("id", shard, 4, metrics);
+  const auto read_with = [&](const std::string& body) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << header << body;
+    return ReadPartialResults(path, header, shard, 4, metrics.size(), &metrics);
+  };
+  const auto refused = [&](const std::string& body, const std::string& why) {
+    try {
+      read_with(body);
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("results.partial.csv: line 4: point 1: column " + why), std::string::npos) << message;
+    }
+  };
+  const std::string good = "0,0.25547445255474455,0.03,3.5,13.7,2,0\n";
+  EXPECT_EQ(read_with(good + "1,nan,0.03,0,0,0,0\n").size(), 2u);     // E_in = 0: efficiency undefined
+  EXPECT_EQ(read_with(good + "1,-0.1,0.03,-1,10,1,1\n").size(), 2u);  // negative work: -1 / 10
+  refused(good + "1,12.5,0.03,3.5,13.7,2,0\n", "efficiency: 12.5 is not W_out_J / E_in_J");
+  refused(good + "1,nan,0.03,3.5,13.7,2,0\n", "efficiency: nan is not W_out_J / E_in_J");
+  refused(good + "1,0.3,0.03,0,0,2,0\n", "efficiency: expected nan (undefined) where E_in_J = 0");
+  refused(good + "1,0.25547445255474455,-0.03,3.5,13.7,2,0\n", "IAE_rad_s: expected >= 0");
+  refused(good + "1,0.25547445255474455,0.03,3.5,13.7,2.5,0\n", "switches_plus: expected a whole number");
+  refused(good + "1,0.25547445255474455,0.03,3.5,13.7,2,2\n", "chatter: expected a boolean");
+  refused(good + "1,0.25547445255474455,0.03,3.5,nan,2,0\n", "E_in_J: expected a finite energy");
+  // The same row check on a merged table's row (MetricRowProblem directly).
+  EXPECT_EQ(MetricRowProblem(metrics, {3.5 / 13.7, 0.03, 3.5, 13.7, 2, 0}), "");
+  EXPECT_NE(MetricRowProblem(metrics, {3.5 / 13.7 * (1 + 1e-9), 0.03, 3.5, 13.7, 2, 0}), "");
+}
+
 TEST(SweepShards, MergedShardsEqualASingleRunByteForByte) {
   const std::string single = FreshDir("single");
   RunSweep(ToyOptions(single, 2));
@@ -380,6 +420,7 @@ TEST(SweepDriver, NonFiniteMetricsAreWrittenAsNan) {
   o.evaluate = [](size_t p, const std::vector<json>& v) {
     std::vector<double> m = Synthetic(p, v);
     m[0] = p % 2 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::quiet_NaN();
+    m[2] = m[0];  // W_out_J too: an efficiency W_out / E_in that is not finite (the row check, E5)
     return m;
   };
   RunSweep(o);
