@@ -55,6 +55,53 @@ std::string ErrorOf(const json& study) {
 
 const json kSEps = {{"dist", "uniform"}, {"a", 0.85}, {"b", 1.15}};
 
+TEST(GsaEstimates, ChatterCountsTheRowsOfAOnlyMorrisReportsNoneAConstantOutputNoIndex) {
+  // X17 (revised): in a Saltelli design only the N rows of A are draws. Hand table, N = 8, d = 1
+  // (blocks A, AB_1, B): A rows j = 0 and 3 chatter, and every AB_1 and B row does: 2 of 8 draws.
+  const GsaStudy sobol = ParseGsaStudy(LiftStudy({{"method", "sobol"},
+                                                  {"N", 8},
+                                                  {"seed", 1},
+                                                  {"outputs", {"IAE_rad_s", "chatter"}},
+                                                  {"factors", {{"controller.s_eps", kSEps}}}}),
+                                       "s.json");
+  const auto values = GsaDesignValues(sobol, GsaUnitDesign(sobol));
+  ASSERT_EQ(values.size(), 24u);
+  DesignTable t;
+  t.fields = {"controller.s_eps", "IAE_rad_s", "chatter"};
+  for (size_t r = 0; r < values.size(); ++r) {
+    const size_t j = r / 3, in_block = r % 3;
+    t.rows.push_back({values[r][0], json(0.5), json(in_block != 0 || j == 0 || j == 3)});
+  }
+  GsaEstimates e = EstimateGsa(sobol, t, "t.csv", 1);
+  ASSERT_EQ(e.chatter.size(), 1u);
+  EXPECT_EQ(e.chatter[0].wilson.successes, 2);
+  EXPECT_EQ(e.chatter[0].wilson.trials, 8);
+  EXPECT_DOUBLE_EQ(e.chatter[0].wilson.p, 0.25);
+  // IAE is constant (0.5 in every row): no index, a warning, no "largest ST" for it.
+  ASSERT_EQ(e.outputs.size(), 2u);
+  EXPECT_TRUE(e.outputs[0].constant);
+  EXPECT_TRUE(e.outputs[0].convergence.empty());
+  ASSERT_FALSE(e.warnings.empty());
+  EXPECT_NE(e.warnings[0].find("IAE_rad_s: constant output, no index"), std::string::npos) << e.warnings[0];
+  EXPECT_EQ(GsaSummaryText(e).find("IAE_rad_s: largest"), std::string::npos) << GsaSummaryText(e);
+  EXPECT_EQ(GsaIndexTables(e).indices.rows.size(), 1u);  // chatter x s_eps only
+  // Morris trajectories are no sample of the inputs: no chatter probability at all.
+  const GsaStudy morris = ParseGsaStudy(LiftStudy({{"method", "morris"},
+                                                   {"trajectories", 4},
+                                                   {"levels", 4},
+                                                   {"seed", 1},
+                                                   {"outputs", {"IAE_rad_s", "chatter"}},
+                                                   {"factors", {{"controller.s_eps", kSEps}}}}),
+                                        "m.json");
+  const auto mvalues = GsaDesignValues(morris, GsaUnitDesign(morris));
+  DesignTable m;
+  m.fields = t.fields;
+  for (size_t r = 0; r < mvalues.size(); ++r) m.rows.push_back({mvalues[r][0], json(0.1 * r), json(r % 2 == 0)});
+  e = EstimateGsa(morris, m, "m.csv", 1);
+  EXPECT_TRUE(e.chatter.empty());
+  EXPECT_FALSE(GsaIndicesJson(morris, e, "test").contains("chatter_probability"));
+}
+
 TEST(GsaStudy, BadInputNamesTheField) {
   EXPECT_NE(ErrorOf(LiftStudy(SobolGsa({{"controller.s_eps", {{"dist", "beta"}}}})))
                 .find("\"gsa.factors.controller.s_eps.dist\": unknown distribution"),
