@@ -117,6 +117,13 @@ TEST(TransitionRisk, JumpSizeQuantilesAndThresholdOnAHandCheckedCase) {
   long expected_above = 0;
   for (double s : {0.9, 1.0, 1.2}) expected_above += s * j0 > d.min_jump_n;
   EXPECT_EQ(d.jump_up_above, expected_above);
+  // State k = 2 of three MUs: the state's F_max is 2 M(P_sys, eps) (the control signal at 2 -> 3).
+  options.units = 3;
+  const std::vector<TransitionRiskRow> three = ComputeTransitionRisk(nominal, draws, options);
+  ASSERT_EQ(three.size(), 4u);  // batch 1, 2; orderly 1, 2
+  EXPECT_EQ(three[3].from_state, 2);
+  EXPECT_DOUBLE_EQ(three[3].min_jump_n, 0.01 * 2.0 * model.MaxForce(p_sys, eps));
+  EXPECT_NEAR(three[3].jump_median_n, j0, 1e-6 * j0);  // orderly: the new MU's T(P_th,M) again
 }
 
 TEST(TransitionRisk, BoostBisectionsAgreeWithTheCoreThresholdPressure) {
