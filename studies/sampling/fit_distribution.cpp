@@ -155,7 +155,7 @@ void ValidateCovarianceScale(const FitCurveDistribution& d, double p_max_pa, con
       std::ostringstream m_text;
       m_text << where << ": field \"" << d.name << ".covariance\": the fit's standard deviation at " << p / 1e3
              << " kPa is " << sd << (d.name == "blocked_force" ? " N" : "") << ", above the curve's full scale "
-             << full_scale << " on (0, " << p_max_pa / 1e3
+             << full_scale << (d.name == "blocked_force" ? " N" : "") << " on (0, " << p_max_pa / 1e3
              << "] kPa: its draws would not be physical fits (is the covariance scaled or in other units?)";
       throw InputError(m_text.str());
     }
