@@ -1,6 +1,6 @@
 #pragma once
 // One-degree-of-freedom arm driven by two antagonistic bundles over a pulley
-// (docs/model.md section 5, Table 3, E1-E4).
+// (docs/model.md section 5, Table 3, E1-E4), with the optional Coulomb friction torque (X30).
 
 #include <cmath>
 
@@ -14,6 +14,7 @@ struct ArmParameters {
   double L_arm_m = 1.0;
   double M_ext_kg = 0.25;            ///< tip mass
   double b_damping_N_s_per_m = 5.0;  ///< braid/bearing damping at the FAM
+  double tau_c_N_m = 0.0;            ///< Coulomb friction torque amplitude (X30; 0 in the study)
   double g_m_per_s2 = 9.81;
   double P_sys_Pa = 600e3;   ///< supply pressure
   int units_per_bundle = 3;  ///< N
@@ -30,6 +31,44 @@ struct ArmParameters {
   /// tau_ext = -(m_arm g L/2 + M_ext g L) cos(theta)   (E3)
   double external_torque_N_m(double theta_rad) const { return -gravity_torque_amplitude_N_m() * std::cos(theta_rad); }
 };
+
+/// omega_s of X30: the rate over which the Coulomb torque changes sign [rad/s].
+inline constexpr double kCoulombSmoothingRadPerS = 0.01;
+
+/// tau_f = -tau_c tanh(omega / omega_s), omega_s = 0.01 rad/s   (X30)
+template <typename T, typename W>
+auto CoulombFrictionTorque(const T& tau_c_n_m, const W& omega_rad_per_s) {
+  using std::tanh;
+  return -tau_c_n_m * tanh(omega_rad_per_s * (1.0 / kCoulombSmoothingRadPerS));
+}
+
+/// The constants of E1-E3 as any scalar type (the identification of docs/model.md section 18
+/// differentiates them with respect to m_arm, M_ext, b and tau_c): I, c = b r^2, the gravity
+/// amplitude m_arm g L / 2 + M_ext g L and tau_c, from the parameters given and the rest of `arm`.
+template <typename T>
+struct ArmCoefficients {
+  T inverse_inertia;  ///< 1 / I, I = m_arm L^2 / 3 + M_ext L^2 + m_pulley r^2 / 2
+  T damping;          ///< c = b r_pulley^2
+  T gravity;          ///< m_arm g L / 2 + M_ext g L
+  T coulomb;          ///< tau_c (X30)
+};
+template <typename T>
+ArmCoefficients<T> MakeArmCoefficients(const ArmParameters& arm, const T& m_arm_kg, const T& M_ext_kg,
+                                       const T& b_damping_N_s_per_m, const T& tau_c_N_m) {
+  // The arithmetic of ArmParameters' inertia, damping and gravity amplitude (the same doubles).
+  const double L = arm.L_arm_m, r = arm.r_pulley_m;
+  const T inertia = m_arm_kg * L * L / 3.0 + M_ext_kg * L * L + 0.5 * arm.m_pulley_kg * r * r;
+  return {1.0 / inertia, b_damping_N_s_per_m * r * r, (0.5 * m_arm_kg + M_ext_kg) * arm.g_m_per_s2 * L, tau_c_N_m};
+}
+/// theta'' = (tau_actuators + tau_ext - c theta' + tau_f) / I   (E1, E3, X30), any scalar type.
+template <typename T, typename S>
+T ArmAngularAcceleration(const ArmCoefficients<T>& c, const S& theta_rad, const S& omega_rad_per_s,
+                         const S& actuator_torque_n_m) {
+  using std::cos;
+  return (actuator_torque_n_m + -c.gravity * cos(theta_rad) - c.damping * omega_rad_per_s +
+          CoulombFrictionTorque(c.coulomb, omega_rad_per_s)) *
+         c.inverse_inertia;
+}
 
 /// Angle and angular velocity of the arm; theta = 0 is horizontal.
 struct ArmState {
@@ -55,6 +94,7 @@ class ArmPlant {
         inertia_(arm.inertia_kg_m2()),
         damping_(arm.rotational_damping_N_m_s()),
         gravity_(arm.gravity_torque_amplitude_N_m()),
+        coulomb_(arm.tau_c_N_m),
         strain_per_rad_(r_ / l0_),
         inverse_inertia_(1.0 / inertia_),
         gravity_per_radius_(gravity_ / r_) {}
@@ -64,6 +104,7 @@ class ArmPlant {
   double inertia_kg_m2() const { return inertia_; }
   double rotational_damping_N_m_s() const { return damping_; }
   double gravity_torque_amplitude_N_m() const { return gravity_; }
+  double coulomb_torque_N_m() const { return coulomb_; }  ///< tau_c (X30)
 
   /// l_plus = l0 - r theta, l_minus = l0 + r theta   (E4), as strains.
   BundleStrains Strains(double theta_rad) const {
@@ -84,14 +125,19 @@ class ArmPlant {
     using std::cos;
     return -gravity_ * cos(theta_rad);
   }
-  /// theta'' = (tau_actuators + tau_ext - c theta') / I   (E1)
+  /// theta'' = (tau_actuators + tau_ext - c theta' + tau_f) / I   (E1, X30; tau_f = 0 when tau_c = 0,
+  /// so the study's arithmetic is unchanged bit for bit)
   template <typename T>
   T AngularAcceleration(const T& theta_rad, const T& omega_rad_per_s, const T& actuator_torque_n_m) const {
-    return (actuator_torque_n_m + ExternalTorque(theta_rad) - damping_ * omega_rad_per_s) * inverse_inertia_;
+    T net = actuator_torque_n_m + ExternalTorque(theta_rad) - damping_ * omega_rad_per_s;
+    if (coulomb_ != 0.0) net += CoulombFrictionTorque(coulomb_, omega_rad_per_s);  // X30
+    return net * inverse_inertia_;
   }
-  /// E1 with cos(theta) given (evaluated once and shared, see the simulator).
+  /// E1 (and X30) with cos(theta) given (evaluated once and shared, see the simulator).
   double AngularAccelerationFromCos(double cos_theta, double omega_rad_per_s, double actuator_torque_n_m) const {
-    return (actuator_torque_n_m + -gravity_ * cos_theta - damping_ * omega_rad_per_s) * inverse_inertia_;
+    double net = actuator_torque_n_m + -gravity_ * cos_theta - damping_ * omega_rad_per_s;
+    if (coulomb_ != 0.0) net += CoulombFrictionTorque(coulomb_, omega_rad_per_s);  // X30
+    return net * inverse_inertia_;
   }
   /// U_g = (m_arm g L / 2 + M_ext g L) cos(theta) / r_pulley   (E18) [N], cos(theta) given.
   double GravityCompensationForceFromCos(double cos_theta) const { return gravity_per_radius_ * cos_theta; }
@@ -107,6 +153,7 @@ class ArmPlant {
   double inertia_;
   double damping_;
   double gravity_;
+  double coulomb_;  // tau_c (X30)
   // Divisions of the integrator's right-hand side as products: a division is a long
   // latency on the step's one dependency chain (issue 12).
   double strain_per_rad_;      // r / l0

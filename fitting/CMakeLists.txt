@@ -4,6 +4,8 @@ set(CMAKE_UNITY_BUILD ${FAMVR_UNITY_BUILD})  # batches of sources (top-level CMa
 add_library(famvr_fitting
   quantiles.cpp
   characterization_csv.cpp
+  recording_csv.cpp
+  plant_identification.cpp
   synthetic_characterization.cpp
   actuator_fit.cpp
 )

@@ -7,7 +7,8 @@ namespace famvr {
 ArmData ParseArmJson(const nlohmann::json& j, const std::string& file) {
   const FieldReader top(j, file);
   top.RejectUnknownKeys({"name", "source", "description", "r_pulley_m", "m_pulley_kg", "m_arm_kg", "L_arm_m",
-                         "M_ext_kg", "b_damping_N_s_per_m", "g_m_per_s2", "P_sys_Pa", "units_per_bundle", "gains"});
+                         "M_ext_kg", "b_damping_N_s_per_m", "tau_c_N_m", "g_m_per_s2", "P_sys_Pa", "units_per_bundle",
+                         "gains"});
   ArmData data;
   data.name = top.String("name");
   data.source = top.String("source");
@@ -19,6 +20,8 @@ ArmData ParseArmJson(const nlohmann::json& j, const std::string& file) {
   a.L_arm_m = top.NumberIn("L_arm_m", ranges::kLengthM);
   a.M_ext_kg = top.NumberIn("M_ext_kg", ranges::kMassKg);
   a.b_damping_N_s_per_m = top.NumberIn("b_damping_N_s_per_m", ranges::kDampingNsPerM);
+  // X30: optional, 0 (the study) when absent.
+  if (top.Has("tau_c_N_m")) a.tau_c_N_m = top.NumberIn("tau_c_N_m", ranges::kTorqueNm);
   a.g_m_per_s2 = top.NumberIn("g_m_per_s2", ranges::kGravity);
   a.P_sys_Pa = top.NumberIn("P_sys_Pa", ranges::kPressurePa);
   a.units_per_bundle = top.Integer("units_per_bundle", 1, kMaxUnitsPerBundle);
@@ -51,6 +54,7 @@ nlohmann::json ArmToJson(const ArmData& data) {
                        {{"KP_N_per_rad", data.gains.KP_N_per_rad},
                         {"KI_N_per_rad_s", data.gains.KI_N_per_rad_s},
                         {"KD_N_s_per_rad", data.gains.KD_N_s_per_rad}}}};
+  if (a.tau_c_N_m != 0.0) j["tau_c_N_m"] = a.tau_c_N_m;  // X30; absent: the study's 0
   if (!data.description.empty()) j["description"] = data.description;
   return j;
 }

@@ -26,6 +26,7 @@ namespace ranges {
 inline constexpr NumericRange kMassKg{0.0, 1e4};                     ///< m_arm, M_ext, m_pulley [kg]
 inline constexpr NumericRange kLengthM{0.0, 100.0, true};            ///< L_arm, r_pulley, l0, r0 [m]
 inline constexpr NumericRange kDampingNsPerM{0.0, 1e6};              ///< b [N s/m]
+inline constexpr NumericRange kTorqueNm{0.0, 1e6};                   ///< Coulomb torque tau_c [N m] (X30)
 inline constexpr NumericRange kGravity{0.0, 100.0};                  ///< g [m/s^2]
 inline constexpr NumericRange kPressurePa{0.0, 1e8, true};           ///< P_sys, pressures [Pa] (0, 100 MPa]
 inline constexpr NumericRange kGain{0.0, 1e7};                       ///< K_P [N/rad], K_I [N/(rad s)], K_D [N s/rad]

@@ -215,6 +215,8 @@ TEST(ArmFile, EveryFieldIsValidated) {
   ExpectArmError([](json& j) { j["L_arm_m"] = 0; }, {"\"L_arm_m\"", "> 0"});
   ExpectArmError([](json& j) { j["M_ext_kg"] = -0.25; }, {"\"M_ext_kg\"", "-0.25"});
   ExpectArmError([](json& j) { j["b_damping_N_s_per_m"] = -5; }, {"\"b_damping_N_s_per_m\""});
+  ExpectArmError([](json& j) { j["tau_c_N_m"] = -0.1; }, {"\"tau_c_N_m\"", "-0.1", ">= 0"});
+  ExpectArmError([](json& j) { j["tau_c_N_m"] = "sticky"; }, {"\"tau_c_N_m\"", "sticky"});
   ExpectArmError([](json& j) { j["g_m_per_s2"] = -9.81; }, {"\"g_m_per_s2\""});
   ExpectArmError([](json& j) { j["P_sys_Pa"] = -600000; }, {"\"P_sys_Pa\"", "-600000"});
   ExpectArmError([](json& j) { j["units_per_bundle"] = 0; }, {"\"units_per_bundle\"", "1 to 16"});
