@@ -16,6 +16,7 @@ add_library(famvr_commands
   cmd_force_strain.cpp
   cmd_simulate.cpp
   cmd_fit.cpp
+  cmd_identify.cpp
   cmd_synthesize_characterization.cpp
   cmd_sweep.cpp
   cmd_merge.cpp

@@ -20,6 +20,7 @@
 #include <memory>
 #include <sstream>
 
+#include "studies/commands/command_common.h"
 #include "studies/commands/command_list.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/install_paths.h"

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <random>
 #include <sstream>
 
 #include "core/simulator.h"
@@ -90,6 +91,67 @@ class CsvTrace : public TraceSink {
   bool actual_;
   SimulateTrace* columns_;
   std::string text_;
+};
+
+/// Every sample of a run for a synthetic recording (docs/model.md section 18): t, theta, theta_des
+/// and the MU pressures the plant sees (the actual ones with valve models, else the held commands).
+class RecordingTrace : public TraceSink {
+ public:
+  RecordingTrace(int units, size_t samples) : units_(units) {
+    t_.reserve(samples);
+    theta_.reserve(samples);
+    theta_des_.reserve(samples);
+    pressure_.reserve(samples * 2 * static_cast<size_t>(units));
+  }
+  void Record(const TraceSample& s) override {
+    t_.push_back(s.t_s);
+    theta_.push_back(s.theta_rad);
+    theta_des_.push_back(s.theta_des_rad);
+    for (int i = 0; i < units_; ++i) pressure_.push_back(s.P_plus_actual_pa[i]);
+    for (int i = 0; i < units_; ++i) pressure_.push_back(s.P_minus_actual_pa[i]);
+  }
+  /// The recording's CSV: every `every`-th sample with Gaussian noise. Held pressures (ideal valves)
+  /// are recorded as their mean over the recording period centred on the sample (a sensor
+  /// averaging over its period; an instantaneous sample of a step would lag the replay's linear
+  /// interpolation by half a period); continuous pressures (valve models) as they are.
+  std::string Csv(int every, bool held, double sigma_theta_deg, double sigma_p_pa, std::uint64_t seed) const {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    std::string out = "t_s,theta_deg";
+    for (const char* side : {"plus", "minus"}) {
+      for (int i = 1; i <= units_; ++i) out += std::string(",P_") + side + "_" + std::to_string(i) + "_Pa";
+    }
+    out += ",theta_des_deg\n";
+    const long n = static_cast<long>(t_.size());
+    const int per = 2 * units_;
+    for (long k = 0; k < n; k += every) {
+      out += FormatNumber(t_[k]) + "," + FormatNumber(theta_[k] * kRadToDeg + sigma_theta_deg * normal(rng));
+      for (int j = 0; j < per; ++j) {
+        double p = pressure_[k * per + j];
+        if (held) {
+          // Mean of the held steps over [t_k - every/2, t_k + every/2] (in samples): sample i holds
+          // over [i, i + 1); clipped at the run's ends.
+          double sum = 0.0, weight = 0.0;
+          const double lo = static_cast<double>(k) - 0.5 * every, hi = static_cast<double>(k) + 0.5 * every;
+          for (long i = static_cast<long>(std::floor(lo)); i < static_cast<long>(std::ceil(hi)); ++i) {
+            if (i < 0 || i >= n) continue;
+            const double w = std::min(hi, i + 1.0) - std::max(lo, static_cast<double>(i));
+            if (w <= 0.0) continue;
+            sum += w * pressure_[i * per + j];
+            weight += w;
+          }
+          p = sum / weight;
+        }
+        out += "," + FormatNumber(p + sigma_p_pa * normal(rng));
+      }
+      out += "," + FormatNumber(theta_des_[k] * kRadToDeg) + "\n";
+    }
+    return out;
+  }
+
+ private:
+  int units_;
+  std::vector<double> t_, theta_, theta_des_, pressure_;
 };
 
 /// The CSV of a run is built in memory: refuse one above kMaxCsvBytes, with the estimate.
@@ -231,6 +293,22 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
     configs.push_back(ParseSimulationConfig(run.spec, o.study_file + " run " + run.name));
   }
   for (size_t i = 0; i < runs.size(); ++i) RequireModestCsv(configs[i], o.every, o.study_file + " run " + runs[i].name);
+  int record_every = 1;
+  if (!o.record_file.empty()) {
+    if (runs.size() != 1) {
+      throw InputError("--record: the study has " + std::to_string(runs.size()) +
+                       " runs; record one of them (--run NAME)");
+    }
+    const double Ts = configs[0].Ts_s;
+    if (o.sample_rate_hz) {
+      const double ratio = 1.0 / (*o.sample_rate_hz * Ts);
+      record_every = static_cast<int>(std::lround(ratio));
+      if (record_every < 1 || std::abs(ratio - record_every) > 1e-9 * ratio) {
+        throw InputError("--sample-rate-hz " + FormatNumber(*o.sample_rate_hz) + ": the recording samples every K-th " +
+                         "control sample, so 1 / (rate Ts) must be a whole number (Ts = " + FormatNumber(Ts) + " s)");
+      }
+    }
+  }
   const bool files = !o.out_dir.empty();
   if (files) EnsureDirectory(o.out_dir);
   if (record != nullptr) record->traces.assign(runs.size(), {});
@@ -238,7 +316,18 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
   nlohmann::ordered_json summary = {
       {"study", o.study_file},
       {"every", o.every},
-      {"provenance", Provenance({{"runs", resolved_runs}}, {{"--study", ProvenanceJsonFile(o.study_file, study)}})},
+      {"provenance",
+       Provenance(o.record_file.empty()
+                      ? nlohmann::json{{"runs", resolved_runs}}
+                      : nlohmann::json{{"runs", resolved_runs},
+                                       {"record",
+                                        {{"file", o.record_file},
+                                         {"sample_rate_hz",
+                                          o.sample_rate_hz ? nlohmann::json(*o.sample_rate_hz) : nlohmann::json()},
+                                         {"sigma_theta_deg", o.sigma_theta_deg},
+                                         {"sigma_p_pa", o.sigma_p_pa},
+                                         {"seed", o.seed}}}},
+                  {{"--study", ProvenanceJsonFile(o.study_file, study)}})},
       {"runs", nlohmann::ordered_json::array()}};
   for (size_t i = 0; i < runs.size(); ++i) {
     const std::string& name = runs[i].name;
@@ -258,12 +347,33 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
                    record != nullptr ? &record->traces[i] : nullptr, config.fluid_valve.PressureStates());
     const auto start = std::chrono::steady_clock::now();
     SimulationResult result;
+    std::optional<RecordingTrace> recording;
+    // Both sinks from one run: the CSV trace and the recording's samples.
+    struct Both : TraceSink {
+      TraceSink* a;
+      TraceSink* b;
+      void Record(const TraceSample& s) override {
+        a->Record(s);
+        if (b != nullptr) b->Record(s);
+      }
+    } both;
+    both.a = &trace;
+    both.b = nullptr;
+    if (!o.record_file.empty()) {
+      recording.emplace(config.arm.units_per_bundle, samples);
+      both.b = &*recording;
+    }
     try {
-      result = Simulate(config, &trace);
+      result = Simulate(config, &both);
     } catch (const SimulationDomainError& e) {  // nothing of the run is written
       throw InputError(o.study_file + " run " + name + ": " + e.what());
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (recording) {
+      WriteFileAtomically(o.record_file, recording->Csv(record_every, !config.fluid_valve.PressureStates(),
+                                                        o.sigma_theta_deg, o.sigma_p_pa, o.seed));
+      if (o.progress) std::cerr << "famvr: simulate: wrote the recording " << o.record_file << "\n";
+    }
     const std::string csv_file = name + ".csv";
     summary["runs"].push_back(RunSummary(name, config, result, wall_s, files ? csv_file : ""));
     if (files) {
@@ -374,6 +484,28 @@ const Command<SimulateOptions>& SimulateCommand() {
             .help = "ISO 6358 closing band dP_band",
             .unit = "Pa"},
            &O::valve_dP_band_Pa},
+          {{.flag = "--record",
+            .python = "record",
+            .help = "also write a synthetic recording of the (one) run for famvr identify (docs/model.md section 18): "
+                    "t_s, theta_deg, P_plus_i_Pa, P_minus_i_Pa, theta_des_deg, with noise",
+            .path = true},
+           &O::record_file},
+          quantity("--sample-rate-hz", "sample_rate_hz", &O::sample_rate_hz,
+                   "sample rate of the recording (default 1 / Ts; 1 / (rate Ts) a whole number)", "Hz",
+                   NumericRange{0.0, 1e9, true}),
+          {{.flag = "--sigma-theta-deg",
+            .python = "sigma_theta_deg",
+            .help = "Gaussian noise on the recorded angle",
+            .unit = "deg",
+            .range = NumericRange{0.0, 90.0}},
+           &O::sigma_theta_deg},
+          {{.flag = "--sigma-p-pa",
+            .python = "sigma_p_pa",
+            .help = "Gaussian noise on the recorded pressures",
+            .unit = "Pa",
+            .range = NumericRange{0.0, 1e8}},
+           &O::sigma_p_pa},
+          {{.flag = "--seed", .python = "seed", .help = "seed of the recording's noise (std::mt19937_64)"}, &O::seed},
       }};
   return command;
 }

@@ -13,6 +13,7 @@ CommandEntry TransitionMapEntry();
 CommandEntry ForceStrainEntry();
 CommandEntry SimulateEntry();
 CommandEntry FitEntry();
+CommandEntry IdentifyEntry();
 CommandEntry SynthesizeCharacterizationEntry();
 CommandEntry SweepEntry();
 CommandEntry MergeEntry();

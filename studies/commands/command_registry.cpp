@@ -45,6 +45,7 @@ const std::vector<CommandEntry>& AllCommands() {
                                                     ForceStrainEntry(),
                                                     SimulateEntry(),
                                                     FitEntry(),
+                                                    IdentifyEntry(),
                                                     SynthesizeCharacterizationEntry(),
                                                     SweepEntry(),
                                                     MergeEntry(),

@@ -109,6 +109,12 @@ struct SimulateOptions {
   std::optional<std::string> fluid, valve;  // docs/model.md section 13
   std::optional<double> valve_tau_s, valve_C, valve_b_c, valve_dP_band_Pa;
   bool progress = true;  ///< a line per run on stderr (not an option: the front end's choice)
+  // Synthetic recording (docs/model.md section 18): the plant's own trace of the one run, with noise.
+  std::string record_file;
+  std::optional<double> sample_rate_hz;  ///< default 1 / Ts
+  double sigma_theta_deg = 0.0;
+  double sigma_p_pa = 0.0;
+  std::uint64_t seed = 1;
 };
 /// One run's samples in memory: the CSV's columns (t_s, theta_des_deg, theta_deg, F_tot_N, n_plus,
 /// n_minus, P_plus_1_kPa ... P_minus_N_kPa), every K-th sample, the doubles the CSV prints.

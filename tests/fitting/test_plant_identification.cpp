@@ -219,6 +219,13 @@ TEST(Identify, RecoversLoadDampingAndOffsetInsideItsIntervals) {
   EXPECT_NEAR(result.value[0], 0.31, 0.05 * 0.31);
   EXPECT_NEAR(result.sigma_theta_estimate_deg, 0.02, 0.004);
   EXPECT_NEAR(result.correlation(0, 0), 1.0, 1e-12);
+  // The weights' common scale moves neither the estimate nor (sigma_theta from the residuals) the errors.
+  options.sigma_theta_deg = 0.1;
+  const IdentificationResult scaled = IdentifyPlant(nominal, r, options);
+  for (size_t i = 0; i < true_values.size(); ++i) {
+    EXPECT_NEAR(scaled.value[i], result.value[i], 1e-6 * (1.0 + std::abs(result.value[i])));
+    EXPECT_NEAR(scaled.std_error[i], result.std_error[i], 1e-3 * result.std_error[i]);
+  }
 }
 
 // ---------------------------------------------------------------- the reader
