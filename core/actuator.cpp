@@ -37,4 +37,22 @@ double Actuator::ThresholdPressure(double strain, double p_max_pa) const {
   return root.x;
 }
 
+std::optional<MonotoneViolation> NetForceMonotoneViolation(const Actuator& actuator, double p_sys_pa, double strain_min,
+                                                           double strain_max) {
+  constexpr int kPressures = 200, kStrains = 101;
+  const double dp = p_sys_pa / kPressures;
+  for (int j = 0; j < kStrains; ++j) {
+    const double strain = strain_min + (strain_max - strain_min) * j / (kStrains - 1);
+    double previous = actuator.Force(0.0, strain);
+    for (int i = 1; i <= kPressures; ++i) {
+      const double p = i * dp;
+      const double force = actuator.Force(p, strain);
+      // Relative slack for round-off of equal forces.
+      if (force < previous - 1e-12 * std::max(1.0, std::abs(previous))) return MonotoneViolation{p, strain, dp};
+      previous = force;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace famvr

@@ -1,10 +1,11 @@
 #pragma once
 // McKibben fluidic artificial muscle (FAM): geometry, volume and force model.
-// docs/model.md sections 2 and 4, equations E7, E8, E11-E15, E22, E26.
+// docs/model.md sections 2, 4 and 17, equations E7, E8, E11-E15, E22, E26, X25, X26, X29.
 
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "core/fit_curve.h"
 
@@ -102,10 +103,42 @@ struct PressureTerms {
   T free_strain = T(0.0);
 };
 
+/// The resistive block of a fixed-end MU compressed past its free strain (docs/model.md
+/// section 17): R(P, delta) piecewise linear in the compression delta = eps - eps_fit(P).
+struct ResistiveParameters {
+  double k0_N = 0.0;         ///< k_0: stiffness of a vented MU [N per unit strain]
+  double k1_N_per_Pa = 0.0;  ///< k_1: growth of the stiffness with pressure [N per unit strain per Pa]
+  double delta_c = 0.5;      ///< collapse compression delta_c, 0 < delta_c < 1
+  double kc_N = 0.0;         ///< k_c: post-collapse stiffness [N per unit strain]
+};
+
+/// k(P) = k_0 + k_1 P   (X26)
+template <typename T>
+T ResistiveStiffness(const ResistiveParameters& r, const T& pressure_pa) {
+  return r.k0_N + r.k1_N_per_Pa * pressure_pa;
+}
+
+/// R(P, delta) = k(P) delta for 0 <= delta <= delta_c, k(P) delta_c + k_c (delta - delta_c)
+/// beyond (X26); delta >= 0.
+template <typename T>
+T ResistiveForce(const ResistiveParameters& r, const T& pressure_pa, const T& compression) {
+  const T k = ResistiveStiffness(r, pressure_pa);
+  if (compression <= r.delta_c) return k * compression;
+  return k * r.delta_c + r.kc_N * (compression - r.delta_c);
+}
+
+/// w = (2 l0 / pi) sqrt(delta): the outward bow of a compressed MU (X29), 0 for delta <= 0.
+inline double BulgeM(double l0_m, double compression) {
+  return compression > 0.0 ? 2.0 * l0_m / std::numbers::pi * std::sqrt(compression) : 0.0;
+}
+
 /// The semi-empirical actuator of docs/model.md section 2: E15 with the tensile-only
 /// (buckling) rule E26 and the extension rule (kappa_eps = 1 for eps < 0).
 /// The uncorrected model E11 is the special case F_fit = P pi r0^2 (a - b),
 /// eps_fit = eps_ideal (kappa_F = kappa_eps = 1, P_th = 0).
+/// With a resistive block (section 17, fixed-end mounting) Force is the net force X25:
+/// -R(P, delta) instead of 0 at and past the free strain (eps_fit = 0 at P = 0); without one
+/// (the study, or a tendon mounting) E26 exactly, the same arithmetic.
 class Actuator {
  public:
   Actuator() : Actuator(ActuatorGeometry{}, FitCurve(), FitCurve()) {}
@@ -123,6 +156,23 @@ class Actuator {
   const ActuatorGeometry& geometry() const { return geometry_; }
   const FitCurve& blocked_force_fit() const { return blocked_force_; }
   const FitCurve& free_strain_fit() const { return free_strain_; }
+  /// True when the actuator carries a resistive block (X25, X26 apply).
+  bool resistive() const { return resistive_; }
+  const ResistiveParameters& resistive_parameters() const { return resistive_parameters_; }
+  /// This actuator with the resistive block `r` (X25, X26).
+  Actuator WithResistance(const ResistiveParameters& r) const {
+    Actuator out = *this;
+    out.resistive_ = true;
+    out.resistive_parameters_ = r;
+    return out;
+  }
+  /// This actuator with R = 0: the study's E26 (tendon mounting, or a controller that ignores R).
+  Actuator WithoutResistance() const {
+    Actuator out = *this;
+    out.resistive_ = false;
+    out.resistive_parameters_ = ResistiveParameters{};
+    return out;
+  }
 
   /// F_fit(P) [N]
   template <typename T>
@@ -161,16 +211,36 @@ class Actuator {
   }
 
   /// F(P, eps) = F_mod(P, eps) if P > 0 and eps < eps_fit(P), else 0   (E15, E26);
-  /// kappa_eps = 1 for eps < 0 (extension rule).
+  /// kappa_eps = 1 for eps < 0 (extension rule). With a resistive block, the net force X25:
+  /// -R(P, eps - eps_fit(P)) at and past the free strain, eps_fit = 0 at P <= 0.
   template <typename T>
   T Force(const PressureTerms<T>& terms, const T& strain) const {
-    if (!(terms.pressure_pa > 0.0) || !(strain < terms.free_strain)) return T(0.0);
+    if (!(terms.pressure_pa > 0.0) || !(strain < terms.free_strain)) {
+      if (!resistive_) return T(0.0);
+      return CompressedForce(terms, strain);
+    }
     const T s = strain < 0.0 ? T(1.0 - strain) : T(1.0 - terms.kappa_eps * strain);
     return terms.force_scale_n * (a_ * s * s - b_);
   }
   template <typename T>
   T Force(const T& pressure_pa, const T& strain) const {
     return Force(AtPressure(pressure_pa), strain);
+  }
+
+  /// X25 where E15 does not apply (P <= 0 or eps >= eps_fit(P)): -R(P, delta) for the
+  /// compression delta = eps - eps_fit(P) >= 0 (eps_fit = 0 at P <= 0), and E15 at P = 0
+  /// (0) for a stretched vented MU (delta < 0).
+  template <typename T>
+  T CompressedForce(const PressureTerms<T>& terms, const T& strain) const {
+    const bool pressurized = terms.pressure_pa > 0.0;
+    const T compression = pressurized ? T(strain - terms.free_strain) : strain;
+    if (compression < 0.0) return T(0.0);
+    const T pressure = pressurized ? terms.pressure_pa : T(0.0);
+    return -ResistiveForce(resistive_parameters_, pressure, compression);
+  }
+  /// The compression delta = eps - eps_fit(P) of X25 (eps_fit = 0 at P <= 0).
+  double Compression(double pressure_pa, double strain) const {
+    return pressure_pa > 0.0 ? strain - FreeStrain(pressure_pa) : strain;
   }
 
   /// F and dF/dP at (P, eps), by forward-mode automatic differentiation of Force.
@@ -182,6 +252,15 @@ class Actuator {
   ///   dF/dP = F_fit'(P) (a s^2 - b) / (a - b) + F_fit(P) / (a - b) 2 a s ds/dP,
   ///   ds/dP = eps_ideal eps eps_fit'(P) / eps_fit(P)^2   (0 for eps < 0).
   double ForceAndPressureDerivative(double pressure_pa, double strain, double* dforce_dpressure) const;
+
+  /// dR/dP at (P, delta) with d delta / dP = -eps_fit'(P) (X26).
+  double ResistanceSlope(double pressure_pa, double compression, double dfree_strain_dp) const {
+    const ResistiveParameters& r = resistive_parameters_;
+    if (compression <= r.delta_c) {
+      return r.k1_N_per_Pa * compression - ResistiveStiffness(r, pressure_pa) * dfree_strain_dp;
+    }
+    return r.k1_N_per_Pa * r.delta_c - r.kc_N * dfree_strain_dp;
+  }
 
   /// True when the FAM produces no force: P <= 0 or eps >= eps_fit(P)   (E26).
   bool Buckled(double pressure_pa, double strain) const {
@@ -204,15 +283,29 @@ class Actuator {
   double b_ = 0.0;
   double ideal_free_strain_ = 0.0;
   double inverse_a_minus_b_ = 0.0;  // 1 / (a - b): F_fit / (a - b) as a product in AtPressure and the Newton step
+  bool resistive_ = false;          // X25, X26 apply
+  ResistiveParameters resistive_parameters_;
 };
 
 // Inline: the pressure solve's Newton step calls it once or twice per bundle and sample.
 inline double Actuator::ForceAndPressureDerivative(double pressure_pa, double strain, double* dforce_dpressure) const {
   if (dforce_dpressure != nullptr) *dforce_dpressure = 0.0;
-  if (!(pressure_pa > 0.0)) return 0.0;  // E26: not pressurized
+  if (!(pressure_pa > 0.0)) {  // E26: not pressurized
+    if (!resistive_ || strain < 0.0) return 0.0;
+    // X25 at P = 0: -R(0, eps); dF/dP the one-sided slope at 0+ (eps_fit(P) ~ eps_fit'(0) P).
+    if (dforce_dpressure != nullptr) {
+      *dforce_dpressure = -ResistanceSlope(0.0, strain, free_strain_.Derivative(0.0));
+    }
+    return -ResistiveForce(resistive_parameters_, 0.0, strain);
+  }
   double dfree_strain_dp = 0.0, dblocked_force_dp = 0.0;
-  const double free_strain = free_strain_.ValueAndSlope(pressure_pa, &dfree_strain_dp);        // eps_fit(P)
-  if (!(strain < free_strain)) return 0.0;                                                     // E26: buckled
+  const double free_strain = free_strain_.ValueAndSlope(pressure_pa, &dfree_strain_dp);  // eps_fit(P)
+  if (!(strain < free_strain)) {                                                         // E26: buckled
+    if (!resistive_) return 0.0;
+    const double compression = strain - free_strain;  // X25: -R(P, delta)
+    if (dforce_dpressure != nullptr) *dforce_dpressure = -ResistanceSlope(pressure_pa, compression, dfree_strain_dp);
+    return -ResistiveForce(resistive_parameters_, pressure_pa, compression);
+  }
   const double blocked_force = blocked_force_.ValueAndSlope(pressure_pa, &dblocked_force_dp);  // F_fit(P)
   // E15 with the arithmetic of AtPressure and Force (so F equals Force(P, eps) bit for bit).
   const double force_scale_n = blocked_force * inverse_a_minus_b_;
@@ -226,5 +319,18 @@ inline double Actuator::ForceAndPressureDerivative(double pressure_pa, double st
   }
   return force_scale_n * shape;
 }
+
+/// Where the net force X25 falls with pressure: F(P, eps) < F(P - dP, eps) on a grid.
+struct MonotoneViolation {
+  double pressure_pa = 0.0;
+  double strain = 0.0;
+  double step_pa = 0.0;  ///< dP of the grid
+};
+
+/// Checks that F(P, eps) is non-decreasing in P over [0, P_sys] for strains in
+/// [strain_min, strain_max] (the net pressure solves X28 assume it; docs/model.md section 17),
+/// on a grid of 200 pressures x 101 strains; the first violation found, or none.
+std::optional<MonotoneViolation> NetForceMonotoneViolation(const Actuator& actuator, double p_sys_pa, double strain_min,
+                                                           double strain_max);
 
 }  // namespace famvr

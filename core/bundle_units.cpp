@@ -17,6 +17,23 @@ std::optional<RecruitmentOrder> ParseRecruitmentOrder(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view MountingName(BundleMounting mounting) {
+  return mounting == BundleMounting::kTendon ? "tendon" : "fixed_end";
+}
+
+std::optional<BundleMounting> ParseMounting(std::string_view name) {
+  if (name == "fixed_end") return BundleMounting::kFixedEnd;
+  if (name == "tendon") return BundleMounting::kTendon;
+  return std::nullopt;
+}
+
+BundleUnits WithoutResistance(const BundleUnits& units) {
+  BundleUnits out;
+  for (int g = 0; g < units.group_count(); ++g)
+    out.Add(units.group(g).actuator.WithoutResistance(), units.group(g).count);
+  return out;
+}
+
 BundleUnits::BundleUnits(const Actuator& actuator, int units) { Add(actuator, units); }
 
 void BundleUnits::Add(const Actuator& actuator, int count) {

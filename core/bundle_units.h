@@ -21,7 +21,16 @@ constexpr int kMaxUnitsPerBundle = 16;
 /// simulation step fills one per sample: no zeroing of the rest).
 struct UnitCapacities {
   std::array<double, kMaxUnitsPerBundle> max_unit_force_n;  ///< per group, in recruitment order
+  /// F_c,g(0, eps) = -R_c,g(0, eps) of a vented MU of each group (X27); set only when the
+  /// controller models the resistance (BundleModel::resistive).
+  std::array<double, kMaxUnitsPerBundle> vented_unit_force_n;
 };
+
+/// How a bundle's MUs are mounted (docs/model.md section 17): fixed to both end plates (a
+/// compressed MU resists, X25) or on inextensible tendons (they go slack: R = 0, the study).
+enum class BundleMounting { kFixedEnd, kTendon };
+std::string_view MountingName(BundleMounting mounting);  ///< "fixed_end", "tendon"
+std::optional<BundleMounting> ParseMounting(std::string_view name);
 
 /// `count` identical MUs of one actuator.
 struct UnitGroup {
@@ -91,6 +100,9 @@ struct OrderedBundle {
   BundleUnits truth;
   BundleUnits model;
 };
+
+/// `units` with every actuator's resistive block removed (R = 0: a tendon mounting).
+BundleUnits WithoutResistance(const BundleUnits& units);
 
 /// Builds the controller's models of `truth` and puts both in `order` (size order: by the
 /// controller models' F_max at eps = 0, docs/model.md section 16).

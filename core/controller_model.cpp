@@ -46,8 +46,11 @@ ControllerModelSpec SpecForScenario(ModelScenario scenario, double c_SF) {
 
 Actuator BuildControllerModel(const Actuator& truth, const ControllerModelSpec& spec) {
   const Actuator base = spec.uncorrected ? Actuator::Uncorrected(truth.geometry()) : truth;
-  return Actuator(base.geometry(), base.blocked_force_fit().Scaled(spec.s_F),
-                  base.free_strain_fit().Scaled(spec.s_eps * spec.c_SF));
+  const Actuator model(base.geometry(), base.blocked_force_fit().Scaled(spec.s_F),
+                       base.free_strain_fit().Scaled(spec.s_eps * spec.c_SF));
+  // Section 17: the modelled resistance R_c uses the model's own free strain (X27, X28).
+  if (spec.model_resistance && truth.resistive()) return model.WithResistance(truth.resistive_parameters());
+  return model;
 }
 
 }  // namespace famvr

@@ -28,6 +28,9 @@ struct ControllerModelSpec {
   double s_F = 1.0;
   double s_eps = 1.0;
   double c_SF = 1.0;
+  /// The controller's "resistance" (docs/model.md section 17): true ("modelled") keeps the
+  /// actuator's resistive block in the model (X27, X28), false ("ignored") drops it (E23-E25).
+  bool model_resistance = true;
 };
 
 /// The scales of a scenario's row in the table of docs/model.md section 7, with c_SF.

@@ -35,17 +35,37 @@ BundleModel::BundleModel(const BundleUnits& controller_units, const BundleSpec& 
   spec.units = units.units();
   for (int g = 0; g < units.group_count(); ++g) {
     at_supply[g] = units.group(g).actuator.AtPressure(spec.supply_pressure_pa);
+    at_zero[g] = units.group(g).actuator.AtPressure(0.0);
+    resistive = resistive || units.group(g).actuator.resistive();
   }
 }
 
 UnitCapacities BundleModel::Capacities(double strain) const {
   UnitCapacities capacities;
+  if (resistive) {  // X27: the net F_c,g(P_sys, eps) and F_c,g(0, eps) = -R_c,g(0, eps)
+    for (int g = 0; g < units.group_count(); ++g) {
+      capacities.max_unit_force_n[g] = MaxUnitForce(g, strain);
+      capacities.vented_unit_force_n[g] = units.group(g).actuator.Force(at_zero[g], strain);
+    }
+    return capacities;
+  }
   if (units.group_count() == 1) {
     capacities.max_unit_force_n[0] = MaxUnitForce(0, strain);  // E22
     return capacities;
   }
   for (int g = 0; g < units.group_count(); ++g) capacities.max_unit_force_n[g] = MaxUnitForce(g, strain);  // E22
   return capacities;
+}
+
+double BundleModel::VentedForceAfter(int n, const UnitCapacities& capacities) const {
+  if (!resistive) return 0.0;
+  double total = 0.0;
+  for (int g = 0; g < units.group_count(); ++g) {
+    const int begin = std::max(units.GroupStart(g), n);
+    const int after = units.GroupStart(g) + units.group(g).count - begin;  // MUs i > n of group g
+    if (after > 0) total += after * capacities.vented_unit_force_n[g];
+  }
+  return total;
 }
 
 double BundleModel::CapacityOfFirst(int m, const UnitCapacities& capacities, double scale) const {
@@ -59,6 +79,12 @@ double BundleModel::CapacityOfFirst(int m, const UnitCapacities& capacities, dou
 }
 
 int BundleModel::StateForDemand(double desired_force_n, const UnitCapacities& capacities, double scale) const {
+  if (resistive) {  // X27: the smallest n >= 1 with C_n(eps) >= F_des; N if none
+    for (int n = 1; n < spec.units; ++n) {
+      if (NetCapacityOfFirst(n, capacities, scale) >= desired_force_n) return n;
+    }
+    return spec.units;
+  }
   // One group: E23 itself (the walk below gives the same n).
   if (units.group_count() == 1)
     return RecruitmentState(desired_force_n, scale * capacities.max_unit_force_n[0], spec.units);
@@ -96,15 +122,19 @@ BundleCommand CommandInState(const BundleModel& bundle, double desired_force_n, 
     case RecruitmentScheme::kSemu:   // X23 / E20: sum_i F_c,i(P) = F_des (N F_c(P))
     case RecruitmentScheme::kBatch:  // X21 / E24: sum_{i<=n} F_c,i(P) = F_des (n F_c(P))
       command.controlled_units = n;
-      solution = SolvePressureForForceSum(bundle.units, n, desired_force_n, strain, p_sys, capacities, p_guess_pa);
+      // X28 batch: sum_{i<=n} F_c,i(P) = F_des + sum_{i>n} R_c,i(0) (no vented MUs for SEMU)
+      solution = SolvePressureForForceSum(bundle.units, n, desired_force_n - bundle.VentedForceAfter(n, capacities),
+                                          strain, p_sys, capacities, p_guess_pa);
       break;
     case RecruitmentScheme::kOrderly: {  // X22 / E25: F_c,n(P) = F_des - sum_{i<n} F_max,i
       command.controlled_units = 1;
       command.supply_units = n - 1;
       const int g = bundle.units.GroupOfUnit(n - 1);
-      solution = SolvePressureBelowMaxForce(bundle.units.group(g).actuator,
-                                            desired_force_n - bundle.CapacityOfFirst(n - 1, capacities), strain, 1.0,
-                                            p_sys, capacities.max_unit_force_n[g], p_guess_pa);
+      // X28 orderly: the vented MUs' modelled resistance added (0 unless modelled)
+      const double remainder =
+          desired_force_n - bundle.VentedForceAfter(n, capacities) - bundle.CapacityOfFirst(n - 1, capacities);
+      solution = SolvePressureBelowMaxForce(bundle.units.group(g).actuator, remainder, strain, 1.0, p_sys,
+                                            capacities.max_unit_force_n[g], p_guess_pa);
       break;
     }
   }
@@ -199,7 +229,7 @@ TransitionCommands CommandsAtTransition(const BundleModel& bundle, double strain
   TransitionCommands t;
   t.from_state = k;
   t.to_state = k + 1;
-  t.control_signal_n = bundle.CapacityOfFirst(k, capacities);  // C_k (k F_max)
+  t.control_signal_n = bundle.NetCapacityOfFirst(k, capacities);  // C_k (k F_max; X27 with resistance)
 
   // Before: state k at F_des = C_k, the controlled pressure reaches P_sys.
   t.before.active_units = k;
@@ -208,7 +238,11 @@ TransitionCommands CommandsAtTransition(const BundleModel& bundle, double strain
   t.before.controlled_units = spec.scheme == RecruitmentScheme::kBatch ? k : 1;
   t.before.supply_units = spec.scheme == RecruitmentScheme::kBatch ? 0 : k - 1;
 
-  if (spec.scheme == RecruitmentScheme::kBatch) {
+  if (bundle.resistive) {
+    // X28: after, the state k+1 solve at F_des = C_k on the net forces (continuous in F_des;
+    // orderly's MU k+1 starts from F_c,k+1(P) = F_c,k+1(0): P = 0).
+    t.after = CommandInState(bundle, t.control_signal_n, strain, k + 1, capacities, -1.0, nullptr);
+  } else if (spec.scheme == RecruitmentScheme::kBatch) {
     // After: sum_{i<=k+1} F_c,i(P) = C_k, P above the thresholds (the force is positive).
     t.after = CommandInState(bundle, t.control_signal_n, strain, k + 1, capacities, -1.0, nullptr);
   } else {
@@ -227,7 +261,10 @@ TransitionCommands CommandsAtTransition(const Actuator& model, const BundleSpec&
 }
 
 BundleTruth::BundleTruth(const BundleUnits& true_units, double supply_pressure_pa) : units(true_units) {
-  for (int g = 0; g < units.group_count(); ++g) at_supply[g] = units.group(g).actuator.AtPressure(supply_pressure_pa);
+  for (int g = 0; g < units.group_count(); ++g) {
+    at_supply[g] = units.group(g).actuator.AtPressure(supply_pressure_pa);
+    at_zero[g] = units.group(g).actuator.AtPressure(0.0);
+  }
 }
 
 void SetBundleForceTerms(const BundleTruth& truth, const BundleCommand& command, BundleForceTerms& terms) {
@@ -244,6 +281,11 @@ void SetBundleForceTerms(const BundleTruth& truth, const BundleCommand& command,
                          : truth.units.group(0).actuator.AtPressure(command.controlled_pressure_pa);
     }
     if (command.supply_units > 0) t.supply = at_supply;
+    // X25: the vented MUs of a resistive (fixed-end) group push back with -R(0, eps).
+    t.vented_units = truth.units.group(0).actuator.resistive()
+                         ? truth.units.group(0).count - command.controlled_units - command.supply_units
+                         : 0;
+    if (t.vented_units > 0.0) t.vented = truth.at_zero[0];
     return;
   }
   const int supply_end = command.supply_units;
@@ -266,6 +308,8 @@ void SetBundleForceTerms(const BundleTruth& truth, const BundleCommand& command,
                          : truth.units.group(g).actuator.AtPressure(command.controlled_pressure_pa);
     }
     if (supply > 0) t.supply = at_supply;
+    t.vented_units = truth.units.group(g).actuator.resistive() ? end - begin - supply - controlled : 0;  // X25
+    if (t.vented_units > 0.0) t.vented = truth.at_zero[g];
   }
 }
 

@@ -91,10 +91,22 @@ struct BundleModel {
   int StateForDemand(double desired_force_n, const UnitCapacities& capacities, double scale = 1.0) const;
   /// The controller's model of MU i (0-based, recruitment order).
   const Actuator& UnitModel(int i) const { return units.UnitActuator(i); }
+  /// sum_{i>n} F_c,i(0, eps) = -sum_{i>n} R_c,i(0, eps): the modelled net force of the MUs
+  /// that stay vented in state n (X27, X28); 0 unless `resistive`.
+  double VentedForceAfter(int n, const UnitCapacities& capacities) const;
+  /// C_n(eps) = sum_{i<=n} F_c,i(P_sys, eps) - sum_{i>n} R_c,i(0, eps)   (X27), with the
+  /// capacities scaled by `scale` (1 - h in the hysteresis band X2).
+  double NetCapacityOfFirst(int n, const UnitCapacities& capacities, double scale = 1.0) const {
+    return CapacityOfFirst(n, capacities, scale) + VentedForceAfter(n, capacities);
+  }
 
   BundleUnits units;                                                  ///< F_c,i per MU group, recruitment order
   BundleSpec spec;                                                    ///< scheme, N, P_sys
   std::array<PressureTerms<double>, kMaxUnitsPerBundle> at_supply{};  ///< each group's terms at P_sys
+  std::array<PressureTerms<double>, kMaxUnitsPerBundle> at_zero{};    ///< each group's terms at P = 0
+  /// True when some MU's controller model has a resistive block (section 17, "modelled"):
+  /// recruitment X27 and the net pressure solves X28; false: E23-E25 / X20-X22 exactly.
+  bool resistive = false;
 };
 
 /// CommandBundle of the simulation step: E22 once, the pressure solve
@@ -161,6 +173,7 @@ struct BundleTruth {
   BundleTruth(const BundleUnits& true_units, double supply_pressure_pa);
   BundleUnits units;
   std::array<PressureTerms<double>, kMaxUnitsPerBundle> at_supply{};
+  std::array<PressureTerms<double>, kMaxUnitsPerBundle> at_zero{};  ///< P = 0: the vented MUs' X25
 };
 
 /// The per-sample part of the bundle force on the true actuators (E27, E28; X21-X23),
@@ -170,9 +183,12 @@ struct BundleForceTerms {
   struct Group {
     PressureTerms<double> controlled;
     PressureTerms<double> supply;
+    PressureTerms<double> vented;  ///< at P = 0 (X25: -R(0, eps) of a fixed-end MU)
     double controlled_units = 0.0;
     double supply_units = 0.0;
     double connected_units = 0.0;  ///< commanded pressure > 0 (E6)
+    /// The group's vented MUs whose resistance counts (X25; 0 unless the actuator is resistive).
+    double vented_units = 0.0;
   };
   std::array<Group, kMaxUnitsPerBundle> groups{};
   int group_count = 0;
@@ -184,7 +200,8 @@ struct BundleForceTerms {
 void SetBundleForceTerms(const BundleTruth& truth, const BundleCommand& command, BundleForceTerms& terms);
 
 /// F_bundle = sum_g (n_c,g F_g(P_act, eps) + n_s,g F_g(P_sys, eps))   (E27 batch/SEMU, E28
-/// orderly; X21-X23). For one group: n_c F(P_act, eps) + n_s F(P_sys, eps).
+/// orderly; X21-X23). For one group: n_c F(P_act, eps) + n_s F(P_sys, eps). A resistive
+/// (fixed-end) MU adds its net force X25 at any pressure, vented ones n_v F(0, eps) = -n_v R(0, eps).
 inline double BundleForce(const BundleUnits& truth, const BundleForceTerms& terms, double strain) {
   if (terms.group_count == 1) {  // N identical MUs (E27, E28): the simulation step's common case
     const BundleForceTerms::Group& t = terms.groups[0];
@@ -192,6 +209,7 @@ inline double BundleForce(const BundleUnits& truth, const BundleForceTerms& term
     double force = 0.0;
     if (t.controlled_units > 0.0) force += t.controlled_units * actuator.Force(t.controlled, strain);
     if (t.supply_units > 0.0) force += t.supply_units * actuator.Force(t.supply, strain);
+    if (t.vented_units > 0.0) force += t.vented_units * actuator.Force(t.vented, strain);  // X25
     return force;
   }
   double force = 0.0;
@@ -200,6 +218,7 @@ inline double BundleForce(const BundleUnits& truth, const BundleForceTerms& term
     const Actuator& actuator = truth.group(g).actuator;
     if (t.controlled_units > 0.0) force += t.controlled_units * actuator.Force(t.controlled, strain);
     if (t.supply_units > 0.0) force += t.supply_units * actuator.Force(t.supply, strain);
+    if (t.vented_units > 0.0) force += t.vented_units * actuator.Force(t.vented, strain);  // X25
   }
   return force;
 }

@@ -52,12 +52,38 @@ bool InDomain(double theta, double omega, double work_out, double energy_in, dou
 
 OrderedBundle SimulationBundle(const SimulationConfig& config, BundleSide side) {
   const BundleList& list = side == BundleSide::kPlus ? config.bundle_plus : config.bundle_minus;
-  if (list.listed()) return OrderBundle(list.units, config.controller_model, list.order, config.arm.P_sys_Pa);
+  // Section 17: a tendon mounting has R = 0 for the plant and the controller (the study's model).
+  const bool tendon = config.mounting == BundleMounting::kTendon;
+  if (list.listed()) {
+    return OrderBundle(tendon ? WithoutResistance(list.units) : list.units, config.controller_model, list.order,
+                       config.arm.P_sys_Pa);
+  }
   // N identical MUs of `truth`; the controller's model from the nominal actuator when given.
   const int units = config.arm.units_per_bundle;
   const Actuator& nominal = config.controller_nominal ? *config.controller_nominal : config.truth;
+  if (tendon) {
+    return OrderedBundle{BundleUnits(config.truth.WithoutResistance(), units),
+                         ControllerModels(BundleUnits(nominal.WithoutResistance(), units), config.controller_model)};
+  }
   return OrderedBundle{BundleUnits(config.truth, units),
                        ControllerModels(BundleUnits(nominal, units), config.controller_model)};
+}
+
+double ClosedLoopSimulation::SampleBulgeM(double strain_plus, double strain_minus) const {
+  double bulge = 0.0;
+  for (int side = 0; side < 2; ++side) {
+    const BundleUnits& units = side == 0 ? truth_plus_.units : truth_minus_.units;
+    const BundleCommand& command = side == 0 ? command_plus_ : command_minus_;
+    const double strain = side == 0 ? strain_plus : strain_minus;
+    const bool states = config_.fluid_valve.PressureStates();
+    for (int i = 0; i < units.units(); ++i) {
+      const Actuator& actuator = units.UnitActuator(i);
+      if (!actuator.resistive()) continue;
+      const double p = states ? pressure_pa_[side * kMaxUnitsPerBundle + i] : command.UnitPressure(i);
+      bulge = std::max(bulge, BulgeM(actuator.geometry().l0_m, actuator.Compression(p, strain)));  // X29
+    }
+  }
+  return bulge;
 }
 
 ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config)
@@ -99,6 +125,10 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config, const
     }
   }
   if (!config.fluid_valve.StudyModel()) initial_air_kg_ = TotalAirMassKg(pressure_pa_, state_.theta_rad);
+  for (int i = 0; i < plus.truth.units(); ++i) {
+    plant_resistive_ =
+        plant_resistive_ || plus.truth.UnitActuator(i).resistive() || minus.truth.UnitActuator(i).resistive();
+  }
 }
 
 // Inlined into the RK4 stages of Step (GCC otherwise keeps one out-of-line copy for its five
@@ -154,6 +184,9 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
   SetBundleForceTerms(truth_plus_, command_plus_, terms_plus_);
   SetBundleForceTerms(truth_minus_, command_minus_, terms_minus_);
   switching_.Observe(t_k, command_plus_.active_units, command_minus_.active_units);
+  if (plant_resistive_) {  // X29 at the sample
+    max_bulge_m_ = std::max(max_bulge_m_, SampleBulgeM(demand.strains.plus, demand.strains.minus));
+  }
 
   if (trace != nullptr) {
     TraceSample sample;
@@ -240,6 +273,7 @@ SimulationResult ClosedLoopSimulation::Result() const {
   r.mechanical_energy_change_J = plant_.MechanicalEnergyJ(state_) - plant_.MechanicalEnergyJ(initial_state_);
   r.unreachable_samples = unreachable_;
   r.pressure_solves = solves_;
+  r.max_bulge_mm = max_bulge_m_ * 1e3;
   r.max_substeps_per_sample = config_.fluid_valve.StudyModel() ? config_.substeps : max_substeps_;
   if (!config_.fluid_valve.StudyModel()) {
     const double time = r.simulated_time_s;

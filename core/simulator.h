@@ -45,6 +45,9 @@ struct SimulationConfig {
   /// identical MUs of `truth`. Every MU shares truth's l0 (the plant's strains, E4) and both
   /// bundles have the same N (the constructor throws std::invalid_argument otherwise).
   BundleList bundle_plus, bundle_minus;
+  /// Both bundles' mounting (docs/model.md section 17): fixed-end (X25 with the actuators'
+  /// resistive blocks) or tendon (R = 0 for the plant and the controller: the study's model).
+  BundleMounting mounting = BundleMounting::kFixedEnd;
 };
 
 /// The true MUs of one bundle of `config` and the controller's models of them, in
@@ -120,6 +123,9 @@ struct SimulationResult {
   double pressure_error_rms_Pa = 0.0;  ///< RMS over time and MUs of P_cmd,i - P_i (0 for ideal valves)
   double pressure_error_max_Pa = 0.0;  ///< largest |P_cmd,i - P_i| at a sample time
   int max_substeps_per_sample = 0;     ///< RK4 steps of the busiest sample
+  /// Largest bulge w = (2 l0 / pi) sqrt(delta) of any compressed MU at a sample (X29) [mm];
+  /// 0 when no MU resists (no resistive block, or a tendon mounting).
+  double max_bulge_mm = 0.0;
 };
 
 /// Thrown by ClosedLoopSimulation::Step when the state leaves the physical domain:
@@ -185,6 +191,10 @@ class ClosedLoopSimulation {
   SwitchingStats switching_;
   long unreachable_ = 0, solves_ = 0;
   int max_substeps_ = 0;
+  bool plant_resistive_ = false;  ///< some true MU resists (X25): track the bulge (X29)
+  double max_bulge_m_ = 0.0;
+  /// Largest X29 bulge of this sample's MUs at their held commands (allocation-free).
+  double SampleBulgeM(double strain_plus, double strain_minus) const;
 
   // Fluid and valve models (core/simulator_fluid.cpp, X5-X10): MU pressures as
   // states, air masses, pressure tracking error. Unused for the study's model.

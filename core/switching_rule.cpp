@@ -32,6 +32,8 @@ namespace {
 void ClampInBand(const BundleModel& bundle, double desired_force_n, double strain, const UnitCapacities& capacities,
                  BundleCommand& command) {
   if (bundle.spec.scheme != RecruitmentScheme::kOrderly || command.active_units == 0) return;
+  // Modelled resistance (X28): the net solve already saturates the n-th MU at P = 0 (its -R_c).
+  if (bundle.resistive) return;
   if (!(desired_force_n - bundle.CapacityOfFirst(command.supply_units, capacities) > 0.0)) {
     const double p_sys = bundle.spec.supply_pressure_pa;
     const double p_th = bundle.UnitModel(command.supply_units).ThresholdPressure(strain, p_sys);

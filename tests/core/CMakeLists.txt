@@ -9,3 +9,4 @@ famvr_add_test(test_simulation_domain test_simulation_domain.cpp LIBS famvr_core
 famvr_add_test(test_closed_loop_reference test_closed_loop_reference.cpp LIBS famvr_core nlohmann_json::nlohmann_json)
 famvr_add_test(test_unequal_bundle test_unequal_bundle.cpp LIBS famvr_core)
 famvr_add_test(test_unequal_fluid test_unequal_fluid.cpp LIBS famvr_core)
+famvr_add_test(test_resistive test_resistive.cpp LIBS famvr_core nlohmann_json::nlohmann_json)

@@ -69,6 +69,37 @@ TEST(SimulatorAllocation, StepNeverAllocates) {
   }
 }
 
+TEST(SimulatorAllocation, ResistiveBundlesNeverAllocate) {
+  // Fixed-end MUs (X25-X29: vented MUs' -R in the force terms, X27 recruitment, net solves X28,
+  // the bulge per sample), modelled and ignored, identical and two-group bundles, study and air paths.
+  const Actuator fixed_end = testing::LatexActuator().WithResistance(ResistiveParameters{200.0, 2e-4, 0.04, 50.0});
+  for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
+    for (const bool modelled : {false, true}) {
+      for (const bool listed : {false, true}) {
+        SimulationConfig c;
+        c.truth = fixed_end;
+        c.controller_model = SpecForScenario(ModelScenario::kCorrected, 1.0);
+        c.controller_model.model_resistance = modelled;
+        c.scheme = scheme;
+        c.trajectory = LiftTrajectory{0.0, 40.0 * std::numbers::pi / 180, 1.0};
+        if (listed) {
+          c.bundle_plus.units.Add(fixed_end, 1);
+          c.bundle_plus.units.Add(testing::LatexActuator(), 2);
+          c.bundle_minus = c.bundle_plus;
+          c.fluid_valve.fluid = FluidModel::kAir;
+          c.fluid_valve.valve = ValveModel::kIso6358;
+        }
+        ClosedLoopSimulation simulation(c);
+        CountingTrace trace;
+        const long before = g_allocations.load();
+        while (!simulation.done()) simulation.Step(&trace);
+        EXPECT_EQ(g_allocations.load() - before, 0) << SchemeName(scheme) << modelled << listed;
+        EXPECT_GT(simulation.Result().max_bulge_mm, 0.0);
+      }
+    }
+  }
+}
+
 TEST(SimulatorAllocation, SwitchingRulesNeverAllocate) {
   // Hysteresis and dwell (X1-X4) are per-bundle state of fixed size; the under_eps lift
   // switches often, inside the band too.
