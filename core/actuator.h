@@ -127,6 +127,16 @@ T ResistiveForce(const ResistiveParameters& r, const T& pressure_pa, const T& co
   return k * r.delta_c + r.kc_N * (compression - r.delta_c);
 }
 
+/// X26 with every parameter of the scalar type (the compression fit differentiates it in
+/// k_0, k_1, delta_c and k_c with Ceres Jets); the same arithmetic as ResistiveForce.
+template <typename T>
+T ResistiveForceOf(const T& k0_N, const T& k1_N_per_Pa, const T& delta_c, const T& kc_N, const T& pressure_pa,
+                   const T& compression) {
+  const T k = k0_N + k1_N_per_Pa * pressure_pa;
+  if (compression <= delta_c) return k * compression;
+  return k * delta_c + kc_N * (compression - delta_c);
+}
+
 /// w = (2 l0 / pi) sqrt(delta): the outward bow of a compressed MU (X29), 0 for delta <= 0.
 inline double BulgeM(double l0_m, double compression) {
   return compression > 0.0 ? 2.0 * l0_m / std::numbers::pi * std::sqrt(compression) : 0.0;

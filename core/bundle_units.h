@@ -92,6 +92,9 @@ BundleUnits ControllerModels(const BundleUnits& truth, const ControllerModelSpec
 struct BundleList {
   BundleUnits units;
   RecruitmentOrder order = RecruitmentOrder::kListed;
+  /// Section 17: fixed-end (the actuators' resistive blocks apply, X25) or tendon (R = 0 for
+  /// the plant and the controller: the study's model, whatever the actuator files say).
+  BundleMounting mounting = BundleMounting::kFixedEnd;
   bool listed() const { return !units.empty(); }
 };
 

@@ -59,7 +59,7 @@ PressureSolution SolvePressureForForce(const Actuator& actuator, double force_n,
     solution.reachable = false;
     return solution;
   }
-  if (force_n <= 0.0) return PressureSolution{};
+  if (force_n <= 0.0 && !actuator.resistive()) return PressureSolution{};
   return SolvePressureBelowMaxForce(actuator, force_n, strain, units, p_sys_pa, actuator.Force(p_sys_pa, strain),
                                     p_guess_pa);
 }

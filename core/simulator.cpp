@@ -53,7 +53,7 @@ bool InDomain(double theta, double omega, double work_out, double energy_in, dou
 OrderedBundle SimulationBundle(const SimulationConfig& config, BundleSide side) {
   const BundleList& list = side == BundleSide::kPlus ? config.bundle_plus : config.bundle_minus;
   // Section 17: a tendon mounting has R = 0 for the plant and the controller (the study's model).
-  const bool tendon = config.mounting == BundleMounting::kTendon;
+  const bool tendon = list.mounting == BundleMounting::kTendon;
   if (list.listed()) {
     return OrderBundle(tendon ? WithoutResistance(list.units) : list.units, config.controller_model, list.order,
                        config.arm.P_sys_Pa);
@@ -67,6 +67,16 @@ OrderedBundle SimulationBundle(const SimulationConfig& config, BundleSide side) 
   }
   return OrderedBundle{BundleUnits(config.truth, units),
                        ControllerModels(BundleUnits(nominal, units), config.controller_model)};
+}
+
+bool SimulationHasResistance(const SimulationConfig& config) {
+  for (BundleSide side : {BundleSide::kPlus, BundleSide::kMinus}) {
+    const OrderedBundle b = SimulationBundle(config, side);
+    for (int i = 0; i < b.truth.units(); ++i) {
+      if (b.truth.UnitActuator(i).resistive()) return true;
+    }
+  }
+  return false;
 }
 
 double ClosedLoopSimulation::SampleBulgeM(double strain_plus, double strain_minus) const {

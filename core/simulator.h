@@ -44,15 +44,16 @@ struct SimulationConfig {
   /// The MUs of each bundle (docs/model.md section 16, X20-X23); not listed: arm.units_per_bundle
   /// identical MUs of `truth`. Every MU shares truth's l0 (the plant's strains, E4) and both
   /// bundles have the same N (the constructor throws std::invalid_argument otherwise).
+  /// Each list's `mounting` (docs/model.md section 17) applies to that bundle, listed or not.
   BundleList bundle_plus, bundle_minus;
-  /// Both bundles' mounting (docs/model.md section 17): fixed-end (X25 with the actuators'
-  /// resistive blocks) or tendon (R = 0 for the plant and the controller: the study's model).
-  BundleMounting mounting = BundleMounting::kFixedEnd;
 };
 
 /// The true MUs of one bundle of `config` and the controller's models of them, in
 /// recruitment order (listed or by size, docs/model.md section 16).
 OrderedBundle SimulationBundle(const SimulationConfig& config, BundleSide side);
+/// True when some true MU of `config` resists in compression (X25: a resistive block in a
+/// fixed-end bundle, docs/model.md section 17).
+bool SimulationHasResistance(const SimulationConfig& config);
 
 /// RK4 steps for one sample of a fluid/valve model (X8-X10): at least `substeps`,
 /// and enough that a step is at most half the fastest pressure time constant

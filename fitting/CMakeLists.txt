@@ -6,5 +6,6 @@ add_library(famvr_fitting
   characterization_csv.cpp
   synthetic_characterization.cpp
   actuator_fit.cpp
+  compression_fit.cpp
 )
 target_link_libraries(famvr_fitting PUBLIC famvr_base famvr_core Ceres::ceres Eigen3::Eigen)

@@ -246,6 +246,15 @@ PYBIND11_MODULE(_famvr, m) {
              const Input P = View(p), E = View(eps);
              return Map(n, [&](py::ssize_t i) { return act.Force(P[i], E[i]); });
            })
+      .def_property_readonly("resistive", [](const PyActuator& a) { return a.data.actuator.resistive(); })
+      .def("bulge_mm",
+           [](const PyActuator& a, const Array& p, const Array& eps, py::ssize_t n) {
+             const Actuator& act = a.data.actuator;
+             const Input P = View(p), E = View(eps);
+             return Map(n, [&](py::ssize_t i) {  // X29
+               return 1e3 * BulgeM(act.geometry().l0_m, act.Compression(P[i], E[i]));
+             });
+           })
       .def("free_strain",
            [](const PyActuator& a, const Array& p, py::ssize_t n) {
              const Actuator& act = a.data.actuator;

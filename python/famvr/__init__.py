@@ -196,11 +196,26 @@ class Actuator:
 
     def force(self, P, eps):
         """Force F(P, eps) [N] of one FAM: E15 with the buckling rule E26 (0 for eps >= eps_fit(P)
-        or P = 0) and the extension rule (kappa_eps = 1 for eps < 0). P [Pa] >= 0, -1 < eps < 1."""
+        or P = 0) and the extension rule (kappa_eps = 1 for eps < 0). With a "resistive" block
+        (a fixed-end MU, docs/model.md section 17) the net force X25: -R(P, eps - eps_fit(P)) < 0
+        at and past the free strain. P [Pa] >= 0, -1 < eps < 1."""
         P = _array("force", "P", P, lo=0.0, unit=" Pa")
         eps = _array("force", "eps", eps, lo=-1.0, hi=1.0, lo_open=True, hi_open=True)
         (p, e), shape = _broadcast("force", [("P", P), ("eps", eps)])
         return _shaped(self._impl.force(p, e, int(_np.prod(shape))), shape)
+
+    @property
+    def resistive(self):
+        """True when the actuator carries a resistive block (X25, X26 apply)."""
+        return self._impl.resistive
+
+    def bulge_mm(self, P, eps):
+        """Bulge w = (2 l0 / pi) sqrt(delta) [mm] of a compressed MU (X29), delta = eps - eps_fit(P)
+        (eps_fit = 0 at P = 0); 0 where delta <= 0. P [Pa] >= 0, -1 < eps < 1."""
+        P = _array("bulge_mm", "P", P, lo=0.0, unit=" Pa")
+        eps = _array("bulge_mm", "eps", eps, lo=-1.0, hi=1.0, lo_open=True, hi_open=True)
+        (p, e), shape = _broadcast("bulge_mm", [("P", P), ("eps", eps)])
+        return _shaped(self._impl.bulge_mm(p, e, int(_np.prod(shape))), shape)
 
     def free_strain(self, P):
         """Free strain eps_fit(P) (the fit of docs/model.md section 3), P [Pa] >= 0."""

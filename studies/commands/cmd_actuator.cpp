@@ -44,7 +44,7 @@ nlohmann::json RunActuator(const ActuatorCommandOptions& o) {
   }
   const ActuatorGeometry& g = actuator.geometry();
   const bool buckled = actuator.Buckled(p, strain);
-  return {
+  nlohmann::json out = {
       {"actuator", data.name},
       {"pressure_Pa", p},
       {"strain", strain},
@@ -61,6 +61,13 @@ nlohmann::json RunActuator(const ActuatorCommandOptions& o) {
       {"max_force_N", actuator.MaxForce(p_sys, strain)},
       {"units", o.units},
       {"bundle_force_N", o.units * actuator.Force(p, strain)}};
+  if (actuator.resistive()) {  // docs/model.md section 17: X25 is force_N; the compression and X29
+    const double compression = actuator.Compression(p, strain);
+    out["resistive"] = ResistiveToJson(actuator.resistive_parameters());
+    out["compression"] = compression;
+    out["bulge_mm"] = 1e3 * BulgeM(g.l0_m, compression);
+  }
+  return out;
 }
 
 const Command<ActuatorCommandOptions>& ActuatorCommand() {
@@ -69,8 +76,9 @@ const Command<ActuatorCommandOptions>& ActuatorCommand() {
       {.name = "actuator",
        .python = "actuator",
        .description =
-           "Evaluate the FAM force model (docs/model.md E11-E15, E26) at a pressure and strain, or invert it\n"
-           "for the pressure that gives a force. Prints one JSON object."},
+           "Evaluate the FAM force model (docs/model.md E11-E15, E26; with a resistive block the net force X25\n"
+           "and the bulge X29 of section 17) at a pressure and strain, or invert it for the pressure that gives a\n"
+           "force. Prints one JSON object."},
       {
           ActuatorRow(&O::actuator_file),
           {{.flag = "--pressure-kPa",

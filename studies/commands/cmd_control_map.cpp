@@ -29,6 +29,7 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& cli, OutputFolder& fold
   if (bundle.listed()) o.actuator_file = o.bundle_file;  // the CSV column names the MUs' file
   options.supply_pressure_pa = p_sys;
   options.c_SF = o.c_SF;
+  options.model_resistance = o.resistance != "ignored";
   options.hysteresis = o.hysteresis;
   options.points = o.points;
   options.range_factor = o.range_factor;
@@ -72,7 +73,8 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& cli, OutputFolder& fold
                           {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
                         {"curves", json_curves}};
   if (branches) out["inputs"]["hysteresis"] = o.hysteresis;
-  if (bundle.listed()) out["inputs"]["bundle"] = MapBundleJson(o.bundle_file);
+  if (bundle.listed() || !o.bundle_file.empty()) out["inputs"]["bundle"] = MapBundleJson(o.bundle_file);
+  if (data.actuator.resistive()) out["inputs"]["resistance"] = o.resistance;  // section 17
   out["provenance"] =
       Provenance(out["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
   const std::string csv_path = folder.Write("control_map.csv", csv.str());
@@ -104,6 +106,7 @@ const Command<ControlMapCliOptions>& ControlMapCommand() {
                           .range = NumericRange{0.0, 100.0, true, true}},
                          &O::range_factor});
     c.options.push_back(MapHysteresisRow<O>(&O::hysteresis));
+    c.options.push_back(ResistanceRow<O>(&O::resistance));
     c.options.push_back(OutRow<O>(&O::out_dir, "output folder"));
     return c;
   }();

@@ -9,6 +9,7 @@
 
 #include "fitting/actuator_fit.h"
 #include "fitting/characterization_csv.h"
+#include "fitting/compression_fit.h"
 #include "studies/commands/command_common.h"
 #include "studies/commands/command_list.h"
 #include "studies/commands/command_runs.h"
@@ -113,16 +114,23 @@ nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder) {
     options.loss_scale = *o.loss_scale;
   }
 
-  RequireRegularFile(o.data_file, "--data");
-  const CharacterizationData data = ReadCharacterizationCsv(o.data_file);
-  for (const std::string& w : data.warnings) std::cerr << "famvr: warning: " << w << "\n";
+  if (o.data_file.empty() && !o.compression_file) throw InputError("give --data (and/or --compression)");
+  if (o.data_file.empty() && !o.actuator_file) {
+    throw InputError("--compression without --data needs --actuator: the free-strain fit the compression is measured from");
+  }
   std::optional<ActuatorData> base;
   if (o.actuator_file) base = LoadActuatorFile(*o.actuator_file);
   const ActuatorGeometry geometry =
       base ? base->actuator.geometry() : LoadActuatorFile(DefaultActuatorFile()).actuator.geometry();
-  FitSummary summary = FitCharacterization(data, options);
+  FitSummary summary;
+  if (!o.data_file.empty()) {
+    RequireRegularFile(o.data_file, "--data");
+    const CharacterizationData data = ReadCharacterizationCsv(o.data_file);
+    for (const std::string& w : data.warnings) std::cerr << "famvr: warning: " << w << "\n";
+    summary = FitCharacterization(data, options);
+  }
 
-  std::string description = "famvr fit of " + o.data_file;
+  std::string description = "famvr fit of " + (o.data_file.empty() ? *o.compression_file : o.data_file);
   if (summary.blocked_force) description += "; blocked force: polynomial order " + std::to_string(o.force_order);
   if (summary.free_strain) {
     description += "; free strain: " + (options.strain_model == FitModel::kLogarithmic
@@ -139,6 +147,7 @@ nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder) {
     refit.actuator = Actuator(base->actuator.geometry(),
                               summary.blocked_force ? summary.blocked_force->curve : base->actuator.blocked_force_fit(),
                               summary.free_strain ? summary.free_strain->curve : base->actuator.free_strain_fit());
+    if (base->actuator.resistive()) refit.actuator = refit.actuator.WithResistance(base->actuator.resistive_parameters());
     out = ActuatorToJson(refit);
     for (const auto* fit : {&summary.blocked_force, &summary.free_strain}) {
       if (!fit->has_value()) continue;
@@ -173,6 +182,34 @@ nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder) {
     out["pressure_range_Pa"] = {lo, hi};
   }
 
+  // Section 17: the resistive block from compression tests, given this run's free-strain fit
+  // (--data) or --actuator's.
+  std::optional<CompressionFit> compression;
+  if (o.compression_file) {
+    RequireRegularFile(*o.compression_file, "--compression");
+    FitCurve free_strain = summary.free_strain ? summary.free_strain->curve : FitCurve();
+    if (!summary.free_strain) {
+      if (!base) throw InputError("--compression needs a free-strain fit: give --data with free_strain, or --actuator");
+      free_strain = base->actuator.free_strain_fit();
+    }
+    const Actuator with_fit(geometry, FitCurve(), free_strain);
+    compression = FitCompression(ReadCompressionCsv(*o.compression_file), with_fit, *o.compression_file);
+    const CompressionFit& c = *compression;
+    nlohmann::json r = ResistiveToJson(c.parameters);
+    nlohmann::json covariance = nlohmann::json::array();
+    for (int i = 0; i < 4; ++i) covariance.push_back({c.covariance(i, 0), c.covariance(i, 1), c.covariance(i, 2), c.covariance(i, 3)});
+    r["covariance"] = covariance;  // of (k0_N, k1_N_per_Pa, delta_c, kc_N)
+    r["standard_error"] = c.standard_error;
+    r["interval_half_width"] = c.half_width;
+    r["confidence"] = c.confidence;
+    r["rmse_N"] = c.rmse;
+    r["sigma_N"] = c.sigma;
+    r["n"] = c.n;
+    out["resistive"] = r;
+    if (!c.converged) summary.warnings.push_back("compression fit: " + c.solver_report);
+    if (base) ParseActuatorJson(out, o.out_file);  // still a valid actuator file
+  }
+
   out["provenance"] = Provenance(
       {{"force_order", o.force_order},
        {"strain_order", o.strain_order},
@@ -181,9 +218,13 @@ nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder) {
        {"loss_scale", o.loss_scale ? nlohmann::json(*o.loss_scale) : nlohmann::json()},
        {"with_constant", o.with_constant},
        {"base_actuator", base ? ActuatorToJson(*base) : nlohmann::json()}},
-      o.actuator_file ? nlohmann::json{{"--data", ProvenanceTextFile(o.data_file)},
-                                       {"--actuator", ProvenanceJsonFile(*o.actuator_file, ActuatorToJson(*base))}}
-                      : nlohmann::json{{"--data", ProvenanceTextFile(o.data_file)}});
+      [&] {
+        nlohmann::json files = nlohmann::json::object();
+        if (!o.data_file.empty()) files["--data"] = ProvenanceTextFile(o.data_file);
+        if (o.actuator_file) files["--actuator"] = ProvenanceJsonFile(*o.actuator_file, ActuatorToJson(*base));
+        if (o.compression_file) files["--compression"] = ProvenanceTextFile(*o.compression_file);
+        return files;
+      }());
   const std::string curves_file = SiblingPath(o.out_file, "curves.csv");
   const std::string residuals_file = SiblingPath(o.out_file, "residuals.csv");
   const std::string curves = CurvesCsv(summary, geometry);
@@ -191,9 +232,27 @@ nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder) {
   folder.WriteFile(o.out_file, out.dump(2) + "\n");
   folder.WriteFile(curves_file, curves);
   folder.WriteFile(residuals_file, residuals);
+  std::string compression_residuals_file;
+  if (compression) {
+    compression_residuals_file = SiblingPath(o.out_file, "compression_residuals.csv");
+    const std::vector<CompressionPoint> points = ReadCompressionCsv(*o.compression_file);
+    std::string csv = "line,pressure_kPa,strain,measured_N,fitted_N,residual_N\n";
+    for (size_t i = 0; i < points.size(); ++i) {
+      csv += std::to_string(points[i].line) + "," + FormatNumber(points[i].pressure_pa / 1e3) + "," +
+             FormatNumber(points[i].strain) + "," + FormatNumber(points[i].force_n) + "," +
+             FormatNumber(points[i].force_n - compression->residuals[i]) + "," + FormatNumber(compression->residuals[i]) +
+             "\n";
+    }
+    folder.WriteFile(compression_residuals_file, csv);
+  }
   std::cerr << summary.BriefReport() << "famvr fit: wrote " << o.out_file << ", " << curves_file << ", "
             << residuals_file << "\n";
   nlohmann::json printed = {{"json", o.out_file}, {"curves_csv", curves_file}, {"residuals_csv", residuals_file}};
+  if (compression) {
+    printed["compression_residuals_csv"] = compression_residuals_file;
+    printed["resistive"] = ResistiveToJson(compression->parameters);
+    printed["resistive"]["rmse_N"] = compression->rmse;
+  }
   for (const auto* fit : {&summary.blocked_force, &summary.free_strain}) {
     if (fit->has_value()) printed[(*fit)->name] = {{"rmse", (*fit)->rmse}, {"r2", (*fit)->r2}, {"n", (*fit)->n}};
   }
@@ -214,9 +273,15 @@ const Command<FitCommandOptions>& FitCommand() {
           {{.flag = "--data",
             .python = "data",
             .help = "characterization CSV: pressure_kPa|pressure_Pa|pressure_bar, blocked_force_N and/or free_strain",
-            .required = true,
             .path = true},
            &O::data_file},
+          {{.flag = "--compression",
+            .python = "compression",
+            .help = "compression tests of fixed-end MUs (pressure_Pa|kPa|bar|psi, strain, force_N < 0): fit the "
+                    "resistive block k0, k1, delta_c, kc (docs/model.md section 17) given the free strain of --data "
+                    "or --actuator; writes FIT.compression_residuals.csv",
+            .path = true},
+           &O::compression_file},
           OutRow(&O::out_file, "output FIT.json (FIT.curves.csv, FIT.residuals.csv next to it)"),
           {{.flag = "--actuator",
             .python = "actuator",

@@ -42,6 +42,7 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli, OutputFolder& fo
   if (bundle.listed()) o.actuator_file = o.bundle_file;  // the CSV column names the MUs' file
   options.supply_pressure_pa = p_sys;
   options.c_SF = o.c_SF;
+  options.model_resistance = o.resistance != "ignored";
   options.strain_points = o.strain_points;
   const std::vector<ForceStrainCurve> curves = ComputeForceStrainSpace(data.actuator, options);
 
@@ -89,6 +90,7 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli, OutputFolder& fo
                            {"max_gap_N", c.max_gap_n},
                            {"max_overlap_N", c.max_overlap_n},
                            {"max_dwell_width_N", c.max_dwell_width_n},
+                           {"state_free_strain", c.state_free_strain},
                            {"points", points}});
   }
   nlohmann::json scenarios = nlohmann::json::array();
@@ -102,7 +104,8 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli, OutputFolder& fo
                           {"scenarios", scenarios},
                           {"actuator", ActuatorInputJson(o.actuator_file, data)}}},
                         {"curves", json_curves}};
-  if (bundle.listed()) out["inputs"]["bundle"] = MapBundleJson(o.bundle_file);
+  if (bundle.listed() || !o.bundle_file.empty()) out["inputs"]["bundle"] = MapBundleJson(o.bundle_file);
+  if (data.actuator.resistive()) out["inputs"]["resistance"] = o.resistance;  // section 17
   out["provenance"] =
       Provenance(out["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
   nlohmann::json printed = {{"states_csv", folder.Write("force_strain_states.csv", states_csv.str())},
@@ -114,7 +117,8 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli, OutputFolder& fo
                        {"scenario", c["scenario"]},
                        {"max_gap_N", c["max_gap_N"]},
                        {"max_overlap_N", c["max_overlap_N"]},
-                       {"max_dwell_width_N", c["max_dwell_width_N"]}});
+                       {"max_dwell_width_N", c["max_dwell_width_N"]},
+                       {"state_free_strain", c["state_free_strain"]}});
   }
   printed["curves"] = summary;
   return printed;
@@ -136,6 +140,7 @@ const Command<ForceStrainCliOptions>& ForceStrainCommand() {
                           .help = "strains from 0 to eps_fit(P_sys), both included",
                           .range = NumericRange{2, 1000000000}},
                          &O::strain_points});
+    c.options.push_back(ResistanceRow<O>(&O::resistance));
     c.options.push_back(OutRow(&O::out_dir, "output folder"));
     return c;
   }();

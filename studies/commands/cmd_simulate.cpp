@@ -120,6 +120,7 @@ void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
   };
   set("scheme", o.scheme);
   set("controller.scenario", o.scenario);
+  set("controller.resistance", o.resistance);
   set("controller.c_SF", o.c_SF);
   set("controller.s_F", o.s_F);
   set("controller.s_eps", o.s_eps);
@@ -204,6 +205,10 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
       fluid["supply_exergy_J_per_kg"] = SupplyAirExergyJ_per_kg(config.arm.P_sys_Pa);
     }
     summary["fluid_valve"] = fluid;
+  }
+  if (SimulationHasResistance(config)) {  // docs/model.md section 17; without it the summary is as it was
+    summary["resistive"] = {{"resistance", m.model_resistance ? "modelled" : "ignored"},
+                            {"max_bulge_mm", r.max_bulge_mm}};
   }
   return summary;
 }
@@ -321,6 +326,7 @@ const Command<SimulateOptions>& SimulateCommand() {
             .help = "controller model scenario (docs/model.md section 7), e.g. corrected, under_eps"},
            &O::scenario},
           scale("--c-sf", "c_SF", &O::c_SF, "chatter safety factor c_SF"),
+          ResistanceRow<O>(&O::resistance),
           scale("--s-f", "s_F", &O::s_F, "controller scale s_F of F_fit"),
           scale("--s-eps", "s_eps", &O::s_eps, "controller scale s_eps of eps_fit"),
           quantity("--kp", "KP", &O::KP, "K_P", "N/rad", ranges::kGain),

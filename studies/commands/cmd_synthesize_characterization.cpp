@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "fitting/compression_fit.h"
 #include "fitting/synthetic_characterization.h"
 #include "studies/commands/command_common.h"
 #include "studies/commands/command_list.h"
@@ -16,6 +17,31 @@ namespace famvr::commands {
 
 nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o, OutputFolder& folder) {
   const ActuatorData truth = LoadActuatorFile(o.actuator_file);
+  if (o.compression) {  // docs/model.md section 17
+    if (!truth.actuator.resistive()) {
+      throw InputError(o.actuator_file + ": --compression needs an actuator with a \"resistive\" block");
+    }
+    CompressionSynthesisOptions c;
+    c.seed = o.seed;
+    c.repeats = o.repeats;
+    c.force_sigma_n = o.force_sigma_n;
+    const std::vector<CompressionPoint> points = SynthesizeCompression(truth.actuator, c);
+    const ResistiveParameters& r = truth.actuator.resistive_parameters();
+    const std::vector<std::string> comment = {
+        "SYNTHETIC compression tests (not measured): " + truth.name,
+        "F = -R(P, delta) + " + FormatNumber(o.force_sigma_n) +
+            " N * z, z ~ N(0, 1) (mt19937_64 + Box-Muller), R of X26 with k0_N " + FormatNumber(r.k0_N) +
+            ", k1_N_per_Pa " + FormatNumber(r.k1_N_per_Pa) + ", delta_c " + FormatNumber(r.delta_c) + ", kc_N " +
+            FormatNumber(r.kc_N),
+        "at 0, 100, ..., 600 kPa and delta = eps - eps_fit(P) in 0.005 ... 0.2, " + std::to_string(o.repeats) +
+            " repeats each",
+        "regenerate: famvr synthesize-characterization --compression --actuator " + o.actuator_file + " --seed " +
+            std::to_string(o.seed) + " --repeats " + std::to_string(o.repeats) + " --force-sigma-N " +
+            FormatNumber(o.force_sigma_n) + " --out FILE",
+    };
+    folder.WriteFile(o.out_file, CompressionCsvText(points, comment));
+    return {{"csv", o.out_file}, {"rows", points.size()}, {"seed", o.seed}};
+  }
   SyntheticOptions options;
   options.seed = o.seed;
   options.repeats = o.repeats;
@@ -55,6 +81,11 @@ const Command<SynthesizeCommandOptions>& SynthesizeCharacterizationCommand() {
           ActuatorRow(&O::actuator_file, "generating actuator file (JSON)"),
           OutRow(&O::out_file, "output CSV"),
           {{.flag = "--seed", .python = "seed", .help = "random seed"}, &O::seed},
+          {{.flag = "--compression",
+            .python = "compression",
+            .help = "write compression tests of the actuator's resistive block (pressure_kPa, strain, force_N; "
+                    "docs/model.md section 17) instead"},
+           &O::compression},
           {{.flag = "--repeats",
             .python = "repeats",
             .help = "measurements per pressure",

@@ -32,6 +32,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& cli, OutputFolder
   if (bundle.listed()) o.actuator_file = o.bundle_file;  // the CSV column names the MUs' file
   options.supply_pressure_pa = p_sys;
   options.c_SF = o.c_SF;
+  options.model_resistance = o.resistance != "ignored";
   options.hysteresis = o.hysteresis;
   const bool branches = o.hysteresis > 0.0;  // rows of both branches (section 12); h = 0 keeps the layout
   const std::vector<TransitionMapRow> rows = ComputeTransitionMap(data.actuator, options);
@@ -91,7 +92,8 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& cli, OutputFolder
                         {"actuator", actuator},
                         {"rows", json_rows}};
   if (branches) out["hysteresis"] = o.hysteresis;
-  if (bundle.listed()) out["bundle"] = MapBundleJson(o.bundle_file);
+  if (bundle.listed() || !o.bundle_file.empty()) out["bundle"] = MapBundleJson(o.bundle_file);
+  if (data.actuator.resistive()) out["resistance"] = o.resistance;  // section 17
   out["provenance"] = Provenance(
       {{"strain", o.strain}, {"psys_Pa", p_sys}, {"units", o.units}, {"c_SF", o.c_SF}, {"actuator", actuator}},
       {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
@@ -141,6 +143,7 @@ const Command<TransitionMapCliOptions>& TransitionMapCommand() {
         BundleMapRows<O>(&O::bundle_file, &O::actuator_file, &O::strain, &O::psys_kPa, &O::units, 2, &O::c_SF)};
     const NumericRange positive{0.0, 1e300, true};
     c.options.push_back(MapHysteresisRow<O>(&O::hysteresis));
+    c.options.push_back(ResistanceRow<O>(&O::resistance));
     c.options.push_back(OutRow<O>(&O::out_dir, "output folder"));
     c.options.push_back({{.flag = "--model-error-grid",
                           .python = "model_error_grid",

@@ -22,6 +22,7 @@ std::string DataPath(const std::string& file_name) { return DataDirectoryOrHint(
 BundleList LoadMapBundle(const std::string& bundle_file, double p_sys_pa, double strain, int min_units, int* units) {
   if (bundle_file.empty()) return {};
   BundleList list = LoadBundleFile(bundle_file, p_sys_pa);
+  if (!list.listed()) return list;  // only a mounting (docs/model.md section 17): --actuator's MUs
   if (list.units.units() < min_units) {
     throw InputError("--bundle " + bundle_file + ": lists " + std::to_string(list.units.units()) +
                      " MUs; a bundle needs " + std::to_string(min_units) + " or more MUs to recruit");
@@ -48,6 +49,8 @@ MapInputs LoadMapInputs(const std::string& actuator_file, const std::string& bun
   if (!in.bundle.listed() && std::isfinite(strain)) {
     ValidateStrainBelowFreeStrain(in.data, in.p_sys_pa, strain, "--strain / --psys-kPa");
   }
+  const std::string warning = NetForceMonotoneWarning(in.data.actuator, in.p_sys_pa);
+  if (!warning.empty()) std::cerr << "famvr: warning: " << actuator_file << ": " << warning << "\n";
   return in;
 }
 

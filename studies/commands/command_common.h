@@ -91,6 +91,27 @@ Option<O> MapHysteresisRow(double O::*member) {
            .range = kHysteresisRange},
           member};
 }
+/// --resistance (docs/model.md section 17): the controller models the resistance of compressed
+/// fixed-end MUs (X27, X28) or ignores it (E23-E25); no effect without a resistive actuator
+/// or with a tendon mounting. The one declaration for transition-map, control-map,
+/// force-strain and simulate (a std::string or std::optional<std::string> member).
+inline OptionInfo ResistanceInfo() {
+  return {.flag = "--resistance",
+          .python = "resistance",
+          .help =
+              "the controller's model of compressed fixed-end MUs' resistance (docs/model.md section 17): "
+              "modelled (X27, X28) or ignored",
+          .choices = {"modelled", "ignored"}};
+}
+template <typename O>
+Option<O> ResistanceRow(std::string O::*member) {
+  return {ResistanceInfo(), member};
+}
+template <typename O>
+Option<O> ResistanceRow(std::optional<std::string> O::*member) {
+  return {ResistanceInfo(), member};
+}
+
 /// The rows of the recruitment-map commands (control-map, transition-map, force-strain):
 /// --bundle, --actuator (the true plant), --strain (when given), --psys-kPa, --units
 /// (min_units .. kMaxUnitsPerBundle) and --c-sf.

@@ -59,7 +59,8 @@ struct MapAtStrainOptions {
   double psys_kPa = 600.0;
   int units = 3;
   double c_SF = 1.0;
-  double hysteresis = 0.0;  ///< > 0: also the falling branch (X2), with hysteresis,branch columns
+  double hysteresis = 0.0;              ///< > 0: also the falling branch (X2), with hysteresis,branch columns
+  std::string resistance = "modelled";  ///< --resistance: modelled | ignored (docs/model.md section 17)
   std::string out_dir;
 };
 
@@ -87,6 +88,7 @@ struct ForceStrainCliOptions {
   int units = 3;
   double c_SF = 1.0;
   int strain_points = 61;
+  std::string resistance = "modelled";  ///< --resistance: modelled | ignored (docs/model.md section 17)
   std::string out_dir;
 };
 nlohmann::json RunForceStrain(const ForceStrainCliOptions& o, OutputFolder& folder);
@@ -102,6 +104,7 @@ struct SimulateOptions {
   std::string run;
   // Field overrides, applied to every run after the runs are expanded.
   std::optional<std::string> scheme, scenario;
+  std::optional<std::string> resistance;  ///< controller.resistance (docs/model.md section 17)
   std::optional<double> c_SF, s_F, s_eps, KP, KI, KD, Ts_s, hysteresis, min_dwell_s;
   std::optional<int> substeps, units;
   std::optional<double> duration_s, theta_start_deg, theta_end_deg, range_deg, center_deg, hold_before_s, hold_after_s,
@@ -174,6 +177,9 @@ struct FitCommandOptions {
   std::string loss = "none";
   std::optional<double> loss_scale;
   bool with_constant = false;
+  /// --compression: compression tests (docs/model.md section 17) whose resistive block X26 is
+  /// fitted given the free-strain fit of --data (this run's) or of --actuator.
+  std::optional<std::string> compression_file;
 };
 /// Returns {"json", "curves_csv", "residuals_csv", "blocked_force": {rmse, r2, n}, "free_strain": {...}}.
 nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder);
@@ -210,6 +216,9 @@ struct SynthesizeCommandOptions {
   int repeats = SyntheticOptions{}.repeats;
   double force_sigma_n = SyntheticOptions{}.force_sigma_n;
   double strain_sigma = SyntheticOptions{}.strain_sigma;
+  /// --compression: write synthetic compression tests of the actuator's resistive block
+  /// (docs/model.md section 17; fitting/compression_fit.h) instead, force noise --force-sigma-N.
+  bool compression = false;
 };
 /// Returns {"csv", "rows", "seed"}.
 nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o, OutputFolder& folder);

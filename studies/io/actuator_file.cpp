@@ -146,7 +146,7 @@ void ValidateFitIncreasing(const FitCurve& fit, double p_max_pa, double upper_bo
 ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file) {
   const FieldReader top(j, file);
   top.RejectUnknownKeys({"name", "source", "description", "provenance", "l0_m", "r0_m", "alpha0_deg",
-                         "pressure_range_Pa", "blocked_force", "free_strain"});
+                         "pressure_range_Pa", "blocked_force", "free_strain", "resistive"});
   ActuatorData data;
   data.name = top.String("name");
   data.source = top.String("source");
@@ -174,7 +174,40 @@ ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file)
                         "blocked_force", "F_fit");
   ValidateFitIncreasing(free_strain, data.pressure_max_pa, 1.0, top, "free_strain", "eps_fit");
   data.actuator = Actuator(g, blocked_force, free_strain);
+  if (top.Has("resistive")) data.actuator = data.actuator.WithResistance(ParseResistive(top.Object("resistive")));
   return data;
+}
+
+ResistiveParameters ParseResistive(const FieldReader& r) {
+  // The statistics `famvr fit --compression` writes are accepted and not used (as for the fits).
+  r.RejectUnknownKeys({"k0_N", "k1_N_per_Pa", "delta_c", "kc_N", "covariance", "standard_error",
+                       "interval_half_width", "confidence", "rmse_N", "sigma_N", "n"});
+  ResistiveParameters p;  // X26: finite, k >= 0, 0 < delta_c < 1
+  p.k0_N = r.NonNegativeNumber("k0_N");
+  p.k1_N_per_Pa = r.NonNegativeNumber("k1_N_per_Pa");
+  p.delta_c = r.NumberInRange("delta_c", 0.0, 1.0);
+  p.kc_N = r.NonNegativeNumber("kc_N");
+  return p;
+}
+
+nlohmann::json ResistiveToJson(const ResistiveParameters& r) {
+  return {{"k0_N", r.k0_N}, {"k1_N_per_Pa", r.k1_N_per_Pa}, {"delta_c", r.delta_c}, {"kc_N", r.kc_N}};
+}
+
+std::string NetForceMonotoneWarning(const Actuator& actuator, double p_sys_pa) {
+  if (!actuator.resistive()) return "";
+  const double strain_max = actuator.FreeStrain(p_sys_pa);
+  const std::optional<MonotoneViolation> v =
+      NetForceMonotoneViolation(actuator, p_sys_pa, ActuatorGeometry::kMinStrain, strain_max);
+  if (!v) return "";
+  std::ostringstream message;
+  message << "the net force X25 of this resistive actuator falls with pressure at strain " << v->strain << " near "
+          << Kpa(v->pressure_pa) << " (F(" << Kpa(v->pressure_pa) << ") = " << actuator.Force(v->pressure_pa, v->strain)
+          << " N < F(" << Kpa(v->pressure_pa - v->step_pa)
+          << ") = " << actuator.Force(v->pressure_pa - v->step_pa, v->strain)
+          << " N): the controller's pressure solves (X28) then find a root, not necessarily the smallest; "
+             "lower k1_N_per_Pa";
+  return message.str();
 }
 
 ActuatorData LoadActuatorFile(const std::string& path) { return ParseActuatorJson(ReadJsonFile(path), path); }
@@ -191,6 +224,7 @@ nlohmann::json ActuatorToJson(const ActuatorData& data) {
   j["pressure_range_Pa"] = {data.pressure_min_pa, data.pressure_max_pa};
   j["blocked_force"] = FitCurveToJson(data.actuator.blocked_force_fit());
   j["free_strain"] = FitCurveToJson(data.actuator.free_strain_fit());
+  if (data.actuator.resistive()) j["resistive"] = ResistiveToJson(data.actuator.resistive_parameters());
   return j;
 }
 

@@ -29,6 +29,16 @@ inline constexpr double kMagicAngleDeg = 54.735610317245346;
 FitCurve ParseFitCurve(const FieldReader& fit);
 nlohmann::json FitCurveToJson(const FitCurve& fit);
 
+/// The "resistive" block {k0_N, k1_N_per_Pa, delta_c, kc_N} of docs/model.md section 17
+/// (X26): finite, k >= 0, 0 < delta_c < 1; throws InputError naming the field.
+ResistiveParameters ParseResistive(const FieldReader& resistive);
+nlohmann::json ResistiveToJson(const ResistiveParameters& r);
+
+/// Empty when the net force X25 of `actuator` is non-decreasing in P on [0, P_sys] for
+/// strains up to eps_fit(P_sys) (or it has no resistive block); otherwise a warning that
+/// names where it falls (the pressure solves X28 assume it rises).
+std::string NetForceMonotoneWarning(const Actuator& actuator, double p_sys_pa);
+
 /// Validates every field; throws InputError naming `file`, the field and the value.
 ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file);
 ActuatorData LoadActuatorFile(const std::string& path);

@@ -162,8 +162,19 @@ const Data& ParseRemembered(const nlohmann::json& data, const std::string& where
 /// "order": "listed" | "size"}. Every MU shares the study actuator's l0 (the plant's strains,
 /// E4); P_sys must lie in each MU's fit range.
 BundleList ParseBundleObject(const FieldReader& b, double l0_m, double p_sys_pa) {
-  b.RejectUnknownKeys({"units", "order"});
+  b.RejectUnknownKeys({"units", "order", "mounting"});
   BundleList list;
+  if (b.Has("mounting")) {  // docs/model.md section 17
+    const std::string mounting = b.String("mounting");
+    const auto parsed = ParseMounting(mounting);
+    if (!parsed) b.Fail("mounting", "unknown mounting \"" + mounting + "\" (known: fixed_end, tendon)");
+    list.mounting = *parsed;
+    // A bundle object may hold only the mounting: N identical MUs of the study actuator.
+    if (!b.Has("units")) {
+      if (b.Has("order")) b.Fail("order", "an order needs listed \"units\"");
+      return list;
+    }
+  }
   if (b.Has("order")) {
     const std::string order = b.String("order");
     const auto parsed = ParseRecruitmentOrder(order);
@@ -380,8 +391,8 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
 
   if (top.Has("controller")) {
     const FieldReader c = top.Object("controller");
-    c.RejectUnknownKeys(
-        {"scenario", "s_F", "s_eps", "c_SF", "KP", "KI", "KD", "Ts_s", "substeps", "hysteresis", "min_dwell_s"});
+    c.RejectUnknownKeys({"scenario", "s_F", "s_eps", "c_SF", "KP", "KI", "KD", "Ts_s", "substeps", "hysteresis",
+                         "min_dwell_s", "resistance"});
     ModelScenario scenario = ModelScenario::kCorrected;
     if (c.Has("scenario")) {
       const std::string key = c.String("scenario");
@@ -394,6 +405,13 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
       scenario = *parsed;
     }
     config.controller_model = SpecForScenario(scenario, c.Has("c_SF") ? c.NumberIn("c_SF", ranges::kModelScale) : 1.0);
+    if (c.Has("resistance")) {  // docs/model.md section 17
+      const std::string resistance = c.String("resistance");
+      if (resistance != "modelled" && resistance != "ignored") {
+        c.Fail("resistance", "unknown resistance \"" + resistance + "\" (known: modelled, ignored)");
+      }
+      config.controller_model.model_resistance = resistance == "modelled";
+    }
     if (c.Has("s_F")) config.controller_model.s_F = c.NumberIn("s_F", ranges::kModelScale);
     if (c.Has("s_eps")) config.controller_model.s_eps = c.NumberIn("s_eps", ranges::kModelScale);
     if (c.Has("KP")) config.gains.KP_N_per_rad = c.NumberIn("KP", ranges::kGain);

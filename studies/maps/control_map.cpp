@@ -9,8 +9,9 @@ std::vector<ControlMapCurve> ComputeControlMap(const Actuator& truth, const Cont
   std::vector<ControlMapCurve> curves;
   for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
     for (ModelScenario scenario : kAllScenarios) {
-      const OrderedBundle b =
-          MapBundle(truth, o.units, o.bundle, SpecForScenario(scenario, o.c_SF), o.supply_pressure_pa);
+      ControllerModelSpec model_spec = SpecForScenario(scenario, o.c_SF);
+      model_spec.model_resistance = o.model_resistance;
+      const OrderedBundle b = MapBundle(truth, o.units, o.bundle, model_spec, o.supply_pressure_pa);
       const BundleSpec spec{scheme, b.model.units(), o.supply_pressure_pa};
       const BundleModel model(b.model, spec);
       const BundleModel plant(b.truth, spec);  // the plant's F_i(P_sys, eps)

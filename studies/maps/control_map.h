@@ -22,6 +22,8 @@ struct ControlMapOptions {
   double range_factor = 1.05;  ///< F_tot from 0 to range_factor x the controller model's N F_max
   double relative_tolerance = 1e-6;
   BundleList bundle;  ///< listed MUs (docs/model.md section 16); when listed, `units` and the actuator are not used
+  /// The controller's "resistance" (section 17): modelled (X27, X28) or ignored (E23-E25).
+  bool model_resistance = true;
 };
 
 struct ControlMapCurve {

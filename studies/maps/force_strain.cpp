@@ -49,6 +49,27 @@ ForceStrainPoint ForceStrainAt(const BundleUnits& truth, const BundleModel& mode
   return point;
 }
 
+double BundleFreeStrain(const BundleUnits& truth, int n, double supply_pressure_pa) {
+  const auto state_end = [&](double strain) {
+    double force = 0.0;
+    for (int i = 0; i < truth.units(); ++i) {
+      force += truth.UnitActuator(i).Force(i < n ? supply_pressure_pa : 0.0, strain);
+    }
+    return force;
+  };
+  // Positive at eps = 0 (the n MUs pull), and 0 or below once every active MU is past its free strain.
+  double lo = 0.0, hi = 0.0;
+  for (int g = 0; g < truth.group_count(); ++g) {
+    hi = std::max(hi, truth.group(g).actuator.FreeStrain(supply_pressure_pa));
+  }
+  if (!(state_end(lo) > 0.0)) return 0.0;
+  while (hi - lo > 1e-12) {
+    const double mid = 0.5 * (lo + hi);
+    (state_end(mid) > 0.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 std::vector<ForceStrainCurve> ComputeForceStrainSpace(const Actuator& truth, const ForceStrainOptions& o) {
   if (o.strain_points < 2) throw std::invalid_argument("force-strain: need strain_points >= 2");
   const BundleUnits units = o.bundle.listed() ? o.bundle.units : BundleUnits(truth, o.units);
@@ -59,12 +80,16 @@ std::vector<ForceStrainCurve> ComputeForceStrainSpace(const Actuator& truth, con
   std::vector<ForceStrainCurve> curves;
   for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
     for (ModelScenario scenario : o.scenarios) {
-      const OrderedBundle b =
-          MapBundle(truth, o.units, o.bundle, SpecForScenario(scenario, o.c_SF), o.supply_pressure_pa);
+      ControllerModelSpec spec = SpecForScenario(scenario, o.c_SF);
+      spec.model_resistance = o.model_resistance;
+      const OrderedBundle b = MapBundle(truth, o.units, o.bundle, spec, o.supply_pressure_pa);
       const BundleModel model(b.model, BundleSpec{scheme, b.model.units(), o.supply_pressure_pa});
       ForceStrainCurve curve;
       curve.scheme = scheme;
       curve.scenario = scenario;
+      for (int n = 1; n <= b.truth.units(); ++n) {
+        curve.state_free_strain.push_back(BundleFreeStrain(b.truth, n, o.supply_pressure_pa));
+      }
       for (int i = 0; i < o.strain_points; ++i) {
         const double strain = strain_max * i / (o.strain_points - 1);
         ForceStrainPoint point = ForceStrainAt(b.truth, model, strain, o.relative_tolerance);

@@ -25,6 +25,8 @@ struct ForceStrainOptions {
   BundleList bundle;
   std::vector<ModelScenario> scenarios = {ModelScenario::kCorrected, ModelScenario::kUncorrected,
                                           ModelScenario::kOverBoth, ModelScenario::kUnderBoth};
+  /// The controller's "resistance" (section 17): modelled (X27, X28) or ignored (E23-E25).
+  bool model_resistance = true;
 };
 
 /// Output forces of recruitment state n at one strain.
@@ -57,7 +59,15 @@ struct ForceStrainCurve {
   double max_gap_n = 0.0;
   double max_overlap_n = 0.0;
   double max_dwell_width_n = 0.0;
+  /// The bundle's free strain in state n = 1 .. N (docs/model.md section 17): where the plant's
+  /// state-end force C_n (n MUs at P_sys, the others vented, X25) is 0; with R = 0 every
+  /// state's is the MUs' eps_fit(P_sys) (the largest among listed MUs' active ones).
+  std::vector<double> state_free_strain;
 };
+
+/// The strain in [0, 1) where sum_{i<=n} F_i(P_sys, eps) + sum_{i>n} F_i(0, eps) of the
+/// plant MUs `truth` (recruitment order) falls to 0 (bisection to 1e-12; section 17).
+double BundleFreeStrain(const BundleUnits& truth, int n, double supply_pressure_pa);
 
 /// {batch, orderly} x options.scenarios, batch first.
 std::vector<ForceStrainCurve> ComputeForceStrainSpace(const Actuator& truth, const ForceStrainOptions& options);

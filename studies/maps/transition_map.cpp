@@ -123,7 +123,9 @@ double OutputForce(const BundleUnits& truth, const BundleModel& model, double co
 
 OrderedBundle MapBundle(const Actuator& truth, int units, const BundleList& bundle, const ControllerModelSpec& spec,
                         double supply_pressure_pa) {
-  return OrderBundle(bundle.listed() ? bundle.units : BundleUnits(truth, units), spec, bundle.order,
+  const BundleUnits plant = bundle.listed() ? bundle.units : BundleUnits(truth, units);
+  // Section 17: a tendon mounting has R = 0 for plant and controller, whatever the actuators say.
+  return OrderBundle(bundle.mounting == BundleMounting::kTendon ? WithoutResistance(plant) : plant, spec, bundle.order,
                      supply_pressure_pa);
 }
 
@@ -131,7 +133,10 @@ namespace {
 /// The plant's capacities F_i(P_sys, eps) per group (the same arithmetic as the controller's).
 UnitCapacities TrueCapacities(const BundleUnits& truth, double p_sys, double strain) {
   UnitCapacities c;
-  for (int g = 0; g < truth.group_count(); ++g) c.max_unit_force_n[g] = truth.group(g).actuator.MaxForce(p_sys, strain);
+  for (int g = 0; g < truth.group_count(); ++g) {
+    c.max_unit_force_n[g] = truth.group(g).actuator.MaxForce(p_sys, strain);
+    c.vented_unit_force_n[g] = truth.group(g).actuator.Force(0.0, strain);  // X25: -R(0, eps) (0 without a block)
+  }
   return c;
 }
 
@@ -176,7 +181,8 @@ TransitionAnalysis AnalyzeTransitions(const BundleUnits& truth, const BundleMode
   a.controller_unit_force_n = capacities.max_unit_force_n[0];
   a.true_unit_force_n = true_capacities.max_unit_force_n[0];
   a.full_bundle_force_n = plant.CapacityOfFirst(spec.units, true_capacities);
-  for (int n = 1; n <= spec.units; ++n) a.state_end_force_n.push_back(plant.CapacityOfFirst(n, true_capacities));
+  // State n ends with its MUs at P_sys, the others vented (X25: -R(0, eps) each when they resist).
+  for (int n = 1; n <= spec.units; ++n) a.state_end_force_n.push_back(plant.NetCapacityOfFirst(n, true_capacities));
   const double scale = std::max(a.full_bundle_force_n, model.CapacityOfFirst(spec.units, capacities));
   const double tolerance = relative_tolerance * (scale > 0.0 ? scale : 1.0);
 
@@ -190,8 +196,20 @@ TransitionAnalysis AnalyzeTransitions(const BundleUnits& truth, const BundleMode
     a.effect = JoinEffects({});
     return a;
   }
-  // State 1 as F_tot -> 0+: MU 1 at its controller model's threshold pressure.
-  a.onset_force_n = truth.UnitActuator(0).Force(model.UnitModel(0).ThresholdPressure(strain, p_sys), strain);
+  // State 1 as F_tot -> 0+: MU 1 at its controller model's threshold pressure (modelled
+  // resistance, X28: at the P where F_c,1(P) = sum_{i>1} R_c,i(0, eps)); the others vented.
+  const double onset_pressure_pa = model.UnitModel(0).ThresholdPressure(strain, p_sys);
+  if (model.resistive || plant.resistive) {
+    BundleCommand onset;
+    onset.active_units = 1;
+    onset.controlled_units = 1;
+    onset.supply_pressure_pa = p_sys;
+    onset.controlled_pressure_pa = onset_pressure_pa;
+    if (model.resistive) onset = CommandBundleInState(model, std::numeric_limits<double>::min(), strain, 1);
+    a.onset_force_n = BundleForce(truth, onset, strain);
+  } else {
+    a.onset_force_n = truth.UnitActuator(0).Force(onset_pressure_pa, strain);
+  }
 
   for (int k = 1; k < spec.units; ++k) {
     const TransitionCommands limits = CommandsAtTransition(model, strain, k);
@@ -208,7 +226,7 @@ TransitionAnalysis AnalyzeTransitions(const BundleUnits& truth, const BundleMode
     // the lowest of MUs 1..k+1; orderly: MU k+1's), i.e. until F_tot = the controller's force
     // of the controlled MUs there plus the capacity of the MUs at P_sys (capped at the end
     // of the state, C_{k+1}).
-    const double state_end = model.CapacityOfFirst(k + 1, capacities);
+    const double state_end = model.NetCapacityOfFirst(k + 1, capacities);
     const bool batch = spec.scheme == RecruitmentScheme::kBatch;
     const double true_threshold = LowestTrueThreshold(truth, batch ? 0 : k, k, strain, p_sys);
     double dwell_end = state_end;
@@ -216,7 +234,10 @@ TransitionAnalysis AnalyzeTransitions(const BundleUnits& truth, const BundleMode
       dwell_end = batch ? ModelForceOfFirst(model, k + 1, true_threshold, strain)
                         : 1 * model.UnitModel(k).Force(true_threshold, strain) + model.CapacityOfFirst(k, capacities);
     }
-    const double width = std::min(dwell_end, state_end) - t.control_signal_n;
+    double width = std::min(dwell_end, state_end) - t.control_signal_n;
+    // Section 17: a resisting MU's net force rises with P below its threshold too (X25), so the
+    // output is never constant over an interval: no dwell.
+    if (plant.resistive) width = 0.0;
     ClassifyTransition(t, width, tolerance);
     a.transitions.push_back(t);
   }
@@ -256,7 +277,7 @@ TransitionAnalysis AnalyzeFallingTransitions(const BundleUnits& truth, const Bun
     MapTransition t;
     t.from_state = k + 1;
     t.to_state = k;
-    t.control_signal_n = model.CapacityOfFirst(k, capacities, band);  // X2: k (1 - h) F_max
+    t.control_signal_n = model.NetCapacityOfFirst(k, capacities, band);  // X2: k (1 - h) F_max (X27 net)
     const BundleCommand before = CommandBundleInBand(model, t.control_signal_n, strain, k + 1);
     const BundleCommand after = CommandBundleInBand(model, t.control_signal_n, strain, k);
     t.force_before_n = BundleForce(truth, before, strain);
@@ -278,7 +299,8 @@ TransitionAnalysis AnalyzeFallingTransitions(const BundleUnits& truth, const Bun
           std::isfinite(p_th) ? model.UnitModel(k - 1).Force(p_th, strain) : std::numeric_limits<double>::infinity();
       flat = t.control_signal_n - model.CapacityOfFirst(k - 1, capacities) <= std::max(flat_force, 0.0);
     }
-    const double lower_end = model.CapacityOfFirst(k - 1, capacities, band);
+    const double lower_end = model.NetCapacityOfFirst(k - 1, capacities, band);
+    if (BundleModel(truth, spec).resistive) flat = false;  // X25: the net output moves with P (no dwell)
     ClassifyTransition(t, flat ? t.control_signal_n - lower_end : 0.0, tolerance);
     a.transitions.push_back(t);
   }
@@ -304,8 +326,9 @@ std::vector<TransitionMapRow> ComputeTransitionMap(const Actuator& truth, const 
   std::vector<TransitionMapRow> rows;
   for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
     for (ModelScenario scenario : kAllScenarios) {
-      const OrderedBundle b =
-          MapBundle(truth, o.units, o.bundle, SpecForScenario(scenario, o.c_SF), o.supply_pressure_pa);
+      ControllerModelSpec spec = SpecForScenario(scenario, o.c_SF);
+      spec.model_resistance = o.model_resistance;
+      const OrderedBundle b = MapBundle(truth, o.units, o.bundle, spec, o.supply_pressure_pa);
       const BundleModel model(b.model, BundleSpec{scheme, b.model.units(), o.supply_pressure_pa});
       rows.push_back({scheme, scenario, AnalyzeTransitions(b.truth, model, o.strain, o.relative_tolerance)});
       if (o.hysteresis > 0.0) {
@@ -329,7 +352,8 @@ std::vector<ModelErrorPoint> ComputeModelErrorGrid(const Actuator& truth, const 
       for (int j = 0; j < points_per_axis; ++j) {
         const double s_F = scale_min + (scale_max - scale_min) * j / (points_per_axis - 1);
         const OrderedBundle b =
-            MapBundle(truth, o.units, o.bundle, ControllerModelSpec{false, s_F, s_eps, o.c_SF}, o.supply_pressure_pa);
+            MapBundle(truth, o.units, o.bundle, ControllerModelSpec{false, s_F, s_eps, o.c_SF, o.model_resistance},
+                      o.supply_pressure_pa);
         const BundleModel model(b.model, BundleSpec{scheme, b.model.units(), o.supply_pressure_pa});
         points.push_back({scheme, s_eps, s_F, AnalyzeTransitions(b.truth, model, o.strain, o.relative_tolerance)});
       }

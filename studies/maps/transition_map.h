@@ -121,6 +121,8 @@ struct TransitionMapOptions {
   double hysteresis = 0.0;  ///< h > 0 adds the falling branch (X2) after each rising row
   double relative_tolerance = 1e-6;
   BundleList bundle;  ///< listed MUs (section 16); when listed, `units` and the actuator argument are not used
+  /// The controller's "resistance" (section 17): modelled (X27, X28) or ignored (E23-E25).
+  bool model_resistance = true;
 };
 
 struct TransitionMapRow {

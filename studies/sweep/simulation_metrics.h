@@ -33,6 +33,8 @@ enum SimulationMetricUse : unsigned {
   kSweepFluidColumn = 1u << 2,  ///< a results column of a sweep with fluid/valve models (X5-X10)
   kGsaColumn = 1u << 3,         ///< a results column of a gsa simulation study
   kGsaOutput = 1u << 4,         ///< an output a gsa study may analyze ("outputs")
+  /// A results column of a sweep whose MUs resist in compression (docs/model.md section 17)
+  kSweepResistiveColumn = 1u << 5,
 };
 
 struct SimulationMetric {

@@ -1,4 +1,5 @@
 #include "studies/sweep/simulation_sweep.h"
+#include <array>
 
 #include <set>
 
@@ -48,7 +49,9 @@ SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_st
   study.base.erase("variants");
   // The base alone must be a valid study (the values of the space replace its fields).
   try {
-    study.fluid_columns = !ParseSimulationConfig(study.base, file).fluid_valve.StudyModel();
+    const SimulationConfig base = ParseSimulationConfig(study.base, file);
+    study.fluid_columns = !base.fluid_valve.StudyModel();
+    study.resistive_columns = SimulationHasResistance(base);
   } catch (const InputError& e) {
     throw InputError(std::string(e.what()) + " (the study without its space must be a valid simulation study)");
   }
@@ -60,6 +63,9 @@ SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_st
   study.space = ParseSweepSpace(top.Get("space"), file, check);
   for (const std::string& field : study.space.fields) {
     if (field == "fluid" || field.rfind("valve.", 0) == 0 || field == "valve") study.fluid_columns = true;
+    if (field.find("resistive") != std::string::npos || field.find("mounting") != std::string::npos) {
+      study.resistive_columns = true;  // section 17
+    }
   }
   nlohmann::json identity = WithoutProvenance(resolved_study);
   if (!study.space.source_digest.empty()) identity["space"]["points_file_contents"] = study.space.source_digest;
@@ -105,21 +111,31 @@ SimulationSweepStudy LoadSimulationSweepStudy(const std::string& file) {
   return ParseSimulationSweepStudy(ResolveStudyReferences(ReadJsonFile(file), file), file);
 }
 
-const std::vector<SweepMetric>& SimulationSweepMetrics(bool fluid_columns) {
+const std::vector<SweepMetric>& SimulationSweepMetrics(bool fluid_columns, bool resistive_columns) {
   static const std::vector<SweepMetric> metrics = SimulationSweepMetricsWith(kSweepColumn);
   static const std::vector<SweepMetric> with_fluid = [] {
     std::vector<SweepMetric> m = metrics;
     for (const SweepMetric& fluid : SimulationSweepMetricsWith(kSweepFluidColumn)) m.push_back(fluid);
     return m;
   }();
+  // Section 17: max_bulge_mm after the others.
+  static const std::array<std::vector<SweepMetric>, 2> with_resistive = [] {
+    std::array<std::vector<SweepMetric>, 2> m = {metrics, with_fluid};
+    for (std::vector<SweepMetric>& list : m) {
+      for (const SweepMetric& r : SimulationSweepMetricsWith(kSweepResistiveColumn)) list.push_back(r);
+    }
+    return m;
+  }();
+  if (resistive_columns) return with_resistive[fluid_columns ? 1 : 0];
   return fluid_columns ? with_fluid : metrics;
 }
 
-std::vector<double> SimulationSweepMetricValues(const SimulationResult& r, bool fluid_columns) {
+std::vector<double> SimulationSweepMetricValues(const SimulationResult& r, bool fluid_columns, bool resistive_columns) {
   std::vector<double> v;
-  v.reserve(SimulationSweepMetrics(fluid_columns).size());
-  for (const SimulationMetricUse use : {kSweepColumn, kSweepFluidColumn}) {
-    if (use == kSweepFluidColumn && !fluid_columns) break;
+  v.reserve(SimulationSweepMetrics(fluid_columns, resistive_columns).size());
+  for (const SimulationMetricUse use : {kSweepColumn, kSweepFluidColumn, kSweepResistiveColumn}) {
+    if (use == kSweepFluidColumn && !fluid_columns) continue;
+    if (use == kSweepResistiveColumn && !resistive_columns) continue;
     for (const SimulationMetric& m : SimulationMetrics()) {
       if (m.Has(use)) v.push_back(m.value(r));
     }
@@ -127,8 +143,8 @@ std::vector<double> SimulationSweepMetricValues(const SimulationResult& r, bool 
   return v;
 }
 
-size_t SimulationSweepColumn(const std::string& name, bool fluid_columns) {
-  const std::vector<SweepMetric>& metrics = SimulationSweepMetrics(fluid_columns);
+size_t SimulationSweepColumn(const std::string& name, bool fluid_columns, bool resistive_columns) {
+  const std::vector<SweepMetric>& metrics = SimulationSweepMetrics(fluid_columns, resistive_columns);
   for (size_t i = 0; i < metrics.size(); ++i) {
     if (metrics[i].name == name) return i;
   }
@@ -176,14 +192,15 @@ SweepResult RunSimulationSweep(const SimulationSweepStudy& study, SweepOptions o
 SweepResult RunCheckedSimulationSweep(const SimulationSweepStudy& study, SweepOptions options) {
   ValidateShard(options.shard);
   options.space_view = &study.space;
-  options.metrics = SimulationSweepMetrics(study.fluid_columns);
+  options.metrics = SimulationSweepMetrics(study.fluid_columns, study.resistive_columns);
   options.steps_metric = "steps";
   options.study_id = study.study_id;
   options.study_file = study.file;
   // The configuration is built when the point is evaluated and dropped after it.
   options.evaluate = [&study](size_t point, const std::vector<nlohmann::json>&) {
     try {
-      return SimulationSweepMetricValues(Simulate(PointConfig(study, point)), study.fluid_columns);
+      return SimulationSweepMetricValues(Simulate(PointConfig(study, point)), study.fluid_columns,
+                                         study.resistive_columns);
     } catch (const SimulationDomainError& e) {  // a named failed point (the driver adds the point)
       throw InputError(e.what());
     }

@@ -44,6 +44,10 @@ struct SimulationSweepStudy {
   /// study's incompressible fluid with ideal valves) or the space sweeps "fluid" / "valve.*":
   /// the results then carry the per-run air and valve columns (SimulationSweepMetrics).
   bool fluid_columns = false;
+  /// True when some MU resists in compression (a resistive actuator in a fixed-end bundle, or a
+  /// space over "actuator.resistive..." / "bundle.mounting", docs/model.md section 17): the
+  /// results then end with max_bulge_mm (X29).
+  bool resistive_columns = false;
 };
 
 /// Reads, resolves (ResolveStudyReferences) and validates a sweep study.
@@ -71,13 +75,14 @@ SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_st
 /// `fluid_columns` also (kSweepFluidColumn) air_mass_drawn_kg, air_mass_vented_kg,
 /// peak_valve_flow_kg_per_s (X5-X10; empty for an incompressible fluid), pressure_error_rms_kPa
 /// and pressure_error_max_kPa (commanded minus actual MU pressure; 0 for ideal valves).
-const std::vector<SweepMetric>& SimulationSweepMetrics(bool fluid_columns = false);
+const std::vector<SweepMetric>& SimulationSweepMetrics(bool fluid_columns = false, bool resistive_columns = false);
 /// A simulation's values of SimulationSweepMetrics(fluid_columns), in that order
 /// (efficiency E5 is NaN when E_in = 0).
-std::vector<double> SimulationSweepMetricValues(const SimulationResult& result, bool fluid_columns = false);
+std::vector<double> SimulationSweepMetricValues(const SimulationResult& result, bool fluid_columns = false,
+                                                bool resistive_columns = false);
 /// The index of column `name` in SimulationSweepMetrics(fluid_columns); throws
 /// std::logic_error when there is no such column.
-size_t SimulationSweepColumn(const std::string& name, bool fluid_columns = false);
+size_t SimulationSweepColumn(const std::string& name, bool fluid_columns = false, bool resistive_columns = false);
 
 /// The configuration of point `point` of the space. Throws InputError naming the
 /// file and the point ("fig11.json point 7 (trajectory.duration_s=0.1, ...)").

@@ -172,7 +172,9 @@ TEST(Recruitment, ModelledResistanceGivesContinuousTransitions) {
       EXPECT_NEAR(after, t.control_signal_n, 1e-6) << SchemeName(scheme) << k;
       // C_k = k F_max - (3 - k) R(0, eps)
       EXPECT_NEAR(t.control_signal_n, k * truth.Force(kSupplyPressurePa, eps) - (3 - k) * 13.5, 1e-9);
-      if (scheme == RecruitmentScheme::kOrderly) EXPECT_EQ(t.after.controlled_pressure_pa, 0.0);
+      if (scheme == RecruitmentScheme::kOrderly) {
+        EXPECT_EQ(t.after.controlled_pressure_pa, 0.0);
+      }
     }
     // Just above and below the signal, CommandBundle itself gives the same outputs.
     const double c1 = model.NetCapacityOfFirst(1, model.Capacities(eps));

@@ -1,2 +1,3 @@
 famvr_add_test(test_fitting test_fitting.cpp LIBS famvr_fitting famvr_io)
 famvr_add_test(test_characterization_csv test_characterization_csv.cpp LIBS famvr_fitting famvr_io)
+famvr_add_test(test_compression_fit test_compression_fit.cpp LIBS famvr_fitting)

@@ -127,3 +127,21 @@ def test_input_errors_carry_the_cli_message():
     d["r0_m"] = -1.0
     with pytest.raises(famvr.InputError, match="r0_m"):
         famvr.Actuator.from_dict(d)
+
+
+def test_fixed_end_net_force_and_bulge_vectorised():
+    """docs/model.md section 17: the net force X25 (negative when compressed) and the bulge X29,
+    over arrays, equal to the famvr program's, with the hand-computed 13.5 N of the EXAMPLE."""
+    fixed = famvr.Actuator.load(source("data", "latex_fam_fixed_end.json"))
+    assert fixed.resistive
+    eps = np.array([-0.05, 0.0, 0.02, 0.15, 0.3])
+    force = fixed.force(0.0, eps)
+    np.testing.assert_allclose(force, [0.0, 0.0, -200.0 * 0.02, -13.5, -(8.0 + 50.0 * 0.26)], rtol=1e-12)
+    bulge = fixed.bulge_mm(0.0, eps)
+    np.testing.assert_allclose(bulge, 1e3 * 2 * 0.16 / math.pi * np.sqrt(np.maximum(eps, 0.0)), rtol=1e-12)
+    cli = cli_json("actuator", "--actuator", source("data", "latex_fam_fixed_end.json"), "--pressure-kPa", 300,
+                   "--strain", 0.2)
+    assert fixed.force(300e3, 0.2) == cli["force_N"]
+    assert fixed.bulge_mm(300e3, 0.2) == cli["bulge_mm"]
+    # Below the free strain the net force is the study's E15.
+    assert fixed.force(600e3, 0.1) == famvr.Actuator.load(LATEX).force(600e3, 0.1)
