@@ -145,8 +145,9 @@ CompressionFit FitCompression(const std::vector<CompressionPoint>& points, const
     if (!(compression[i] > 0.0)) {
       std::ostringstream m;
       m << source << ": line " << points[i].line << ": strain " << points[i].strain << " at "
-        << points[i].pressure_pa / 1e3 << " kPa is not past the free strain eps_fit = "
-        << points[i].strain - compression[i] << " (a compression test needs delta = eps - eps_fit(P) > 0)";
+        << points[i].pressure_pa / 1e3
+        << " kPa is not past the free strain eps_fit = " << points[i].strain - compression[i]
+        << " (a compression test needs delta = eps - eps_fit(P) > 0)";
       throw InputError(m.str());
     }
     max_compression = std::max(max_compression, compression[i]);

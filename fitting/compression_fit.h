@@ -41,8 +41,8 @@ struct CompressionFit {
   std::array<double, 4> half_width{};  ///< t_{(1 + confidence) / 2, n - 4} standard_error
   double confidence = 0.95;
   int n = 0;
-  double rmse = 0.0;   ///< sqrt(SSR / n)
-  double sigma = 0.0;  ///< sqrt(SSR / (n - 4))
+  double rmse = 0.0;              ///< sqrt(SSR / n)
+  double sigma = 0.0;             ///< sqrt(SSR / (n - 4))
   std::vector<double> residuals;  ///< F_i - (-R(P_i, delta_i)), data order
   bool converged = false;
   int iterations = 0;

@@ -116,7 +116,8 @@ nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder) {
 
   if (o.data_file.empty() && !o.compression_file) throw InputError("give --data (and/or --compression)");
   if (o.data_file.empty() && !o.actuator_file) {
-    throw InputError("--compression without --data needs --actuator: the free-strain fit the compression is measured from");
+    throw InputError(
+        "--compression without --data needs --actuator: the free-strain fit the compression is measured from");
   }
   std::optional<ActuatorData> base;
   if (o.actuator_file) base = LoadActuatorFile(*o.actuator_file);
@@ -147,7 +148,8 @@ nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder) {
     refit.actuator = Actuator(base->actuator.geometry(),
                               summary.blocked_force ? summary.blocked_force->curve : base->actuator.blocked_force_fit(),
                               summary.free_strain ? summary.free_strain->curve : base->actuator.free_strain_fit());
-    if (base->actuator.resistive()) refit.actuator = refit.actuator.WithResistance(base->actuator.resistive_parameters());
+    if (base->actuator.resistive())
+      refit.actuator = refit.actuator.WithResistance(base->actuator.resistive_parameters());
     out = ActuatorToJson(refit);
     for (const auto* fit : {&summary.blocked_force, &summary.free_strain}) {
       if (!fit->has_value()) continue;
@@ -197,7 +199,8 @@ nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder) {
     const CompressionFit& c = *compression;
     nlohmann::json r = ResistiveToJson(c.parameters);
     nlohmann::json covariance = nlohmann::json::array();
-    for (int i = 0; i < 4; ++i) covariance.push_back({c.covariance(i, 0), c.covariance(i, 1), c.covariance(i, 2), c.covariance(i, 3)});
+    for (int i = 0; i < 4; ++i)
+      covariance.push_back({c.covariance(i, 0), c.covariance(i, 1), c.covariance(i, 2), c.covariance(i, 3)});
     r["covariance"] = covariance;  // of (k0_N, k1_N_per_Pa, delta_c, kc_N)
     r["standard_error"] = c.standard_error;
     r["interval_half_width"] = c.half_width;
@@ -210,21 +213,22 @@ nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder) {
     if (base) ParseActuatorJson(out, o.out_file);  // still a valid actuator file
   }
 
-  out["provenance"] = Provenance(
-      {{"force_order", o.force_order},
-       {"strain_order", o.strain_order},
-       {"strain_model", o.strain_model},
-       {"loss", o.loss},
-       {"loss_scale", o.loss_scale ? nlohmann::json(*o.loss_scale) : nlohmann::json()},
-       {"with_constant", o.with_constant},
-       {"base_actuator", base ? ActuatorToJson(*base) : nlohmann::json()}},
-      [&] {
-        nlohmann::json files = nlohmann::json::object();
-        if (!o.data_file.empty()) files["--data"] = ProvenanceTextFile(o.data_file);
-        if (o.actuator_file) files["--actuator"] = ProvenanceJsonFile(*o.actuator_file, ActuatorToJson(*base));
-        if (o.compression_file) files["--compression"] = ProvenanceTextFile(*o.compression_file);
-        return files;
-      }());
+  out["provenance"] = Provenance({{"force_order", o.force_order},
+                                  {"strain_order", o.strain_order},
+                                  {"strain_model", o.strain_model},
+                                  {"loss", o.loss},
+                                  {"loss_scale", o.loss_scale ? nlohmann::json(*o.loss_scale) : nlohmann::json()},
+                                  {"with_constant", o.with_constant},
+                                  {"base_actuator", base ? ActuatorToJson(*base) : nlohmann::json()}},
+                                 [&] {
+                                   nlohmann::json files = nlohmann::json::object();
+                                   if (!o.data_file.empty()) files["--data"] = ProvenanceTextFile(o.data_file);
+                                   if (o.actuator_file)
+                                     files["--actuator"] = ProvenanceJsonFile(*o.actuator_file, ActuatorToJson(*base));
+                                   if (o.compression_file)
+                                     files["--compression"] = ProvenanceTextFile(*o.compression_file);
+                                   return files;
+                                 }());
   const std::string curves_file = SiblingPath(o.out_file, "curves.csv");
   const std::string residuals_file = SiblingPath(o.out_file, "residuals.csv");
   const std::string curves = CurvesCsv(summary, geometry);
@@ -240,8 +244,8 @@ nlohmann::json RunFit(const FitCommandOptions& o, OutputFolder& folder) {
     for (size_t i = 0; i < points.size(); ++i) {
       csv += std::to_string(points[i].line) + "," + FormatNumber(points[i].pressure_pa / 1e3) + "," +
              FormatNumber(points[i].strain) + "," + FormatNumber(points[i].force_n) + "," +
-             FormatNumber(points[i].force_n - compression->residuals[i]) + "," + FormatNumber(compression->residuals[i]) +
-             "\n";
+             FormatNumber(points[i].force_n - compression->residuals[i]) + "," +
+             FormatNumber(compression->residuals[i]) + "\n";
     }
     folder.WriteFile(compression_residuals_file, csv);
   }

@@ -180,8 +180,8 @@ ActuatorData ParseActuatorJson(const nlohmann::json& j, const std::string& file)
 
 ResistiveParameters ParseResistive(const FieldReader& r) {
   // The statistics `famvr fit --compression` writes are accepted and not used (as for the fits).
-  r.RejectUnknownKeys({"k0_N", "k1_N_per_Pa", "delta_c", "kc_N", "covariance", "standard_error",
-                       "interval_half_width", "confidence", "rmse_N", "sigma_N", "n"});
+  r.RejectUnknownKeys({"k0_N", "k1_N_per_Pa", "delta_c", "kc_N", "covariance", "standard_error", "interval_half_width",
+                       "confidence", "rmse_N", "sigma_N", "n"});
   ResistiveParameters p;  // X26: finite, k >= 0, 0 < delta_c < 1
   p.k0_N = r.NonNegativeNumber("k0_N");
   p.k1_N_per_Pa = r.NonNegativeNumber("k1_N_per_Pa");
