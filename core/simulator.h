@@ -44,12 +44,16 @@ struct SimulationConfig {
   /// The MUs of each bundle (docs/model.md section 16, X20-X23); not listed: arm.units_per_bundle
   /// identical MUs of `truth`. Every MU shares truth's l0 (the plant's strains, E4) and both
   /// bundles have the same N (the constructor throws std::invalid_argument otherwise).
+  /// Each list's `mounting` (docs/model.md section 17) applies to that bundle, listed or not.
   BundleList bundle_plus, bundle_minus;
 };
 
 /// The true MUs of one bundle of `config` and the controller's models of them, in
 /// recruitment order (listed or by size, docs/model.md section 16).
 OrderedBundle SimulationBundle(const SimulationConfig& config, BundleSide side);
+/// True when some true MU of `config` resists in compression (X25: a resistive block in a
+/// fixed-end bundle, docs/model.md section 17).
+bool SimulationHasResistance(const SimulationConfig& config);
 
 /// RK4 steps for one sample of a fluid/valve model (X8-X10): at least `substeps`,
 /// and enough that a step is at most half the fastest pressure time constant
@@ -120,6 +124,9 @@ struct SimulationResult {
   double pressure_error_rms_Pa = 0.0;  ///< RMS over time and MUs of P_cmd,i - P_i (0 for ideal valves)
   double pressure_error_max_Pa = 0.0;  ///< largest |P_cmd,i - P_i| at a sample time
   int max_substeps_per_sample = 0;     ///< RK4 steps of the busiest sample
+  /// Largest bulge w = (2 l0 / pi) sqrt(delta) of any compressed MU at a sample (X29) [mm];
+  /// 0 when no MU resists (no resistive block, or a tendon mounting).
+  double max_bulge_mm = 0.0;
 };
 
 /// Thrown by ClosedLoopSimulation::Step when the state leaves the physical domain:
@@ -185,6 +192,10 @@ class ClosedLoopSimulation {
   SwitchingStats switching_;
   long unreachable_ = 0, solves_ = 0;
   int max_substeps_ = 0;
+  bool plant_resistive_ = false;  ///< some true MU resists (X25): track the bulge (X29)
+  double max_bulge_m_ = 0.0;
+  /// Largest X29 bulge of this sample's MUs at their held commands (allocation-free).
+  double SampleBulgeM(double strain_plus, double strain_minus) const;
 
   // Fluid and valve models (core/simulator_fluid.cpp, X5-X10): MU pressures as
   // states, air masses, pressure tracking error. Unused for the study's model.

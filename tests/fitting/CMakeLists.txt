@@ -1,3 +1,4 @@
 famvr_add_test(test_fitting test_fitting.cpp LIBS famvr_fitting famvr_io)
 famvr_add_test(test_characterization_csv test_characterization_csv.cpp LIBS famvr_fitting famvr_io)
 famvr_add_test(test_plant_identification test_plant_identification.cpp LIBS famvr_fitting)
+famvr_add_test(test_compression_fit test_compression_fit.cpp LIBS famvr_fitting)
