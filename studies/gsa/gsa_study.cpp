@@ -159,6 +159,25 @@ GsaStudy ParseGsaStudy(const json& resolved, const std::string& file) {
                             "\"actuator\", got \"" +
                                 f.field + "\"");
       }
+      // A listed bundle (section 16) gives each MU its own actuator file: the fit's draws would
+      // not reach the plant (the factor would do nothing), so it is refused, not ignored.
+      const auto listed_bundle = [](const json& where) -> std::string {
+        for (const char* key : {"bundle", "bundle_plus", "bundle_minus"}) {
+          if (where.contains(key) && where[key].is_object() && where[key].contains("units")) return key;
+        }
+        return "";
+      };
+      std::string listed = listed_bundle(resolved);
+      if (listed.empty() && resolved.contains("runs") && resolved["runs"].is_array()) {
+        for (const json& run : resolved["runs"]) {
+          if (run.is_object() && listed.empty()) listed = listed_bundle(run);
+        }
+      }
+      if (!listed.empty()) {
+        factors_reader.Fail(f.field, "the \"fit\" factor draws the study's actuator, but \"" + listed +
+                                         "\" lists its MUs with their own actuators (the draws would be "
+                                         "ignored); use a bundle of identical MUs or vary the MUs' fits as factors");
+      }
       if (resolved.contains("runs") && resolved["runs"].is_array()) {
         for (const json& run : resolved["runs"]) {
           if (run.is_object() && run.contains("actuator")) {

@@ -154,6 +154,27 @@ TEST(GsaFitFactor, IsOneGroupSwappedAsAWholeInSaltellisDesign) {
   EXPECT_GT(rejected, 0);  // the redraw path was exercised
 }
 
+TEST(GsaFitFactor, AListedBundleIsRefusedNotIgnored) {
+  // Issue 28: with a listed bundle every MU has its own actuator file, so the fit's draws of the
+  // study's actuator would change nothing; the study is refused naming the factor and the bundle.
+  const std::string data = std::string(FAMVR_SOURCE_DIR) + "/data/";
+  for (const char* key : {"bundle", "bundle_plus"}) {
+    json study = FitStudy({{"actuator", {{"dist", "fit"}, {"fit", LatexFit(1.0)}}}}, 8);
+    study[key] = {{"units", {{{"actuator", data + "latex_fam.json"}, {"count", 2}}}}};
+    try {
+      ParseGsaStudy(study, "fit_test.json");
+      ADD_FAILURE() << key << ": a listed bundle with a fit factor was accepted";
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("gsa.factors.actuator"), std::string::npos) << message;
+      EXPECT_NE(message.find(std::string("\"") + key + "\" lists its MUs"), std::string::npos) << message;
+    }
+  }
+  // A bundle object without "units" (e.g. only its mounting) is not a listed bundle.
+  json plain = FitStudy({{"actuator", {{"dist", "fit"}, {"fit", LatexFit(1.0)}}}}, 8);
+  EXPECT_NO_THROW(ParseGsaStudy(plain, "fit_test.json"));
+}
+
 TEST(GsaFitFactor, TinyCovarianceHasNoInfluence) {
   TempDir out;
   const GsaStudy study = ParseGsaStudy(FitStudy({{"actuator", {{"dist", "fit"}, {"fit", LatexFit(1e-6)}}},
