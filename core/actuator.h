@@ -33,6 +33,25 @@ struct ActuatorGeometry {
   /// to -0.23 under the extension rule of docs/model.md section 2, so the bound is looser.
   static constexpr double kMinStrain = -0.5;
   static constexpr double kMaxStrain = 1.0;
+  /// The braid's geometric limit 1 - 1 / cos(alpha0), where E7 reaches 0 (the braid straight,
+  /// -0.1401 for alpha0 = 28.7 deg).
+  double braid_limit_strain() const { return 1.0 - 1.0 / std::cos(alpha0_rad); }
+  /// The fraction of V(0) below which a stretched FAM counts as empty (docs/model.md section 4).
+  static constexpr double kEmptyVolumeFraction = 0.01;
+  /// eps_e: the strain (just above braid_limit_strain) where E7 falls to kEmptyVolumeFraction V(0).
+  /// At eps <= eps_e the FAM is empty (docs/model.md section 4): the study's model (E6, E15 with
+  /// the extension rule) continues E7, E8 there; the air and valve models hold the volume at that
+  /// floor and refuse a pulling MU there. Bisection on the decreasing branch of E7.
+  double EmptyStrain() const {
+    const double a3 = a() / 3.0, bb = b();
+    const double floor = kEmptyVolumeFraction * (bb - a3);  // V(0) / (pi r0^2 l0)
+    double lo = 1.0, hi = 1.0 / std::cos(alpha0_rad);       // s = 1 - eps: V(lo) = V(0), V(hi) = 0
+    for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+      const double s = 0.5 * (lo + hi);
+      (s * bb - s * s * s * a3 > floor ? lo : hi) = s;
+    }
+    return 1.0 - lo;
+  }
   /// pi r0^2 [m^2]
   double area_m2() const { return std::numbers::pi * r0_m * r0_m; }
   /// eps_ideal = 1 - 1 / (sqrt(3) cos(alpha0)), where E11 vanishes.
@@ -116,7 +135,8 @@ class Actuator {
         a_(geometry.a()),
         b_(geometry.b()),
         ideal_free_strain_(geometry.ideal_free_strain()),
-        inverse_a_minus_b_(1.0 / (a_ - b_)) {}
+        inverse_a_minus_b_(1.0 / (a_ - b_)),
+        empty_strain_(geometry.EmptyStrain()) {}
   /// The ideal model E11 (kappa_F = kappa_eps = 1).
   static Actuator Uncorrected(const ActuatorGeometry& geometry);
 
@@ -160,13 +180,15 @@ class Actuator {
     return terms;
   }
 
-  /// F(P, eps) = F_mod(P, eps) if P > 0 and eps < eps_fit(P), else 0   (E15, E26);
-  /// kappa_eps = 1 for eps < 0 (extension rule).
+  /// F(P, eps) = max(0, F_mod(P, eps)) if P > 0 and eps < eps_fit(P), else 0   (E15, E26);
+  /// kappa_eps = 1 for eps < 0 (extension rule). Tension only on the active branch: beyond the
+  /// fits' range F_fit(P) may turn negative, the force never does.
   template <typename T>
   T Force(const PressureTerms<T>& terms, const T& strain) const {
     if (!(terms.pressure_pa > 0.0) || !(strain < terms.free_strain)) return T(0.0);
     const T s = strain < 0.0 ? T(1.0 - strain) : T(1.0 - terms.kappa_eps * strain);
-    return terms.force_scale_n * (a_ * s * s - b_);
+    const T force = terms.force_scale_n * (a_ * s * s - b_);
+    return force > 0.0 ? force : T(0.0);
   }
   template <typename T>
   T Force(const T& pressure_pa, const T& strain) const {
@@ -187,6 +209,8 @@ class Actuator {
   bool Buckled(double pressure_pa, double strain) const {
     return !(pressure_pa > 0.0) || !(strain < FreeStrain(pressure_pa));
   }
+  /// eps_e of the geometry (cached): at eps <= eps_e the FAM is empty (docs/model.md section 4).
+  double empty_strain() const { return empty_strain_; }
 
   /// P_th(eps): the smallest P in [0, p_max] with eps_fit(P) > eps (0 for eps <= 0);
   /// +infinity when even eps_fit(p_max) <= eps. Assumes eps_fit increasing.
@@ -204,6 +228,7 @@ class Actuator {
   double b_ = 0.0;
   double ideal_free_strain_ = 0.0;
   double inverse_a_minus_b_ = 0.0;  // 1 / (a - b): F_fit / (a - b) as a product in AtPressure and the Newton step
+  double empty_strain_ = -1.0;      // eps_e (ActuatorGeometry::EmptyStrain)
 };
 
 // Inline: the pressure solve's Newton step calls it once or twice per bundle and sample.
@@ -219,6 +244,7 @@ inline double Actuator::ForceAndPressureDerivative(double pressure_pa, double st
   const double kappa_eps = ideal_free_strain_ / free_strain;
   const double s = strain < 0.0 ? 1.0 - strain : 1.0 - kappa_eps * strain;
   const double shape = a_ * s * s - b_;
+  if (!(force_scale_n * shape > 0.0)) return 0.0;  // tension only (beyond the fits' range)
   if (dforce_dpressure != nullptr) {
     const double ds_dp =
         strain < 0.0 ? 0.0 : ideal_free_strain_ * strain * dfree_strain_dp / (free_strain * free_strain);

@@ -52,6 +52,16 @@ inline double AirMassKg(double pressure_pa, double volume_m3) {
   return (pressure_pa + kAtmosphericPressurePa) * volume_m3 / kAirRT_J_per_kg;
 }
 
+/// dm/dt of the air in a MU whose gauge pressure P and volume V move at dP/dt and dV/dt:
+/// d((P + P_atm) V / (R T))/dt = (dP/dt V + (P + P_atm) dV/dt) / (R T)   (X5 differentiated) [kg/s].
+/// The first-order valve's flow (X8 with air); 0 for a sealed MU compressed isothermally
+/// ((P + P_atm) V constant).
+inline double AirMassRateKg_per_s(double pressure_pa, double pressure_rate_pa_per_s, double volume_m3,
+                                  double volume_rate_m3_per_s) {
+  return (pressure_rate_pa_per_s * volume_m3 + (pressure_pa + kAtmosphericPressurePa) * volume_rate_m3_per_s) /
+         kAirRT_J_per_kg;
+}
+
 /// e_s = R T ln((P_sys + P_atm) / P_atm)   (X6) [J/kg], exergy of a kg of supply air.
 inline double SupplyAirExergyJ_per_kg(double p_sys_pa) {
   return kAirRT_J_per_kg * std::log((p_sys_pa + kAtmosphericPressurePa) / kAtmosphericPressurePa);

@@ -57,6 +57,24 @@ OrderedBundle SimulationBundle(const SimulationConfig& config, BundleSide side);
 /// volume of the two bundles' strains for X9-X10).
 int FluidSubstepsFor(const FluidValveParameters& fluid_valve, const ActuatorGeometry& geometry, double p_sys_pa,
                      double Ts_s, int substeps, double strain_plus, double strain_minus);
+/// The fixed-step integrator's limits for the fluid and valve models (docs/input_ranges.md; the
+/// study files' parser refuses a run beyond them up front, with these numbers).
+inline constexpr int kMaxFluidSubstepsPerSample = 200000;  ///< RK4 steps per controller sample
+inline constexpr double kMaxFluidRk4StepsPerRun = 5e7;     ///< RK4 steps of one run (about 10 s)
+
+/// Ts / h_max: the RK4 steps one sample needs so a step is at most half the fastest pressure
+/// time constant (tau_v for X8; V dP_band / (R T C rho_0 (P_sys + P_atm)) at the MU volume V for
+/// X9-X10; NaN volume: no MU connected, 1), unrounded and unclamped. 1 for ideal valves.
+double FluidRk4StepsPerSample(const FluidValveParameters& fluid_valve, double p_sys_pa, double Ts_s,
+                              double min_connected_volume_m3);
+
+/// The shortest time an ISO 6358 valve (X9) can fill a MU of volume V from 0 to P_sys: the air
+/// P_sys V / (R T) (X5) at the choked flow C rho_0 (P_sys + P_atm), its largest.
+inline double Iso6358FillTimeS(const FluidValveParameters& v, double p_sys_pa, double volume_m3) {
+  return (p_sys_pa * volume_m3 / kAirRT_J_per_kg) /
+         (v.C_m3_per_s_Pa * kAirReferenceDensityKg_per_m3 * (p_sys_pa + kAtmosphericPressurePa));
+}
+
 /// The same with the smallest volume V_min of the MUs connected to the supply given
 /// (NaN: none is connected; a venting MU is not stiff). For listed MUs (section 16) each
 /// MU's own volume counts.
@@ -164,6 +182,10 @@ class ClosedLoopSimulation {
   OdeState Derivative(double theta_des_rad, const OdeState& y, double cos_theta) const;
 
   ClosedLoopSimulation(const SimulationConfig& config, const OrderedBundle& plus, const OrderedBundle& minus);
+  /// The one domain guard of every integrator (the study's RK4 and the fluid/valve path):
+  /// throws SimulationDomainError when the state at t_s (before it is committed) leaves the
+  /// physical domain (E1-E4: finite, |theta| < 90 deg, strains in range; E_in finite).
+  void GuardDomain(double t_s, double theta, double omega, double work_out, double energy_in, double iae) const;
 
   SimulationConfig config_;
   BundleModel controller_plus_, controller_minus_;  ///< the controller's models F_c,i with their terms at P_sys (E22)
@@ -184,6 +206,7 @@ class ClosedLoopSimulation {
   BundleSwitching switching_rule_plus_, switching_rule_minus_;  // X1-X4 state per bundle
   SwitchingStats switching_;
   long unreachable_ = 0, solves_ = 0;
+  double empty_strain_plus_ = -1.0, empty_strain_minus_ = -1.0;  ///< largest eps_e of each bundle's MUs
   int max_substeps_ = 0;
 
   // Fluid and valve models (core/simulator_fluid.cpp, X5-X10): MU pressures as

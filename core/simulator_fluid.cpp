@@ -18,13 +18,8 @@
 
 namespace famvr {
 
-namespace {
-constexpr int kMaxFluidSubsteps = 200000;  ///< per sample; ParseSimulationConfig refuses runs that need more
-
-}  // namespace
-
-int FluidSubstepsForVolume(const FluidValveParameters& v, double p_sys_pa, double Ts_s, int substeps,
-                           double min_connected_volume_m3) {
+double FluidRk4StepsPerSample(const FluidValveParameters& v, double p_sys_pa, double Ts_s,
+                              double min_connected_volume_m3) {
   double h_max = Ts_s;
   if (v.valve == ValveModel::kFirstOrder) h_max = 0.5 * v.tau_s;
   // NaN volume: no MU is connected to the supply (a venting MU is not stiff).
@@ -34,8 +29,14 @@ int FluidSubstepsForVolume(const FluidValveParameters& v, double p_sys_pa, doubl
                         (v.dP_band_Pa * min_connected_volume_m3);  // 1 / tau of X10 near P_cmd
     h_max = 0.5 / rate;
   }
-  const double needed = std::ceil(Ts_s / h_max - 1e-9);
-  return static_cast<int>(std::clamp(needed, static_cast<double>(substeps), static_cast<double>(kMaxFluidSubsteps)));
+  return Ts_s / h_max;
+}
+
+int FluidSubstepsForVolume(const FluidValveParameters& v, double p_sys_pa, double Ts_s, int substeps,
+                           double min_connected_volume_m3) {
+  const double needed = std::ceil(FluidRk4StepsPerSample(v, p_sys_pa, Ts_s, min_connected_volume_m3) - 1e-9);
+  return static_cast<int>(
+      std::clamp(needed, static_cast<double>(substeps), static_cast<double>(kMaxFluidSubstepsPerSample)));
 }
 
 int FluidSubstepsFor(const FluidValveParameters& v, const ActuatorGeometry& geometry, double p_sys_pa, double Ts_s,
@@ -109,7 +110,9 @@ ClosedLoopSimulation::FluidState ClosedLoopSimulation::FluidDerivative(double t_
       const double p = !v.PressureStates() ? p_cmd
                        : air               ? y.unit[u] * kAirRT_J_per_kg / volume - kAtmosphericPressurePa
                                            : y.unit[u];
-      force[side] += UnitTruth(u).Force(p, strain[side]);  // E15, E26 at the MU's own pressure
+      // E15, E26 at the MU's own pressure; an empty MU (eps <= eps_e, its volume on the floor,
+      // dV/dt = 0) pulls nothing: no work without the fluid that pays for it (section 4).
+      if (strain[side] > unit_volume_[u].empty_strain) force[side] += UnitTruth(u).Force(p, strain[side]);
       error_sq += (p_cmd - p) * (p_cmd - p);
       const bool connected = p_cmd > 0.0;  // to the supply (E6)
       double dp = 0.0;
@@ -127,7 +130,7 @@ ClosedLoopSimulation::FluidState ClosedLoopSimulation::FluidDerivative(double t_
       } else if (air && v.PressureStates()) {
         // dm/dt of X5 with the pressure held (ideal) or lagging (X8); a connected MU
         // draws its inflow from the supply, everything else goes to the atmosphere.
-        const double mdot = (dp * volume + (p + kAtmosphericPressurePa) * volume_rate) / kAirRT_J_per_kg;
+        const double mdot = AirMassRateKg_per_s(p, dp, volume, volume_rate);
         const double inflow = connected ? std::max(mdot, 0.0) : 0.0;
         dy.supply += inflow;
         dy.vented += inflow - mdot;
@@ -227,6 +230,11 @@ void ClosedLoopSimulation::StepFluid(double t_k) {
         y.vented -= dm;
     }
   }
+  // The same guard as the study's path, before anything is committed. A non-finite MU
+  // pressure or mass (or vented mass) counts as a non-finite E_in.
+  double fluid_states = y.vented;
+  for (int u = 0; u < n; ++u) fluid_states += u % kMaxUnitsPerBundle < units ? y.unit[u] : 0.0;
+  GuardDomain(t_k + config_.Ts_s, y.theta, y.omega, y.work_out, std::isfinite(fluid_states) ? y.supply : NAN, y.iae);
   state_ = {y.theta, y.omega};
   work_out_ = y.work_out;
   iae_ = y.iae;

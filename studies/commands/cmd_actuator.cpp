@@ -23,6 +23,7 @@ nlohmann::json RunActuator(const ActuatorCommandOptions& o) {
   ValidateSupplyPressure(data, p_sys, "--psys-kPa");
   if (!o.strain) throw InputError("--strain is required");
   const double strain = *o.strain;
+  ValidateStrainInsideBraid(actuator, strain, "--strain");
 
   if (o.invert_force_N) {
     if (o.pressure_kPa) throw InputError("--pressure-kPa and --invert-force-N exclude each other");

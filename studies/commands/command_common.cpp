@@ -45,6 +45,12 @@ MapInputs LoadMapInputs(const std::string& actuator_file, const std::string& bun
   MapInputs in{LoadActuatorFile(actuator_file), psys_kPa * 1e3, {}};
   in.bundle = LoadMapBundle(bundle_file, in.p_sys_pa, strain, min_units, units);
   ValidateSupplyPressure(in.data, in.p_sys_pa, "--psys-kPa");
+  if (std::isfinite(strain)) {
+    if (!in.bundle.listed()) ValidateStrainInsideBraid(in.data.actuator, strain, "--strain");
+    for (int g = 0; g < in.bundle.units.group_count(); ++g) {
+      ValidateStrainInsideBraid(in.bundle.units.group(g).actuator, strain, "--strain / --bundle " + bundle_file);
+    }
+  }
   if (!in.bundle.listed() && std::isfinite(strain)) {
     ValidateStrainBelowFreeStrain(in.data, in.p_sys_pa, strain, "--strain / --psys-kPa");
   }

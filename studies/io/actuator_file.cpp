@@ -221,4 +221,15 @@ void ValidateStrainBelowFreeStrain(const ActuatorData& actuator, double p_sys_pa
   throw InputError(message.str());
 }
 
+void ValidateStrainInsideBraid(const Actuator& actuator, double strain, const std::string& where) {
+  const ActuatorGeometry& g = actuator.geometry();
+  if (strain > actuator.empty_strain()) return;
+  std::ostringstream message;
+  message << where << ": strain " << strain
+          << " is beyond the stretched braid's limit: the FAM is empty at eps <= " << actuator.empty_strain()
+          << " (E7 at 1 % of V(0); the braid is straight at 1 - 1/cos(alpha0) = " << g.braid_limit_strain()
+          << "), so there is no FAM state to evaluate";
+  throw InputError(message.str());
+}
+
 }  // namespace famvr

@@ -50,4 +50,9 @@ void ValidateSupplyPressure(const ActuatorData& actuator, double p_sys_pa, const
 void ValidateStrainBelowFreeStrain(const ActuatorData& actuator, double p_sys_pa, double strain,
                                    const std::string& where);
 
+/// Throws InputError starting with `where` when `strain` is at or beyond the stretched braid's
+/// limit eps_e (ActuatorGeometry::EmptyStrain, docs/model.md section 4): no FAM exists there to
+/// evaluate (E7 would give a volume <= 1 % of V(0), then a negative one).
+void ValidateStrainInsideBraid(const Actuator& actuator, double strain, const std::string& where);
+
 }  // namespace famvr

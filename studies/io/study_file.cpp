@@ -294,12 +294,25 @@ void ParseFluidAndValve(const FieldReader& top, SimulationConfig& config) {
   if (top.Has("valve")) {
     const FieldReader v = top.Object("valve");
     v.RejectUnknownKeys({"model", "tau_s", "C_m3_per_s_Pa", "b_c", "dP_band_Pa"});
-    if (v.Has("model")) {
-      const std::string name = v.String("model");
-      const auto valve = ParseValve(name);
-      if (!valve) v.Fail("model", "unknown valve model \"" + name + "\" (known: ideal, first_order, iso6358)");
-      fv.valve = *valve;
+    // The model decides which other fields mean something: it is required, and a field of
+    // another model is a contradiction (never silently ignored).
+    if (!v.Has("model")) {
+      v.Fail("model", "a valve needs its \"model\" (ideal, first_order or iso6358): its other fields depend on it");
     }
+    const std::string name = v.String("model");
+    const auto valve = ParseValve(name);
+    if (!valve) v.Fail("model", "unknown valve model \"" + name + "\" (known: ideal, first_order, iso6358)");
+    fv.valve = *valve;
+    const auto belongs_to = [&](const char* field, ValveModel owner) {
+      if (fv.valve != owner && v.Has(field)) {
+        v.Fail(field, "is a field of the " + std::string(ValveName(owner)) + " valve, but the valve's model is \"" +
+                          name + "\" (remove the field or change the model)");
+      }
+    };
+    belongs_to("tau_s", ValveModel::kFirstOrder);
+    belongs_to("C_m3_per_s_Pa", ValveModel::kIso6358);
+    belongs_to("b_c", ValveModel::kIso6358);
+    belongs_to("dP_band_Pa", ValveModel::kIso6358);
     if (v.Has("tau_s")) fv.tau_s = v.NumberIn("tau_s", ranges::kValveTimeS);
     if (v.Has("C_m3_per_s_Pa")) fv.C_m3_per_s_Pa = v.NumberIn("C_m3_per_s_Pa", ranges::kSonicConductance);
     if (v.Has("b_c")) fv.b_c = v.NumberIn("b_c", ranges::kCriticalRatio);
@@ -461,23 +474,55 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
     throw InputError(where + ": field \"controller.Ts_s\": " + m.str());
   }
   if (!config.fluid_valve.StudyModel()) {
-    // The valve models' stiffness sets the RK4 steps per sample (X8-X10): refuse what would take hours.
-    // Estimated at the smallest MU's rest volume (a contracted, pulling MU is larger); listed
-    // bundles (section 16): each MU's own.
+    // The valve models' stiffness sets the RK4 steps per sample (X8-X10): refuse what the fixed-step
+    // integrator cannot run (docs/input_ranges.md, the limits of core/simulator.h). Estimated at
+    // the smallest MU's rest volume (a contracted, pulling MU is larger); listed bundles
+    // (section 16): each MU's own.
     double rest_volume_m3 = MuVolume(config.truth.geometry()).Volume(0.0);
     for (const BundleList* list : {&config.bundle_plus, &config.bundle_minus}) {
       for (int g = 0; g < list->units.group_count(); ++g) {
         rest_volume_m3 = std::min(rest_volume_m3, MuVolume(list->units.group(g).actuator.geometry()).Volume(0.0));
       }
     }
-    const int worst =
-        FluidSubstepsForVolume(config.fluid_valve, config.arm.P_sys_Pa, config.Ts_s, config.substeps, rest_volume_m3);
-    constexpr double kMaxRk4Steps = 2e9;
-    if (worst >= 200000 || samples * worst > kMaxRk4Steps) {
+    const FluidValveParameters& fv = config.fluid_valve;
+    const double per_sample = FluidRk4StepsPerSample(fv, config.arm.P_sys_Pa, config.Ts_s, rest_volume_m3);
+    const std::string field = fv.valve == ValveModel::kFirstOrder ? "valve.tau_s"
+                              : fv.valve == ValveModel::kIso6358  ? "valve.C_m3_per_s_Pa"
+                                                                  : "valve";
+    if (per_sample > kMaxFluidSubstepsPerSample) {
       std::ostringstream m;
-      m << "the valve needs about " << worst << " RK4 steps per sample of " << config.Ts_s << " s (" << samples * worst
-        << " in all; at most " << kMaxRk4Steps << "): the valve is too fast for this run";
-      throw InputError(where + ": field \"valve\": " + m.str());
+      m << "the valve needs about " << std::ceil(per_sample) << " RK4 steps per sample of Ts = " << config.Ts_s
+        << " s, more than the integrator's " << kMaxFluidSubstepsPerSample
+        << " per sample (a step must stay below half the valve's time constant): ";
+      if (fv.valve == ValveModel::kFirstOrder) {
+        m << "tau_s must be at least 2 Ts / " << kMaxFluidSubstepsPerSample << " = "
+          << 2.0 * config.Ts_s / kMaxFluidSubstepsPerSample << " s, got " << fv.tau_s << " s";
+      } else {
+        m << "C_m3_per_s_Pa must be at most " << fv.C_m3_per_s_Pa * kMaxFluidSubstepsPerSample / per_sample
+          << " at this Ts, P_sys and MU volume, got " << fv.C_m3_per_s_Pa;
+      }
+      throw InputError(where + ": field \"" + field + "\": " + m.str());
+    }
+    const double total = samples * std::max(1.0, std::ceil(per_sample));
+    if (total > kMaxFluidRk4StepsPerRun) {
+      std::ostringstream m;
+      m << "the valve needs about " << std::ceil(per_sample) << " RK4 steps per sample of Ts = " << config.Ts_s
+        << " s over " << samples << " samples, about " << total << " steps in all, more than a run's "
+        << kMaxFluidRk4StepsPerRun << " (about 10 s of computing); the valve's time constant, about "
+        << config.Ts_s / (2.0 * per_sample) << " s, is far below Ts: the ideal valve is its limit";
+      throw InputError(where + ": field \"" + field + "\": " + m.str());
+    }
+    if (fv.valve == ValveModel::kIso6358) {
+      // C so small that the valve cannot fill one MU to P_sys in the whole run: no lift, and an
+      // efficiency of W_out over almost no energy (issue 29: -4.1e288 at C = 1e-300).
+      const double fill_s = Iso6358FillTimeS(fv, config.arm.P_sys_Pa, rest_volume_m3);
+      if (!(fill_s <= traj.total_time_s())) {
+        std::ostringstream m;
+        m << "an ISO 6358 valve of C = " << fv.C_m3_per_s_Pa << " m^3/(s Pa) needs about " << fill_s
+          << " s to fill one MU to P_sys at choked flow, longer than the whole run (" << traj.total_time_s()
+          << " s): C must be at least " << fv.C_m3_per_s_Pa * fill_s / traj.total_time_s();
+        throw InputError(where + ": field \"valve.C_m3_per_s_Pa\": " + m.str());
+      }
     }
   }
   return config;

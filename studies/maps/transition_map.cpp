@@ -80,8 +80,8 @@ void ClassifyTransition(MapTransition& t, double dwell_width_n, double tolerance
                          : DiscontinuityType::kNone;
 }
 
-/// The row's type, direction and effect from its transitions: the distinct non-"none"
-/// types (one -> it, several -> mixed), directions likewise over the jumps.
+}  // namespace
+
 void CombineTransitions(TransitionAnalysis& a) {
   std::vector<DiscontinuityType> types;
   std::vector<JumpDirection> directions;
@@ -102,7 +102,6 @@ void CombineTransitions(TransitionAnalysis& a) {
                                          : JumpDirection::kMixed;
   a.effect = JoinEffects(effects);
 }
-}  // namespace
 
 std::string_view TransitionEffect(DiscontinuityType type, JumpDirection direction) {
   if (type == DiscontinuityType::kNone) return kSmooth;

@@ -73,6 +73,11 @@ struct TransitionAnalysis {
   std::string effect;
 };
 
+/// The row's type, direction and effect from a.transitions (Table 2): the distinct non-"none"
+/// types (one -> it, several -> "mixed"), directions likewise over the jumps, the effects of
+/// every transition joined.
+void CombineTransitions(TransitionAnalysis& a);
+
 /// Classifies the transitions of batch or orderly recruitment at one strain. A jump is
 /// |jump| > relative_tolerance * full-bundle force; the limits come from CommandsAtTransition.
 /// Row classification: the distinct non-"none" transition types (one -> it, several -> mixed);

@@ -92,7 +92,7 @@ TEST(CorrectedModel, ExtensionRuleUsesUnitKappaEps) {
   const Actuator actuator = LatexActuator();
   const ActuatorGeometry& g = actuator.geometry();
   for (double p : {5e3, 100e3, 600e3}) {
-    for (double eps : {-0.01, -0.1, -0.3}) {
+    for (double eps : {-0.01, -0.1, -0.138}) {
       const double expected = actuator.KappaF(p) * IdealForce(g, p, eps);
       EXPECT_NEAR(actuator.Force(p, eps), expected, 1e-9 * expected);
     }
@@ -107,6 +107,41 @@ TEST(CorrectedModel, NoForceWithoutPressure) {
     EXPECT_EQ(actuator.Force(0.0, eps), 0.0);
     EXPECT_EQ(actuator.Force(-5.0, eps), 0.0);
   }
+}
+
+// Tension only on the active branch (issue 29): beyond the fits' range F_fit(P) turns negative
+// (the Latex fit's maximum is at P = 6.877e-4 / (2 1.156e-10) = 2.97 MPa, its zero at 5.95 MPa);
+// the force is max(0, E15), at 100 MPa as at 1e12 Pa, with a derivative of 0 there.
+TEST(CorrectedModel, NeverANegativeActiveForceBeyondTheFits) {
+  const Actuator actuator = LatexActuator();
+  EXPECT_LT(actuator.BlockedForce(100e6), 0.0);  // the fit itself: -1.09e6 N at 100 MPa
+  for (double p : {6e6, 100e6, 1e12}) {
+    for (double eps : {-0.1, 0.0, 0.1}) {
+      EXPECT_EQ(actuator.Force(p, eps), 0.0) << p << " " << eps;
+      double slope = 1.0;
+      EXPECT_EQ(actuator.ForceAndPressureDerivative(p, eps, &slope), 0.0);
+      EXPECT_EQ(slope, 0.0);
+    }
+  }
+  // Below the zero of F_fit the force is E15 itself (positive).
+  EXPECT_NEAR(actuator.Force(2e6, 0.0), actuator.BlockedForce(2e6), 1e-9 * actuator.BlockedForce(2e6));
+  EXPECT_GT(actuator.Force(2e6, 0.0), 0.0);
+}
+
+// The stretched braid's limit (docs/model.md section 4): E7 falls to 0 at 1 - 1/cos(alpha0)
+// = -0.1401; at eps_e, where E7 = 1 % of V(0), the FAM counts as empty.
+TEST(Geometry, EmptyStrainIsWhereTheVolumeFallsToOnePercent) {
+  const Actuator actuator = LatexActuator();
+  const ActuatorGeometry& g = actuator.geometry();
+  EXPECT_NEAR(g.braid_limit_strain(), 1.0 - 1.0 / std::cos(28.7 * std::numbers::pi / 180.0), 1e-15);
+  EXPECT_NEAR(g.braid_limit_strain(), -0.140061, 1e-6);
+  EXPECT_NEAR(g.Volume(g.braid_limit_strain()), 0.0, 1e-18);
+  const double eps_e = g.EmptyStrain();
+  EXPECT_NEAR(g.Volume(eps_e), 0.01 * g.Volume(0.0), 1e-12 * g.Volume(0.0));
+  // Near the limit dV/deps = pi r0^2 l0 2 / sin^2(alpha0): eps_e - limit ~ 0.01 V(0) / that slope.
+  const double slope = g.area_m2() * g.l0_m * 2.0 * g.b();
+  EXPECT_NEAR(eps_e - g.braid_limit_strain(), 0.01 * g.Volume(0.0) / slope, 2e-5);
+  EXPECT_EQ(actuator.empty_strain(), eps_e);
 }
 
 TEST(UncorrectedModel, IsTheIdealForce) {

@@ -40,9 +40,12 @@ TEST(SimulationDomain, TheStudysLiftStaysInside) {
 }
 
 TEST(SimulationDomain, AnArmThatFallsStopsAtNinetyDegreesNamingTheTime) {
-  // 50 kg at the tip needs about 490 N m; 3 MUs at 600 kPa give about 56 N m: the arm falls.
+  // 50 kg at the tip needs about 490 N m; 3 MUs at 600 kPa on a 1 cm pulley give about 11 N m:
+  // the arm falls. (On the 5 cm pulley the + bundle would reach the braid's limit at -25 deg
+  // first, the test below.)
   SimulationConfig config = Lift(10.0, 1.0);
   config.arm.M_ext_kg = 50.0;
+  config.arm.r_pulley_m = 0.01;
   try {
     Simulate(config);
     FAIL() << "the arm fell through -90 deg without an error";
@@ -53,6 +56,53 @@ TEST(SimulationDomain, AnArmThatFallsStopsAtNinetyDegreesNamingTheTime) {
     // Free fall with the actuators' torque: it takes a few tenths of a second, never 0.
     EXPECT_GT(e.t_s(), 0.1);
     EXPECT_LT(e.t_s(), 1.3);
+  }
+}
+
+TEST(SimulationDomain, TheFluidPathHasTheSameGuard) {
+  // Issue 29: air with a first-order valve of tau = 10 s cannot fill the + bundle within the
+  // lift; the arm falls (it spun to 1320 deg and reported an efficiency when the fluid path
+  // skipped the guard). Held 1 s before a 0.5 s lift: the arm falls through -90 deg.
+  for (const FluidModel fluid : {FluidModel::kAir, FluidModel::kIncompressible}) {
+    SimulationConfig config = Lift(30.0, 0.5);
+    config.trajectory.hold_before_s = 1.0;
+    config.trajectory.hold_after_s = 5.0;
+    config.arm.r_pulley_m = 0.01;  // the bundles' strains stay inside the braid down to -90 deg
+    config.fluid_valve.fluid = fluid;
+    config.fluid_valve.valve = ValveModel::kFirstOrder;
+    config.fluid_valve.tau_s = 10.0;
+    try {
+      Simulate(config);
+      FAIL() << FluidName(fluid) << ": the arm fell through -90 deg on the fluid path without an error";
+    } catch (const SimulationDomainError& e) {
+      EXPECT_NE(std::string(e.what()).find(">= 90 deg"), std::string::npos) << e.what();
+      EXPECT_GT(e.t_s(), 0.1);  // free fall from 0 deg takes a few tenths of a second
+      EXPECT_LT(e.t_s(), 1.5) << FluidName(fluid);
+    }
+  }
+}
+
+TEST(SimulationDomain, APullingBundlePastTheBraidsLimitStopsTheFluidPath) {
+  // A lift from -35 deg: the + bundle holds the arm against gravity at eps = r theta / l0 =
+  // -0.19, past the empty strain eps_e = -0.1389 (docs/model.md section 4). The study's model
+  // continues E7, E8 and E15 there (the study's own lowerings pull the - bundle that far); the
+  // air and valve models, with a positive volume per MU, stop.
+  SimulationConfig study = Lift(0.0, 1.0);
+  study.trajectory.theta_start_rad = -35.0 * kDegToRad;
+  EXPECT_NO_THROW(Simulate(study));
+  for (const FluidModel fluid : {FluidModel::kIncompressible, FluidModel::kAir}) {
+    SimulationConfig config = study;
+    config.fluid_valve.fluid = fluid;
+    config.fluid_valve.valve = ValveModel::kFirstOrder;
+    try {
+      Simulate(config);
+      FAIL() << "a pulling bundle stretched past its braid's limit ran";
+    } catch (const SimulationDomainError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("+ bundle's MUs are pressurized"), std::string::npos) << message;
+      EXPECT_NE(message.find("braid's limit"), std::string::npos) << message;
+      EXPECT_LT(e.t_s(), 0.01) << message;
+    }
   }
 }
 
@@ -69,7 +119,8 @@ TEST(SimulationDomain, AStrainOutsideTheActuatorsRangeStopsTheRun) {
   // A pulley of 0.3 m on a 0.16 m FAM and a tip mass the bundles cannot hold (about
   // 1960 N m of gravity against at most about 1070 N m of the stretched + bundle at
   // eps = -0.5): the arm falls, and at -15.3 deg the + bundle reaches eps = -0.5,
-  // long before -90 deg.
+  // long before -90 deg; the pulling + bundle passes the braid's limit eps_e even earlier, at
+  // -4.3 deg (docs/model.md section 4): either strain check stops the run.
   SimulationConfig config = Lift(5.0, 1.0);
   config.arm.r_pulley_m = 0.3;
   config.arm.M_ext_kg = 200.0;
@@ -77,7 +128,10 @@ TEST(SimulationDomain, AStrainOutsideTheActuatorsRangeStopsTheRun) {
     Simulate(config);
     FAIL() << "no error for bundle strains beyond the actuator's range";
   } catch (const SimulationDomainError& e) {
-    EXPECT_NE(std::string(e.what()).find("outside the actuator's strain range"), std::string::npos) << e.what();
+    const std::string message = e.what();
+    EXPECT_TRUE(message.find("outside the actuator's strain range") != std::string::npos ||
+                message.find("beyond the stretched braid's limit") != std::string::npos)
+        << message;
   }
 }
 

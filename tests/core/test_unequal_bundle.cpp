@@ -125,6 +125,34 @@ TEST(RecruitmentStateX20, SmallestPrefixWhoseCapacityCoversTheDemand) {
   }
 }
 
+// X20 with groups of several equal listed MUs, [L x 2, S x 2] (issue 29: a walk that took one
+// MU per group off the demand changed 1049 rows of a control map): n against the cumulative
+// capacities counted MU by MU, and the states CommandBundle reports.
+TEST(RecruitmentStateX20, GroupsOfEqualListedMusCountEveryMu) {
+  BundleUnits truth;
+  truth.Add(Actuator::Uncorrected(LargeGeometry()), 2);
+  truth.Add(Actuator::Uncorrected(SmallGeometry()), 2);
+  const BundleUnits units = ControllerModels(truth, ControllerModelSpec{true, 1.0, 1.0, 1.0});
+  for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
+    const BundleModel model(units, BundleSpec{scheme, 4, kSupplyPressurePa});
+    const UnitCapacities cap = model.Capacities(kStrain);
+    const double fl = ForcePerPascal(LargeGeometry(), 1.0, kStrain) * kSupplyPressurePa;
+    const double fs = ForcePerPascal(SmallGeometry(), 1.0, kStrain) * kSupplyPressurePa;
+    const std::array<double, 4> cumulative{fl, 2 * fl, 2 * fl + fs, 2 * fl + 2 * fs};  // C_1 .. C_4
+    int checked = 0;
+    for (double demand = 0.01 * fl; demand < 1.2 * cumulative[3]; demand += 0.0137 * fl) {
+      int expected = 4;  // N if none covers it
+      for (int n = 4; n >= 1; --n) {
+        if (cumulative[n - 1] >= demand) expected = n;
+      }
+      EXPECT_EQ(model.StateForDemand(demand, cap), expected) << demand;
+      EXPECT_EQ(CommandBundle(model, demand, kStrain).active_units, expected) << demand;
+      ++checked;
+    }
+    EXPECT_GT(checked, 100);
+  }
+}
+
 TEST(TwoSizeBundle, BatchTransitionsMatchClosedForms) {
   const TwoSizeBundle b = MakeTwoSizeBundle();
   const BundleModel model(b.model, BundleSpec{RecruitmentScheme::kBatch, 3, kSupplyPressurePa});

@@ -228,6 +228,68 @@ TEST(ParseSimulationConfig, RejectsBadFieldsNamingThem) {
   EXPECT_THROW(ParseSimulationConfig(r, "t"), InputError);
 }
 
+// Issue 29: a valve's fields belong to its model; a field of another model, or a valve without
+// a model, is refused naming the field, never ignored.
+TEST(ParseSimulationConfig, ValveFieldsOfAnotherModelAreRefused) {
+  const auto run_with = [](const json& fluid, const json& valve) {
+    json r = ResolvedRun();
+    r["trajectory"]["duration_s"] = 1.0;
+    if (!fluid.is_null()) r["fluid"] = fluid;
+    r["valve"] = valve;
+    return r;
+  };
+  const auto expect_error = [](const json& run, const std::string& field, const std::string& fragment) {
+    const std::string m = ErrorOf(run);
+    EXPECT_NE(m.find("\"" + field + "\""), std::string::npos) << "message: " << m;
+    EXPECT_NE(m.find(fragment), std::string::npos) << "message: " << m;
+  };
+  expect_error(run_with(nullptr, {{"model", "ideal"}, {"tau_s", 0.01}}), "valve.tau_s", "first_order");
+  expect_error(run_with("air", {{"model", "first_order"}, {"C_m3_per_s_Pa", 4e-9}}), "valve.C_m3_per_s_Pa", "iso6358");
+  expect_error(run_with("air", {{"model", "iso6358"}, {"tau_s", 0.01}}), "valve.tau_s", "\"iso6358\"");
+  expect_error(run_with(nullptr, {{"model", "first_order"}, {"b_c", 0.3}}), "valve.b_c", "iso6358");
+  expect_error(run_with(nullptr, {{"tau_s", 0.01}}), "valve.model", "needs");
+  // Each model with its own fields is accepted.
+  EXPECT_EQ(ErrorOf(run_with(nullptr, {{"model", "first_order"}, {"tau_s", 0.01}})), "");
+  EXPECT_EQ(ErrorOf(run_with("air", {{"model", "iso6358"}, {"C_m3_per_s_Pa", 4e-9}, {"b_c", 0.3}})), "");
+}
+
+// Issue 29: the valve-speed limits (core/simulator.h) refuse with consistent numbers, and a C
+// too small to fill one MU in the run is refused with the smallest C that can: the choked-flow
+// fill time of X9 with X5, P_sys V(0) / (R T) / (C rho_0 (P_sys + P_atm)).
+TEST(ParseSimulationConfig, ValveSpeedLimitsAndTheSmallestUsefulConductance) {
+  json r = ResolvedRun();
+  r["trajectory"]["duration_s"] = 1.0;
+  r["trajectory"]["hold_before_s"] = 0.5;
+  r["trajectory"]["hold_after_s"] = 1.0;
+  r["valve"] = {{"model", "first_order"}, {"tau_s", 1e-9}};
+  std::string m = ErrorOf(r);
+  EXPECT_NE(m.find("\"valve.tau_s\""), std::string::npos) << m;
+  EXPECT_NE(m.find("200000 per sample"), std::string::npos) << m;
+  EXPECT_NE(m.find("at least 2 Ts / 200000 = 1e-08 s"), std::string::npos) << m;
+  r["valve"]["tau_s"] = 2e-8;  // 100000 steps per sample: fine per sample, 2.5e8 in the 2.5 s run
+  m = ErrorOf(r);
+  EXPECT_NE(m.find("2.5e+08 steps in all, more than a run's 5e+07"), std::string::npos) << m;
+  r["valve"]["tau_s"] = 1e-3;
+  EXPECT_EQ(ErrorOf(r), "");
+
+  r["fluid"] = "air";
+  const double v0 = std::numbers::pi * 0.00635 * 0.00635 * 0.16;  // E7 at eps = 0: pi r0^2 l0
+  const double p_sys = 600e3, rt = 287.05 * 293.15;
+  const double fill_at_unit_c = p_sys * v0 / rt / (1.185 * (p_sys + 101325.0));  // [s] times C
+  const double c_min = fill_at_unit_c / 2.5;                                     // fills in the 2.5 s run
+  r["valve"] = {{"model", "iso6358"}, {"C_m3_per_s_Pa", 0.5 * c_min}};
+  m = ErrorOf(r);
+  EXPECT_NE(m.find("\"valve.C_m3_per_s_Pa\""), std::string::npos) << m;
+  EXPECT_NE(m.find("longer than the whole run"), std::string::npos) << m;
+  const std::string tail = "C must be at least ";
+  ASSERT_NE(m.find(tail), std::string::npos) << m;
+  EXPECT_NEAR(std::stod(m.substr(m.find(tail) + tail.size())), c_min, 1e-5 * c_min) << m;
+  r["valve"]["C_m3_per_s_Pa"] = 1e-300;
+  EXPECT_NE(ErrorOf(r).find("longer than the whole run"), std::string::npos);
+  r["valve"]["C_m3_per_s_Pa"] = 2.0 * c_min;
+  EXPECT_EQ(ErrorOf(r), "");
+}
+
 TEST(StudyFiles, Fig10StudyHasTheSixRunsOfSection10) {
   const std::string path = kSource + "/studies-data/fig10.json";
   const auto runs = ExpandRuns(ResolveStudyReferences(ReadJsonFile(path), path), path);

@@ -138,6 +138,72 @@ TEST(Transitions, HandBuiltOrderlyDwellAndJumpUp) {
   }
 }
 
+// Orderly with unequal listed MUs (section 16): after k -> k+1 the output dwells until the
+// controlled MU k+1 reaches its TRUE threshold; the width is the controller's model of MU k+1
+// (not MU k's) there: alpha_{k+1} (eps / gamma) shape(gamma / gamma_high), closed form of the
+// linear fits F_fit = alpha P, eps_fit = gamma P.
+TEST(Transitions, HandBuiltOrderlyDwellOfUnequalMusUsesTheNewMusModel) {
+  const double eps = 0.15, gamma = 0.4 / kSupplyPressurePa, gamma_high = 1.2 * gamma;
+  const std::array<double, 3> alphas{3e-4, 6e-4, 1.2e-3};  // three sizes in recruitment order
+  const ActuatorGeometry g;
+  const double s = 1.0 - g.ideal_free_strain() * gamma / gamma_high;
+  const double shape = (g.a() * s * s - g.b()) / (g.a() - g.b());
+  BundleUnits truth, model;
+  for (double alpha : alphas) {
+    truth.Add(MakeActuator({0.0, alpha, 0.0}, {0.0, gamma}), 1);
+    model.Add(MakeActuator({0.0, alpha, 0.0}, {0.0, gamma_high}), 1);
+  }
+  const TransitionAnalysis a =
+      AnalyzeTransitions(truth, BundleModel(model, BundleSpec{RecruitmentScheme::kOrderly, 3, kSupplyPressurePa}), eps);
+  ASSERT_EQ(a.transitions.size(), 2u);
+  for (int k = 1; k <= 2; ++k) {
+    const MapTransition& t = a.transitions[k - 1];
+    const double width = alphas[k] * (eps / gamma) * shape;  // MU k+1 is alphas[k] (0-based)
+    EXPECT_NEAR(t.dwell_width_n, width, 1e-8 * width) << k;
+    EXPECT_EQ(t.type, DiscontinuityType::kDwell) << k;
+  }
+}
+
+// Table 2's row from its transitions (CombineTransitions): one kind -> that kind; several ->
+// "mixed", for the types and for the jump directions; the effects of all joined.
+TEST(TransitionMap, ARowWithSeveralKindsIsMixed) {
+  const auto transition = [](DiscontinuityType type, JumpDirection direction, double dwell) {
+    MapTransition t;
+    t.type = type;
+    t.direction = direction;
+    t.dwell_width_n = dwell;
+    return t;
+  };
+  const MapTransition up = transition(DiscontinuityType::kJump, JumpDirection::kIncrease, 0.0);
+  const MapTransition down = transition(DiscontinuityType::kJump, JumpDirection::kDecrease, 0.0);
+  const MapTransition dwell = transition(DiscontinuityType::kDwell, JumpDirection::kNone, 2.0);
+  const MapTransition none = transition(DiscontinuityType::kNone, JumpDirection::kNone, 0.0);
+  TransitionAnalysis a;
+  a.transitions = {up, dwell};
+  CombineTransitions(a);
+  EXPECT_EQ(a.type, DiscontinuityType::kMixed);
+  EXPECT_EQ(DiscontinuityTypeName(a.type), "mixed");
+  EXPECT_EQ(a.direction, JumpDirection::kIncrease);  // one jump direction among the jumps
+  EXPECT_EQ(a.effect, "Jerk upwards, potential for chatter; Dwell at constant position");
+  a.transitions = {none, dwell, none};  // "none" does not count as a kind
+  CombineTransitions(a);
+  EXPECT_EQ(a.type, DiscontinuityType::kDwell);
+  EXPECT_EQ(a.direction, JumpDirection::kNone);
+  a.transitions = {up, none, down};
+  CombineTransitions(a);
+  EXPECT_EQ(a.type, DiscontinuityType::kJump);
+  EXPECT_EQ(a.direction, JumpDirection::kMixed);
+  EXPECT_EQ(JumpDirectionName(a.direction), "mixed");
+  a.transitions = {up, up};
+  CombineTransitions(a);
+  EXPECT_EQ(a.type, DiscontinuityType::kJump);
+  EXPECT_EQ(a.direction, JumpDirection::kIncrease);
+  a.transitions = {};
+  CombineTransitions(a);
+  EXPECT_EQ(a.type, DiscontinuityType::kNone);
+  EXPECT_EQ(a.effect, "Smooth transition");
+}
+
 // Exact limits against sampling the control signal at F* -/+ h: the sampled values
 // converge to the limits at the rate of the map's slope (estimated from the samples).
 TEST(Transitions, LimitsAgreeWithBruteForceSampling) {
