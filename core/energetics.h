@@ -16,9 +16,7 @@ class FamVolumeRate {
  public:
   FamVolumeRate() = default;
   explicit FamVolumeRate(const ActuatorGeometry& geometry)
-      : scale_m3_(geometry.area_m2() * geometry.l0_m),
-        a_(geometry.a()),
-        b_(geometry.b()) {}
+      : scale_m3_(geometry.area_m2() * geometry.l0_m), a_(geometry.a()), b_(geometry.b()) {}
   template <typename T>
   T VolumeStrainDerivative(const T& strain) const {
     return famvr::VolumeStrainDerivative(scale_m3_, a_, b_, strain);

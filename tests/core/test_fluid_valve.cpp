@@ -340,8 +340,7 @@ TEST(FirstOrderValve, PressureErrorRmsIsTheClosedFormOverTwoNMus) {
 // angle converges at second order only, ratios 6, 4.7, 4: noted in the helper's note for the
 // integrator's replacement.)
 TEST(FluidValve, Rk4OfTheFluidPathIsFourthOrder) {
-  SimulationConfig c =
-      LiftConfig(RecruitmentScheme::kOrderly, FluidModel::kIncompressible, ValveModel::kFirstOrder);
+  SimulationConfig c = LiftConfig(RecruitmentScheme::kOrderly, FluidModel::kIncompressible, ValveModel::kFirstOrder);
   c.trajectory = LiftTrajectory{-10.0 * kDeg, -10.0 * kDeg, 0.3, 0.0, 0.0};
   c.Ts_s = 0.01;  // long samples: the RK4 steps, not the valve, set the step
   c.fluid_valve.tau_s = 0.05;
