@@ -91,9 +91,6 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config, const
   // never allocates while stepping.
   switching_.transitions.reserve(256);
   for (int i = 0; i < plus.truth.units(); ++i) {
-    // The first MU a stretch empties (the largest eps_e) bounds its bundle (GuardDomain).
-    empty_strain_plus_ = std::max(empty_strain_plus_, plus.truth.UnitActuator(i).empty_strain());
-    empty_strain_minus_ = std::max(empty_strain_minus_, minus.truth.UnitActuator(i).empty_strain());
     for (int side = 0; side < 2; ++side) {
       const BundleUnits& units = side == 0 ? plus.truth : minus.truth;
       const int u = side * kMaxUnitsPerBundle + i;
@@ -224,22 +221,6 @@ void ClosedLoopSimulation::GuardDomain(double t_s, double theta, double omega, d
   const double strain_plus = plant_.Strains(theta).plus;  // E4; the - bundle's is its negative
   if (!InDomain(theta, omega, work_out, energy_in, iae, strain_plus)) [[unlikely]] {
     ThrowOutOfDomain(t_s, theta, omega, work_out, energy_in, iae, strain_plus);
-  }
-  // The air and valve models (a positive volume per MU) exclude a bundle with a MU connected to
-  // the supply at or past its empty strain eps_e (docs/model.md section 4); a vented one may
-  // pass it (Figure 10's - bundle reaches -0.23). The study's model continues E7, E8 there.
-  if (config_.fluid_valve.StudyModel()) return;
-  const bool plus_beyond = command_plus_.ConnectedUnits() > 0 && !(strain_plus > empty_strain_plus_);
-  const bool minus_beyond = command_minus_.ConnectedUnits() > 0 && !(-strain_plus > empty_strain_minus_);
-  if (plus_beyond || minus_beyond) [[unlikely]] {
-    std::ostringstream m;
-    m << "the simulated state left the physical domain at t = " << t_s << " s: the " << (plus_beyond ? "+" : "-")
-      << " bundle's MUs are pressurized at strain " << (plus_beyond ? strain_plus : -strain_plus)
-      << " (theta = " << theta * kRadToDeg << " deg), beyond the stretched braid's limit eps_e = "
-      << (plus_beyond ? empty_strain_plus_ : empty_strain_minus_)
-      << " where a FAM is empty (docs/model.md section 4): a lift cannot start, or move, this far with that bundle "
-         "pulling";
-    throw SimulationDomainError(m.str(), t_s);
   }
 }
 

@@ -206,7 +206,6 @@ class ClosedLoopSimulation {
   BundleSwitching switching_rule_plus_, switching_rule_minus_;  // X1-X4 state per bundle
   SwitchingStats switching_;
   long unreachable_ = 0, solves_ = 0;
-  double empty_strain_plus_ = -1.0, empty_strain_minus_ = -1.0;  ///< largest eps_e of each bundle's MUs
   int max_substeps_ = 0;
 
   // Fluid and valve models (core/simulator_fluid.cpp, X5-X10): MU pressures as

@@ -82,11 +82,11 @@ TEST(SimulationDomain, TheFluidPathHasTheSameGuard) {
   }
 }
 
-TEST(SimulationDomain, APullingBundlePastTheBraidsLimitStopsTheFluidPath) {
+TEST(SimulationDomain, AnEmptyPullingBundleHoldsNothingOnTheFluidPath) {
   // A lift from -35 deg: the + bundle holds the arm against gravity at eps = r theta / l0 =
   // -0.19, past the empty strain eps_e = -0.1389 (docs/model.md section 4). The study's model
-  // continues E7, E8 and E15 there (the study's own lowerings pull the - bundle that far); the
-  // air and valve models, with a positive volume per MU, stop.
+  // continues E7, E8 and E15 there (the study's own lowerings pull the - bundle that far); in the
+  // air and valve models an empty MU pulls nothing, so the arm falls through -90 deg.
   SimulationConfig study = Lift(0.0, 1.0);
   study.trajectory.theta_start_rad = -35.0 * kDegToRad;
   EXPECT_NO_THROW(Simulate(study));
@@ -99,9 +99,7 @@ TEST(SimulationDomain, APullingBundlePastTheBraidsLimitStopsTheFluidPath) {
       FAIL() << "a pulling bundle stretched past its braid's limit ran";
     } catch (const SimulationDomainError& e) {
       const std::string message = e.what();
-      EXPECT_NE(message.find("+ bundle's MUs are pressurized"), std::string::npos) << message;
-      EXPECT_NE(message.find("braid's limit"), std::string::npos) << message;
-      EXPECT_LT(e.t_s(), 0.01) << message;
+      EXPECT_NE(message.find(">= 90 deg"), std::string::npos) << message;
     }
   }
 }
