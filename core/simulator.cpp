@@ -251,15 +251,20 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
     y.energy_in += w * (k1.energy_in + 2.0 * k2.energy_in + 2.0 * k3.energy_in + k4.energy_in);
     y.iae += w * (k1.iae + 2.0 * k2.iae + 2.0 * k3.iae + k4.iae);
   }
-  const double strain_plus = plant_.Strains(y.theta).plus;  // E4; the - bundle's is its negative
-  if (!InDomain(y.theta, y.omega, y.work_out, y.energy_in, y.iae, strain_plus)) [[unlikely]] {
-    ThrowOutOfDomain(t_k + Ts, y.theta, y.omega, y.work_out, y.energy_in, y.iae, strain_plus);
-  }
+  GuardDomain(t_k + Ts, y.theta, y.omega, y.work_out, y.energy_in, y.iae);
   state_ = {y.theta, y.omega};
   work_out_ = y.work_out;
   energy_in_ = y.energy_in;
   iae_ = y.iae;
   ++k_;
+}
+
+void ClosedLoopSimulation::GuardDomain(double t_s, double theta, double omega, double work_out, double energy_in,
+                                       double iae) const {
+  const double strain_plus = plant_.Strains(theta).plus;  // E4; the - bundle's is its negative
+  if (!InDomain(theta, omega, work_out, energy_in, iae, strain_plus)) [[unlikely]] {
+    ThrowOutOfDomain(t_s, theta, omega, work_out, energy_in, iae, strain_plus);
+  }
 }
 
 SimulationResult ClosedLoopSimulation::Result() const {
