@@ -319,7 +319,7 @@ class Actuator {
   double inverse_a_minus_b_ = 0.0;  // 1 / (a - b): F_fit / (a - b) as a product in AtPressure and the Newton step
   bool resistive_ = false;          // X25, X26 apply
   ResistiveParameters resistive_parameters_;
-  double empty_strain_ = -1.0;      // eps_e (ActuatorGeometry::EmptyStrain)
+  double empty_strain_ = -1.0;  // eps_e (ActuatorGeometry::EmptyStrain)
 };
 
 // Inline: the pressure solve's Newton step calls it once or twice per bundle and sample.
