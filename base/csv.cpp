@@ -1,6 +1,8 @@
 #include "base/csv.h"
 
+#include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -228,6 +230,20 @@ std::string EscapeInvisible(std::string_view text) {
     }
     i += length;
   }
+  return out;
+}
+
+std::optional<double> ParseCsvNumber(std::string_view cell) {
+  if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
+  double x = 0.0;
+  const auto result = std::from_chars(cell.data(), cell.data() + cell.size(), x);
+  if (result.ec != std::errc() || result.ptr != cell.data() + cell.size()) return std::nullopt;
+  return x;
+}
+
+std::string AsciiLowerCase(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return out;
 }
 

@@ -23,6 +23,7 @@
 // first (dropped when it starts the text). Numbers are the
 // caller's text (FormatNumber for studies/, fixed digits for the characterization CSV).
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -90,6 +91,13 @@ void AppendCsvRow(std::string& out, const std::vector<std::string>& cells);
 
 /// One record as AppendCsvRow writes it.
 std::string CsvRow(const std::vector<std::string>& cells);
+
+/// A cell as a number: a decimal or exponent form (std::from_chars, optional leading '+'), the
+/// whole cell; nullopt for anything else (text, "nan" stays a number only as from_chars reads it).
+std::optional<double> ParseCsvNumber(std::string_view cell);
+
+/// `text` with ASCII letters lower-cased (header names compared case-insensitively).
+std::string AsciiLowerCase(std::string_view text);
 
 /// `text` with control characters, invisible / space-like Unicode characters and invalid UTF-8
 /// bytes escaped (\t, \r, \n, \xNN, \u{XXXX}); printable text unchanged. For error messages that

@@ -17,7 +17,6 @@ namespace {
 
 constexpr std::string_view kKnownColumns =
     "pressure_Pa|kPa|bar|psi, blocked_force_N|lbf (or force_N|lbf), free_strain or free_strain_percent";
-constexpr double kPaPerPsi = 6894.757293168361;    // 0.45359237 kg x 9.80665 m/s^2 / (0.0254 m)^2
 constexpr double kNewtonPerLbf = 4.4482216152605;  // 0.45359237 kg x 9.80665 m/s^2
 
 bool IsBlank(char c) { return c == ' ' || c == '\t'; }
@@ -26,20 +25,6 @@ std::string_view Trim(std::string_view s) {
   while (!s.empty() && IsBlank(s.front())) s.remove_prefix(1);
   while (!s.empty() && IsBlank(s.back())) s.remove_suffix(1);
   return s;
-}
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return std::tolower(c); });
-  return out;
-}
-
-std::optional<double> ParseNumber(std::string_view cell) {
-  if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
-  double x = 0.0;
-  const auto result = std::from_chars(cell.data(), cell.data() + cell.size(), x);
-  if (result.ec != std::errc() || result.ptr != cell.data() + cell.size()) return std::nullopt;
-  return x;
 }
 
 class Location {
@@ -65,7 +50,7 @@ struct HeaderColumn {
 
 /// Classifies one header name (case-insensitive). Unknown units of a measurement are errors.
 HeaderColumn ClassifyColumn(const std::string& name, const Location& where) {
-  const std::string n = Lower(name);
+  const std::string n = AsciiLowerCase(name);
   const auto unit_after = [&n](std::string_view stem) -> std::optional<std::string> {
     if (n == stem) return std::string();
     if (n.size() > stem.size() + 1 && n.compare(0, stem.size(), stem) == 0 && n[stem.size()] == '_') {
@@ -74,10 +59,7 @@ HeaderColumn ClassifyColumn(const std::string& name, const Location& where) {
     return std::nullopt;
   };
   if (const auto unit = unit_after("pressure")) {
-    if (*unit == "pa") return {Column::kPressure, 1.0};
-    if (*unit == "kpa") return {Column::kPressure, 1e3};
-    if (*unit == "bar") return {Column::kPressure, 1e5};
-    if (*unit == "psi") return {Column::kPressure, kPaPerPsi};
+    if (const auto to_pa = PressureUnitToPa(*unit)) return {Column::kPressure, *to_pa};
     where.Fail(
         "column \"" + EscapeInvisible(name) +
         "\": the pressure needs a known unit in its name (pressure_Pa, pressure_kPa, pressure_bar, pressure_psi)");
@@ -131,7 +113,7 @@ CharacterizationData ParseCharacterizationCsv(std::string_view text, const std::
 
     if (!have_header) {
       const std::vector<std::string>& names = record.cells;
-      if (ParseNumber(names.front())) {
+      if (ParseCsvNumber(names.front())) {
         where.Fail("missing header row: expected column names (" + std::string(kKnownColumns) + "), got numbers");
       }
       std::map<Column, int> count;
@@ -184,7 +166,7 @@ CharacterizationData ParseCharacterizationCsv(std::string_view text, const std::
         if (kind == Column::kPressure) where.Fail("the pressure cell is empty");
         continue;
       }
-      const std::optional<double> raw = ParseNumber(cell);
+      const std::optional<double> raw = ParseCsvNumber(cell);
       if (!raw) where.Fail(name + ": \"" + shown + "\" is not a number");
       if (!std::isfinite(*raw)) where.Fail(name + ": \"" + shown + "\" is not a finite number");
       const double x = *raw * columns[i].to_si;
@@ -244,6 +226,15 @@ std::string CharacterizationCsvText(const CharacterizationData& data, const std:
                        row.second.second ? fixed("%.5f", *row.second.second) : ""});
   }
   return out;
+}
+
+std::optional<double> PressureUnitToPa(std::string_view unit) {
+  constexpr double kPaPerPsi = 6894.757293168361;  // 0.45359237 kg x 9.80665 m/s^2 / (0.0254 m)^2
+  if (unit == "pa") return 1.0;
+  if (unit == "kpa") return 1e3;
+  if (unit == "bar") return 1e5;
+  if (unit == "psi") return kPaPerPsi;
+  return std::nullopt;
 }
 
 }  // namespace famvr

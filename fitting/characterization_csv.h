@@ -20,6 +20,7 @@
 // (\t, \r, \x00, \u{00A0} for a no-break space, \u{FEFF}, ...), so a stray character
 // that a spreadsheet hides is visible.
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,6 +44,10 @@ struct CharacterizationData {
   std::vector<Measurement> free_strain;    ///< eps_fit data, each in [0, 1)
   std::vector<std::string> warnings;       ///< e.g. the ignored extra columns (one message)
 };
+
+/// The factor from a pressure unit of a column name (lower case: "pa", "kpa", "bar", "psi") to Pa;
+/// nullopt for another unit. The lab CSV, the compression tests and the recordings share it.
+std::optional<double> PressureUnitToPa(std::string_view unit);
 
 /// Parses CSV text; `source` names it in messages. Throws InputError naming
 /// source:line and the offending text (invisible characters escaped) for: an empty

@@ -9,35 +9,13 @@
 #include "base/csv.h"
 #include "base/input_error.h"
 #include "core/units.h"
+#include "fitting/characterization_csv.h"
 
 namespace famvr {
 
 namespace recording_csv_internal {
 
-constexpr double kPascalPerPsi = 6894.757293168361;  // as fitting/characterization_csv.cpp
 constexpr double kAtmospherePa = 101325.0;
-
-std::string LowerCase(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::optional<double> ParseCell(std::string_view cell) {
-  if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
-  double x = 0.0;
-  const auto result = std::from_chars(cell.data(), cell.data() + cell.size(), x);
-  if (result.ec != std::errc() || result.ptr != cell.data() + cell.size()) return std::nullopt;
-  return x;
-}
-
-std::optional<double> PressureUnit(const std::string& unit) {
-  if (unit == "pa") return 1.0;
-  if (unit == "kpa") return 1e3;
-  if (unit == "bar") return 1e5;
-  if (unit == "psi") return kPascalPerPsi;
-  return std::nullopt;
-}
 
 [[noreturn]] void Fail(const std::string& source, const CsvRecord& r, const std::string& message) {
   ThrowCsvError(source, r.line, message + " (line: \"" + EscapeInvisible(r.text) + "\")");
@@ -64,7 +42,7 @@ Recording ParseRecordingCsv(std::string_view text, const std::string& source) {
   std::map<int, PressureColumn> plus, minus;
   std::vector<int> extra;
   for (size_t c = 0; c < columns; ++c) {
-    const std::string name = LowerCase(header.cells[c]);
+    const std::string name = AsciiLowerCase(header.cells[c]);
     const auto duplicate = [&] { Fail(source, header, "column \"" + header.cells[c] + "\" appears twice"); };
     if (name == "t_s") {
       if (t_column >= 0) duplicate();
@@ -90,7 +68,7 @@ Recording ParseRecordingCsv(std::string_view text, const std::string& source) {
         continue;
       }
       const std::string unit = rest.substr(underscore + 1);
-      const std::optional<double> scale = PressureUnit(unit);
+      const std::optional<double> scale = PressureUnitToPa(unit);
       if (!scale) {
         if (unit.find('_') != std::string::npos) {  // e.g. P_plus_1_actual_kPa: kept, not fitted
           extra.push_back(static_cast<int>(c));
@@ -147,7 +125,7 @@ Recording ParseRecordingCsv(std::string_view text, const std::string& source) {
         Fail(
             source, r,
             std::string("missing value (a gap) in column ") + header.cells[static_cast<size_t>(c)] + " (" + what + ")");
-      const std::optional<double> x = ParseCell(cell);
+      const std::optional<double> x = ParseCsvNumber(cell);
       if (!x || !std::isfinite(*x)) {
         Fail(source, r,
              "column " + header.cells[static_cast<size_t>(c)] + ": \"" + cell + "\" is not a finite number (" + what +
@@ -173,7 +151,7 @@ Recording ParseRecordingCsv(std::string_view text, const std::string& source) {
       rec.pressure_pa.push_back(pa);
     }
     for (size_t e = 0; e < extra.size(); ++e) {
-      const std::optional<double> x = ParseCell(r.cells[static_cast<size_t>(extra[e])]);
+      const std::optional<double> x = ParseCsvNumber(r.cells[static_cast<size_t>(extra[e])]);
       rec.extra_values[e].push_back(x ? *x : std::nan(""));
     }
     rec.line.push_back(r.line);

@@ -1,7 +1,6 @@
 #include "studies/gsa/gsa_estimates.h"
 
 #include <algorithm>
-#include <boost/math/distributions/binomial.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -147,17 +146,6 @@ void CheckSaltelliRows(const GsaStudy& study, const DesignTable& table, const st
 }
 
 }  // namespace
-
-void ClopperPearsonInterval(long successes, long trials, double alpha, double* low, double* high) {
-  if (trials <= 0) {
-    *low = *high = std::numeric_limits<double>::quiet_NaN();
-    return;
-  }
-  using boost::math::binomial_distribution;
-  const double n = static_cast<double>(trials), k = static_cast<double>(successes);
-  *low = binomial_distribution<>::find_lower_bound_on_p(n, k, alpha / 2);
-  *high = binomial_distribution<>::find_upper_bound_on_p(n, k, alpha / 2);
-}
 
 GsaEstimates EstimateGsa(const GsaStudy& study, const DesignTable& table, const std::string& where, int threads) {
   const GsaSettings& s = study.gsa;

@@ -61,10 +61,6 @@ struct GsaChatter {
   double clopper_pearson_low = 0.0, clopper_pearson_high = 0.0;  ///< exact 95 % interval (0.025 each side)
 };
 
-/// The exact (Clopper-Pearson) interval of k successes in n trials, alpha / 2 on each side
-/// (boost::math::binomial_distribution<>::find_lower/upper_bound_on_p); NaN for n = 0.
-void ClopperPearsonInterval(long successes, long trials, double alpha, double* low, double* high);
-
 /// The accepted and rejected draws of a `fit` factor over the 2N draws (the A and B
 /// rows) of a Saltelli design.
 struct GsaFitDraws {

@@ -60,4 +60,18 @@ inline double ClopperPearsonUpper(long successes, long trials, double a = kDecis
                                                                            static_cast<double>(successes), a);
 }
 
+/// The exact two-sided (Clopper-Pearson) interval of k successes in n trials, alpha / 2 on each
+/// side (binomial_distribution::find_lower/upper_bound_on_p), reported beside the Wilson interval
+/// (gsa's chatter probability); NaN for n = 0.
+inline void ClopperPearsonInterval(long successes, long trials, double alpha, double* low, double* high) {
+  if (trials <= 0) {
+    *low = *high = std::nan("");
+    return;
+  }
+  using boost::math::binomial_distribution;
+  const double n = static_cast<double>(trials), k = static_cast<double>(successes);
+  *low = binomial_distribution<double>::find_lower_bound_on_p(n, k, alpha / 2);
+  *high = binomial_distribution<double>::find_upper_bound_on_p(n, k, alpha / 2);
+}
+
 }  // namespace famvr
