@@ -5,7 +5,10 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -32,5 +35,27 @@ inline const std::string& ProcessTempRoot() {
 inline std::string UniqueTempPath(const std::string& prefix, const std::string& name) {
   return ProcessTempRoot() + "/" + prefix + name;
 }
+
+/// A fixture with an empty folder of its own for each test, UniqueTempPath(prefix, the test's name),
+/// removed after the test; Write puts a JSON value (a study, an actuator) there as a file.
+class TempFolderTest : public ::testing::Test {
+ protected:
+  explicit TempFolderTest(std::string prefix) : prefix_(std::move(prefix)) {}
+  void SetUp() override {
+    dir_ = UniqueTempPath(prefix_, ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
+  std::string Write(const std::string& name, const nlohmann::json& value) const {
+    std::ofstream(Path(name)) << value.dump(2);
+    return Path(name);
+  }
+  std::string dir_;
+
+ private:
+  std::string prefix_;
+};
 
 }  // namespace famvr::testing

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "tests/support/cli_runner.h"
+#include "tests/support/temp_path.h"
 
 namespace famvr {
 namespace {
@@ -23,20 +24,9 @@ const std::string kSource = FAMVR_SOURCE_DIR;
 const std::string kLatex = kSource + "/data/latex_fam.json";
 const std::string kFixedEnd = kSource + "/data/latex_fam_fixed_end.json";
 
-class CliResistive : public ::testing::Test {
+class CliResistive : public testing::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = testing::UniqueTempPath("famvr_resistive_", ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
-  std::string Write(const std::string& name, const json& value) const {
-    std::ofstream(Path(name)) << value.dump(2);
-    return Path(name);
-  }
-  std::string dir_;
+  CliResistive() : TempFolderTest("famvr_resistive_") {}
 };
 
 json LiftStudy(const std::string& actuator) {

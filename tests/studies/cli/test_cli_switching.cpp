@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "tests/support/cli_runner.h"
+#include "tests/support/temp_path.h"
 
 namespace famvr {
 namespace {
@@ -30,21 +31,9 @@ using testing::RunFamvr;
 const std::string kSource = FAMVR_SOURCE_DIR;
 const std::string kReference = kSource + "/tests/studies/cli/data/prev_build_reference/";
 
-class CliSwitching : public ::testing::Test {
+class CliSwitching : public testing::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = testing::UniqueTempPath("famvr_switching_", ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
-  /// A study file from a JSON value (paths in it absolute).
-  std::string Write(const std::string& name, const json& study) const {
-    std::ofstream(Path(name)) << study.dump(2);
-    return Path(name);
-  }
-  std::string dir_;
+  CliSwitching() : TempFolderTest("famvr_switching_") {}
 };
 
 /// A repository study (comments allowed) with its data references made absolute.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tests/support/cli_runner.h"
+#include "tests/support/temp_path.h"
 
 namespace famvr {
 namespace {
@@ -24,20 +25,9 @@ const std::string kSource = FAMVR_SOURCE_DIR;
 const std::string kLatex = kSource + "/data/latex_fam.json";
 const std::string kSmall = kSource + "/data/latex_fam_small.json";
 
-class CliUnequal : public ::testing::Test {
+class CliUnequal : public testing::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = testing::UniqueTempPath("famvr_unequal_", ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
-  std::string Write(const std::string& name, const json& value) const {
-    std::ofstream(Path(name)) << value.dump(2);
-    return Path(name);
-  }
-  std::string dir_;
+  CliUnequal() : TempFolderTest("famvr_unequal_") {}
 };
 
 /// A short lift that recruits (0 -> 42 deg crosses two transitions), with runs of every scheme
