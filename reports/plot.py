@@ -617,7 +617,7 @@ def register(name, detect, draw):
 def load_extensions():
     here = os.path.dirname(os.path.abspath(__file__))
     sys.path.insert(0, here)
-    for module in ("plot_gsa", "plot_uq", "air_comparison", "plot_identify"):
+    for module in ("plot_gsa", "plot_uq", "air_comparison", "plot_identify", "plot_resistive"):
         if os.path.exists(os.path.join(here, module + ".py")):
             __import__(module).register(register)
 

@@ -11,6 +11,7 @@ import os
 import sys
 
 import air_comparison  # reports/air_comparison.py (issue 19)
+import report_resistive  # reports/report_resistive.py (issue 30)
 import report_switching
 import report_unequal
 from _common import fmt, markdown_table, num, read_csv, read_json
@@ -302,6 +303,7 @@ def main(argv):
     R.lines += report_switching.section(out_dir, R.figures)
     R.lines += air_comparison.section(out_dir, R.figures)
     R.lines += report_unequal.section(out_dir, R.figures)
+    R.lines += report_resistive.section(out_dir, R.figures)
 
     R.add("## Files")
     R.add("")

@@ -52,6 +52,10 @@ struct ReproduceOptions {
   std::string gsa_study = StudiesDirectoryOrHint() + "/gsa_lift.json";
   std::string unequal_study = StudiesDirectoryOrHint() + "/unequal_units.json";
   std::string robust_csf_study = StudiesDirectoryOrHint() + "/robust_csf.json";
+  // Resistive forces of compressed MUs (docs/model.md section 17, issue 30).
+  std::string fixed_end_actuator_file = DataPath("latex_fam_fixed_end.json");
+  std::string resistive_fig10_study = StudiesDirectoryOrHint() + "/resistive_fig10.json";
+  std::string resistive_fig11_study = StudiesDirectoryOrHint() + "/resistive_fig11.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
@@ -177,18 +181,20 @@ PartOutput RunSensitivityPart(const ReproduceOptions& o, const std::string& dir)
   return out;
 }
 
+/// A study's grid coarsened as --quick coarsens Figure 11: 4 durations x 3 of every other counted dimension.
+void CoarsenGrid(nlohmann::json& resolved) {
+  for (nlohmann::json& dim : resolved.at("space").at("grid")) {
+    if (!dim.contains("count")) continue;
+    dim["count"] = dim.at("field").get<std::string>() == "trajectory.duration_s" ? 4 : 3;
+  }
+}
+
 /// Figure 11 (section 10): studies-data/fig11.json through the sweep engine (RunSimulationSweep, as
 /// famvr sweep). --quick keeps the study and coarsens its grid to 4 durations x 3 ranges.
 /// Resumes an interrupted run of the same study in DIR (results.partial.csv).
 PartOutput RunFig11Part(const ReproduceOptions& o, const std::string& dir) {
   nlohmann::json resolved = ResolveStudyReferences(ReadJsonFile(o.fig11_study), o.fig11_study);
-  if (o.quick) {
-    for (nlohmann::json& dim : resolved.at("space").at("grid")) {
-      if (!dim.contains("count")) continue;
-      const std::string field = dim.at("field").get<std::string>();
-      dim["count"] = field == "trajectory.duration_s" ? 4 : 3;
-    }
-  }
+  if (o.quick) CoarsenGrid(resolved);
   const SimulationSweepStudy study = ParseSimulationSweepStudy(resolved, o.fig11_study);
   SweepOptions options;
   options.out_dir = dir;
@@ -221,12 +227,7 @@ PartOutput RunUnequalPart(const ReproduceOptions& o, const std::string& dir) {
   out.summary = nlohmann::json::array();
   for (const SweepStudyVariant& variant : variants) {
     nlohmann::json resolved = ResolveStudyReferences(variant.study, o.unequal_study);
-    if (o.quick) {
-      for (nlohmann::json& dim : resolved.at("space").at("grid")) {
-        if (!dim.contains("count")) continue;
-        dim["count"] = dim.at("field").get<std::string>() == "trajectory.duration_s" ? 4 : 3;
-      }
-    }
+    if (o.quick) CoarsenGrid(resolved);
     const SimulationSweepStudy study = ParseSimulationSweepStudy(resolved, o.unequal_study);
     SweepOptions options;
     options.out_dir = dir + "/" + variant.name;
@@ -252,6 +253,86 @@ PartOutput RunUnequalPart(const ReproduceOptions& o, const std::string& dir) {
                            {"points", result.table.rows.size()},
                            {"simulations_per_s", result.simulations_per_s()}});
   }
+  return out;
+}
+
+/// Resistive forces of compressed MUs (docs/model.md section 17): a fixed-end bundle of
+/// data/latex_fam_fixed_end.json (MODEL.md's EXAMPLE resistive parameters) against a tendon bundle
+/// (R = 0, the study's model). DIR/force_strain/{fixed_end,tendon}/ (Figures 8-9's space with the net
+/// forces, the free strain per state), DIR/transition_map/{fixed_end_modelled,fixed_end_ignored,tendon}/
+/// (Table 2 with the resistance modelled / ignored by the controller), DIR/fig10/ (the Figure 10 lift,
+/// studies-data/resistive_fig10.json), DIR/fig11/NAME/ (every variant of studies-data/resistive_fig11.json
+/// on the Figure 11 grid, coarsened by --quick) and DIR/resistive.json (the actuator and the folders).
+PartOutput RunResistivePart(const ReproduceOptions& o, const std::string& dir) {
+  PartOutput out;
+  const std::string tendon_bundle = dir + "/tendon_bundle.json";
+  WriteFileAtomically(tendon_bundle, nlohmann::json{{"mounting", "tendon"}}.dump(2) + "\n");
+  out.files.push_back(tendon_bundle);
+  struct Mounting {
+    std::string name, bundle_file, resistance;
+  };
+  const std::vector<Mounting> force_strain = {{"fixed_end", "", "modelled"}, {"tendon", tendon_bundle, "modelled"}};
+  for (const Mounting& m : force_strain) {
+    ForceStrainCliOptions f;
+    f.actuator_file = o.fixed_end_actuator_file;
+    f.bundle_file = m.bundle_file;
+    f.resistance = m.resistance;
+    if (o.quick) f.strain_points = 11;
+    f.out_dir = dir + "/force_strain/" + m.name;
+    const nlohmann::json r = WriteInto(RunForceStrain, f, f.out_dir);
+    out.files.insert(out.files.end(), {r.at("states_csv"), r.at("boundaries_csv"), r.at("json")});
+  }
+  const std::vector<Mounting> maps = {{"fixed_end_modelled", "", "modelled"},
+                                      {"fixed_end_ignored", "", "ignored"},
+                                      {"tendon", tendon_bundle, "modelled"}};
+  for (const Mounting& m : maps) {
+    TransitionMapCliOptions t;
+    t.actuator_file = o.fixed_end_actuator_file;
+    t.bundle_file = m.bundle_file;
+    t.resistance = m.resistance;
+    t.out_dir = dir + "/transition_map/" + m.name;
+    const nlohmann::json r = WriteInto(RunTransitionMap, t, t.out_dir);
+    out.files.insert(out.files.end(), {r.at("json"), r.at("csv")});
+  }
+  SimulateOptions sim;
+  sim.study_file = o.resistive_fig10_study;
+  sim.every = 10;
+  if (o.quick) sim.duration_s = 2.0;
+  sim.out_dir = dir + "/fig10";
+  const nlohmann::json fig10 = RunSimulate(sim);
+  out.files.push_back(fig10.at("summary"));
+  for (const nlohmann::json& run : fig10.at("runs")) out.files.push_back(run.at("csv"));
+
+  const nlohmann::json raw = ReadJsonFile(o.resistive_fig11_study);
+  const std::vector<SweepStudyVariant> variants = SweepStudyVariants(raw, o.resistive_fig11_study);
+  if (variants.empty()) throw InputError(o.resistive_fig11_study + ": field \"variants\" is missing");
+  nlohmann::json sweeps = nlohmann::json::array();
+  for (const SweepStudyVariant& variant : variants) {
+    nlohmann::json resolved = ResolveStudyReferences(variant.study, o.resistive_fig11_study);
+    if (o.quick) CoarsenGrid(resolved);
+    const SimulationSweepStudy study = ParseSimulationSweepStudy(resolved, o.resistive_fig11_study);
+    SweepOptions options;
+    options.out_dir = dir + "/fig11/" + variant.name;
+    options.threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
+    options.resume = true;
+    options.progress_label = "resistive fig11 " + variant.name;
+    const SweepResult result = RunSimulationSweep(study, options);
+    out.files.push_back(options.out_dir + "/results.csv");
+    out.files.push_back(options.out_dir + "/results.json");
+    sweeps.push_back({{"variant", variant.name},
+                      {"description", variant.description},
+                      {"folder", "fig11/" + variant.name},
+                      {"points", result.table.rows.size()},
+                      {"simulations_per_s", result.simulations_per_s()}});
+  }
+  const ActuatorData actuator = LoadActuatorFile(o.fixed_end_actuator_file);
+  out.summary = {{"actuator", ActuatorInputJson(o.fixed_end_actuator_file, actuator)},
+                 {"force_strain", {"force_strain/fixed_end", "force_strain/tendon"}},
+                 {"transition_map",
+                  {"transition_map/fixed_end_modelled", "transition_map/fixed_end_ignored", "transition_map/tendon"}},
+                 {"fig10", {{"folder", "fig10"}, {"study", o.resistive_fig10_study}}},
+                 {"fig11", {{"study", o.resistive_fig11_study}, {"variants", sweeps}}}};
+  out.files.push_back(WriteJsonOutput(dir, "resistive.json", out.summary));
   return out;
 }
 
@@ -430,6 +511,14 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
                    "Global sensitivity (Sobol' indices) of efficiency, IAE and chatter of a lift, batch and orderly",
                    {{"study", o.gsa_study}, {"N", o.quick ? "8 (quick)" : "as in the study"}},
                    [&o](const std::string& dir) { return RunGsaPart(o, dir); }});
+  parts.push_back({"resistive",
+                   "Resistive forces of compressed MUs (section 17): fixed-end vs tendon bundles, force-strain space, "
+                   "Table 2, Figure 10 lift and Figure 11 grid",
+                   {{"actuator", o.fixed_end_actuator_file},
+                    {"fig10_study", o.resistive_fig10_study},
+                    {"fig11_study", o.resistive_fig11_study},
+                    {"grid", o.quick ? "4 durations x 3 ranges x 3 schemes; 2 s lift" : "as in the studies"}},
+                   [&o](const std::string& dir) { return RunResistivePart(o, dir); }});
   return parts;
 }
 
@@ -443,7 +532,10 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"csf_study", InputRecord(o.csf_study)},
                                  {"gsa_study", InputRecord(o.gsa_study)},
                                  {"unequal_study", InputRecord(o.unequal_study)},
-                                 {"robust_csf_study", InputRecord(o.robust_csf_study)}};
+                                 {"robust_csf_study", InputRecord(o.robust_csf_study)},
+                                 {"fixed_end_actuator", InputRecord(o.fixed_end_actuator_file)},
+                                 {"resistive_fig10_study", InputRecord(o.resistive_fig10_study)},
+                                 {"resistive_fig11_study", InputRecord(o.resistive_fig11_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
   nlohmann::json manifest = {{"famvr_version", FamvrVersion()},
@@ -520,7 +612,8 @@ const Command<ReproduceOptions>& ReproduceCommand() {
            "Every figure and table of the study as JSON and CSV, one folder per part (anchors, fit, sensitivity,\n"
            "control_map = Figures 6-7, transition_map = Table 2, force_strain = Figures 8-9, fig10, fig11,\n"
            "unequal_units = bundles of unequal MUs (docs/model.md section 16), csf_design = the c_SF design curve, "
-           "gsa_lift = Sobol' indices of a lift) and OUT/manifest.json (inputs, version, git commit, wall time and "
+           "gsa_lift = Sobol' indices of a lift, resistive = fixed-end vs tendon bundles, section 17) and "
+           "OUT/manifest.json (inputs, version, git commit, wall time and "
            "files per part). Plots: reports/plot.py."},
       {
           OutRow(&O::out_dir, "output folder (created), e.g. reports/out"),

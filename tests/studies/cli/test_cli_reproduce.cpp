@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -137,7 +138,73 @@ const std::vector<std::string> kExpectedFiles = {
     "unequal_units/equal/bundle.json",
     "unequal_units/equal/transition_map/transition_map.csv",
     "unequal_units/equal/transition_map/transition_map.json",
+    "resistive/resistive.json",
+    "resistive/tendon_bundle.json",
+    "resistive/force_strain/fixed_end/force_strain.json",
+    "resistive/force_strain/tendon/force_strain_states.csv",
+    "resistive/transition_map/fixed_end_modelled/transition_map.json",
+    "resistive/transition_map/fixed_end_ignored/transition_map.json",
+    "resistive/transition_map/tendon/transition_map.csv",
+    "resistive/fig10/summary.json",
+    "resistive/fig10/batch_fixed_end_modelled.csv",
+    "resistive/fig10/orderly_tendon.csv",
+    "resistive/fig11/fixed_end_modelled/results.csv",
+    "resistive/fig11/fixed_end_ignored/results.csv",
+    "resistive/fig11/tendon/results.json",
 };
+
+// Resistive forces (docs/model.md section 17) on the quick Figure 11 grid. A SEMU bundle has one
+// MU, so no MU of the active bundle is vented and X27 / X28 change nothing: the controller's
+// "resistance" (modelled or ignored) gives the same SEMU rows (to 1e-9 relative: the net solve
+// over [0, P_sys] and the study's solve round differently). Only the fixed-end
+// variants report the bulge X29 (the tendon bundle has R = 0 and no max_bulge_mm column), and the
+// bulge is the same for both of them wherever the lift's strains are the same (SEMU rows).
+// The part's force-strain space of the tendon bundle is the force-strain command's output.
+// (Checked inside the Figure 11 test below: each test of this suite runs its own reproduce.)
+void CheckResistiveFig11(const std::string& out) {
+  std::map<std::string, std::vector<std::vector<std::string>>> rows;
+  for (const char* v : {"fixed_end_modelled", "fixed_end_ignored", "tendon"}) {
+    rows[v] = testing::ReadCsv(out + "/resistive/fig11/" + v + "/results.csv");
+    ASSERT_EQ(rows[v].size(), 37u) << v;  // 4 x 3 x 3 schemes + header
+  }
+  const auto column = [](const std::vector<std::string>& header, const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const auto& fixed = rows["fixed_end_modelled"][0];
+  EXPECT_EQ(fixed, rows["fixed_end_ignored"][0]);
+  ASSERT_LT(column(fixed, "max_bulge_mm"), fixed.size());
+  EXPECT_EQ(column(rows["tendon"][0], "max_bulge_mm"), rows["tendon"][0].size());
+  const size_t scheme = column(fixed, "scheme"), bulge = column(fixed, "max_bulge_mm");
+  int semu = 0;
+  for (size_t i = 1; i < rows["fixed_end_modelled"].size(); ++i) {
+    const auto& m = rows["fixed_end_modelled"][i];
+    EXPECT_GT(std::stod(m[bulge]), 0.0) << i;  // every lift compresses a vented MU of some bundle
+    if (m[scheme] != "semu") continue;
+    const auto& g = rows["fixed_end_ignored"][i];
+    for (size_t c = 0; c < m.size(); ++c) {  // the same to rounding (the two paths solve differently)
+      if (c == scheme) continue;
+      const double a = std::stod(m[c]), b = std::stod(g[c]);
+      EXPECT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b))) << fixed[c] << " row " << i;
+    }
+    ++semu;
+  }
+  EXPECT_EQ(semu, 12);
+  const std::string dir = out + "_resistive_commands";
+  const auto part = nlohmann::json::parse(ReadWholeFile(out + "/resistive/resistive.json"));
+  const std::string actuator = part["actuator"]["file"].get<std::string>();
+  ASSERT_EQ(RunFamvr("force-strain --strain-points 11 --actuator '" + actuator + "' --bundle '" + out +
+                     "/resistive/tendon_bundle.json' --out '" + dir + "'")
+                .exit_code,
+            0);
+  EXPECT_EQ(ReadWholeFile(out + "/resistive/force_strain/tendon/force_strain_states.csv"),
+            ReadWholeFile(dir + "/force_strain_states.csv"));
+  std::filesystem::remove_all(dir);
+  // Tendon = the study's model: the tendon bundle's force-strain space is the study's (the
+  // force_strain part, data/latex_fam.json without a resistive block, on the same grid).
+  const auto tendon = nlohmann::json::parse(ReadWholeFile(out + "/resistive/force_strain/tendon/force_strain.json"));
+  const auto study = nlohmann::json::parse(ReadWholeFile(out + "/force_strain/force_strain.json"));
+  EXPECT_EQ(tendon["curves"], study["curves"]);
+}
 
 TEST_F(ReproduceQuick, ExitsZeroWithProgressAndSummary) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
@@ -167,8 +234,9 @@ TEST_F(ReproduceQuick, ManifestListsExactlyTheFilesWritten) {
   EXPECT_EQ(m["quick"], true);
   EXPECT_FALSE(m["famvr_version"].get<std::string>().empty());
   EXPECT_FALSE(m["git_commit"].get<std::string>().empty());
-  for (const char* input : {"actuator", "arm", "characterization", "fig10_study", "fig11_study", "csf_study",
-                            "gsa_study", "robust_csf_study", "unequal_study"}) {
+  for (const char* input :
+       {"actuator", "arm", "characterization", "fig10_study", "fig11_study", "csf_study", "gsa_study",
+        "robust_csf_study", "unequal_study", "fixed_end_actuator", "resistive_fig10_study", "resistive_fig11_study"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(m["inputs"][input]["file"].get<std::string>())) << input;
     const std::string bytes = ReadWholeFile(m["inputs"][input]["file"].get<std::string>());
     EXPECT_EQ(m["inputs"][input]["bytes"].get<size_t>(), bytes.size()) << input;
@@ -260,7 +328,8 @@ TEST_F(ReproduceQuick, UnequalUnitsVariantsShareTheSemuAndSmallFirstWins) {
 }
 
 // Figure 11 goes through the sweep engine: the quick grid (4 durations x 3 ranges x 3 schemes),
-// one row per point, and a recruiting bundle is more efficient than the SEMU at every lift.
+// one row per point, and a recruiting bundle is more efficient than the SEMU at every lift; the
+// resistive part's variants on the same grid (CheckResistiveFig11).
 TEST_F(ReproduceQuick, Fig11IsTheSweepOfTheStudyOnACoarseGrid) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const auto j = nlohmann::json::parse(ReadWholeFile(*out_ + "/fig11/results.json"));
@@ -280,6 +349,7 @@ TEST_F(ReproduceQuick, Fig11IsTheSweepOfTheStudyOnACoarseGrid) {
     EXPECT_GT(by_scheme.at("batch"), by_scheme.at("semu")) << lift.first << " s, " << lift.second << " deg";
     EXPECT_GT(by_scheme.at("orderly"), by_scheme.at("semu")) << lift.first << " s, " << lift.second << " deg";
   }
+  CheckResistiveFig11(*out_);
 }
 
 // The c_SF curve runs tune-csf on the quick s_eps list; c_SF = 1 suffices for the exact model
@@ -309,6 +379,8 @@ TEST_F(ReproduceQuick, ReportPyWritesTheReport) {
   EXPECT_NE(report.find("371.00"), std::string::npos);
   EXPECT_NE(report.find("Efficiency gain of recruitment over SEMU"), std::string::npos);
   EXPECT_NE(report.find("c_SF design curve"), std::string::npos);
+  EXPECT_NE(report.find("Resistive forces of compressed MUs"), std::string::npos);
+  EXPECT_NE(report.find("Table 2 with the resistance modelled and ignored"), std::string::npos);
   std::filesystem::remove(*out_ + "/REPORT.md");
 }
 
