@@ -85,7 +85,7 @@ std::string JoinNames(const std::vector<std::string>& names) {
 /// Issue 29: the table's design columns (every column but "run" and the output / metric
 /// columns) must be the study's factors, so a --study that does not fit the table is refused.
 void CheckDesignColumns(const GsaStudy& study, const DesignTable& table, const std::string& where) {
-  std::vector<std::string> known = GsaSimulationOutputs();
+  std::vector<std::string> known = GsaSimulationOutputs(/*resistive=*/true);
   known.insert(known.end(), {"steps", "y", "run"});
   const std::vector<std::string> factors = study.gsa.factors.columns();
   std::vector<std::string> extra, missing;

@@ -25,12 +25,17 @@ namespace {
 
 using nlohmann::json;
 
-/// One simulation's outputs in GsaMetrics order (the kGsaColumn metrics, studies/sweep/simulation_metrics.h).
-std::vector<double> SimulationOutputs(const SimulationResult& r) {
+/// One simulation's outputs in GsaMetrics order (the kGsaColumn metrics, then with `resistive`
+/// the kGsaResistiveColumn ones; studies/sweep/simulation_metrics.h).
+std::vector<double> SimulationOutputs(const SimulationResult& r, bool resistive) {
   static const std::vector<SimulationMetric> columns = SimulationMetricsWith(kGsaColumn);
+  static const std::vector<SimulationMetric> resistive_columns = SimulationMetricsWith(kGsaResistiveColumn);
   std::vector<double> values;
-  values.reserve(columns.size());
+  values.reserve(columns.size() + resistive_columns.size());
   for (const SimulationMetric& m : columns) values.push_back(m.value(r));
+  if (resistive) {
+    for (const SimulationMetric& m : resistive_columns) values.push_back(m.value(r));
+  }
   return values;
 }
 
@@ -38,7 +43,11 @@ std::vector<double> SimulationOutputs(const SimulationResult& r) {
 
 std::vector<SweepMetric> GsaMetrics(const GsaStudy& study) {
   if (study.gsa.model != GsaModel::kSimulation) return {{"y", SweepMetricKind::kReal}};
-  return SimulationSweepMetricsWith(kGsaColumn);
+  std::vector<SweepMetric> metrics = SimulationSweepMetricsWith(kGsaColumn);
+  if (study.resistive_columns) {
+    for (const SweepMetric& m : SimulationSweepMetricsWith(kGsaResistiveColumn)) metrics.push_back(m);
+  }
+  return metrics;
 }
 
 GsaAnalysis AnalyzeGsaTable(const GsaStudy& study, const DesignTable& table, const std::string& where, int threads,
@@ -269,7 +278,8 @@ GsaRunSummary RunGsa(const GsaStudy& study, const GsaRunOptions& options) {
     const StudyRun& run = study.runs[point / rows];
     const std::string where = study.file + (study.named_runs ? " run " + run.name : std::string()) + " design row " +
                               std::to_string(point % rows);
-    return SimulationOutputs(Simulate(GsaDesignRowConfig(run, study.gsa.factors, v.data() + offset, where)));
+    return SimulationOutputs(Simulate(GsaDesignRowConfig(run, study.gsa.factors, v.data() + offset, where)),
+                             study.resistive_columns);
   };
   summary.sweep = RunSweep(sweep);
   summary.ran = true;

@@ -89,7 +89,8 @@ SimulationConfig GsaDesignRowConfig(const StudyRun& run, const FactorSet& factor
                                     const std::string& where);
 
 /// The metric columns a study's runs produce (the outputs plus "steps" for a simulation: the
-/// kGsaColumn metrics, studies/sweep/simulation_metrics.h).
+/// kGsaColumn metrics, then max_bulge_mm when the study's MUs resist, GsaStudy::resistive_columns;
+/// studies/sweep/simulation_metrics.h).
 std::vector<SweepMetric> GsaMetrics(const GsaStudy& study);
 
 /// Analyzes a results table: columns [run,] factors (needed for Morris only), the

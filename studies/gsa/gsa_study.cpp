@@ -1,12 +1,14 @@
 #include "studies/gsa/gsa_study.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <optional>
 
 #include "base/input_error.h"
+#include "core/simulator.h"
 #include "studies/io/actuator_file.h"
 #include "studies/io/json_fields.h"
 #include "studies/io/number_format.h"
@@ -82,13 +84,15 @@ json WithoutProvenance(json study) {
 
 }  // namespace
 
-const std::vector<std::string>& GsaSimulationOutputs() {
-  static const std::vector<std::string> outputs = [] {
-    std::vector<std::string> names;
-    for (const SimulationMetric& m : SimulationMetricsWith(kGsaOutput)) names.emplace_back(m.name);
+const std::vector<std::string>& GsaSimulationOutputs(bool resistive) {
+  static const std::array<std::vector<std::string>, 2> outputs = [] {
+    std::array<std::vector<std::string>, 2> names;
+    for (const SimulationMetric& m : SimulationMetricsWith(kGsaOutput)) names[0].emplace_back(m.name);
+    names[1] = names[0];
+    for (const SimulationMetric& m : SimulationMetricsWith(kGsaResistiveColumn)) names[1].emplace_back(m.name);
     return names;
   }();
-  return outputs;
+  return outputs[resistive ? 1 : 0];
 }
 
 size_t GsaStudy::design_rows() const {
@@ -190,8 +194,32 @@ GsaStudy ParseGsaStudy(const json& resolved, const std::string& file) {
     }
   }
 
+  // Simulation runs.
+  if (!test_model) {
+    json base = resolved;
+    base.erase("gsa");
+    study.named_runs = base.contains("runs");
+    study.runs = ExpandRuns(base, file);
+    for (const StudyRun& run : study.runs) {
+      try {
+        const SimulationConfig config =
+            ParseSimulationConfig(run.spec, file + (study.named_runs ? " run " + run.name : std::string()));
+        study.resistive_columns = study.resistive_columns || SimulationHasResistance(config);
+      } catch (const InputError& e) {
+        throw InputError(std::string(e.what()) + " (the study without \"gsa\" must be a valid simulation study)");
+      }
+    }
+    CheckFactorFields(study, FieldReader(g.Get("factors"), file, g.FieldPath("factors")));
+    for (const Factor& f : s.factors.factors) {  // section 17, as a sweep over these fields
+      if (f.field.find("resistive") != std::string::npos || f.field.find("mounting") != std::string::npos) {
+        study.resistive_columns = true;
+      }
+    }
+  }
+
   // Outputs.
-  const std::vector<std::string> allowed = test_model ? std::vector<std::string>{"y"} : GsaSimulationOutputs();
+  const std::vector<std::string> allowed =
+      test_model ? std::vector<std::string>{"y"} : GsaSimulationOutputs(study.resistive_columns);
   if (g.Has("outputs")) {
     const json& list = g.Get("outputs");
     if (!list.is_array() || list.empty()) g.Fail("outputs", "expected a non-empty array, got " + JsonValueText(list));
@@ -201,7 +229,14 @@ GsaStudy ParseGsaStudy(const json& resolved, const std::string& file) {
       const std::string key = "outputs[" + std::to_string(i) + "]";
       if (!list[i].is_string() ||
           std::find(allowed.begin(), allowed.end(), list[i].get<std::string>()) == allowed.end()) {
-        g.Fail(key, "unknown output " + JsonValueText(list[i]) + " (expected one of " + names + ")");
+        const std::vector<std::string>& resistive = GsaSimulationOutputs(true);
+        const bool needs_resistance =
+            !test_model && std::find(resistive.begin(), resistive.end(), list[i]) != resistive.end();
+        g.Fail(key, "unknown output " + JsonValueText(list[i]) + " (expected one of " + names + ")" +
+                        (needs_resistance ? "; it is an output of a study whose MUs resist in compression (a "
+                                            "fixed-end bundle of an actuator with a \"resistive\" block, or a "
+                                            "factor on one of its parameters; docs/model.md section 17)"
+                                          : ""));
       }
       if (std::find(s.outputs.begin(), s.outputs.end(), list[i].get<std::string>()) != s.outputs.end()) {
         g.Fail(key, "output " + JsonValueText(list[i]) + " is listed twice");
@@ -275,21 +310,6 @@ GsaStudy ParseGsaStudy(const json& resolved, const std::string& file) {
     g.Fail("method", "expected \"sobol\" or \"morris\", got \"" + method + "\"");
   }
 
-  // Simulation runs.
-  if (!test_model) {
-    json base = resolved;
-    base.erase("gsa");
-    study.named_runs = base.contains("runs");
-    study.runs = ExpandRuns(base, file);
-    for (const StudyRun& run : study.runs) {
-      try {
-        ParseSimulationConfig(run.spec, file + (study.named_runs ? " run " + run.name : std::string()));
-      } catch (const InputError& e) {
-        throw InputError(std::string(e.what()) + " (the study without \"gsa\" must be a valid simulation study)");
-      }
-    }
-    CheckFactorFields(study, FieldReader(g.Get("factors"), file, g.FieldPath("factors")));
-  }
   const size_t total = study.design_rows() * std::max<size_t>(1, study.runs.size());
   if (total > kMaxSweepPoints) {
     g.Fail(s.method == GsaMethod::kSobol ? "N" : "trajectories",

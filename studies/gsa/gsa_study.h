@@ -52,14 +52,19 @@ struct GsaStudy {
   std::vector<StudyRun> runs;  ///< simulation runs (one for a study without "runs"; none for a test model)
   bool named_runs = false;     ///< the study lists "runs": the tables get a "run" column
   std::string study_id;        ///< StudyIdentity without provenance paths (resume, merge)
+  /// Some run's MUs resist in compression (docs/model.md section 17), or a factor sets a
+  /// "resistive" parameter or the "mounting": the results gain the kGsaResistiveColumn metrics
+  /// (max_bulge_mm), which are then outputs the study may analyze.
+  bool resistive_columns = false;
 
   size_t design_rows() const;  ///< N (d + 2), N (2d + 2) with second_order, or r (d + 1)
 };
 
 /// The outputs a simulation study may analyze, with their units in the name (the kGsaOutput
 /// metrics, studies/sweep/simulation_metrics.h): efficiency, IAE_rad_s, max_abs_error_deg,
-/// switches, reversals, chatter.
-const std::vector<std::string>& GsaSimulationOutputs();
+/// switches, reversals, chatter; with `resistive` (GsaStudy::resistive_columns) also the
+/// kGsaResistiveColumn metrics: max_bulge_mm.
+const std::vector<std::string>& GsaSimulationOutputs(bool resistive = false);
 
 /// Reads, resolves and validates a study file; InputError names the file and field.
 GsaStudy LoadGsaStudy(const std::string& file);

@@ -86,7 +86,7 @@ constexpr std::array kSimulationMetricTable = {
             [](const SimResult& r) { return r.pressure_error_max_Pa / 1e3; }),
     Field<&SimResult::max_substeps_per_sample>("max_substeps_per_sample", 0u),
     // Resistive forces of compressed fixed-end MUs (docs/model.md section 17): the largest bulge X29.
-    Field<&SimResult::max_bulge_mm>("max_bulge_mm", kSweepResistiveColumn),
+    Field<&SimResult::max_bulge_mm>("max_bulge_mm", kSweepResistiveColumn | kGsaResistiveColumn),
 };
 
 constexpr size_t kPackedMetricCount =

@@ -35,6 +35,9 @@ enum SimulationMetricUse : unsigned {
   kGsaOutput = 1u << 4,         ///< an output a gsa study may analyze ("outputs")
   /// A results column of a sweep whose MUs resist in compression (docs/model.md section 17)
   kSweepResistiveColumn = 1u << 5,
+  /// A results column and an output of a gsa study whose MUs resist in compression (section 17),
+  /// or whose factors set a resistive parameter or the mounting
+  kGsaResistiveColumn = 1u << 6,
 };
 
 struct SimulationMetric {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -360,6 +361,110 @@ TEST(GsaRun, MorrisOfTheGFunctionRanksAsOneOverOnePlusA) {
   std::ofstream(again + "/results.csv") << csv;
   AnalyzeGsaDirectory(study, again, again, 1, "test");
   EXPECT_EQ(ReadWholeFile(again + "/indices.csv"), ReadWholeFile(dir + "/indices.csv"));
+}
+
+}  // namespace
+}  // namespace famvr
+
+namespace famvr {
+namespace {
+
+// Resistive forces (docs/model.md section 17, issue 30): the four parameters of X26 as factors and
+// the bulge X29 as an output. A fixed-end bundle of data/latex_fam_fixed_end.json and the same
+// study with a tendon bundle (R = 0 whatever the actuator says), N = 8.
+json ResistiveGsaStudy() {
+  const auto uniform = [](double a, double b) { return json{{"dist", "uniform"}, {"a", a}, {"b", b}}; };
+  json study = {{"actuator", "../data/latex_fam_fixed_end.json"},
+                {"scheme", "batch"},
+                {"controller", {{"scenario", "corrected"}, {"c_SF", 1.0}}},
+                {"trajectory",
+                 {{"theta_start_deg", 0},
+                  {"theta_end_deg", 30},
+                  {"duration_s", 0.5},
+                  {"hold_before_s", 0.1},
+                  {"hold_after_s", 0.2}}},
+                {"runs", {{{"name", "fixed_end"}}, {{"name", "tendon"}, {"bundle", {{"mounting", "tendon"}}}}}},
+                {"gsa",
+                 {{"method", "sobol"},
+                  {"N", 8},
+                  {"seed", 1},
+                  {"bootstrap", 10},
+                  {"outputs", {"efficiency", "IAE_rad_s", "max_bulge_mm"}},
+                  {"factors",
+                   {{"actuator.resistive.k0_N", uniform(100, 300)},
+                    {"actuator.resistive.k1_N_per_Pa", uniform(1e-4, 3e-4)},
+                    {"actuator.resistive.delta_c", uniform(0.02, 0.06)},
+                    {"actuator.resistive.kc_N", uniform(25, 75)},
+                    {"arm.M_ext_kg", uniform(0.1, 0.5)}}}}}};
+  return ResolveStudyReferences(study, std::string(FAMVR_SOURCE_DIR) + "/studies/test.json");
+}
+
+TEST(GsaResistive, TendonIndicesOfTheResistiveFactorsAreZeroFixedEndBulgeDependsOnThem) {
+  const GsaStudy study = ParseGsaStudy(ResistiveGsaStudy(), "resistive.json");
+  ASSERT_TRUE(study.resistive_columns);
+  std::vector<std::string> metrics;
+  for (const SweepMetric& m : GsaMetrics(study)) metrics.push_back(m.name);
+  EXPECT_EQ(metrics.back(), "max_bulge_mm");
+  GsaRunOptions options;
+  options.in_memory = true;
+  options.threads = 1;
+  options.progress = false;
+  const GsaRunSummary r = RunGsa(study, options);
+  ASSERT_TRUE(r.analyzed);
+  const std::vector<std::string>& factors = r.analysis.estimates.factors;
+  ASSERT_EQ(factors.size(), 5u);
+  const auto at = [&factors](const std::string& field) {
+    return static_cast<size_t>(std::find(factors.begin(), factors.end(), field) - factors.begin());
+  };
+  const size_t k0 = at("actuator.resistive.k0_N"), delta_c = at("actuator.resistive.delta_c"),
+               kc = at("actuator.resistive.kc_N"), load = at("arm.M_ext_kg");
+  ASSERT_LT(std::max({k0, delta_c, kc, load, at("actuator.resistive.k1_N_per_Pa")}), factors.size());
+  int tendon_outputs = 0, fixed_bulge = 0;
+  for (const GsaOutputEstimates& o : r.analysis.estimates.outputs) {
+    if (o.run == "tendon" && o.output == "max_bulge_mm") {
+      EXPECT_TRUE(o.constant);  // R = 0: no MU bows out
+      continue;
+    }
+    ASSERT_FALSE(o.constant) << o.run << " " << o.output;
+    const std::vector<SobolIndex>& s = o.convergence.back().sobol;
+    if (o.run == "tendon") {
+      // The tendon mounting strips the resistive block: the rows A and AB_i (A with one resistive
+      // factor from B) are the same simulation, so f(AB_i) - f(A) = 0 in every row: exactly 0.
+      for (size_t i = 0; i < factors.size(); ++i) {
+        if (i == load) continue;
+        EXPECT_EQ(s[i].S1, 0.0) << o.output << " " << factors[i];
+        EXPECT_EQ(s[i].ST, 0.0) << o.output << " " << factors[i];
+      }
+      EXPECT_GT(s[load].ST, 0.1) << o.output;  // the load still matters
+      ++tendon_outputs;
+    } else if (o.output == "max_bulge_mm") {
+      // Fixed end: the vented MUs' resistance slows the contraction, so the largest compression
+      // (and bulge) depends on how stiff they are (k_0 before collapse, k_c after).
+      EXPECT_GT(s[k0].ST + s[kc].ST, 1e-4);
+      EXPECT_GT(s[delta_c].ST, 0.0);
+      ++fixed_bulge;
+    }
+  }
+  EXPECT_EQ(tendon_outputs, 2);
+  EXPECT_EQ(fixed_bulge, 1);
+}
+
+TEST(GsaResistive, BulgeIsAnOutputOnlyWhereMUsResist) {
+  json study = ResistiveGsaStudy();
+  study.erase("runs");
+  study["bundle"] = {{"mounting", "tendon"}};
+  study["gsa"]["factors"] = {{"arm.M_ext_kg", {{"dist", "uniform"}, {"a", 0.1}, {"b", 0.5}}}};
+  const std::string e = ErrorOf(study);
+  EXPECT_NE(e.find("outputs[2]"), std::string::npos) << e;
+  EXPECT_NE(e.find("max_bulge_mm"), std::string::npos) << e;
+  EXPECT_NE(e.find("section 17"), std::string::npos) << e;
+  study["gsa"].erase("outputs");  // the default outputs of a study without resistance: unchanged
+  const GsaStudy tendon = ParseGsaStudy(study, "s.json");
+  EXPECT_FALSE(tendon.resistive_columns);
+  EXPECT_EQ(tendon.gsa.outputs, GsaSimulationOutputs());
+  std::vector<std::string> metrics;
+  for (const SweepMetric& m : GsaMetrics(tendon)) metrics.push_back(m.name);
+  EXPECT_EQ(metrics.back(), "steps");
 }
 
 }  // namespace

@@ -184,6 +184,8 @@ TEST(SimulationMetrics, SweepAndGsaColumnsAreTheTables) {
   EXPECT_EQ(
       Names(SimulationSweepMetricsWith(kGsaOutput)),
       (std::vector<std::string>{"efficiency", "IAE_rad_s", "max_abs_error_deg", "switches", "reversals", "chatter"}));
+  // Section 17: the bulge is a column (and an output) of a gsa study whose MUs resist only.
+  EXPECT_EQ(Names(SimulationSweepMetricsWith(kGsaResistiveColumn)), (std::vector<std::string>{"max_bulge_mm"}));
   EXPECT_EQ(SimulationSweepColumn("chatter"), 6u);
   EXPECT_EQ(SimulationSweepColumn("pressure_error_max_kPa", true), 13u);
   EXPECT_THROW(SimulationSweepColumn("pressure_error_max_kPa"), std::logic_error);
