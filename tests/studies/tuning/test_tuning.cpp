@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "base/input_error.h"
 #include "studies/io/study_file.h"
@@ -189,6 +190,87 @@ TEST(CsfCurve, NonIncreasingInSepsAndOneSufficesAtSepsOne) {
       EXPECT_EQ(p.at_required.chatter_count, 0);
     }
   }
+}
+
+// Resistive forces (docs/model.md section 17, issue 30): tune and tune-csf on a fixed-end bundle of
+// data/latex_fam_fixed_end.json (MODEL.md's example parameters).
+nlohmann::json FixedEnd(nlohmann::json study, const std::string& resistance) {
+  study["actuator"] = "../data/latex_fam_fixed_end.json";
+  study["controller"]["resistance"] = resistance;
+  return study;
+}
+
+TEST(CsfCurve, FixedEndNeedsNoSafetyWhenTheResistanceIsModelledAndSomeWhenIgnored) {
+  // The modelled resistance (X27, X28) with the exact fits is no model error: c_SF = 1 suffices
+  // (the Figure 10 acceptance). Ignored, every up-transition jumps up by R_c(0, eps) (section 9):
+  // a model error that only a safety factor > 1 absorbs, bracketed by direct simulation.
+  const double tolerance = 0.004;
+  std::map<std::string, CsfCurveOptions> options;
+  std::map<std::string, CsfPoint> at_one;
+  for (const std::string resistance : {"modelled", "ignored"}) {
+    nlohmann::json study = FixedEnd(testing::ShortUnderEpsLiftStudy(), resistance);
+    study["controller"]["scenario"] = "corrected";
+    study["tune_csf"] = {{"s_eps", {1.0}},
+                         {"c_SF_lower", 1.0},
+                         {"c_SF_upper", 1.4},
+                         {"tolerance", tolerance},
+                         {"trajectories",
+                          {{"points",
+                            {{{"scheme", "batch"}, {"trajectory.duration_s", 2}},
+                             {{"scheme", "orderly"}, {"trajectory.duration_s", 5}}}}}}};
+    CsfCurveOptions o = ParseCsfStudy(ResolveStudyReferences(study, kFile), kFile);
+    o.progress = false;
+    o.threads = 2;
+    const CsfCurveSummary curve = ComputeCsfCurve(o);
+    ASSERT_EQ(curve.points.size(), 1u);
+    ASSERT_TRUE(curve.points[0].chatter_free_in_range) << resistance;
+    at_one[resistance] = curve.points[0];
+    options[resistance] = o;
+  }
+  EXPECT_EQ(at_one["modelled"].required_c_SF, 1.0);
+  const CsfPoint& ignored = at_one["ignored"];
+  EXPECT_GT(ignored.required_c_SF, 1.0 + tolerance);
+  EXPECT_FALSE(SetChatters(options["ignored"], 1.0, ignored.required_c_SF));
+  EXPECT_TRUE(SetChatters(options["ignored"], 1.0, ignored.chattering_below));
+  EXPECT_TRUE(SetChatters(options["ignored"], 1.0, 1.0));
+  EXPECT_FALSE(SetChatters(options["modelled"], 1.0, 1.0));
+}
+
+TEST(Tuning, FixedEndModelledResistanceTunesOnTheResistivePlant) {
+  // The tuner's objective is that of the fixed-end plant: recomputed from direct simulations of the
+  // training members with the resistive bundle (and not equal to the tendon bundle's, whose vented
+  // MUs do not resist), and the best point is below the start.
+  nlohmann::json study = FixedEnd(testing::ShortUnderEpsLiftStudy(), "modelled");
+  study["tune"] = GainsTuneObject();
+  study["tune"]["max_evaluations"] = 12;  // cheap: the point is the plant, not the optimum
+  TuneOptions o = ParseTuneStudy(ResolveStudyReferences(study, kFile), kFile);
+  o.progress = false;
+  o.threads = 2;
+  const TuneSummary s = Tune(o);
+  nlohmann::json base = ResolveStudyReferences(FixedEnd(testing::ShortUnderEpsLiftStudy(), "modelled"), kFile);
+  const auto direct = [&](double kp, double c_sf, bool tendon) {
+    SetMetrics m;
+    std::vector<SimulationResult> results;
+    for (const char* scheme : {"batch", "orderly"}) {
+      nlohmann::json member = base;
+      member["scheme"] = scheme;
+      member["controller"]["KP"] = kp;
+      member["controller"]["c_SF"] = c_sf;
+      if (tendon) member["bundle"] = {{"mounting", "tendon"}};
+      results.push_back(Simulate(ParseSimulationConfig(member, "direct")));
+    }
+    return SummarizeSet(results);
+  };
+  const SetMetrics start = direct(1090, 1.0, false), best = direct(s.best.x[0], s.best.x[1], false);
+  const SetMetrics tendon = direct(1090, 1.0, true);
+  const double j_start = 1.0 + 1.0 + 10.0 * start.chatter_count / 2.0;
+  const double j_best = best.mean_IAE_rad_s / start.mean_IAE_rad_s + best.mean_E_in_J / start.mean_E_in_J +
+                        10.0 * best.chatter_count / 2.0;
+  EXPECT_NEAR(s.start.objective, j_start, 1e-12);
+  EXPECT_NEAR(s.best.objective, j_best, 1e-12 * j_best);
+  EXPECT_LT(s.best.objective, s.start.objective);
+  EXPECT_DOUBLE_EQ(s.start.training.mean_E_in_J, start.mean_E_in_J);
+  EXPECT_GT(s.start.training.mean_E_in_J, tendon.mean_E_in_J);  // the active MUs also push the vented ones
 }
 
 TEST(CsfCurve, RangeThatAlwaysChattersGivesNoValue) {
