@@ -60,9 +60,14 @@ CompressionFit FitCompression(const std::vector<CompressionPoint>& points, const
 /// Synthetic compression tests of `truth` (its resistive block): at each pressure, compressions
 /// delta_j from `compressions` past eps_fit(P), F = -R(P, delta) + sigma z, z ~ N(0, 1) from
 /// GaussianGenerator(seed) (fitting/synthetic_characterization.h); `repeats` per point.
+/// The default design is a lab's compression ramp at the characterization's pressures (0 to
+/// 600 kPa every 100 kPa): every 0.005 up to 0.05 (the post-buckling slope k(P) and the kink at
+/// delta_c, which the example puts at 0.04) and every 0.02 on to 0.2 (the post-collapse slope k_c);
+/// 7 x 18 = 126 points (docs/decisions.md).
 struct CompressionSynthesisOptions {
   std::vector<double> pressures_pa = {0.0, 1e5, 2e5, 3e5, 4e5, 5e5, 6e5};
-  std::vector<double> compressions = {0.005, 0.01, 0.02, 0.03, 0.05, 0.08, 0.12, 0.16, 0.2};
+  std::vector<double> compressions = {0.005, 0.01, 0.015, 0.02, 0.025, 0.03, 0.035, 0.04, 0.045,
+                                      0.05,  0.06, 0.08,  0.1,  0.12,  0.14, 0.16,  0.18, 0.2};
   int repeats = 1;
   double force_sigma_n = 0.2;
   std::uint64_t seed = 1;

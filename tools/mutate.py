@@ -433,7 +433,7 @@ MUTATIONS = [
              "X26: no post-collapse branch (k(P) delta for every delta)", ["test_resistive"]),
     Mutation("resistive_stiffness_no_pressure", "core/actuator.h",
              "return r.k0_N + r.k1_N_per_Pa * pressure_pa;",
-             "return r.k0_N;",
+             "return r.k0_N + 0.0 * pressure_pa;",
              "X26: k(P) = k_0 (the pressure term dropped)", ["test_resistive"]),
     Mutation("resistive_stretched_vented_pushes", "core/actuator.h",
              "if (compression < 0.0) return T(0.0);",
@@ -455,6 +455,14 @@ MUTATIONS = [
              "? truth.units.group(0).count - command.controlled_units - command.supply_units",
              "? 0",
              "X25 in the plant: the vented MUs' -R(0, eps) left out of the bundle force", ["test_resistive"]),
+    Mutation("gsa_resistive_factor_not_seen", "studies/gsa/gsa_study.cpp",
+             'if (f.field.find("resistive") != std::string::npos || f.field.find("mounting") != std::string::npos) {',
+             'if (f.field.find("mounting") != std::string::npos) {',
+             "gsa: a factor on a resistive parameter does not make max_bulge_mm a column", ["test_gsa_run"]),
+    Mutation("gsa_bulge_not_simulated", "studies/gsa/gsa_run.cpp",
+             "    for (const SimulationMetric& m : resistive_columns) values.push_back(m.value(r));",
+             "    for (const SimulationMetric& m : resistive_columns) values.push_back(0.0 * m.value(r));",
+             "gsa: the bulge column written as 0 (not the run's X29)", ["test_gsa_run"]),
 ]
 
 

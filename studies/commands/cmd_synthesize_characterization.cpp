@@ -27,14 +27,19 @@ nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o, OutputFolder& fo
     c.force_sigma_n = o.force_sigma_n;
     const std::vector<CompressionPoint> points = SynthesizeCompression(truth.actuator, c);
     const ResistiveParameters& r = truth.actuator.resistive_parameters();
+    const auto design = [](const std::vector<double>& values, double scale) {
+      std::string text;
+      for (double v : values) text += (text.empty() ? "" : ", ") + FormatNumber(v * scale);
+      return text;
+    };
     const std::vector<std::string> comment = {
         "SYNTHETIC compression tests (not measured): " + truth.name,
         "F = -R(P, delta) + " + FormatNumber(o.force_sigma_n) +
             " N * z, z ~ N(0, 1) (mt19937_64 + Box-Muller), R of X26 with k0_N " + FormatNumber(r.k0_N) +
             ", k1_N_per_Pa " + FormatNumber(r.k1_N_per_Pa) + ", delta_c " + FormatNumber(r.delta_c) + ", kc_N " +
             FormatNumber(r.kc_N),
-        "at 0, 100, ..., 600 kPa and delta = eps - eps_fit(P) in 0.005 ... 0.2, " + std::to_string(o.repeats) +
-            " repeats each",
+        "at " + design(c.pressures_pa, 1e-3) + " kPa and delta = eps - eps_fit(P) = " + design(c.compressions, 1.0) +
+            ", " + std::to_string(o.repeats) + " repeats each",
         "regenerate: famvr synthesize-characterization --compression --actuator " + o.actuator_file + " --seed " +
             std::to_string(o.seed) + " --repeats " + std::to_string(o.repeats) + " --force-sigma-N " +
             FormatNumber(o.force_sigma_n) + " --out FILE",

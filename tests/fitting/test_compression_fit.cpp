@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include "base/input_error.h"
 #include "tests/support/test_fixtures.h"
@@ -65,28 +68,40 @@ TEST(CompressionFit, IntervalsCoverTheTruthInMostReplicates) {
 }
 
 TEST(CompressionFit, DISABLED_CoverageOverFiftyReplicates) {
-  // Measured once for the note (run with --gtest_also_run_disabled_tests).
+  // Measured once for the note (run with --gtest_also_run_disabled_tests): the acceptance's 50
+  // replicates (seeds 1000-1049, the default design of SynthesizeCompression), each interval's
+  // coverage and the distribution of the worst relative error of the four parameters.
   const Actuator truth = testing::LatexActuator().WithResistance(kExample);
   const std::array<double, 4> want = Values(kExample);
   std::array<int, 4> covered{};
+  std::array<double, 4> worst{};
+  std::vector<double> worst_of_four;
   int all = 0;
-  double worst = 0.0;
   for (std::uint64_t seed = 1000; seed < 1050; ++seed) {
     CompressionSynthesisOptions options;
     options.seed = seed;
     const CompressionFit fit = FitCompression(SynthesizeCompression(truth, options), testing::LatexActuator(), "rep");
     const std::array<double, 4> got = Values(fit.parameters);
     bool every = true;
+    double w = 0.0;
     for (int k = 0; k < 4; ++k) {
       const bool in = std::abs(got[k] - want[k]) <= fit.half_width[k];
       covered[k] += in;
       every = every && in;
-      worst = std::max(worst, std::abs(got[k] - want[k]) / want[k]);
+      const double e = std::abs(got[k] - want[k]) / want[k];
+      worst[k] = std::max(worst[k], e);
+      w = std::max(w, e);
     }
+    worst_of_four.push_back(w);
     all += every;
   }
-  std::printf("coverage k0 %d k1 %d delta_c %d kc %d of 50; all four %d; worst relative error %.4f\n", covered[0],
-              covered[1], covered[2], covered[3], all, worst);
+  std::sort(worst_of_four.begin(), worst_of_four.end());
+  std::printf(
+      "coverage k0 %d k1 %d delta_c %d kc %d of 50; all four %d; largest relative error k0 %.4f k1 %.4f delta_c "
+      "%.4f kc %.4f; worst of four per replicate: median %.4f, 90th percentile %.4f, max %.4f, %d above 5 %%\n",
+      covered[0], covered[1], covered[2], covered[3], all, worst[0], worst[1], worst[2], worst[3], worst_of_four[25],
+      worst_of_four[45], worst_of_four[49],
+      static_cast<int>(std::count_if(worst_of_four.begin(), worst_of_four.end(), [](double x) { return x > 0.05; })));
 }
 
 TEST(CompressionFit, CsvNamesBadRows) {

@@ -465,6 +465,13 @@ TEST(GsaResistive, BulgeIsAnOutputOnlyWhereMUsResist) {
   std::vector<std::string> metrics;
   for (const SweepMetric& m : GsaMetrics(tendon)) metrics.push_back(m.name);
   EXPECT_EQ(metrics.back(), "steps");
+  // A factor on a resistive parameter makes it a column even where no MU resists (as a sweep over
+  // such a field): the tendon bundle's bulge is then the constant 0.
+  study["gsa"]["factors"]["actuator.resistive.kc_N"] = {{"dist", "uniform"}, {"a", 25}, {"b", 75}};
+  study["gsa"]["outputs"] = {"efficiency", "max_bulge_mm"};
+  const GsaStudy factor = ParseGsaStudy(study, "s.json");
+  EXPECT_TRUE(factor.resistive_columns);
+  EXPECT_EQ(factor.gsa.outputs.back(), "max_bulge_mm");
 }
 
 }  // namespace
