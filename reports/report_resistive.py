@@ -305,12 +305,15 @@ def _fig11_lines(data, L):
                 "all of the ignored controller's chatter." if m["chatter"] == 0 else
                 f"{i['chatter'] - m['chatter']} of the ignored controller's chattering lifts.")
         elif m["chatter"] > i["chatter"]:
-            part += (f" Here modelling does not help: {m['chatter'] - i['chatter']} more lifts chatter with the "
-                     "resistance modelled than ignored.")
+            more = m["chatter"] - i["chatter"]
+            part += (f" Here modelling does not help: {more} more lift{'s' if more != 1 else ''} "
+                     f"chatter{'' if more != 1 else 's'} with the resistance modelled than ignored.")
         else:
             part += " Modelling the resistance does not change the number of chattering lifts on this grid."
         part += (f" Median IAE {fmt(m['median_iae'])} rad s modelled, {fmt(i['median_iae'])} ignored, "
                  f"{fmt(t['median_iae'])} with tendons")
+        if m["median_iae"] < i["median_iae"]:
+            part += f" (modelling lowers it by {100 * (1 - m['median_iae'] / i['median_iae']):.0f} %)"
         if m["median_iae"] > 1.5 * t["median_iae"]:
             part += (f": even modelled, the fixed-end bundle tracks {m['median_iae'] / t['median_iae']:.2g} times "
                      "worse than the tendon bundle (X27 counts the resistance of the active bundle's own vented "
@@ -325,6 +328,10 @@ def _fig11_lines(data, L):
     if ms["points"] and ts["points"]:
         em, et = _grid(g["fixed_end_modelled"], "semu", "efficiency"), _grid(g["tendon"], "semu", "efficiency")
         identical = all(same(em[k], et[k]) for k in em if k in et and not math.isnan(em[k]))
+        mi = _grid(g["fixed_end_ignored"], "semu", "efficiency")
+        if all(same(em[k], mi[k]) for k in em if k in mi and not math.isnan(em[k])):
+            text.append("SEMU has no vented MU in its active bundle, so the controller's resistance setting does not "
+                        "change it (modelled and ignored give the same efficiencies).")
         text.append("SEMU (one N-fold MU per bundle) " +
                     ("gives the same efficiency with both mountings." if identical else
                      f"differs between the mountings (median efficiency {fmt(ms['median_eta'])} fixed end, "
