@@ -5,6 +5,8 @@
 #include <Eigen/Sparse>
 #include <cmath>
 #include <memory>
+#include <random>
+#include <sstream>
 
 #include "base/input_error.h"
 #include "core/units.h"
@@ -16,11 +18,12 @@ namespace identification_internal {
 constexpr double kDefaultSigmaThetaDeg = 0.02;
 /// sigma_c = sigma_theta / 10 (X31).
 constexpr double kContinuityRatio = 10.0;
-/// Largest number of Jet components: the seven unknowns and two states of two segments.
+/// Largest number of Jet components: the eleven unknowns and two states of two segments.
 constexpr int kStride = kUnknownCount + 4;
 
 constexpr std::array<std::string_view, kUnknownCount> kNames = {
-    "arm.M_ext_kg", "arm.m_arm_kg", "arm.b_damping_N_s_per_m", "arm.tau_c_N_m", "theta_offset_deg", "s_F", "s_eps"};
+    "arm.M_ext_kg", "arm.m_arm_kg",   "arm.b_damping_N_s_per_m", "arm.tau_c_N_m",     "theta_offset_deg", "s_F",
+    "s_eps",        "resistive.k0_N", "resistive.k1_N_per_Pa",   "resistive.delta_c", "resistive.kc_N"};
 
 inline double ValueOf(double x) { return x; }
 template <int N>
@@ -67,8 +70,17 @@ struct SegmentResiduals {
 struct Bounds {
   double low, high;
 };
-constexpr std::array<Bounds, kUnknownCount> kBounds = {
-    {{0.0, 1e4}, {1e-6, 1e4}, {0.0, 1e6}, {0.0, 1e6}, {-90.0, 90.0}, {0.05, 20.0}, {0.05, 20.0}}};
+constexpr std::array<Bounds, kUnknownCount> kBounds = {{{0.0, 1e4},
+                                                        {1e-6, 1e4},
+                                                        {0.0, 1e6},
+                                                        {0.0, 1e6},
+                                                        {-90.0, 90.0},
+                                                        {0.05, 20.0},
+                                                        {0.05, 20.0},
+                                                        {0.0, 1e7},      // k_0 >= 0 (X26)
+                                                        {0.0, 1.0},      // k_1 >= 0
+                                                        {1e-4, 0.9999},  // 0 < delta_c < 1
+                                                        {0.0, 1e7}}};    // k_c >= 0
 
 /// Sample boundaries b_0 = 0 < b_1 < ... < b_M = K - 1: segment m is [b_m, b_{m+1}], b_m the
 /// first sample at or after t_0 + m T_seg; a last segment shorter than 3 samples joins the one before.
@@ -89,6 +101,7 @@ std::vector<size_t> SegmentBounds(const Recording& recording, double segment_s) 
 }
 
 }  // namespace identification_internal
+
 using namespace identification_internal;
 
 std::string_view UnknownName(Unknown u) { return kNames[static_cast<size_t>(u)]; }
@@ -99,12 +112,18 @@ Unknown ParseUnknown(std::string_view name) {
   }
   std::string list;
   for (std::string_view n : kNames) list += (list.empty() ? "" : ", ") + std::string(n);
-  throw InputError("unknown parameter \"" + std::string(name) + "\" to estimate (one of: " + list +
-                   "; the resistive parameters of docs/model.md section 17 are not in this build)");
+  throw InputError("unknown parameter \"" + std::string(name) + "\" to estimate (one of: " + list + ")");
 }
 
 PlantUnknowns ReplayPlant::Nominal() const {
-  return {arm.M_ext_kg, arm.m_arm_kg, arm.b_damping_N_s_per_m, arm.tau_c_N_m, 0.0, 1.0, 1.0};
+  ResistiveParameters r;
+  r.delta_c = 0.5;
+  const BundleUnits* first = fixed_end[0] ? &plus : (fixed_end[1] ? &minus : nullptr);
+  if (first != nullptr && first->units() > 0 && first->UnitActuator(0).resistive()) {
+    r = first->UnitActuator(0).resistive_parameters();
+  }
+  return {arm.M_ext_kg, arm.m_arm_kg, arm.b_damping_N_s_per_m, arm.tau_c_N_m, 0.0,   1.0,
+          1.0,          r.k0_N,       r.k1_N_per_Pa,           r.delta_c,     r.kc_N};
 }
 
 double InitialRateEstimate(const Recording& recording, size_t k0, size_t count) {
@@ -135,8 +154,17 @@ size_t SamplesWithin(const Recording& recording, size_t k0, double window_s) {
 }  // namespace identification_internal
 using namespace identification_internal;
 
-IdentificationResult IdentifyPlant(const ReplayPlant& plant, const Recording& recording,
+IdentificationResult IdentifyPlant(const ReplayPlant& given_plant, const Recording& recording,
                                    const IdentificationOptions& options) {
+  ReplayPlant plant = given_plant;
+  for (Unknown u : options.unknowns) {
+    if (static_cast<int>(u) < kFirstResistiveUnknown) continue;
+    if (!plant.fixed_end[0] && !plant.fixed_end[1]) {
+      throw InputError("identify: " + std::string(UnknownName(u)) +
+                       " needs a fixed-end bundle (docs/model.md section 17); both bundles are \"tendon\" (R = 0)");
+    }
+    plant.resistive_from_unknowns = true;
+  }
   if (options.unknowns.empty()) throw InputError("identify: nothing to estimate (--estimate lists no parameter)");
   if (recording.units != plant.plus.units()) {
     throw InputError(recording.source + ": wrong MU count: the recording has " + std::to_string(recording.units) +
@@ -178,6 +206,9 @@ IdentificationResult IdentifyPlant(const ReplayPlant& plant, const Recording& re
     problem.SetParameterUpperBound(q.data(), i, std::max(kBounds[i].high, q[i]));
   }
   std::vector<ceres::ResidualBlockId> blocks;
+  std::vector<SegmentResiduals> functors;
+  std::vector<Eigen::Index> continuity_rows;  // rows of the continuity gaps in the residual vector
+  Eigen::Index residual_rows = 0;
   for (int m = 0; m < segments; ++m) {
     const bool has_next = m + 1 < segments;
     auto* functor = new SegmentResiduals{
@@ -191,6 +222,12 @@ IdentificationResult IdentifyPlant(const ReplayPlant& plant, const Recording& re
     std::vector<double*> parameter_blocks = {q.data(), &states[2 * m]};
     if (has_next) parameter_blocks.push_back(&states[2 * m + 2]);
     blocks.push_back(problem.AddResidualBlock(cost, nullptr, parameter_blocks));
+    functors.push_back(*functor);
+    residual_rows += functor->residual_count();
+    if (has_next) {
+      continuity_rows.push_back(residual_rows - 2);
+      continuity_rows.push_back(residual_rows - 1);
+    }
   }
 
   ceres::Solver::Options solver;
@@ -209,6 +246,7 @@ IdentificationResult IdentifyPlant(const ReplayPlant& plant, const Recording& re
   IdentificationResult result;
   result.unknowns = options.unknowns;
   result.all = q;
+  result.resistive_from_unknowns = plant.resistive_from_unknowns;
   result.segments = segments;
   result.iterations = static_cast<int>(summary.iterations.size());
   result.converged = summary.termination_type == ceres::CONVERGENCE;
@@ -245,15 +283,17 @@ IdentificationResult IdentifyPlant(const ReplayPlant& plant, const Recording& re
   const double s2 = dof > 0 ? sum_sq / dof / (sigma_deg * sigma_deg) : std::nan("");
   result.sigma_theta_estimate_deg = sigma_deg * std::sqrt(s2);
 
-  // Covariance of q: s2 (J^T J)^-1 restricted to q, J the weighted residuals' Jacobian in the
-  // free coordinates (the held unknowns' columns are dropped by the subset manifold).
+  // Covariance of q (X31): s2 (J^T J)^-1 restricted to q (white angle noise), J the weighted
+  // residuals' Jacobian in the free coordinates (the held unknowns' columns are dropped by the
+  // subset manifold), plus the measured pressures' noise propagated to q.
   ceres::Problem::EvaluateOptions evaluate;
   evaluate.parameter_blocks.push_back(q.data());
   for (int m = 0; m < segments; ++m) evaluate.parameter_blocks.push_back(&states[2 * m]);
   evaluate.num_threads = 1;
   ceres::CRSMatrix jacobian;
-  problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &jacobian);
-  Eigen::SparseMatrix<double> J(jacobian.num_rows, jacobian.num_cols);
+  std::vector<double> weighted_residuals;
+  problem.Evaluate(evaluate, nullptr, &weighted_residuals, nullptr, &jacobian);
+  Eigen::SparseMatrix<double, Eigen::RowMajor> J(jacobian.num_rows, jacobian.num_cols);
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(jacobian.values.size());
   for (int row = 0; row < jacobian.num_rows; ++row) {
@@ -265,6 +305,7 @@ IdentificationResult IdentifyPlant(const ReplayPlant& plant, const Recording& re
   const Eigen::SparseMatrix<double> normal = Eigen::SparseMatrix<double>(J.transpose() * J);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(normal);
   result.covariance = Eigen::MatrixXd::Constant(nq, nq, std::nan(""));
+  result.covariance_white = result.covariance;
   // Free coordinates of q in the fixed order; options.unknowns may list them in another.
   std::vector<int> column_of(kUnknownCount, -1);
   for (int i = 0, c = 0; i < kUnknownCount; ++i) {
@@ -273,11 +314,54 @@ IdentificationResult IdentifyPlant(const ReplayPlant& plant, const Recording& re
   if (ldlt.info() == Eigen::Success) {
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(normal.rows(), nq);
     for (int i = 0; i < nq; ++i) rhs(column_of[static_cast<int>(options.unknowns[i])], i) = 1.0;
-    const Eigen::MatrixXd solved = ldlt.solve(rhs);
-    for (int i = 0; i < nq; ++i) {
-      for (int j = 0; j < nq; ++j)
-        result.covariance(i, j) = s2 * solved(column_of[static_cast<int>(options.unknowns[i])], j);
+    const Eigen::MatrixXd solved = ldlt.solve(rhs);  // columns of (J^T J)^-1 for q
+    // delta q = -A r with A = [(J^T J)^-1 J^T]_q: the angle rows carry the white noise (s2 each,
+    // weighted), the continuity rows none (the true state is continuous: sigma_c weights a soft
+    // constraint, it is not a measurement), so Cov = s2 sum over the angle rows of a_k a_k^T.
+    // (s2 (J^T J)^-1 would count sigma_c as noise at every cut: intervals too wide, the damping's most.)
+    Eigen::MatrixXd influence = J * solved;  // R x nq: A^T
+    for (const Eigen::Index row : continuity_rows) influence.row(row).setZero();
+    result.covariance_white = s2 * (influence.transpose() * influence);
+    // The pressures' noise (errors in the inputs): delta q = -[(J^T J)^-1 J^T]_q delta r, delta r
+    // the change of the weighted residuals when the raw readings get noise of sigma_P (the floor
+    // re-applied), over pressure_noise_draws draws of a fixed seed (a parametric bootstrap
+    // linearized in q: one Gauss-Newton step instead of a re-fit).
+    const double sigma_p = options.sigma_p_pa >= 0.0 ? options.sigma_p_pa : recording.pressure_noise_estimate_pa;
+    result.sigma_p_pa = sigma_p;
+    result.covariance_pressure = Eigen::MatrixXd::Zero(nq, nq);
+    if (sigma_p > 0.0 && options.pressure_noise_draws > 0) {
+      Recording noisy = recording;
+      std::mt19937_64 rng(kPressureNoiseSeed);
+      std::normal_distribution<double> normal(0.0, 1.0);
+      const Eigen::Map<const Eigen::VectorXd> base(weighted_residuals.data(),
+                                                   static_cast<Eigen::Index>(weighted_residuals.size()));
+      Eigen::VectorXd perturbed(base.size());
+      std::vector<double> noise(recording.pressure_pa.size());
+      Eigen::VectorXd minus(base.size());
+      // The weighted residuals with the readings + sign x noise (the floor re-applied by Pressure()).
+      const auto residuals_with = [&](double sign, Eigen::VectorXd& out) {
+        for (size_t j = 0; j < noise.size(); ++j) noisy.pressure_pa[j] = recording.pressure_pa[j] + sign * noise[j];
+        Eigen::Index row = 0;
+        for (int m = 0; m < segments; ++m) {
+          SegmentResiduals f = functors[m];
+          f.recording = &noisy;
+          const double* parameters[3] = {q.data(), &states[2 * m], m + 1 < segments ? &states[2 * m + 2] : nullptr};
+          f(parameters, out.data() + row);
+          row += f.residual_count();
+        }
+      };
+      for (int draw = 0; draw < options.pressure_noise_draws; ++draw) {
+        for (double& e : noise) e = sigma_p * normal(rng);
+        // Antithetic pair: the central difference (r(P + e) - r(P - e)) / 2 is the first-order
+        // change (no second-order bias from the mean of r's curvature in P).
+        residuals_with(1.0, perturbed);
+        residuals_with(-1.0, minus);
+        const Eigen::VectorXd delta_q = solved.transpose() * (J.transpose() * (0.5 * (perturbed - minus)));
+        result.covariance_pressure += delta_q * delta_q.transpose();
+      }
+      result.covariance_pressure /= static_cast<double>(options.pressure_noise_draws);
     }
+    result.covariance = result.covariance_white + result.covariance_pressure;
   }
   result.correlation = Eigen::MatrixXd(nq, nq);
   for (int i = 0; i < nq; ++i) {
@@ -288,7 +372,60 @@ IdentificationResult IdentifyPlant(const ReplayPlant& plant, const Recording& re
       result.correlation(i, j) = result.covariance(i, j) / std::sqrt(result.covariance(i, i) * result.covariance(j, j));
     }
   }
+  result.warnings = IdentifiabilityWarnings(result);
   return result;
+}
+
+std::vector<std::string> IdentifiabilityWarnings(const IdentificationResult& r) {
+  std::vector<std::string> warnings;
+  const int nq = static_cast<int>(r.unknowns.size());
+  const auto name = [&](int i) { return std::string(UnknownName(r.unknowns[i])); };
+  const auto percent = [](double x) {
+    std::ostringstream s;
+    s.precision(3);
+    s << 100.0 * x;
+    return s.str();
+  };
+  for (int i = 0; i < nq; ++i) {
+    const double v = r.value[i], se = r.std_error[i];
+    const Unknown u = r.unknowns[i];
+    const Bounds b = kBounds[static_cast<int>(u)];
+    if (!std::isfinite(se)) {
+      warnings.push_back(name(i) + ": not identifiable: the covariance is singular (the recording carries no " +
+                         "information on it)");
+      continue;
+    }
+    if (u == Unknown::kThetaOffset) {
+      if (se > kOffsetIdentifiableDeg) {
+        std::ostringstream s;
+        s << name(i) << ": not identifiable: standard error " << se << " deg (> " << kOffsetIdentifiableDeg << " deg)";
+        warnings.push_back(s.str());
+      }
+    } else if (se > kRelativeErrorIdentifiable * std::abs(v)) {
+      warnings.push_back(name(i) + ": not identifiable: relative standard error " + percent(se / std::abs(v)) +
+                         " % (> " + percent(kRelativeErrorIdentifiable) + " %)");
+    }
+    if (v <= b.low + 1e-9 * (1.0 + std::abs(b.low)) || v >= b.high - 1e-9 * (1.0 + std::abs(b.high))) {
+      std::ostringstream s;
+      s << name(i) << " = " << v << " is at its bound [" << b.low << ", " << b.high
+        << "]: the estimate is not an interior optimum and its interval is not valid";
+      warnings.push_back(s.str());
+    }
+  }
+  for (int i = 0; i < nq; ++i) {
+    for (int j = i + 1; j < nq; ++j) {
+      const double rho = r.correlation(i, j);
+      if (std::abs(rho) > kCorrelationIdentifiable) {
+        std::ostringstream s;
+        s.precision(6);
+        s << name(i) << " and " << name(j) << ": correlation " << rho << " (|rho| > " << kCorrelationIdentifiable
+          << "): the recording cannot tell them apart (e.g. damping and load on a slow, quasi-static lift); "
+          << "hold one of them or record a faster lift";
+        warnings.push_back(s.str());
+      }
+    }
+  }
+  return warnings;
 }
 
 ValidationResult PredictRecording(const ReplayPlant& plant, const Recording& recording, const PlantUnknowns& q,

@@ -21,15 +21,32 @@
 namespace famvr {
 
 /// The unknowns q of section 18, in this fixed order (the vector PlantUnknowns holds).
-enum class Unknown { kMExt = 0, kMArm, kDamping, kCoulomb, kThetaOffset, kScaleF, kScaleEps };
-inline constexpr int kUnknownCount = 7;
+/// The last four are the section-17 resistive parameters k_0, k_1, delta_c, k_c (X26), common to
+/// every MU of the fixed-end bundles.
+enum class Unknown {
+  kMExt = 0,
+  kMArm,
+  kDamping,
+  kCoulomb,
+  kThetaOffset,
+  kScaleF,
+  kScaleEps,
+  kResistiveK0,
+  kResistiveK1,
+  kResistiveDeltaC,
+  kResistiveKc
+};
+inline constexpr int kUnknownCount = 11;
+inline constexpr int kFirstResistiveUnknown = static_cast<int>(Unknown::kResistiveK0);
 /// "arm.M_ext_kg", "arm.m_arm_kg", "arm.b_damping_N_s_per_m", "arm.tau_c_N_m",
-/// "theta_offset_deg", "s_F", "s_eps".
+/// "theta_offset_deg", "s_F", "s_eps", "resistive.k0_N", "resistive.k1_N_per_Pa",
+/// "resistive.delta_c", "resistive.kc_N".
 std::string_view UnknownName(Unknown u);
 /// The unknown with that name; InputError listing the names otherwise.
 Unknown ParseUnknown(std::string_view name);
 
-/// Values of all seven (the estimated ones and the held ones): kg, kg, N s/m, N m, deg, -, -.
+/// Values of all eleven (the estimated ones and the held ones): kg, kg, N s/m, N m, deg, -, -,
+/// N, N/Pa, -, N.
 using PlantUnknowns = std::array<double, kUnknownCount>;
 
 /// The plant to replay: the nominal arm (its other fields are held) and the true MUs of both
@@ -38,7 +55,13 @@ struct ReplayPlant {
   ArmParameters arm;
   BundleUnits plus, minus;
   double fam_rest_length_m = 0.16;
-  /// The unknowns' nominal values (M_ext, m_arm, b, tau_c of `arm`; offset 0; scales 1).
+  /// Per bundle (+, -): true for a fixed-end mounting (section 17: its MUs may resist).
+  std::array<bool, 2> fixed_end = {true, true};
+  /// True: the fixed-end bundles' MUs resist with q's resistive parameters (X25, X26) instead of
+  /// their actuators' own blocks (set by IdentifyPlant when a resistive parameter is estimated).
+  bool resistive_from_unknowns = false;
+  /// The unknowns' nominal values (M_ext, m_arm, b, tau_c of `arm`; offset 0; scales 1; the
+  /// resistive block of the first MU of the first fixed-end bundle, zeros without one).
   PlantUnknowns Nominal() const;
 };
 
@@ -49,8 +72,11 @@ inline constexpr double kMaxReplayStepS = 1e-3;
 /// (F_fit x s_F, eps_fit x s_eps): the actuator model's Force (E15, E26 and the extension rule;
 /// any further term of Actuator::Force, e.g. section 17, with it) on PressureTerms built from
 /// the scaled fits. With s_F = s_eps = 1 it is Actuator::Force(P, eps) bit for bit.
+/// `resistive` (k_0, k_1, delta_c, k_c; nullptr: the actuator's own block) replaces the
+/// actuator's resistive block where E15 does not apply (X25, X26).
 template <typename T>
-T ScaledUnitForce(const Actuator& actuator, double pressure_pa, const T& strain, const T& s_F, const T& s_eps) {
+T ScaledUnitForce(const Actuator& actuator, double pressure_pa, const T& strain, const T& s_F, const T& s_eps,
+                  const T* resistive = nullptr) {
   const ActuatorGeometry& g = actuator.geometry();
   PressureTerms<T> terms;
   terms.pressure_pa = T(pressure_pa);
@@ -58,6 +84,14 @@ T ScaledUnitForce(const Actuator& actuator, double pressure_pa, const T& strain,
   if (pressure_pa > 0.0) {
     terms.force_scale_n = s_F * (actuator.BlockedForce(pressure_pa) * (1.0 / (g.a() - g.b())));
     terms.kappa_eps = g.ideal_free_strain() / terms.free_strain;
+  }
+  if (resistive != nullptr && !(pressure_pa > 0.0 && strain < terms.free_strain)) {
+    // X25: -R(P, delta), delta = eps - eps_fit(P) (eps_fit = 0 vented); a stretched vented MU: 0.
+    const bool pressurized = pressure_pa > 0.0;
+    const T compression = pressurized ? T(strain - terms.free_strain) : strain;
+    if (compression < 0.0) return T(0.0);
+    return -ResistiveForceOf(resistive[0], resistive[1], resistive[2], resistive[3], T(pressurized ? pressure_pa : 0.0),
+                             compression);
   }
   return actuator.Force(terms, strain);
 }
@@ -79,13 +113,27 @@ struct IdentificationOptions {
   /// estimate from the residuals either way (the weights' common scale does not change q).
   double sigma_theta_deg = 0.0;
   int max_iterations = 200;
+  /// sigma_P [Pa] of the pressure readings' noise propagated to the covariance; < 0: the
+  /// recording's estimate (the RMS of its negative readings), 0: none.
+  double sigma_p_pa = -1.0;
+  /// Monte Carlo draws of that propagation (0: none); the Monte Carlo error of a standard error
+  /// is about 1 / sqrt(2 draws) of its pressure part (7 % at 100).
+  int pressure_noise_draws = 100;
 };
+/// The fixed seed of the pressure-noise draws (results repeat bit for bit).
+inline constexpr unsigned kPressureNoiseSeed = 20261218u;
 
 struct IdentificationResult {
   std::vector<Unknown> unknowns;
   std::vector<double> value, std_error;  ///< per unknown, in the units of UnknownName
-  Eigen::MatrixXd covariance, correlation;
+  /// The reported covariance of q (X31, docs/model.md section 18) = covariance_white +
+  /// covariance_pressure; its standard errors, intervals and correlation. covariance_white:
+  /// s^2 (J^T J)^-1 (the angle noise); covariance_pressure: the measured pressures' noise
+  /// propagated to q (errors in the inputs of the replay).
+  Eigen::MatrixXd covariance, correlation, covariance_white, covariance_pressure;
+  double sigma_p_pa = 0.0;                ///< the pressure noise propagated [Pa]
   PlantUnknowns all;                      ///< the estimated values and the held nominal ones
+  bool resistive_from_unknowns = false;   ///< a resistive parameter estimated: replay with all's
   double residual_rms_deg = 0.0;          ///< RMS of theta_model - theta over the samples
   double sigma_theta_estimate_deg = 0.0;  ///< sqrt(sum r^2 / (samples - free parameters))
   double continuity_gap_rms_deg = 0.0;    ///< RMS of the theta continuity gaps at the solution
@@ -94,7 +142,20 @@ struct IdentificationResult {
   std::string termination;              ///< Ceres's message
   std::vector<double> model_theta_deg;  ///< multiple-shooting model at every sample
   std::vector<double> segment_theta0_rad, segment_omega0_rad_per_s;
+  /// IdentifiabilityWarnings of this result (empty: every unknown is determined by the recording).
+  std::vector<std::string> warnings;
 };
+
+/// Thresholds of the identifiability warnings (docs/model.md section 18).
+inline constexpr double kRelativeErrorIdentifiable = 0.5;  ///< std_error / |value| above it
+inline constexpr double kOffsetIdentifiableDeg = 1.0;      ///< std_error of theta_offset_deg above it
+inline constexpr double kCorrelationIdentifiable = 0.99;   ///< |correlation| of two unknowns above it
+
+/// One sentence per unknown (or pair) the recording does not determine, naming it and why: a
+/// singular covariance, a relative standard error above kRelativeErrorIdentifiable (the offset:
+/// above kOffsetIdentifiableDeg), an estimate at its bound, or |correlation| above
+/// kCorrelationIdentifiable with another unknown.
+std::vector<std::string> IdentifiabilityWarnings(const IdentificationResult& result);
 
 /// The estimate X31 on `recording` from the nominal unknowns of `plant`. Throws InputError for a
 /// recording with a different MU count than the plant, a segment with fewer than 3 samples or no
@@ -128,6 +189,9 @@ void ReplaySegment(const ReplayPlant& plant, const Recording& recording, size_t 
   const double r = plant.arm.r_pulley_m;
   const double strain_per_rad = r / plant.fam_rest_length_m;  // E4: eps_plus = r theta / l0
   const int units = recording.units;
+  const T* resistive = q + kFirstResistiveUnknown;
+  const T* plus_resistive = plant.resistive_from_unknowns && plant.fixed_end[0] ? resistive : nullptr;
+  const T* minus_resistive = plant.resistive_from_unknowns && plant.fixed_end[1] ? resistive : nullptr;
   std::array<double, 2 * kMaxUnitsPerBundle> p_begin{}, p_change{};
   // theta'' of E1 (X30) with the bundle forces at pressures p_begin + a p_change (E2, E4, E27-E28 per MU).
   const auto acceleration = [&](double a, const T& theta, const T& omega) {
@@ -135,9 +199,10 @@ void ReplaySegment(const ReplayPlant& plant, const Recording& recording, size_t 
     const T minus_strain = -strain;
     T force_plus = T(0.0), force_minus = T(0.0);
     for (int i = 0; i < units; ++i) {
-      force_plus += ScaledUnitForce(plant.plus.UnitActuator(i), p_begin[i] + a * p_change[i], strain, s_F, s_eps);
+      force_plus +=
+          ScaledUnitForce(plant.plus.UnitActuator(i), p_begin[i] + a * p_change[i], strain, s_F, s_eps, plus_resistive);
       force_minus += ScaledUnitForce(plant.minus.UnitActuator(i), p_begin[units + i] + a * p_change[units + i],
-                                     minus_strain, s_F, s_eps);
+                                     minus_strain, s_F, s_eps, minus_resistive);
     }
     return ArmAngularAcceleration(c, theta, omega, T((force_plus - force_minus) * r));
   };

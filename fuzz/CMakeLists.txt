@@ -4,6 +4,7 @@
 set(FAMVR_FUZZ_TARGETS
   fuzz_csv:famvr_base
   fuzz_characterization_csv:famvr_fitting
+  fuzz_recording_csv:famvr_fitting
   fuzz_actuator_json:famvr_io
   fuzz_arm_json:famvr_io
   fuzz_study_json:famvr_io

@@ -302,6 +302,9 @@ def main(argv):
     R.lines += report_switching.section(out_dir, R.figures)
     R.lines += air_comparison.section(out_dir, R.figures)
     R.lines += report_unequal.section(out_dir, R.figures)
+    import report_identify  # reports/report_identify.py (issue 31)
+
+    R.lines += report_identify.section(out_dir, R.figures)
 
     R.add("## Files")
     R.add("")

@@ -11,7 +11,7 @@ build=$1
 seconds=$2
 shift 2
 root=$(cd "$(dirname "$0")/.." && pwd)
-targets=${*:-"fuzz_csv fuzz_characterization_csv fuzz_actuator_json fuzz_arm_json fuzz_study_json fuzz_sweep_space fuzz_sweep_partial fuzz_merge_input"}
+targets=${*:-"fuzz_csv fuzz_characterization_csv fuzz_recording_csv fuzz_actuator_json fuzz_arm_json fuzz_study_json fuzz_sweep_space fuzz_sweep_partial fuzz_merge_input"}
 status=0
 passed=0
 failed=0

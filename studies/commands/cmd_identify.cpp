@@ -62,6 +62,8 @@ ReplayPlant PlantFromStudy(const nlohmann::json& study, const std::string& where
   plant.plus = SimulationBundle(config, BundleSide::kPlus).truth;
   plant.minus = SimulationBundle(config, BundleSide::kMinus).truth;
   plant.fam_rest_length_m = config.truth.geometry().l0_m;
+  plant.fixed_end = {config.bundle_plus.mounting == BundleMounting::kFixedEnd,
+                     config.bundle_minus.mounting == BundleMounting::kFixedEnd};
   return plant;
 }
 
@@ -95,11 +97,17 @@ CommandRun RunIdentify(const IdentifyOptions& o, OutputFolder& folder, bool in_m
   nlohmann::ordered_json parameters = nlohmann::ordered_json::object();
   for (size_t i = 0; i < unknowns.size(); ++i) {
     const double v = result.value[i], se = result.std_error[i];
-    parameters[std::string(UnknownName(unknowns[i]))] = {{"value", v},
-                                                         {"std_error", NumberOrNull(se)},
-                                                         {"low", NumberOrNull(v - 1.96 * se)},
-                                                         {"high", NumberOrNull(v + 1.96 * se)}};
+    const std::string name(UnknownName(unknowns[i]));
+    bool identifiable = true;
+    for (const std::string& w : result.warnings) identifiable = identifiable && w.find(name) == std::string::npos;
+    parameters[name] = {{"value", v},
+                        {"std_error", NumberOrNull(se)},
+                        {"low", NumberOrNull(v - 1.96 * se)},
+                        {"high", NumberOrNull(v + 1.96 * se)},
+                        {"std_error_white_noise", NumberOrNull(std::sqrt(result.covariance_white(i, i)))},
+                        {"identifiable", identifiable}};
   }
+  for (const std::string& w : result.warnings) std::cerr << "famvr: warning: identify: " << w << "\n";
   nlohmann::ordered_json held = nlohmann::ordered_json::object();
   for (int i = 0; i < kUnknownCount; ++i) {
     bool estimated = false;
@@ -118,8 +126,12 @@ CommandRun RunIdentify(const IdentifyOptions& o, OutputFolder& folder, bool in_m
       {"held", held},
       {"correlation", {{"names", names}, {"matrix", matrix}}},
       {"interval",
-       "value +- 1.96 std_error (95 %); std_error from the covariance s^2 (J^T J)^-1 with sigma_theta "
-       "estimated from the residuals (docs/model.md X31)"},
+       "value +- 1.96 std_error (95 %); std_error from the covariance s^2 (J^T J)^-1 (the angle noise, "
+       "sigma_theta estimated from the residuals; std_error_white_noise alone) plus the measured pressures' "
+       "noise propagated to q (sigma_P_propagated_Pa, 100 Monte Carlo draws of the linearized estimate; "
+       "docs/model.md X31)"},
+      {"sigma_P_propagated_Pa", result.sigma_p_pa},
+      {"warnings", result.warnings},
       {"residual_rms_deg", result.residual_rms_deg},
       {"sigma_theta_estimate_deg", NumberOrNull(result.sigma_theta_estimate_deg)},
       {"continuity_gap_rms_deg", result.continuity_gap_rms_deg},
@@ -155,7 +167,9 @@ CommandRun RunIdentify(const IdentifyOptions& o, OutputFolder& folder, bool in_m
   run.tables.push_back(std::move(residual_table));
   std::string validation_csv;
   if (held_out) {
-    const ValidationResult v = PredictRecording(plant, *held_out, result.all, o.segment_s);
+    ReplayPlant identified = plant;
+    identified.resistive_from_unknowns = result.resistive_from_unknowns;
+    const ValidationResult v = PredictRecording(identified, *held_out, result.all, o.segment_s);
     out["validation"] = {{"recording", o.validate_file},
                          {"samples", held_out->samples()},
                          {"rmse_deg", v.rmse_deg},
@@ -206,6 +220,58 @@ CommandRun RunIdentify(const IdentifyOptions& o, OutputFolder& folder, bool in_m
   return run;
 }
 
+IdentificationPartOutput RunIdentificationPart(const std::string& truth_study, const std::string& nominal_study,
+                                               const std::string& dir) {
+  // Two synthetic recordings of the true plant (500 Hz, 0.02 deg, 500 Pa; seeds 1 and 2, fixed
+  // as in the README example: not chosen), the estimate on the first, the second held out.
+  IdentificationPartOutput out;
+  const auto record = [&](const std::string& run, const std::string& name, std::uint64_t seed) {
+    SimulateOptions s;
+    s.study_file = truth_study;
+    s.run = run;
+    s.out_dir = dir + "/truth_" + run;
+    s.every = 10;
+    s.record_file = dir + "/" + name;
+    s.sample_rate_hz = 500.0;
+    s.sigma_theta_deg = 0.02;
+    s.sigma_p_pa = 500.0;
+    s.seed = seed;
+    s.progress = false;
+    RunSimulate(s);
+    out.files.push_back(s.record_file);
+  };
+  record("lift", "recording.csv", 1);
+  record("heldout", "heldout.csv", 2);
+  // The truth, read from the true study: its arm's load and damping, and s_eps as the ratio of
+  // its free strain to the nominal actuator's (at 300 kPa; the truth scales eps_fit uniformly).
+  const auto config_of = [](const std::string& file) {
+    const nlohmann::json study = ResolveStudyReferences(ReadJsonFile(file), file);
+    return ParseSimulationConfig(ExpandRuns(study, file).front().spec, file);
+  };
+  const SimulationConfig truth = config_of(truth_study), nominal = config_of(nominal_study);
+  const nlohmann::ordered_json truth_values = {{"arm.M_ext_kg", truth.arm.M_ext_kg},
+                                               {"arm.b_damping_N_s_per_m", truth.arm.b_damping_N_s_per_m},
+                                               {"s_eps", truth.truth.FreeStrain(3e5) / nominal.truth.FreeStrain(3e5)}};
+  OutputFolder folder(dir);
+  out.files.push_back(folder.Write(
+      "truth.json",
+      nlohmann::ordered_json({{"truth", truth_values}, {"study", truth_study}, {"nominal_study", nominal_study}})
+              .dump(2) +
+          "\n"));
+  IdentifyOptions o;
+  o.study_file = nominal_study;
+  o.recording_file = dir + "/recording.csv";
+  o.validate_file = dir + "/heldout.csv";
+  o.estimate = "arm.M_ext_kg,arm.b_damping_N_s_per_m,s_eps";
+  o.out_dir = dir;
+  const CommandRun run = RunIdentify(o, folder, false);
+  for (const char* f : {"identified.json", "residuals.csv", "validation.csv"}) out.files.push_back(dir + "/" + f);
+  out.summary = run.summary;
+  out.summary.erase("warnings");
+  out.summary["truth"] = truth_values;
+  return out;
+}
+
 const Command<IdentifyOptions>& IdentifyCommand() {
   using O = IdentifyOptions;
   static const Command<O> command{
@@ -227,7 +293,8 @@ const Command<IdentifyOptions>& IdentifyCommand() {
           {{.flag = "--estimate",
             .python = "estimate",
             .help = "comma-separated unknowns: arm.M_ext_kg, arm.m_arm_kg, arm.b_damping_N_s_per_m, arm.tau_c_N_m, "
-                    "theta_offset_deg, s_F, s_eps",
+                    "theta_offset_deg, s_F, s_eps, resistive.k0_N, resistive.k1_N_per_Pa, resistive.delta_c, "
+                    "resistive.kc_N (section 17, fixed-end bundles)",
             .required = true},
            &O::estimate},
           OutRow(&O::out_dir, "output folder (created)"),

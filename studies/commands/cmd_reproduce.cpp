@@ -52,6 +52,8 @@ struct ReproduceOptions {
   std::string gsa_study = StudiesDirectoryOrHint() + "/gsa_lift.json";
   std::string unequal_study = StudiesDirectoryOrHint() + "/unequal_units.json";
   std::string robust_csf_study = StudiesDirectoryOrHint() + "/robust_csf.json";
+  std::string identify_truth_study = StudiesDirectoryOrHint() + "/identify_truth.json";
+  std::string identify_nominal_study = StudiesDirectoryOrHint() + "/identify_nominal.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
@@ -430,6 +432,15 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
                    "Global sensitivity (Sobol' indices) of efficiency, IAE and chatter of a lift, batch and orderly",
                    {{"study", o.gsa_study}, {"N", o.quick ? "8 (quick)" : "as in the study"}},
                    [&o](const std::string& dir) { return RunGsaPart(o, dir); }});
+  parts.push_back({"identification",
+                   "Identification (docs/model.md section 18): a synthetic recording of another plant, estimate, "
+                   "held-out prediction",
+                   {{"truth_study", o.identify_truth_study}, {"nominal_study", o.identify_nominal_study}},
+                   [&o](const std::string& dir) {
+                     IdentificationPartOutput r =
+                         RunIdentificationPart(o.identify_truth_study, o.identify_nominal_study, dir);
+                     return PartOutput{std::move(r.files), std::move(r.summary)};
+                   }});
   return parts;
 }
 
@@ -443,7 +454,9 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"csf_study", InputRecord(o.csf_study)},
                                  {"gsa_study", InputRecord(o.gsa_study)},
                                  {"unequal_study", InputRecord(o.unequal_study)},
-                                 {"robust_csf_study", InputRecord(o.robust_csf_study)}};
+                                 {"robust_csf_study", InputRecord(o.robust_csf_study)},
+                                 {"identify_truth_study", InputRecord(o.identify_truth_study)},
+                                 {"identify_nominal_study", InputRecord(o.identify_nominal_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
   nlohmann::json manifest = {{"famvr_version", FamvrVersion()},

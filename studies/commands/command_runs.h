@@ -134,6 +134,15 @@ struct SimulateRecord {
 /// `record` when given (the traces are then kept in memory, and files written only with out_dir).
 nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record = nullptr);
 
+/// The reproduce part "identification" (docs/model.md section 18): synthetic recordings of
+/// `truth_study`'s runs "lift" and "heldout", identify with `nominal_study` into `dir`.
+struct IdentificationPartOutput {
+  std::vector<std::string> files;
+  nlohmann::json summary;
+};
+IdentificationPartOutput RunIdentificationPart(const std::string& truth_study, const std::string& nominal_study,
+                                               const std::string& dir);
+
 /// famvr sweep: DIR/results.csv and DIR/results.json (studies/sweep/simulation_sweep.h).
 struct SweepCommandOptions {
   std::string study_file;

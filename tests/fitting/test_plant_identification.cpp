@@ -166,7 +166,7 @@ TEST(Replay, JetDerivativesEqualCentralDifferences) {
   const ReplayPlant plant = PlantOf(config);
   constexpr int kN = kUnknownCount + 2;
   using Jet = ceres::Jet<double, kN>;
-  const PlantUnknowns q0 = {0.27, 0.52, 4.0, 0.08, 0.1, 1.03, 0.97};
+  const PlantUnknowns q0 = {0.27, 0.52, 4.0, 0.08, 0.1, 1.03, 0.97, 0.0, 0.0, 0.5, 0.0};
   const size_t k0 = 200, k1 = 300;  // 0.4 s .. 0.6 s: the lift, the + bundle pressurized
   const double theta0 = r.theta_rad[k0], omega0 = 0.3;
   std::array<Jet, kUnknownCount> qj;
@@ -206,6 +206,7 @@ TEST(Identify, RecoversLoadDampingAndOffsetInsideItsIntervals) {
   const ReplayPlant nominal = PlantOf(LiftConfig(0.25, 5.0, 0.0));
   IdentificationOptions options;
   options.unknowns = {Unknown::kMExt, Unknown::kDamping, Unknown::kThetaOffset};
+  options.pressure_noise_draws = 25;  // (100 by default; the Monte Carlo error of a std error ~14 %)
   const IdentificationResult result = IdentifyPlant(nominal, r, options);
   ASSERT_TRUE(result.converged) << result.termination;
   const std::vector<double> true_values = {0.31, 8.0, 0.0};
@@ -219,13 +220,111 @@ TEST(Identify, RecoversLoadDampingAndOffsetInsideItsIntervals) {
   EXPECT_NEAR(result.value[0], 0.31, 0.05 * 0.31);
   EXPECT_NEAR(result.sigma_theta_estimate_deg, 0.02, 0.004);
   EXPECT_NEAR(result.correlation(0, 0), 1.0, 1e-12);
+  // A determined estimate: no identifiability warning.
+  EXPECT_TRUE(result.warnings.empty()) << result.warnings.front();
+  // The pressure noise propagated (sigma_P from the negative readings, near the 500 Pa put in)
+  // adds to the angle noise's covariance; it scales as sigma_P^2 (the same draws).
+  EXPECT_NEAR(result.sigma_p_pa, 500.0, 50.0);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(result.covariance_pressure(i, i), 0.0);
+    EXPECT_NEAR(result.covariance(i, i), result.covariance_white(i, i) + result.covariance_pressure(i, i),
+                1e-12 * result.covariance(i, i));
+  }
+  // Half the noise: less than half the variance (the same draws; a quarter where the force is
+  // linear in P, less where a reading near the vented MUs' floor of 4 sigma_P flips between 0
+  // and the floor, which half the noise rarely does).
+  IdentificationOptions quieter = options;
+  quieter.sigma_p_pa = 0.5 * result.sigma_p_pa;
+  const IdentificationResult half = IdentifyPlant(nominal, r, quieter);
+  for (int i = 0; i < 3; ++i) {
+    const double ratio = half.covariance_pressure(i, i) / result.covariance_pressure(i, i);
+    EXPECT_GT(ratio, 0.0) << UnknownName(options.unknowns[i]);
+    EXPECT_LT(ratio, 0.3) << UnknownName(options.unknowns[i]);
+  }
   // The weights' common scale moves neither the estimate nor (sigma_theta from the residuals) the errors.
   options.sigma_theta_deg = 0.1;
   const IdentificationResult scaled = IdentifyPlant(nominal, r, options);
   for (size_t i = 0; i < true_values.size(); ++i) {
     EXPECT_NEAR(scaled.value[i], result.value[i], 1e-6 * (1.0 + std::abs(result.value[i])));
     EXPECT_NEAR(scaled.std_error[i], result.std_error[i], 1e-3 * result.std_error[i]);
+    EXPECT_NEAR(scaled.covariance_white(i, i), result.covariance_white(i, i), 2e-3 * result.covariance_white(i, i));
   }
+}
+
+// ---------------------------------------------------------------- identifiability
+
+TEST(Identify, WarnsNamingTheParameterTheRecordingDoesNotDetermine) {
+  IdentificationResult r;
+  r.unknowns = {Unknown::kMExt, Unknown::kDamping, Unknown::kThetaOffset, Unknown::kScaleEps};
+  r.value = {0.33, 5.5e5, 0.2, 0.05};
+  r.std_error = {0.01, 9e5, 0.01, 0.001};
+  r.correlation = Eigen::MatrixXd::Identity(4, 4);
+  r.correlation(0, 1) = r.correlation(1, 0) = -0.9995;
+  const std::vector<std::string> w = IdentifiabilityWarnings(r);
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_NE(w[0].find("arm.b_damping_N_s_per_m: not identifiable: relative standard error 164 %"), std::string::npos)
+      << w[0];
+  EXPECT_NE(w[1].find("s_eps = 0.05 is at its bound"), std::string::npos) << w[1];
+  EXPECT_NE(w[2].find("arm.M_ext_kg and arm.b_damping_N_s_per_m: correlation -0.9995"), std::string::npos) << w[2];
+  // Below every threshold: none; the offset's is absolute (deg), a singular covariance is named.
+  r.value = {0.33, 5.5, 0.0, 0.9};
+  r.std_error = {0.16, 2.7, 0.9, 0.001};
+  r.correlation(0, 1) = r.correlation(1, 0) = -0.98;
+  EXPECT_TRUE(IdentifiabilityWarnings(r).empty());
+  r.std_error[2] = 1.2;
+  r.std_error[3] = std::nan("");
+  const std::vector<std::string> w2 = IdentifiabilityWarnings(r);
+  ASSERT_EQ(w2.size(), 2u);
+  EXPECT_NE(w2[0].find("theta_offset_deg: not identifiable: standard error 1.2 deg"), std::string::npos) << w2[0];
+  EXPECT_NE(w2[1].find("s_eps: not identifiable: the covariance is singular"), std::string::npos) << w2[1];
+}
+
+TEST(Identify, DampingOfAnArmAtRestIsNotIdentifiableAndSaysSo) {
+  // A held arm (no motion): the damping torque b r^2 omega is 0 throughout, the recording
+  // carries nothing on b, while the load balances the measured pressures' torque.
+  SimulationConfig still = LiftConfig(0.31, 8.0, 0.0);
+  still.trajectory = LiftTrajectory{20.0 * kDeg, 20.0 * kDeg, 0.3, 0.1, 0.2};
+  const Recording r = Simulated(still, 2, 0.02, 500.0, 11);
+  IdentificationOptions options;
+  options.unknowns = {Unknown::kMExt, Unknown::kDamping};
+  options.pressure_noise_draws = 10;
+  options.max_iterations = 20;
+  const IdentificationResult result = IdentifyPlant(PlantOf(LiftConfig(0.25, 5.0, 0.0)), r, options);
+  bool named = false;
+  for (const std::string& w : result.warnings) named = named || w.rfind("arm.b_damping_N_s_per_m", 0) == 0;
+  EXPECT_TRUE(named) << "b = " << result.value[1] << " +- " << result.std_error[1] << ", " << result.warnings.size()
+                     << " warnings";
+  for (const std::string& w : result.warnings) EXPECT_EQ(w.find("arm.M_ext_kg:"), std::string::npos) << w;
+}
+
+// ---------------------------------------------------------------- section 17 unknowns
+
+TEST(Identify, ResistiveParametersOfAFixedEndBundle) {
+  // The true MUs resist in compression (X25, X26: k_0 200 N, k_1 2e-4 N/Pa, delta_c 0.04, k_c
+  // 50 N); the nominal actuator's block is off by a factor 2 on k_0 and k_c. In a 30 deg lift the
+  // vented + MUs are compressed past delta_c (strain 0.16): k_0 and k_c are both seen.
+  ResistiveParameters true_block{200.0, 2e-4, 0.04, 50.0};
+  SimulationConfig truth = LiftConfig(0.25, 5.0, 0.0);
+  truth.truth = truth.truth.WithResistance(true_block);
+  const Recording r = Simulated(truth, 2, 0.02, 500.0, 5);
+  SimulationConfig nominal = LiftConfig(0.25, 5.0, 0.0);
+  nominal.truth = nominal.truth.WithResistance(ResistiveParameters{100.0, 2e-4, 0.04, 25.0});
+  ReplayPlant plant = PlantOf(nominal);
+  EXPECT_EQ(plant.Nominal()[static_cast<int>(Unknown::kResistiveK0)], 100.0);
+  IdentificationOptions options;
+  options.unknowns = {Unknown::kResistiveK0, Unknown::kResistiveKc};
+  options.pressure_noise_draws = 25;
+  const IdentificationResult result = IdentifyPlant(plant, r, options);
+  ASSERT_TRUE(result.converged) << result.termination;
+  const std::vector<double> true_values = {200.0, 50.0};
+  for (size_t i = 0; i < true_values.size(); ++i) {
+    EXPECT_NEAR(result.value[i], true_values[i], 0.05 * true_values[i]) << UnknownName(options.unknowns[i]);
+    EXPECT_LT(std::abs(result.value[i] - true_values[i]), 3.29 * result.std_error[i])
+        << UnknownName(options.unknowns[i]) << " = " << result.value[i] << " +- " << result.std_error[i];
+  }
+  // A tendon mounting on both bundles: R = 0, the resistive parameters cannot be estimated.
+  plant.fixed_end = {false, false};
+  EXPECT_THROW(IdentifyPlant(plant, r, options), InputError);
 }
 
 // ---------------------------------------------------------------- the reader

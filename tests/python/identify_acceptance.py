@@ -32,6 +32,14 @@ def identify(famvr, rec, out, validate=None):
         return json.load(f), time.time() - start
 
 
+def wilson(hits, n, z=1.959963984540054):
+    """Wilson score interval of a binomial proportion."""
+    p = hits / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return centre - half, centre + half
+
+
 def main():
     famvr, work = sys.argv[1], sys.argv[2]
     replicates = int(sys.argv[3]) if len(sys.argv) > 3 else 50
@@ -64,15 +72,23 @@ def main():
     ok = ok and v["fit_percent"] >= 90
     if replicates > 0:
         hits = {n: 0 for n in truth}
+        white_hits = {n: 0 for n in truth}
+        z = {n: [] for n in truth}
         for seed in range(100, 100 + replicates):
             rec = os.path.join(work, "cov.csv")
             ref.write_csv(rec, ref.with_noise(clean, 0.3, seed=seed))
             r, _ = identify(famvr, rec, os.path.join(work, "cov"))
             for n, true in truth.items():
-                hits[n] += r["parameters"][n]["low"] <= true <= r["parameters"][n]["high"]
+                p = r["parameters"][n]
+                hits[n] += p["low"] <= true <= p["high"]
+                white_hits[n] += abs(p["value"] - true) <= 1.96 * p["std_error_white_noise"]
+                z[n].append((p["value"] - true) / p["std_error"])
         for n in truth:
             share = 100.0 * hits[n] / replicates
-            print(f"  coverage {n}: {hits[n]}/{replicates} = {share:.0f} % -> {'ok' if 88 <= share <= 99 else 'FAIL'}")
+            lo, hi = wilson(hits[n], replicates)
+            print(f"  coverage {n}: {hits[n]}/{replicates} = {share:.0f} % (Wilson 95 % [{100 * lo:.0f}, {100 * hi:.0f}] %)"
+                  f" z mean {np.mean(z[n]):+.2f} sd {np.std(z[n], ddof=1):.2f}; white-noise intervals "
+                  f"{white_hits[n]}/{replicates} -> {'ok' if 88 <= share <= 99 else 'FAIL'}")
     print("ACCEPTED" if ok else "NOT ACCEPTED")
 
 
