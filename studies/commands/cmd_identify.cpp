@@ -35,6 +35,7 @@ struct IdentifyOptions {
   double segment_s = 0.5;
   std::optional<double> sigma_theta_deg;
   std::optional<double> pressure_floor_Pa;
+  int pressure_noise_draws = 100;
 };
 
 std::vector<Unknown> ParseEstimateList(const std::string& list) {
@@ -89,6 +90,7 @@ CommandRun RunIdentify(const IdentifyOptions& o, OutputFolder& folder, bool in_m
   options.unknowns = unknowns;
   options.segment_s = o.segment_s;
   options.sigma_theta_deg = o.sigma_theta_deg.value_or(0.0);
+  options.pressure_noise_draws = o.pressure_noise_draws;
   const IdentificationResult result = IdentifyPlant(plant, recording, options);
   if (!result.converged) {
     std::cerr << "famvr: warning: identify: the estimate did not converge (" << result.termination << ")\n";
@@ -200,7 +202,8 @@ CommandRun RunIdentify(const IdentifyOptions& o, OutputFolder& folder, bool in_m
       Provenance({{"estimate", o.estimate},
                   {"segment_s", o.segment_s},
                   {"sigma_theta_deg", o.sigma_theta_deg ? nlohmann::json(*o.sigma_theta_deg) : nlohmann::json()},
-                  {"pressure_floor_Pa", o.pressure_floor_Pa ? nlohmann::json(*o.pressure_floor_Pa) : nlohmann::json()}},
+                  {"pressure_floor_Pa", o.pressure_floor_Pa ? nlohmann::json(*o.pressure_floor_Pa) : nlohmann::json()},
+                  {"pressure_noise_draws", o.pressure_noise_draws}},
                  files);
   folder.Write("identified.json", out.dump(2) + "\n");
   folder.Write("residuals.csv", residuals);
@@ -221,7 +224,7 @@ CommandRun RunIdentify(const IdentifyOptions& o, OutputFolder& folder, bool in_m
 }
 
 IdentificationPartOutput RunIdentificationPart(const std::string& truth_study, const std::string& nominal_study,
-                                               const std::string& dir) {
+                                               const std::string& dir, int pressure_noise_draws) {
   // Two synthetic recordings of the true plant (500 Hz, 0.02 deg, 500 Pa; seeds 1 and 2, fixed
   // as in the README example: not chosen), the estimate on the first, the second held out.
   IdentificationPartOutput out;
@@ -237,8 +240,10 @@ IdentificationPartOutput RunIdentificationPart(const std::string& truth_study, c
     s.sigma_p_pa = 500.0;
     s.seed = seed;
     s.progress = false;
-    RunSimulate(s);
+    const nlohmann::json r = RunSimulate(s);
     out.files.push_back(s.record_file);
+    out.files.push_back(r.at("summary"));
+    for (const nlohmann::json& run_entry : r.at("runs")) out.files.push_back(run_entry.at("csv"));
   };
   record("lift", "recording.csv", 1);
   record("heldout", "heldout.csv", 2);
@@ -263,6 +268,7 @@ IdentificationPartOutput RunIdentificationPart(const std::string& truth_study, c
   o.recording_file = dir + "/recording.csv";
   o.validate_file = dir + "/heldout.csv";
   o.estimate = "arm.M_ext_kg,arm.b_damping_N_s_per_m,s_eps";
+  o.pressure_noise_draws = pressure_noise_draws;
   o.out_dir = dir;
   const CommandRun run = RunIdentify(o, folder, false);
   for (const char* f : {"identified.json", "residuals.csv", "validation.csv"}) out.files.push_back(dir + "/" + f);
@@ -322,6 +328,12 @@ const Command<IdentifyOptions>& IdentifyCommand() {
             .unit = "Pa",
             .range = NumericRange{0.0, 1e8}},
            &O::pressure_floor_Pa},
+          {{.flag = "--pressure-noise-draws",
+            .python = "pressure_noise_draws",
+            .help = "Monte Carlo draws (antithetic pairs) propagating the pressure readings' noise to the covariance "
+                    "(0: the angle noise only)",
+            .range = NumericRange{0, 100000}},
+           &O::pressure_noise_draws},
       }};
   return command;
 }

@@ -435,10 +435,12 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
   parts.push_back({"identification",
                    "Identification (docs/model.md section 18): a synthetic recording of another plant, estimate, "
                    "held-out prediction",
-                   {{"truth_study", o.identify_truth_study}, {"nominal_study", o.identify_nominal_study}},
+                   {{"truth_study", o.identify_truth_study},
+                    {"nominal_study", o.identify_nominal_study},
+                    {"pressure_noise_draws", o.quick ? 10 : 100}},
                    [&o](const std::string& dir) {
-                     IdentificationPartOutput r =
-                         RunIdentificationPart(o.identify_truth_study, o.identify_nominal_study, dir);
+                     IdentificationPartOutput r = RunIdentificationPart(
+                         o.identify_truth_study, o.identify_nominal_study, dir, o.quick ? 10 : 100);
                      return PartOutput{std::move(r.files), std::move(r.summary)};
                    }});
   return parts;

@@ -135,13 +135,14 @@ struct SimulateRecord {
 nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record = nullptr);
 
 /// The reproduce part "identification" (docs/model.md section 18): synthetic recordings of
-/// `truth_study`'s runs "lift" and "heldout", identify with `nominal_study` into `dir`.
+/// `truth_study`'s runs "lift" and "heldout", identify with `nominal_study` into `dir`
+/// (`pressure_noise_draws` as identify's --pressure-noise-draws).
 struct IdentificationPartOutput {
   std::vector<std::string> files;
   nlohmann::json summary;
 };
 IdentificationPartOutput RunIdentificationPart(const std::string& truth_study, const std::string& nominal_study,
-                                               const std::string& dir);
+                                               const std::string& dir, int pressure_noise_draws);
 
 /// famvr sweep: DIR/results.csv and DIR/results.json (studies/sweep/simulation_sweep.h).
 struct SweepCommandOptions {

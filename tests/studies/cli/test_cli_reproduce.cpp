@@ -137,6 +137,12 @@ const std::vector<std::string> kExpectedFiles = {
     "unequal_units/equal/bundle.json",
     "unequal_units/equal/transition_map/transition_map.csv",
     "unequal_units/equal/transition_map/transition_map.json",
+    "identification/recording.csv",
+    "identification/heldout.csv",
+    "identification/truth.json",
+    "identification/identified.json",
+    "identification/residuals.csv",
+    "identification/validation.csv",
 };
 
 TEST_F(ReproduceQuick, ExitsZeroWithProgressAndSummary) {
