@@ -56,6 +56,8 @@ struct ReproduceOptions {
   std::string fixed_end_actuator_file = DataPath("latex_fam_fixed_end.json");
   std::string resistive_fig10_study = StudiesDirectoryOrHint() + "/resistive_fig10.json";
   std::string resistive_fig11_study = StudiesDirectoryOrHint() + "/resistive_fig11.json";
+  std::string identify_truth_study = StudiesDirectoryOrHint() + "/identify_truth.json";
+  std::string identify_nominal_study = StudiesDirectoryOrHint() + "/identify_nominal.json";
   int threads = 0;  ///< sweep threads (0: OMP_NUM_THREADS or all cores)
 };
 
@@ -519,6 +521,17 @@ std::vector<Part> MakeParts(const ReproduceOptions& o) {
                     {"fig11_study", o.resistive_fig11_study},
                     {"grid", o.quick ? "4 durations x 3 ranges x 3 schemes; 2 s lift" : "as in the studies"}},
                    [&o](const std::string& dir) { return RunResistivePart(o, dir); }});
+  parts.push_back({"identification",
+                   "Identification (docs/model.md section 18): a synthetic recording of another plant, estimate, "
+                   "held-out prediction",
+                   {{"truth_study", o.identify_truth_study},
+                    {"nominal_study", o.identify_nominal_study},
+                    {"pressure_noise_draws", o.quick ? 10 : 100}},
+                   [&o](const std::string& dir) {
+                     IdentificationPartOutput r = RunIdentificationPart(
+                         o.identify_truth_study, o.identify_nominal_study, dir, o.quick ? 10 : 100);
+                     return PartOutput{std::move(r.files), std::move(r.summary)};
+                   }});
   return parts;
 }
 
@@ -535,7 +548,9 @@ nlohmann::json RunReproduce(const ReproduceOptions& o) {
                                  {"robust_csf_study", InputRecord(o.robust_csf_study)},
                                  {"fixed_end_actuator", InputRecord(o.fixed_end_actuator_file)},
                                  {"resistive_fig10_study", InputRecord(o.resistive_fig10_study)},
-                                 {"resistive_fig11_study", InputRecord(o.resistive_fig11_study)}};
+                                 {"resistive_fig11_study", InputRecord(o.resistive_fig11_study)},
+                                 {"identify_truth_study", InputRecord(o.identify_truth_study)},
+                                 {"identify_nominal_study", InputRecord(o.identify_nominal_study)}};
   EnsureDirectory(o.out_dir);
   const std::vector<Part> parts = MakeParts(o);
   nlohmann::json manifest = {{"famvr_version", FamvrVersion()},

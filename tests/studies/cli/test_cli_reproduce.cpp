@@ -151,6 +151,12 @@ const std::vector<std::string> kExpectedFiles = {
     "resistive/fig11/fixed_end_modelled/results.csv",
     "resistive/fig11/fixed_end_ignored/results.csv",
     "resistive/fig11/tendon/results.json",
+    "identification/recording.csv",
+    "identification/heldout.csv",
+    "identification/truth.json",
+    "identification/identified.json",
+    "identification/residuals.csv",
+    "identification/validation.csv",
 };
 
 // Resistive forces (docs/model.md section 17) on the quick Figure 11 grid. A SEMU bundle has one
