@@ -35,7 +35,7 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& cli, OutputFolder& fold
   const auto [data, p_sys, bundle] = LoadMapInputs(o.actuator_file, o.bundle_file, o.psys_kPa, o.strain, 1, &o.units);
   ControlMapOptions options;
   options.strain = o.strain;
-  options.units = o.units;
+  options.units = *o.units;
   options.bundle = bundle;
   if (bundle.listed()) o.actuator_file = o.bundle_file;  // the CSV column names the MUs' file
   options.supply_pressure_pa = p_sys;
@@ -64,7 +64,7 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& cli, OutputFolder& fold
   const bool branches = o.hysteresis > 0.0;
   csv << "strain,psys_Pa,units,c_SF,actuator_file,scheme,scenario,F_tot_N,output_force_N,n"
       << (branches ? ",hysteresis,branch\n" : "\n");
-  const std::string prefix = CsvNumber(o.strain) + "," + CsvNumber(p_sys) + "," + std::to_string(o.units) + "," +
+  const std::string prefix = CsvNumber(o.strain) + "," + CsvNumber(p_sys) + "," + std::to_string(*o.units) + "," +
                              CsvNumber(o.c_SF) + "," + CsvText(o.actuator_file) + ",";
   nlohmann::json json_curves = nlohmann::json::array();
   for (const ControlMapCurve& c : curves) {
@@ -89,7 +89,7 @@ nlohmann::json RunControlMap(const ControlMapCliOptions& cli, OutputFolder& fold
   nlohmann::json out = {{"inputs",
                          {{"strain", o.strain},
                           {"psys_Pa", p_sys},
-                          {"units", o.units},
+                          {"units", *o.units},
                           {"c_SF", o.c_SF},
                           {"points", o.points},
                           {"range_factor", o.range_factor},

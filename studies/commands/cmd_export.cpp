@@ -9,6 +9,8 @@
 #include "studies/commands/command_list.h"
 #include "studies/commands/command_runs.h"
 #include "studies/export/mat_export.h"
+#include "studies/io/atomic_file.h"
+#include "studies/io/provenance.h"
 
 namespace famvr::commands {
 
@@ -16,7 +18,16 @@ nlohmann::json RunExport(const ExportCommandOptions& o) {
   if (o.mat_file.empty()) throw InputError("export: --mat OUT.mat is required");
   const MatExportSummary s = ExportFolderToMat(o.dir, o.mat_file);
   std::cerr << "famvr: export: " << s.files.size() << " files of " << o.dir << " -> " << o.mat_file << "\n";
-  return {{"mat", o.mat_file}, {"files", s.files}, {"variables", s.variables}};
+  nlohmann::json summary = {{"mat", o.mat_file}, {"files", s.files}, {"variables", s.variables}};
+  // The MAT-file's record OUT.mat.json (summary, input folder, provenance with the files read), so
+  // `famvr rerun OUT.mat` repeats it (issue 29); the exporter skips such records in DIR.
+  nlohmann::json record = summary;
+  record["inputs"] = {{"dir", o.dir}};
+  record["provenance"] = Provenance(record["inputs"]);
+  const std::string record_file = OutputRecordPath(o.mat_file);
+  WriteFileAtomically(record_file, record.dump(2) + "\n");
+  summary["record"] = record_file;
+  return summary;
 }
 
 const Command<ExportCommandOptions>& ExportCommand() {

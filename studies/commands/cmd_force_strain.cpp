@@ -27,7 +27,8 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli, OutputFolder& fo
   ForceStrainCliOptions o = cli;
   const auto [data, p_sys, bundle] =
       LoadMapInputs(o.actuator_file, o.bundle_file, o.psys_kPa, std::numeric_limits<double>::quiet_NaN(), 2, &o.units);
-  if (o.units < 2) throw InputError("--units " + std::to_string(o.units) + ": a bundle needs 2 or more MUs to recruit");
+  if (*o.units < 2)
+    throw InputError("--units " + std::to_string(*o.units) + ": a bundle needs 2 or more MUs to recruit");
   if (o.strain_points > kMaxForceStrainPoints) {
     // Measured (issue 13): 100,000 points took 117 s and 6.6 GB, i.e. about 1.2 ms and 66 kB per point.
     std::ostringstream m;
@@ -37,7 +38,7 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli, OutputFolder& fo
     throw InputError(m.str());
   }
   ForceStrainOptions options;
-  options.units = o.units;
+  options.units = *o.units;
   options.bundle = bundle;
   if (bundle.listed()) o.actuator_file = o.bundle_file;  // the CSV column names the MUs' file
   options.supply_pressure_pa = p_sys;
@@ -46,8 +47,8 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli, OutputFolder& fo
   options.strain_points = o.strain_points;
   const std::vector<ForceStrainCurve> curves = ComputeForceStrainSpace(data.actuator, options);
 
-  const std::string prefix =
-      CsvNumber(p_sys) + "," + std::to_string(o.units) + "," + CsvNumber(o.c_SF) + "," + CsvText(o.actuator_file) + ",";
+  const std::string prefix = CsvNumber(p_sys) + "," + std::to_string(*o.units) + "," + CsvNumber(o.c_SF) + "," +
+                             CsvText(o.actuator_file) + ",";
   std::ostringstream states_csv;
   states_csv << "psys_Pa,units,c_SF,actuator_file,scheme,scenario,strain,state,produced,lowest_force_N,"
                 "highest_force_N\n";
@@ -97,7 +98,7 @@ nlohmann::json RunForceStrain(const ForceStrainCliOptions& cli, OutputFolder& fo
   for (ModelScenario s : options.scenarios) scenarios.push_back(std::string(ScenarioKey(s)));
   nlohmann::json out = {{"inputs",
                          {{"psys_Pa", p_sys},
-                          {"units", o.units},
+                          {"units", *o.units},
                           {"c_SF", o.c_SF},
                           {"strain_points", o.strain_points},
                           {"strain_max", data.actuator.FreeStrain(p_sys)},

@@ -40,9 +40,16 @@ struct RerunOptions {
   std::string out_dir;  ///< keep the rerun's files here (default: a temporary folder, removed)
 };
 
-/// The JSON file of `target` (a file, or a folder's first JSON with a provenance record).
+/// The JSON file of `target` (a file, or a folder's first JSON with a provenance record). A
+/// command whose output is one file that is not JSON (synthesize-characterization's CSV, export's
+/// MAT-file) records it in FILE.json beside it (OutputRecordPath), found from FILE too.
 std::string FindRecord(const fs::path& target) {
-  if (fs::is_regular_file(target)) return target.string();
+  if (fs::is_regular_file(target)) {
+    if (target.extension() != ".json" && fs::is_regular_file(OutputRecordPath(target.string()))) {
+      return OutputRecordPath(target.string());
+    }
+    return target.string();
+  }
   std::vector<fs::path> candidates;
   for (const auto& e : fs::directory_iterator(target)) {
     if (e.is_regular_file() && e.path().extension() == ".json") candidates.push_back(e.path());
@@ -173,6 +180,15 @@ std::string CsvDifference(const std::string& a, const std::string& b) {
   }
 }
 
+/// MAT-files (level 5) byte for byte after their 128-byte header, whose text holds the time of writing.
+std::string MatDifference(const std::string& a, const std::string& b) {
+  constexpr size_t kHeader = 128;
+  if (a.size() < kHeader || b.size() < kHeader) return "not a MAT-file (shorter than its header)";
+  if (a.size() != b.size()) return "size " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) + " bytes";
+  const auto [ia, ib] = std::mismatch(a.begin() + kHeader, a.end(), b.begin() + kHeader);
+  return ia == a.end() ? "" : "byte " + std::to_string(ia - a.begin());
+}
+
 std::string ReadText(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
@@ -228,7 +244,9 @@ int RunRerun(const RerunOptions& o) {
   if (args.size() < 2) throw InputError(record_file + ": the recorded command line is empty");
   const std::string cwd_recorded = record.value("working_directory", "");
   const std::string cwd = fs::is_directory(cwd_recorded) ? cwd_recorded : "";
-  std::string out_recorded = FlagValue(args, "--out");
+  // The output flag: --out, or export's --mat.
+  const std::string out_flag = FlagValue(args, "--out").empty() && !FlagValue(args, "--mat").empty() ? "--mat" : "--out";
+  std::string out_recorded = FlagValue(args, out_flag);
   // `gsa --analyze DIR` without --out wrote into DIR: the rerun writes its analysis elsewhere.
   if (out_recorded.empty() && args.size() > 1 && args[1] == "gsa" && !FlagValue(args, "--analyze").empty()) {
     out_recorded = FlagValue(args, "--analyze");
@@ -237,7 +255,8 @@ int RunRerun(const RerunOptions& o) {
   if (out_recorded.empty()) throw InputError(record_file + ": the recorded command has no --out to repeat");
 
   // The recorded output and where DIR lies in it (a reproduce part is a subfolder of its --out).
-  const bool out_is_file = fs::path(out_recorded).extension() == ".json";
+  const std::string out_extension = fs::path(out_recorded).extension().string();
+  const bool out_is_file = out_extension == ".json" || out_extension == ".csv" || out_extension == ".mat";
   const fs::path recorded_out =
       (fs::path(cwd_recorded.empty() ? fs::current_path().string() : cwd_recorded) / out_recorded).lexically_normal();
   const fs::path original = fs::is_regular_file(target) ? target.parent_path() : target;
@@ -262,7 +281,7 @@ int RunRerun(const RerunOptions& o) {
   fs::create_directories(work / "inputs");
   const fs::path new_out = out_is_file ? work / "out" / fs::path(out_recorded).filename() : work / "out";
   fs::create_directories(out_is_file ? new_out.parent_path() : new_out);
-  SetFlag(args, "--out", new_out.string());
+  SetFlag(args, out_flag, new_out.string());
   std::erase(args, std::string("--resume"));
 
   // Every file the run read is replayed from its recorded content (base/input_files.h): the
@@ -318,11 +337,21 @@ int RunRerun(const RerunOptions& o) {
 
   const fs::path fresh = out_is_file ? new_out.parent_path() : new_out / inside;
   json compared = json::array(), differing = json::array(), missing = json::array();
-  for (const auto& e : fs::recursive_directory_iterator(original)) {
-    if (!e.is_regular_file()) continue;
-    const fs::path rel = e.path().lexically_relative(original);
-    const std::string ext = e.path().extension().string();
-    if ((ext != ".json" && ext != ".csv") || rel.filename() == "results.partial.csv") continue;
+  // A one-file output: that file and its record (not the rest of the folder it was written into).
+  std::vector<fs::path> files;
+  if (out_is_file) {
+    const fs::path out_file = fs::path(record_file).parent_path() / fs::path(out_recorded).filename();
+    files.push_back(out_file);
+    if (fs::path(record_file) != out_file) files.push_back(fs::path(record_file));
+  } else {
+    for (const auto& e : fs::recursive_directory_iterator(original)) {
+      if (e.is_regular_file()) files.push_back(e.path());
+    }
+  }
+  for (const fs::path& path : files) {
+    const fs::path rel = out_is_file ? path.filename() : path.lexically_relative(original);
+    const std::string ext = path.extension().string();
+    if ((ext != ".json" && ext != ".csv" && ext != ".mat") || rel.filename() == "results.partial.csv") continue;
     const fs::path other = fresh / rel;
     if (!fs::exists(other)) {
       missing.push_back(rel.string());
@@ -331,12 +360,14 @@ int RunRerun(const RerunOptions& o) {
     std::string difference;
     if (ext == ".json") {
       try {
-        difference = FirstDifference(ReadJsonFile(e.path().string()), ReadJsonFile(other.string()), "");
+        difference = FirstDifference(ReadJsonFile(path.string()), ReadJsonFile(other.string()), "");
       } catch (const InputError& err) {
         difference = err.what();
       }
+    } else if (ext == ".mat") {
+      difference = MatDifference(ReadText(path), ReadText(other));
     } else {
-      difference = CsvDifference(ReadText(e.path()), ReadText(other));
+      difference = CsvDifference(ReadText(path), ReadText(other));
     }
     compared.push_back(rel.string());
     if (!difference.empty()) differing.push_back({{"file", rel.string()}, {"first_difference", difference}});

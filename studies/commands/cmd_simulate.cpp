@@ -193,6 +193,15 @@ void ApplyOverrides(const SimulateOptions& o, nlohmann::json& spec) {
   set("controller.substeps", o.substeps);
   set("controller.hysteresis", o.hysteresis);
   set("controller.min_dwell_s", o.min_dwell_s);
+  if (o.units) {  // a listed bundle gives N (docs/model.md section 16): --units would be ignored or contradict it
+    for (const char* key : {"bundle", "bundle_plus", "bundle_minus"}) {
+      if (spec.contains(key) && spec[key].is_object() && spec[key].contains("units")) {
+        throw InputError("--units " + std::to_string(*o.units) + ": the study " +
+                         (o.study_file.empty() ? std::string("object") : o.study_file) + " lists the MUs of its \"" +
+                         key + "\", which give N; remove --units or the listed bundle");
+      }
+    }
+  }
   set("arm.units_per_bundle", o.units);
   set("arm.M_ext_kg", o.M_ext_kg);
   if (o.psys_kPa) SetStudyField(spec, "arm.P_sys_Pa", *o.psys_kPa * 1e3);

@@ -12,8 +12,27 @@
 #include "studies/io/actuator_file.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 
 namespace famvr::commands {
+
+namespace {
+
+/// The CSV's record FILE.json (OutputRecordPath): the summary, the settings and the provenance,
+/// so `famvr rerun FILE` repeats it (issue 29: every output famvr writes can be repeated).
+nlohmann::json WithRecord(nlohmann::json summary, const SynthesizeCommandOptions& o, const ActuatorData& truth,
+                          OutputFolder& folder) {
+  nlohmann::json record = summary;
+  record["inputs"] = {{"actuator", o.actuator_file},  {"compression", o.compression},
+                      {"seed", o.seed},               {"repeats", o.repeats},
+                      {"force_sigma_N", o.force_sigma_n}, {"strain_sigma", o.strain_sigma}};
+  record["provenance"] =
+      Provenance(record["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(truth))}});
+  summary["record"] = folder.WriteFile(OutputRecordPath(o.out_file), record.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace
 
 nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o, OutputFolder& folder) {
   const ActuatorData truth = LoadActuatorFile(o.actuator_file);
@@ -40,7 +59,7 @@ nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o, OutputFolder& fo
             FormatNumber(o.force_sigma_n) + " --out FILE",
     };
     folder.WriteFile(o.out_file, CompressionCsvText(points, comment));
-    return {{"csv", o.out_file}, {"rows", points.size()}, {"seed", o.seed}};
+    return WithRecord({{"csv", o.out_file}, {"rows", points.size()}, {"seed", o.seed}}, o, truth, folder);
   }
   SyntheticOptions options;
   options.seed = o.seed;
@@ -67,7 +86,7 @@ nlohmann::json RunSynthesize(const SynthesizeCommandOptions& o, OutputFolder& fo
   folder.WriteFile(o.out_file, CharacterizationCsvText(data, comment));
   std::cerr << "famvr synthesize-characterization: wrote " << data.blocked_force.size() << " rows (seed " << o.seed
             << ") to " << o.out_file << "\n";
-  return {{"csv", o.out_file}, {"rows", data.blocked_force.size()}, {"seed", o.seed}};
+  return WithRecord({{"csv", o.out_file}, {"rows", data.blocked_force.size()}, {"seed", o.seed}}, o, truth, folder);
 }
 
 const Command<SynthesizeCommandOptions>& SynthesizeCharacterizationCommand() {

@@ -23,11 +23,12 @@ namespace famvr::commands {
 nlohmann::json RunTransitionMap(const TransitionMapCliOptions& cli, OutputFolder& folder) {
   TransitionMapCliOptions o = cli;
   const auto [data, p_sys, bundle] = LoadMapInputs(o.actuator_file, o.bundle_file, o.psys_kPa, o.strain, 2, &o.units);
-  if (o.units < 2) throw InputError("--units " + std::to_string(o.units) + ": a bundle needs 2 or more MUs to recruit");
+  if (*o.units < 2)
+    throw InputError("--units " + std::to_string(*o.units) + ": a bundle needs 2 or more MUs to recruit");
   if (!(o.scale_max > o.scale_min)) throw InputError("--scale-max must exceed --scale-min");
   TransitionMapOptions options;
   options.strain = o.strain;
-  options.units = o.units;
+  options.units = *o.units;
   options.bundle = bundle;
   if (bundle.listed()) o.actuator_file = o.bundle_file;  // the CSV column names the MUs' file
   options.supply_pressure_pa = p_sys;
@@ -42,7 +43,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& cli, OutputFolder
   nlohmann::json printed_rows = nlohmann::json::array();
   std::ostringstream csv;
   csv << "strain,psys_Pa,units,c_SF,actuator_file,scheme,scenario,discontinuity_type,direction,effect,onset_force_N";
-  for (int k = 1; k < o.units; ++k) {
+  for (int k = 1; k < *o.units; ++k) {
     const std::string t = "_" + std::to_string(k) + "_to_" + std::to_string(k + 1);
     csv << ",control_signal" << t << "_N,force_before" << t << "_N,force_after" << t << "_N,jump" << t
         << "_N,dwell_width" << t << "_N";
@@ -66,11 +67,11 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& cli, OutputFolder
                             {"direction", j["direction"]},
                             {"effect", j["effect"]}});
     if (branches) printed_rows.back()["branch"] = j["branch"];
-    csv << CsvNumber(o.strain) << "," << CsvNumber(p_sys) << "," << o.units << "," << CsvNumber(o.c_SF) << ","
+    csv << CsvNumber(o.strain) << "," << CsvNumber(p_sys) << "," << *o.units << "," << CsvNumber(o.c_SF) << ","
         << CsvText(o.actuator_file) << "," << SchemeName(row.scheme) << "," << ScenarioKey(row.scenario) << ","
         << DiscontinuityTypeName(a.type) << "," << JumpDirectionName(a.direction) << "," << CsvText(a.effect) << ","
         << CsvNumber(a.onset_force_n);
-    for (int k = 1; k < o.units; ++k) {
+    for (int k = 1; k < *o.units; ++k) {
       if (static_cast<size_t>(k) <= a.transitions.size()) {
         // Falling transitions are listed k = N-1 .. 1: the one between k and k+1 is at N-1-k.
         const MapTransition& t =
@@ -86,7 +87,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& cli, OutputFolder
   }
   nlohmann::json out = {{"strain", o.strain},
                         {"psys_Pa", p_sys},
-                        {"units", o.units},
+                        {"units", *o.units},
                         {"c_SF", o.c_SF},
                         {"relative_jump_tolerance", options.relative_tolerance},
                         {"actuator", actuator},
@@ -95,7 +96,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& cli, OutputFolder
   if (bundle.listed() || !o.bundle_file.empty()) out["bundle"] = MapBundleJson(o.bundle_file);
   if (data.actuator.resistive()) out["resistance"] = o.resistance;  // section 17
   out["provenance"] = Provenance(
-      {{"strain", o.strain}, {"psys_Pa", p_sys}, {"units", o.units}, {"c_SF", o.c_SF}, {"actuator", actuator}},
+      {{"strain", o.strain}, {"psys_Pa", p_sys}, {"units", *o.units}, {"c_SF", o.c_SF}, {"actuator", actuator}},
       {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(data))}});
   nlohmann::json printed = {{"json", folder.WriteJson("transition_map.json", out)},
                             {"csv", folder.Write("transition_map.csv", csv.str())}};
@@ -116,7 +117,7 @@ nlohmann::json RunTransitionMap(const TransitionMapCliOptions& cli, OutputFolder
         dwell = std::max(dwell, t.dwell_width_n);
       }
       if (up > 0.0) ++chatter_points;
-      g << CsvNumber(o.strain) << "," << CsvNumber(p_sys) << "," << o.units << "," << CsvNumber(o.c_SF) << ","
+      g << CsvNumber(o.strain) << "," << CsvNumber(p_sys) << "," << *o.units << "," << CsvNumber(o.c_SF) << ","
         << CsvText(o.actuator_file) << "," << SchemeName(p.scheme) << "," << CsvNumber(p.s_eps) << ","
         << CsvNumber(p.s_F) << "," << DiscontinuityTypeName(p.analysis.type) << ","
         << JumpDirectionName(p.analysis.direction) << "," << CsvText(p.analysis.effect) << "," << CsvNumber(up) << ","

@@ -19,10 +19,15 @@ namespace famvr::commands {
 
 std::string DataPath(const std::string& file_name) { return DataDirectoryOrHint() + "/" + file_name; }
 
-BundleList LoadMapBundle(const std::string& bundle_file, double p_sys_pa, double strain, int min_units, int* units) {
+BundleList LoadMapBundle(const std::string& bundle_file, double p_sys_pa, double strain, int min_units,
+                         std::optional<int>* units) {
   if (bundle_file.empty()) return {};
   BundleList list = LoadBundleFile(bundle_file, p_sys_pa);
   if (!list.listed()) return list;  // only a mounting (docs/model.md section 17): --actuator's MUs
+  if (units->has_value()) {         // never ignored (issue 29)
+    throw InputError("--units " + std::to_string(**units) + " / --bundle " + bundle_file + ": the bundle lists its " +
+                     std::to_string(list.units.units()) + " MUs, which give N; remove --units");
+  }
   if (list.units.units() < min_units) {
     throw InputError("--bundle " + bundle_file + ": lists " + std::to_string(list.units.units()) +
                      " MUs; a bundle needs " + std::to_string(min_units) + " or more MUs to recruit");
@@ -42,9 +47,10 @@ BundleList LoadMapBundle(const std::string& bundle_file, double p_sys_pa, double
 }
 
 MapInputs LoadMapInputs(const std::string& actuator_file, const std::string& bundle_file, double psys_kPa,
-                        double strain, int min_units, int* units) {
+                        double strain, int min_units, std::optional<int>* units) {
   MapInputs in{LoadActuatorFile(actuator_file), psys_kPa * 1e3, {}};
   in.bundle = LoadMapBundle(bundle_file, in.p_sys_pa, strain, min_units, units);
+  if (!units->has_value()) *units = kDefaultMapUnits;
   ValidateSupplyPressure(in.data, in.p_sys_pa, "--psys-kPa");
   if (std::isfinite(strain)) {
     if (!in.bundle.listed()) ValidateStrainInsideBraid(in.data.actuator, strain, "--strain");

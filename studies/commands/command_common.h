@@ -5,7 +5,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include <optional>
 #include "core/actuator.h"
+
 #include "core/bundle_units.h"
 #include "core/recruitment.h"
 #include "studies/io/actuator_file.h"
@@ -27,10 +29,14 @@ inline constexpr NumericRange kHysteresisRange{0.0, 1.0, false, true};
 /// --threads of every command: 0 = OMP_NUM_THREADS, or all cores when it is not set.
 inline constexpr NumericRange kThreadsRange{0.0, 4096.0};
 
+/// N of the maps without --units or a listed --bundle (the study's three MUs per bundle).
+inline constexpr int kDefaultMapUnits = 3;
+
 /// The listed MUs of `--bundle FILE` for a map (none when `bundle_file` is empty); sets *units
 /// to the list's N. Throws InputError (naming --bundle) when no MU produces force at `strain`
 /// (NaN: not checked) up to P_sys, or the list has fewer than `min_units` MUs.
-BundleList LoadMapBundle(const std::string& bundle_file, double p_sys_pa, double strain, int min_units, int* units);
+BundleList LoadMapBundle(const std::string& bundle_file, double p_sys_pa, double strain, int min_units,
+                         std::optional<int>* units);
 
 /// The inputs of a recruitment map, loaded and checked: the actuator (--actuator), P_sys [Pa]
 /// (--psys-kPa, within the actuator's range), the listed MUs of --bundle (LoadMapBundle; sets
@@ -41,7 +47,7 @@ struct MapInputs {
   BundleList bundle;
 };
 MapInputs LoadMapInputs(const std::string& actuator_file, const std::string& bundle_file, double psys_kPa,
-                        double strain, int min_units, int* units);
+                        double strain, int min_units, std::optional<int>* units);
 
 /// What the map outputs record of the bundle: the file and its resolved contents.
 nlohmann::json MapBundleJson(const std::string& bundle_file);
@@ -117,7 +123,8 @@ Option<O> ResistanceRow(std::optional<std::string> O::*member) {
 /// (min_units .. kMaxUnitsPerBundle) and --c-sf.
 template <typename O>
 std::vector<Option<O>> BundleMapRows(std::string O::*bundle_file, std::string O::*actuator_file, double O::*strain,
-                                     double O::*psys_kPa, int O::*units, int min_units, double O::*c_SF) {
+                                     double O::*psys_kPa, std::optional<int> O::*units, int min_units,
+                                     double O::*c_SF) {
   std::vector<Option<O>> rows;
   rows.push_back({{.flag = "--bundle",
                    .python = "bundle",
@@ -138,7 +145,8 @@ std::vector<Option<O>> BundleMapRows(std::string O::*bundle_file, std::string O:
   rows.push_back(SupplyPressureRow(psys_kPa));
   rows.push_back({{.flag = "--units",
                    .python = "units",
-                   .help = "MUs per bundle N",
+                   .help = "MUs per bundle N (default " + std::to_string(kDefaultMapUnits) +
+                           "); not with a --bundle that lists its MUs (they give N)",
                    .range = NumericRange{static_cast<double>(min_units), static_cast<double>(kMaxUnitsPerBundle)}},
                   units});
   rows.push_back({{.flag = "--c-sf",

@@ -57,7 +57,7 @@ struct MapAtStrainOptions {
   std::string bundle_file;  ///< --bundle: listed MUs (docs/model.md section 16) instead of --actuator/--units
   double strain = 0.15;
   double psys_kPa = 600.0;
-  int units = 3;
+  std::optional<int> units;  ///< --units (default kDefaultMapUnits); refused with a --bundle that lists MUs
   double c_SF = 1.0;
   double hysteresis = 0.0;              ///< > 0: also the falling branch (X2), with hysteresis,branch columns
   std::string resistance = "modelled";  ///< --resistance: modelled | ignored (docs/model.md section 17)
@@ -85,7 +85,7 @@ struct ForceStrainCliOptions {
   std::string actuator_file = DefaultActuatorFile();
   std::string bundle_file;  ///< --bundle: listed MUs (docs/model.md section 16) instead of --actuator/--units
   double psys_kPa = 600.0;
-  int units = 3;
+  std::optional<int> units;  ///< --units (default kDefaultMapUnits); refused with a --bundle that lists MUs
   double c_SF = 1.0;
   int strain_points = 61;
   std::string resistance = "modelled";  ///< --resistance: modelled | ignored (docs/model.md section 17)

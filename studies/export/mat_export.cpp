@@ -240,6 +240,7 @@ MatExportSummary ExportFolderToMat(const std::string& dir, const std::string& ma
     const std::string ext = e.path().extension().string();
     if (ext != ".csv" && ext != ".json") continue;
     if (rel.size() >= 12 && rel.compare(rel.size() - 12, 12, ".partial.csv") == 0) continue;
+    if (rel.ends_with(".mat.json")) continue;  // an export's own record (cmd_export.cpp), not a result
     files.push_back(rel);
   }
   std::sort(files.begin(), files.end());

@@ -29,6 +29,10 @@ void SetCommandLine(int argc, const char* const* argv);
 /// text) or "content_base64" (other bytes); no content beyond 4 MiB}], which `famvr rerun` replays.
 nlohmann::json Provenance(const nlohmann::json& inputs, const nlohmann::json& files = nlohmann::json::object());
 
+/// Where a command whose output is one file that is not JSON (synthesize-characterization's CSV,
+/// export's MAT-file) writes its record (summary and provenance): FILE.json beside FILE.
+inline std::string OutputRecordPath(const std::string& output_file) { return output_file + ".json"; }
+
 /// A JSON input as the command resolved it: {"path", "content"}.
 nlohmann::json ProvenanceJsonFile(const std::string& path, const nlohmann::json& resolved);
 /// A text input (e.g. a characterization CSV): {"path", "bytes", "fnv1a64", "content"}; the

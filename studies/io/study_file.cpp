@@ -36,6 +36,9 @@ std::string ResolvePath(const std::string& reference, const std::string& study_p
 
 std::string DefaultDataFile(const char* name) { return DataDirectory() + "/" + name; }
 
+/// Where a resolved "arm" keeps the values its file gave for fields the study did not set.
+constexpr const char* kFileFieldsKey = "file_fields";
+
 /// Resolves one "actuator" / "arm" value (see ResolveStudyReferences).
 nlohmann::json ResolveReference(const nlohmann::json& value, const std::string& study_path, const std::string& field) {
   std::string file;
@@ -65,8 +68,16 @@ nlohmann::json ResolveReference(const nlohmann::json& value, const std::string& 
   if (!contents.is_object()) {
     throw InputError(study_path + ": field \"" + field + "\": " + path + " does not hold a JSON object");
   }
+  // The arm file's value of a field a listed bundle replaces is kept apart from the study's own
+  // (issue 29): an explicit arm.units_per_bundle that contradicts the bundle is refused, the file's
+  // default is replaced (ParseSimulationConfig).
+  nlohmann::json file_fields = nlohmann::json::object();
+  if (field.ends_with("arm") && contents.contains("units_per_bundle") && !overrides.contains("units_per_bundle")) {
+    file_fields["units_per_bundle"] = contents["units_per_bundle"];
+  }
   nlohmann::json resolved = DeepMerge(std::move(contents), overrides);
   resolved["file"] = path;
+  if (!file_fields.empty()) resolved[kFileFieldsKey] = std::move(file_fields);
   return resolved;
 }
 
@@ -107,6 +118,7 @@ std::pair<nlohmann::json, std::string> Inline(const FieldReader& top, std::strin
     if (data["file"].is_string()) where += " (" + data["file"].get<std::string>() + ")";
     data.erase("file");
   }
+  data.erase(kFileFieldsKey);
   return {std::move(data), where};
 }
 
@@ -394,8 +406,30 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
                                  " MUs but bundle_plus lists " + std::to_string(config.bundle_plus.units.units()) +
                                  ": both bundles have the same N");
   }
+  const int arm_units = config.arm.units_per_bundle;
   if (config.bundle_plus.listed()) config.arm.units_per_bundle = config.bundle_plus.units.units();
   if (config.bundle_minus.listed()) config.arm.units_per_bundle = config.bundle_minus.units.units();
+  // The arm file's N is a default the listed bundle replaces; an N the study gives itself (inline,
+  // a run, a sweep or a flag) must agree with the bundle (issue 29: never ignore a field).
+  if (arm_units != config.arm.units_per_bundle) {
+    const nlohmann::json& arm_value = top.Get("arm");
+    const nlohmann::json* from_file = arm_value.contains(kFileFieldsKey) && arm_value[kFileFieldsKey].is_object() &&
+                                              arm_value[kFileFieldsKey].contains("units_per_bundle")
+                                          ? &arm_value[kFileFieldsKey]["units_per_bundle"]
+                                          : nullptr;
+    if (from_file == nullptr || !SameJson(*from_file, arm_value["units_per_bundle"])) {
+      const char* side = config.bundle_plus.listed() ? (top.Has("bundle") ? "bundle" : "bundle_plus") : "bundle_minus";
+      const std::string arm_file = arm_value.contains("file") && arm_value["file"].is_string()
+                                       ? " (arm file " + arm_value["file"].get<std::string>() + ")"
+                                       : "";
+      top.Fail("arm.units_per_bundle",
+               std::to_string(arm_units) + arm_file + " contradicts \"" + side + "\", which lists " +
+                   std::to_string(config.arm.units_per_bundle) +
+                   " MUs (docs/model.md section 16: a listed bundle gives N); remove arm.units_per_bundle or set it "
+                   "to " +
+                   std::to_string(config.arm.units_per_bundle));
+    }
+  }
   // A listed bundle's MUs carry their own actuators and controller models (section 16): the controller's
   // actuator of the unlisted MUs would silently apply to none of them (issue 28). Only both sides
   // listed make it void; one unlisted side still uses it.

@@ -242,6 +242,36 @@ TEST_F(CliUnequal, BadListsExitTwoNamingTheField) {
   EXPECT_NE(r.err.find("\"bundle_plus\""), std::string::npos) << r.err;
 }
 
+// Issue 29: --units beside a bundle that lists its MUs would be ignored (the list gives N):
+// refused naming the flag and the bundle, in simulate and in the maps; without --units they run
+// with the list's N, and a bundle holding only a mounting keeps --units.
+TEST_F(CliUnequal, UnitsBesideAListedBundleIsRefusedNotIgnored) {
+  json study = LiftStudy();
+  study.erase("runs");
+  study["trajectory"]["duration_s"] = 0.2;
+  study["trajectory"]["hold_after_s"] = 0.0;
+  study["bundle"] = {{"units", json::array({{{"actuator", kLatex}, {"count", 2}}})}};
+  const std::string file = Write("two.json", study);
+  auto r = RunFamvr("simulate --study " + file + " --units 3 --out " + Path("u"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--units 3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\"bundle\""), std::string::npos) << r.err;
+  r = RunFamvr("simulate --study " + file + " --out " + Path("ok"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadCsv(Path("ok/two.csv")).at(0).size(), 6u + 2 * 2);  // P_plus_1..2, P_minus_1..2
+  const std::string bundle = Write("b2.json", study["bundle"]);
+  r = RunFamvr("transition-map --bundle " + bundle + " --units 3 --out " + Path("tm"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--units 3 / --bundle " + bundle), std::string::npos) << r.err;
+  r = RunFamvr("force-strain --strain-points 5 --bundle " + bundle + " --out " + Path("fs"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(ReadWholeFile(Path("fs/force_strain.json"))).at("inputs").at("units"), 2);
+  r = RunFamvr("force-strain --strain-points 5 --units 4 --bundle " + Write("m.json", {{"mounting", "tendon"}}) +
+               " --out " + Path("fm"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(ReadWholeFile(Path("fm/force_strain.json"))).at("inputs").at("units"), 4);
+}
+
 TEST_F(CliUnequal, UnequalUnitsStudyRunsItsBaseAndListsItsVariants) {
   std::ifstream in(kSource + "/studies-data/unequal_units.json");
   json study = json::parse(in);

@@ -244,6 +244,49 @@ TEST(ParseSimulationConfig, ControllerActuatorWithAListedBundleIsRefusedNotIgnor
   EXPECT_EQ(ErrorOf(ResolvedRun(study)), "");
 }
 
+// Issue 29: the arm file's N is a default a listed bundle replaces; an arm.units_per_bundle the
+// study gives itself (inline override, a run, a sweep point) must agree with the listed MU count.
+TEST(ParseSimulationConfig, AnExplicitUnitsPerBundleThatContradictsAListedBundleIsRefused) {
+  json study = BaseStudy();
+  study["bundle"] = json::parse(R"({"units": [{"actuator": "data/latex_fam.json", "count": 2}]})");
+  // The default arm file's 3 is replaced by the bundle's 2 (the run simulates 2 MUs per bundle).
+  EXPECT_EQ(ParseSimulationConfig(ResolvedRun(study), "test.json").arm.units_per_bundle, 2);
+  // A consistent explicit value runs.
+  study["arm"] = json::parse(R"({"file": "data/arm.json", "units_per_bundle": 2})");
+  EXPECT_EQ(ParseSimulationConfig(ResolvedRun(study), "test.json").arm.units_per_bundle, 2);
+  // A contradicting one is named with both values and the arm file; an explicit 3 equal to the
+  // file's 3 contradicts the bundle as much as 4 does.
+  for (int n : {3, 4}) {
+    study["arm"]["units_per_bundle"] = n;
+    const std::string error = ErrorOf(ResolvedRun(study));
+    EXPECT_NE(error.find("test.json: field \"arm.units_per_bundle\": " + std::to_string(n)), std::string::npos)
+        << error;
+    EXPECT_NE(error.find("lists 2 MUs"), std::string::npos) << error;
+    EXPECT_NE(error.find(kSource + "/data/arm.json"), std::string::npos) << error;
+  }
+  // Set by a run or by a sweep point on the resolved run (after the file's fields were merged).
+  study["arm"] = "data/arm.json";
+  json run = ResolvedRun(study);
+  SetJsonPath(run, "arm.units_per_bundle", 4);
+  EXPECT_NE(ErrorOf(run).find("\"arm.units_per_bundle\": 4"), std::string::npos) << ErrorOf(run);
+  SetJsonPath(run, "arm.units_per_bundle", 2);
+  EXPECT_EQ(ErrorOf(run), "");
+  json with_runs = study;
+  with_runs["runs"] = json::parse(R"([{"name": "a", "arm": {"units_per_bundle": 5}}])");
+  const std::string path = kSource + "/study.json";
+  const json spec = ExpandRuns(ResolveStudyReferences(with_runs, path), path).at(0).spec;
+  EXPECT_NE(ErrorOf(spec).find("\"arm.units_per_bundle\": 5"), std::string::npos) << ErrorOf(spec);
+  // An inline arm states every field: its N must agree too.
+  json inline_arm = ResolveStudyReferences(BaseStudy(), path)["arm"];
+  inline_arm.erase("file");
+  inline_arm.erase("file_fields");
+  study["arm"] = inline_arm;
+  EXPECT_NE(ErrorOf(ResolvedRun(study)).find("\"arm.units_per_bundle\": 3"), std::string::npos);
+  // Without a listed bundle any N is the study's.
+  study.erase("bundle");
+  EXPECT_EQ(ParseSimulationConfig(ResolvedRun(study), "test.json").arm.units_per_bundle, 3);
+}
+
 // Issue 29: a valve's fields belong to its model; a field of another model, or a valve without
 // a model, is refused naming the field, never ignored.
 TEST(ParseSimulationConfig, ValveFieldsOfAnotherModelAreRefused) {
