@@ -10,10 +10,12 @@
 // block and strings holding a path; CSV cells exactly, except cells holding a path.
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -116,12 +118,18 @@ bool IgnoredKey(const std::string& key) {
 
 /// A file path (an output of one run names its own folder and the inputs it was given).
 bool LooksLikePath(const std::string& s) {
-  return s.find('/') != std::string::npos || s.ends_with(".json") || s.ends_with(".csv");
+  return s.find('/') != std::string::npos || s.ends_with(".json") || s.ends_with(".csv") || s.ends_with(".mat");
 }
+
+/// The recorded --out and the rerun's (a record names its own output folder, "o_rep" as much as "a/b").
+std::pair<std::string, std::string> g_out_paths;
 
 /// The first difference between a and b as a JSON pointer, "" if none.
 std::string FirstDifference(const json& a, const json& b, const std::string& where) {
   if (a.is_string() && b.is_string() && LooksLikePath(a.get<std::string>()) && LooksLikePath(b.get<std::string>()))
+    return "";
+  if (a.is_string() && b.is_string() && a.get<std::string>() == g_out_paths.first &&
+      b.get<std::string>() == g_out_paths.second)
     return "";
   if (a.type() != b.type() && !(a.is_number() && b.is_number())) return where.empty() ? "/" : where;
   if (a.is_object()) {
@@ -209,6 +217,57 @@ std::string FamvrProgram() {
   throw InputError("rerun: the famvr program is needed to repeat a run and was not found (set FAMVR_BINARY)");
 }
 
+/// SIGINT, SIGTERM or SIGHUP during a rerun (issue 29): the handler only notes the signal and
+/// passes it on to the repeated command (both async-signal-safe); RunRerun then removes its
+/// temporary folder and ends by the same signal (docs/decisions.md).
+volatile sig_atomic_t g_rerun_signal = 0;
+volatile pid_t g_rerun_child = 0;
+
+void NoteRerunSignal(int signal_number) {
+  g_rerun_signal = signal_number;
+  if (g_rerun_child > 0) ::kill(g_rerun_child, signal_number);
+}
+
+/// The handlers while a rerun runs; the previous ones come back when it ends.
+class RerunSignals {
+ public:
+  RerunSignals() {
+    g_rerun_signal = 0;
+    g_rerun_child = 0;
+    for (size_t i = 0; i < kSignals.size(); ++i) {
+      struct sigaction action {};
+      action.sa_handler = NoteRerunSignal;
+      sigemptyset(&action.sa_mask);
+      ::sigaction(kSignals[i], &action, &previous_[i]);
+      if (previous_[i].sa_handler == SIG_IGN) ::sigaction(kSignals[i], &previous_[i], nullptr);  // still ignored
+    }
+  }
+  ~RerunSignals() { Restore(); }
+  RerunSignals(const RerunSignals&) = delete;
+  RerunSignals& operator=(const RerunSignals&) = delete;
+  /// After `cleanup`: the process ends by the noted signal under the previous handler (the default:
+  /// terminated by it; a caller's handler, e.g. Python's, runs and the rerun reports an error).
+  template <class Cleanup>
+  void EndIfSignalled(Cleanup cleanup) {
+    const int signal_number = g_rerun_signal;
+    if (signal_number == 0) return;
+    cleanup();
+    Restore();
+    ::raise(signal_number);
+    throw InputError("rerun: interrupted by signal " + std::to_string(signal_number));
+  }
+
+ private:
+  void Restore() {
+    if (restored_) return;
+    restored_ = true;
+    for (size_t i = 0; i < kSignals.size(); ++i) ::sigaction(kSignals[i], &previous_[i], nullptr);
+  }
+  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
+  std::array<struct sigaction, 3> previous_{};
+  bool restored_ = false;
+};
+
 /// Runs famvr with args in `cwd`, stdout to `stdout_file`, with the environment variables `env`
 /// added; returns the exit code.
 int RunFamvr(const std::vector<std::string>& args, const std::string& cwd, const std::string& stdout_file,
@@ -219,9 +278,11 @@ int RunFamvr(const std::vector<std::string>& args, const std::string& cwd, const
   argv.push_back(nullptr);
   std::cout.flush();
   std::cerr.flush();
+  if (g_rerun_signal != 0) return 128 + g_rerun_signal;  // interrupted before the command started
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("rerun: fork failed");
   if (pid == 0) {
+    for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) ::signal(signal_number, SIG_DFL);
     if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
     for (const auto& [name, value] : env) setenv(name.c_str(), value.c_str(), 1);
     const int fd = open(stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -229,9 +290,12 @@ int RunFamvr(const std::vector<std::string>& args, const std::string& cwd, const
     execv(exe.c_str(), argv.data());
     _exit(127);
   }
+  g_rerun_child = pid;
+  if (g_rerun_signal != 0) ::kill(pid, g_rerun_signal);  // arrived between fork and here
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
   }
+  g_rerun_child = 0;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
@@ -245,7 +309,8 @@ int RunRerun(const RerunOptions& o) {
   const std::string cwd_recorded = record.value("working_directory", "");
   const std::string cwd = fs::is_directory(cwd_recorded) ? cwd_recorded : "";
   // The output flag: --out, or export's --mat.
-  const std::string out_flag = FlagValue(args, "--out").empty() && !FlagValue(args, "--mat").empty() ? "--mat" : "--out";
+  const std::string out_flag =
+      FlagValue(args, "--out").empty() && !FlagValue(args, "--mat").empty() ? "--mat" : "--out";
   std::string out_recorded = FlagValue(args, out_flag);
   // `gsa --analyze DIR` without --out wrote into DIR: the rerun writes its analysis elsewhere.
   if (out_recorded.empty() && args.size() > 1 && args[1] == "gsa" && !FlagValue(args, "--analyze").empty()) {
@@ -278,10 +343,16 @@ int RunRerun(const RerunOptions& o) {
       if (!dir.empty()) fs::remove_all(dir, ec);
     }
   } remove_on_exit{keep ? fs::path() : work};
+  RerunSignals signals;
+  const auto remove_work = [&] {
+    std::error_code ec;
+    if (!keep) fs::remove_all(work, ec);
+  };
   fs::create_directories(work / "inputs");
   const fs::path new_out = out_is_file ? work / "out" / fs::path(out_recorded).filename() : work / "out";
   fs::create_directories(out_is_file ? new_out.parent_path() : new_out);
   SetFlag(args, out_flag, new_out.string());
+  g_out_paths = {out_recorded, new_out.string()};
   std::erase(args, std::string("--resume"));
 
   // Every file the run read is replayed from its recorded content (base/input_files.h): the
@@ -332,7 +403,9 @@ int RunRerun(const RerunOptions& o) {
   std::cerr << "famvr: rerun: " << record_file << " (famvr " << record.value("famvr_version", "?") << ", commit "
             << record.value("git_commit", "?") << "; this is " << FamvrVersion() << ", commit " << FamvrGitCommit()
             << ")\nfamvr: rerun: " << shown << "\n";
+  signals.EndIfSignalled(remove_work);  // while the inputs were written
   const int code = RunFamvr(args, cwd, (work / "stdout.txt").string(), env);
+  signals.EndIfSignalled(remove_work);
   if (code != 0) throw InputError("rerun: the repeated command exited with code " + std::to_string(code));
 
   const fs::path fresh = out_is_file ? new_out.parent_path() : new_out / inside;

@@ -23,9 +23,9 @@ namespace {
 nlohmann::json WithRecord(nlohmann::json summary, const SynthesizeCommandOptions& o, const ActuatorData& truth,
                           OutputFolder& folder) {
   nlohmann::json record = summary;
-  record["inputs"] = {{"actuator", o.actuator_file},  {"compression", o.compression},
-                      {"seed", o.seed},               {"repeats", o.repeats},
-                      {"force_sigma_N", o.force_sigma_n}, {"strain_sigma", o.strain_sigma}};
+  record["inputs"] = {
+      {"actuator", o.actuator_file}, {"compression", o.compression},     {"seed", o.seed},
+      {"repeats", o.repeats},        {"force_sigma_N", o.force_sigma_n}, {"strain_sigma", o.strain_sigma}};
   record["provenance"] =
       Provenance(record["inputs"], {{"--actuator", ProvenanceJsonFile(o.actuator_file, ActuatorToJson(truth))}});
   summary["record"] = folder.WriteFile(OutputRecordPath(o.out_file), record.dump(2) + "\n");

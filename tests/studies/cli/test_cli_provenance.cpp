@@ -2,7 +2,11 @@
 // command line and the fully resolved inputs; `famvr rerun DIR` repeats a result from its own
 // record and says whether it matches; `famvr tune` names a best point that lies on a bound.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -216,6 +220,79 @@ TEST(Provenance, EveryFolderIsRerunFromItsRecordAloneAfterItsInputsChange) {
       EXPECT_TRUE(json::parse(r.out)["matches"].get<bool>()) << folder << r.out;
     }
   }
+}
+
+// Issue 29: the commands whose output is one file that is not JSON write its record FILE.json,
+// and `famvr rerun FILE` (or its folder) repeats it: the same CSV / MAT-file, and a changed byte
+// of either is found.
+TEST(Provenance, OneFileOutputsAreRerunFromTheirRecord) {
+  const std::string dir = TempPath("one_file");
+  std::filesystem::create_directories(dir + "/export");
+  const std::string csv = dir + "/synthetic.csv", mat = dir + "/export/sim.mat";
+  ASSERT_EQ(RunFamvr("synthesize-characterization --repeats 2 --out '" + csv + "'").exit_code, 0);
+  const std::string study = WriteShortStudy("one_file_sim");
+  ASSERT_EQ(RunFamvr("simulate --study '" + study + "' --every 50 --out '" + dir + "/sim'").exit_code, 0);
+  auto r = RunFamvr("export --mat '" + mat + "' '" + dir + "/sim'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const std::string& file : {csv, mat}) {
+    const json record = json::parse(ReadWholeFile(file + ".json"));
+    EXPECT_TRUE(record.at("provenance").contains("command_line")) << file;
+    r = RunFamvr("rerun '" + file + "'");
+    ASSERT_EQ(r.exit_code, 0) << file << "\n" << r.err;
+    const json result = json::parse(r.out);
+    EXPECT_TRUE(result.at("matches").get<bool>()) << r.out;
+    EXPECT_EQ(result.at("compared").size(), 2u) << r.out;  // the file and its record
+    // One byte changed after the header (a MAT-file's first 128 bytes hold its time of writing).
+    std::string bytes = ReadWholeFile(file);
+    bytes[bytes.size() - 3] = static_cast<char>(bytes[bytes.size() - 3] ^ 1);
+    std::ofstream(file, std::ios::binary) << bytes;
+    r = RunFamvr("rerun '" + std::filesystem::path(file).parent_path().string() + "'");
+    EXPECT_EQ(r.exit_code, 3) << file << "\n" << r.err;
+  }
+}
+
+// Issue 29: SIGINT or SIGTERM while the repeated command runs: the rerun passes the signal on,
+// removes its temporary folder and ends by the signal. The record is written by hand with a
+// command that runs for seconds (a 1000 s hold), interrupted as soon as its folder exists.
+TEST(Provenance, ASignalDuringARerunRemovesItsTemporaryFolder) {
+  const std::string dir = TempPath("signal");
+  std::filesystem::create_directories(dir + "/record");
+  std::filesystem::create_directories(dir + "/tmp");
+  std::ofstream(dir + "/long.json") << R"({"scheme": "batch",
+    "trajectory": {"theta_start_deg": 0, "theta_end_deg": 0, "duration_s": 1000}})";
+  const json record = {
+      {"provenance",
+       {{"command_line", {"famvr", "simulate", "--study", "long.json", "--every", "100000", "--out", "o"}},
+        {"working_directory", dir}}}};
+  std::ofstream(dir + "/record/summary.json") << record.dump();
+  for (int signal_number : {SIGINT, SIGTERM}) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      setenv("TMPDIR", (dir + "/tmp").c_str(), 1);
+      for (int s : {SIGINT, SIGTERM}) signal(s, SIG_DFL);
+      const int null = open("/dev/null", O_WRONLY);
+      dup2(null, STDOUT_FILENO);
+      dup2(null, STDERR_FILENO);
+      execl(FAMVR_BINARY, FAMVR_BINARY, "rerun", (dir + "/record").c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    const std::string work = dir + "/tmp/famvr_rerun_" + std::to_string(pid);
+    // Until the repeated command has started (its output folder exists), at most 5 s.
+    for (int i = 0; i < 1000 && !std::filesystem::exists(work + "/out/long.csv.tmp") &&
+                    !std::filesystem::exists(work + "/stdout.txt");
+         ++i) {
+      usleep(5000);
+    }
+    EXPECT_TRUE(std::filesystem::exists(work)) << work;
+    usleep(20000);
+    kill(pid, signal_number);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal_number) << status;
+    EXPECT_FALSE(std::filesystem::exists(work)) << work;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir + "/tmp"));
 }
 
 TEST(Provenance, AFailedRerunLeavesNoTemporaryFolder) {
