@@ -130,6 +130,26 @@ TEST(CorrectedModel, NeverANegativeActiveForceBeyondTheFits) {
 
 // The stretched braid's limit (docs/model.md section 4): E7 falls to 0 at 1 - 1/cos(alpha0)
 // = -0.1401; at eps_e, where E7 = 1 % of V(0), the FAM counts as empty.
+// E26 (buckling): no force at or past the free strain, at any pressure and however far past it.
+// E15 continued there is negative just past eps_fit (which the tension clamp would also zero),
+// but positive again once 1 - kappa_eps eps < -sqrt(b / a): at 20 kPa (kappa_eps 16.5) from
+// eps = 0.1, where only the buckling rule gives 0 (issue 29: the rule is not redundant).
+TEST(CorrectedModel, BuckledAtAndFarPastTheFreeStrainAtEveryPressure) {
+  const Actuator actuator = LatexActuator();
+  for (double p_kpa : {5.0, 20.0, 50.0, 100.0, 300.0, 600.0}) {
+    const double p = p_kpa * 1e3, free = actuator.FreeStrain(p);
+    for (double f : {0.0, 0.01, 0.1, 0.3, 0.6, 0.95}) {
+      const double strain = free + f * (1.0 - free);
+      EXPECT_EQ(actuator.Force(p, strain), 0.0) << p_kpa << " kPa, eps " << strain;
+    }
+  }
+  // The continued E15 the rule overrides is positive at 20 kPa, eps = 0.5 (so the check can fail).
+  const double kappa = actuator.KappaEps(20e3), s = 1.0 - kappa * 0.5;
+  EXPECT_GT(3.0 * s * s / std::pow(std::tan(actuator.geometry().alpha0_rad), 2) -
+                1.0 / std::pow(std::sin(actuator.geometry().alpha0_rad), 2),
+            0.0);
+}
+
 TEST(Geometry, EmptyStrainIsWhereTheVolumeFallsToOnePercent) {
   const Actuator actuator = LatexActuator();
   const ActuatorGeometry& g = actuator.geometry();
