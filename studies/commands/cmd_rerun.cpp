@@ -10,10 +10,12 @@
 // block and strings holding a path; CSV cells exactly, except cells holding a path.
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -40,9 +42,16 @@ struct RerunOptions {
   std::string out_dir;  ///< keep the rerun's files here (default: a temporary folder, removed)
 };
 
-/// The JSON file of `target` (a file, or a folder's first JSON with a provenance record).
+/// The JSON file of `target` (a file, or a folder's first JSON with a provenance record). A
+/// command whose output is one file that is not JSON (synthesize-characterization's CSV, export's
+/// MAT-file) records it in FILE.json beside it (OutputRecordPath), found from FILE too.
 std::string FindRecord(const fs::path& target) {
-  if (fs::is_regular_file(target)) return target.string();
+  if (fs::is_regular_file(target)) {
+    if (target.extension() != ".json" && fs::is_regular_file(OutputRecordPath(target.string()))) {
+      return OutputRecordPath(target.string());
+    }
+    return target.string();
+  }
   std::vector<fs::path> candidates;
   for (const auto& e : fs::directory_iterator(target)) {
     if (e.is_regular_file() && e.path().extension() == ".json") candidates.push_back(e.path());
@@ -109,12 +118,18 @@ bool IgnoredKey(const std::string& key) {
 
 /// A file path (an output of one run names its own folder and the inputs it was given).
 bool LooksLikePath(const std::string& s) {
-  return s.find('/') != std::string::npos || s.ends_with(".json") || s.ends_with(".csv");
+  return s.find('/') != std::string::npos || s.ends_with(".json") || s.ends_with(".csv") || s.ends_with(".mat");
 }
+
+/// The recorded --out and the rerun's (a record names its own output folder, "o_rep" as much as "a/b").
+std::pair<std::string, std::string> g_out_paths;
 
 /// The first difference between a and b as a JSON pointer, "" if none.
 std::string FirstDifference(const json& a, const json& b, const std::string& where) {
   if (a.is_string() && b.is_string() && LooksLikePath(a.get<std::string>()) && LooksLikePath(b.get<std::string>()))
+    return "";
+  if (a.is_string() && b.is_string() && a.get<std::string>() == g_out_paths.first &&
+      b.get<std::string>() == g_out_paths.second)
     return "";
   if (a.type() != b.type() && !(a.is_number() && b.is_number())) return where.empty() ? "/" : where;
   if (a.is_object()) {
@@ -173,6 +188,15 @@ std::string CsvDifference(const std::string& a, const std::string& b) {
   }
 }
 
+/// MAT-files (level 5) byte for byte after their 128-byte header, whose text holds the time of writing.
+std::string MatDifference(const std::string& a, const std::string& b) {
+  constexpr size_t kHeader = 128;
+  if (a.size() < kHeader || b.size() < kHeader) return "not a MAT-file (shorter than its header)";
+  if (a.size() != b.size()) return "size " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) + " bytes";
+  const auto [ia, ib] = std::mismatch(a.begin() + kHeader, a.end(), b.begin() + kHeader);
+  return ia == a.end() ? "" : "byte " + std::to_string(ia - a.begin());
+}
+
 std::string ReadText(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
@@ -193,6 +217,57 @@ std::string FamvrProgram() {
   throw InputError("rerun: the famvr program is needed to repeat a run and was not found (set FAMVR_BINARY)");
 }
 
+/// SIGINT, SIGTERM or SIGHUP during a rerun (issue 29): the handler only notes the signal and
+/// passes it on to the repeated command (both async-signal-safe); RunRerun then removes its
+/// temporary folder and ends by the same signal (docs/decisions.md).
+volatile sig_atomic_t g_rerun_signal = 0;
+volatile pid_t g_rerun_child = 0;
+
+void NoteRerunSignal(int signal_number) {
+  g_rerun_signal = signal_number;
+  if (g_rerun_child > 0) ::kill(g_rerun_child, signal_number);
+}
+
+/// The handlers while a rerun runs; the previous ones come back when it ends.
+class RerunSignals {
+ public:
+  RerunSignals() {
+    g_rerun_signal = 0;
+    g_rerun_child = 0;
+    for (size_t i = 0; i < kSignals.size(); ++i) {
+      struct sigaction action {};
+      action.sa_handler = NoteRerunSignal;
+      sigemptyset(&action.sa_mask);
+      ::sigaction(kSignals[i], &action, &previous_[i]);
+      if (previous_[i].sa_handler == SIG_IGN) ::sigaction(kSignals[i], &previous_[i], nullptr);  // still ignored
+    }
+  }
+  ~RerunSignals() { Restore(); }
+  RerunSignals(const RerunSignals&) = delete;
+  RerunSignals& operator=(const RerunSignals&) = delete;
+  /// After `cleanup`: the process ends by the noted signal under the previous handler (the default:
+  /// terminated by it; a caller's handler, e.g. Python's, runs and the rerun reports an error).
+  template <class Cleanup>
+  void EndIfSignalled(Cleanup cleanup) {
+    const int signal_number = g_rerun_signal;
+    if (signal_number == 0) return;
+    cleanup();
+    Restore();
+    ::raise(signal_number);
+    throw InputError("rerun: interrupted by signal " + std::to_string(signal_number));
+  }
+
+ private:
+  void Restore() {
+    if (restored_) return;
+    restored_ = true;
+    for (size_t i = 0; i < kSignals.size(); ++i) ::sigaction(kSignals[i], &previous_[i], nullptr);
+  }
+  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
+  std::array<struct sigaction, 3> previous_{};
+  bool restored_ = false;
+};
+
 /// Runs famvr with args in `cwd`, stdout to `stdout_file`, with the environment variables `env`
 /// added; returns the exit code.
 int RunFamvr(const std::vector<std::string>& args, const std::string& cwd, const std::string& stdout_file,
@@ -203,9 +278,11 @@ int RunFamvr(const std::vector<std::string>& args, const std::string& cwd, const
   argv.push_back(nullptr);
   std::cout.flush();
   std::cerr.flush();
+  if (g_rerun_signal != 0) return 128 + g_rerun_signal;  // interrupted before the command started
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("rerun: fork failed");
   if (pid == 0) {
+    for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) ::signal(signal_number, SIG_DFL);
     if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
     for (const auto& [name, value] : env) setenv(name.c_str(), value.c_str(), 1);
     const int fd = open(stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -213,9 +290,12 @@ int RunFamvr(const std::vector<std::string>& args, const std::string& cwd, const
     execv(exe.c_str(), argv.data());
     _exit(127);
   }
+  g_rerun_child = pid;
+  if (g_rerun_signal != 0) ::kill(pid, g_rerun_signal);  // arrived between fork and here
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
   }
+  g_rerun_child = 0;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
@@ -228,7 +308,10 @@ int RunRerun(const RerunOptions& o) {
   if (args.size() < 2) throw InputError(record_file + ": the recorded command line is empty");
   const std::string cwd_recorded = record.value("working_directory", "");
   const std::string cwd = fs::is_directory(cwd_recorded) ? cwd_recorded : "";
-  std::string out_recorded = FlagValue(args, "--out");
+  // The output flag: --out, or export's --mat.
+  const std::string out_flag =
+      FlagValue(args, "--out").empty() && !FlagValue(args, "--mat").empty() ? "--mat" : "--out";
+  std::string out_recorded = FlagValue(args, out_flag);
   // `gsa --analyze DIR` without --out wrote into DIR: the rerun writes its analysis elsewhere.
   if (out_recorded.empty() && args.size() > 1 && args[1] == "gsa" && !FlagValue(args, "--analyze").empty()) {
     out_recorded = FlagValue(args, "--analyze");
@@ -237,7 +320,8 @@ int RunRerun(const RerunOptions& o) {
   if (out_recorded.empty()) throw InputError(record_file + ": the recorded command has no --out to repeat");
 
   // The recorded output and where DIR lies in it (a reproduce part is a subfolder of its --out).
-  const bool out_is_file = fs::path(out_recorded).extension() == ".json";
+  const std::string out_extension = fs::path(out_recorded).extension().string();
+  const bool out_is_file = out_extension == ".json" || out_extension == ".csv" || out_extension == ".mat";
   const fs::path recorded_out =
       (fs::path(cwd_recorded.empty() ? fs::current_path().string() : cwd_recorded) / out_recorded).lexically_normal();
   const fs::path original = fs::is_regular_file(target) ? target.parent_path() : target;
@@ -259,10 +343,16 @@ int RunRerun(const RerunOptions& o) {
       if (!dir.empty()) fs::remove_all(dir, ec);
     }
   } remove_on_exit{keep ? fs::path() : work};
+  RerunSignals signals;
+  const auto remove_work = [&] {
+    std::error_code ec;
+    if (!keep) fs::remove_all(work, ec);
+  };
   fs::create_directories(work / "inputs");
   const fs::path new_out = out_is_file ? work / "out" / fs::path(out_recorded).filename() : work / "out";
   fs::create_directories(out_is_file ? new_out.parent_path() : new_out);
-  SetFlag(args, "--out", new_out.string());
+  SetFlag(args, out_flag, new_out.string());
+  g_out_paths = {out_recorded, new_out.string()};
   std::erase(args, std::string("--resume"));
 
   // Every file the run read is replayed from its recorded content (base/input_files.h): the
@@ -313,16 +403,28 @@ int RunRerun(const RerunOptions& o) {
   std::cerr << "famvr: rerun: " << record_file << " (famvr " << record.value("famvr_version", "?") << ", commit "
             << record.value("git_commit", "?") << "; this is " << FamvrVersion() << ", commit " << FamvrGitCommit()
             << ")\nfamvr: rerun: " << shown << "\n";
+  signals.EndIfSignalled(remove_work);  // while the inputs were written
   const int code = RunFamvr(args, cwd, (work / "stdout.txt").string(), env);
+  signals.EndIfSignalled(remove_work);
   if (code != 0) throw InputError("rerun: the repeated command exited with code " + std::to_string(code));
 
   const fs::path fresh = out_is_file ? new_out.parent_path() : new_out / inside;
   json compared = json::array(), differing = json::array(), missing = json::array();
-  for (const auto& e : fs::recursive_directory_iterator(original)) {
-    if (!e.is_regular_file()) continue;
-    const fs::path rel = e.path().lexically_relative(original);
-    const std::string ext = e.path().extension().string();
-    if ((ext != ".json" && ext != ".csv") || rel.filename() == "results.partial.csv") continue;
+  // A one-file output: that file and its record (not the rest of the folder it was written into).
+  std::vector<fs::path> files;
+  if (out_is_file) {
+    const fs::path out_file = fs::path(record_file).parent_path() / fs::path(out_recorded).filename();
+    files.push_back(out_file);
+    if (fs::path(record_file) != out_file) files.push_back(fs::path(record_file));
+  } else {
+    for (const auto& e : fs::recursive_directory_iterator(original)) {
+      if (e.is_regular_file()) files.push_back(e.path());
+    }
+  }
+  for (const fs::path& path : files) {
+    const fs::path rel = out_is_file ? path.filename() : path.lexically_relative(original);
+    const std::string ext = path.extension().string();
+    if ((ext != ".json" && ext != ".csv" && ext != ".mat") || rel.filename() == "results.partial.csv") continue;
     const fs::path other = fresh / rel;
     if (!fs::exists(other)) {
       missing.push_back(rel.string());
@@ -331,12 +433,14 @@ int RunRerun(const RerunOptions& o) {
     std::string difference;
     if (ext == ".json") {
       try {
-        difference = FirstDifference(ReadJsonFile(e.path().string()), ReadJsonFile(other.string()), "");
+        difference = FirstDifference(ReadJsonFile(path.string()), ReadJsonFile(other.string()), "");
       } catch (const InputError& err) {
         difference = err.what();
       }
+    } else if (ext == ".mat") {
+      difference = MatDifference(ReadText(path), ReadText(other));
     } else {
-      difference = CsvDifference(ReadText(e.path()), ReadText(other));
+      difference = CsvDifference(ReadText(path), ReadText(other));
     }
     compared.push_back(rel.string());
     if (!difference.empty()) differing.push_back({{"file", rel.string()}, {"first_difference", difference}});
