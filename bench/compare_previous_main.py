@@ -5,7 +5,10 @@ the previous main's, side by side in one run, as control steps per CPU second of
 and their ratio; then this build's speed-up from 1 to 2 threads (wall time: meaningful only on an
 otherwise idle machine). Each binary runs --rounds times, alternating; the best round counts.
 
-  bench/compare_previous_main.py --famvr build/famvr [--previous PATH | --commit 4a1833d]
+  bench/compare_previous_main.py --famvr build/famvr [--previous PATH | --commit c0ae118]
+
+Issue 33 adds the sweep overhead per point: --sweep-points N (default 10^5) 10-sample lifts on 1 thread
+with both binaries, CPU per point and peak RSS (--only-sweep-overhead runs only that).
 
 Without --previous, the previous main is built once from --commit in a temporary git worktree
 (its build is kept in BUILD_DIR/previous_main_<commit>/ for the next run, with a copy of that
@@ -68,11 +71,64 @@ def run_sweep(famvr, study, threads):
         shutil.rmtree(out, ignore_errors=True)
 
 
+def overhead_study(path, points, data_dir):
+    """Issue 33: a sweep of `points` 10-sample lifts (Ts 1 ms, a 10 ms lift, no holds) over c_SF x range x KP."""
+    import json
+    c_sf = 100 if points >= 10000 else 10
+    ranges = max(1, points // (c_sf * 10))
+    study = {"name": "sweep_overhead",
+             "actuator": os.path.join(data_dir, "latex_fam.json"), "arm": os.path.join(data_dir, "arm.json"),
+             "scheme": "batch", "controller": {"scenario": "corrected", "c_SF": 1.1, "Ts_s": 0.001},
+             "trajectory": {"range_deg": 30, "center_deg": 0, "duration_s": 0.01, "hold_before_s": 0,
+                            "hold_after_s": 0},
+             "space": {"grid": [{"field": "controller.c_SF", "from": 1.0, "to": 1.3, "count": c_sf},
+                                {"field": "trajectory.range_deg", "from": 10, "to": 40, "count": ranges},
+                                {"field": "controller.KP", "from": 500, "to": 2000, "count": 10}]}}
+    with open(path, "w") as f:
+        json.dump(study, f)
+    return c_sf * ranges * 10
+
+
+def run_overhead(famvr, study):
+    """CPU seconds and peak RSS (KB) of one 1-thread sweep process."""
+    out = tempfile.mkdtemp(prefix="famvr_bench_")
+    try:
+        child = subprocess.Popen([famvr, "sweep", "--study", study, "--out", out, "--threads", "1"],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        _, status, usage = os.wait4(child.pid, 0)  # this child's own usage (peak RSS too)
+        if status != 0:
+            raise RuntimeError(f"{famvr} sweep failed ({status})")
+        return usage.ru_utime + usage.ru_stime, usage.ru_maxrss
+    finally:
+        shutil.rmtree(out, ignore_errors=True)
+
+
+def sweep_overhead(famvr, previous, points, rounds):
+    """Issue 33: CPU per point of a sweep of 10-sample lifts, this build against the previous main."""
+    folder = tempfile.mkdtemp(prefix="famvr_overhead_")
+    try:
+        study = os.path.join(folder, "overhead.json")
+        n = overhead_study(study, points, os.path.join(SOURCE, "data"))
+        best = {}
+        for _ in range(rounds):
+            for key, binary in (("previous", previous), ("new", famvr)):
+                cpu, rss = run_overhead(binary, study)
+                if key not in best or cpu < best[key][0]:
+                    best[key] = (cpu, rss)
+        print(f"sweep overhead, {n} points of 10-sample lifts on 1 thread (whole process, best of {rounds}):")
+        for key, label in (("previous", "previous main"), ("new", "this build")):
+            cpu, rss = best[key]
+            print(f"  {label:<28} {cpu:7.3f} CPU s   {1e6 * cpu / n:7.2f} us per point   peak RSS {rss / 1024:.1f} MB")
+        print(f"  ratio previous / this: {best['previous'][0] / best['new'][0]:.2f} (goal: 10^5 points <= 1 CPU s)")
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--famvr", required=True, help="this build's famvr")
     parser.add_argument("--previous", help="the previous main's famvr (default: build it from --commit)")
-    parser.add_argument("--commit", default="4a1833d", help="the previous main's commit (default 4a1833d)")
+    parser.add_argument("--commit", default="c0ae118", help="the previous main's commit (default c0ae118)")
     parser.add_argument("--build-dir", default=os.path.join(SOURCE, "build"), help="where to keep its build")
     parser.add_argument("--study", default=os.path.join(SOURCE, "studies-data", "fig11.json"))
     parser.add_argument("--previous-study",
@@ -80,6 +136,9 @@ def main():
                              "else ../studies-data/ or ../studies/ next to the previous famvr's folder, "
                              "else --study)")
     parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--sweep-points", type=int, default=100000,
+                        help="points of the sweep-overhead bench (issue 33; 0: skip it)")
+    parser.add_argument("--only-sweep-overhead", action="store_true", help="run only the sweep-overhead bench")
     args = parser.parse_args()
     if args.rounds < 1:
         parser.error("--rounds must be >= 1")
@@ -95,6 +154,11 @@ def main():
     for path in (args.famvr, previous):
         if not os.access(path, os.X_OK):
             parser.error(f"not an executable: {path}")
+
+    if args.sweep_points > 0:
+        sweep_overhead(args.famvr, previous, args.sweep_points, args.rounds)
+    if args.only_sweep_overhead:
+        return 0
 
     label = f"previous main {args.commit}" if not args.previous else f"previous ({args.previous})"
     best = {"new": None, "previous": None}

@@ -8,6 +8,11 @@
 
 namespace famvr {
 
+const Actuator& Actuator::Default() {
+  static const Actuator actuator(ActuatorGeometry{}, FitCurve(), FitCurve());
+  return actuator;
+}
+
 Actuator Actuator::Uncorrected(const ActuatorGeometry& g) {
   // F_fit = P pi r0^2 (a - b) gives kappa_F = 1 (E13); eps_fit = eps_ideal gives kappa_eps = 1 (E14).
   const std::array<double, 2> force{0.0, g.area_m2() * (g.a() - g.b())};

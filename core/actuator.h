@@ -170,7 +170,9 @@ inline double BulgeM(double l0_m, double compression) {
 /// (the study, or a tendon mounting) E26 exactly, the same arithmetic.
 class Actuator {
  public:
-  Actuator() : Actuator(ActuatorGeometry{}, FitCurve(), FitCurve()) {}
+  /// The default geometry with empty fits, copied from one built once (a bundle holds
+  /// kMaxUnitsPerBundle actuators and each simulation builds several bundles: issue 33).
+  Actuator() : Actuator(Default()) {}
   Actuator(const ActuatorGeometry& geometry, const FitCurve& blocked_force, const FitCurve& free_strain)
       : geometry_(geometry),
         blocked_force_(blocked_force),
@@ -182,6 +184,8 @@ class Actuator {
         empty_strain_(geometry.EmptyStrain()) {}
   /// The ideal model E11 (kappa_F = kappa_eps = 1).
   static Actuator Uncorrected(const ActuatorGeometry& geometry);
+  /// Actuator(ActuatorGeometry{}, FitCurve(), FitCurve()), built once.
+  static const Actuator& Default();
 
   const ActuatorGeometry& geometry() const { return geometry_; }
   const FitCurve& blocked_force_fit() const { return blocked_force_; }

@@ -9,11 +9,47 @@
 #include "base/input_error.h"
 #include "studies/commands/command_list.h"
 #include "studies/commands/command_runs.h"
+#include "studies/io/atomic_file.h"
 #include "studies/io/provenance.h"
 
 #include "studies/sweep/sweep_results.h"
 
 namespace famvr::commands {
+
+namespace {
+
+nlohmann::json PartsProvenance(const std::vector<SweepTable>& parts) {
+  nlohmann::json p = nlohmann::json::array();
+  for (const SweepTable& t : parts) p.push_back(t.provenance);
+  return Provenance({{"parts", p}});
+}
+
+/// Shards whose results.json holds no rows (issue 33): results.csv merged line by line, streamed.
+nlohmann::json MergeCsvParts(const MergeCommandOptions& o, const std::vector<SweepTable>& parts, OutputFolder& folder) {
+  SweepTable merged;
+  const auto merge = [&](std::ostream& csv) { merged = MergeSweepCsvParts(parts, o.inputs, csv); };
+  if (folder.in_memory()) {
+    std::ostringstream csv;
+    merge(csv);
+    folder.Write("results.csv", csv.str());
+  } else {
+    EnsureDirectory(folder.dir());
+    WriteFileAtomicallyWith(folder.dir() + "/results.csv", merge);
+  }
+  merged.provenance = PartsProvenance(parts);
+  std::ostringstream json;
+  SweepTableStreamWriter writer(merged, nullptr, &json, /*json_rows=*/false);
+  writer.Finish();
+  folder.Write("results.json", json.str());
+  std::cerr << "merge: " << parts.size() << " parts, " << merged.total_points << " points of study " << merged.study_id
+            << " -> " << o.out_dir << "/results.csv, " << o.out_dir << "/results.json\n";
+  return {{"csv", o.out_dir + "/results.csv"},
+          {"json", o.out_dir + "/results.json"},
+          {"parts", parts.size()},
+          {"points", merged.total_points}};
+}
+
+}  // namespace
 
 nlohmann::json RunMerge(const MergeCommandOptions& o, OutputFolder& folder) {
   if (o.inputs.empty()) throw InputError("merge: give the result folders of the shards");
@@ -25,6 +61,9 @@ nlohmann::json RunMerge(const MergeCommandOptions& o, OutputFolder& folder) {
     }
     parts.push_back(ReadSweepTable(dir));
   }
+  bool rows_in_csv = false;
+  for (const SweepTable& t : parts) rows_in_csv = rows_in_csv || t.rows_in_csv;
+  if (rows_in_csv) return MergeCsvParts(o, parts, folder);
   SweepTable merged = MergeSweepTables(parts, o.inputs);
   merged.provenance = Provenance({{"parts", [&parts] {
                                      nlohmann::json p = nlohmann::json::array();

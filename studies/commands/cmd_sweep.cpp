@@ -2,7 +2,10 @@
 // docs/model.md sections 5-7, 10), in parallel, resumable and shardable.
 
 #include <iostream>
+#include <map>
 #include <memory>
+#include <optional>
+#include <utility>
 
 #include "base/input_error.h"
 #include "core/static_hold.h"
@@ -30,6 +33,16 @@ SweepResult RunSweepCommand(const SweepCommandOptions& o) {
   options.threads = o.threads > 0 ? o.threads : DefaultSweepThreads();
   options.resume = o.resume;
   options.shard = ParseSweepShard(o.shard);
+  options.keep_rows = o.keep_rows;
+  if (o.json_rows == "auto") {
+    options.json_rows = SweepJsonRows::kAuto;
+  } else if (o.json_rows == "yes") {
+    options.json_rows = SweepJsonRows::kYes;
+  } else if (o.json_rows == "no") {
+    options.json_rows = SweepJsonRows::kNo;
+  } else {
+    throw InputError("sweep: --json-rows " + o.json_rows + ": expected auto, yes or no");
+  }
   options.progress_terminal = ProgressReporter::StderrIsTerminal();
   options.provenance =
       Provenance({{"study", study.resolved}}, {{"--study", ProvenanceJsonFile(o.study_file, study.resolved)}});
@@ -41,9 +54,24 @@ SweepResult RunSweepCommand(const SweepCommandOptions& o) {
   size_t shard_points = 0;
   size_t short_points = 0;
   std::string first_short;
+  // The setters change only the controller, the scheme and the trajectory (point_setters.h), so
+  // the check depends on the lift's ends alone: remembered per pair of ends (a bounded memo).
+  const bool ends_only = study.builder && study.builder->uses_setters();
+  std::map<std::pair<double, double>, std::optional<StaticHoldShortfall>> hold_by_ends;
   CheckShardConfigs(study, options.shard, [&](size_t point, const SimulationConfig& config) {
     ++shard_points;
-    const auto shortfall = FindStaticHoldShortfall(config);
+    std::optional<StaticHoldShortfall> shortfall;
+    const std::pair<double, double> ends{config.trajectory.theta_start_rad, config.trajectory.theta_end_rad};
+    const auto known = ends_only ? hold_by_ends.find(ends) : hold_by_ends.end();
+    if (known != hold_by_ends.end()) {
+      shortfall = known->second;
+    } else {
+      shortfall = FindStaticHoldShortfall(config);
+      if (ends_only) {
+        if (hold_by_ends.size() >= 4096) hold_by_ends.clear();
+        hold_by_ends.emplace(ends, shortfall);
+      }
+    }
     if (!shortfall) return;
     if (short_points++ == 0) {
       first_short = "point " + std::to_string(point) + " (" +
@@ -88,8 +116,9 @@ const Command<SweepCommandOptions>& SweepCommand() {
            "Closed-loop simulations (docs/model.md sections 5-7, 10) over a parameter space: a simulation study plus\n"
            "\"space\" (grid, lhs or points over dotted fields such as trajectory.duration_s, scheme, "
            "controller.c_SF).\n"
-           "Writes DIR/results.csv and DIR/results.json (one row per point, in the space's order; bit-identical for\n"
-           "any thread count); rows are appended to DIR/results.partial.csv as points finish (--resume continues)."},
+           "Writes DIR/results.csv (one row per point, in the space's order; bit-identical for any thread count) and\n"
+           "DIR/results.json (summary, provenance and, for small sweeps, the rows), both streamed; rows are appended\n"
+           "to DIR/results.partial.csv as points finish (--resume continues)."},
       {
           StudyRow(&O::study_file, &O::study, false, "sweep study file (JSON): a simulation study plus \"space\""),
           OutRow(&O::out_dir, "output folder (created)"),
@@ -100,6 +129,11 @@ const Command<SweepCommandOptions>& SweepCommand() {
             .python = "shard",
             .help = "evaluate only points K, K+M, K+2M, ... (0 <= K < M), for job arrays; join with famvr merge"},
            &O::shard},
+          {{.flag = "--json-rows",
+            .python = "json_rows",
+            .help = "list the rows in DIR/results.json too: auto (shards of at most 10000 points), yes or no; "
+                    "DIR/results.csv is the table"},
+           &O::json_rows},
       }};
   return command;
 }
@@ -128,6 +162,7 @@ Table SweepMemoryTable(const SweepResult& r) {
 CommandEntry SweepEntry() {
   return MakeEntry<SweepCommandOptions>(SweepCommand(), [](SweepCommandOptions& o, const RunContext& context) {
     o.progress = context.progress;
+    o.keep_rows = context.in_memory;  // the CLI streams the rows to the files only (issue 33)
     const SweepResult r = RunSweepCommand(o);
     CommandRun run{.summary = {{"study_id", r.table.study_id},
                                {"total_points", r.table.total_points},

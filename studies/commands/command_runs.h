@@ -143,9 +143,13 @@ struct SweepCommandOptions {
   int threads = 0;
   bool resume = false;
   std::string shard = "0/1";
+  /// results.json lists the rows: auto (a shard of at most kSweepJsonRowsAutoMaxPoints), yes, no.
+  std::string json_rows = "auto";
   bool progress = true;
+  /// The rows in the returned table too (Python; the CLI streams them to the files only).
+  bool keep_rows = true;
 };
-/// Returns the sweep's result (its table in the space's order).
+/// Returns the sweep's result (its table in the space's order; rows only with keep_rows or no folder).
 SweepResult RunSweepCommand(const SweepCommandOptions& o);
 
 /// The options of a command that runs a study file's object into a folder (tune, tune-csf,

@@ -464,16 +464,7 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
   if (ranged) {
     const double range = t.NumberIn("range_deg", ranges::kRangeDeg);
     const double center = t.Has("center_deg") ? t.Number("center_deg") : 0.0;
-    const double start = center - 0.5 * range, end = center + 0.5 * range;
-    for (double angle : {start, end}) {
-      if (!(std::abs(angle) < kMaxAngleDeg)) {
-        std::ostringstream m;
-        m << "the lift from " << start << " to " << end << " deg leaves the range (-90, 90) deg";
-        t.Fail("range_deg", m.str());
-      }
-    }
-    traj.theta_start_rad = start * kDegToRad;
-    traj.theta_end_rad = end * kDegToRad;
+    SetLiftFromRange(t, range, center, traj);
   } else {
     traj.theta_start_rad = t.NumberInRange("theta_start_deg", -kMaxAngleDeg, kMaxAngleDeg) * kDegToRad;
     traj.theta_end_rad = t.NumberInRange("theta_end_deg", -kMaxAngleDeg, kMaxAngleDeg) * kDegToRad;
@@ -482,6 +473,29 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
   if (t.Has("hold_before_s")) traj.hold_before_s = t.NumberIn("hold_before_s", ranges::kHoldS);
   if (t.Has("hold_after_s")) traj.hold_after_s = t.NumberIn("hold_after_s", ranges::kHoldS);
 
+  CheckLiftSamples(config, where);
+
+  ParseFluidAndValve(top, config);
+
+  CheckRunLimits(config, where);
+  return config;
+}
+
+void SetLiftFromRange(const FieldReader& t, double range_deg, double center_deg, LiftTrajectory& traj) {
+  const double start = center_deg - 0.5 * range_deg, end = center_deg + 0.5 * range_deg;
+  for (double angle : {start, end}) {
+    if (!(std::abs(angle) < kMaxAngleDeg)) {
+      std::ostringstream m;
+      m << "the lift from " << start << " to " << end << " deg leaves the range (-90, 90) deg";
+      t.Fail("range_deg", m.str());
+    }
+  }
+  traj.theta_start_rad = start * kDegToRad;
+  traj.theta_end_rad = end * kDegToRad;
+}
+
+void CheckLiftSamples(const SimulationConfig& config, const std::string& where) {
+  const LiftTrajectory& traj = config.trajectory;
   if (!(traj.duration_s >= kMinSamplesPerLift * config.Ts_s)) {
     std::ostringstream m;
     m << "the lift of " << traj.duration_s << " s needs at least " << kMinSamplesPerLift
@@ -489,9 +503,10 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
       << ")";
     throw InputError(where + ": field \"controller.Ts_s\": " + m.str());
   }
+}
 
-  ParseFluidAndValve(top, config);
-
+void CheckRunLimits(const SimulationConfig& config, const std::string& where) {
+  const LiftTrajectory& traj = config.trajectory;
   const double samples = traj.total_time_s() / config.Ts_s;
   if (!(samples <= kMaxSamples)) {
     std::ostringstream m;
@@ -551,7 +566,6 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
       }
     }
   }
-  return config;
 }
 
 }  // namespace famvr

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/simulator.h"
+#include "studies/io/json_fields.h"
 
 namespace famvr {
 
@@ -58,5 +59,18 @@ std::vector<StudyRun> ExpandRuns(const nlohmann::json& resolved_study, const std
 /// the actuator's fit range (ValidateSupplyPressure).
 SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const std::string& where,
                                        std::initializer_list<std::string_view> extra_top_level_keys = {});
+
+// The checks of ParseSimulationConfig that join several fields, for the sweep's point setters
+// (studies/sweep/point_setters.h), which change a parsed configuration field by field (issue 33).
+// Each message is the parser's own.
+
+/// The lift's ends from trajectory.range_deg and center_deg (start = center - range / 2, end =
+/// center + range / 2), both inside (-90, 90) deg; `t` is the trajectory's reader (messages).
+void SetLiftFromRange(const FieldReader& t, double range_deg, double center_deg, LiftTrajectory& traj);
+/// At least kMinSamplesPerLift samples of Ts in the lift (field controller.Ts_s).
+void CheckLiftSamples(const SimulationConfig& config, const std::string& where);
+/// At most 2e9 samples in the run, and the valve models within the fixed-step integrator's
+/// limits (docs/input_ranges.md, core/simulator.h).
+void CheckRunLimits(const SimulationConfig& config, const std::string& where);
 
 }  // namespace famvr

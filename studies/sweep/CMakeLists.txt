@@ -7,6 +7,7 @@ add_library(famvr_sweep
   sweep_partial.cpp
   sweep_driver.cpp
   point_evaluation.cpp
+  point_setters.cpp
   simulation_metrics.cpp
   simulation_sweep.cpp
 )

@@ -1,8 +1,7 @@
 #include "studies/sweep/simulation_sweep.h"
 #include <array>
-
+#include <optional>
 #include <set>
-
 #include <stdexcept>
 
 #include "base/input_error.h"
@@ -48,19 +47,19 @@ SimulationSweepStudy ParseSimulationSweepStudy(const nlohmann::json& resolved_st
   study.base.erase("space");
   study.base.erase("variants");
   // The base alone must be a valid study (the values of the space replace its fields).
+  std::optional<PointConfigBuilder> base_only;
   try {
-    const SimulationConfig base = ParseSimulationConfig(study.base, file);
-    study.fluid_columns = !base.fluid_valve.StudyModel();
-    study.resistive_columns = SimulationHasResistance(base);
+    base_only.emplace(study.base, std::vector<std::string>{}, file);
+    study.fluid_columns = !base_only->base_config().fluid_valve.StudyModel();
+    study.resistive_columns = SimulationHasResistance(base_only->base_config());
   } catch (const InputError& e) {
     throw InputError(std::string(e.what()) + " (the study without its space must be a valid simulation study)");
   }
-  const SweepFieldCheck check = [&study](const std::string& field, const nlohmann::json& value) {
-    nlohmann::json point = study.base;
-    SetStudyField(point, field, value);
-    ParseSimulationConfig(point, "the study");
+  const SweepFieldCheck check = [&base_only](const std::string& field, const nlohmann::json& value) {
+    base_only->CheckField(field, value, "the study");
   };
   study.space = ParseSweepSpace(top.Get("space"), file, check);
+  study.builder = std::make_shared<const PointConfigBuilder>(study.base, study.space.fields, file);
   for (const std::string& field : study.space.fields) {
     if (field == "fluid" || field.rfind("valve.", 0) == 0 || field == "valve") study.fluid_columns = true;
     if (field.find("resistive") != std::string::npos || field.find("mounting") != std::string::npos) {
@@ -164,9 +163,11 @@ void ValidateShard(const SweepShard& shard) {
 SimulationConfig PointConfig(const SimulationSweepStudy& study, size_t point) {
   const SweepSpace& space = study.space;
   const std::vector<nlohmann::json>& values = space.points.at(point);
-  const std::string where =
-      study.file + " point " + std::to_string(point) + " (" + SweepPointText(space.fields, values) + ")";
-  return ParseSimulationConfig(StudyAtPoint(study.base, space.fields, values), where);
+  const auto where = [&] {
+    return study.file + " point " + std::to_string(point) + " (" + SweepPointText(space.fields, values) + ")";
+  };
+  if (study.builder && study.builder->fields() == space.fields) return study.builder->Build(values, where);
+  return ParseSimulationConfig(StudyAtPoint(study.base, space.fields, values), where());
 }
 
 void CheckShardConfigs(const SimulationSweepStudy& study, const SweepShard& shard, const ShardConfigVisitor& visit) {

@@ -8,9 +8,10 @@
 //   const SweepResult result = RunSimulationSweep(study, options);
 //
 // The study without its space (the "base") must be a valid simulation study on
-// its own; every point sets its swept fields on the base (SetStudyField) and is
-// parsed by ParseSimulationConfig, so a swept field is validated exactly as the
-// same field in `famvr simulate`. All points of a shard are validated before any
+// its own; every point is the base with its swept fields set, validated exactly as
+// the same fields in `famvr simulate`: through the setters of point_setters.h on
+// the base parsed once, or (a field without a setter) by setting the field in the
+// study (SetStudyField) and parsing it (ParseSimulationConfig). All points of a shard are validated before any
 // is simulated (a bad point fails the run before it starts), by a pass that keeps
 // no configuration; each point's configuration is built again when the point is
 // evaluated, so a sweep's memory does not grow with its points beyond the result
@@ -19,11 +20,13 @@
 // builds its P_sys terms once (ClosedLoopSimulation).
 
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "core/simulator.h"
+#include "studies/sweep/point_setters.h"
 #include "studies/sweep/sweep_driver.h"
 #include "studies/sweep/sweep_results.h"
 #include "studies/sweep/sweep_space.h"
@@ -48,6 +51,9 @@ struct SimulationSweepStudy {
   /// space over "actuator.resistive..." / "bundle.mounting", docs/model.md section 17): the
   /// results then end with max_bulge_mm (X29).
   bool resistive_columns = false;
+  /// The base parsed once and a setter per swept field (issue 33, point_setters.h): PointConfig
+  /// builds a point from them without parsing the study again.
+  std::shared_ptr<const PointConfigBuilder> builder;
 };
 
 /// Reads, resolves (ResolveStudyReferences) and validates a sweep study.

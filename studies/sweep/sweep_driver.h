@@ -13,8 +13,11 @@
 // history and any sharding (given an evaluator that is a pure function of the point).
 //
 // Files in out_dir: results.partial.csv while running (rows appended as points
-// finish; see sweep_partial.h), then results.csv and results.json written
-// atomically in the space's order, and the partial file removed.
+// finish; see sweep_partial.h), and results.csv and results.json streamed to their
+// temporaries in the space's order as windows of points finish (a bounded reorder
+// buffer, SweepOptions::window_points), moved into place at the end, and the
+// partial file removed. results.json lists the rows only for small shards
+// (SweepOptions::json_rows); results.csv is the table.
 
 #include <cstddef>
 #include <functional>
@@ -32,6 +35,11 @@ namespace famvr {
 /// from several threads at once. Throwing InputError stops the sweep with that
 /// message (naming the point); finished points stay in the partial file.
 using SweepEvaluator = std::function<std::vector<double>(size_t point, const std::vector<nlohmann::json>& values)>;
+
+/// Whether results.json lists the rows (results.csv always does): kAuto lists them for a shard
+/// of at most kSweepJsonRowsAutoMaxPoints points (issue 33: results.json of 10^6 points was 375 MB).
+enum class SweepJsonRows { kAuto, kYes, kNo };
+inline constexpr size_t kSweepJsonRowsAutoMaxPoints = 10000;
 
 struct SweepOptions {
   SweepSpace space;
@@ -51,6 +59,13 @@ struct SweepOptions {
   int threads = 0;            ///< 0: OMP_NUM_THREADS or all cores (omp_get_max_threads())
   bool resume = false;        ///< continue from out_dir/results.partial.csv
   SweepShard shard;           ///< {0, 1}: every point
+  /// The rows in SweepResult::table (in memory: always). Off, the rows go only to the files,
+  /// streamed in the space's order, and memory does not grow with the points (issue 33).
+  bool keep_rows = true;
+  SweepJsonRows json_rows = SweepJsonRows::kAuto;  ///< the rows in results.json too
+  /// Points evaluated at a time (any order inside, in order between windows): the bound of the
+  /// reorder buffer that streams the rows in the space's order.
+  size_t window_points = 4096;
 
   std::string progress_label = "sweep";
   bool progress = true;                  ///< progress lines (see studies/common/progress.h)

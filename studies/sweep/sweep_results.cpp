@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <ostream>
@@ -201,26 +202,9 @@ SweepShard ParseSweepShard(const std::string& text, const std::string& flag) {
 std::string StudyIdentity(const json& resolved_study) { return "fnv1a64:" + Fnv1a64Hex(resolved_study.dump()); }
 
 void WriteSweepTableCsv(const SweepTable& table, std::ostream& out) {
-  std::string line;
-  for (size_t i = 0; i < table.fields.size() + table.metrics.size(); ++i) {
-    if (i) line += ',';
-    line += CsvCell(i < table.fields.size() ? table.fields[i] : table.metrics[i - table.fields.size()].name);
-  }
-  line += '\n';
-  out << line;
-  for (const SweepRow& row : table.rows) {
-    line.clear();
-    for (size_t j = 0; j < row.values.size(); ++j) {
-      if (j) line += ',';
-      line += CsvCell(SweepValueText(row.values[j]));
-    }
-    for (double x : row.metrics) {
-      line += ',';
-      line += FormatNumber(x);
-    }
-    line += '\n';
-    out << line;
-  }
+  SweepTableStreamWriter writer(table, &out, nullptr);
+  for (const SweepRow& row : table.rows) writer.Row(row.point, row.values, row.metrics.data());
+  writer.Finish();
 }
 
 std::string SweepTableCsv(const SweepTable& table) {
@@ -269,36 +253,86 @@ json SweepTableJson(const SweepTable& table) {
 }
 
 void WriteSweepTableJson(const SweepTable& table, std::ostream& out) {
+  SweepTableStreamWriter writer(table, nullptr, &out);
+  for (const SweepRow& row : table.rows) writer.Row(row.point, row.values, row.metrics.data());
+  writer.Finish();
+}
+
+SweepTableStreamWriter::SweepTableStreamWriter(const SweepTable& head, std::ostream* csv, std::ostream* json,
+                                               bool json_rows)
+    : head_(head), csv_(csv), json_(json), json_rows_(json_rows) {
+  if (csv_ != nullptr) {
+    for (size_t i = 0; i < head.fields.size() + head.metrics.size(); ++i) {
+      if (i) line_ += ',';
+      line_ += CsvCell(i < head.fields.size() ? head.fields[i] : head.metrics[i - head.fields.size()].name);
+    }
+    line_ += '\n';
+    *csv_ << line_;
+  }
+  if (json_ == nullptr) return;
   // dump(1) of the head, with the rows spliced in where nlohmann prints the empty
   // "rows" array. Structural newlines are the only raw '\n' of a dump (strings
   // escape theirs), and only top-level keys follow a newline and one space.
-  const std::string head = SweepTableHeadJson(table).dump(1);
-  const std::string marker = "\n \"rows\": []";
-  const size_t at = head.find(marker);
-  if (at == std::string::npos) throw std::logic_error("results.json: no rows array in the head");
-  const size_t rows_at = at + marker.size() - 2;  // the "[]"
-  out.write(head.data(), static_cast<std::streamsize>(rows_at));
-  if (table.rows.empty()) {
-    out << "[]";
-  } else {
-    // Pretty printing with indent 1: each row is an array element at depth 2.
-    out << "[\n";
-    for (size_t i = 0; i < table.rows.size(); ++i) {
-      if (i) out << ",\n";
-      const std::string text = SweepRowJson(table, table.rows[i]).dump(1);
-      out << "  ";
-      size_t from = 0;
-      for (size_t nl = text.find('\n'); nl != std::string::npos; nl = text.find('\n', from)) {
-        out.write(text.data() + from, static_cast<std::streamsize>(nl + 1 - from));
-        out << "  ";
-        from = nl + 1;
-      }
-      out.write(text.data() + from, static_cast<std::streamsize>(text.size() - from));
-    }
-    out << "\n ]";
+  nlohmann::json head_json = SweepTableHeadJson(head);
+  if (!json_rows_) {
+    head_json.erase("rows");
+    head_json[kRowsFileKey] = "results.csv";
+    json_head_ = head_json.dump(1);
+    return;
   }
-  out.write(head.data() + rows_at + 2, static_cast<std::streamsize>(head.size() - rows_at - 2));
-  out << '\n';
+  json_head_ = head_json.dump(1);
+  const std::string marker = "\n \"rows\": []";
+  const size_t at = json_head_.find(marker);
+  if (at == std::string::npos) throw std::logic_error("results.json: no rows array in the head");
+  rows_at_ = at + marker.size() - 2;  // the "[]"
+  json_->write(json_head_.data(), static_cast<std::streamsize>(rows_at_));
+}
+
+void SweepTableStreamWriter::Row(size_t point, const std::vector<nlohmann::json>& values, const double* metrics) {
+  if (csv_ != nullptr) {
+    line_.clear();
+    for (size_t j = 0; j < values.size(); ++j) {
+      if (j) line_ += ',';
+      line_ += CsvCell(SweepValueText(values[j]));
+    }
+    char number[32];  // FormatNumber without its string
+    for (size_t m = 0; m < head_.metrics.size(); ++m) {
+      line_ += ',';
+      line_.append(number, std::to_chars(number, number + sizeof number, metrics[m]).ptr);
+    }
+    line_ += '\n';
+    *csv_ << line_;
+  }
+  if (json_ == nullptr || !json_rows_) return;
+  // Pretty printing with indent 1: each row is an array element at depth 2.
+  std::ostream& out = *json_;
+  out << (rows_ == 0 ? "[\n" : ",\n");
+  json r = json::object();
+  r["point"] = point;
+  for (size_t j = 0; j < head_.fields.size(); ++j) r[head_.fields[j]] = values[j];
+  for (size_t j = 0; j < head_.metrics.size(); ++j)
+    r[head_.metrics[j].name] = MetricJson(metrics[j], head_.metrics[j].kind);
+  const std::string text = r.dump(1);
+  out << "  ";
+  size_t from = 0;
+  for (size_t nl = text.find('\n'); nl != std::string::npos; nl = text.find('\n', from)) {
+    out.write(text.data() + from, static_cast<std::streamsize>(nl + 1 - from));
+    out << "  ";
+    from = nl + 1;
+  }
+  out.write(text.data() + from, static_cast<std::streamsize>(text.size() - from));
+  ++rows_;
+}
+
+void SweepTableStreamWriter::Finish() {
+  if (json_ == nullptr) return;
+  if (!json_rows_) {
+    *json_ << json_head_ << '\n';
+    return;
+  }
+  *json_ << (rows_ == 0 ? "[]" : "\n ]");
+  json_->write(json_head_.data() + rows_at_ + 2, static_cast<std::streamsize>(json_head_.size() - rows_at_ - 2));
+  *json_ << '\n';
 }
 
 SweepTable SweepTableFromJson(const json& j, const std::string& file) {
@@ -330,6 +364,13 @@ SweepTable SweepTableFromJson(const json& j, const std::string& file) {
     t.metrics.push_back({m.String("name"), ParseMetricKind(m, "kind")});
   }
   if (top.Has("provenance")) t.provenance = top.Get("provenance");
+  if (!top.Has("rows") && top.Has(kRowsFileKey)) {  // the rows are in results.csv (issue 33)
+    if (top.String(kRowsFileKey) != "results.csv") {
+      top.Fail(kRowsFileKey, "expected \"results.csv\", got " + JsonValueText(top.Get(kRowsFileKey)));
+    }
+    t.rows_in_csv = true;
+    return t;
+  }
   const json& rows = top.Get("rows");
   if (!rows.is_array()) top.Fail("rows", "expected an array, got " + JsonValueText(rows));
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -424,6 +465,113 @@ SweepTable MergeSweepTables(const std::vector<SweepTable>& parts, const std::vec
   merged.rows.reserve(by_point.size());
   for (const SweepRow* row : by_point) merged.rows.push_back(*row);
   CheckGridValuesConsistent(merged, "merge of " + JoinNames(names));
+  return merged;
+}
+
+SweepTable MergeSweepCsvParts(const std::vector<SweepTable>& parts, const std::vector<std::string>& dirs,
+                              std::ostream& csv) {
+  if (parts.empty()) throw InputError("merge: no result folders given");
+  const SweepTable& first = parts[0];
+  const auto name = [&](size_t i) { return i < dirs.size() ? dirs[i] : "part " + std::to_string(i); };
+  const int m_count = first.shard.count;
+  std::vector<int> by_shard(static_cast<size_t>(m_count), -1);
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const SweepTable& p = parts[i];
+    const auto differs = [&](const std::string& what) {
+      throw InputError("merge: " + name(i) + " and " + name(0) + " are not parts of the same study (" + what +
+                       " differs)");
+    };
+    if (p.study_id != first.study_id) differs("study id " + p.study_id + " vs " + first.study_id);
+    if (p.kind != first.kind || p.shape != first.shape || p.total_points != first.total_points) differs("space");
+    if (p.fields != first.fields) differs("swept fields");
+    if (p.metrics.size() != first.metrics.size()) differs("metric columns");
+    for (size_t m = 0; m < p.metrics.size(); ++m) {
+      if (p.metrics[m].name != first.metrics[m].name || p.metrics[m].kind != first.metrics[m].kind) {
+        differs("metric columns");
+      }
+    }
+    if (!p.rows_in_csv) {
+      throw InputError("merge: " + name(i) + "/results.json lists its rows and " + name(0) +
+                       "/results.json does not: run the shards with the same --json-rows");
+    }
+    if (p.shard.count != m_count) {
+      throw InputError("merge: " + name(i) + " is shard " + p.shard.Text() + " and " + name(0) + " shard " +
+                       first.shard.Text() + ": tables without JSON rows merge as the shards K/M of one M");
+    }
+    int& owner = by_shard[static_cast<size_t>(p.shard.index)];
+    if (owner >= 0) {
+      throw InputError("merge: shard " + p.shard.Text() + " is given twice (" + name(static_cast<size_t>(owner)) +
+                       " and " + name(i) + ")");
+    }
+    owner = static_cast<int>(i);
+  }
+  std::vector<std::string> absent;
+  for (int k = 0; k < m_count; ++k) {
+    if (by_shard[static_cast<size_t>(k)] < 0) absent.push_back(std::to_string(k) + "/" + std::to_string(m_count));
+  }
+  if (!absent.empty()) {
+    throw InputError("merge: some points are missing; shards not given: " + JoinNames(absent));
+  }
+  SweepTable merged = first;
+  merged.shard = SweepShard{};
+  merged.rows.clear();
+  SweepTableStreamWriter header_writer(merged, &csv, nullptr);  // the header line
+  std::string expected_header;
+  for (size_t i = 0; i < merged.fields.size() + merged.metrics.size(); ++i) {
+    if (i) expected_header += ',';
+    expected_header +=
+        CsvCell(i < merged.fields.size() ? merged.fields[i] : merged.metrics[i - merged.fields.size()].name);
+  }
+  struct Source {
+    std::string file;
+    std::ifstream in;
+    size_t line = 1;
+  };
+  std::vector<Source> sources(static_cast<size_t>(m_count));
+  for (int k = 0; k < m_count; ++k) {
+    Source& source = sources[static_cast<size_t>(k)];
+    source.file = name(static_cast<size_t>(by_shard[static_cast<size_t>(k)])) + "/results.csv";
+    source.in.open(source.file, std::ios::binary);
+    if (!source.in) throw InputError(source.file + ": cannot read file");
+    std::string header;
+    if (!std::getline(source.in, header) || header != expected_header) {
+      throw InputError(source.file + ":1: expected the header " + expected_header);
+    }
+  }
+  const size_t metric_count = merged.metrics.size();
+  std::string line;
+  std::vector<double> values(metric_count);
+  for (size_t p = 0; p < merged.total_points; ++p) {
+    Source& source = sources[p % static_cast<size_t>(m_count)];
+    ++source.line;
+    const std::string where = source.file + ":" + std::to_string(source.line);
+    if (!std::getline(source.in, line)) {
+      throw InputError(where + ": the table ends before point " + std::to_string(p) + " of " +
+                       std::to_string(merged.total_points));
+    }
+    // The metrics are the last cells (numbers: never quoted).
+    size_t end = line.size();
+    for (size_t m = metric_count; m-- > 0;) {
+      const size_t comma = line.rfind(',', end == 0 ? 0 : end - 1);
+      const size_t begin = comma == std::string::npos ? 0 : comma + 1;
+      const std::string cell = line.substr(begin, end - begin);
+      const std::optional<double> x = ParseCsvNumber(cell);
+      if (!x || (comma == std::string::npos && (m > 0 || !merged.fields.empty()))) {
+        throw InputError(where + ": column " + merged.metrics[m].name + ": expected a number, got \"" + cell + "\"");
+      }
+      values[m] = *x;
+      end = comma == std::string::npos ? 0 : comma;
+    }
+    const std::string problem = MetricRowProblem(merged.metrics, values);
+    if (!problem.empty()) throw InputError(where + " (point " + std::to_string(p) + "): " + problem);
+    line += '\n';
+    csv << line;
+  }
+  for (Source& source : sources) {
+    if (std::getline(source.in, line)) {
+      throw InputError(source.file + ":" + std::to_string(source.line + 1) + ": more rows than the shard's points");
+    }
+  }
   return merged;
 }
 

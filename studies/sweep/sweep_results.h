@@ -64,6 +64,8 @@ struct SweepTable {
   /// The command's record (studies/io/provenance.h); null: none. Not compared by merge, and the
   /// only part of results.json that differs between threads, ranks, resumes and shards.
   nlohmann::json provenance;
+  /// Read from a results.json without rows ("rows_file"): the rows are in the folder's results.csv.
+  bool rows_in_csv = false;
 };
 
 /// "fnv1a64:<16 hex digits>" of the compact dump of the resolved study (nlohmann
@@ -80,6 +82,33 @@ nlohmann::json SweepTableJson(const SweepTable& table);
 /// row by row to `out`: only one row's tree exists at a time, so writing the table
 /// of a 10^6-point sweep needs no more memory than one row (issue 12).
 void WriteSweepTableJson(const SweepTable& table, std::ostream& out);
+/// results.csv and results.json written row by row, in the table's order, while a sweep runs
+/// (issue 33: no table in memory). The table's rows are not used; the rows come through Row.
+/// Without `json_rows` results.json holds the summary and provenance only, and
+/// "rows_file": "results.csv" in place of "rows" (results.csv is the table). The files equal
+/// WriteSweepTableCsv / WriteSweepTableJson of the whole table byte for byte.
+class SweepTableStreamWriter {
+ public:
+  /// `csv`, `json`: the streams (either may be null: not written).
+  SweepTableStreamWriter(const SweepTable& head, std::ostream* csv, std::ostream* json, bool json_rows = true);
+  void Row(size_t point, const std::vector<nlohmann::json>& values, const double* metrics);
+  /// Ends results.json (its rows array and the keys after it).
+  void Finish();
+
+ private:
+  const SweepTable& head_;
+  std::ostream* csv_;
+  std::ostream* json_;
+  bool json_rows_;
+  std::string json_head_;
+  size_t rows_at_ = 0;  ///< where the head's empty rows array is
+  size_t rows_ = 0;
+  std::string line_;
+};
+
+/// The name of the field of results.json that replaces "rows" when the rows are only in results.csv.
+inline constexpr const char* kRowsFileKey = "rows_file";
+
 /// Reads results.json back; `file` names it in messages.
 SweepTable SweepTableFromJson(const nlohmann::json& j, const std::string& file);
 
@@ -92,6 +121,14 @@ SweepTable ReadSweepTable(const std::string& dir);
 /// table of a single run. Throws InputError, naming the folders in `names`, when
 /// the tables come from different studies or spaces, or a point is missing or duplicated.
 SweepTable MergeSweepTables(const std::vector<SweepTable>& parts, const std::vector<std::string>& names);
+
+/// The merge of shards whose results.json holds no rows (issue 33): `parts` are the tables read
+/// from `dirs` (rows_in_csv), every shard K/M of one M given once; their results.csv are read
+/// line by line, round robin (point p is in shard p mod M), each row checked (MetricRowProblem)
+/// and written to `csv`. Returns the merged table's head (no rows). Throws InputError as
+/// MergeSweepTables, naming the folder and line of a bad row. Memory does not grow with the points.
+SweepTable MergeSweepCsvParts(const std::vector<SweepTable>& parts, const std::vector<std::string>& dirs,
+                              std::ostream& csv);
 
 std::string SweepSpaceKindName(SweepSpaceKind kind);
 

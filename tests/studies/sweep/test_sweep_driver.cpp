@@ -392,6 +392,82 @@ TEST(SweepShards, MergedShardsEqualASingleRunByteForByte) {
   EXPECT_EQ(into_input.exit_code, 2);
 }
 
+TEST(SweepDriver, StreamedWindowsWithoutJsonRowsWriteTheSameTable) {
+  // Issue 33: rows leave a small reorder window in point order, the table is not kept, and
+  // results.json without rows is the summary: results.csv is the table of a run that kept it.
+  const std::string full_dir = FreshDir("keep");
+  const SweepResult full = RunSweep(ToyOptions(full_dir, 1));
+  const Files expected = ReadResults(full_dir);
+  for (int threads : {2}) {
+    const std::string dir = FreshDir("stream" + std::to_string(threads));
+    SweepOptions o = ToyOptions(dir, threads);
+    o.window_points = 16;
+    o.keep_rows = false;
+    o.json_rows = SweepJsonRows::kNo;
+    const SweepResult r = RunSweep(o);
+    EXPECT_TRUE(r.table.rows.empty());
+    EXPECT_EQ(r.steps, full.steps);
+    EXPECT_EQ(ReadWholeFile(dir + "/results.csv"), expected.csv) << threads;
+    const json j = json::parse(ReadWholeFile(dir + "/results.json"));
+    EXPECT_FALSE(j.contains("rows"));
+    EXPECT_EQ(j[kRowsFileKey], "results.csv");
+    EXPECT_EQ(j["space"]["points"], 210);
+    EXPECT_TRUE(ReadSweepTable(dir).rows_in_csv);
+  }
+  // Killed and resumed through windows of 5: resumed rows interleave with evaluated ones.
+  const std::string dir = FreshDir("stream_resume");
+  WriteKilledPartial(dir, full.table, 100, 5);
+  SweepOptions o = ToyOptions(dir, 2);
+  o.window_points = 5;
+  o.resume = true;
+  EXPECT_EQ(RunSweep(o).resumed_points, 100u);
+  EXPECT_EQ(ReadResults(dir).csv, expected.csv);
+  EXPECT_EQ(ReadResults(dir).json, expected.json);
+}
+
+TEST(SweepShards, ShardsWithoutJsonRowsMergeLineByLine) {
+  const std::string single = FreshDir("single_csv");
+  RunSweep(ToyOptions(single, 1));
+  const std::string expected = ReadWholeFile(single + "/results.csv");
+  std::vector<SweepTable> parts;
+  std::vector<std::string> names;
+  std::string dirs;
+  for (int k : {1, 0, 2}) {
+    const std::string dir = FreshDir("csvshard" + std::to_string(k));
+    SweepOptions o = ToyOptions(dir, 1);
+    o.shard = SweepShard{k, 3};
+    o.json_rows = SweepJsonRows::kNo;
+    RunSweep(o);
+    parts.push_back(ReadSweepTable(dir));
+    names.push_back(dir);
+    dirs += " '" + dir + "'";
+  }
+  std::ostringstream csv;
+  const SweepTable head = MergeSweepCsvParts(parts, names, csv);
+  EXPECT_EQ(csv.str(), expected);
+  EXPECT_EQ(head.total_points, 210u);
+  const std::string out = FreshDir("csvmerged");
+  const auto r = testing::RunFamvr("merge" + dirs + " --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadWholeFile(out + "/results.csv"), expected);
+  EXPECT_EQ(json::parse(ReadWholeFile(out + "/results.json"))["shard"]["count"], 1);
+  // A shard missing, and an edited row (efficiency no longer W_out / E_in): refused, named.
+  std::ostringstream sink;
+  EXPECT_THROW(MergeSweepCsvParts({parts[0], parts[1]}, {names[0], names[1]}, sink), InputError);
+  std::string text = ReadWholeFile(names[1] + "/results.csv");  // shard 0/3
+  const size_t second_line = text.find('\n') + 1;
+  const size_t efficiency_at = text.find(',', text.find(',', text.find(',', second_line) + 1) + 1) + 1;
+  text.replace(efficiency_at, text.find(',', efficiency_at) - efficiency_at, "0.123456");
+  std::ofstream(names[1] + "/results.csv", std::ios::binary) << text;
+  try {
+    MergeSweepCsvParts(parts, names, sink);
+    ADD_FAILURE() << "an edited row merged";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(names[1] + "/results.csv:2 (point 0): column efficiency"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(SweepShards, ShardTextIsValidated) {
   const SweepShard s = ParseSweepShard("1/4");
   EXPECT_EQ(s.index, 1);
