@@ -194,7 +194,7 @@ SweepResult RunSweep(const SweepOptions& options) {
     const size_t window = std::max<size_t>(options.window_points, 1);
     std::vector<double> window_values(std::min(window, pending.size()) * metric_count);
     std::string write_error;
-    // Finished rows reach the partial file in batches of at most 64 KB or 0.2 s (one write(2)
+    // Finished rows reach the partial file in batches of at most 64 KB or 20 ms (one write(2)
     // each: whole rows, as a kill leaves them), not a system call per point (issue 33).
     std::string partial_rows;
     auto last_flush = std::chrono::steady_clock::now();
@@ -234,7 +234,7 @@ SweepResult RunSweep(const SweepOptions& options) {
           partial_rows +=
               PartialResultsRow(point_of(pending[begin + k]), std::vector<double>(values, values + metric_count));
           if (partial_rows.size() >= 65536 ||
-              std::chrono::steady_clock::now() - last_flush > std::chrono::milliseconds(200)) {
+              std::chrono::steady_clock::now() - last_flush > std::chrono::milliseconds(20)) {
             flush_partial();
           }
         }

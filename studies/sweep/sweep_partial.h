@@ -37,7 +37,7 @@ std::map<size_t, std::vector<double>> ReadPartialResults(const std::string& path
                                                          const std::vector<SweepMetric>* metrics = nullptr);
 
 /// Appends rows to a partial file with one write(2) per call (a row or a batch of whole rows),
-/// so each row reaches the file whole; the sweep driver batches at most 0.2 s of rows.
+/// so each row reaches the file whole; the sweep driver batches at most 20 ms of rows.
 class PartialResultsWriter {
  public:
   /// `fresh`: truncate and write `header`; otherwise append to the existing file.

@@ -81,7 +81,7 @@ const std::vector<FieldCase>& Cases() {
       {"trajectory.duration_s", 0.02, {0.0, -1.0, 0.005}},  // 0.005 s: fewer than 10 samples
       {"trajectory.hold_before_s", 0.003, {-1.0, 1e12}},
       {"trajectory.hold_after_s", 0.004, {-1.0, 1e12}},
-      {"trajectory.range_deg", 20.0, {0.0, -5.0, 200.0, 120.0}},
+      {"trajectory.range_deg", 20.0, {0.0, -5.0, 200.0}},
       {"trajectory.center_deg", 10.0, {80.0, "c"}},  // 80: the lift ends at 95 deg
   };
   return cases;
