@@ -9,8 +9,10 @@ add_library(famvr_core
   controller_model.cpp
   simulator.cpp
   simulator_fluid.cpp
+  simulator_adaptive.cpp
   fluid_valve.cpp
   static_hold.cpp
+  adaptive_estimator.cpp
 )
 target_include_directories(famvr_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 # ceres/jet.h (automatic differentiation of the templated force model) and Eigen.

@@ -196,6 +196,14 @@ class Actuator {
     out.resistive_parameters_ = r;
     return out;
   }
+  /// This actuator with its fits scaled, F_fit * blocked_factor and eps_fit * free_strain_factor (the
+  /// controller scales of section 7; the adaptive law's rescaling X38), geometry and resistance kept.
+  Actuator WithScaledFits(double blocked_factor, double free_strain_factor) const {
+    Actuator out = *this;
+    out.blocked_force_ = blocked_force_.Scaled(blocked_factor);
+    out.free_strain_ = free_strain_.Scaled(free_strain_factor);
+    return out;
+  }
   /// This actuator with R = 0: the study's E26 (tendon mounting, or a controller that ignores R).
   Actuator WithoutResistance() const {
     Actuator out = *this;

@@ -68,6 +68,8 @@ class BundleUnits {
     return g;
   }
   const Actuator& UnitActuator(int i) const { return groups_[GroupOfUnit(i)].actuator; }
+  /// Replaces group g's actuator (same count; the adaptive law's rescaled models, X38).
+  void SetGroupActuator(int g, const Actuator& actuator) { groups_[g].actuator = actuator; }
 
  private:
   std::array<UnitGroup, kMaxUnitsPerBundle> groups_{};

@@ -135,6 +135,11 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config, const
     }
   }
   if (!config.fluid_valve.StudyModel()) initial_air_kg_ = TotalAirMassKg(pressure_pa_, state_.theta_rad);
+  if (config.adaptation.enabled) {  // docs/model.md section 19
+    adaptive_.emplace(config.adaptation.parameters, plant_, config.Ts_s, config.controller_model.c_SF, controller_plus_,
+                      controller_minus_);
+    estimate_history_.reserve(static_cast<size_t>(total_steps_) + 1);
+  }
   for (int i = 0; i < plus.truth.units(); ++i) {
     plant_resistive_ =
         plant_resistive_ || plus.truth.UnitActuator(i).resistive() || minus.truth.UnitActuator(i).resistive();
@@ -167,14 +172,19 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
   const double Ts = config_.Ts_s;
   const double t_k = static_cast<double>(k_) * Ts;
   const double theta_des = config_.trajectory.AngleRad(t_k);
-  const double error = theta_des - state_.theta_rad;
-  max_abs_error_ = std::max(max_abs_error_, std::abs(error));
+  // The controller sees the measured angle (X40; the true one without a sensor model).
+  const double theta_measured =
+      config_.sensor.active() ? config_.sensor.Measure(state_.theta_rad, k_) : state_.theta_rad;
+  const double error = theta_des - theta_measured;
+  max_abs_error_ = std::max(max_abs_error_, std::abs(theta_des - state_.theta_rad));
+  if (adaptive_) AdaptiveSample(t_k, theta_measured);  // X33-X38: estimate, then rescale the models
 
   // Controller (E17-E19, E21) and recruitment with the controller's model (E20, E22-E25).
   // cos(theta_k) serves U_g (E18) and the first RK4 stage's tau_ext (E3).
   const double cos_theta_k = std::cos(state_.theta_rad);
-  const double total_force = pid_.Update(error) + plant_.GravityCompensationForceFromCos(cos_theta_k);
-  const BundleDemand demand = SplitBundleForce(total_force, plant_.Strains(state_.theta_rad));
+  const double cos_measured = config_.sensor.active() ? std::cos(theta_measured) : cos_theta_k;
+  const double total_force = pid_.Update(error) + plant_.GravityCompensationForceFromCos(cos_measured);
+  const BundleDemand demand = SplitBundleForce(total_force, plant_.Strains(theta_measured));
   if (config_.switching.active()) {
     // The switching rule (X1-X4), warm-started like CommandBundle below (which it is with its defaults).
     command_plus_ =
@@ -195,7 +205,8 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
   SetBundleForceTerms(truth_minus_, command_minus_, terms_minus_);
   switching_.Observe(t_k, command_plus_.active_units, command_minus_.active_units);
   if (plant_resistive_) {  // X29 at the sample
-    max_bulge_m_ = std::max(max_bulge_m_, SampleBulgeM(demand.strains.plus, demand.strains.minus));
+    const BundleStrains strains = config_.sensor.active() ? plant_.Strains(state_.theta_rad) : demand.strains;
+    max_bulge_m_ = std::max(max_bulge_m_, SampleBulgeM(strains.plus, strains.minus));
   }
 
   if (trace != nullptr) {
@@ -209,6 +220,10 @@ void ClosedLoopSimulation::Step(TraceSink* trace) {
     sample.units = controller_plus_.spec.units;
     sample.n_plus = command_plus_.active_units;
     sample.n_minus = command_minus_.active_units;
+    if (adaptive_) {
+      sample.s_F_hat = adaptive_->estimator().s_F();
+      sample.s_eps_hat = adaptive_->estimator().s_eps();
+    }
     for (int i = 0; i < sample.units; ++i) {
       sample.P_plus_pa[i] = command_plus_.UnitPressure(i);
       sample.P_minus_pa[i] = command_minus_.UnitPressure(i);
@@ -289,6 +304,7 @@ SimulationResult ClosedLoopSimulation::Result() const {
   r.unreachable_samples = unreachable_;
   r.pressure_solves = solves_;
   r.max_bulge_mm = max_bulge_m_ * 1e3;
+  if (adaptive_) AdaptiveResult(r);
   r.max_substeps_per_sample = config_.fluid_valve.StudyModel() ? config_.substeps : max_substeps_;
   if (!config_.fluid_valve.StudyModel()) {
     const double time = r.simulated_time_s;

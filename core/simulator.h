@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/actuator.h"
+#include "core/adaptive_estimator.h"
 #include "core/arm_plant.h"
 #include "core/controller_model.h"
 #include "core/energetics.h"
@@ -46,6 +47,10 @@ struct SimulationConfig {
   /// bundles have the same N (the constructor throws std::invalid_argument otherwise).
   /// Each list's `mounting` (docs/model.md section 17) applies to that bundle, listed or not.
   BundleList bundle_plus, bundle_minus;
+  /// Adaptive recruitment control (docs/model.md section 19, X32-X39); off: the study's controller.
+  AdaptationConfig adaptation;
+  /// The controller's angle measurement (X40); inactive: the true angle, bit for bit.
+  AngleSensor sensor;
 };
 
 /// The true MUs of one bundle of `config` and the controller's models of them, in
@@ -103,6 +108,9 @@ struct TraceSample {
   /// equal to the commands above otherwise.
   std::array<double, kMaxUnitsPerBundle> P_plus_actual_pa{};
   std::array<double, kMaxUnitsPerBundle> P_minus_actual_pa{};
+  /// The adaptive law's estimates used for this sample's command (X38); 1 when not adaptive.
+  double s_F_hat = 1.0;
+  double s_eps_hat = 1.0;
 };
 
 /// Receives every sample when tracing (called once per sample, never in the integrator).
@@ -145,6 +153,13 @@ struct SimulationResult {
   /// Largest bulge w = (2 l0 / pi) sqrt(delta) of any compressed MU at a sample (X29) [mm];
   /// 0 when no MU resists (no resistive block, or a tendon mounting).
   double max_bulge_mm = 0.0;
+  /// Adaptive control (docs/model.md section 19): the final estimates and the convergence time X39
+  /// (the first sample time from which both estimates stay within the tolerance of their final
+  /// values; NaN when not adaptive).
+  double s_F_hat_final = std::numeric_limits<double>::quiet_NaN();
+  double s_eps_hat_final = std::numeric_limits<double>::quiet_NaN();
+  double estimate_convergence_time_s = std::numeric_limits<double>::quiet_NaN();
+  long estimator_updates = 0;  ///< samples where the estimates moved (outside the dead zone, X37)
 };
 
 /// Thrown by ClosedLoopSimulation::Step when the state leaves the physical domain:
@@ -177,6 +192,12 @@ class ClosedLoopSimulation {
   /// The result so far (complete once done()).
   SimulationResult Result() const;
   const ArmState& state() const { return state_; }
+  /// The adaptive law of the run (docs/model.md section 19), or null when it is off.
+  const AdaptiveRecruitment* adaptive() const { return adaptive_ ? &*adaptive_ : nullptr; }
+  /// Multiplies the plant's fits of every MU, F_fit by `blocked_factor` and eps_fit by
+  /// `free_strain_factor`, from the next sample on (a mid-run change of the plant, for tests of the
+  /// adaptive law's forgetting; core-level only).
+  void ScalePlantFits(double blocked_factor, double free_strain_factor);
 
  private:
   // Integrated alongside the arm state: W_out, E_in and IAE quadratures.
@@ -216,6 +237,11 @@ class ClosedLoopSimulation {
   int max_substeps_ = 0;
   bool plant_resistive_ = false;  ///< some true MU resists (X25): track the bulge (X29)
   double max_bulge_m_ = 0.0;
+  // Adaptive control (core/simulator_adaptive.cpp, docs/model.md section 19).
+  std::optional<AdaptiveRecruitment> adaptive_;
+  std::vector<std::array<double, 2>> estimate_history_;  ///< (s_F_hat, s_eps_hat) per sample, reserved
+  void AdaptiveSample(double t_k, double theta_measured_rad);
+  void AdaptiveResult(SimulationResult& r) const;
   /// Largest X29 bulge of this sample's MUs at their held commands (allocation-free).
   double SampleBulgeM(double strain_plus, double strain_minus) const;
 

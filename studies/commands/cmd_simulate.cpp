@@ -34,14 +34,20 @@ class CsvTrace : public TraceSink {
  public:
   /// `samples`: the run's sample count, to reserve the columns (no allocation while simulating).
   /// `actual`: valve models (X8-X10) add the MUs' actual pressures next to the commands.
-  CsvTrace(int every, int units, size_t samples, bool text, SimulateTrace* columns, bool actual = false)
-      : every_(every), text_on_(text), actual_(actual), columns_(columns) {
+  /// `adaptive`: the adaptive law's estimates s_F_hat, s_eps_hat (docs/model.md section 19) at the end.
+  CsvTrace(int every, int units, size_t samples, bool text, SimulateTrace* columns, bool actual = false,
+           bool adaptive = false)
+      : every_(every), text_on_(text), actual_(actual), adaptive_(adaptive), columns_(columns) {
     std::vector<std::string> names = {"t_s", "theta_des_deg", "theta_deg", "F_tot_N", "n_plus", "n_minus"};
     for (int i = 1; i <= units; ++i) names.push_back("P_plus_" + std::to_string(i) + "_kPa");
     for (int i = 1; i <= units; ++i) names.push_back("P_minus_" + std::to_string(i) + "_kPa");
     if (actual_) {
       for (int i = 1; i <= units; ++i) names.push_back("P_plus_" + std::to_string(i) + "_actual_kPa");
       for (int i = 1; i <= units; ++i) names.push_back("P_minus_" + std::to_string(i) + "_actual_kPa");
+    }
+    if (adaptive_) {
+      names.push_back("s_F_hat");
+      names.push_back("s_eps_hat");
     }
     if (text_on_) {
       for (size_t c = 0; c < names.size(); ++c) (text_ += c ? "," : "") += names[c];
@@ -65,6 +71,7 @@ class CsvTrace : public TraceSink {
         for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_plus_actual_pa[i] / 1e3);
         for (int i = 0; i < s.units; ++i) text_ += ',' + FormatNumber(s.P_minus_actual_pa[i] / 1e3);
       }
+      if (adaptive_) text_ += ',' + FormatNumber(s.s_F_hat) + ',' + FormatNumber(s.s_eps_hat);
       text_ += '\n';
     }
     if (columns_ != nullptr) {
@@ -81,6 +88,10 @@ class CsvTrace : public TraceSink {
         for (int i = 0; i < s.units; ++i) v[6 + 2 * s.units + i].push_back(s.P_plus_actual_pa[i] / 1e3);
         for (int i = 0; i < s.units; ++i) v[6 + 3 * s.units + i].push_back(s.P_minus_actual_pa[i] / 1e3);
       }
+      if (adaptive_) {
+        v[v.size() - 2].push_back(s.s_F_hat);
+        v[v.size() - 1].push_back(s.s_eps_hat);
+      }
     }
   }
   const std::string& text() const { return text_; }
@@ -89,6 +100,7 @@ class CsvTrace : public TraceSink {
   int every_;
   bool text_on_;
   bool actual_;
+  bool adaptive_;
   SimulateTrace* columns_;
   std::string text_;
 };
@@ -272,6 +284,23 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
     summary["resistive"] = {{"resistance", m.model_resistance ? "modelled" : "ignored"},
                             {"max_bulge_mm", r.max_bulge_mm}};
   }
+  if (config.adaptation.enabled) {  // docs/model.md section 19; off, the summary is as it was
+    const AdaptationParameters& a = config.adaptation.parameters;
+    summary["adaptive"] = {{"s_F_hat_final", r.s_F_hat_final},
+                           {"s_eps_hat_final", r.s_eps_hat_final},
+                           {"convergence_time_s", r.estimate_convergence_time_s},
+                           {"convergence_tolerance", a.convergence_tolerance},
+                           {"estimator_updates", r.estimator_updates},
+                           {"forgetting", a.forgetting},
+                           {"filter_bandwidth_Hz", a.filter_bandwidth_hz},
+                           {"dead_zone_N_m", a.dead_zone_N_m},
+                           {"pressures", std::string(AdaptationPressuresName(a.pressures))}};
+  }
+  if (config.sensor.active()) {
+    summary["sensor"] = {{"sigma_theta_deg", config.sensor.sigma_theta_rad * kRadToDeg},
+                         {"resolution_deg", config.sensor.resolution_rad * kRadToDeg},
+                         {"seed", config.sensor.seed}};
+  }
   return summary;
 }
 
@@ -349,7 +378,8 @@ nlohmann::json RunSimulate(const SimulateOptions& o, SimulateRecord* record) {
                 << SchemeName(config.scheme) << ", " << config.trajectory.total_time_s() << " s)...\n";
     const auto samples = static_cast<size_t>(config.trajectory.total_time_s() / config.Ts_s) + 1;
     CsvTrace trace(o.every, config.arm.units_per_bundle, samples, files,
-                   record != nullptr ? &record->traces[i] : nullptr, config.fluid_valve.PressureStates());
+                   record != nullptr ? &record->traces[i] : nullptr, config.fluid_valve.PressureStates(),
+                   config.adaptation.enabled);
     const auto start = std::chrono::steady_clock::now();
     SimulationResult result;
     std::optional<RecordingTrace> recording;

@@ -9,6 +9,7 @@ add_library(famvr_io
   atomic_file.cpp
   json_path.cpp
   study_file.cpp
+  adaptation_config.cpp
   install_paths.cpp
   provenance.cpp
 )

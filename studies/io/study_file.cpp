@@ -1,5 +1,7 @@
 #include "studies/io/study_file.h"
 
+#include "studies/io/adaptation_config.h"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -413,7 +415,7 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
   if (top.Has("controller")) {
     const FieldReader c = top.Object("controller");
     c.RejectUnknownKeys({"scenario", "s_F", "s_eps", "c_SF", "KP", "KI", "KD", "Ts_s", "substeps", "hysteresis",
-                         "min_dwell_s", "resistance"});
+                         "min_dwell_s", "resistance", "adaptive", "adaptation", "sensor"});
     ModelScenario scenario = ModelScenario::kCorrected;
     if (c.Has("scenario")) {
       const std::string key = c.String("scenario");
@@ -449,6 +451,7 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
       config.switching.hysteresis = h;
     }
     if (c.Has("min_dwell_s")) config.switching.min_dwell_s = c.NonNegativeNumber("min_dwell_s");
+    ParseAdaptiveController(c, config);  // docs/model.md section 19 (studies/io/adaptation_config.cpp)
   }
 
   const FieldReader t = top.Object("trajectory");

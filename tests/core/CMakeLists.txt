@@ -10,3 +10,4 @@ famvr_add_test(test_closed_loop_reference test_closed_loop_reference.cpp LIBS fa
 famvr_add_test(test_unequal_bundle test_unequal_bundle.cpp LIBS famvr_core)
 famvr_add_test(test_unequal_fluid test_unequal_fluid.cpp LIBS famvr_core)
 famvr_add_test(test_resistive test_resistive.cpp LIBS famvr_core nlohmann_json::nlohmann_json)
+famvr_add_test(test_adaptive_estimator test_adaptive_estimator.cpp LIBS famvr_core)
