@@ -61,6 +61,8 @@ struct AngleSensor {
   double sigma_theta_rad = 0.0;
   double resolution_rad = 0.0;
   std::uint64_t seed = 1;
+  /// The controller's derivative term E17 low-pass filtered at this cutoff (X41) [Hz]; 0: E17.
+  double derivative_filter_hz = 0.0;
   bool active() const { return sigma_theta_rad > 0.0 || resolution_rad > 0.0; }
   /// theta_m,k = q(theta_k + sigma z_k), z_k ~ N(0, 1), q rounding to resolution (X40).
   double Measure(double theta_rad, long k) const;

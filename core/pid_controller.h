@@ -26,13 +26,23 @@ class PidController {
   /// U_c [N] for the error e_k = theta_des(t_k) - theta(t_k) [rad] of the next sample.
   double Update(double error_rad) {
     integral_rad_s_ += error_rad * Ts_;
-    const double derivative = first_ ? 0.0 : (error_rad - previous_error_rad_) * inverse_Ts_;
+    double derivative = first_ ? 0.0 : (error_rad - previous_error_rad_) * inverse_Ts_;
+    if (derivative_filter_gain_ > 0.0) {  // X41: first-order low-pass of the derivative term
+      filtered_derivative_ += derivative_filter_gain_ * (derivative - filtered_derivative_);
+      derivative = filtered_derivative_;
+    }
     first_ = false;
     previous_error_rad_ = error_rad;
     return gains_.KP_N_per_rad * error_rad + gains_.KI_N_per_rad_s * integral_rad_s_ +
            gains_.KD_N_s_per_rad * derivative;
   }
+  /// X41: the derivative (e_k - e_{k-1}) / Ts through D_k = D_{k-1} + a (raw_k - D_{k-1}),
+  /// a = 1 - exp(-2 pi f_D Ts) (a noisy encoder's usual remedy); f_D = 0: E17 exactly.
+  void SetDerivativeFilter(double cutoff_hz) {
+    derivative_filter_gain_ = cutoff_hz > 0.0 ? 1.0 - std::exp(-2.0 * 3.14159265358979323846 * cutoff_hz * Ts_) : 0.0;
+  }
   void Reset() {
+    filtered_derivative_ = 0.0;
     integral_rad_s_ = 0.0;
     previous_error_rad_ = 0.0;
     first_ = true;
@@ -42,7 +52,9 @@ class PidController {
  private:
   PidGains gains_;
   double Ts_;
-  double inverse_Ts_;  // 1 / Ts: the derivative term as a product
+  double inverse_Ts_;                    // 1 / Ts: the derivative term as a product
+  double derivative_filter_gain_ = 0.0;  // a of X41 (0: off)
+  double filtered_derivative_ = 0.0;
   double integral_rad_s_ = 0.0;
   double previous_error_rad_ = 0.0;
   bool first_ = true;

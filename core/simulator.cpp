@@ -135,6 +135,7 @@ ClosedLoopSimulation::ClosedLoopSimulation(const SimulationConfig& config, const
     }
   }
   if (!config.fluid_valve.StudyModel()) initial_air_kg_ = TotalAirMassKg(pressure_pa_, state_.theta_rad);
+  if (config.sensor.derivative_filter_hz > 0.0) pid_.SetDerivativeFilter(config.sensor.derivative_filter_hz);  // X41
   if (config.adaptation.enabled) {  // docs/model.md section 19
     adaptive_.emplace(config.adaptation.parameters, plant_, config.Ts_s, config.controller_model.c_SF, controller_plus_,
                       controller_minus_);

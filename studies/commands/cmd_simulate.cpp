@@ -296,10 +296,11 @@ nlohmann::ordered_json RunSummary(const std::string& name, const SimulationConfi
                            {"dead_zone_N_m", a.dead_zone_N_m},
                            {"pressures", std::string(AdaptationPressuresName(a.pressures))}};
   }
-  if (config.sensor.active()) {
+  if (config.sensor.active() || config.sensor.derivative_filter_hz > 0.0) {
     summary["sensor"] = {{"sigma_theta_deg", config.sensor.sigma_theta_rad * kRadToDeg},
                          {"resolution_deg", config.sensor.resolution_rad * kRadToDeg},
-                         {"seed", config.sensor.seed}};
+                         {"seed", config.sensor.seed},
+                         {"derivative_filter_Hz", config.sensor.derivative_filter_hz}};
   }
   return summary;
 }

@@ -65,10 +65,13 @@ void ParseAdaptiveController(const FieldReader& c, SimulationConfig& config) {
   }
   if (c.Has("sensor")) {  // X40
     const FieldReader s = c.Object("sensor");
-    s.RejectUnknownKeys({"sigma_theta_deg", "resolution_deg", "seed"});
+    s.RejectUnknownKeys({"sigma_theta_deg", "resolution_deg", "seed", "derivative_filter_Hz"});
     constexpr double kDegToRad = std::numbers::pi / 180.0;
     if (s.Has("sigma_theta_deg")) config.sensor.sigma_theta_rad = s.NumberIn("sigma_theta_deg", kSensorDeg) * kDegToRad;
     if (s.Has("resolution_deg")) config.sensor.resolution_rad = s.NumberIn("resolution_deg", kSensorDeg) * kDegToRad;
+    if (s.Has("derivative_filter_Hz")) {  // X41
+      config.sensor.derivative_filter_hz = s.NumberIn("derivative_filter_Hz", kFilterBandwidthHz);
+    }
     if (s.Has("seed")) config.sensor.seed = static_cast<std::uint64_t>(s.Integer("seed", 0, 2147483647));
   }
 }

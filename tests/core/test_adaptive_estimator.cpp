@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/pid_controller.h"
 #include "core/simulator.h"
 #include "tests/support/test_fixtures.h"
 
@@ -99,6 +100,18 @@ TEST(AdaptiveEstimator, ConvergesToKnownScalesOnAPersistentlyExcitingLift) {
   }
 }
 
+TEST(AdaptiveEstimator, EstimatesTheFitErrorNotTheMarginCsfOnTop) {
+  // X34: with c_SF = 1.1 the controller's free strain is s_eps c_SF eps_fit; the estimate is s_eps
+  // (the margin stays applied on top, X38), not s_eps c_SF.
+  SimulationConfig c = Lift(1.1, 0.9);
+  c.controller_model.c_SF = 1.1;
+  const SimulationResult r = Simulate(c);
+  EXPECT_EQ(r.steps, 3800);
+  EXPECT_GE(r.switches_plus, 1);  // it crosses a transition
+  EXPECT_NEAR(r.s_F_hat_final, 1.1, 0.011);
+  EXPECT_NEAR(r.s_eps_hat_final, 0.9, 0.009);
+}
+
 TEST(AdaptiveEstimator, BoundsAndForgettingHoldUnderAStepChangeOfThePlant) {
   // The plant's fits change mid-lift: F_fit / 1.1, eps_fit / 0.9, i.e. the controller's model
   // becomes s_F = 1.1, s_eps = 0.9 too big / small. With forgetting the estimates follow; in a
@@ -154,6 +167,45 @@ TEST(AdaptiveEstimator, DeadZoneLargerThanEveryErrorFreezesTheEstimates) {
   EXPECT_EQ(r.IAE_rad_s, plain.IAE_rad_s);
   EXPECT_EQ(r.efficiency, plain.efficiency);
   EXPECT_EQ(r.switches_plus, plain.switches_plus);
+}
+
+TEST(DerivativeFilter, FollowsTheFirstOrderRecursionOnARamp) {
+  // X41 with K_D only: e_k = c k Ts gives raw derivative c for k >= 1 (0 at k = 0), and
+  // D_k = c (1 - (1 - a)^k), a = 1 - exp(-2 pi f Ts).
+  const double Ts = 1e-3, f = 10.0, slope = 0.3, kd = 47.0;
+  PidController pid(PidGains{0.0, 0.0, kd}, Ts);
+  pid.SetDerivativeFilter(f);
+  const double a = 1.0 - std::exp(-2.0 * std::numbers::pi * f * Ts);
+  EXPECT_EQ(pid.Update(0.0), 0.0);
+  for (int k = 1; k <= 200; ++k) {
+    EXPECT_NEAR(pid.Update(slope * k * Ts), kd * slope * (1.0 - std::pow(1.0 - a, k)), 1e-9) << k;
+  }
+  PidController raw(PidGains{0.0, 0.0, kd}, Ts);
+  raw.SetDerivativeFilter(0.0);  // off: E17 exactly
+  raw.Update(0.0);
+  EXPECT_DOUBLE_EQ(raw.Update(slope * Ts), kd * slope);
+}
+
+TEST(AdaptiveEstimator, Figure10LiftWithEncoderNoiseDoesNotChatterAndEstimatesWithin2Percent) {
+  // Acceptance (issue 32): 0.01 deg rms angle noise at 1 kHz on Figure 10's lift (0 -> 42 deg in
+  // 20 s), s_F = 1.1 and s_eps = 0.9 unknown, c_SF = 1; with E17's derivative filtered at 10 Hz
+  // (X41) and a 10 % hysteresis band (X1-X3) the lift is chatter-free, and the estimates end
+  // within 2 % of the truth.
+  for (RecruitmentScheme scheme : {RecruitmentScheme::kBatch, RecruitmentScheme::kOrderly}) {
+    SimulationConfig c = Lift(1.1, 0.9, scheme);
+    c.trajectory.theta_end_rad = 42.0 * kDeg;
+    c.trajectory.duration_s = 20.0;
+    c.trajectory.hold_before_s = 0.5;
+    c.trajectory.hold_after_s = 2.0;
+    c.sensor.sigma_theta_rad = 0.01 * kDeg;
+    c.sensor.derivative_filter_hz = 10.0;
+    c.switching.hysteresis = 0.1;
+    const SimulationResult r = Simulate(c);
+    EXPECT_FALSE(r.chatter);
+    EXPECT_NEAR(r.s_F_hat_final, 1.1, 0.02 * 1.1);
+    EXPECT_NEAR(r.s_eps_hat_final, 0.9, 0.02 * 0.9);
+    EXPECT_GT(r.switches_plus, 1);  // it does cross the transitions
+  }
 }
 
 TEST(AngleSensor, NoiseIsStandardNormalAndAPureFunctionOfSeedAndSample) {
