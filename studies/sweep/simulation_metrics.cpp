@@ -87,6 +87,11 @@ constexpr std::array kSimulationMetricTable = {
     Field<&SimResult::max_substeps_per_sample>("max_substeps_per_sample", 0u),
     // Resistive forces of compressed fixed-end MUs (docs/model.md section 17): the largest bulge X29.
     Field<&SimResult::max_bulge_mm>("max_bulge_mm", kSweepResistiveColumn),
+    // Adaptive control (docs/model.md section 19, X39): packed (a sweep point keeps them), no column yet.
+    Field<&SimResult::s_F_hat_final>("s_F_hat_final", 0u),
+    Field<&SimResult::s_eps_hat_final>("s_eps_hat_final", 0u),
+    Field<&SimResult::estimate_convergence_time_s>("estimate_convergence_time_s", 0u),
+    Field<&SimResult::estimator_updates>("estimator_updates", 0u),
 };
 
 constexpr size_t kPackedMetricCount =

@@ -33,7 +33,8 @@ auto Scalars(SimulationResult& r) {
          reversals_minus, max_units_plus, chatter, steps, transitions, simulated_time_s, initial_state, final_state,
          mechanical_energy_change_J, unreachable_samples, pressure_solves, air_mass_drawn_kg, air_mass_vented_kg,
          air_mass_change_kg, peak_valve_flow_kg_per_s, pressure_error_rms_Pa, pressure_error_max_Pa,
-         max_substeps_per_sample, max_bulge_mm] = r;
+         max_substeps_per_sample, max_bulge_mm, s_F_hat_final, s_eps_hat_final, estimate_convergence_time_s,
+         estimator_updates] = r;
   static_assert(std::is_same_v<std::remove_cvref_t<decltype(transitions)>, std::vector<Transition>>);
   auto& [initial_theta, initial_omega] = initial_state;
   auto& [final_theta, final_omega] = final_state;
@@ -41,7 +42,8 @@ auto Scalars(SimulationResult& r) {
                   reversals_plus, reversals_minus, max_units_plus, chatter, steps, simulated_time_s, initial_theta,
                   initial_omega, final_theta, final_omega, mechanical_energy_change_J, unreachable_samples,
                   pressure_solves, air_mass_drawn_kg, air_mass_vented_kg, air_mass_change_kg, peak_valve_flow_kg_per_s,
-                  pressure_error_rms_Pa, pressure_error_max_Pa, max_substeps_per_sample, max_bulge_mm);
+                  pressure_error_rms_Pa, pressure_error_max_Pa, max_substeps_per_sample, max_bulge_mm, s_F_hat_final,
+                  s_eps_hat_final, estimate_convergence_time_s, estimator_updates);
 }
 
 /// A value other than `x` (so a field the unpacking leaves alone is seen).
