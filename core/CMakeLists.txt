@@ -9,6 +9,7 @@ add_library(famvr_core
   controller_model.cpp
   simulator.cpp
   simulator_fluid.cpp
+  valve_integrator.cpp
   fluid_valve.cpp
   static_hold.cpp
 )

@@ -41,6 +41,19 @@ struct FluidValveParameters {
   double C_m3_per_s_Pa = 4e-9;  ///< ISO 6358 sonic conductance C of one MU's valve
   double b_c = 0.3;             ///< ISO 6358 critical pressure ratio
   double dP_band_Pa = 2e3;      ///< ISO 6358 closing band around the command
+  /// How the valve states are integrated (docs/decisions.md, issue 33). kDefault: first_order by
+  /// the stiff integrator of core/valve_integrator.h (X8 exactly), iso6358 by kRk4Substeps (the
+  /// SDIRK of X9-X10 does not yet meet 1e-3 of the converged reference at large C: opt-in as
+  /// kStiff / kStiffPredictorOnly, the latter without the Hermite corrector pass). kRk4Substeps:
+  /// the RK4 of the whole state with substeps from the valve's stiffness (the previous path, the
+  /// converged reference of bench/valve_reference).
+  enum class Integrator { kDefault, kStiff, kStiffPredictorOnly, kRk4Substeps };
+  Integrator integrator = Integrator::kDefault;
+  /// True when the stiff integrator (core/valve_integrator.cpp) runs this valve.
+  bool StiffIntegrator() const {
+    if (valve == ValveModel::kIdeal || integrator == Integrator::kRk4Substeps) return false;
+    return valve == ValveModel::kFirstOrder || integrator != Integrator::kDefault;
+  }
   /// True for the study's model (the simulator's original integration).
   bool StudyModel() const { return fluid == FluidModel::kIncompressible && valve == ValveModel::kIdeal; }
   /// True when MU pressures are states of the plant (not equal to the commands).

@@ -22,6 +22,7 @@
 #include "core/switching_rule.h"
 #include "core/switching_stats.h"
 #include "core/trajectory.h"
+#include "core/valve_integrator.h"
 
 namespace famvr {
 
@@ -227,6 +228,23 @@ class ClosedLoopSimulation {
     std::array<double, kMaxUnits> unit;  ///< per MU: pressure [Pa] (incompressible) or air mass [kg] (air)
   };
   void StepFluid(double t_k);
+  // The stiff valve integration (core/valve_integrator.cpp, issue 33): the arm by RK4, each
+  // MU's valve by X8's exact solution or by SDIRK along the arm's path.
+  void StepValves(double t_k);
+  struct ArmRates {
+    double theta, omega, work_out, iae, supply;
+  };
+  /// The arm's rates at (t, theta, omega) with the MU pressures p; with air and the first-order
+  /// valve also each MU's dm/dt (X5 differentiated with X8) in *mass_rate.
+  /// p_force: the stage pressures the forces use (moment-matched); p: the MUs' pressures.
+  ArmRates ValveArmRates(double t_s, double theta, double omega, const std::array<double, kMaxUnits>& p_force,
+                         const std::array<double, kMaxUnits>& p, std::array<double, kMaxUnits>* mass_rate) const;
+  /// The air a connected first-order MU u draws over an RK4 step whose dm/dt changes sign:
+  /// the positive part of its mass change along the arm's Hermite path, bisected at the sign changes.
+  double FirstOrderPositiveInflowKg(int u, int side, const ArmAnglePath& path, double h, double p0_pa) const;
+  std::array<double, kMaxUnits> valve_step_s_{};  ///< each MU's next internal SDIRK step (X9-X10)
+  /// Each MU's supply and vented air and squared pressure error of the current RK4 step (X9-X10).
+  std::array<double, kMaxUnits> supply_part_{}, vented_part_{}, error_part_{};
   FluidState FluidDerivative(double t_s, const FluidState& y, double* peak_flow) const;
   int FluidSubsteps() const;
   double TotalAirMassKg(const std::array<double, kMaxUnits>& pressure_pa, double theta_rad) const;

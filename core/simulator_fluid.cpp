@@ -35,8 +35,9 @@ double FluidRk4StepsPerSample(const FluidValveParameters& v, double p_sys_pa, do
 int FluidSubstepsForVolume(const FluidValveParameters& v, double p_sys_pa, double Ts_s, int substeps,
                            double min_connected_volume_m3) {
   const double needed = std::ceil(FluidRk4StepsPerSample(v, p_sys_pa, Ts_s, min_connected_volume_m3) - 1e-9);
+  // Never fewer than asked (the reference runs of bench/valve_reference.cpp ask for more than the limit).
   return static_cast<int>(
-      std::clamp(needed, static_cast<double>(substeps), static_cast<double>(kMaxFluidSubstepsPerSample)));
+      std::max(static_cast<double>(substeps), std::min(needed, static_cast<double>(kMaxFluidSubstepsPerSample))));
 }
 
 int FluidSubstepsFor(const FluidValveParameters& v, const ActuatorGeometry& geometry, double p_sys_pa, double Ts_s,
@@ -184,6 +185,11 @@ void ClosedLoopSimulation::StepFluid(double t_k) {
       }
     }
     pressure_pa_ = command_pa_;
+  }
+
+  if (v.StiffIntegrator()) {
+    StepValves(t_k);  // the stiff valve integrator (core/valve_integrator.cpp)
+    return;
   }
 
   const int substeps = FluidSubsteps();

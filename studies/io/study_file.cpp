@@ -500,8 +500,9 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
     throw InputError(where + ": field \"controller.Ts_s\": " + m.str());
   }
   if (!config.fluid_valve.StudyModel()) {
-    // The valve models' stiffness sets the RK4 steps per sample (X8-X10): refuse what the fixed-step
-    // integrator cannot run (docs/input_ranges.md, the limits of core/simulator.h). Estimated at
+    // The valve models' stiffness sets the RK4 steps per sample (X9-X10): refuse what the fixed-step
+    // integrator cannot run (docs/input_ranges.md, the limits of core/simulator.h). The first-order
+    // valve (X8) is integrated exactly (core/valve_integrator.h, issue 33): no limit. Estimated at
     // the smallest MU's rest volume (a contracted, pulling MU is larger); listed bundles
     // (section 16): each MU's own.
     double rest_volume_m3 = MuVolume(config.truth.geometry()).Volume(0.0);
@@ -515,7 +516,7 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
     const std::string field = fv.valve == ValveModel::kFirstOrder ? "valve.tau_s"
                               : fv.valve == ValveModel::kIso6358  ? "valve.C_m3_per_s_Pa"
                                                                   : "valve";
-    if (per_sample > kMaxFluidSubstepsPerSample) {
+    if (!fv.StiffIntegrator() && per_sample > kMaxFluidSubstepsPerSample) {
       std::ostringstream m;
       m << "the valve needs about " << std::ceil(per_sample) << " RK4 steps per sample of Ts = " << config.Ts_s
         << " s, more than the integrator's " << kMaxFluidSubstepsPerSample
@@ -530,7 +531,7 @@ SimulationConfig ParseSimulationConfig(const nlohmann::json& resolved_run, const
       throw InputError(where + ": field \"" + field + "\": " + m.str());
     }
     const double total = samples * std::max(1.0, std::ceil(per_sample));
-    if (total > kMaxFluidRk4StepsPerRun) {
+    if (!fv.StiffIntegrator() && total > kMaxFluidRk4StepsPerRun) {
       std::ostringstream m;
       m << "the valve needs about " << std::ceil(per_sample) << " RK4 steps per sample of Ts = " << config.Ts_s
         << " s over " << samples << " samples, about " << total << " steps in all, more than a run's "

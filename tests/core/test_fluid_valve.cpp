@@ -344,6 +344,8 @@ TEST(FluidValve, Rk4OfTheFluidPathIsFourthOrder) {
   c.trajectory = LiftTrajectory{-10.0 * kDeg, -10.0 * kDeg, 0.3, 0.0, 0.0};
   c.Ts_s = 0.01;  // long samples: the RK4 steps, not the valve, set the step
   c.fluid_valve.tau_s = 0.05;
+  // The previous integrator, kept as the converged reference (issue 33): its RK4 stays fourth order.
+  c.fluid_valve.integrator = FluidValveParameters::Integrator::kRk4Substeps;
   const auto run = [&c](int substeps) {
     SimulationConfig d = c;
     d.substeps = substeps;

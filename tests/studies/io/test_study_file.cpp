@@ -269,24 +269,25 @@ TEST(ParseSimulationConfig, ValveFieldsOfAnotherModelAreRefused) {
   EXPECT_EQ(ErrorOf(run_with("air", {{"model", "iso6358"}, {"C_m3_per_s_Pa", 4e-9}, {"b_c", 0.3}})), "");
 }
 
-// Issue 29: the valve-speed limits (core/simulator.h) refuse with consistent numbers, and a C
-// too small to fill one MU in the run is refused with the smallest C that can: the choked-flow
-// fill time of X9 with X5, P_sys V(0) / (R T) / (C rho_0 (P_sys + P_atm)).
-TEST(ParseSimulationConfig, ValveSpeedLimitsAndTheSmallestUsefulConductance) {
+// Issue 33: the first-order valve's speed sets no limit any more (X8 integrated exactly): tau_s of
+// 1e-9 s and 2e-8 s, refused by issue 29's fixed-step limits, are accepted. Issue 29: a C too small to fill one MU in
+// the run is refused with the smallest C that can: the choked-flow fill time of X9 with X5, P_sys V(0) / (R T) / (C
+// rho_0 (P_sys + P_atm)).
+TEST(ParseSimulationConfig, AnyValveSpeedAndTheSmallestUsefulConductance) {
   json r = ResolvedRun();
   r["trajectory"]["duration_s"] = 1.0;
   r["trajectory"]["hold_before_s"] = 0.5;
   r["trajectory"]["hold_after_s"] = 1.0;
-  r["valve"] = {{"model", "first_order"}, {"tau_s", 1e-9}};
+  for (double tau : {1e-9, 2e-8, 1e-3, 10.0}) {
+    r["valve"] = {{"model", "first_order"}, {"tau_s", tau}};
+    EXPECT_EQ(ErrorOf(r), "") << tau;
+  }
+  // iso6358 keeps the RK4's limits (its SDIRK is opt-in, docs/decisions.md): C = 1e-4 is refused.
+  r["fluid"] = "air";
+  r["valve"] = {{"model", "iso6358"}, {"C_m3_per_s_Pa", 1e-4}};
   std::string m = ErrorOf(r);
-  EXPECT_NE(m.find("\"valve.tau_s\""), std::string::npos) << m;
-  EXPECT_NE(m.find("200000 per sample"), std::string::npos) << m;
-  EXPECT_NE(m.find("at least 2 Ts / 200000 = 1e-08 s"), std::string::npos) << m;
-  r["valve"]["tau_s"] = 2e-8;  // 100000 steps per sample: fine per sample, 2.5e8 in the 2.5 s run
-  m = ErrorOf(r);
-  EXPECT_NE(m.find("2.5e+08 steps in all, more than a run's 5e+07"), std::string::npos) << m;
-  r["valve"]["tau_s"] = 1e-3;
-  EXPECT_EQ(ErrorOf(r), "");
+  EXPECT_NE(m.find("\"valve.C_m3_per_s_Pa\""), std::string::npos) << m;
+  EXPECT_NE(m.find("RK4 steps per sample"), std::string::npos) << m;
 
   r["fluid"] = "air";
   const double v0 = std::numbers::pi * 0.00635 * 0.00635 * 0.16;  // E7 at eps = 0: pi r0^2 l0
