@@ -10,6 +10,7 @@ add_library(famvr_core
   simulator.cpp
   simulator_fluid.cpp
   simulator_adaptive.cpp
+  valve_integrator.cpp
   fluid_valve.cpp
   static_hold.cpp
   adaptive_estimator.cpp
