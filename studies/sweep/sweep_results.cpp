@@ -407,6 +407,29 @@ SweepTable ReadSweepTable(const std::string& dir) {
   return SweepTableFromJson(ReadJsonFile(file), file);
 }
 
+namespace {
+
+// Two result tables merge only as parts of one study: the same study id, space, swept fields and
+// metric columns; otherwise an error naming both parts and what differs.
+void RequirePartsOfOneStudy(const SweepTable& p, const SweepTable& first, const std::string& p_name,
+                            const std::string& first_name) {
+  const auto differs = [&](const std::string& what) {
+    throw InputError("merge: " + p_name + " and " + first_name + " are not parts of the same study (" + what +
+                     " differs)");
+  };
+  if (p.study_id != first.study_id) differs("study id " + p.study_id + " vs " + first.study_id);
+  if (p.kind != first.kind || p.shape != first.shape || p.total_points != first.total_points) differs("space");
+  if (p.fields != first.fields) differs("swept fields");
+  if (p.metrics.size() != first.metrics.size()) differs("metric columns");
+  for (size_t m = 0; m < p.metrics.size(); ++m) {
+    if (p.metrics[m].name != first.metrics[m].name || p.metrics[m].kind != first.metrics[m].kind) {
+      differs("metric columns");
+    }
+  }
+}
+
+}  // namespace
+
 SweepTable MergeSweepTables(const std::vector<SweepTable>& parts, const std::vector<std::string>& names) {
   if (parts.empty()) throw InputError("merge: no result folders given");
   const SweepTable& first = parts[0];
@@ -415,19 +438,7 @@ SweepTable MergeSweepTables(const std::vector<SweepTable>& parts, const std::vec
   std::vector<size_t> owner(first.total_points, 0);
   for (size_t i = 0; i < parts.size(); ++i) {
     const SweepTable& p = parts[i];
-    const auto differs = [&](const std::string& what) {
-      throw InputError("merge: " + name(i) + " and " + name(0) + " are not parts of the same study (" + what +
-                       " differs)");
-    };
-    if (p.study_id != first.study_id) differs("study id " + p.study_id + " vs " + first.study_id);
-    if (p.kind != first.kind || p.shape != first.shape || p.total_points != first.total_points) differs("space");
-    if (p.fields != first.fields) differs("swept fields");
-    if (p.metrics.size() != first.metrics.size()) differs("metric columns");
-    for (size_t m = 0; m < p.metrics.size(); ++m) {
-      if (p.metrics[m].name != first.metrics[m].name || p.metrics[m].kind != first.metrics[m].kind) {
-        differs("metric columns");
-      }
-    }
+    RequirePartsOfOneStudy(p, first, name(i), name(0));
     for (const SweepRow& row : p.rows) {
       if (by_point[row.point] != nullptr) {
         throw InputError("merge: point " + std::to_string(row.point) + " is in both " + name(owner[row.point]) +
@@ -477,19 +488,7 @@ SweepTable MergeSweepCsvParts(const std::vector<SweepTable>& parts, const std::v
   std::vector<int> by_shard(static_cast<size_t>(m_count), -1);
   for (size_t i = 0; i < parts.size(); ++i) {
     const SweepTable& p = parts[i];
-    const auto differs = [&](const std::string& what) {
-      throw InputError("merge: " + name(i) + " and " + name(0) + " are not parts of the same study (" + what +
-                       " differs)");
-    };
-    if (p.study_id != first.study_id) differs("study id " + p.study_id + " vs " + first.study_id);
-    if (p.kind != first.kind || p.shape != first.shape || p.total_points != first.total_points) differs("space");
-    if (p.fields != first.fields) differs("swept fields");
-    if (p.metrics.size() != first.metrics.size()) differs("metric columns");
-    for (size_t m = 0; m < p.metrics.size(); ++m) {
-      if (p.metrics[m].name != first.metrics[m].name || p.metrics[m].kind != first.metrics[m].kind) {
-        differs("metric columns");
-      }
-    }
+    RequirePartsOfOneStudy(p, first, name(i), name(0));
     if (!p.rows_in_csv) {
       throw InputError("merge: " + name(i) + "/results.json lists its rows and " + name(0) +
                        "/results.json does not: run the shards with the same --json-rows");

@@ -10,6 +10,7 @@
 
 #include "core/fluid_valve.h"
 #include "core/simulator.h"
+#include "tests/support/fluid_lift.h"
 #include "tests/support/test_fixtures.h"
 
 namespace famvr {
@@ -17,18 +18,8 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-/// A lift across the first recruitment transition and back down (so MUs are
-/// filled, switched and vented): -10 -> 40 deg in 2 s, held, corrected controller.
-SimulationConfig LiftConfig(RecruitmentScheme scheme, FluidModel fluid, ValveModel valve) {
-  SimulationConfig c;
-  c.truth = testing::LatexActuator();
-  c.controller_model = SpecForScenario(ModelScenario::kCorrected, 1.1);
-  c.scheme = scheme;
-  c.trajectory = LiftTrajectory{-10.0 * kDeg, 40.0 * kDeg, 2.0, 0.3, 0.7};
-  c.fluid_valve.fluid = fluid;
-  c.fluid_valve.valve = valve;
-  return c;
-}
+// The shared lift (-10 -> 40 deg in 2 s): tests/support/fluid_lift.h.
+constexpr auto LiftConfig = testing::FluidLiftConfig;
 
 double Relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 

@@ -15,6 +15,7 @@
 
 #include "core/simulator.h"
 #include "core/valve_integrator.h"
+#include "tests/support/fluid_lift.h"
 #include "tests/support/test_fixtures.h"
 
 namespace famvr {
@@ -87,17 +88,8 @@ TEST(ValveSdirk, MeetsTheClosedFormOfTheLinearBandForEveryStiffness) {
   }
 }
 
-// The closed loop's lift of test_fluid_valve (-10 -> 40 deg in 2 s).
-SimulationConfig LiftConfig(RecruitmentScheme scheme, FluidModel fluid, ValveModel valve) {
-  SimulationConfig c;
-  c.truth = testing::LatexActuator();
-  c.controller_model = SpecForScenario(ModelScenario::kCorrected, 1.1);
-  c.scheme = scheme;
-  c.trajectory = LiftTrajectory{-10.0 * kDeg, 40.0 * kDeg, 2.0, 0.3, 0.7};
-  c.fluid_valve.fluid = fluid;
-  c.fluid_valve.valve = valve;
-  return c;
-}
+// The shared lift (-10 -> 40 deg in 2 s): tests/support/fluid_lift.h.
+constexpr auto LiftConfig = testing::FluidLiftConfig;
 
 // tau_v -> 0: the first-order valve is the ideal one. At tau = 1e-9 s (refused before issue 33)
 // the exponential is 0 after the first stage: E_in, eta and IAE of the ideal valve within 1e-5
@@ -228,7 +220,9 @@ TEST(StiffValves, MatchTheConvergedPreviousIntegratorAtTheValveExtremes) {
     EXPECT_LT(Relative(r.efficiency, ref->efficiency), 1e-3) << k.name << " " << r.efficiency;
     EXPECT_LT(Relative(r.IAE_rad_s, ref->iae), 1e-3) << k.name << " " << r.IAE_rad_s;
     EXPECT_LT(Relative(r.E_in_J, ref->e_in), 1e-3) << k.name << " " << r.E_in_J;
-    if (k.fluid == air) EXPECT_LT(Relative(r.air_mass_drawn_kg, ref->air), 1e-3) << k.name;
+    if (k.fluid == air) {
+      EXPECT_LT(Relative(r.air_mass_drawn_kg, ref->air), 1e-3) << k.name;
+    }
     ++checked;
   }
   EXPECT_EQ(checked, 3);
