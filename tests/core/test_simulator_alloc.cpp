@@ -39,6 +39,13 @@ class CountingTrace : public TraceSink {
   long count = 0;
 };
 
+/// The heap allocations made while `simulation` steps to its end (the hot loop must make none).
+long AllocationsWhileStepping(ClosedLoopSimulation& simulation, TraceSink* trace) {
+  const long before = g_allocations.load();
+  while (!simulation.done()) simulation.Step(trace);
+  return g_allocations.load() - before;
+}
+
 TEST(SimulatorAllocation, StepNeverAllocates) {
   // The counter works: a vector allocates.
   const long before_check = g_allocations.load();
@@ -57,10 +64,8 @@ TEST(SimulatorAllocation, StepNeverAllocates) {
       c.trajectory = LiftTrajectory{-15.0 * std::numbers::pi / 180, 15.0 * std::numbers::pi / 180, 1.0};
       ClosedLoopSimulation simulation(c);
       CountingTrace trace;
-      const long before = g_allocations.load();
-      while (!simulation.done()) simulation.Step(tracing ? &trace : nullptr);
-      const long during = g_allocations.load() - before;
-      EXPECT_EQ(during, 0) << SchemeName(scheme) << (tracing ? " with trace" : "");
+      EXPECT_EQ(AllocationsWhileStepping(simulation, tracing ? &trace : nullptr), 0)
+          << SchemeName(scheme) << (tracing ? " with trace" : "");
       EXPECT_EQ(simulation.Result().steps, 3500);
       if (tracing) {
         EXPECT_EQ(trace.count, 3500);
@@ -91,9 +96,7 @@ TEST(SimulatorAllocation, ResistiveBundlesNeverAllocate) {
         }
         ClosedLoopSimulation simulation(c);
         CountingTrace trace;
-        const long before = g_allocations.load();
-        while (!simulation.done()) simulation.Step(&trace);
-        EXPECT_EQ(g_allocations.load() - before, 0) << SchemeName(scheme) << modelled << listed;
+        EXPECT_EQ(AllocationsWhileStepping(simulation, &trace), 0) << SchemeName(scheme) << modelled << listed;
         EXPECT_GT(simulation.Result().max_bulge_mm, 0.0);
       }
     }
@@ -111,9 +114,7 @@ TEST(SimulatorAllocation, SwitchingRulesNeverAllocate) {
     c.trajectory = LiftTrajectory{0.0, 36.0 * std::numbers::pi / 180, 2.0};
     c.switching = SwitchingRule{0.05, 0.02};
     ClosedLoopSimulation simulation(c);
-    const long before = g_allocations.load();
-    while (!simulation.done()) simulation.Step(nullptr);
-    EXPECT_EQ(g_allocations.load() - before, 0) << SchemeName(scheme);
+    EXPECT_EQ(AllocationsWhileStepping(simulation, nullptr), 0) << SchemeName(scheme);
     EXPECT_GT(simulation.Result().switches_plus, 0);
   }
 }
@@ -142,9 +143,7 @@ TEST(SimulatorAllocation, UnequalBundlesNeverAllocate) {
       }
       ClosedLoopSimulation simulation(c);
       CountingTrace trace;
-      const long before = g_allocations.load();
-      while (!simulation.done()) simulation.Step(&trace);
-      EXPECT_EQ(g_allocations.load() - before, 0) << SchemeName(scheme) << (air ? " air" : "");
+      EXPECT_EQ(AllocationsWhileStepping(simulation, &trace), 0) << SchemeName(scheme) << (air ? " air" : "");
       EXPECT_EQ(trace.count, simulation.total_steps());
       if (scheme != RecruitmentScheme::kSemu) {
         EXPECT_GT(simulation.Result().switches_plus, 0);
